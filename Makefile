@@ -1,0 +1,124 @@
+# appfab: one program list, pattern rules, one library (after suckless sbase).
+VERSION = 0.1.0
+PREFIX = /usr/local
+MANPREFIX = $(PREFIX)/share/man
+DESTDIR =
+
+PROGS = afs-info afs-dump afs-pack
+
+BUILD = build
+OUT = bin
+CC = gcc
+CXX = g++
+CLANG = clang
+WARN = -Wall -Wextra -Wshadow -Wno-unused-parameter
+ifeq ($(CI),true)
+WARN += -Werror
+endif
+SAN =
+OPT = -O2
+CPPFLAGS = -D_GNU_SOURCE -DAPPFAB_VERSION=\"$(VERSION)\" -Ilib
+CFLAGS = -std=c11 $(OPT) -g $(WARN) $(SAN) -fopenmp
+CXXFLAGS = -std=c++17 $(OPT) -g -Wall -Wextra $(SAN)
+LDFLAGS = $(SAN) -fopenmp
+LDLIBS = -lz -lm
+FUZZ_SECONDS = 20
+
+LIBSRC = $(sort $(wildcard lib/*.c))
+LIBHDR = $(wildcard lib/*.h)
+LIBOBJ = $(LIBSRC:lib/%.c=$(BUILD)/lib/%.o)
+BINS = $(PROGS:%=$(OUT)/%)
+SETUP = $(BUILD)/.setup-ok
+
+all: $(BINS)
+
+$(SETUP): .ci/setup-debian
+	@mkdir -p $(BUILD)
+	sh .ci/setup-debian --check || sh .ci/setup-debian
+	@touch $@
+
+$(BUILD)/lib/%.o: lib/%.c $(LIBHDR) | $(SETUP)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -c -o $@ $<
+
+$(BUILD)/libappfab.a: $(LIBOBJ)
+	rm -f $@
+	$(AR) rcs $@ $(LIBOBJ)
+
+$(BUILD)/gen/%.usage.h: bin/%.1 lib/man2usage.awk
+	@mkdir -p $(@D)
+	awk -v prog=$* -f lib/man2usage.awk $< > $@.tmp && mv $@.tmp $@
+
+$(BINS): $(OUT)/%: bin/%.c $(BUILD)/gen/%.usage.h $(BUILD)/libappfab.a
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -include $(BUILD)/gen/$*.usage.h -o $@ $< $(LDFLAGS) $(BUILD)/libappfab.a $(LDLIBS)
+
+# The sanitizer build: the same programs with ASan and UBSan, in build/san/bin.
+san:
+	$(MAKE) BUILD=build/san OUT=build/san/bin OPT=-O1 \
+		SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
+		build/san/bin/afs-info $(PROGS:%=build/san/bin/%) build/san/tests/unit
+
+UNITSRC = $(sort $(wildcard tests/unit/*.c))
+$(BUILD)/tests/unit: $(UNITSRC) $(BUILD)/libappfab.a
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -o $@ $(UNITSRC) $(LDFLAGS) $(BUILD)/libappfab.a \
+		$$(pkg-config --libs check) $(LDLIBS)
+
+# make test: unit tests (Check, as TAP) and program tests (numbered shell scripts,
+# TAP), run by prove, first on the plain build and then on the sanitizer build.
+test: all $(BUILD)/tests/unit san
+	APPFAB_BIN=$(CURDIR)/$(OUT) APPFAB_BUILD=$(CURDIR)/$(BUILD) prove -j2 tests/[0-9]*.sh
+	APPFAB_BIN=$(CURDIR)/build/san/bin APPFAB_BUILD=$(CURDIR)/build/san \
+		ASAN_OPTIONS=detect_leaks=0 prove -j2 tests/[0-9]*.sh
+
+BENCHSRC = $(sort $(wildcard tests/bench/*.c))
+BENCHES = $(BENCHSRC:tests/bench/%.c=$(BUILD)/bench/%)
+$(BENCHES): $(BUILD)/bench/%: tests/bench/%.c $(BUILD)/libappfab.a
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -O3 -o $@ $< $(LDFLAGS) $(BUILD)/libappfab.a $(LDLIBS)
+
+bench: all $(BENCHES)
+	@for b in $(BENCHES); do $$b || exit 1; done
+
+FUZZLIB = lib/afs.c lib/afs_kinds.c lib/crc32.c lib/util.c lib/ofile.c
+fuzz: | $(SETUP)
+	@mkdir -p $(BUILD)/fuzz/corpus
+	$(CLANG) $(CPPFLAGS) -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined \
+		-o $(BUILD)/fuzz/afs_fuzz tests/fuzz/afs_fuzz.c $(FUZZLIB) -lz -lm
+	cp tests/fuzz/seeds/* $(BUILD)/fuzz/corpus/
+	$(BUILD)/fuzz/afs_fuzz -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 \
+		-max_len=65536 $(BUILD)/fuzz/corpus
+
+# Natural environments (blender-data) and meshes (libcgal-demo), from Debian.
+data: data/.fetched
+data/.fetched: .ci/fetch-data
+	sh .ci/fetch-data data
+	@touch $@
+
+demo: all
+	sh pipelines/demo.sh
+
+appfab.pc: Makefile
+	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: appfab\nDescription: computational fabrication of appearance: the appfab stream and its mathematics\nVersion: %s\nLibs: -L$${libdir} -lappfab -lz -lm\nCflags: -I$${includedir}/appfab\n' \
+		'$(PREFIX)' '$(VERSION)' > $(BUILD)/appfab.pc
+
+install: all appfab.pc
+	mkdir -p $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \
+		$(DESTDIR)$(PREFIX)/include/appfab $(DESTDIR)$(MANPREFIX)/man1
+	cp -f $(BINS) $(DESTDIR)$(PREFIX)/bin/
+	cp -f $(BUILD)/libappfab.a $(DESTDIR)$(PREFIX)/lib/
+	cp -f $(LIBHDR) $(DESTDIR)$(PREFIX)/include/appfab/
+	cp -f $(BUILD)/appfab.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/
+	for p in $(PROGS); do sed 's/^\.TH \([^ ]*\) 1 appfab/.TH \1 1 "appfab $(VERSION)"/' bin/$$p.1 \
+		> $(DESTDIR)$(MANPREFIX)/man1/$$p.1; done
+
+uninstall:
+	for p in $(PROGS); do rm -f $(DESTDIR)$(PREFIX)/bin/$$p $(DESTDIR)$(MANPREFIX)/man1/$$p.1; done
+	rm -f $(DESTDIR)$(PREFIX)/lib/libappfab.a $(DESTDIR)$(PREFIX)/lib/pkgconfig/appfab.pc
+	rm -rf $(DESTDIR)$(PREFIX)/include/appfab
+
+clean:
+	rm -rf $(BUILD) $(BINS)
+
+.PHONY: all san test bench fuzz data demo install uninstall clean appfab.pc

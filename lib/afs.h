@@ -1,0 +1,110 @@
+/* afs.h: the appfab stream (formats/stream.md): frames read and written one at a
+ * time, payloads in pieces. Functions return 0 (or 1 for "a frame was read") on
+ * success and -1 on failure with a one-line reason in the reader's or writer's err. */
+#ifndef APPFAB_AFS_H
+#define APPFAB_AFS_H
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#define AFS_VERSION 1
+#define AFS_MAX_AXES 8
+#define AFS_MAX_HEADER 65536
+#define AFS_NAME_MAX 32
+#define AFS_LABEL_MAX 64
+#define AFS_DEFAULT_MAX_PAYLOAD ((uint64_t)1 << 36)
+
+enum afs_type { AFS_F32, AFS_F64, AFS_I32, AFS_U8 };
+enum afs_sampling { AFS_NONE, AFS_UNIFORM, AFS_MIDPOINT, AFS_REGULAR };
+
+struct afs_axis {
+	char name[AFS_NAME_MAX + 1];
+	int64_t count;
+	int sampling;
+	double a, b;        /* uniform/midpoint: [a, b]; regular: origin a, step b */
+	char **labels;      /* NULL or count strings */
+};
+
+struct afs_meta {
+	char *key, *value;
+};
+
+struct afs_frame {
+	char kind[AFS_NAME_MAX + 1];
+	int type;
+	int naxes;
+	struct afs_axis axis[AFS_MAX_AXES];
+	int nmeta;
+	struct afs_meta *meta;
+};
+
+struct afs_kind;
+
+struct afs_reader {
+	FILE *fp;
+	const char *name;       /* for messages: the file name or "<stdin>" */
+	int frameno;            /* 1-based number of the current frame */
+	uint64_t max_payload;
+	uint64_t remaining;     /* payload bytes not yet read */
+	uint32_t crc;
+	struct afs_frame *cur;
+	const struct afs_kind *kind;
+	char err[512];
+};
+
+struct afs_writer {
+	FILE *fp;
+	const char *name;
+	int frameno;
+	uint64_t remaining;
+	uint32_t crc;
+	int type;
+	char err[512];
+};
+
+/* Frames */
+void afs_frame_init(struct afs_frame *f, const char *kind, int type);
+void afs_frame_free(struct afs_frame *f);
+void afs_frame_copy(struct afs_frame *dst, const struct afs_frame *src);
+struct afs_axis *afs_add_axis(struct afs_frame *f, const char *name, int64_t count);
+void afs_axis_sampling(struct afs_axis *ax, int sampling, double a, double b);
+void afs_axis_labels(struct afs_axis *ax, char *const *labels);
+double afs_axis_coord(const struct afs_axis *ax, int64_t i);
+int afs_axis_index(const struct afs_frame *f, const char *name);  /* -1 if none */
+void afs_meta_set(struct afs_frame *f, const char *key, const char *value);
+const char *afs_meta_get(const struct afs_frame *f, const char *key);
+/* Sets program= and args= from argv, as every writer must. */
+void afs_meta_provenance(struct afs_frame *f, int argc, char **argv);
+int afs_type_size(int type);
+const char *afs_type_name(int type);
+int afs_type_parse(const char *s);             /* -1 if unknown */
+/* Elements and bytes of the payload; 0 and err set on overflow. */
+uint64_t afs_frame_elements(const struct afs_frame *f);
+int afs_payload_length(const struct afs_frame *f, uint64_t *len, char *err, size_t errlen);
+/* Checks a frame against its kind's rules (formats/stream.md, Kinds). */
+int afs_kind_check(const struct afs_frame *f, char *err, size_t errlen);
+/* Checks decoded values against the kind's value rules. */
+int afs_kind_check_values(const struct afs_frame *f, const void *buf, size_t nelem,
+                          char *err, size_t errlen);
+
+/* Reading */
+void afs_reader_init(struct afs_reader *r, FILE *fp, const char *name);
+/* 1: a frame header was read into f; 0: clean end of stream; -1: error.
+ * The previous frame's payload, if unread, is skipped (and checked). */
+int afs_read_header(struct afs_reader *r, struct afs_frame *f);
+/* Reads n elements of the frame's own type into buf, in host order; the payload CRC
+ * and the kind's value rules are checked as the last element arrives. */
+int afs_read_raw(struct afs_reader *r, void *buf, size_t n);
+/* Reads n elements converted to double. */
+int afs_read_f64(struct afs_reader *r, double *out, size_t n);
+int afs_skip_payload(struct afs_reader *r);
+
+/* Writing */
+void afs_writer_init(struct afs_writer *w, FILE *fp, const char *name);
+int afs_write_header(struct afs_writer *w, const struct afs_frame *f);
+/* n elements of the frame's type, host order; the CRC follows the last one. */
+int afs_write_raw(struct afs_writer *w, const void *buf, size_t n);
+/* n doubles converted to the frame's type (f32 rounds to nearest). */
+int afs_write_f64(struct afs_writer *w, const double *x, size_t n);
+
+#endif

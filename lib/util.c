@@ -1,0 +1,183 @@
+/* util.c: messages, checked allocation and checked stdio. */
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "ofile.h"
+#include "util.h"
+
+const char *argv0 = "appfab";
+int quiet;
+
+static void vmsg(const char *fmt, va_list ap)
+{
+	fprintf(stderr, "%s: ", argv0);
+	vfprintf(stderr, fmt, ap);
+	fputc('\n', stderr);
+}
+
+void warn(const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vmsg(fmt, ap);
+	va_end(ap);
+}
+
+void die(const char *fmt, ...)
+{
+	va_list ap;
+	progress_end();
+	va_start(ap, fmt);
+	vmsg(fmt, ap);
+	va_end(ap);
+	ofile_abort_all();
+	exit(EXIT_ERR);
+}
+
+void usage_die(const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vmsg(fmt, ap);
+	va_end(ap);
+	fprintf(stderr, "Try '%s --help' for more information.\n", argv0);
+	ofile_abort_all();
+	exit(EXIT_USAGE);
+}
+
+void die_io(const char *name, const char *what)
+{
+	if (errno == EPIPE) {
+		ofile_abort_all();
+		exit(EXIT_ERR);
+	}
+	die("%s: %s: %s", name, what, errno ? strerror(errno) : "I/O error");
+}
+
+void *xmalloc(size_t n)
+{
+	void *p = malloc(n ? n : 1);
+	if (!p)
+		die("out of memory (%zu bytes)", n);
+	return p;
+}
+
+void *xcalloc(size_t n, size_t size)
+{
+	void *p = calloc(n ? n : 1, size ? size : 1);
+	if (!p)
+		die("out of memory (%zu x %zu bytes)", n, size);
+	return p;
+}
+
+void *xreallocarray(void *p, size_t n, size_t size)
+{
+	if (size && n > SIZE_MAX / size)
+		die("out of memory (%zu x %zu bytes overflows)", n, size);
+	p = realloc(p, n && size ? n * size : 1);
+	if (!p)
+		die("out of memory (%zu x %zu bytes)", n, size);
+	return p;
+}
+
+char *xstrdup(const char *s)
+{
+	char *d = strdup(s);
+	if (!d)
+		die("out of memory");
+	return d;
+}
+
+void efread(void *p, size_t size, size_t n, FILE *fp, const char *name)
+{
+	if (fread(p, size, n, fp) == n)
+		return;
+	if (ferror(fp))
+		die("%s: read error: %s", name, strerror(errno));
+	die("%s: unexpected end of file", name);
+}
+
+void efwrite(const void *p, size_t size, size_t n, FILE *fp, const char *name)
+{
+	if (fwrite(p, size, n, fp) != n)
+		die_io(name, "write error");
+}
+
+void fshut(FILE *fp, const char *name)
+{
+	int bad = fflush(fp) != 0 || ferror(fp);
+	int saved = errno;
+	if (fp != stdout && fp != stderr)
+		bad |= fclose(fp) != 0;
+	if (bad) {
+		errno = saved ? saved : errno;
+		die_io(name, "write error");
+	}
+}
+
+double parse_double(const char *s, const char *what)
+{
+	char *end;
+	double v;
+	errno = 0;
+	v = strtod(s, &end);
+	if (end == s || *end || errno == ERANGE || !isfinite(v))
+		usage_die("%s: not a finite number: '%s'", what, s);
+	return v;
+}
+
+long parse_long(const char *s, long lo, long hi, const char *what)
+{
+	char *end;
+	long v;
+	errno = 0;
+	v = strtol(s, &end, 10);
+	if (end == s || *end || errno == ERANGE)
+		usage_die("%s: not an integer: '%s'", what, s);
+	if (v < lo || v > hi)
+		usage_die("%s: %ld is outside [%ld, %ld]", what, v, lo, hi);
+	return v;
+}
+
+int parse_doubles(const char *s, double *out, int max, const char *what)
+{
+	int n = 0;
+	char *copy = xstrdup(s), *tok, *save = NULL;
+	for (tok = strtok_r(copy, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+		if (n == max)
+			usage_die("%s: more than %d values in '%s'", what, max, s);
+		out[n++] = parse_double(tok, what);
+	}
+	free(copy);
+	if (!n)
+		usage_die("%s: no value given", what);
+	return n;
+}
+
+static int progress_shown;
+
+void progress(const char *what, double done, double total)
+{
+	static int last = -1;
+	int pct;
+	if (quiet || !isatty(STDERR_FILENO) || total <= 0)
+		return;
+	pct = (int)(100.0 * done / total);
+	if (pct == last)
+		return;
+	last = pct;
+	fprintf(stderr, "\r%s: %s %3d%%", argv0, what, pct);
+	progress_shown = 1;
+}
+
+void progress_end(void)
+{
+	if (progress_shown)
+		fputc('\n', stderr);
+	progress_shown = 0;
+}

@@ -1,0 +1,41 @@
+/* util.h: the few helpers every appfab program shares (after farbfeld's util.h). */
+#ifndef APPFAB_UTIL_H
+#define APPFAB_UTIL_H
+#include <stddef.h>
+#include <stdio.h>
+
+/* Exit codes, documented once in formats/exit-status.md and every man page. */
+enum { EXIT_OK = 0, EXIT_ERR = 1, EXIT_USAGE = 2 };
+
+extern const char *argv0;   /* program name for messages */
+extern int quiet;           /* --quiet: no progress on stderr */
+
+/* Messages are one line: "argv0: ...". die() removes pending temporaries first. */
+void warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+_Noreturn void die(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+_Noreturn void usage_die(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* A closed pipe downstream is not an error worth a message: leave quietly. */
+_Noreturn void die_io(const char *name, const char *what);
+
+void *xmalloc(size_t n);
+void *xcalloc(size_t n, size_t size);
+void *xreallocarray(void *p, size_t n, size_t size);
+char *xstrdup(const char *s);
+
+/* efread dies naming NAME on a read error or an unexpected end of file. */
+void efread(void *p, size_t size, size_t n, FILE *fp, const char *name);
+void efwrite(const void *p, size_t size, size_t n, FILE *fp, const char *name);
+/* fshut flushes and closes, dying on any write error that was pending. */
+void fshut(FILE *fp, const char *name);
+
+/* Numbers from arguments: die with a usage error naming the option. */
+double parse_double(const char *s, const char *what);
+long parse_long(const char *s, long lo, long hi, const char *what);
+/* "a,b,c" -> n doubles; returns how many were given (1 or n allowed by caller). */
+int parse_doubles(const char *s, double *out, int max, const char *what);
+
+/* Progress for long work, only when stderr is a terminal and not --quiet. */
+void progress(const char *what, double done, double total);
+void progress_end(void);
+
+#endif

@@ -1,0 +1,84 @@
+#!/bin/sh
+# The bad-input table (tests/badinput.tsv): each program against each defect.
+. "$(dirname "$0")/lib.sh"
+
+# Good inputs of each kind, from which the defective ones are made.
+printf 'material\ttheta_h\tR\tG\tB\n0\t0\t0.5\t0.25\t1\n0\t1\t0.125\t0.0625\t0.5\n' |
+	afs-pack -k rho -t f32 -a material:1 -a theta_h:2:uniform:0:1.5707963267948966 -a channel > "$T/good-rho.afs"
+printf 'row\tcol.0\tcol.1\n0\t1\t2\n' | afs-pack -k table -a row:1 -a col > "$T/good-table.afs"
+
+printf 'row\tcol.0\tcol.1\n0\t1\t2\n1\t3\t4\n' > "$T/good.tsv"
+
+# Programs reading TSV tables get their own defects.
+tsv_cases='empty|empty input
+truncated-table|line 3: the table ends early
+not-a-number|line 2: .x1. is not a f64 value
+short-row|line 2: 2 fields, expected 3
+unreadable|cannot open
+unwritable|cannot create
+devfull|write error: No space left on device'
+
+# case name | expected stderr (extended regex, after "program: input: ")
+cases='empty|empty input
+truncated-header|frame 1: truncated header
+truncated-payload|frame 1: truncated payload
+bad-magic|frame 1: bad magic
+bad-version|frame 1: unsupported version 2
+header-crc|frame 1: header CRC mismatch
+payload-crc|frame 1: payload CRC mismatch
+absurd-dims|frame 1: (shape overflows|payload .* exceeds the limit|payload length)
+nan|frame 1: NaN in payload
+wrong-kind|frame 1: kind table, expected
+unreadable|cannot open
+unwritable|cannot create
+devfull|write error: No space left on device'
+
+check_case() {  # program args kind case want
+	prog=$1 args=$2 kind=$3 c=$4 want=$5
+	good=$T/good-$( [ "$kind" = any ] && echo rho || echo "$kind").afs
+	[ "$kind" = tsv ] && good=$T/good.tsv
+	in=$T/in-$c.afs out=$T/out/result.afs
+	rm -rf "$T/out"; mkdir -p "$T/out"
+	case $c in
+	empty) : > "$in" ;;
+	truncated-table) head -n 2 "$good" > "$in" ;;
+	not-a-number) sed '2s/1/x1/' "$good" > "$in" ;;
+	short-row) sed '2s/\t2$//' "$good" > "$in" ;;
+	wrong-kind) [ "$kind" = any ] && return; cp "$T/good-table.afs" "$in" ;;
+	unreadable) in=$T/no-such-file.afs ;;
+	unwritable) case $args in *'{out}'*) out=$T/no-such-dir/result.afs; cp "$good" "$in" ;; *) return ;; esac ;;
+	devfull) cp "$good" "$in" ;;
+	*) $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in" ;;
+	esac
+	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g")
+	if [ "$c" = devfull ]; then
+		case $args in *'{out}'*) a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#/dev/full#g") ;; esac
+		# shellcheck disable=SC2086
+		$prog $a > /dev/full 2> "$T/err"
+	else
+		# shellcheck disable=SC2086
+		$prog $a > "$T/stdout" 2> "$T/err"
+	fi
+	st=$?
+	name=$in
+	[ "$c" = unwritable ] && name=$out
+	[ "$c" = devfull ] && case $args in *'{out}'*) name=/dev/full ;; *) name='<stdout>' ;; esac
+	is "$st" 1 "$prog $args: $c: exit 1"
+	is "$(wc -l < "$T/err" | tr -d ' ')" 1 "$prog $args: $c: one line on stderr"
+	like "$(cat "$T/err")" "^$prog: $name: ($want)" "$prog $args: $c: message names program, input and defect"
+	is "$(ls -A "$T/out" | wc -l | tr -d ' ')" 0 "$prog $args: $c: no output file left"
+}
+
+grep -v '^#' "$TOP/tests/badinput.tsv" | while IFS='	' read -r prog kind args; do
+	list=$cases
+	[ "$kind" = tsv ] && list=$tsv_cases
+	printf '%s\n' "$list" | while IFS='|' read -r c want; do
+		check_case "$prog" "$args" "$kind" "$c" "$want"
+	done
+done > "$T/tap"
+# each program's loop counted on its own: number the lines again
+awk '/^(not )?ok/ { sub(/ok [0-9]+/, "ok " ++k) } /^(not )?ok|^#/' "$T/tap"
+n=$(grep -c '^\(not \)\?ok' "$T/tap")
+nfail=$(grep -c '^not ok' "$T/tap")
+echo "1..$n"
+[ "$nfail" -eq 0 ]

@@ -1,0 +1,4 @@
+/* unit.h: the suites of the unit-test binary (Check). */
+#include <check.h>
+Suite *suite_crc32(void);
+Suite *suite_afs(void);
