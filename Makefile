@@ -4,7 +4,7 @@ PREFIX = /usr/local
 MANPREFIX = $(PREFIX)/share/man
 DESTDIR =
 
-PROGS = afs-info afs-dump afs-pack
+PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric
 
 BUILD = build
 OUT = bin
@@ -19,14 +19,17 @@ SAN =
 OPT = -O2
 CPPFLAGS = -D_GNU_SOURCE -DAPPFAB_VERSION=\"$(VERSION)\" -Ilib
 CFLAGS = -std=c11 $(OPT) -g $(WARN) $(SAN) -fopenmp
-CXXFLAGS = -std=c++17 $(OPT) -g -Wall -Wextra $(SAN)
+CXXFLAGS = -std=c++17 $(OPT) -g -Wall -Wextra $(SAN) $(CXXPKG)
+PKGS = OpenEXR OpenImageIO lcms2
+CXXPKG = $$(pkg-config --cflags OpenEXR)
 LDFLAGS = $(SAN) -fopenmp
-LDLIBS = -lz -lm
+LDLIBS = $$(pkg-config --libs $(PKGS)) -lz -lm -lstdc++
 FUZZ_SECONDS = 20
 
 LIBSRC = $(sort $(wildcard lib/*.c))
+LIBCXX = $(sort $(wildcard lib/*.cc))
 LIBHDR = $(wildcard lib/*.h)
-LIBOBJ = $(LIBSRC:lib/%.c=$(BUILD)/lib/%.o)
+LIBOBJ = $(LIBSRC:lib/%.c=$(BUILD)/lib/%.o) $(LIBCXX:lib/%.cc=$(BUILD)/lib/%.o)
 BINS = $(PROGS:%=$(OUT)/%)
 SETUP = $(BUILD)/.setup-ok
 
@@ -40,6 +43,11 @@ $(SETUP): .ci/setup-debian
 $(BUILD)/lib/%.o: lib/%.c $(LIBHDR) | $(SETUP)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c -o $@ $<
+
+# the C++ bridges (one per C++-only library), compiled once
+$(BUILD)/lib/%.o: lib/%.cc lib/image.h | $(SETUP)
+	@mkdir -p $(@D)
+	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c -o $@ $<
 
 $(BUILD)/libappfab.a: $(LIBOBJ)
 	rm -f $@
@@ -100,7 +108,7 @@ demo: all
 	sh pipelines/demo.sh
 
 appfab.pc: Makefile
-	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: appfab\nDescription: computational fabrication of appearance: the appfab stream and its mathematics\nVersion: %s\nLibs: -L$${libdir} -lappfab -lz -lm\nCflags: -I$${includedir}/appfab\n' \
+	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: appfab\nDescription: computational fabrication of appearance: the appfab stream and its mathematics\nVersion: %s\nLibs: -L$${libdir} -lappfab -lz -lm -lstdc++\nRequires: OpenEXR OpenImageIO lcms2\nCflags: -I$${includedir}/appfab\n' \
 		'$(PREFIX)' '$(VERSION)' > $(BUILD)/appfab.pc
 
 install: all appfab.pc

@@ -1,0 +1,174 @@
+/* brdf_table.c: parameter tables for rho-sample. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "brdf_table.h"
+#include "util.h"
+
+void brdf_defaults(struct brdf *b, int model)
+{
+	memset(b, 0, sizeof *b);
+	b->model = model;
+	b->alpha = 0.1;
+	b->n = 100;
+	b->ior = 1.5;
+	b->B = 1;
+	b->C = 1;
+	b->fresnel = FRESNEL_SCHLICK;
+	b->f0[0] = b->f0[1] = b->f0[2] = 0.04;
+}
+
+static double *vec_param(struct brdf *b, const char *base)
+{
+	if (!strcmp(base, "kd")) return b->kd;
+	if (!strcmp(base, "ks")) return b->ks;
+	if (!strcmp(base, "f0")) return b->f0;
+	if (!strcmp(base, "A")) return b->A;
+	return NULL;
+}
+
+static int num(const char *s, double *v)
+{
+	char *end;
+	errno = 0;
+	*v = strtod(s, &end);
+	return end != s && !*end && errno != ERANGE;
+}
+
+#define PERR(...) do { snprintf(err, errlen, __VA_ARGS__); return -1; } while (0)
+
+int brdf_set_param(struct brdf *b, const char *key, const char *value, char *err, unsigned long errlen)
+{
+	char base[16];
+	double v[3], *p;
+	int n = 0, c;
+	size_t kl = strlen(key);
+	if (!strcmp(key, "fresnel")) {
+		if (!strcmp(value, "schlick")) b->fresnel = FRESNEL_SCHLICK;
+		else if (!strcmp(value, "exact")) b->fresnel = FRESNEL_EXACT;
+		else PERR("fresnel must be schlick or exact, not '%s'", value);
+		return 0;
+	}
+	if (kl > 2 && kl < sizeof base && key[kl - 2] == '_' && strchr("rgb", key[kl - 1])) {
+		memcpy(base, key, kl - 2);
+		base[kl - 2] = '\0';
+		if (!(p = vec_param(b, base)))
+			PERR("unknown parameter '%s'", key);
+		if (!num(value, &v[0]))
+			PERR("%s: '%s' is not a number", key, value);
+		p[strchr("rgb", key[kl - 1]) - "rgb"] = v[0];
+		return 0;
+	}
+	if ((p = vec_param(b, key))) {
+		char *copy = xstrdup(value), *save = NULL, *t;
+		for (t = strtok_r(copy, ",", &save); t && n < 4; t = strtok_r(NULL, ",", &save))
+			if (n == 3 || !num(t, &v[n++])) {
+				free(copy);
+				PERR("%s: '%s' is not one or three numbers", key, value);
+			}
+		free(copy);
+		if (n != 1 && n != 3)
+			PERR("%s: '%s' is not one or three numbers", key, value);
+		for (c = 0; c < 3; c++)
+			p[c] = v[n == 1 ? 0 : c];
+		return 0;
+	}
+	if (!num(value, &v[0]))
+		PERR("%s: '%s' is not a number", key, value);
+	if (!strcmp(key, "alpha")) b->alpha = v[0];
+	else if (!strcmp(key, "n")) b->n = v[0];
+	else if (!strcmp(key, "B")) b->B = v[0];
+	else if (!strcmp(key, "C")) b->C = v[0];
+	else if (!strcmp(key, "ior")) b->ior = v[0];
+	else PERR("unknown parameter '%s'", key);
+	return 0;
+}
+
+char *label_from_name(const char *name)
+{
+	char *s = xstrdup(*name ? name : "unnamed"), *p;
+	for (p = s; *p; p++)
+		if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || (*p >= '0' && *p <= '9') ||
+		      strchr("_.+-", *p)))
+			*p = '-';
+	if (strlen(s) > 64)
+		s[64] = '\0';
+	return s;
+}
+
+void brdf_set_add(struct brdf_set *set, const struct brdf *b, const char *name)
+{
+	set->b = xreallocarray(set->b, (size_t)set->n + 1, sizeof *set->b);
+	set->name = xreallocarray(set->name, (size_t)set->n + 1, sizeof *set->name);
+	set->b[set->n] = *b;
+	set->name[set->n] = label_from_name(name);
+	set->n++;
+}
+
+static int split_tabs(char *s, char **f, int max)
+{
+	int n = 0;
+	s[strcspn(s, "\r\n")] = '\0';
+	for (;;) {
+		if (n == max)
+			return -1;
+		f[n++] = s;
+		if (!(s = strchr(s, '\t')))
+			return n;
+		*s++ = '\0';
+	}
+}
+
+void brdf_table_read(const char *path, int model_default, struct brdf_set *set)
+{
+	FILE *fp = fopen(path, "r");
+	char *line = NULL, *hdr[64], *fld[64], *hline, err[256];
+	size_t cap = 0;
+	int nh, nf, i, lineno = 1, model_col = -1, name_col = -1;
+	if (!fp)
+		die("%s: cannot open: %s", path, strerror(errno));
+	if (getline(&line, &cap, fp) <= 0)
+		die("%s: empty input", path);
+	hline = xstrdup(line);
+	if ((nh = split_tabs(hline, hdr, 64)) < 0)
+		die("%s: line 1: more than 64 columns", path);
+	for (i = 0; i < nh; i++) {
+		if (!strcmp(hdr[i], "model")) model_col = i;
+		if (!strcmp(hdr[i], "name")) name_col = i;
+	}
+	if (model_col < 0 && model_default < 0)
+		die("%s: line 1: no 'model' column and no --model given", path);
+	while (getline(&line, &cap, fp) > 0) {
+		struct brdf b;
+		int model = model_default;
+		char name[32];
+		lineno++;
+		if (!line[strspn(line, " \t\r\n")] || line[0] == '#')
+			continue;
+		if ((nf = split_tabs(line, fld, 64)) != nh)
+			die("%s: line %d: %d fields, the header has %d", path, lineno, nf < 0 ? 64 : nf, nh);
+		if (model_col >= 0 && (model = brdf_model_parse(fld[model_col])) < 0)
+			die("%s: line %d: unknown model '%s'", path, lineno, fld[model_col]);
+		brdf_defaults(&b, model);
+		for (i = 0; i < nh; i++) {
+			if (i == model_col || i == name_col)
+				continue;
+			if (brdf_set_param(&b, hdr[i], fld[i], err, sizeof err) < 0)
+				die("%s: line %d: %s", path, lineno, err);
+		}
+		if (brdf_check(&b, err, sizeof err) < 0)
+			die("%s: line %d: %s", path, lineno, err);
+		snprintf(name, sizeof name, "m%d", set->n);
+		brdf_set_add(set, &b, name_col >= 0 ? fld[name_col] : name);
+	}
+	if (ferror(fp))
+		die("%s: read error: %s", path, strerror(errno));
+	if (!set->n)
+		die("%s: no materials in the table", path);
+	free(hline);
+	free(line);
+	fclose(fp);
+}

@@ -1,0 +1,170 @@
+/* metric.c: the metrics, all as weighted L^p distances between per-sample colours. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "angular.h"
+#include "color.h"
+#include "metric.h"
+#include "util.h"
+
+static const char *names[] = {"thesis", "rgb", "l2", "cosine"};
+
+int metric_kind_parse(const char *s)
+{
+	int i;
+	for (i = 0; i < 4; i++)
+		if (!strcmp(s, names[i]))
+			return i;
+	return -1;
+}
+
+const char *metric_kind_name(int kind) { return names[kind]; }
+
+static void curve_axis(struct metric *m, const struct afs_axis *theta_h)
+{
+	int h;
+	double lo, hi;
+	m->nh = (int)theta_h->count;
+	m->theta_h = xmalloc((size_t)m->nh * sizeof *m->theta_h);
+	m->cellw = xmalloc((size_t)m->nh * sizeof *m->cellw);
+	for (h = 0; h < m->nh; h++) {
+		m->theta_h[h] = afs_axis_coord(theta_h, h);
+		theta_cell(theta_h, h, &lo, &hi);
+		m->cellw[h] = hi - lo;
+	}
+}
+
+static void normalise(double *w, int n)
+{
+	double s = 0;
+	int i;
+	for (i = 0; i < n; i++)
+		s += w[i];
+	for (i = 0; i < n; i++)
+		w[i] /= s;
+}
+
+void metric_init_angular(struct metric *m, int kind, double p, const struct afs_axis *theta_o,
+                         const struct afs_axis *theta_h, const double *A)
+{
+	int o;
+	double lo, hi;
+	memset(m, 0, sizeof *m);
+	m->kind = kind;
+	m->p = p;
+	curve_axis(m, theta_h);
+	m->ns = (int)theta_o->count;
+	m->w = xmalloc((size_t)m->ns * sizeof *m->w);
+	m->R = xmalloc((size_t)m->ns * m->nh * sizeof *m->R);
+	memcpy(m->R, A, (size_t)m->ns * m->nh * sizeof *m->R);
+	/* the projected sphere's area element: sin cos dtheta_o (thesis eq. 2.1) */
+	for (o = 0; o < m->ns; o++) {
+		double t = afs_axis_coord(theta_o, o);
+		theta_cell(theta_o, o, &lo, &hi);
+		m->w[o] = sin(t) * cos(t) * (hi - lo);
+	}
+	normalise(m->w, m->ns);
+}
+
+void metric_init_matrix(struct metric *m, int kind, double p, int npix,
+                        const struct afs_axis *theta_h, double *R)
+{
+	int s;
+	memset(m, 0, sizeof *m);
+	m->kind = kind;
+	m->p = p;
+	curve_axis(m, theta_h);
+	m->ns = npix;
+	m->coloured = 1;
+	m->R = R;
+	m->w = xmalloc((size_t)npix * sizeof *m->w);
+	for (s = 0; s < npix; s++)
+		m->w[s] = 1.0 / npix;
+}
+
+void metric_init_curves(struct metric *m, int kind, const struct afs_axis *theta_h)
+{
+	int h;
+	memset(m, 0, sizeof *m);
+	m->kind = kind;
+	m->p = 2;
+	curve_axis(m, theta_h);
+	m->ns = m->nh;
+	m->w = xmalloc((size_t)m->ns * sizeof *m->w);
+	for (h = 0; h < m->nh; h++)
+		m->w[h] = kind == METRIC_COSINE ? cos(m->theta_h[h]) * sin(m->theta_h[h]) * m->cellw[h]
+						: m->cellw[h];
+	normalise(m->w, m->ns);
+}
+
+void metric_free(struct metric *m)
+{
+	free(m->w);
+	free(m->R);
+	free(m->theta_h);
+	free(m->cellw);
+	memset(m, 0, sizeof *m);
+}
+
+void metric_render(const struct metric *m, const double *rho, double *I)
+{
+	int s, h, c, nh = m->nh;
+	for (s = 0; s < m->ns; s++) {
+		double acc[3] = {0, 0, 0};
+		if (m->coloured) {
+			for (c = 0; c < 3; c++) {
+				const double *r = m->R + ((size_t)s * 3 + c) * nh;
+				for (h = 0; h < nh; h++)
+					acc[c] += r[h] * rho[3 * h + c];
+			}
+		} else {
+			const double *r = m->R + (size_t)s * nh;
+			for (h = 0; h < nh; h++) {
+				acc[0] += r[h] * rho[3 * h];
+				acc[1] += r[h] * rho[3 * h + 1];
+				acc[2] += r[h] * rho[3 * h + 2];
+			}
+		}
+		memcpy(I + 3 * s, acc, sizeof acc);
+	}
+}
+
+void metric_feature(const struct metric *m, const double *rho, double *f)
+{
+	int s, c;
+	if (m->kind == METRIC_THESIS || m->kind == METRIC_RGB) {
+		metric_render(m, rho, f);
+		for (s = 0; s < m->ns; s++) {
+			if (m->kind == METRIC_THESIS) {
+				double lab[3];
+				lab_from_rgb(f + 3 * s, lab);
+				memcpy(f + 3 * s, lab, sizeof lab);
+			} else {
+				for (c = 0; c < 3; c++)
+					f[3 * s + c] *= 100;
+			}
+		}
+		return;
+	}
+	for (s = 0; s < m->nh; s++) {
+		double v[3] = {M_PI * rho[3 * s], M_PI * rho[3 * s + 1], M_PI * rho[3 * s + 2]};
+		if (m->kind == METRIC_L2TH)
+			lab_from_rgb(v, f + 3 * s);
+		else
+			for (c = 0; c < 3; c++)
+				f[3 * s + c] = 100 * v[c];
+	}
+}
+
+double metric_distance(const struct metric *m, const double *f1, const double *f2)
+{
+	double acc = 0;
+	int s;
+	for (s = 0; s < m->ns; s++) {
+		double a = f1[3 * s] - f2[3 * s], b = f1[3 * s + 1] - f2[3 * s + 1], c = f1[3 * s + 2] - f2[3 * s + 2];
+		double d2 = a * a + b * b + c * c;
+		acc += m->w[s] * (m->p == 4 ? d2 * d2 : m->p == 2 ? d2 : pow(d2, m->p / 2));
+	}
+	return m->p == 4 ? sqrt(sqrt(acc)) : m->p == 2 ? sqrt(acc) : pow(acc, 1 / m->p);
+}

@@ -1,0 +1,60 @@
+// oiio_bridge.cc: OpenImageIO behind lib/image.h's C functions.
+#include <OpenImageIO/imageio.h>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+
+#include "image.h"
+
+using namespace OIIO;
+
+extern "C" int image_write(const char *path, int w, int h, int nch, const float *px, int bits,
+                           char *err, size_t errlen)
+{
+	auto out = ImageOutput::create(path);
+	if (!out) {
+		snprintf(err, errlen, "no image format for this file name: %s", geterror().c_str());
+		return -1;
+	}
+	TypeDesc t = bits == 8 ? TypeDesc::UINT8 : bits == 16 ? TypeDesc::UINT16 : TypeDesc::FLOAT;
+	ImageSpec spec(w, h, nch, t);
+	// no time stamps or software names: the same pixels give the same bytes
+	spec.attribute("oiio:write_timestamp", 0);
+	if (!out->open(path, spec)) {
+		snprintf(err, errlen, "%s", out->geterror().c_str());
+		return -1;
+	}
+	if (!out->write_image(TypeDesc::FLOAT, px) || !out->close()) {
+		snprintf(err, errlen, "%s", out->geterror().c_str());
+		return -1;
+	}
+	return 0;
+}
+
+extern "C" int image_read(const char *path, int *w, int *h, int *nch, float **px, char *err, size_t errlen)
+{
+	auto in = ImageInput::open(path);
+	if (!in) {
+		snprintf(err, errlen, "cannot read image: %s", geterror().c_str());
+		return -1;
+	}
+	const ImageSpec &spec = in->spec();
+	size_t n = (size_t)spec.width * spec.height * spec.nchannels;
+	float *p = (float *)malloc(n * sizeof(float));
+	if (!p) {
+		snprintf(err, errlen, "out of memory");
+		return -1;
+	}
+	if (!in->read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, p)) {
+		snprintf(err, errlen, "%s", in->geterror().c_str());
+		free(p);
+		return -1;
+	}
+	*w = spec.width;
+	*h = spec.height;
+	*nch = spec.nchannels;
+	*px = p;
+	in->close();
+	return 0;
+}

@@ -1,0 +1,12 @@
+/* stats.h: correlation between two lists of numbers. */
+#ifndef APPFAB_STATS_H
+#define APPFAB_STATS_H
+#include <stddef.h>
+
+double pearson(const double *x, const double *y, size_t n);
+/* Pearson on ranks, ties given their average rank. */
+double spearman(const double *x, const double *y, size_t n);
+/* ranks (1-based, ties averaged) of x into r. */
+void ranks(const double *x, size_t n, double *r);
+
+#endif
