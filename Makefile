@@ -4,7 +4,7 @@ PREFIX = /usr/local
 MANPREFIX = $(PREFIX)/share/man
 DESTDIR =
 
-PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric
+PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric render
 
 BUILD = build
 OUT = bin
@@ -68,10 +68,13 @@ san:
 		build/san/bin/afs-info $(PROGS:%=build/san/bin/%) build/san/tests/unit
 
 UNITSRC = $(sort $(wildcard tests/unit/*.c))
+# Check forks a process per test: OpenImageIO's logging library (log4cplus) hangs
+# at exit in a forked child, so the unit tests link only what they use.
+UNITLIBS = -Wl,--as-needed $$(pkg-config --libs check lcms2) -lz -lm
 $(BUILD)/tests/unit: $(UNITSRC) $(BUILD)/libappfab.a
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -o $@ $(UNITSRC) $(LDFLAGS) $(BUILD)/libappfab.a \
-		$$(pkg-config --libs check) $(LDLIBS)
+		$(UNITLIBS)
 
 # make test: unit tests (Check, as TAP) and program tests (numbered shell scripts,
 # TAP), run by prove, first on the plain build and then on the sanitizer build.

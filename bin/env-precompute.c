@@ -137,6 +137,9 @@ int main(int argc, char **argv)
 		struct afs_frame rf;
 		afs_open_input(&r, like);
 		eafs_next(&r, &rf, "rho");
+		/* only the axis is wanted, but a defective frame is not taken on trust */
+		if (afs_skip_payload(&r) < 0)
+			afs_die(&r, "%s", r.err);
 		ah = afs_add_axis(&f, "theta_h", rf.axis[1].count);
 		afs_axis_sampling(ah, rf.axis[1].sampling, rf.axis[1].a, rf.axis[1].b);
 		afs_frame_free(&rf);

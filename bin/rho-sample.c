@@ -91,7 +91,7 @@ int main(int argc, char **argv)
 
 	if (model >= 0 && !table) {
 		if (brdf_check(&one, err, sizeof err) < 0)
-			usage_die("%s", err);
+			die("%s: %s", brdf_model_name(model), err);
 		if (write_merl) {
 			struct merl mt;
 			FILE *fp = ofile_open(write_merl);
@@ -137,7 +137,7 @@ int main(int argc, char **argv)
 			if (merl_read(fp, &mt, err, sizeof err) < 0)
 				die("%s: %s", merl_files[m], err);
 			fclose(fp);
-			if (rho_from_merl(&mt, &red, th, nsamples, rho + (size_t)m * nsamples * 3, &bad) < 0)
+			if (rho_from_merl(&mt, &red, &f.axis[1], rho + (size_t)m * nsamples * 3, &bad) < 0)
 				die("%s: no sample above the horizon at theta_h = %g rad for reduction %s",
 				    merl_files[m], th[bad], redname);
 			merl_free(&mt);
@@ -154,7 +154,7 @@ int main(int argc, char **argv)
 	} else {
 		afs_axis_labels(ax, set.name);
 		for (m = 0; m < set.n; m++) {
-			if (rho_from_brdf(&set.b[m], &red, th, nsamples, rho + (size_t)m * nsamples * 3, &bad) < 0)
+			if (rho_from_brdf(&set.b[m], &red, &f.axis[1], rho + (size_t)m * nsamples * 3, &bad) < 0)
 				die("%s: no configuration above the horizon at theta_h = %g", set.name[m], th[bad]);
 			progress("sampling models", m + 1, set.n);
 		}

@@ -30,6 +30,13 @@ int merl_read(FILE *fp, struct merl *m, char *err, unsigned long errlen)
 	size_t n, c;
 	int extra;
 	m->v = NULL;
+	/* a regular file can be measured before anything is allocated */
+	if (fseek(fp, 0, SEEK_END) == 0) {
+		long size = ftell(fp);
+		if (size != MERL_FILE_SIZE && size >= 12)
+			MERR("MERL file has %ld bytes, expected %ld", size, MERL_FILE_SIZE);
+		rewind(fp);
+	}
 	if (fread(dims, 1, 12, fp) != 12)
 		MERR("not a MERL file: shorter than its 12-byte dimension header");
 	if (get_i32(dims) != MERL_NTH || get_i32(dims + 4) != MERL_NTD || get_i32(dims + 8) != MERL_NPD)

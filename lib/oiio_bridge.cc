@@ -22,7 +22,7 @@ extern "C" int image_write(const char *path, int w, int h, int nch, const float 
 	// no time stamps or software names: the same pixels give the same bytes
 	spec.attribute("oiio:write_timestamp", 0);
 	if (!out->open(path, spec)) {
-		snprintf(err, errlen, "%s", out->geterror().c_str());
+		snprintf(err, errlen, "cannot create: %s", out->geterror().c_str());
 		return -1;
 	}
 	if (!out->write_image(TypeDesc::FLOAT, px) || !out->close()) {

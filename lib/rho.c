@@ -5,8 +5,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "angular.h"
 #include "rho.h"
 #include "rusink.h"
+
+/* phi_d is smooth for isotropic BRDFs: every 4th MERL column (4 degrees) suffices */
+#define PHI_STRIDE 4
 
 int reduction_parse(const char *s, struct reduction *r)
 {
@@ -51,25 +55,34 @@ static double td_weight(const struct reduction *r, int j)
 
 typedef int (*sample_fn)(const void *ctx, double th, int j, int k, double f[3]);
 
+/* Gauss-Legendre nodes and weights on [0, 1]: four per theta_h cell, so a highlight
+ * narrower than a cell still adds its share to the cell's value. */
+static const double gl_x[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281, 0.9305681557970263};
+static const double gl_w[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731, 0.1739274225687269};
+
 static int reduce(sample_fn fn, const void *ctx, const struct reduction *r,
-                  const double *theta_h, int n, double *rho, int *bad)
+                  const struct afs_axis *theta_h, double *rho, int *bad)
 {
-	int j0, j1, t, failed = -1;
+	int j0, j1, t, failed = -1, n = (int)theta_h->count;
 	td_range(r, &j0, &j1);
 	#pragma omp parallel for schedule(dynamic)
 	for (t = 0; t < n; t++) {
-		double acc[3] = {0, 0, 0}, wsum = 0, f[3];
-		int j, k, c, k0 = r->kind == REDUCE_SLICE ? MERL_NPD / 2 : 0;
+		double acc[3] = {0, 0, 0}, wsum = 0, f[3], lo, hi;
+		int g, j, k, c, k0 = r->kind == REDUCE_SLICE ? MERL_NPD / 2 : 0;
 		int k1 = r->kind == REDUCE_SLICE ? MERL_NPD / 2 : MERL_NPD - 1;
-		for (j = j0; j <= j1; j++)
-			for (k = k0; k <= k1; k++) {
-				double w = td_weight(r, j);
-				if (!fn(ctx, theta_h[t], j, k, f))
-					continue;
-				for (c = 0; c < 3; c++)
-					acc[c] += w * f[c];
-				wsum += w;
-			}
+		theta_cell(theta_h, t, &lo, &hi);
+		for (g = 0; g < 4; g++) {
+			double th = lo + gl_x[g] * (hi - lo), wg = gl_w[g] * sin(th);
+			for (j = j0; j <= j1; j++)
+				for (k = k0; k <= k1; k += PHI_STRIDE) {
+					double w = wg * td_weight(r, j);
+					if (!fn(ctx, th, j, k, f))
+						continue;
+					for (c = 0; c < 3; c++)
+						acc[c] += w * f[c];
+					wsum += w;
+				}
+		}
 		if (wsum == 0) {
 			#pragma omp critical
 			if (failed < 0 || t < failed)
@@ -95,10 +108,10 @@ static int sample_brdf(const void *ctx, double th, int j, int k, double f[3])
 	return 1;
 }
 
-int rho_from_brdf(const struct brdf *b, const struct reduction *r, const double *theta_h,
-                  int n, double *rho, int *bad)
+int rho_from_brdf(const struct brdf *b, const struct reduction *r, const struct afs_axis *theta_h,
+                  double *rho, int *bad)
 {
-	return reduce(sample_brdf, b, r, theta_h, n, rho, bad);
+	return reduce(sample_brdf, b, r, theta_h, rho, bad);
 }
 
 static int sample_merl(const void *ctx, double th, int j, int k, double f[3])
@@ -123,8 +136,8 @@ static int sample_merl(const void *ctx, double th, int j, int k, double f[3])
 	return 1;
 }
 
-int rho_from_merl(const struct merl *m, const struct reduction *r, const double *theta_h,
-                  int n, double *rho, int *bad)
+int rho_from_merl(const struct merl *m, const struct reduction *r, const struct afs_axis *theta_h,
+                  double *rho, int *bad)
 {
-	return reduce(sample_merl, m, r, theta_h, n, rho, bad);
+	return reduce(sample_merl, m, r, theta_h, rho, bad);
 }

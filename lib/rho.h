@@ -2,6 +2,7 @@
 #ifndef APPFAB_RHO_H
 #define APPFAB_RHO_H
 
+#include "afs.h"
 #include "brdf.h"
 #include "merl.h"
 
@@ -20,13 +21,15 @@ struct reduction {
 int reduction_parse(const char *s, struct reduction *r);
 void reduction_format(const struct reduction *r, char *buf, unsigned long len);
 
-/* rho[3 * t + c] at the n half angles theta_h[t]. Returns -1 when some theta_h has no
- * configuration above the horizon in the reduction (the index in *bad). */
-int rho_from_brdf(const struct brdf *b, const struct reduction *r, const double *theta_h,
-                  int n, double *rho, int *bad);
+/* rho[3 * t + c] for each sample t of the theta_h axis: the sin(theta_h)-weighted
+ * mean over the sample's cell (lib/angular.h), which is what I = A rho assumes.
+ * Returns -1 when a cell has no configuration above the horizon in the reduction
+ * (its index in *bad). */
+int rho_from_brdf(const struct brdf *b, const struct reduction *r, const struct afs_axis *theta_h,
+                  double *rho, int *bad);
 /* The same reduction of tabulated MERL data; theta_h between grid samples is
  * interpolated linearly in the sqrt-mapped index, as the grid was laid out. */
-int rho_from_merl(const struct merl *m, const struct reduction *r, const double *theta_h,
-                  int n, double *rho, int *bad);
+int rho_from_merl(const struct merl *m, const struct reduction *r, const struct afs_axis *theta_h,
+                  double *rho, int *bad);
 
 #endif

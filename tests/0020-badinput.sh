@@ -4,7 +4,9 @@
 
 # Good inputs of each kind, from which the defective ones are made.
 printf 'material\ttheta_h\tR\tG\tB\n0\t0\t0.5\t0.25\t1\n0\t1\t0.125\t0.0625\t0.5\n' |
-	afs-pack -k rho -t f32 -a material:1 -a theta_h:2:uniform:0:1.5707963267948966 -a channel > "$T/good-rho.afs"
+	afs-pack -k rho -t f32 -a material:1 -a theta_h:2:midpoint:0:1.5707963267948966 -a channel > "$T/good-rho.afs"
+env-precompute --env 1/f --theta-o 4 --like "$T/good-rho.afs" > "$T/good-angular.afs"
+rho-sample --model lambert --kd 0.5 --write-merl "$T/good.merl"
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n' | afs-pack -k table -a row:1 -a col > "$T/good-table.afs"
 
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n1\t3\t4\n' > "$T/good.tsv"
@@ -14,6 +16,15 @@ tsv_cases='empty|empty input
 truncated-table|line 3: the table ends early
 not-a-number|line 2: .x1. is not a f64 value
 short-row|line 2: 2 fields, expected 3
+unreadable|cannot open
+unwritable|cannot create
+devfull|write error: No space left on device'
+
+# MERL files
+merl_cases='empty|MERL file has 0 bytes, expected|not a MERL file
+truncated-merl|MERL file has 1000 bytes, expected 34992012
+wrong-dims|MERL dimensions are 90 x 91 x 180, expected 90 x 90 x 180
+long-merl|MERL file has 34992020 bytes, expected 34992012
 unreadable|cannot open
 unwritable|cannot create
 devfull|write error: No space left on device'
@@ -37,22 +48,27 @@ check_case() {  # program args kind case want
 	prog=$1 args=$2 kind=$3 c=$4 want=$5
 	good=$T/good-$( [ "$kind" = any ] && echo rho || echo "$kind").afs
 	[ "$kind" = tsv ] && good=$T/good.tsv
+	[ "$kind" = merl ] && good=$T/good.merl
 	in=$T/in-$c.afs out=$T/out/result.afs
 	rm -rf "$T/out"; mkdir -p "$T/out"
 	case $c in
 	empty) : > "$in" ;;
 	truncated-table) head -n 2 "$good" > "$in" ;;
+	truncated-merl) head -c 1000 "$good" > "$in" ;;
+	wrong-dims) { head -c 4 "$good"; printf '\133\0\0\0'; tail -c +9 "$good"; } > "$in" ;;
+	long-merl) { cat "$good"; printf '12345678'; } > "$in" ;;
 	not-a-number) sed '2s/1/x1/' "$good" > "$in" ;;
 	short-row) sed '2s/\t2$//' "$good" > "$in" ;;
 	wrong-kind) [ "$kind" = any ] && return; cp "$T/good-table.afs" "$in" ;;
+	nan) [ "$kind" = angular ] && return; $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in" ;;
 	unreadable) in=$T/no-such-file.afs ;;
 	unwritable) case $args in *'{out}'*) out=$T/no-such-dir/result.afs; cp "$good" "$in" ;; *) return ;; esac ;;
 	devfull) cp "$good" "$in" ;;
 	*) $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in" ;;
 	esac
-	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g")
+	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g; s#{good-rho}#$T/good-rho.afs#g")
 	if [ "$c" = devfull ]; then
-		case $args in *'{out}'*) a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#/dev/full#g") ;; esac
+		case $args in *'{out}'*) a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#/dev/full#g; s#{good-rho}#$T/good-rho.afs#g") ;; esac
 		# shellcheck disable=SC2086
 		$prog $a > /dev/full 2> "$T/err"
 	else
@@ -65,14 +81,16 @@ check_case() {  # program args kind case want
 	[ "$c" = devfull ] && case $args in *'{out}'*) name=/dev/full ;; *) name='<stdout>' ;; esac
 	is "$st" 1 "$prog $args: $c: exit 1"
 	is "$(wc -l < "$T/err" | tr -d ' ')" 1 "$prog $args: $c: one line on stderr"
-	like "$(cat "$T/err")" "^$prog: $name: ($want)" "$prog $args: $c: message names program, input and defect"
+	like "$(cat "$T/err")" "^$prog: $name[^:]*: ($want)" "$prog $args: $c: message names program, input and defect"
 	is "$(ls -A "$T/out" | wc -l | tr -d ' ')" 0 "$prog $args: $c: no output file left"
 }
 
-grep -v '^#' "$TOP/tests/badinput.tsv" | while IFS='	' read -r prog kind args; do
+grep -v '^#' "$TOP/tests/badinput.tsv" | while IFS='	' read -r prog kind args skipped; do
 	list=$cases
 	[ "$kind" = tsv ] && list=$tsv_cases
+	[ "$kind" = merl ] && list=$merl_cases
 	printf '%s\n' "$list" | while IFS='|' read -r c want; do
+		case ",$skipped," in *",$c,"*) continue ;; esac
 		check_case "$prog" "$args" "$kind" "$c" "$want"
 	done
 done > "$T/tap"

@@ -25,10 +25,11 @@ int main(void)
 	return afs_write_header(&w, &f) || afs_write_f64(&w, x, 3);
 }
 C
-flags=$(PKG_CONFIG_SYSROOT_DIR=$d PKG_CONFIG_LIBDIR=$d/usr/lib/pkgconfig pkg-config --cflags --libs appfab)
+flags=$(PKG_CONFIG_PATH=$d/usr/lib/pkgconfig pkg-config --define-variable=prefix="$d/usr" --cflags --libs appfab)
 ok $? "pkg-config knows appfab"
 cc -o "$T/w" "$T/w.c" $flags 2> "$T/cc.log"
 ok $? "a program links against the installed libappfab"
+[ -s "$T/cc.log" ] && sed 's/^/# /' "$T/cc.log"
 is "$("$T/w" | afs-dump | tail -1)" "0	1	2.5	4" "and writes a frame afs-dump reads"
 make -s -C "$TOP" uninstall DESTDIR="$d" PREFIX=/usr > "$T/log" 2>&1
 is "$(find "$d" -type f | wc -l | tr -d ' ')" 0 "make uninstall removes every installed file"

@@ -8,6 +8,7 @@ int main(void)
 	SRunner *sr = srunner_create(suite_crc32());
 	int failed;
 	srunner_add_suite(sr, suite_afs());
+	srunner_add_suite(sr, suite_reflect());
 	srunner_run_all(sr, getenv("CK_TAP_LOG_FILE_NAME") ? CK_SILENT : CK_NORMAL);
 	failed = srunner_ntests_failed(sr);
 	srunner_free(sr);

@@ -2,3 +2,4 @@
 #include <check.h>
 Suite *suite_crc32(void);
 Suite *suite_afs(void);
+Suite *suite_reflect(void);

@@ -1,0 +1,172 @@
+/* render: pictures of materials as spheres under an environment. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "afs_io.h"
+#include "angular.h"
+#include "args.h"
+#include "env.h"
+#include "font.h"
+#include "image.h"
+#include "metric.h"
+#include "sphere.h"
+#include "tonemap.h"
+#include "util.h"
+
+enum { O_ENV = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_COLUMNS, O_EXPOSURE, O_TONEMAP, O_NOLABELS };
+
+int main(int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		COMMON_LONGOPTS, {"env", required_argument, 0, O_ENV}, {"angular", required_argument, 0, O_ANGULAR},
+		{"map", required_argument, 0, O_MAP}, {"view", required_argument, 0, O_VIEW},
+		{"size", required_argument, 0, O_SIZE}, {"columns", required_argument, 0, O_COLUMNS},
+		{"exposure", required_argument, 0, O_EXPOSURE}, {"tonemap", required_argument, 0, O_TONEMAP},
+		{"no-labels", no_argument, 0, O_NOLABELS}, {0}};
+	const char *output = NULL, *envname = NULL, *angular = NULL, *map = NULL;
+	double view[3] = {1, 0, 0}, exposure = 0, *rho, *I, frame[9];
+	int c, S = 128, cols = 0, labels = 1, tm = TONEMAP_CLAMP, i, s, n, npix, rows, W, H, pad, lab;
+	struct afs_reader r;
+	struct afs_frame f;
+	struct metric m;
+	size_t nel;
+	float *img, white[3] = {0.9f, 0.9f, 0.9f};
+	int *cr;
+	char err[256];
+
+	args_init(argc, argv);
+	while ((c = getopt_long(argc, argv, COMMON_SHORTOPTS, longopts, NULL)) != -1) {
+		switch (c) {
+		case O_ENV: envname = optarg; break;
+		case O_ANGULAR: angular = optarg; break;
+		case O_MAP: map = optarg; break;
+		case O_VIEW:
+			if (parse_doubles(optarg, view, 3, "--view") != 3)
+				usage_die("--view needs x,y,z");
+			break;
+		case O_SIZE: S = (int)parse_long(optarg, 8, 4096, "--size"); break;
+		case O_COLUMNS: cols = (int)parse_long(optarg, 1, 1000, "--columns"); break;
+		case O_EXPOSURE: exposure = parse_double(optarg, "--exposure"); break;
+		case O_TONEMAP:
+			if ((tm = tonemap_parse(optarg)) < 0)
+				usage_die("--tonemap: '%s' is not clamp, reinhard or filmic", optarg);
+			break;
+		case O_NOLABELS: labels = 0; break;
+		default: args_common(c, &output);
+		}
+	}
+	if (!output)
+		usage_die("-o FILE is needed (the format follows its extension: png, exr, tif, ...)");
+	if (argc - optind > 1)
+		usage_die("one input at most");
+	if (!!envname + !!angular + !!map > 1)
+		usage_die("give one of --env, --angular, --map");
+	afs_open_input(&r, optind < argc ? argv[optind] : "-");
+	eafs_next(&r, &f, NULL);
+	if (strcmp(f.kind, "rho") && strcmp(f.kind, "inks"))
+		afs_die(&r, "kind %s, expected rho or inks", f.kind);
+	rho = eafs_read_all_f64(&r, &f, &nel);
+	n = (int)f.axis[0].count;
+
+	if (map) {
+		float *rgb;
+		int mw, mh;
+		double len = sqrt(view[0] * view[0] + view[1] * view[1] + view[2] * view[2]);
+		if (!(len > 0))
+			usage_die("--view must not be zero");
+		view[0] /= len, view[1] /= len, view[2] /= len;
+		if (exr_read_rgb(map, &mw, &mh, &rgb, err, sizeof err) < 0)
+			die("%s: %s", map, err);
+		if (mw != 2 * mh)
+			die("%s: %d x %d is not a lat-long map (width must be twice the height)", map, mw, mh);
+		metric_init_matrix(&m, METRIC_THESIS, 4, 0, &f.axis[1],
+				   sphere_matrix_latlong(rgb, mw, mh, 256, view, S, &f.axis[1], &npix));
+		m.ns = npix;
+		free(rgb);
+	} else {
+		/* the radially symmetric case renders theta_o rows, looked up per pixel */
+		struct afs_frame af;
+		struct env e;
+		double *A;
+		afs_frame_init(&af, "angular", AFS_F64);
+		afs_axis_sampling(afs_add_axis(&af, "theta_o", 256), AFS_MIDPOINT, 0, M_PI / 2);
+		afs_add_axis(&af, "theta_h", 1);
+		af.axis[1] = f.axis[1];
+		af.axis[1].labels = NULL;
+		if (angular) {
+			struct afs_reader ar;
+			size_t na;
+			afs_frame_free(&af);
+			afs_open_input(&ar, angular);
+			eafs_next(&ar, &af, "angular");
+			A = eafs_read_all_f64(&ar, &af, &na);
+			if (af.axis[1].count != f.axis[1].count || af.axis[1].sampling != f.axis[1].sampling)
+				afs_die(&ar, "theta_h axis does not match the curves'");
+		} else {
+			if (envname && !strcmp(envname, "point"))
+				env_init_point(&e);
+			else if (!envname || !strcmp(envname, "1/f") || !strcmp(envname, "invf"))
+				env_init_invf(&e);
+			else
+				usage_die("--env: '%s' is not 1/f or point", envname);
+			A = xmalloc((size_t)(256 * f.axis[1].count) * sizeof *A);
+			env_matrix(&e, &af.axis[0], &af.axis[1], A);
+		}
+		metric_init_angular(&m, METRIC_THESIS, 4, &af.axis[0], &af.axis[1], A);
+		free(A);
+	}
+
+	if (!cols)
+		cols = n < 8 ? n : 8;
+	rows = (n + cols - 1) / cols;
+	pad = S / 8;
+	lab = labels ? 5 * (S >= 96 ? 2 : 1) + pad : 0;
+	W = cols * (S + pad) + pad;
+	H = rows * (S + pad + lab) + pad;
+	img = xcalloc((size_t)W * H * 3, sizeof *img);
+	for (size_t k = 0; k < (size_t)W * H * 3; k++)
+		img[k] = 0.02f;
+	I = xmalloc((size_t)m.ns * 3 * sizeof *I);
+	npix = sphere_pixels(S, NULL);
+	cr = xmalloc(2 * (size_t)npix * sizeof *cr);
+	sphere_pixels(S, cr);
+	camera_frame(view, frame);
+	for (i = 0; i < n; i++) {
+		int x0 = pad + (i % cols) * (S + pad), y0 = pad + (i / cols) * (S + pad + lab);
+		metric_render(&m, rho + (size_t)i * m.nh * 3, I);
+		for (s = 0; s < npix; s++) {
+			double px[3];
+			float *o = img + 3 * ((size_t)(y0 + cr[2 * s + 1]) * W + x0 + cr[2 * s]);
+			if (map) {
+				memcpy(px, I + 3 * s, sizeof px);
+			} else {
+				double nrm[3], to, x;
+				int k;
+				sphere_normal(S, cr[2 * s], cr[2 * s + 1], frame, nrm);
+				to = acos(fmin(1, nrm[0] * view[0] + nrm[1] * view[1] + nrm[2] * view[2]));
+				x = to / (M_PI / 2) * m.ns - 0.5;
+				k = x < 0 ? 0 : (int)x;
+				if (k >= m.ns - 1)
+					k = m.ns - 2;
+				x = fmin(1, fmax(0, x - k));
+				for (int ch = 0; ch < 3; ch++)
+					px[ch] = (1 - x) * I[3 * k + ch] + x * I[3 * (k + 1) + ch];
+			}
+			for (int ch = 0; ch < 3; ch++)
+				o[ch] = (float)(px[ch] * pow(2, exposure));
+		}
+		if (labels) {
+			int sc = S >= 96 ? 2 : 1, fit = (S + pad) / (4 * sc);
+			char t[AFS_LABEL_MAX + 1];
+			/* cut long names to the cell, so neighbours stay readable */
+			snprintf(t, sizeof t, "%.*s", fit, f.axis[0].labels ? f.axis[0].labels[i] : "");
+			font_draw(img, W, H, 3, x0 + (S - font_width(t, sc)) / 2, y0 + S + pad / 2, sc, t, white);
+		}
+		progress("rendering", i + 1, n);
+	}
+	progress_end();
+	if (image_write_tonemapped(output, img, W, H, tm, err, sizeof err) < 0)
+		die("%s: %s", output, err);
+	return EXIT_OK;
+}

@@ -1,0 +1,87 @@
+#!/bin/sh
+# rho-sample, env-precompute, metric and render as programs.
+. "$(dirname "$0")/lib.sh"
+ABC=$SHARED/data/merl-abc.tsv
+
+# Lambert: every sample is kd / pi, in every cell.
+rho-sample --model lambert --kd 0.5,0.25,1 --name white > "$T/lam.afs"
+ok $? "rho-sample --model lambert"
+got=$(afs-dump "$T/lam.afs" | awk 'function off(x, y) { d = x / y - 1; return d > 1e-12 || d < -1e-12 }
+	NR > 1 { if (off($3, 0.5 / 3.141592653589793) || off($5, 1 / 3.141592653589793)) bad++ } END { print NR - 1, bad + 0 }')
+is "$got" "90 0" "Lambert curves are kd/pi at all 90 samples"
+like "$(afs-info "$T/lam.afs")" "theta_h=90 \\(midpoint 0 1.5707963267948966\\)" "theta_h: 90 cell centres of [0, pi/2]"
+like "$(afs-info "$T/lam.afs")" "meta reduction=mean:45" "the reduction is recorded"
+
+# The MERL path: our writer, then our reader, against the model itself.
+rho-sample --model ward --kd 0.2,0.3,0.1 --ks 0.1 --alpha 0.12 > "$T/ward.afs"
+rho-sample --model ward --kd 0.2,0.3,0.1 --ks 0.1 --alpha 0.12 --write-merl "$T/ward.binary"
+is "$(wc -c < "$T/ward.binary" | tr -d ' ')" 34992012 "--write-merl writes a MERL-sized file"
+rho-sample --merl "$T/ward.binary" > "$T/ward-merl.afs"
+ok $? "rho-sample --merl reads it"
+like "$(afs-info "$T/ward-merl.afs")" "labels material: ward$" "the material is named after the file"
+worst=$(paste "$T/ward.afs.tsv" 2>/dev/null; afs-dump "$T/ward.afs" > "$T/a.tsv"; afs-dump "$T/ward-merl.afs" > "$T/b.tsv"
+	paste "$T/a.tsv" "$T/b.tsv" | awk 'NR > 1 { for (c = 3; c <= 5; c++) { r = $(c + 5) / $c - 1; if (r < 0) r = -r; if (r > m) m = r } } END { printf "%.4f", m }')
+near "$worst" 0 0.01 "MERL-tabulated and analytic curves agree within 1% (got $worst)"
+
+# The fitted MERL set.
+rho-sample --model abc --table "$ABC" > "$T/merl.afs"
+ok $? "rho-sample --model abc --table merl-abc.tsv"
+like "$(afs-info "$T/merl.afs")" "material=100 x theta_h=90" "100 materials"
+is "$(afs-dump "$T/merl.afs" | awk '$1 == 16 && $2 == 89 { print ($3 > 0) }')" 1 "every cell has a value"
+
+# Parameters that make no sense are refused, with exit 1 and nothing written.
+err=$(rho-sample --model ward --kd 0.2 --ks 0.1 --alpha -0.1 -o "$T/x.afs" 2>&1); st=$?
+is "$st" 1 "negative roughness: exit 1"
+is "$err" "rho-sample: ward: roughness alpha must be finite and > 0 (got -0.1)" "negative roughness: the message says why"
+[ ! -e "$T/x.afs" ]; ok $? "negative roughness: nothing written"
+printf 'name\tkd\talpha\nm\t0.1\tnan\n' > "$T/nan.tsv"
+err=$(rho-sample --model ward --table "$T/nan.tsv" 2>&1)
+is "$err" "rho-sample: $T/nan.tsv: line 2: roughness alpha must be finite and > 0 (got nan)" "NaN in a table names file and line"
+head -c 1000 "$T/ward.binary" > "$T/short.binary"
+err=$(rho-sample --merl "$T/short.binary" 2>&1)
+is "$err" "rho-sample: $T/short.binary: MERL file has 1000 bytes, expected 34992012" "a short MERL file"
+
+# env-precompute: the normalisation and the point light.
+env-precompute --env 1/f > "$T/A.afs"
+ok $? "env-precompute --env 1/f"
+c=$(afs-dump -f 1 "$T/A.afs" | awk 'NR == 2 { for (i = 2; i <= NF; i++) s += $i; printf "%.6f", s / 3.141592653589793 }')
+near "$c" 1 1e-4 "a white Lambertian sphere renders to 1 at the centre ($c)"
+env-precompute --env point --theta-o 4 --theta-h 4 > "$T/P.afs"
+is "$(afs-dump "$T/P.afs" | awk 'NR == 3 { printf "%.6f %.6f", $2, $3 }')" "0.000000 2.612139" "point light: A = pi cos(theta_o) on the diagonal (theta_o = 3 pi / 16)"
+printf 'theta_deg\tvalue\n0\t1\n180\t1\n' > "$T/const.tsv"
+env-precompute --profile "$T/const.tsv" --theta-o 90 > "$T/C.afs"
+# a constant environment lights a Lambertian sphere evenly: I = 1 everywhere
+c=$(afs-dump "$T/C.afs" | awk 'NR > 1 { s = 0; for (i = 2; i <= NF; i++) s += $i; s /= 3.141592653589793; if (s < lo || NR == 2) lo = s; if (s > hi) hi = s } END { printf "%.4f %.4f", lo, hi }')
+is "$c" "1.0000 1.0000" "a uniform environment renders a white Lambertian sphere flat"
+
+# metric: identity, symmetry, mismatched axes.
+metric "$T/merl.afs" > "$T/D.afs"
+ok $? "metric on the MERL set"
+is "$(afs-dump "$T/D.afs" | awk 'NR > 1 { if ($(NR) != 0) bad++ } END { print bad + 0 }')" 0 "zero diagonal"
+asym=$(afs-dump "$T/D.afs" | awk 'NR > 1 { for (j = 2; j <= NF; j++) d[NR - 2, j - 2] = $j; n = NR - 1 } END { for (i = 0; i < n; i++) for (j = 0; j < n; j++) if (d[i, j] != d[j, i]) bad++; print bad + 0 }')
+is "$asym" 0 "symmetric"
+metric "$T/merl.afs" "$T/lam.afs" > "$T/AB.afs"
+like "$(afs-info "$T/AB.afs")" "row=100 x col=1" "set against set"
+rho-sample --model lambert --kd 0.5 --samples 45 > "$T/lam45.afs"
+err=$(metric --angular "$T/A.afs" "$T/lam45.afs" 2>&1); st=$?
+is "$st" 1 "mismatched theta_h axes: exit 1"
+like "$err" "^metric: $T/A.afs: frame 1: theta_h axis \\(90 samples\\) does not match the curves' \\(45 samples" "mismatched theta_h axes: named"
+is "$(metric --correlate "$T/D.afs" "$T/D.afs" | head -2 | cut -f2 | tr '\n' ' ')" "1.000000 1.000000 " "a matrix correlates perfectly with itself"
+for m in point rgb l2 cosine; do
+	metric --metric $m "$T/merl.afs" > "$T/D-$m.afs"
+	ok $? "metric --metric $m"
+done
+p=$(metric --correlate "$T/D.afs" "$T/D-point.afs" | awk '$1 == "pearson" { print $2 }')
+like "$p" "^0\\.[0-9]" "1/f and point correlate, but not perfectly ($p)"
+
+# render: a picture whose centre pixel is what the normalisation says.
+render --env point --size 65 --no-labels -o "$T/white.png" "$T/lam.afs"
+ok $? "render writes a PNG"
+is "$($PY "$TOP/tests/pngread.py" "$T/white.png" 40 40)" "81 81 3
+188 137 255" "point light at the camera: the centre of a sphere of albedo (0.5, 0.25, 1) is (0.5, 0.25, 1), sRGB-encoded"
+render --size 32 -o "$T/merl.png" "$T/merl.afs"
+like "$($PY "$TOP/tests/pngread.py" "$T/merl.png")" "^292 " "a grid of 8 columns"
+render -o "$T/bad.xyz" "$T/lam.afs" 2>/dev/null
+is $? 1 "an unknown picture format is an error"
+[ -z "$(ls "$T" | grep tmp)" ]; ok $? "and leaves no temporary"
+done_testing

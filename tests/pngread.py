@@ -1,0 +1,37 @@
+"""pngread.py FILE [X Y]: prints a PNG's width, height and channels, and the pixel at
+(X, Y) if given. Only what the tests need: 8-bit, non-interlaced, any filter."""
+import struct
+import sys
+import zlib
+
+data = open(sys.argv[1], "rb").read()
+assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+pos, idat, w = 8, b"", None
+while pos < len(data):
+    n, kind = struct.unpack(">I4s", data[pos : pos + 8])
+    body = data[pos + 8 : pos + 8 + n]
+    if kind == b"IHDR":
+        w, h, depth, ctype = struct.unpack(">IIBB", body[:10])
+    elif kind == b"IDAT":
+        idat += body
+    pos += 12 + n
+ch = {0: 1, 2: 3, 4: 2, 6: 4}[ctype]
+print(w, h, ch)
+if len(sys.argv) > 3:
+    raw, stride, rows, prev = zlib.decompress(idat), w * ch, [], bytearray(w * ch)
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1 : (y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - ch] if i >= ch else 0
+            b, c = prev[i], prev[i - ch] if i >= ch else 0
+            if f == 1: line[i] = (line[i] + a) & 255
+            elif f == 2: line[i] = (line[i] + b) & 255
+            elif f == 3: line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(line)
+        prev = line
+    x, y = int(sys.argv[2]), int(sys.argv[3])
+    print(*rows[y][x * ch : (x + 1) * ch])
