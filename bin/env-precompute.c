@@ -15,20 +15,6 @@
 
 enum { O_ENV = 256, O_PROFILE, O_MAP, O_AXIS, O_THETA_O, O_THETA_H, O_LIKE, O_SPECTRUM, O_LMAX };
 
-static float *read_latlong(const char *path, int *w, int *h)
-{
-	char err[256];
-	float *rgb;
-	if (exr_read_rgb(path, w, h, &rgb, err, sizeof err) < 0)
-		die("%s: %s", path, err);
-	if (*w != 2 * *h)
-		die("%s: %d x %d is not a lat-long map (width must be twice the height)", path, *w, *h);
-	for (size_t i = 0; i < 3 * (size_t)*w * *h; i++)
-		if (!isfinite(rgb[i]) || rgb[i] < 0)
-			die("%s: pixel %zu is %s", path, i / 3, isfinite(rgb[i]) ? "negative" : "not finite");
-	return rgb;
-}
-
 static void read_profile(const char *path, struct env *e)
 {
 	FILE *fp = fopen(path, "r");
@@ -94,7 +80,7 @@ int main(int argc, char **argv)
 	if (optind < argc)
 		usage_die("unexpected argument '%s'", argv[optind]);
 	if (spectrum) {
-		float *rgb = read_latlong(spectrum, &w, &h);
+		float *rgb = latlong_read(spectrum, &w, &h);
 		double *en = xmalloc(((size_t)lmax + 1) * sizeof *en);
 		latlong_sh_energy(rgb, w, h, lmax, en);
 		printf("l\tenergy\tper_coefficient\n");
@@ -116,7 +102,7 @@ int main(int argc, char **argv)
 	else if (profile)
 		read_profile(profile, &e);
 	else {
-		float *rgb = read_latlong(map, &w, &h);
+		float *rgb = latlong_read(map, &w, &h);
 		int nb = 2 * h < 720 ? 2 * h : 720;
 		double *th = xmalloc((size_t)nb * sizeof *th), *v = xmalloc((size_t)nb * sizeof *v);
 		len = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);

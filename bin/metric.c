@@ -7,7 +7,7 @@
 #include "angular.h"
 #include "args.h"
 #include "env.h"
-#include "image.h"
+#include "latlong.h"
 #include "metric.h"
 #include "sphere.h"
 #include "stats.h"
@@ -84,7 +84,6 @@ int main(int argc, char **argv)
 	struct metric m;
 	struct afs_frame out;
 	struct afs_writer w;
-	char err[256];
 
 	args_init(argc, argv);
 	while ((c = getopt_long(argc, argv, COMMON_SHORTOPTS "p:", longopts, NULL)) != -1) {
@@ -137,10 +136,7 @@ int main(int argc, char **argv)
 		if (!(len > 0))
 			usage_die("--view must not be zero");
 		view[0] /= len, view[1] /= len, view[2] /= len;
-		if (exr_read_rgb(map, &W, &H, &rgb, err, sizeof err) < 0)
-			die("%s: %s", map, err);
-		if (W != 2 * H)
-			die("%s: %d x %d is not a lat-long map (width must be twice the height)", map, W, H);
+		rgb = latlong_read(map, &W, &H);
 		R = sphere_matrix_latlong(rgb, W, H, 256, view, size, &sa.f.axis[1], &npix);
 		free(rgb);
 		metric_init_matrix(&m, kind, p, npix, &sa.f.axis[1], R);

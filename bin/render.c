@@ -9,6 +9,7 @@
 #include "env.h"
 #include "font.h"
 #include "image.h"
+#include "latlong.h"
 #include "metric.h"
 #include "sphere.h"
 #include "tonemap.h"
@@ -76,10 +77,7 @@ int main(int argc, char **argv)
 		if (!(len > 0))
 			usage_die("--view must not be zero");
 		view[0] /= len, view[1] /= len, view[2] /= len;
-		if (exr_read_rgb(map, &mw, &mh, &rgb, err, sizeof err) < 0)
-			die("%s: %s", map, err);
-		if (mw != 2 * mh)
-			die("%s: %d x %d is not a lat-long map (width must be twice the height)", map, mw, mh);
+		rgb = latlong_read(map, &mw, &mh);
 		metric_init_matrix(&m, METRIC_THESIS, 4, 0, &f.axis[1],
 				   sphere_matrix_latlong(rgb, mw, mh, 256, view, S, &f.axis[1], &npix));
 		m.ns = npix;

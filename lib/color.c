@@ -1,6 +1,7 @@
 /* color.c: the colour conversions of the metric; the test suite checks them against
  * Little CMS on a grid of colours. */
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "color.h"
@@ -75,11 +76,27 @@ void xyz_from_rgb(const double rgb[3], double xyz[3])
 		xyz[i] = m[3 * i] * rgb[0] + m[3 * i + 1] * rgb[1] + m[3 * i + 2] * rgb[2];
 }
 
+/* The cube root dominates the metric's cost (three per rendered sample) and libm's
+ * is slow: a bit-level first guess and Halley steps give full double precision. */
+static double fast_cbrt(double x)
+{
+	union { double d; uint64_t u; } v = {x};
+	double y, y3;
+	int i;
+	v.u = v.u / 3 + UINT64_C(0x2A9F7893782DA1CE);   /* exponent / 3, about 5 bits */
+	y = v.d;
+	for (i = 0; i < 3; i++) {
+		y3 = y * y * y;
+		y = y * (y3 + 2 * x) / (2 * y3 + x);
+	}
+	return y;
+}
+
 static double lab_f(double t, double *dt)
 {
 	const double e = 216.0 / 24389, k = 24389.0 / 27;
 	if (t > e) {
-		double c = cbrt(t);
+		double c = fast_cbrt(t);
 		*dt = 1 / (3 * c * c);
 		return c;
 	}
@@ -122,4 +139,32 @@ void lab_from_rgb_jac(const double rgb[3], double lab[3], double jac[9])
 	for (i = 0; i < 3; i++)
 		for (j = 0; j < 3; j++)
 			jac[3 * i + j] = J[3 * i] * m[j] + J[3 * i + 1] * m[3 + j] + J[3 * i + 2] * m[6 + j];
+}
+
+/* The same for n colours at once, written so the compiler vectorises it: the cube
+ * root by a division-free Newton iteration on x^(-1/3) from a bit-level guess
+ * (4 steps: 5 -> 80 bits), and the linear toe selected afterwards. */
+__attribute__((target_clones("avx2", "default")))
+void lab_from_rgb_n(const double *rgb, double *lab, int n)
+{
+	const double *m = rgb_to_xyz_d50, e = 216.0 / 24389, k = 24389.0 / 27;
+	int i, c;
+	for (i = 0; i < n; i++) {
+		double f[3];
+		for (c = 0; c < 3; c++) {
+			double t = (m[3 * c] * rgb[3 * i] + m[3 * c + 1] * rgb[3 * i + 1] + m[3 * c + 2] * rgb[3 * i + 2]) /
+				   d50_white[c];
+			double tt = t > e ? t : 1, r;
+			uint64_t u;
+			memcpy(&u, &tt, 8);
+			u = UINT64_C(0x553EF0FF289DD796) - u / 3;
+			memcpy(&r, &u, 8);
+			for (int it = 0; it < 4; it++)
+				r = r * (4 - tt * r * r * r) * (1.0 / 3);
+			f[c] = t > e ? tt * r * r : (k * t + 16) / 116;
+		}
+		lab[3 * i] = 116 * f[1] - 16;
+		lab[3 * i + 1] = 500 * (f[0] - f[1]);
+		lab[3 * i + 2] = 200 * (f[1] - f[2]);
+	}
 }

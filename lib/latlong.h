@@ -3,6 +3,10 @@
 #ifndef APPFAB_LATLONG_H
 #define APPFAB_LATLONG_H
 
+/* Reads a lat-long EXR, dying with a one-line message when it is unreadable, not
+ * 2:1, or holds NaN or infinities. Negative values (ringing from the map's filtering;
+ * blender-data's maps have some) are set to 0. */
+float *latlong_read(const char *path, int *w, int *h);
 void latlong_dir(int x, int y, int w, int h, double d[3]);
 double latlong_solid_angle(int y, int w, int h);
 /* Rec. 709 luminance of linear RGB. */

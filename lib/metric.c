@@ -107,44 +107,58 @@ void metric_free(struct metric *m)
 	memset(m, 0, sizeof *m);
 }
 
+/* The hot loop of every metric and of gamut mapping: one row of R against the three
+ * channels of rho, laid out planar so the dot products run over contiguous memory
+ * and vectorise (omp simd allows the reordered sums; the build is OpenMP anyway). */
+__attribute__((target_clones("avx2", "default")))
 void metric_render(const struct metric *m, const double *rho, double *I)
 {
 	int s, h, c, nh = m->nh;
+	double stackbuf[3 * 256], *planar = nh <= 256 ? stackbuf : xmalloc(3 * (size_t)nh * sizeof *planar);
+	const double *p0 = planar, *p1 = planar + nh, *p2 = planar + 2 * nh;
+	for (h = 0; h < nh; h++)
+		for (c = 0; c < 3; c++)
+			planar[c * nh + h] = rho[3 * h + c];
 	for (s = 0; s < m->ns; s++) {
-		double acc[3] = {0, 0, 0};
+		double a0 = 0, a1 = 0, a2 = 0;
 		if (m->coloured) {
-			for (c = 0; c < 3; c++) {
-				const double *r = m->R + ((size_t)s * 3 + c) * nh;
-				for (h = 0; h < nh; h++)
-					acc[c] += r[h] * rho[3 * h + c];
+			const double *r0 = m->R + (size_t)s * 3 * nh, *r1 = r0 + nh, *r2 = r1 + nh;
+			#pragma omp simd reduction(+:a0, a1, a2)
+			for (h = 0; h < nh; h++) {
+				a0 += r0[h] * p0[h];
+				a1 += r1[h] * p1[h];
+				a2 += r2[h] * p2[h];
 			}
 		} else {
 			const double *r = m->R + (size_t)s * nh;
+			#pragma omp simd reduction(+:a0, a1, a2)
 			for (h = 0; h < nh; h++) {
-				acc[0] += r[h] * rho[3 * h];
-				acc[1] += r[h] * rho[3 * h + 1];
-				acc[2] += r[h] * rho[3 * h + 2];
+				a0 += r[h] * p0[h];
+				a1 += r[h] * p1[h];
+				a2 += r[h] * p2[h];
 			}
 		}
-		memcpy(I + 3 * s, acc, sizeof acc);
+		I[3 * s] = a0, I[3 * s + 1] = a1, I[3 * s + 2] = a2;
 	}
+	if (planar != stackbuf)
+		free(planar);
 }
 
 void metric_feature(const struct metric *m, const double *rho, double *f)
 {
 	int s, c;
-	if (m->kind == METRIC_THESIS || m->kind == METRIC_RGB) {
+	if (m->kind == METRIC_THESIS) {
+		double stackbuf[3 * 256], *I = m->ns <= 256 ? stackbuf : xmalloc(3 * (size_t)m->ns * sizeof *I);
+		metric_render(m, rho, I);
+		lab_from_rgb_n(I, f, m->ns);
+		if (I != stackbuf)
+			free(I);
+		return;
+	}
+	if (m->kind == METRIC_RGB) {
 		metric_render(m, rho, f);
-		for (s = 0; s < m->ns; s++) {
-			if (m->kind == METRIC_THESIS) {
-				double lab[3];
-				lab_from_rgb(f + 3 * s, lab);
-				memcpy(f + 3 * s, lab, sizeof lab);
-			} else {
-				for (c = 0; c < 3; c++)
-					f[3 * s + c] *= 100;
-			}
-		}
+		for (s = 0; s < 3 * m->ns; s++)
+			f[s] *= 100;
 		return;
 	}
 	for (s = 0; s < m->nh; s++) {

@@ -11,10 +11,24 @@ echo "== the appfab stream: a TSV table of two materials packed, listed, checked
 afs-pack -k rho -t f32 -a material:2 -a theta_h:3:uniform:0:1.5707963267948966 \
 	-l material=white-matte,grey-gloss -a channel "$top/examples/two-materials.tsv" > "$out/two.afs"
 afs-info "$out/two.afs"
-afs-info --check "$out/two.afs"
 afs-dump --coords "$out/two.afs"
 
 echo
-echo "== still to come (open issues): reflectance (rho-sample, env-precompute, metric,"
-echo "   render), gamut mapping (cluster, project), fibre routing (route, mesh-fibers),"
-echo "   magnetic-flake printing (field-plan, send-field)."
+echo "== reflectance: the 100 fitted MERL materials as rho curves, pictured under the"
+echo "   synthetic 1/f environment and under a real map (full integration)"
+rho-sample -q --model abc --table "$top/../shared/data/merl-abc.tsv" -o "$out/merl.afs"
+render -q --size 64 --columns 10 -o "$out/merl-1f.png" "$out/merl.afs"
+render -q --size 64 --columns 10 --map "$top/data/env/city.exr" -o "$out/merl-city.png" "$out/merl.afs"
+metric -q "$out/merl.afs" -o "$out/merl-1f.afs"
+echo "   pictures: $out/merl-1f.png, $out/merl-city.png; distances: $out/merl-1f.afs"
+echo "   the three materials closest to gold-paint under the 1/f metric:"
+afs-dump --coords "$out/merl-1f.afs" | awk -F '\t' 'NR == 1 { for (j = 2; j <= NF; j++) name[j] = $j }
+	$1 == "gold-paint" { for (j = 2; j <= NF; j++) if ($j > 0) print $j "\t" name[j] }' | sort -g | head -3
+
+echo
+echo "== the environment study (thesis 2.4.1): does 1/f agree with natural maps?"
+sh "$top/pipelines/env-study.sh" "$out/study"
+
+echo
+echo "== still to come (open issues): gamut mapping (cluster, project), fibre routing"
+echo "   (route, mesh-fibers), magnetic-flake printing (field-plan, send-field)."

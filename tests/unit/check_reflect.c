@@ -215,10 +215,14 @@ START_TEST(cielab_against_lcms)
 				if (d > worst)
 					worst = d;
 				lab_from_rgb_jac(rgb, theirs, jac);
-				ck_assert_double_eq_tol(theirs[0], ours[0], 1e-12);
+				if (fabs(theirs[0] - ours[0]) > 1e-12)
+					worst = 1;
+				lab_from_rgb_n(rgb, theirs, 1);
+				if (fabs(theirs[0] - ours[0]) + fabs(theirs[1] - ours[1]) + fabs(theirs[2] - ours[2]) > 1e-10)
+					worst = 2;
 			}
 	/* lcms computes in single precision inside; a thousandth of a JND is agreement */
-	ck_assert_msg(worst < 2e-3, "largest Delta E against lcms2: %g", worst);
+	ck_assert_msg(worst < 2e-3, "largest Delta E against lcms2 (or between our three paths): %g", worst);
 	{
 		double w[3] = {1, 1, 1}, lab[3];
 		lab_from_rgb(w, lab);
@@ -332,6 +336,18 @@ START_TEST(sh_spectrum_of_known_maps)
 	for (l = 0; l <= 16; l++)
 		if (l != 1)
 			ck_assert_double_lt(e[l], 1e-6);
+	/* the 1/f environment itself: energy per coefficient falls about as l^-2
+	 * (thesis 2.4.1 reports 2.1 for it) */
+	for (y = 0; y < h; y++)
+		for (x = 0; x < w; x++) {
+			double d[3], v;
+			latlong_dir(x, y, w, h, d);
+			v = 1 / tan(acos(d[2]) / 2);
+			m[3 * (y * w + x)] = m[3 * (y * w + x) + 1] = m[3 * (y * w + x) + 2] = (float)v;
+		}
+	latlong_sh_energy(m, w, h, 16, e);
+	ck_assert_double_ge(sh_exponent(e, 1, 16), 1.7);
+	ck_assert_double_le(sh_exponent(e, 1, 16), 2.2);
 	free(m);
 }
 END_TEST

@@ -1,0 +1,94 @@
+#!/bin/sh
+# env-study.sh [OUTDIR]: thesis 2.4.1 again. For three sets of materials, the pairwise
+# distance matrices under eight natural environments (blender-data's lat-long maps,
+# rendered by full integration) and under the synthetic 1/f and point environments;
+# then how well each pair of environments agrees (Pearson and Spearman over all
+# pairs of materials), as a table and as scatter plots.
+set -eu
+top=$(cd "$(dirname "$0")/.." && pwd)
+PATH=$top/bin:$PATH
+out=${1:-$top/build/study}
+envdir=$top/data/env
+mkdir -p "$out"
+[ -d "$envdir" ] || { echo "env-study: run 'make data' first (no $envdir)" >&2; exit 1; }
+maps=${MAPS:-"city courtyard forest interior night studio sunrise sunset"}
+
+# The sets: the 100 fitted MERL materials; a grey Ward set with kd + ks <= 1 and
+# roughness up to 0.25 (as thesis 2.4.1); the synthetic inks once issue 4 adds them.
+rho-sample -q --model abc --table "$top/../shared/data/merl-abc.tsv" -o "$out/merl.afs"
+awk 'BEGIN { OFS = "\t"; print "name", "kd", "ks", "alpha"
+	split("0.02 0.05 0.1 0.25", a, " ")
+	for (i = 0; i <= 4; i++) for (j = 0; j <= 4 - i; j++) for (k = 1; k <= 4; k++) {
+		kd = i * 0.25; ks = j * 0.25; if (ks == 0) continue
+		print "ward-" kd "-" ks "-" a[k], kd, ks, a[k] } }' > "$out/ward.tsv"
+rho-sample -q --model ward --table "$out/ward.tsv" -o "$out/ward.afs"
+sets="merl ward"
+[ -f "$top/examples/inks/inks-12.tsv" ] && {
+	rho-sample -q --table "$top/examples/inks/inks-12.tsv" -o "$out/inks.afs"; sets="$sets inks"; }
+
+for s in $sets; do
+	metric -q "$out/$s.afs" -o "$out/$s-1f.afs"
+	metric -q --metric point "$out/$s.afs" -o "$out/$s-point.afs"
+	for m in $maps; do
+		metric -q --map "$envdir/$m.exr" "$out/$s.afs" -o "$out/$s-$m.afs"
+	done
+done
+
+# Correlations: every synthetic environment against every map, and the maps among
+# themselves, for reference.
+{
+	printf 'set\tenv_a\tenv_b\tpearson\tspearman\n'
+	for s in $sets; do
+		for a in 1f point $maps; do
+			for b in $maps; do
+				[ "$a" = "$b" ] && continue
+				case " $maps " in *" $a "*) [ "$a" \> "$b" ] && continue ;; esac
+				metric --correlate "$out/$s-$a.afs" "$out/$s-$b.afs" |
+					awk -v s="$s" -v a="$a" -v b="$b" '{ v[$1] = $2 } END { print s "\t" a "\t" b "\t" v["pearson"] "\t" v["spearman"] }'
+			done
+		done
+	done
+} > "$out/correlations.tsv"
+
+# The summary: mean agreement with the natural maps.
+awk -F '\t' 'NR > 1 { k = $1 "\t" ($2 == "1f" || $2 == "point" ? $2 : "maps"); p[k] += $4; r[k] += $5; n[k]++ }
+	END { for (k in n) printf "%s\t%.3f\t%.3f\n", k, p[k] / n[k], r[k] / n[k] }' "$out/correlations.tsv" |
+	sort | sed '1i set\tenvironment\tmean_pearson_vs_maps\tmean_spearman_vs_maps' > "$out/summary.tsv"
+cat "$out/summary.tsv"
+
+# Scatter plots: for each set, 1/f (top row) and point (bottom row) against each map.
+if command -v gnuplot > /dev/null; then
+	for s in $sets; do
+		for a in 1f point; do
+			for m in $maps; do
+				afs-dump "$out/$s-$a.afs" | awk 'NR > 1 { for (j = NR; j <= NF; j++) print $j }' > "$out/$s-$a.col"
+				afs-dump "$out/$s-$m.afs" | awk 'NR > 1 { for (j = NR; j <= NF; j++) print $j }' > "$out/$s-$m.col"
+				paste "$out/$s-$m.col" "$out/$s-$a.col" > "$out/$s-$a-$m.xy"
+			done
+		done
+		{
+			echo "set terminal pngcairo size 1600,440 font ',8'"
+			echo "set output '$out/scatter-$s.png'"
+			echo "set multiplot layout 2,8 title '$s: distances under each map (x) against 1/f (top) and point (bottom), Delta E'"
+			echo "unset key; set tics scale 0.5"
+			for a in 1f point; do
+				for m in $maps; do
+					echo "set title '$a vs $m'"
+					echo "plot '$out/$s-$a-$m.xy' using 1:2 with points pt 7 ps 0.2 lc rgb '#1f5fa0', x with lines lc rgb '#999999'"
+				done
+			done
+			echo "unset multiplot"
+		} | gnuplot
+		rm -f "$out"/*.col "$out"/*.xy
+	done
+	echo "env-study: scatter plots in $out/scatter-*.png" >&2
+fi
+
+# The spherical-harmonic spectra of the maps (thesis 2.4.1: exponents 1.5 to 4).
+{
+	printf 'map\texponent\n'
+	for m in $maps; do
+		printf '%s\t%s\n' "$m" "$(env-precompute --spectrum "$envdir/$m.exr" --lmax 48 | awk '/^# exponent/ { print $3 }')"
+	done
+} > "$out/spectra.tsv"
+cat "$out/spectra.tsv"

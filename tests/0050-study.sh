@@ -1,0 +1,28 @@
+#!/bin/sh
+# The documented pipelines run as documented: the README's example, and the
+# environment study on two of the natural maps (when 'make data' has fetched them).
+. "$(dirname "$0")/lib.sh"
+cd "$TOP" || exit 1
+ex=$(sed -n '/^## A pipeline/,/^## /p' README.md | sed -n 's/^    //p')
+out=$(sh -c "$ex" 2>&1)
+like "$out" "frame 1: rho f32 material=2 x theta_h=3" "the README's pipeline runs and prints what it says"
+if [ -f data/env/city.exr ] && [ -f data/env/night.exr ]; then
+	MAPS="city night" sh pipelines/env-study.sh "$T/study" > "$T/log" 2>&1
+	ok $? "pipelines/env-study.sh runs"
+	for s in merl ward; do
+		for e in 1f point maps; do
+			v=$(awk -F '\t' -v s=$s -v e=$e '$1 == s && $2 == e { print $3 }' "$T/study/summary.tsv")
+			like "$v" "^0\\.[0-9]{3}$" "$s: a mean correlation for $e ($v)"
+		done
+		[ -s "$T/study/scatter-$s.png" ]; ok $? "$s: scatter plots drawn"
+	done
+	# what the study shows, for the record: 1/f follows the outdoor map, point the lamp-lit one
+	c=$(awk -F '\t' '$1 == "merl" && $2 == "1f" && $3 == "city" { print $4 }' "$T/study/correlations.tsv")
+	p=$(awk -F '\t' '$1 == "merl" && $2 == "point" && $3 == "city" { print $4 }' "$T/study/correlations.tsv")
+	awk -v c="$c" -v p="$p" 'BEGIN { exit !(c > p) }'
+	ok $? "MERL under city: 1/f correlates better than point ($c > $p)"
+	is "$(wc -l < "$T/study/spectra.tsv" | tr -d ' ')" 3 "a spectrum exponent per map"
+else
+	skip "no data/env: run 'make data' for the environment study test"
+fi
+done_testing
