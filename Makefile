@@ -4,7 +4,7 @@ PREFIX = /usr/local
 MANPREFIX = $(PREFIX)/share/man
 DESTDIR =
 
-PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric render
+PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric render svbrdf-gen project
 
 BUILD = build
 OUT = bin
@@ -20,7 +20,7 @@ OPT = -O2
 CPPFLAGS = -D_GNU_SOURCE -DAPPFAB_VERSION=\"$(VERSION)\" -Ilib
 CFLAGS = -std=c11 $(OPT) -g $(WARN) $(SAN) -fopenmp
 CXXFLAGS = -std=c++17 $(OPT) -g -Wall -Wextra $(SAN) $(CXXPKG)
-PKGS = OpenEXR OpenImageIO lcms2
+PKGS = OpenEXR OpenImageIO lcms2 openblas
 CXXPKG = $$(pkg-config --cflags OpenEXR)
 LDFLAGS = $(SAN) -fopenmp
 LDLIBS = $$(pkg-config --libs $(PKGS)) -lz -lm -lstdc++
@@ -70,7 +70,7 @@ san:
 UNITSRC = $(sort $(wildcard tests/unit/*.c))
 # Check forks a process per test: OpenImageIO's logging library (log4cplus) hangs
 # at exit in a forked child, so the unit tests link only what they use.
-UNITLIBS = -Wl,--as-needed $$(pkg-config --libs check lcms2) -lz -lm
+UNITLIBS = -Wl,--as-needed $$(pkg-config --libs check lcms2 openblas) -lnlopt -lz -lm
 $(BUILD)/tests/unit: $(UNITSRC) $(BUILD)/libappfab.a
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -o $@ $(UNITSRC) $(LDFLAGS) $(BUILD)/libappfab.a \
@@ -87,7 +87,7 @@ BENCHSRC = $(sort $(wildcard tests/bench/*.c))
 BENCHES = $(BENCHSRC:tests/bench/%.c=$(BUILD)/bench/%)
 $(BENCHES): $(BUILD)/bench/%: tests/bench/%.c $(BUILD)/libappfab.a
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -O3 -o $@ $< $(LDFLAGS) $(BUILD)/libappfab.a $(LDLIBS)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -O3 -o $@ $< $(LDFLAGS) $(BUILD)/libappfab.a -lnlopt $(LDLIBS)
 
 bench: all $(BENCHES)
 	@for b in $(BENCHES); do $$b || exit 1; done
@@ -111,7 +111,7 @@ demo: all data
 	sh pipelines/demo.sh
 
 appfab.pc: Makefile
-	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: appfab\nDescription: computational fabrication of appearance: the appfab stream and its mathematics\nVersion: %s\nLibs: -L$${libdir} -lappfab -lz -lm -lstdc++\nRequires: OpenEXR OpenImageIO lcms2\nCflags: -I$${includedir}/appfab\n' \
+	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: appfab\nDescription: computational fabrication of appearance: the appfab stream and its mathematics\nVersion: %s\nLibs: -L$${libdir} -lappfab -lz -lm -lstdc++\nRequires: OpenEXR OpenImageIO lcms2 openblas\nCflags: -I$${includedir}/appfab\n' \
 		'$(PREFIX)' '$(VERSION)' > $(BUILD)/appfab.pc
 
 install: all appfab.pc

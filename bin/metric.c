@@ -4,11 +4,10 @@
 #include <string.h>
 
 #include "afs_io.h"
-#include "angular.h"
 #include "args.h"
-#include "env.h"
 #include "latlong.h"
 #include "metric.h"
+#include "metric_setup.h"
 #include "sphere.h"
 #include "stats.h"
 #include "util.h"
@@ -127,9 +126,7 @@ int main(int argc, char **argv)
 		b = &sb;
 	}
 
-	if (kind == METRIC_L2TH || kind == METRIC_COSINE) {
-		metric_init_curves(&m, kind, &sa.f.axis[1]);
-	} else if (map) {
+	if (map) {
 		float *rgb;
 		int W, H, npix;
 		double *R, len = sqrt(view[0] * view[0] + view[1] * view[1] + view[2] * view[2]);
@@ -141,33 +138,7 @@ int main(int argc, char **argv)
 		free(rgb);
 		metric_init_matrix(&m, kind, p, npix, &sa.f.axis[1], R);
 	} else {
-		struct afs_frame af;
-		double *A;
-		if (angular) {
-			struct afs_reader r;
-			size_t n;
-			afs_open_input(&r, angular);
-			eafs_next(&r, &af, "angular");
-			A = eafs_read_all_f64(&r, &af, &n);
-			if (!same_axis(&af.axis[1], &sa.f.axis[1]))
-				afs_die(&r, "theta_h axis (%lld samples) does not match the curves' (%lld samples, %s)",
-					(long long)af.axis[1].count, (long long)sa.f.axis[1].count, argv[optind]);
-		} else {
-			struct env e;
-			afs_frame_init(&af, "angular", AFS_F64);
-			afs_axis_sampling(afs_add_axis(&af, "theta_o", 90), AFS_MIDPOINT, 0, M_PI / 2);
-			afs_add_axis(&af, "theta_h", 1);
-			af.axis[1] = sa.f.axis[1];
-			af.axis[1].labels = NULL;
-			if (point)
-				env_init_point(&e);
-			else
-				env_init_invf(&e);
-			A = xmalloc((size_t)(90 * af.axis[1].count) * sizeof *A);
-			env_matrix(&e, &af.axis[0], &af.axis[1], A);
-		}
-		metric_init_angular(&m, kind, p, &af.axis[0], &af.axis[1], A);
-		free(A);
+		metric_setup(&m, mname, p, angular, &sa.f.axis[1], argv[optind]);
 	}
 
 	fa = xmalloc((size_t)sa.n * m.ns * 3 * sizeof *fa);

@@ -14,7 +14,7 @@
 #include "util.h"
 
 enum { O_MODEL = 256, O_TABLE, O_MERL, O_TABULATED, O_SAMPLES, O_REDUCTION, O_TYPE, O_NAME,
-       O_WRITE_MERL, O_PARAM };
+       O_WRITE_MERL, O_PARAM, O_KIND };
 
 static const struct option longopts[] = {
 	COMMON_LONGOPTS,
@@ -22,7 +22,7 @@ static const struct option longopts[] = {
 	{"merl", required_argument, 0, O_MERL}, {"tabulated", required_argument, 0, O_TABULATED},
 	{"samples", required_argument, 0, O_SAMPLES}, {"reduction", required_argument, 0, O_REDUCTION},
 	{"type", required_argument, 0, O_TYPE}, {"name", required_argument, 0, O_NAME},
-	{"write-merl", required_argument, 0, O_WRITE_MERL},
+	{"write-merl", required_argument, 0, O_WRITE_MERL}, {"kind", required_argument, 0, O_KIND},
 	{"kd", required_argument, 0, O_PARAM}, {"ks", required_argument, 0, O_PARAM},
 	{"f0", required_argument, 0, O_PARAM}, {"alpha", required_argument, 0, O_PARAM},
 	{"n", required_argument, 0, O_PARAM}, {"A", required_argument, 0, O_PARAM},
@@ -33,7 +33,7 @@ static const struct option longopts[] = {
 int main(int argc, char **argv)
 {
 	const char *output = NULL, *table = NULL, *tabulated = NULL, *write_merl = NULL, *name = NULL;
-	const char *merl_files[256];
+	const char *merl_files[256], *kind = "rho";
 	int c, li, model = -1, nsamples = 90, type = AFS_F64, nmerl = 0, nparam = 0, t, bad, m;
 	struct reduction red = {REDUCE_MEAN, 45 * M_PI / 180};
 	struct brdf one;
@@ -73,6 +73,11 @@ int main(int argc, char **argv)
 				usage_die("--type: f32 or f64, not '%s'", optarg);
 			break;
 		case O_NAME: name = optarg; break;
+		case O_KIND:
+			if (strcmp(optarg, "rho") && strcmp(optarg, "inks"))
+				usage_die("--kind: rho or inks, not '%s'", optarg);
+			kind = optarg;
+			break;
 		case O_WRITE_MERL: write_merl = optarg; break;
 		case O_PARAM:
 			if (brdf_set_param(&one, longopts[li].name, optarg, err, sizeof err) < 0)
@@ -111,7 +116,7 @@ int main(int argc, char **argv)
 	if (tabulated)
 		rho_tab_read(tabulated, &tab);
 
-	afs_frame_init(&f, "rho", type);
+	afs_frame_init(&f, kind, type);
 	ax = afs_add_axis(&f, "material", tabulated ? tab.n : nmerl ? nmerl : set.n);
 	th = xmalloc((size_t)nsamples * sizeof *th);
 	afs_axis_sampling(afs_add_axis(&f, "theta_h", nsamples), AFS_MIDPOINT, 0, M_PI / 2);

@@ -23,11 +23,11 @@ static double bench_median(double *t, int n)
 }
 
 /* Runs body RUNS times and leaves the median seconds in RESULT. */
-#define BENCH(RUNS, RESULT, body) do { \
+#define BENCH(RUNS, RESULT, ...) do { \
 	double t_[RUNS]; \
 	for (int r_ = 0; r_ < (RUNS); r_++) { \
 		double t0_ = bench_now(); \
-		body; \
+		__VA_ARGS__; \
 		t_[r_] = bench_now() - t0_; \
 	} \
 	RESULT = bench_median(t_, RUNS); \

@@ -3,3 +3,4 @@
 Suite *suite_crc32(void);
 Suite *suite_afs(void);
 Suite *suite_reflect(void);
+Suite *suite_gamut(void);

@@ -1,0 +1,164 @@
+/* project: gamut mapping onto a printer's inks, of single BRDFs or of svBRDFs. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "afs_io.h"
+#include "args.h"
+#include "gamut.h"
+#include "image.h"
+#include "metric_setup.h"
+#include "svmap.h"
+#include "util.h"
+
+enum { O_INKS = 256, O_METRIC, O_ANGULAR, O_METHOD, O_ALPHA, O_K, O_SPATIAL, O_NEIGH, O_QUANT, O_SEED,
+       O_EXR, O_TOL };
+
+static void same_theta(const struct curves *a, const struct curves *b, const char *an, const char *bn)
+{
+	const struct afs_axis *x = &a->f.axis[1], *y = &b->f.axis[1];
+	if (x->count != y->count || x->sampling != y->sampling || fabs(x->a - y->a) > 1e-12 || fabs(x->b - y->b) > 1e-12)
+		die("%s: frame 1: theta_h axis (%lld samples) does not match the inks' in %s (%lld samples)", bn,
+		    (long long)y->count, an, (long long)x->count);
+}
+
+/* Single BRDFs: one row per material: ink weights, distance, in gamut, iterations. */
+static void project_curves(const struct gamut *g, const struct curves *inks, const struct curves *in,
+                           double tol, struct afs_writer *w, int argc, char **argv)
+{
+	int K = g->K, ns = g->m->ns, i, q, ncol = K + 3;
+	double *row = xmalloc((size_t)in->n * ncol * sizeof *row), I[3 * 512], Y[3 * 512], F;
+	struct afs_frame f;
+	char **labels = xmalloc((size_t)ncol * sizeof *labels);
+	if (ns > 512)
+		die("the metric has %d samples; at most 512", ns);
+	for (i = 0; i < in->n; i++) {
+		double *x = row + (size_t)i * ncol;
+		int it;
+		metric_render(g->m, in->rho + (size_t)i * in->nh * 3, I);
+		gamut_target(g, I, Y);
+		for (q = 0; q < K; q++)
+			x[q] = 1.0 / K;   /* the thesis's start: all inks alike */
+		it = gamut_project(g, Y, x, NULL, &F);
+		x[K] = pow(F, 1 / g->m->p);
+		x[K + 1] = x[K] <= tol;
+		x[K + 2] = it;
+	}
+	afs_frame_init(&f, "table", AFS_F64);
+	afs_add_axis(&f, "row", in->n);
+	afs_add_axis(&f, "col", ncol);
+	if (in->f.axis[0].labels)
+		afs_axis_labels(&f.axis[0], in->f.axis[0].labels);
+	for (q = 0; q < K; q++)
+		labels[q] = inks->f.axis[0].labels[q];
+	labels[K] = "distance", labels[K + 1] = "in_gamut", labels[K + 2] = "iterations";
+	afs_axis_labels(&f.axis[1], labels);
+	afs_meta_set(&f, "role", "projection");
+	afs_meta_provenance(&f, argc, argv);
+	eafs_write_header(w, &f);
+	eafs_write_f64(w, row, (size_t)in->n * ncol);
+	afs_frame_free(&f);
+	free(row);
+	free(labels);
+}
+
+int main(int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		COMMON_LONGOPTS, {"inks", required_argument, 0, O_INKS}, {"metric", required_argument, 0, O_METRIC},
+		{"angular", required_argument, 0, O_ANGULAR}, {"method", required_argument, 0, O_METHOD},
+		{"alpha", required_argument, 0, O_ALPHA}, {"k", required_argument, 0, O_K},
+		{"spatial", required_argument, 0, O_SPATIAL}, {"neighbours", required_argument, 0, O_NEIGH},
+		{"quantise", required_argument, 0, O_QUANT}, {"seed", required_argument, 0, O_SEED},
+		{"exr", required_argument, 0, O_EXR}, {"gamut-tol", required_argument, 0, O_TOL}, {0}};
+	const char *output = NULL, *inkpath = NULL, *mname = "thesis", *angular = NULL, *exr = NULL;
+	struct svmap_opts o = {SV_CLIP, 1, 25, 50, 4, 0, 1};
+	double tol = 0.5;
+	int c;
+	struct afs_reader ri, r;
+	struct afs_writer w;
+	struct curves inks;
+	struct svbrdf sv = {0};
+	struct metric m;
+	struct gamut g;
+
+	args_init(argc, argv);
+	while ((c = getopt_long(argc, argv, COMMON_SHORTOPTS "k:", longopts, NULL)) != -1) {
+		switch (c) {
+		case O_INKS: inkpath = optarg; break;
+		case O_METRIC: mname = optarg; break;
+		case O_ANGULAR: angular = optarg; break;
+		case O_METHOD:
+			if ((o.method = svmap_method_parse(optarg)) < 0)
+				usage_die("--method: clip, convex, gradient or cluster, not '%s'", optarg);
+			break;
+		case O_ALPHA: o.alpha = parse_double(optarg, "--alpha"); break;
+		case 'k': case O_K: o.k = (int)parse_long(optarg, 1, 100000, "-k"); break;
+		case O_SPATIAL: o.spatial = parse_double(optarg, "--spatial"); break;
+		case O_NEIGH: o.neighbours = (int)parse_long(optarg, 1, 16, "--neighbours"); break;
+		case O_QUANT: o.quantise = (int)parse_long(optarg, 1, 1000000, "--quantise"); break;
+		case O_SEED: o.seed = (unsigned long long)parse_long(optarg, 1, 1L << 40, "--seed"); break;
+		case O_EXR: exr = optarg; break;
+		case O_TOL: tol = parse_double(optarg, "--gamut-tol"); break;
+		default: args_common(c, &output);
+		}
+	}
+	if (!inkpath)
+		usage_die("--inks FILE is needed");
+	if (o.alpha < 0)
+		usage_die("--alpha must be >= 0");
+	if (argc - optind > 1)
+		usage_die("one input at most");
+	afs_open_input(&ri, inkpath);
+	curves_read(&ri, &inks);
+	if (!inks.f.axis[0].labels)
+		afs_die(&ri, "the inks need names (axis labels)");
+	if (inks.n > 256)
+		afs_die(&ri, "%d inks: at most 256", inks.n);
+	afs_open_input(&r, optind < argc ? argv[optind] : "-");
+	curves_read(&r, &sv.basis);
+	same_theta(&inks, &sv.basis, inkpath, r.name);
+	metric_setup(&m, mname, 4, angular, &inks.f.axis[1], inkpath);
+	if (m.kind != METRIC_THESIS && m.kind != METRIC_RGB)
+		usage_die("--metric %s: gamut mapping needs a rendered metric (thesis, point or rgb)", mname);
+	gamut_init(&g, &m, inks.n, inks.rho);
+
+	if (!svbrdf_read_weights(&r, &sv)) {
+		afs_open_output(&w, output);
+		project_curves(&g, &inks, &sv.basis, tol, &w, argc, argv);
+		afs_close_output(&w);
+		return EXIT_OK;
+	}
+	{
+		size_t n = (size_t)sv.rows * sv.cols;
+		float *X = xmalloc(n * inks.n * sizeof *X), *err = xmalloc(n * sizeof *err);
+		const char *names[] = {"ink-weights", "clip", "convex", "gradient", "cluster"};
+		struct afs_frame f;
+		char msg[64];
+		long its = svmap_run(&g, &sv, &o, X, err);
+		afs_open_output(&w, output);
+		svbrdf_write(&w, &inks, sv.rows, sv.cols, X, argc, argv, names[o.method + 1]);
+		afs_frame_init(&f, "image", AFS_F32);
+		afs_add_axis(&f, "row", sv.rows);
+		afs_add_axis(&f, "col", sv.cols);
+		afs_axis_labels(afs_add_axis(&f, "channel", 1), (char *[]){"delta_e"});
+		afs_meta_set(&f, "role", "error");
+		snprintf(msg, sizeof msg, "%ld", its);
+		afs_meta_set(&f, "iterations", msg);
+		afs_meta_provenance(&f, argc, argv);
+		eafs_write_header(&w, &f);
+		eafs_write_raw(&w, err, n);
+		if (exr) {
+			char e2[256];
+			FILE *probe = fopen(exr, "ab");
+			if (!probe)
+				die("%s: cannot create", exr);
+			fclose(probe);
+			if (exr_write_channels(exr, sv.cols, sv.rows, inks.n, (const char *const *)inks.f.axis[0].labels,
+					       X, e2, sizeof e2) < 0)
+				die("%s: %s", exr, e2);
+		}
+		afs_close_output(&w);
+	}
+	return EXIT_OK;
+}

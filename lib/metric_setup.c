@@ -1,0 +1,59 @@
+/* metric_setup.c: one place for choosing and building a metric. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "afs_io.h"
+#include "angular.h"
+#include "env.h"
+#include "metric_setup.h"
+#include "util.h"
+
+static int same_axis(const struct afs_axis *a, const struct afs_axis *b)
+{
+	return a->count == b->count && a->sampling == b->sampling && fabs(a->a - b->a) < 1e-12 &&
+	       fabs(a->b - b->b) < 1e-12;
+}
+
+void metric_setup(struct metric *m, const char *name, double p, const char *angular,
+                  const struct afs_axis *theta_h, const char *curves_name)
+{
+	int point = !strcmp(name, "point"), kind = point ? METRIC_THESIS : metric_kind_parse(name);
+	struct afs_frame af;
+	double *A;
+	if (kind < 0)
+		usage_die("--metric: '%s' is not thesis, point, rgb, l2 or cosine", name);
+	if (kind == METRIC_L2TH || kind == METRIC_COSINE) {
+		if (angular)
+			usage_die("--metric %s compares curves directly: no environment", name);
+		metric_init_curves(m, kind, theta_h);
+		return;
+	}
+	if (angular) {
+		struct afs_reader r;
+		size_t n;
+		afs_open_input(&r, angular);
+		eafs_next(&r, &af, "angular");
+		A = eafs_read_all_f64(&r, &af, &n);
+		if (!same_axis(&af.axis[1], theta_h))
+			afs_die(&r, "theta_h axis (%lld samples) does not match the curves' (%lld samples, %s)",
+				(long long)af.axis[1].count, (long long)theta_h->count, curves_name);
+		if (r.fp != stdin)
+			fclose(r.fp);
+	} else {
+		struct env e;
+		afs_frame_init(&af, "angular", AFS_F64);
+		afs_axis_sampling(afs_add_axis(&af, "theta_o", 90), AFS_MIDPOINT, 0, M_PI / 2);
+		afs_add_axis(&af, "theta_h", 1);
+		af.axis[1] = *theta_h;
+		af.axis[1].labels = NULL;
+		if (point)
+			env_init_point(&e);
+		else
+			env_init_invf(&e);
+		A = xmalloc((size_t)(90 * af.axis[1].count) * sizeof *A);
+		env_matrix(&e, &af.axis[0], &af.axis[1], A);
+	}
+	metric_init_angular(m, kind, p, &af.axis[0], &af.axis[1], A);
+	free(A);
+}

@@ -1,0 +1,90 @@
+/* svbrdf.c: reading and writing svBRDF streams. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "svbrdf.h"
+#include "util.h"
+
+void curves_read(struct afs_reader *r, struct curves *c)
+{
+	size_t n;
+	eafs_next(r, &c->f, NULL);
+	if (strcmp(c->f.kind, "rho") && strcmp(c->f.kind, "inks"))
+		afs_die(r, "kind %s, expected rho or inks", c->f.kind);
+	c->rho = eafs_read_all_f64(r, &c->f, &n);
+	c->n = (int)c->f.axis[0].count;
+	c->nh = (int)c->f.axis[1].count;
+}
+
+int svbrdf_read_weights(struct afs_reader *r, struct svbrdf *s)
+{
+	const struct afs_axis *ch;
+	const char *role;
+	size_t row, n, k;
+	int j;
+	if (!eafs_read_header(r, &s->wf))
+		return 0;
+	if (strcmp(s->wf.kind, "image"))
+		afs_die(r, "kind %s, expected an image of weights", s->wf.kind);
+	role = afs_meta_get(&s->wf, "role");
+	if (!role || strcmp(role, "weights"))
+		afs_die(r, "image role is '%s', expected weights", role ? role : "(none)");
+	ch = &s->wf.axis[2];
+	if (ch->count != s->basis.n)
+		afs_die(r, "%lld weight channels for %d basis materials", (long long)ch->count, s->basis.n);
+	if (ch->labels && s->basis.f.axis[0].labels)
+		for (j = 0; j < s->basis.n; j++)
+			if (strcmp(ch->labels[j], s->basis.f.axis[0].labels[j]))
+				afs_die(r, "weight channel %d is '%s' but basis material %d is '%s'", j + 1,
+					ch->labels[j], j + 1, s->basis.f.axis[0].labels[j]);
+	s->rows = (int)s->wf.axis[0].count;
+	s->cols = (int)s->wf.axis[1].count;
+	s->M = s->basis.n;
+	n = (size_t)s->cols * s->M;
+	s->w = xmalloc((size_t)s->rows * n * sizeof *s->w);
+	{
+		double *buf = xmalloc(n * sizeof *buf);
+		for (row = 0; row < (size_t)s->rows; row++) {
+			eafs_read_f64(r, buf, n);
+			for (k = 0; k < (size_t)s->cols; k++) {
+				double sum = 0;
+				for (j = 0; j < s->M; j++) {
+					double v = buf[k * s->M + j];
+					if (v < -1e-6)
+						afs_die(r, "pixel (%zu, %zu): weight %d is negative (%g)", row, k, j + 1, v);
+					sum += v;
+					s->w[(row * s->cols + k) * s->M + j] = (float)fmax(0, v);
+				}
+				if (fabs(sum - 1) > 1e-4)
+					afs_die(r, "pixel (%zu, %zu): weights sum to %.6g, not 1", row, k, sum);
+			}
+		}
+		free(buf);
+	}
+	return 1;
+}
+
+void svbrdf_write(struct afs_writer *w, const struct curves *basis, int rows, int cols,
+                  const float *weights, int argc, char **argv, const char *method)
+{
+	struct afs_frame f;
+	afs_frame_copy(&f, &basis->f);
+	afs_meta_provenance(&f, argc, argv);
+	eafs_write_header(w, &f);
+	eafs_write_f64(w, basis->rho, (size_t)basis->n * basis->nh * 3);
+	afs_frame_free(&f);
+	afs_frame_init(&f, "image", AFS_F32);
+	afs_add_axis(&f, "row", rows);
+	afs_add_axis(&f, "col", cols);
+	afs_add_axis(&f, "channel", basis->n);
+	if (basis->f.axis[0].labels)
+		afs_axis_labels(&f.axis[2], basis->f.axis[0].labels);
+	afs_meta_set(&f, "role", "weights");
+	if (method)
+		afs_meta_set(&f, "method", method);
+	afs_meta_provenance(&f, argc, argv);
+	eafs_write_header(w, &f);
+	eafs_write_raw(w, weights, (size_t)rows * cols * basis->n);
+	afs_frame_free(&f);
+}

@@ -1,0 +1,31 @@
+/* svbrdf.h: spatially varying BRDFs as basis curves plus per-pixel weights: a rho
+ * (or inks) frame, then an image frame with role=weights whose channel labels name
+ * the basis materials (formats/svbrdf.md). 270 floats per pixel are never held. */
+#ifndef APPFAB_SVBRDF_H
+#define APPFAB_SVBRDF_H
+
+#include "afs_io.h"
+
+struct curves {
+	struct afs_frame f;
+	double *rho;   /* n x nh x 3 */
+	int n, nh;
+};
+
+struct svbrdf {
+	struct curves basis;
+	struct afs_frame wf;
+	int rows, cols, M;
+	float *w;      /* rows x cols x M */
+};
+
+/* The first frame of a stream: rho or inks curves (dies otherwise). */
+void curves_read(struct afs_reader *r, struct curves *c);
+/* The weights frame that follows basis curves; checks labels and that every pixel
+ * is on the simplex (within 1e-4). Returns 0 when the stream has no further frame. */
+int svbrdf_read_weights(struct afs_reader *r, struct svbrdf *s);
+/* Writes curves then a weights image (role=weights, f32) as an svBRDF. */
+void svbrdf_write(struct afs_writer *w, const struct curves *basis, int rows, int cols,
+                  const float *weights, int argc, char **argv, const char *method);
+
+#endif

@@ -1,0 +1,26 @@
+/* svmap.h: gamut mapping of svBRDFs (thesis 2.5): clip, convex, gradient, cluster. */
+#ifndef APPFAB_SVMAP_H
+#define APPFAB_SVMAP_H
+
+#include "gamut.h"
+#include "svbrdf.h"
+
+enum { SV_CLIP, SV_CONVEX, SV_GRADIENT, SV_CLUSTER };
+
+struct svmap_opts {
+	int method;
+	double alpha;        /* weight of the difference terms (gradient, cluster) */
+	int k;               /* clusters (cluster) */
+	double spatial;      /* weight of the image position in the clustering features */
+	int neighbours;      /* clusters interpolated per pixel (cluster) */
+	int quantise;        /* 0: project every pixel; N: only N k-means centres */
+	unsigned long long seed;
+};
+
+/* X (pixels x K ink weights) and err (pixels: the metric from the printed to the
+ * target pixel). Returns the number of projections run. */
+long svmap_run(const struct gamut *g, const struct svbrdf *sv, const struct svmap_opts *o,
+               float *X, float *err);
+int svmap_method_parse(const char *s);
+
+#endif

@@ -1,0 +1,115 @@
+/* gamut.c: projection onto 57 inks (issue target 0.5 ms), against NLopt's SLSQP on
+ * the same objective, gradient and start, side by side. */
+#include <math.h>
+#include <nlopt.h>
+#include <string.h>
+
+#include "angular.h"
+#include "bench.h"
+#include "brdf_table.h"
+#include "env.h"
+#include "gamut.h"
+#include "rho.h"
+
+struct nctx {
+	const struct gamut *g;
+	const double *Y;
+};
+
+static double nobj(unsigned n, const double *x, double *grad, void *data)
+{
+	struct nctx *c = data;
+	(void)n;
+	return gamut_objective(c->g, x, c->Y, grad);
+}
+
+static double sum_one(unsigned n, const double *x, double *grad, void *data)
+{
+	double s = -1;
+	unsigned i;
+	(void)data;
+	for (i = 0; i < n; i++) {
+		s += x[i];
+		if (grad)
+			grad[i] = 1;
+	}
+	return s;
+}
+
+static void load(const char *path, int model, struct afs_axis *th, double **rho, int *n)
+{
+	struct brdf_set set = {0};
+	struct reduction red = {REDUCE_MEAN, 45 * M_PI / 180};
+	int i, bad;
+	brdf_table_read(path, model, &set);
+	*n = set.n;
+	*rho = malloc((size_t)set.n * 270 * sizeof **rho);
+	for (i = 0; i < set.n; i++)
+		rho_from_brdf(&set.b[i], &red, th, *rho + (size_t)i * 270, &bad);
+}
+
+int main(void)
+{
+	struct afs_axis to = {.count = 90}, th = {.count = 90};
+	struct env e;
+	struct metric m;
+	struct gamut g;
+	static double A[8100];
+	double *inks, *merl, t_ours, t_nl, Y[270], I[270], x[57], lb[57], ub[57], F, worse = 0, better = 0;
+	int nk, nm, i, q;
+	strcpy(to.name, "theta_o");
+	strcpy(th.name, "theta_h");
+	afs_axis_sampling(&to, AFS_MIDPOINT, 0, M_PI / 2);
+	afs_axis_sampling(&th, AFS_MIDPOINT, 0, M_PI / 2);
+	env_init_invf(&e);
+	env_matrix(&e, &to, &th, A);
+	metric_init_angular(&m, METRIC_THESIS, 4, &to, &th, A);
+	load("examples/inks/inks-57.tsv", -1, &th, &inks, &nk);
+	load("../shared/data/merl-abc.tsv", BRDF_ABC, &th, &merl, &nm);
+	gamut_init(&g, &m, nk, inks);
+	/* ours: every MERL material once per run, from the uniform start */
+	BENCH(5, t_ours, for (i = 0; i < nm; i++) {
+		metric_render(&m, merl + (size_t)i * 270, I);
+		gamut_target(&g, I, Y);
+		for (q = 0; q < nk; q++)
+			x[q] = 1.0 / nk;
+		gamut_project(&g, Y, x, NULL, &F);
+	});
+	static double xn[100][57], fn[100];
+	BENCH(3, t_nl, for (i = 0; i < nm; i++) {
+		nlopt_opt o = nlopt_create(NLOPT_LD_SLSQP, (unsigned)nk);
+		struct nctx c = {&g, Y};
+		metric_render(&m, merl + (size_t)i * 270, I);
+		gamut_target(&g, I, Y);
+		for (q = 0; q < nk; q++)
+			xn[i][q] = 1.0 / nk, lb[q] = 0, ub[q] = 1;
+		nlopt_set_lower_bounds(o, lb);
+		nlopt_set_upper_bounds(o, ub);
+		nlopt_set_min_objective(o, nobj, &c);
+		nlopt_add_equality_constraint(o, sum_one, NULL, 1e-12);
+		nlopt_set_ftol_rel(o, 1e-12);
+		nlopt_set_maxeval(o, 20000);
+		nlopt_optimize(o, xn[i], &fn[i]);
+		nlopt_destroy(o);
+	});
+	/* the two optima, as distances (the p-th root of F) */
+	for (i = 0; i < nm; i++) {
+		double a, b;
+		metric_render(&m, merl + (size_t)i * 270, I);
+		gamut_target(&g, I, Y);
+		for (q = 0; q < nk; q++)
+			x[q] = 1.0 / nk;
+		gamut_project(&g, Y, x, NULL, &F);
+		a = pow(F, 0.25), b = pow(fmax(fn[i], 0), 0.25);
+		if (a - b > worse)
+			worse = a - b;
+		if (b - a > better)
+			better = b - a;
+	}
+	printf("project_57_inks %.3f ms\n", t_ours / nm * 1e3);
+	printf("nlopt_slsqp_57_inks %.3f ms\n", t_nl / nm * 1e3);
+	printf("project_speed_ratio_vs_slsqp %.1f x\n", t_nl / t_ours);
+	printf("project_worst_excess_over_slsqp %.2e delta_e\n", worse);
+	printf("project_best_gain_over_slsqp %.2e delta_e\n", better);
+	return 0;
+}

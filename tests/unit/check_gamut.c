@@ -1,0 +1,288 @@
+/* check_gamut.c: gamut mapping. Projections against NLopt's SLSQP; in-gamut targets
+ * kept; and quantitative versions of thesis Figure 2.9: contrast across an edge
+ * between two out-of-gamut metals, variation along a gradient, and halo. */
+#include <math.h>
+#include <nlopt.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "angular.h"
+#include "brdf_table.h"
+#include "env.h"
+#include "gamut.h"
+#include "rho.h"
+#include "svmap.h"
+#include "unit.h"
+
+static struct afs_axis th, to;
+static struct metric m;
+static double A[8100];
+
+static void setup(void)
+{
+	struct env e;
+	memset(&th, 0, sizeof th);
+	memset(&to, 0, sizeof to);
+	strcpy(th.name, "theta_h");
+	strcpy(to.name, "theta_o");
+	th.count = to.count = 90;
+	afs_axis_sampling(&th, AFS_MIDPOINT, 0, M_PI / 2);
+	afs_axis_sampling(&to, AFS_MIDPOINT, 0, M_PI / 2);
+	env_init_invf(&e);
+	env_matrix(&e, &to, &th, A);
+	metric_init_angular(&m, METRIC_THESIS, 4, &to, &th, A);
+}
+
+static double *curves(const char *rows[], int n)
+{
+	double *rho = malloc((size_t)n * 270 * sizeof *rho);
+	struct reduction red = {REDUCE_MEAN, 45 * M_PI / 180};
+	int i, bad;
+	char err[256];
+	for (i = 0; i < n; i++) {
+		struct brdf b;
+		char *spec = strdup(rows[i]), *save = NULL, *kv;
+		brdf_defaults(&b, brdf_model_parse(strtok_r(spec, " ", &save)));
+		while ((kv = strtok_r(NULL, " ", &save))) {
+			char *eq = strchr(kv, '=');
+			*eq = '\0';
+			ck_assert_int_eq(brdf_set_param(&b, kv, eq + 1, err, sizeof err), 0);
+		}
+		rho_from_brdf(&b, &red, &th, rho + (size_t)i * 270, &bad);
+		free(spec);
+	}
+	return rho;
+}
+
+static const char *fig29_inks[] = {"lambert kd=0.5", "ggx kd=0.05 ks=1 alpha=0.08 fresnel=exact"};
+/* two out-of-gamut whites: brighter than any ink, and different from each other */
+static const char *whites[] = {"lambert kd=0.95", "lambert kd=0.7"};
+
+struct nctx {
+	const struct gamut *g;
+	const double *Y;
+};
+
+static double nobj(unsigned n, const double *x, double *grad, void *data)
+{
+	struct nctx *c = data;
+	(void)n;
+	return gamut_objective(c->g, x, c->Y, grad);
+}
+
+static double sum_one(unsigned n, const double *x, double *grad, void *data)
+{
+	double s = -1;
+	unsigned i;
+	(void)data;
+	for (i = 0; i < n; i++) {
+		s += x[i];
+		if (grad)
+			grad[i] = 1;
+	}
+	return s;
+}
+
+START_TEST(projection_agrees_with_slsqp)
+{
+	struct brdf_set inks = {0}, merl = {0};
+	struct reduction red = {REDUCE_MEAN, 45 * M_PI / 180};
+	struct gamut g;
+	double *W, rho[270], I[270], Y[270], x[12], xs[12], lb[12], ub[12], F, Fs;
+	int i, q, bad, worse = 0;
+	setup();
+	brdf_table_read("examples/inks/inks-12.tsv", -1, &inks);
+	brdf_table_read("../shared/data/merl-abc.tsv", BRDF_ABC, &merl);
+	W = malloc(12 * 270 * sizeof *W);
+	for (i = 0; i < 12; i++)
+		rho_from_brdf(&inks.b[i], &red, &th, W + i * 270, &bad);
+	gamut_init(&g, &m, 12, W);
+	for (i = 0; i < 100; i += 9) {
+		nlopt_opt o = nlopt_create(NLOPT_LD_SLSQP, 12);
+		struct nctx c = {&g, Y};
+		rho_from_brdf(&merl.b[i], &red, &th, rho, &bad);
+		metric_render(&m, rho, I);
+		gamut_target(&g, I, Y);
+		for (q = 0; q < 12; q++)
+			x[q] = xs[q] = 1.0 / 12, lb[q] = 0, ub[q] = 1;
+		gamut_project(&g, Y, x, NULL, &F);
+		nlopt_set_lower_bounds(o, lb);
+		nlopt_set_upper_bounds(o, ub);
+		nlopt_set_min_objective(o, nobj, &c);
+		nlopt_add_equality_constraint(o, sum_one, NULL, 1e-12);
+		nlopt_set_ftol_rel(o, 1e-14);
+		nlopt_set_maxeval(o, 20000);
+		nlopt_optimize(o, xs, &Fs);
+		nlopt_destroy(o);
+		/* never worse than SLSQP by more than 1e-6 Delta E, and on the simplex */
+		if (pow(F, 0.25) > pow(fmax(Fs, 0), 0.25) + 1e-6)
+			worse++;
+		{
+			double s = 0;
+			for (q = 0; q < 12; q++) {
+				ck_assert_double_ge(x[q], 0);
+				s += x[q];
+			}
+			ck_assert_double_eq_tol(s, 1, 1e-12);
+		}
+	}
+	ck_assert_int_eq(worse, 0);
+	/* a mixture of inks is in gamut: found again, at distance ~0 */
+	{
+		double y[270] = {0};
+		int k;
+		for (k = 0; k < 270; k++)
+			y[k] = 0.3 * W[k] + 0.7 * W[7 * 270 + k];
+		metric_render(&m, y, I);
+		gamut_target(&g, I, Y);
+		for (q = 0; q < 12; q++)
+			x[q] = 1.0 / 12;
+		gamut_project(&g, Y, x, NULL, &F);
+		ck_assert_double_lt(pow(F, 0.25), 1e-3);
+	}
+	gamut_free(&g);
+	free(W);
+}
+END_TEST
+
+struct fig {
+	struct gamut g;
+	struct svbrdf sv;
+	int K;
+};
+
+/* A W x H svBRDF over two basis materials, weight of the second by column. */
+static void make_case(struct fig *f, const char *const *basis, int W, int H, int edge)
+{
+	static double *inks;
+	int x, y;
+	setup();
+	inks = curves(fig29_inks, 2);
+	gamut_init(&f->g, &m, 2, inks);
+	memset(&f->sv, 0, sizeof f->sv);
+	f->sv.basis.rho = curves((const char **)basis, 2);
+	f->sv.basis.n = 2, f->sv.basis.nh = 90;
+	f->sv.rows = H, f->sv.cols = W, f->sv.M = 2;
+	f->sv.w = malloc(sizeof(float) * 2 * W * H);
+	for (y = 0; y < H; y++)
+		for (x = 0; x < W; x++) {
+			float t = edge ? (x < W / 2 ? 0.f : 1.f) : (float)x / (W - 1);
+			f->sv.w[2 * (y * W + x)] = 1 - t;
+			f->sv.w[2 * (y * W + x) + 1] = t;
+		}
+}
+
+/* The metric between two printed pixels, and between two target pixels. */
+static double printed(const struct fig *f, const float *X, int a, int b)
+{
+	double xa[2] = {X[2 * a], X[2 * a + 1]}, xb[2] = {X[2 * b], X[2 * b + 1]}, Ia[270], Ib[270], fa[270], fb[270];
+	gamut_render(&f->g, xa, Ia);
+	gamut_render(&f->g, xb, Ib);
+	gamut_target(&f->g, Ia, fa);
+	gamut_target(&f->g, Ib, fb);
+	return metric_distance(&m, fa, fb);
+}
+
+static double target(const struct fig *f, int a, int b)
+{
+	double ra[270], rb[270], fa[270], fb[270];
+	int k;
+	for (k = 0; k < 270; k++) {
+		ra[k] = f->sv.w[2 * a] * f->sv.basis.rho[k] + f->sv.w[2 * a + 1] * f->sv.basis.rho[270 + k];
+		rb[k] = f->sv.w[2 * b] * f->sv.basis.rho[k] + f->sv.w[2 * b + 1] * f->sv.basis.rho[270 + k];
+	}
+	metric_feature(&m, ra, fa);
+	metric_feature(&m, rb, fb);
+	return metric_distance(&m, fa, fb);
+}
+
+static double run(struct fig *f, int method, double alpha, int k, float *X)
+{
+	struct svmap_opts o = {method, alpha, k, 50, 4, 0, 1};
+	float *err = malloc(sizeof(float) * f->sv.rows * f->sv.cols);
+	svmap_run(&f->g, &f->sv, &o, X, err);
+	free(err);
+	return 0;
+}
+
+START_TEST(edge_contrast_and_halo)
+{
+	struct fig f;
+	int W = 24, H = 4, row = 2 * 24, meth;
+	float X[2 * 24 * 4];
+	double want, got[4], halo[4];
+	make_case(&f, whites, W, H, 1);
+	want = target(&f, row + W / 2 - 1, row + W / 2);
+	for (meth = 0; meth < 4; meth++) {
+		int c;
+		run(&f, meth, meth == SV_GRADIENT ? 20 : 50, 2, X);
+		/* contrast across the edge: the two pixels that meet there */
+		got[meth] = printed(&f, X, row + W / 2 - 1, row + W / 2) / want;
+		/* halo: how far pixels next to the edge stray from their side's far field */
+		halo[meth] = 0;
+		for (c = W / 2 - 3; c < W / 2 + 3; c++)
+			halo[meth] = fmax(halo[meth], printed(&f, X, row + c, row + (c < W / 2 ? 2 : W - 3)));
+		for (c = 0; c < 2 * W * H; c += 2)
+			ck_assert_float_eq_tol(X[c] + X[c + 1], 1, 1e-5);
+	}
+	ck_assert_msg(got[SV_CLUSTER] > 0.5 && got[SV_GRADIENT] > 0.3,
+		      "contrast kept: cluster %.2f, gradient %.2f of the target's", got[SV_CLUSTER], got[SV_GRADIENT]);
+	ck_assert_msg(got[SV_CLIP] < 0.1 && got[SV_CONVEX] < 0.1,
+		      "contrast lost: clip %.2f, convex %.2f", got[SV_CLIP], got[SV_CONVEX]);
+	ck_assert_msg(halo[SV_GRADIENT] > halo[SV_CLUSTER] + 0.5,
+		      "halo: gradient %.2f, cluster %.2f Delta E", halo[SV_GRADIENT], halo[SV_CLUSTER]);
+	fprintf(stderr, "# edge contrast (fraction of the target's %.1f Delta E): clip %.3f convex %.3f gradient %.3f cluster %.3f; "
+		"halo clip %.2f convex %.2f gradient %.2f cluster %.2f Delta E\n", want,
+		got[0], got[1], got[2], got[3], halo[0], halo[1], halo[2], halo[3]);
+}
+END_TEST
+
+START_TEST(gradient_variation_survives_clustering)
+{
+	struct fig f;
+	int W = 24, H = 4, row = 24, c;
+	float X[2 * 24 * 4];
+	double top = 0, span_clip, span_cluster;
+	make_case(&f, whites, W, H, 0);
+	run(&f, SV_CLUSTER, 1e4, 8, X);
+	/* the printed pixels move away from column 0 steadily (cluster boundaries may
+	 * step back by less than a JND), and by much more than clipping manages */
+	for (c = 1; c < W; c++) {
+		double d = printed(&f, X, row, row + c);
+		ck_assert_msg(d >= top - 1, "column %d: %.3f after %.3f", c, d, top);
+		top = fmax(top, d);
+	}
+	span_cluster = printed(&f, X, row, row + W - 1);
+	run(&f, SV_CLIP, 0, 0, X);
+	span_clip = printed(&f, X, row, row + W - 1);
+	fprintf(stderr, "# gradient: target span %.2f, printed span cluster %.2f, clip %.2f Delta E\n",
+		target(&f, row, row + W - 1), span_cluster, span_clip);
+	ck_assert_double_gt(span_cluster, 2 * span_clip);
+	ck_assert_double_gt(span_cluster, 1);
+}
+END_TEST
+
+START_TEST(in_gamut_svbrdf_comes_back_unchanged)
+{
+	struct fig f;
+	float X[2 * 8 * 2];
+	int p;
+	make_case(&f, fig29_inks, 8, 2, 0);
+	run(&f, SV_CLIP, 0, 0, X);
+	for (p = 0; p < 16; p++)
+		ck_assert_float_eq_tol(X[2 * p + 1], f.sv.w[2 * p + 1], 2e-4);
+}
+END_TEST
+
+Suite *suite_gamut(void)
+{
+	Suite *s = suite_create("gamut");
+	TCase *tc = tcase_create("gamut");
+	tcase_set_timeout(tc, 300);
+	tcase_add_test(tc, projection_agrees_with_slsqp);
+	tcase_add_test(tc, edge_contrast_and_halo);
+	tcase_add_test(tc, gradient_variation_survives_clustering);
+	tcase_add_test(tc, in_gamut_svbrdf_comes_back_unchanged);
+	suite_add_tcase(s, tc);
+	return s;
+}
