@@ -2,6 +2,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "afs_io.h"
 #include "args.h"
@@ -149,14 +150,15 @@ int main(int argc, char **argv)
 		eafs_write_header(&w, &f);
 		eafs_write_raw(&w, err, n);
 		if (exr) {
-			char e2[256];
-			FILE *probe = fopen(exr, "ab");
-			if (!probe)
-				die("%s: cannot create", exr);
-			fclose(probe);
-			if (exr_write_channels(exr, sv.cols, sv.rows, inks.n, (const char *const *)inks.f.axis[0].labels,
-					       X, e2, sizeof e2) < 0)
-				die("%s: %s", exr, e2);
+			/* atomically, like every output: a temporary renamed into place */
+			char e2[256], *tmp = xmalloc(strlen(exr) + 32);
+			sprintf(tmp, "%s.tmp%ld.exr", exr, (long)getpid());
+			if (exr_write_channels(tmp, sv.cols, sv.rows, inks.n, (const char *const *)inks.f.axis[0].labels,
+					       X, e2, sizeof e2) < 0 || rename(tmp, exr) != 0) {
+				unlink(tmp);
+				die("%s: cannot create: %s", exr, e2);
+			}
+			free(tmp);
 		}
 		afs_close_output(&w);
 	}

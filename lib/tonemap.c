@@ -43,27 +43,20 @@ static const char *ext(const char *path)
 	return d ? d + 1 : "";
 }
 
-int image_write_tonemapped(const char *path, float *img, int w, int h, int tm, char *err, size_t errlen)
+int image_write_atomic(const char *path, int w, int h, int nch, const float *img, int bits,
+                       char *err, size_t errlen)
 {
 	const char *e = ext(path);
-	int linear = !strcasecmp(e, "exr") || !strcasecmp(e, "hdr");
-	int bits = !strcasecmp(e, "tif") || !strcasecmp(e, "tiff") ? 16 : 8;
-	size_t i, n = (size_t)w * h * 3;
 	char *tmp;
 	int rc;
-	if (!linear)
-		for (i = 0; i < n; i++)
-			img[i] = (float)srgb(curve(img[i], tm));
-	{
-		/* a device or FIFO is written in place: never rename over it */
-		struct stat st;
-		if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
-			return image_write(path, w, h, 3, img, linear ? 32 : bits, err, errlen);
-	}
+	struct stat st;
+	/* a device or FIFO is written in place: never rename over it */
+	if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+		return image_write(path, w, h, nch, img, bits, err, errlen);
 	/* the temporary keeps the extension: the library picks the format by it */
 	tmp = xmalloc(strlen(path) + 32);
 	sprintf(tmp, "%.*s.tmp%ld.%s", (int)(strlen(path) - strlen(e) - (*e ? 1 : 0)), path, (long)getpid(), e);
-	rc = image_write(tmp, w, h, 3, img, linear ? 32 : bits, err, errlen);
+	rc = image_write(tmp, w, h, nch, img, bits, err, errlen);
 	if (rc == 0 && rename(tmp, path) != 0) {
 		snprintf(err, errlen, "cannot rename into place");
 		rc = -1;
@@ -72,4 +65,16 @@ int image_write_tonemapped(const char *path, float *img, int w, int h, int tm, c
 		unlink(tmp);
 	free(tmp);
 	return rc;
+}
+
+int image_write_tonemapped(const char *path, float *img, int w, int h, int tm, char *err, size_t errlen)
+{
+	const char *e = ext(path);
+	int linear = !strcasecmp(e, "exr") || !strcasecmp(e, "hdr");
+	int bits = !strcasecmp(e, "tif") || !strcasecmp(e, "tiff") ? 16 : 8;
+	size_t i, n = (size_t)w * h * 3;
+	if (!linear)
+		for (i = 0; i < n; i++)
+			img[i] = (float)srgb(curve(img[i], tm));
+	return image_write_atomic(path, w, h, 3, img, linear ? 32 : bits, err, errlen);
 }

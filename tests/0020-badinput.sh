@@ -7,6 +7,11 @@ printf 'material\ttheta_h\tR\tG\tB\n0\t0\t0.5\t0.25\t1\n0\t1\t0.125\t0.0625\t0.5
 	afs-pack -k rho -t f32 -a material:1 -a theta_h:2:midpoint:0:1.5707963267948966 -a channel > "$T/good-rho.afs"
 env-precompute --env 1/f --theta-o 4 --like "$T/good-rho.afs" > "$T/good-angular.afs"
 rho-sample --model lambert --kd 0.5 --write-merl "$T/good.merl"
+printf 'material\ttheta_h\tR\tG\tB\n0\t0\t0.5\t0.5\t0.5\n0\t1\t0.5\t0.5\t0.5\n1\t0\t0.1\t0.1\t0.1\n1\t1\t0.1\t0.1\t0.1\n' |
+	afs-pack -k inks -a material:2 -l material=a,b -a theta_h:2:midpoint:0:1.5707963267948966 -a channel > "$T/good-inks.afs"
+cp "$T/good-rho.afs" "$T/good-svbrdf.afs"
+printf 'material\ttheta_h\tR\tG\tB\n0\t0\t0.5\t0.5\t0.5\n0\t1\t0.5\t0.5\t0.5\n1\t0\t0.1\t0.1\t0.1\n1\t1\t0.1\t0.1\t0.1\n' |
+	afs-pack -k rho -a material:2 -a theta_h:2:midpoint:0:1.5707963267948966 -a channel > "$T/good-rho2.afs"
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n' | afs-pack -k table -a row:1 -a col > "$T/good-table.afs"
 
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n1\t3\t4\n' > "$T/good.tsv"
@@ -37,7 +42,7 @@ bad-magic|frame 1: bad magic
 bad-version|frame 1: unsupported version 2
 header-crc|frame 1: header CRC mismatch
 payload-crc|frame 1: payload CRC mismatch
-absurd-dims|frame 1: (shape overflows|payload .* exceeds the limit|payload length)
+absurd-dims|frame 1: (shape overflows|payload .* exceeds the limit|payload length|kind inks: axis material needs labels)
 nan|frame 1: NaN in payload
 wrong-kind|frame 1: kind table, expected
 unreadable|cannot open
@@ -66,9 +71,9 @@ check_case() {  # program args kind case want
 	devfull) cp "$good" "$in" ;;
 	*) $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in" ;;
 	esac
-	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g; s#{good-rho}#$T/good-rho.afs#g")
+	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g")
 	if [ "$c" = devfull ]; then
-		case $args in *'{out}'*) a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#/dev/full#g; s#{good-rho}#$T/good-rho.afs#g") ;; esac
+		case $args in *'{out}'*) a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#/dev/full#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g") ;; esac
 		# shellcheck disable=SC2086
 		$prog $a > /dev/full 2> "$T/err"
 	else

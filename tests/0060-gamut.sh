@@ -1,0 +1,63 @@
+#!/bin/sh
+# Gamut mapping as programs: project, svbrdf-gen, separate.
+. "$(dirname "$0")/lib.sh"
+EX=$TOP/examples
+rho-sample -q --kind inks --table "$EX/inks/inks-12.tsv" -o "$T/inks.afs"
+like "$(afs-info "$T/inks.afs")" "frame 1: inks f64 material=12" "an ink set is an inks frame"
+sh "$EX/inks/make-inks.sh" >/dev/null 2>&1 || true
+( cd "$EX/inks" && git diff --quiet -- . 2>/dev/null ); ok $? "examples/inks/ is what make-inks.sh writes"
+
+# Single BRDFs: the 100 MERL materials onto 12 inks.
+rho-sample -q --model abc --table "$SHARED/data/merl-abc.tsv" -o "$T/merl.afs"
+project --inks "$T/inks.afs" "$T/merl.afs" > "$T/proj.afs"
+ok $? "project: single BRDFs"
+got=$(afs-dump "$T/proj.afs" | awk -F '\t' 'NR > 1 { s = 0; for (j = 2; j <= 13; j++) { if ($j < 0) neg++; s += $j } if (s < 0.999999 || s > 1.000001) off++; n++ } END { print n, neg + 0, off + 0 }')
+is "$got" "100 0 0" "100 rows of ink weights, all on the simplex"
+like "$(afs-dump "$T/proj.afs" | head -1)" "white-matte.*distance	in_gamut	iterations$" "columns: inks, distance, in gamut, iterations"
+# an ink itself is in gamut, at distance 0
+rho-sample -q --model ggx --kd 0.7360,0.7360,0.7176 --ks 1 --alpha 0.06 --ior 1.5 --fresnel exact --name gloss > "$T/g.afs"
+is "$(project --inks "$T/inks.afs" "$T/g.afs" | afs-dump | awk -F '\t' 'NR == 2 { printf "%.3f %d %.3f", $3, $15, $14 }')" "1.000 1 0.000" "an ink projects onto itself, in gamut"
+
+# svBRDFs: the Figure 2.9 edge between two out-of-gamut whites.
+rho-sample -q --kind inks --table "$EX/svbrdf/fig29-inks.tsv" -o "$T/f29.afs"
+printf 'name\tmodel\tkd\nbright\tlambert\t0.95\nwhite\tlambert\t0.7\n' > "$T/whites.tsv"
+rho-sample -q --table "$T/whites.tsv" | svbrdf-gen --case edge --size 16x4 > "$T/edge.afs"
+like "$(afs-info "$T/edge.afs" | sed -n '/frame 2/p')" "image f32 row=4 x col=16 x channel=2" "svbrdf-gen writes basis then weights"
+for m in clip convex gradient cluster; do
+	project --inks "$T/f29.afs" --method $m -k 2 --alpha 20 --exr "$T/$m.exr" "$T/edge.afs" > "$T/$m.afs"
+	ok $? "project --method $m"
+	is "$(afs-info "$T/$m.afs" | grep -c '^.*frame [123]:')" 3 "$m: inks, ink weights and an error map"
+	is "$(head -c 4 "$T/$m.exr" | od -An -tx1 | tr -d ' ')" "762f3101" "$m: a multi-channel EXR"
+done
+a=$(afs-dump -f 2 "$T/cluster.afs" | awk -F '\t' '$1 == 1 && ($2 == 7 || $2 == 8) { print $4 }' | tr '\n' ' ')
+b=$(afs-dump -f 2 "$T/clip.afs" | awk -F '\t' '$1 == 1 && ($2 == 7 || $2 == 8) { print $4 }' | tr '\n' ' ')
+like "$b" "^0 0 $" "clip prints both sides of the edge alike (the brightest ink: $b)"
+like "$a" "^0 0\\.[0-9]" "cluster keeps the edge: the darker side takes some of the darker ink ($a)"
+project --inks "$T/f29.afs" --method cluster -k 2 --alpha 20 --exr "$T/cluster.exr" "$T/edge.afs" | cmp -s - "$T/cluster.afs"
+ok $? "a rerun gives identical bytes"
+
+# Separations: contone TIFFs, and halftone masks whose local fractions match.
+rho-sample -q --table "$EX/svbrdf/fig29-half.tsv" | svbrdf-gen --case gradient --size 64x32 |
+	project --inks "$T/f29.afs" > "$T/grad.afs"
+separate --prefix "$T/sep" "$T/grad.afs"
+ok $? "separate"
+is "$(ls "$T" | grep -c '^sep-')" 4 "a TIFF and a mask per ink"
+is "$(head -c 4 "$T/sep-diffuse-ink.tif" | od -An -tx1 | tr -d ' ')" "49492a00" "contone separations are TIFF"
+afs-dump -f 2 "$T/grad.afs" | awk -F '\t' 'NR > 1 { s[int($1 / 8) "," int($2 / 8)] += $3 } END { for (k in s) print k, s[k] / 64 }' | sort > "$T/want"
+$PY "$TOP/tests/pngread.py" "$T/sep-diffuse-ink-dots.png" --block-means | awk 'NR > 1 { print $2 "," $1, $3 }' | sort > "$T/got"
+worst=$(join "$T/want" "$T/got" | awk '{ d = $2 - $3; if (d < 0) d = -d; if (d > m) m = d } END { printf "%.3f", m }')
+near "$worst" 0 0.05 "dot fractions match the weights in every 8x8 block (worst $worst)"
+
+# Bad svBRDFs.
+printf 'row\tcol\tbright\twhite\n0\t0\t0.5\t0.4\n' | afs-pack -k image -t f32 -m role=weights -a row:1 -a col:1 -a channel > "$T/w.afs"
+rho-sample -q --table "$T/whites.tsv" | cat - "$T/w.afs" > "$T/badsum.afs"
+err=$(project --inks "$T/f29.afs" "$T/badsum.afs" -o "$T/out.afs" 2>&1); st=$?
+is "$st:$err" "1:project: $T/badsum.afs: frame 2: pixel (0, 0): weights sum to 0.9, not 1" "weights that do not sum to one"
+[ ! -e "$T/out.afs" ]; ok $? "and nothing written"
+printf 'row\tcol\tbright\tgrey\n0\t0\t0.5\t0.5\n' | afs-pack -k image -t f32 -m role=weights -a row:1 -a col:1 -a channel > "$T/w2.afs"
+rho-sample -q --table "$T/whites.tsv" | cat - "$T/w2.afs" > "$T/badname.afs"
+like "$(project --inks "$T/f29.afs" "$T/badname.afs" 2>&1)" "frame 2: weight channel 2 is 'grey' but basis material 2 is 'white'" "channel names that do not match the basis"
+like "$(project --inks "$T/f29.afs" --method cluster -k 99 "$T/edge.afs" 2>&1)" "k = 99 clusters is more than the 64 pixels" "k larger than the pixel count"
+rho-sample -q --samples 45 --kind inks --table "$EX/svbrdf/fig29-inks.tsv" -o "$T/f29-45.afs"
+like "$(project --inks "$T/f29-45.afs" "$T/edge.afs" 2>&1)" "theta_h axis \\(90 samples\\) does not match the inks'" "inks of mismatched sampling"
+done_testing
