@@ -91,6 +91,7 @@ $(BENCHES): $(BUILD)/bench/%: tests/bench/%.c $(BUILD)/libappfab.a
 
 bench: all $(BENCHES)
 	@for b in $(BENCHES); do $$b || exit 1; done
+	@for b in tests/bench/*.sh; do sh $$b || exit 1; done
 
 FUZZLIB = lib/afs.c lib/afs_kinds.c lib/crc32.c lib/util.c lib/ofile.c
 fuzz: | $(SETUP)

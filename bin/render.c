@@ -11,11 +11,49 @@
 #include "image.h"
 #include "latlong.h"
 #include "metric.h"
+#include "metric_setup.h"
+#include "svbrdf.h"
 #include "sphere.h"
 #include "tonemap.h"
 #include "util.h"
 
-enum { O_ENV = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_COLUMNS, O_EXPOSURE, O_TONEMAP, O_NOLABELS };
+enum { O_ENV = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_COLUMNS, O_EXPOSURE, O_TONEMAP, O_NOLABELS, O_SHAPE };
+
+/* An svBRDF as a flat print seen from the front, or wrapped on a cylinder whose axis
+ * runs along the rows (thesis Figure 2.9): left to right is the print's columns,
+ * top to bottom the normal turning away from the view. */
+static void render_svbrdf(const struct metric *m, const struct svbrdf *sv, int cylinder, int S,
+                          double gain, float *img, int W, int x0, int y0, int w, int h)
+{
+	int n3 = 3 * m->ns, j, X, Y, c;
+	double *BI = xmalloc((size_t)sv->M * n3 * sizeof *BI);
+	(void)S;
+	for (j = 0; j < sv->M; j++)
+		metric_render(m, sv->basis.rho + (size_t)j * sv->basis.nh * 3, BI + (size_t)j * n3);
+	for (Y = 0; Y < h; Y++)
+		for (X = 0; X < w; X++) {
+			double yy = 1 - 2 * (Y + 0.5) / h, th = cylinder ? asin(yy) : 0, t, px[3] = {0, 0, 0};
+			int col = (int)((X + 0.5) * sv->cols / w), row, k;
+			/* the top of the picture shows row 0 */
+			row = cylinder ? (int)((M_PI / 2 - th) / M_PI * sv->rows) : (int)((Y + 0.5) * sv->rows / h);
+			row = row < 0 ? 0 : row >= sv->rows ? sv->rows - 1 : row;
+			t = fabs(th) / (M_PI / 2) * m->ns - 0.5;
+			k = t < 0 ? 0 : (int)t;
+			if (k >= m->ns - 1)
+				k = m->ns - 2;
+			t = fmin(1, fmax(0, t - k));
+			for (j = 0; j < sv->M; j++) {
+				float wj = sv->w[((size_t)row * sv->cols + col) * sv->M + j];
+				if (wj == 0)
+					continue;
+				for (c = 0; c < 3; c++)
+					px[c] += wj * ((1 - t) * BI[(size_t)j * n3 + 3 * k + c] + t * BI[(size_t)j * n3 + 3 * (k + 1) + c]);
+			}
+			for (c = 0; c < 3; c++)
+				img[3 * ((size_t)(y0 + Y) * W + x0 + X) + c] = (float)(px[c] * gain);
+		}
+	free(BI);
+}
 
 int main(int argc, char **argv)
 {
@@ -24,13 +62,13 @@ int main(int argc, char **argv)
 		{"map", required_argument, 0, O_MAP}, {"view", required_argument, 0, O_VIEW},
 		{"size", required_argument, 0, O_SIZE}, {"columns", required_argument, 0, O_COLUMNS},
 		{"exposure", required_argument, 0, O_EXPOSURE}, {"tonemap", required_argument, 0, O_TONEMAP},
-		{"no-labels", no_argument, 0, O_NOLABELS}, {0}};
+		{"no-labels", no_argument, 0, O_NOLABELS}, {"shape", required_argument, 0, O_SHAPE}, {0}};
 	const char *output = NULL, *envname = NULL, *angular = NULL, *map = NULL;
 	double view[3] = {1, 0, 0}, exposure = 0, *rho, *I, frame[9];
-	int c, S = 128, cols = 0, labels = 1, tm = TONEMAP_CLAMP, i, s, n, npix, rows, W, H, pad, lab;
+	int c, S = 128, cols = 0, labels = 1, tm = TONEMAP_CLAMP, i, s, n, npix, rows, W, H, pad, lab, cyl = 1;
 	struct afs_reader r;
 	struct afs_frame f;
-	struct metric m;
+	struct metric m = {0};
 	size_t nel;
 	float *img, white[3] = {0.9f, 0.9f, 0.9f};
 	int *cr;
@@ -54,13 +92,16 @@ int main(int argc, char **argv)
 				usage_die("--tonemap: '%s' is not clamp, reinhard or filmic", optarg);
 			break;
 		case O_NOLABELS: labels = 0; break;
+		case O_SHAPE:
+			if (strcmp(optarg, "cylinder") && strcmp(optarg, "flat"))
+				usage_die("--shape: cylinder or flat, not '%s'", optarg);
+			cyl = !strcmp(optarg, "cylinder");
+			break;
 		default: args_common(c, &output);
 		}
 	}
 	if (!output)
 		usage_die("-o FILE is needed (the format follows its extension: png, exr, tif, ...)");
-	if (argc - optind > 1)
-		usage_die("one input at most");
 	if (!!envname + !!angular + !!map > 1)
 		usage_die("give one of --env, --angular, --map");
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
@@ -69,6 +110,48 @@ int main(int argc, char **argv)
 		afs_die(&r, "kind %s, expected rho or inks", f.kind);
 	rho = eafs_read_all_f64(&r, &f, &nel);
 	n = (int)f.axis[0].count;
+	{
+		/* svBRDFs (curves then weights): side by side, one panel per input */
+		struct svbrdf sv = {0};
+		sv.basis.f = f, sv.basis.rho = rho, sv.basis.n = n, sv.basis.nh = (int)f.axis[1].count;
+		if (svbrdf_read_weights(&r, &sv)) {
+			int ninp = argc - optind > 0 ? argc - optind : 1, pw, ph = S, k2, ypad = labels ? 14 : 0;
+			if (map)
+				usage_die("svBRDFs render under radially symmetric environments (--env, --angular)");
+			pw = (int)lround((double)S * sv.cols / sv.rows * (cyl ? 2 / M_PI : 1));
+			pad = 8;
+			W = ninp * (pw + pad) + pad;
+			H = ph + 2 * pad + ypad;
+			img = xcalloc((size_t)W * H * 3, sizeof *img);
+			for (size_t q = 0; q < (size_t)W * H * 3; q++)
+				img[q] = 0.02f;
+			for (k2 = 0; k2 < ninp; k2++) {
+				const char *meth;
+				if (k2 > 0) {
+					struct afs_reader r2;
+					struct svbrdf s2 = {0};
+					afs_open_input(&r2, argv[optind + k2]);
+					curves_read(&r2, &s2.basis);
+					if (!svbrdf_read_weights(&r2, &s2))
+						die("%s: frame 2: missing (expected weights)", r2.name);
+					sv = s2;
+				}
+				metric_setup(&m, envname && !strcmp(envname, "point") ? "point" : "thesis", 4, angular,
+					     &sv.basis.f.axis[1], "the svBRDF");
+				render_svbrdf(&m, &sv, cyl, S, pow(2, exposure), img, W, pad + k2 * (pw + pad), pad, pw, ph);
+				meth = afs_meta_get(&sv.wf, "method");
+				if (labels)
+					font_draw(img, W, H, 3, pad + k2 * (pw + pad), pad + ph + 4, 2,
+						  meth ? meth : "target", white);
+				metric_free(&m);
+			}
+			if (image_write_tonemapped(output, img, W, H, tm, err, sizeof err) < 0)
+				die("%s: %s", output, err);
+			return EXIT_OK;
+		}
+		if (argc - optind > 1)
+			usage_die("one input at most (several only for svBRDFs)");
+	}
 
 	if (map) {
 		float *rgb;

@@ -91,7 +91,7 @@ int main(int argc, char **argv)
 				p[j] = 0;
 		}
 	afs_open_output(&wr, output);
-	svbrdf_write(&wr, &basis, H, W, w, argc, argv, cs);
+	svbrdf_write(&wr, &basis, H, W, w, argc, argv, NULL);
 	afs_close_output(&wr);
 	return EXIT_OK;
 }

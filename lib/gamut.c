@@ -375,9 +375,16 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 		}
 		damp = fmax(1e-12, damp * 0.1);
 		memcpy(x, xn, (size_t)K * sizeof *x);
-		if (F - Fn <= 1e-13 * F + 1e-300) {
-			F = Fn;
-			break;
+		/* converged when the objective stops moving (a relative 1e-9 in F is
+		 * 2.5e-10 in the distance) or the step is below any printable amount */
+		{
+			double step = 0;
+			for (i = 0; i < K; i++)
+				step = fmax(step, fabs(t * d[i]));
+			if (F - Fn <= 1e-9 * F + 1e-300 || step < 1e-9) {
+				F = Fn;
+				break;
+			}
 		}
 		F = gamut_objective(g, x, Y, grad);
 	}

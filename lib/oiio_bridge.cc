@@ -19,8 +19,9 @@ extern "C" int image_write(const char *path, int w, int h, int nch, const float 
 	}
 	TypeDesc t = bits == 8 ? TypeDesc::UINT8 : bits == 16 ? TypeDesc::UINT16 : TypeDesc::FLOAT;
 	ImageSpec spec(w, h, nch, t);
-	// no time stamps or software names: the same pixels give the same bytes
-	spec.attribute("oiio:write_timestamp", 0);
+	// a fixed time stamp (TIFF writes the current time otherwise): the same pixels
+	// must give the same bytes for make-driven print builds
+	spec.attribute("DateTime", "1970:01:01 00:00:00");
 	if (!out->open(path, spec)) {
 		snprintf(err, errlen, "cannot create: %s", out->geterror().c_str());
 		return -1;

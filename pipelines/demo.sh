@@ -30,5 +30,21 @@ echo "== the environment study (thesis 2.4.1): does 1/f agree with natural maps?
 sh "$top/pipelines/env-study.sh" "$out/study"
 
 echo
-echo "== still to come (open issues): gamut mapping (cluster, project), fibre routing"
-echo "   (route, mesh-fibers), magnetic-flake printing (field-plan, send-field)."
+echo "== gamut mapping: the 100 MERL materials onto the synthetic 12-ink set"
+rho-sample -q --kind inks --table "$top/examples/inks/inks-12.tsv" -o "$out/inks-12.afs"
+project -q --inks "$out/inks-12.afs" "$out/merl.afs" -o "$out/merl-on-inks.afs"
+afs-dump "$out/merl-on-inks.afs" | awk -F '\t' 'NR > 1 { d += $14; g += $15; n++ }
+	END { printf "   mean distance to the gamut %.2f Delta E; %d of %d materials in gamut\n", d / n, g, n }'
+
+echo
+echo "== thesis Figure 2.9: four svBRDF methods on three cases (pictures in $out/fig29)"
+sh "$top/pipelines/fig29.sh" "$out/fig29"
+
+echo
+echo "== a make-driven print build: svBRDF in, separations out, reproducible"
+make -s -C "$top/examples/print" OUT="$out/print" check | tail -1
+
+echo
+echo "== still to come (open issues): the cluster program of its own, svBRDFs from"
+echo "   parametric maps, fibre routing (route, mesh-fibers), magnetic-flake printing"
+echo "   (field-plan, send-field)."

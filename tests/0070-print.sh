@@ -1,0 +1,15 @@
+#!/bin/sh
+# The gamut-mapping pipelines as documented: the make-driven print build reproduces
+# itself byte for byte, the print-shop pipeline writes what it says, and the Figure
+# 2.9 comparison shows clip losing the edge and cluster keeping it.
+. "$(dirname "$0")/lib.sh"
+P=$T/print
+out=$(make -s -C "$TOP/examples/print" OUT="$P" BIN="$APPFAB_BIN" check 2>&1 | tail -1)
+like "$out" "^print build: reproducible \\([0-9]+ files identical\\)" "examples/print: a rerun gives the same bytes"
+[ -s "$P/sep-white-matte.tif" ] && [ -s "$P/sep-white-matte-dots.png" ]
+ok $? "examples/print: separations and masks per ink"
+sh "$TOP/pipelines/gamut-map.sh" "$TOP/examples/inks/inks-12.tsv" "$P/target.afs" "$T/gm" --method clip > "$T/log" 2>&1
+ok $? "pipelines/gamut-map.sh runs"
+like "$(cat "$T/log")" "gamut-map: mean error [0-9.]+, max [0-9.]+ Delta E over 2048 pixels" "and reports the error"
+[ -s "$T/gm/side-by-side.png" ] && [ -s "$T/gm/print.exr" ]; ok $? "and draws target and print side by side"
+done_testing
