@@ -2,9 +2,11 @@
  * Little CMS on a grid of colours. */
 #include <math.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "color.h"
+#include "util.h"
 
 const double d50_white[3] = {0.9642, 1.0, 0.8249};   /* the ICC PCS white */
 double rgb_to_xyz_d50[9];
@@ -141,30 +143,75 @@ void lab_from_rgb_jac(const double rgb[3], double lab[3], double jac[9])
 			jac[3 * i + j] = J[3 * i] * m[j] + J[3 * i + 1] * m[3 + j] + J[3 * i + 2] * m[6 + j];
 }
 
-/* The same for n colours at once, written so the compiler vectorises it: the cube
- * root by a division-free Newton iteration on x^(-1/3) from a bit-level guess
- * (4 steps: 5 -> 80 bits), and the linear toe selected afterwards. */
+/* CIELAB's f(t) and f'(t) over a flat array, in the form compilers vectorise: the
+ * cube root by a division-free Newton iteration on t^(-1/3) from a bit-level guess
+ * (4 steps: 5 -> 80 bits), the linear toe selected afterwards. */
 __attribute__((target_clones("avx2", "default")))
+static void lab_f_n(const double *t, double *f, double *df, int n)
+{
+	const double e = 216.0 / 24389, k = 24389.0 / 27;
+	int i;
+	for (i = 0; i < n; i++) {
+		double tt = t[i] > e ? t[i] : 1, r;
+		uint64_t u;
+		memcpy(&u, &tt, 8);
+		u = UINT64_C(0x553EF0FF289DD796) - u / 3;
+		memcpy(&r, &u, 8);
+		r = r * (4 - tt * r * r * r) * (1.0 / 3);
+		r = r * (4 - tt * r * r * r) * (1.0 / 3);
+		r = r * (4 - tt * r * r * r) * (1.0 / 3);
+		r = r * (4 - tt * r * r * r) * (1.0 / 3);
+		f[i] = t[i] > e ? tt * r * r : (k * t[i] + 16) / 116;
+		if (df)
+			df[i] = t[i] > e ? r * r * (1.0 / 3) : k / 116;
+	}
+}
+
+/* t = XYZ / white for n colours, as a flat 3n array. */
+static void white_relative_n(const double *rgb, double *t, int n)
+{
+	const double *m = rgb_to_xyz_d50;
+	int i, c;
+	for (i = 0; i < n; i++)
+		for (c = 0; c < 3; c++)
+			t[3 * i + c] = (m[3 * c] * rgb[3 * i] + m[3 * c + 1] * rgb[3 * i + 1] + m[3 * c + 2] * rgb[3 * i + 2]) /
+				       d50_white[c];
+}
+
 void lab_from_rgb_n(const double *rgb, double *lab, int n)
 {
-	const double *m = rgb_to_xyz_d50, e = 216.0 / 24389, k = 24389.0 / 27;
-	int i, c;
+	double buf[2 * 3 * 256], *t = n <= 256 ? buf : xmalloc(6 * (size_t)n * sizeof *t), *f = t + 3 * n;
+	int i;
+	white_relative_n(rgb, t, n);
+	lab_f_n(t, f, NULL, 3 * n);
 	for (i = 0; i < n; i++) {
-		double f[3];
-		for (c = 0; c < 3; c++) {
-			double t = (m[3 * c] * rgb[3 * i] + m[3 * c + 1] * rgb[3 * i + 1] + m[3 * c + 2] * rgb[3 * i + 2]) /
-				   d50_white[c];
-			double tt = t > e ? t : 1, r;
-			uint64_t u;
-			memcpy(&u, &tt, 8);
-			u = UINT64_C(0x553EF0FF289DD796) - u / 3;
-			memcpy(&r, &u, 8);
-			for (int it = 0; it < 4; it++)
-				r = r * (4 - tt * r * r * r) * (1.0 / 3);
-			f[c] = t > e ? tt * r * r : (k * t + 16) / 116;
-		}
-		lab[3 * i] = 116 * f[1] - 16;
-		lab[3 * i + 1] = 500 * (f[0] - f[1]);
-		lab[3 * i + 2] = 200 * (f[1] - f[2]);
+		lab[3 * i] = 116 * f[3 * i + 1] - 16;
+		lab[3 * i + 1] = 500 * (f[3 * i] - f[3 * i + 1]);
+		lab[3 * i + 2] = 200 * (f[3 * i + 1] - f[3 * i + 2]);
 	}
+	if (t != buf)
+		free(t);
+}
+
+void lab_from_rgb_jac_n(const double *rgb, double *lab, double *jac, int n)
+{
+	const double *m = rgb_to_xyz_d50;
+	double buf[3 * 3 * 256], *t = n <= 256 ? buf : xmalloc(9 * (size_t)n * sizeof *t), *f = t + 3 * n, *df = f + 3 * n;
+	int i, j;
+	white_relative_n(rgb, t, n);
+	lab_f_n(t, f, df, 3 * n);
+	for (i = 0; i < n; i++) {
+		lab[3 * i] = 116 * f[3 * i + 1] - 16;
+		lab[3 * i + 1] = 500 * (f[3 * i] - f[3 * i + 1]);
+		lab[3 * i + 2] = 200 * (f[3 * i + 1] - f[3 * i + 2]);
+		for (j = 0; j < 3; j++) {
+			double dx = df[3 * i] / d50_white[0] * m[j], dy = df[3 * i + 1] / d50_white[1] * m[3 + j];
+			double dz = df[3 * i + 2] / d50_white[2] * m[6 + j];
+			jac[9 * i + j] = 116 * dy;
+			jac[9 * i + 3 + j] = 500 * (dx - dy);
+			jac[9 * i + 6 + j] = 200 * (dy - dz);
+		}
+	}
+	if (t != buf)
+		free(t);
 }

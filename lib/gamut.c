@@ -61,10 +61,16 @@ void gamut_render(const struct gamut *g, const double *x, double *I)
 static void feature_jac(const struct gamut *g, const double *I, double *f, double *J)
 {
 	int s;
+	if (!J) {
+		gamut_target(g, I, f);
+		return;
+	}
+	if (g->m->kind == METRIC_THESIS) {
+		lab_from_rgb_jac_n(I, f, J, g->m->ns);
+		return;
+	}
 	for (s = 0; s < g->m->ns; s++) {
-		if (g->m->kind == METRIC_THESIS) {
-			lab_from_rgb_jac(I + 3 * s, f + 3 * s, J + 9 * s);
-		} else {
+		{
 			memset(J + 9 * s, 0, 9 * sizeof *J);
 			J[9 * s] = J[9 * s + 4] = J[9 * s + 8] = 100;
 			f[3 * s] = 100 * I[3 * s], f[3 * s + 1] = 100 * I[3 * s + 1], f[3 * s + 2] = 100 * I[3 * s + 2];
@@ -130,7 +136,7 @@ static double node_term(const struct gamut *g, const double *x, const double *Y,
 	double F = 0, dp;
 	int s, a, b, ns = g->m->ns;
 	gamut_render(g, x, I);
-	feature_jac(g, I, f, J);
+	feature_jac(g, I, f, gs ? J : NULL);
 	for (s = 0; s < ns; s++) {
 		double e[3] = {f[3 * s] - Y[3 * s], f[3 * s + 1] - Y[3 * s + 1], f[3 * s + 2] - Y[3 * s + 2]};
 		F += w[s] * powp(e[0] * e[0] + e[1] * e[1] + e[2] * e[2], p, &dp);
@@ -334,8 +340,8 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 		for (s = 0; s < ns; s++) {
 			double e[3] = {fe[3 * s] - Y[3 * s], fe[3 * s + 1] - Y[3 * s + 1], fe[3 * s + 2] - Y[3 * s + 2]};
 			double e2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
-			double r1 = sqrt(w[s] * p * pow(e2, p / 2 - 1));
-			double r2 = e2 > 0 && p > 2 ? sqrt(w[s] * p * (p - 2) * pow(e2, p / 2 - 2)) : 0;
+			double r1 = sqrt(w[s] * p * (p == 4 ? e2 : pow(e2, p / 2 - 1)));
+			double r2 = e2 > 0 && p > 2 ? sqrt(w[s] * p * (p - 2) * (p == 4 ? 1 : pow(e2, p / 2 - 2))) : 0;
 			double *Cs = C + (size_t)s * 4 * K;
 			const double *Bs = B + (size_t)s * 3 * K;
 			for (i = 0; i < K; i++) {
@@ -374,6 +380,22 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 			continue;
 		}
 		damp = fmax(1e-12, damp * 0.1);
+		/* Near a target the gamut can reach, |e|^p is flat to order p, and the Newton
+		 * step falls short by the factor p - 1 exactly (the distance would shrink only
+		 * by (p-2)/(p-1) per step): try the step stretched by that factor, projected
+		 * back onto the simplex. */
+		if (t == 1 && p > 2) {
+			double *xe = C;   /* free until the next iteration */
+			double Fe;
+			for (i = 0; i < K; i++)
+				xe[i] = x[i] + (p - 1) * d[i];
+			simplex_project(xe, K);
+			Fe = gamut_objective(g, xe, Y, NULL);
+			if (Fe < Fn) {
+				memcpy(xn, xe, (size_t)K * sizeof *xn);
+				Fn = Fe;
+			}
+		}
 		memcpy(x, xn, (size_t)K * sizeof *x);
 		/* converged when the objective stops moving (a relative 1e-9 in F is
 		 * 2.5e-10 in the distance) or the step is below any printable amount */

@@ -230,7 +230,7 @@ static long clip_quantised(const struct ctx *c, int displaced, int N, unsigned l
 	double *centre = xmalloc((size_t)N * d * sizeof *centre), *Xc = xmalloc((size_t)N * K * sizeof *Xc);
 	struct qctx q = {c, displaced};
 	long total = 0;
-	kmeans(target_feature, &q, n, d, N, seed, 20, 50000, label, centre);
+	kmeans(target_feature, &q, n, d, N, seed, 20, 20000, label, centre);
 	#pragma omp parallel for schedule(dynamic) reduction(+:total)
 	for (j = 0; j < N; j++) {
 		double Y[3 * 512], F;
@@ -324,7 +324,7 @@ static long cluster(struct ctx *c, const struct svmap_opts *o, float *X)
 	if ((size_t)k > n)
 		die("k = %d clusters is more than the %zu pixels", k, n);
 	c->spatial = o->spatial;
-	kmeans(pixel_feature, c, n, d, k, o->seed, 30, 50000, label, centre);
+	kmeans(pixel_feature, c, n, d, k, o->seed, 20, 20000, label, centre);
 	/* cluster means in weight space (so each mean is a BRDF), and their images */
 	for (p = 0; p < n; p++) {
 		cnt[label[p]] += 1;

@@ -217,6 +217,13 @@ START_TEST(cielab_against_lcms)
 				lab_from_rgb_jac(rgb, theirs, jac);
 				if (fabs(theirs[0] - ours[0]) > 1e-12)
 					worst = 1;
+				{
+					double jn[9], ln[3];
+					lab_from_rgb_jac_n(rgb, ln, jn, 1);
+					for (int q = 0; q < 9; q++)
+						if (fabs(jn[q] - jac[q]) > 1e-9 * (1 + fabs(jac[q])))
+							worst = 3;
+				}
 				lab_from_rgb_n(rgb, theirs, 1);
 				if (fabs(theirs[0] - ours[0]) + fabs(theirs[1] - ours[1]) + fabs(theirs[2] - ours[2]) > 1e-10)
 					worst = 2;
