@@ -309,59 +309,95 @@ static long gradient(const struct ctx *c, double alpha, float *X)
 	return total;
 }
 
-static long cluster(struct ctx *c, const struct svmap_opts *o, float *X)
+/* The clustering of the cluster method, as cluster(1) also writes it: labels, member
+ * counts and mean weights per cluster, and the touching pairs with the length of
+ * their shared boundary (4-neighbour pixel pairs). */
+static void cluster_regions(struct ctx *c, int k, unsigned long long seed, int *label, double *centre,
+                            double *wm, double *cnt, int **edges, int **border, int *nedges)
 {
-	int rows = c->sv->rows, cols = c->sv->cols, K = c->g->K, M = c->sv->M, n3 = 3 * c->ns, d = n3 + 2;
-	int k = o->k, j, s, e = 0, r, col;
+	int rows = c->sv->rows, cols = c->sv->cols, M = c->sv->M, d = 3 * c->ns + 2, j, s, r, col, e = 0;
 	size_t n = (size_t)rows * cols, p;
-	int *label = xmalloc(n * sizeof *label), *edges;
-	double *centre = xmalloc((size_t)k * d * sizeof *centre), *wm = xcalloc((size_t)k * M, sizeof *wm);
-	double *cnt = xcalloc((size_t)k, sizeof *cnt), *Y = xmalloc((size_t)k * n3 * sizeof *Y);
-	double *Ik = xmalloc((size_t)k * n3 * sizeof *Ik), *Xk = xmalloc((size_t)k * K * sizeof *Xk), F;
-	unsigned char *adj = xcalloc((size_t)k * k, 1);
-	struct joint jt;
-	long total = 0;
-	if ((size_t)k > n)
-		die("k = %d clusters is more than the %zu pixels", k, n);
-	c->spatial = o->spatial;
-	kmeans(pixel_feature, c, n, d, k, o->seed, 20, 20000, label, centre);
-	/* cluster means in weight space (so each mean is a BRDF), and their images */
+	int *touch = xcalloc((size_t)k * k, sizeof *touch);
+	kmeans(pixel_feature, c, n, d, k, seed, 20, 20000, label, centre);
+	memset(wm, 0, (size_t)k * M * sizeof *wm);
+	memset(cnt, 0, (size_t)k * sizeof *cnt);
 	for (p = 0; p < n; p++) {
 		cnt[label[p]] += 1;
 		for (j = 0; j < M; j++)
 			wm[(size_t)label[p] * M + j] += c->sv->w[p * M + j];
 	}
-	for (j = 0; j < k; j++) {
-		int q;
-		memset(Ik + (size_t)j * n3, 0, (size_t)n3 * sizeof *Ik);
-		for (q = 0; q < M; q++) {
-			double w = cnt[j] > 0 ? wm[(size_t)j * M + q] / cnt[j] : 1.0 / M;
-			for (s = 0; s < n3; s++)
-				Ik[(size_t)j * n3 + s] += w * c->BI[(size_t)q * n3 + s];
-		}
-		gamut_target(c->g, Ik + (size_t)j * n3, Y + (size_t)j * n3);
-	}
-	/* the region graph: clusters that touch in the image */
+	for (j = 0; j < k; j++)
+		for (s = 0; s < M; s++)
+			wm[(size_t)j * M + s] = cnt[j] > 0 ? wm[(size_t)j * M + s] / cnt[j] : 1.0 / M;
 	for (r = 0; r < rows; r++)
 		for (col = 0; col < cols; col++) {
-			int a = label[(size_t)r * cols + col];
-			if (col + 1 < cols && label[(size_t)r * cols + col + 1] != a)
-				adj[(size_t)a * k + label[(size_t)r * cols + col + 1]] = adj[(size_t)label[(size_t)r * cols + col + 1] * k + a] = 1;
-			if (r + 1 < rows && label[(size_t)(r + 1) * cols + col] != a)
-				adj[(size_t)a * k + label[(size_t)(r + 1) * cols + col]] = adj[(size_t)label[(size_t)(r + 1) * cols + col] * k + a] = 1;
+			int a = label[(size_t)r * cols + col], b;
+			if (col + 1 < cols && (b = label[(size_t)r * cols + col + 1]) != a)
+				touch[(size_t)(a < b ? a : b) * k + (a < b ? b : a)]++;
+			if (r + 1 < rows && (b = label[(size_t)(r + 1) * cols + col]) != a)
+				touch[(size_t)(a < b ? a : b) * k + (a < b ? b : a)]++;
 		}
-	edges = xmalloc((size_t)k * k * 2 * sizeof *edges);
+	*edges = xmalloc((size_t)k * k * 2 * sizeof **edges);
+	*border = xmalloc((size_t)k * k * sizeof **border);
 	for (j = 0; j < k; j++)
 		for (s = j + 1; s < k; s++)
-			if (adj[(size_t)j * k + s])
-				edges[2 * e] = j, edges[2 * e + 1] = s, e++;
+			if (touch[(size_t)j * k + s]) {
+				(*edges)[2 * e] = j, (*edges)[2 * e + 1] = s;
+				(*border)[e++] = touch[(size_t)j * k + s];
+			}
+	*nedges = e;
+	free(touch);
+}
+
+void svbrdf_cluster(const struct metric *m, const struct svbrdf *sv, int k, double spatial,
+                    unsigned long long seed, int *label, double *meanw, double *count, int **edges,
+                    int **border, int *nedges)
+{
+	struct gamut g = {0};
+	struct ctx c = {0};
+	int j, n3 = 3 * m->ns;
+	g.m = m;
+	c.g = &g, c.sv = sv, c.ns = m->ns, c.spatial = spatial;
+	if ((size_t)k > (size_t)sv->rows * sv->cols)
+		die("k = %d clusters is more than the %zu pixels", k, (size_t)sv->rows * sv->cols);
+	c.BI = xmalloc((size_t)sv->M * n3 * sizeof *c.BI);
+	for (j = 0; j < sv->M; j++)
+		metric_render(m, sv->basis.rho + (size_t)j * sv->basis.nh * 3, c.BI + (size_t)j * n3);
+	{
+		double *centre = xmalloc((size_t)k * (n3 + 2) * sizeof *centre);
+		cluster_regions(&c, k, seed, label, centre, meanw, count, edges, border, nedges);
+		free(centre);
+	}
+	free(c.BI);
+}
+
+static long cluster(struct ctx *c, const struct svmap_opts *o, float *X)
+{
+	int K = c->g->K, M = c->sv->M, n3 = 3 * c->ns, d = n3 + 2, k = o->k, j, s, q, e, *edges, *border;
+	size_t n = (size_t)c->sv->rows * c->sv->cols;
+	int *label = xmalloc(n * sizeof *label);
+	double *centre = xmalloc((size_t)k * d * sizeof *centre), *wm = xmalloc((size_t)k * M * sizeof *wm);
+	double *cnt = xmalloc((size_t)k * sizeof *cnt), *Y = xmalloc((size_t)k * n3 * sizeof *Y);
+	double *Ik = xcalloc((size_t)k * n3, sizeof *Ik), *Xk = xmalloc((size_t)k * K * sizeof *Xk), F;
+	struct joint jt;
+	long total = 0;
+	if ((size_t)k > n)
+		die("k = %d clusters is more than the %zu pixels", k, n);
+	c->spatial = o->spatial;
+	cluster_regions(c, k, o->seed, label, centre, wm, cnt, &edges, &border, &e);
+	/* cluster means in weight space (so each mean is a BRDF), and their images */
+	for (j = 0; j < k; j++) {
+		for (q = 0; q < M; q++)
+			for (s = 0; s < n3; s++)
+				Ik[(size_t)j * n3 + s] += wm[(size_t)j * M + q] * c->BI[(size_t)q * n3 + s];
+		gamut_target(c->g, Ik + (size_t)j * n3, Y + (size_t)j * n3);
+	}
 	for (j = 0; j < k; j++) {
 		uniform(Xk + (size_t)j * K, K);
 		total += gamut_project(c->g, Y + (size_t)j * n3, Xk + (size_t)j * K, NULL, &F);
 	}
 	jt.n = k, jt.Y = Y, jt.nedges = e, jt.edges = edges, jt.alpha = o->alpha;
 	total += gamut_project_joint(c->g, &jt, Xk, NULL, &F);
-
 	/* displacements f(W x_k) - f(y_k) */
 	c->k = k;
 	c->nn = o->neighbours < k ? o->neighbours : k;
@@ -381,8 +417,8 @@ static long cluster(struct ctx *c, const struct svmap_opts *o, float *X)
 	free(Y);
 	free(Ik);
 	free(Xk);
-	free(adj);
 	free(edges);
+	free(border);
 	free(c->disp);
 	free(centre);
 	return total;

@@ -22,5 +22,11 @@ struct svmap_opts {
 long svmap_run(const struct gamut *g, const struct svbrdf *sv, const struct svmap_opts *o,
                float *X, float *err);
 int svmap_method_parse(const char *s);
+/* The clustering alone (cluster(1)): label per pixel, mean basis weights (k x M) and
+ * member count per cluster, and the pairs of touching clusters with the length of
+ * their boundary in pixel pairs. */
+void svbrdf_cluster(const struct metric *m, const struct svbrdf *sv, int k, double spatial,
+                    unsigned long long seed, int *label, double *meanw, double *count, int **edges,
+                    int **border, int *nedges);
 
 #endif

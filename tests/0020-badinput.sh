@@ -9,9 +9,9 @@ env-precompute --env 1/f --theta-o 4 --like "$T/good-rho.afs" > "$T/good-angular
 rho-sample --model lambert --kd 0.5 --write-merl "$T/good.merl"
 printf 'material\ttheta_h\tR\tG\tB\n0\t0\t0.5\t0.5\t0.5\n0\t1\t0.5\t0.5\t0.5\n1\t0\t0.1\t0.1\t0.1\n1\t1\t0.1\t0.1\t0.1\n' |
 	afs-pack -k inks -a material:2 -l material=a,b -a theta_h:2:midpoint:0:1.5707963267948966 -a channel > "$T/good-inks.afs"
-cp "$T/good-rho.afs" "$T/good-svbrdf.afs"
 printf 'material\ttheta_h\tR\tG\tB\n0\t0\t0.5\t0.5\t0.5\n0\t1\t0.5\t0.5\t0.5\n1\t0\t0.1\t0.1\t0.1\n1\t1\t0.1\t0.1\t0.1\n' |
-	afs-pack -k rho -a material:2 -a theta_h:2:midpoint:0:1.5707963267948966 -a channel > "$T/good-rho2.afs"
+	afs-pack -k rho -a material:2 -l material=dark,light -a theta_h:2:midpoint:0:1.5707963267948966 -a channel > "$T/good-rho2.afs"
+svbrdf-gen --case edge --size 4x2 "$T/good-rho2.afs" > "$T/good-svbrdf.afs"
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n' | afs-pack -k table -a row:1 -a col > "$T/good-table.afs"
 
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n1\t3\t4\n' > "$T/good.tsv"

@@ -36,6 +36,13 @@ like "$a" "^0 0\\.[0-9]" "cluster keeps the edge: the darker side takes some of 
 project --inks "$T/f29.afs" --method cluster -k 2 --alpha 20 --exr "$T/cluster.exr" "$T/edge.afs" | cmp -s - "$T/cluster.afs"
 ok $? "a rerun gives identical bytes"
 
+# cluster: the two sides of the edge are two clusters that touch along 4 pixel pairs.
+cluster -k 2 "$T/edge.afs" > "$T/cl.afs"
+ok $? "cluster"
+is "$(afs-dump -f 2 "$T/cl.afs" | tail -n 2 | cut -f 2- | sort | tr '\n' ' ')" "0	1	32 1	0	32 " "cluster means: each side pure, 32 pixels each"
+is "$(afs-dump -f 3 "$T/cl.afs" | tail -n 1)" "0	0	1	4" "the clusters touch along the edge's 4 rows"
+is "$(afs-dump -f 1 "$T/cl.afs" | awk -F '\t' 'NR > 1 { l[$2 < 8 ? "left" : "right", $3]++ } END { print length(l) }')" 2 "labels split the image at the edge"
+
 # Separations: contone TIFFs, and halftone masks whose local fractions match.
 rho-sample -q --table "$EX/svbrdf/fig29-half.tsv" | svbrdf-gen --case gradient --size 64x32 |
 	project --inks "$T/f29.afs" > "$T/grad.afs"
