@@ -4,7 +4,7 @@ PREFIX = /usr/local
 MANPREFIX = $(PREFIX)/share/man
 DESTDIR =
 
-PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric render svbrdf-gen project separate cluster
+PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric render svbrdf-gen project separate cluster field-plan send-field
 
 BUILD = build
 OUT = bin

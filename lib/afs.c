@@ -694,6 +694,17 @@ int afs_write_header(struct afs_writer *w, const struct afs_frame *f)
 
 	if (w->remaining)
 		WERR("previous frame's payload is incomplete");
+	/* the writer holds itself to the grammar the reader enforces */
+	for (int i = 0; i < f->nmeta; i++)
+		if (!key_ok(f->meta[i].key))
+			WERR("bad meta key '%.40s'", f->meta[i].key);
+	for (int i = 0; i < f->naxes; i++) {
+		if (!name_ok(f->axis[i].name, 0, 1))
+			WERR("bad axis name '%.40s'", f->axis[i].name);
+		for (int64_t j = 0; f->axis[i].labels && j < f->axis[i].count; j++)
+			if (!label_ok(f->axis[i].labels[j]))
+				WERR("bad label '%.64s' on axis %s", f->axis[i].labels[j], f->axis[i].name);
+	}
 	if (afs_kind_check(f, w->err, sizeof w->err) < 0 ||
 	    afs_payload_length(f, &plen, w->err, sizeof w->err) < 0)
 		return -1;

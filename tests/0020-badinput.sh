@@ -12,6 +12,8 @@ printf 'material\ttheta_h\tR\tG\tB\n0\t0\t0.5\t0.5\t0.5\n0\t1\t0.5\t0.5\t0.5\n1\
 printf 'material\ttheta_h\tR\tG\tB\n0\t0\t0.5\t0.5\t0.5\n0\t1\t0.5\t0.5\t0.5\n1\t0\t0.1\t0.1\t0.1\n1\t1\t0.1\t0.1\t0.1\n' |
 	afs-pack -k rho -a material:2 -l material=dark,light -a theta_h:2:midpoint:0:1.5707963267948966 -a channel > "$T/good-rho2.afs"
 svbrdf-gen --case edge --size 4x2 "$T/good-rho2.afs" > "$T/good-svbrdf.afs"
+printf 'P2\n4 2\n255\n0 50 100 150 0 50 100 150\n' > "$T/bump.pgm"
+field-plan --height "$T/bump.pgm" --levels 2 --align 0.05 --cure 0.02 --final-cure 0.01 -o "$T/good-field-plan.afs"
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n' | afs-pack -k table -a row:1 -a col > "$T/good-table.afs"
 
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n1\t3\t4\n' > "$T/good.tsv"
