@@ -4,7 +4,7 @@ PREFIX = /usr/local
 MANPREFIX = $(PREFIX)/share/man
 DESTDIR =
 
-PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric render svbrdf-gen project separate cluster field-plan send-field
+PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric render svbrdf-gen project separate cluster field-plan send-field field-sim
 
 BUILD = build
 OUT = bin

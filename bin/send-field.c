@@ -244,6 +244,8 @@ int main(int argc, char **argv)
 				pay[2 * m] = (unsigned char)(mA & 0xff), pay[2 * m + 1] = (unsigned char)((uint16_t)mA >> 8);
 			}
 			put(fr, frame(fr, CMD_SET, pay, 10));
+			if (device)
+				tcflush(out_fd, TCIFLUSH);   /* the acknowledgements are not checked yet */
 			if (realtime || device) {
 				next.tv_nsec += (long)(1e9 / rate);
 				while (next.tv_nsec >= 1000000000L)

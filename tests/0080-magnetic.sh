@@ -81,9 +81,9 @@ wait $pid
 is "$?" 130 "SIGINT ends the run (128 + 2)"
 send-field --decode < "$T/int.bin" > "$T/int.tsv"
 is "$(tail -n 2 "$T/int.tsv" | cut -f2 | tr '\n' ' ')" "zero projector-off " "and the last commands are zero current and projector off"
-n=$(awk 'NR > 1 && $2 == "set"' "$T/int.tsv" | wc -l | tr -d ' ')
-awk -v n="$n" 'BEGIN { exit !(n > 30 && n < 90) }'
-ok $? "paced in real time: about 60 commands in 0.6 s ($n)"
+sent=$(awk 'NR > 1 && $2 == "set"' "$T/int.tsv" | wc -l | tr -d ' ')
+awk -v k="$sent" 'BEGIN { exit !(k > 30 && k < 90) }'
+ok $? "paced in real time: about 60 commands in 0.6 s ($sent)"
 
 # A closed pipe is quiet; a corrupt stream is caught; a plan out of range refused.
 err=$( (send-field --dry-run "$T/plan.afs" | head -c 100 > /dev/null) 2>&1)
@@ -97,4 +97,40 @@ cat "$T/p1.afs" "$T/p2.afs" > "$T/bad.afs"
 err=$(send-field --dry-run "$T/bad.afs" 2>&1 > "$T/none.bin"); st=$?
 is "$st:$err" "1:send-field: $T/bad.afs: frame 1: pass 2: intensity 1.5 is outside (0, 1]" "a plan out of range is refused"
 is "$(wc -c < "$T/none.bin" | tr -d ' ')" 0 "before any current is sent"
+# Against the simulated controller on a pseudo-terminal.
+start_sim() {  # start_sim NAME: a simulator logging to $T/NAME.log, device $T/NAME.dev
+	field-sim --link "$T/$1.dev" --log "$T/$1.log" &
+	sim=$!
+	for i in $(seq 50); do [ -e "$T/$1.dev" ] && break; sleep 0.05; done
+}
+field-plan --height "$T/bump.pgm" --levels 2 --align 0.3 --cure 0.1 --final-cure 0.05 -o "$T/short.afs"
+start_sim run
+send-field --device "$T/run.dev" "$T/short.afs"
+ok $? "send-field --device: the plan runs on the simulated controller"
+sleep 0.1; kill -TERM $sim; wait $sim
+send-field --dry-run "$T/short.afs" | send-field --decode | awk -F '\t' 'NR > 1 && $2 == "set" { print $3, $4, $5, $6, $7 }' > "$T/want"
+awk -F '\t' 'NR > 1 && $3 == "set" { print $4, $5, $6, $7, $8 }' "$T/run.log" > "$T/got"
+cmp -s "$T/want" "$T/got"
+ok $? "the controller received every command, in order ($(wc -l < "$T/got" | tr -d ' ') frames)"
+is "$(tail -n 2 "$T/run.log" | cut -f3 | tr '\n' ' ')" "zero projector-off " "and ended at zero with the projector off"
+med=$(awk -F '\t' 'NR > 1 && $3 == "set" { if (p) print $1 - p; p = $1 }' "$T/run.log" | sort -g | awk '{ v[NR] = $1 } END { print v[int(NR / 2)] }')
+awk -v m="$med" 'BEGIN { exit !(m > 5 && m < 20) }'
+ok $? "commands arrive paced, median interval $med ms (100 Hz asked)"
+
+start_sim dog
+send-field --device "$T/dog.dev" "$T/plan.afs" &
+sf=$!
+sleep 0.4
+kill -KILL $sf; wait $sf 2>/dev/null
+sleep 0.5
+kill -TERM $sim; wait $sim
+gap=$(awk -F '\t' '$3 == "set" { last = $1 } $3 == "watchdog" { printf "%.0f", $1 - last; exit }' "$T/dog.log")
+like "$gap" "^[0-9]+$" "a killed sender (no zero frame) trips the watchdog"
+awk -v g="$gap" 'BEGIN { exit !(g >= 190 && g < 450) }'
+ok $? "after the 200 ms of silence ($gap ms)"
+
+start_sim clamp
+send-field --imax 0.2 --device "$T/clamp.dev" "$T/short.afs" 2>/dev/null
+sleep 0.1; kill -TERM $sim; wait $sim
+is "$(awk -F '\t' 'NR > 1 && $3 == "set" { for (i = 4; i <= 8; i++) if ($i > 200 || $i < -200) bad++ } END { print bad + 0 }' "$T/clamp.log")" 0 "the controller never sees more than --imax"
 done_testing
