@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "args.h"
+#include "field_protocol.h"
 #include "ofile.h"
 #include "util.h"
 
@@ -27,16 +28,6 @@ static double now_ms(const struct timespec *t0)
 	struct timespec t;
 	clock_gettime(CLOCK_MONOTONIC, &t);
 	return (t.tv_sec - t0->tv_sec) * 1e3 + (t.tv_nsec - t0->tv_nsec) / 1e6;
-}
-
-static unsigned char crc8(const unsigned char *p, int n)
-{
-	unsigned char c = 0;
-	int i, b;
-	for (i = 0; i < n; i++)
-		for (c ^= p[i], b = 0; b < 8; b++)
-			c = c & 0x80 ? (unsigned char)(c << 1 ^ 0x07) : (unsigned char)(c << 1);
-	return c;
 }
 
 int main(int argc, char **argv)
@@ -112,7 +103,7 @@ int main(int argc, char **argv)
 				if (n < 5 || n < 5 + buf[3])
 					break;
 				L = buf[3];
-				ack[0] = 0x5A, ack[1] = buf[1], ack[2] = crc8(buf + 1, 3 + L) == buf[4 + L] ? 0 : 1;
+				ack[0] = 0x5A, ack[1] = buf[1], ack[2] = fp_crc8(buf + 1, 3 + L) == buf[4 + L] ? 0 : 1;
 				if (!ack[2]) {
 					double t = now_ms(&t0);
 					last = t;

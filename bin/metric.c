@@ -127,15 +127,8 @@ int main(int argc, char **argv)
 	}
 
 	if (map) {
-		float *rgb;
-		int W, H, npix;
-		double *R, len = sqrt(view[0] * view[0] + view[1] * view[1] + view[2] * view[2]);
-		if (!(len > 0))
-			usage_die("--view must not be zero");
-		view[0] /= len, view[1] /= len, view[2] /= len;
-		rgb = latlong_read(map, &W, &H);
-		R = sphere_matrix_latlong(rgb, W, H, 256, view, size, &sa.f.axis[1], &npix);
-		free(rgb);
+		int npix;
+		double *R = sphere_matrix_map(map, view, size, &sa.f.axis[1], &npix);
 		metric_init_matrix(&m, kind, p, npix, &sa.f.axis[1], R);
 	} else {
 		metric_setup(&m, mname, p, angular, &sa.f.axis[1], argv[optind]);

@@ -154,17 +154,8 @@ int main(int argc, char **argv)
 	}
 
 	if (map) {
-		float *rgb;
-		int mw, mh;
-		double len = sqrt(view[0] * view[0] + view[1] * view[1] + view[2] * view[2]);
-		if (!(len > 0))
-			usage_die("--view must not be zero");
-		view[0] /= len, view[1] /= len, view[2] /= len;
-		rgb = latlong_read(map, &mw, &mh);
-		metric_init_matrix(&m, METRIC_THESIS, 4, 0, &f.axis[1],
-				   sphere_matrix_latlong(rgb, mw, mh, 256, view, S, &f.axis[1], &npix));
-		m.ns = npix;
-		free(rgb);
+		double *R = sphere_matrix_map(map, view, S, &f.axis[1], &npix);
+		metric_init_matrix(&m, METRIC_THESIS, 4, npix, &f.axis[1], R);
 	} else {
 		/* the radially symmetric case renders theta_o rows, looked up per pixel */
 		struct afs_frame af;

@@ -13,33 +13,21 @@
 
 #include "afs_io.h"
 #include "args.h"
+#include "field_protocol.h"
 #include "magnet.h"
 #include "schedule.h"
 #include "util.h"
 
 enum { O_RATE = 256, O_IMAX, O_DRY, O_DEVICE, O_BAUD, O_DECODE, O_PROJECTOR, O_REALTIME, O_RCTAU };
-enum { CMD_SET = 1, CMD_ZERO = 2, CMD_PROJECTOR = 3 };
+enum { CMD_SET = FIELD_SET, CMD_ZERO = FIELD_ZERO, CMD_PROJECTOR = FIELD_PROJECTOR };
 
 static int out_fd = -1;
 static const char *out_name = "<stdout>";
 static unsigned char seq;
 
-static unsigned char crc8(const unsigned char *p, int n)
-{
-	unsigned char c = 0;
-	int i, b;
-	for (i = 0; i < n; i++)
-		for (c ^= p[i], b = 0; b < 8; b++)
-			c = c & 0x80 ? (unsigned char)(c << 1 ^ 0x07) : (unsigned char)(c << 1);
-	return c;
-}
-
 static int frame(unsigned char *f, int cmd, const unsigned char *pay, int len)
 {
-	f[0] = 0xA5, f[1] = seq++, f[2] = (unsigned char)cmd, f[3] = (unsigned char)len;
-	memcpy(f + 4, pay, (size_t)len);
-	f[4 + len] = crc8(f + 1, 3 + len);
-	return 5 + len;
+	return fp_frame(f, seq++, cmd, pay, len);
 }
 
 /* Async-signal-safe: plain write(2) of fixed frames. */
@@ -97,7 +85,7 @@ static int decode(void)
 			unsigned char b[260];
 			memcpy(b, h + 1, 3);
 			memcpy(b + 3, pay, h[3]);
-			if (crc8(b, 3 + h[3]) != crc)
+			if (fp_crc8(b, 3 + h[3]) != crc)
 				die("<stdin>: frame %u: checksum mismatch", h[1]);
 		}
 		if (h[2] == CMD_SET && h[3] == 10) {

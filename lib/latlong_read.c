@@ -5,6 +5,7 @@
 
 #include "image.h"
 #include "latlong.h"
+#include "sphere.h"
 #include "util.h"
 
 float *latlong_read(const char *path, int *w, int *h)
@@ -25,3 +26,18 @@ float *latlong_read(const char *path, int *w, int *h)
 	return rgb;
 }
 
+
+double *sphere_matrix_map(const char *path, double view[3], int S, const struct afs_axis *theta_h,
+                          int *npix)
+{
+	double len = sqrt(view[0] * view[0] + view[1] * view[1] + view[2] * view[2]), *R;
+	int w, h;
+	float *rgb;
+	if (!(len > 0))
+		usage_die("--view must not be zero");
+	view[0] /= len, view[1] /= len, view[2] /= len;
+	rgb = latlong_read(path, &w, &h);
+	R = sphere_matrix_latlong(rgb, w, h, 256, view, S, theta_h, npix);
+	free(rgb);
+	return R;
+}

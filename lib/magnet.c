@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "linsolve.h"
 #include "magnet.h"
 #include "util.h"
 
@@ -95,44 +96,6 @@ void calibration_read(const char *path, struct calibration *cal)
 		die("%s: %d positions: at least 2 are needed to solve 5 currents (3 equations each)", path, cal->np);
 }
 
-/* Solves the n x n system A x = b by Gaussian elimination; -1 if singular. */
-static int solve_small(double *A, double *b, int n)
-{
-	int i, j, k;
-	double big = 0;
-	for (i = 0; i < n * n; i++)
-		big = fmax(big, fabs(A[i]));
-	for (k = 0; k < n; k++) {
-		int piv = k;
-		for (i = k + 1; i < n; i++)
-			if (fabs(A[i * n + k]) > fabs(A[piv * n + k]))
-				piv = i;
-		if (fabs(A[piv * n + k]) <= 1e-12 * big)
-			return -1;
-		for (j = 0; j < n; j++) {
-			double t = A[k * n + j];
-			A[k * n + j] = A[piv * n + j], A[piv * n + j] = t;
-		}
-		{
-			double t = b[k];
-			b[k] = b[piv], b[piv] = t;
-		}
-		for (i = k + 1; i < n; i++) {
-			double f = A[i * n + k] / A[k * n + k];
-			for (j = k; j < n; j++)
-				A[i * n + j] -= f * A[k * n + j];
-			b[i] -= f * b[k];
-		}
-	}
-	for (k = n - 1; k >= 0; k--) {
-		double s = b[k];
-		for (j = k + 1; j < n; j++)
-			s -= A[k * n + j] * b[j];
-		b[k] = s / A[k * n + k];
-	}
-	return 0;
-}
-
 int currents_solve(const struct calibration *cal, const double d[3], double cur[NMAG])
 {
 	/* normal equations of min sum_p |R_p c - d|^2 (5 unknowns, 3 np equations) */
@@ -146,7 +109,7 @@ int currents_solve(const struct calibration *cal, const double d[3], double cur[
 				for (j = 0; j < NMAG; j++)
 					A[i * NMAG + j] += ri * cal->R[(p * NMAG + j) * 3 + c];
 			}
-	if (solve_small(A, b, NMAG) < 0)
+	if (linsolve(A, b, NMAG, 1e-12) < 0)
 		return -1;
 	memcpy(cur, b, sizeof b);
 	return 0;
@@ -215,7 +178,7 @@ int field_fit(const struct calibration *cal, double imax, struct field_fit *fit)
 	for (m = 0; m < NMAG; m++) {
 		double Ac[NPOLY * NPOLY];
 		memcpy(Ac, A, sizeof A);
-		if (solve_small(Ac, b[m], NPOLY) < 0)
+		if (linsolve(Ac, b[m], NPOLY, 1e-12) < 0)
 			return -1;
 		memcpy(fit->coef[m], b[m], sizeof b[m]);
 	}

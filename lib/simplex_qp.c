@@ -4,45 +4,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "linsolve.h"
 #include "simplex_qp.h"
 #include "util.h"
-
-/* Solves A z = b (m x m, overwritten) by Gaussian elimination with partial pivoting. */
-static int solve(double *A, double *b, int m)
-{
-	int i, j, k;
-	for (k = 0; k < m; k++) {
-		int piv = k;
-		for (i = k + 1; i < m; i++)
-			if (fabs(A[i * m + k]) > fabs(A[piv * m + k]))
-				piv = i;
-		if (fabs(A[piv * m + k]) < 1e-300)
-			return -1;
-		if (piv != k) {
-			for (j = 0; j < m; j++) {
-				double t = A[k * m + j];
-				A[k * m + j] = A[piv * m + j], A[piv * m + j] = t;
-			}
-			double t = b[k];
-			b[k] = b[piv], b[piv] = t;
-		}
-		for (i = k + 1; i < m; i++) {
-			double f = A[i * m + k] / A[k * m + k];
-			if (f == 0)
-				continue;
-			for (j = k; j < m; j++)
-				A[i * m + j] -= f * A[k * m + j];
-			b[i] -= f * b[k];
-		}
-	}
-	for (k = m - 1; k >= 0; k--) {
-		double s = b[k];
-		for (j = k + 1; j < m; j++)
-			s -= A[k * m + j] * b[j];
-		b[k] = s / A[k * m + k];
-	}
-	return 0;
-}
 
 int simplex_qp(int n, const double *H, const double *g, const double *x, double *d)
 {
@@ -79,7 +43,7 @@ int simplex_qp(int n, const double *H, const double *g, const double *x, double 
 			if (act[j])
 				fixsum += -x[j];
 		rhs[nf] = -fixsum;
-		if (solve(K, rhs, nf + 1) < 0)
+		if (linsolve(K, rhs, nf + 1, 0) < 0)
 			goto out;
 		mu = rhs[nf];
 		for (i = 0; i < n; i++)

@@ -1,5 +1,6 @@
-"""pngread.py FILE [X Y]: prints a PNG's width, height and channels, and the pixel at
-(X, Y) if given. Only what the tests need: 8-bit, non-interlaced, any filter."""
+"""pngread.py FILE [X Y | --block-means]: prints a PNG's width, height and channels,
+and the pixel at (X, Y), or the mean of channel 0 over each 8 x 8 block (0..1, one
+block a line). Only what the tests need: 8-bit, non-interlaced, any filter."""
 import struct
 import sys
 import zlib
@@ -16,43 +17,34 @@ while pos < len(data):
         idat += body
     pos += 12 + n
 ch = {0: 1, 2: 3, 4: 2, 6: 4}[ctype]
+
+
+def rows():
+    raw, stride, out, prev = zlib.decompress(idat), w * ch, [], bytearray(w * ch)
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1 : (y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - ch] if i >= ch else 0
+            b, c = prev[i], prev[i - ch] if i >= ch else 0
+            if f == 1: line[i] = (line[i] + a) & 255
+            elif f == 2: line[i] = (line[i] + b) & 255
+            elif f == 3: line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        out.append(line)
+        prev = line
+    return out
+
+
 print(w, h, ch)
 if len(sys.argv) > 3:
-    raw, stride, rows, prev = zlib.decompress(idat), w * ch, [], bytearray(w * ch)
-    for y in range(h):
-        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1 : (y + 1) * (stride + 1)])
-        for i in range(stride):
-            a = line[i - ch] if i >= ch else 0
-            b, c = prev[i], prev[i - ch] if i >= ch else 0
-            if f == 1: line[i] = (line[i] + a) & 255
-            elif f == 2: line[i] = (line[i] + b) & 255
-            elif f == 3: line[i] = (line[i] + (a + b) // 2) & 255
-            elif f == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        rows.append(line)
-        prev = line
     x, y = int(sys.argv[2]), int(sys.argv[3])
-    print(*rows[y][x * ch : (x + 1) * ch])
-if len(sys.argv) == 3 and sys.argv[2] == "--block-means":
-    # the mean of channel 0 over each 8 x 8 block, as 0..1, one block a line
-    raw, stride, prev, rows = zlib.decompress(idat), w * ch, bytearray(w * ch), []
-    for y in range(h):
-        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1 : (y + 1) * (stride + 1)])
-        for i in range(stride):
-            a = line[i - ch] if i >= ch else 0
-            b, c = prev[i], prev[i - ch] if i >= ch else 0
-            if f == 1: line[i] = (line[i] + a) & 255
-            elif f == 2: line[i] = (line[i] + b) & 255
-            elif f == 3: line[i] = (line[i] + (a + b) // 2) & 255
-            elif f == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        rows.append(line)
-        prev = line
+    print(*rows()[y][x * ch : (x + 1) * ch])
+elif len(sys.argv) == 3 and sys.argv[2] == "--block-means":
+    r = rows()
     for by in range(0, h - 7, 8):
         for bx in range(0, w - 7, 8):
-            s = sum(rows[by + j][(bx + i) * ch] for j in range(8) for i in range(8))
+            s = sum(r[by + j][(bx + i) * ch] for j in range(8) for i in range(8))
             print("%d %d %.4f" % (bx // 8, by // 8, s / 64 / 255))
