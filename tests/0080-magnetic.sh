@@ -135,4 +135,9 @@ start_sim clamp
 send-field --imax 0.2 --device "$T/clamp.dev" "$T/short.afs" 2>/dev/null
 sleep 0.1; kill -TERM $sim; wait $sim
 is "$(awk -F '\t' 'NR > 1 && $3 == "set" { for (i = 4; i <= 8; i++) if ($i > 200 || $i < -200) bad++ } END { print bad + 0 }' "$T/clamp.log")" 0 "the controller never sees more than --imax"
+# The documented pipeline.
+sh "$TOP/pipelines/magnetic.sh" "$T/pipe" > "$T/pipe.log" 2>&1
+ok $? "pipelines/magnetic.sh runs"
+like "$(cat "$T/pipe.log")" "magnetic: 8 passes, [0-9]+ s of printing" "a reset, six passes and the final cure"
+is "$(ls "$T/pipe" | grep -c '^mask-')" 6 "six masks"
 done_testing
