@@ -8,6 +8,7 @@
 #include "args.h"
 #include "image.h"
 #include "kmeans.h"
+#include "flake_lobe.h"
 #include "magnet.h"
 #include "ofile.h"
 #include "schedule.h"
@@ -15,12 +16,43 @@
 #include "util.h"
 
 enum { O_CAL = 256, O_WCAL, O_HEIGHT, O_NORMALS, O_BUMP, O_LEVELS, O_INT, O_ALIGN, O_CURE, O_FINAL,
-       O_FREQ, O_MASKS, O_HEADER, O_REPORT, O_IMAX };
+       O_FREQ, O_MASKS, O_HEADER, O_REPORT, O_IMAX, O_PREDICT };
 
 struct img {
 	int w, h;
 	double *n;   /* w x h x 3 unit normals */
 };
+
+/* The planned print under point lights (elevations 30, 50, 70 degrees down the rows,
+ * azimuths 0, 90, 180, 270 across), seen from above: a picture of the model of
+ * lib/flake_lobe.h, fitted to reported figures, not a measurement. */
+static void predict(const char *path, const struct img *im, const int *label, const double *plan)
+{
+	static const double elev[3] = {30, 50, 70}, azim[4] = {0, 90, 180, 270};
+	int W = im->w, H = im->h, pad = 4, GW = 4 * (W + pad) + pad, GH = 3 * (H + pad) + pad, i, j, x, y;
+	float *px = xcalloc((size_t)GW * GH * 3, sizeof *px);
+	char err[256];
+	for (i = 0; i < 3; i++)
+		for (j = 0; j < 4; j++) {
+			double e = elev[i] * M_PI / 180, a = azim[j] * M_PI / 180;
+			double l[3] = {cos(e) * cos(a), cos(e) * sin(a), sin(e)}, h[3] = {l[0], l[1], l[2] + 1}, len;
+			len = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+			h[0] /= len, h[1] /= len, h[2] /= len;
+			for (y = 0; y < H; y++)
+				for (x = 0; x < W; x++) {
+					struct pass ps;
+					struct lobe lb;
+					char why[64];
+					float *o = px + 3 * ((size_t)(pad + i * (H + pad) + y) * GW + pad + j * (W + pad) + x);
+					pass_from_row(plan + (size_t)(label[(size_t)y * W + x] + 1) * PLAN_CHANNELS, &ps, why, sizeof why);
+					lobe_from_pass(&ps, &lb);
+					o[0] = o[1] = o[2] = (float)(0.03 + 0.9 * lobe_eval(&lb, h));
+				}
+		}
+	if (image_write_atomic(path, GW, GH, 3, px, 8, err, sizeof err) < 0)
+		die("%s: %s", path, err);
+	free(px);
+}
 
 static void normal_feature(const void *ctx, size_t i, double *f)
 {
@@ -56,8 +88,9 @@ int main(int argc, char **argv)
 		{"cure", required_argument, 0, O_CURE}, {"final-cure", required_argument, 0, O_FINAL},
 		{"freq", required_argument, 0, O_FREQ}, {"masks", required_argument, 0, O_MASKS},
 		{"header", required_argument, 0, O_HEADER}, {"report", no_argument, 0, O_REPORT},
-		{"imax", required_argument, 0, O_IMAX}, {0}};
+		{"imax", required_argument, 0, O_IMAX}, {"predict", required_argument, 0, O_PREDICT}, {0}};
 	const char *output = NULL, *calpath = NULL, *wcal = NULL, *height = NULL, *normals = NULL, *masks = NULL, *header = NULL;
+	const char *predicted = NULL;
 	double bump = 4, intensity = 1, align = 45, cure = 20, final = 30, freq = 2, imax = 0.7, *plan, *coef;
 	int c, levels = 8, report = 0, x, y, k, np, ch;
 	struct calibration cal;
@@ -86,6 +119,7 @@ int main(int argc, char **argv)
 		case O_HEADER: header = optarg; break;
 		case O_REPORT: report = 1; break;
 		case O_IMAX: imax = parse_double(optarg, "--imax"); break;
+		case O_PREDICT: predicted = optarg; break;
 		default: args_common(c, &output);
 		}
 	}
@@ -176,6 +210,8 @@ int main(int argc, char **argv)
 		memset(&p, 0, sizeof p);
 		p.kind = SCHED_CURE, p.cure_s = final, p.freq = freq;
 		pass_to_row(&p, plan + (size_t)(kk + 1) * PLAN_CHANNELS);
+		if (predicted)
+			predict(predicted, &im, label, plan);
 	}
 	afs_frame_init(&f, "field-plan", AFS_F64);
 	afs_add_axis(&f, "pass", np);

@@ -15,10 +15,11 @@ awk 'BEGIN { n = 128; print "P2\n" n " " n "\n255"
 			s = s int(h < 0 ? 0 : h) " " }
 		print s } }' > "$out/logo.pgm"
 field-plan --report > "$out/report.tsv"
-field-plan --height "$out/logo.pgm" --bump 8 --levels 6 --masks "$out/mask" --header "$out/field.h" -o "$out/plan.afs"
+field-plan --height "$out/logo.pgm" --bump 8 --levels 6 --masks "$out/mask" --header "$out/field.h" \
+	--predict "$out/predicted.png" -o "$out/plan.afs"
 send-field --dry-run "$out/plan.afs" > "$out/commands.bin"
 send-field --decode < "$out/commands.bin" > "$out/commands.tsv"
 awk -F '\t' '$1 ~ /angle_error/ { printf "magnetic: %s %s\n", $1, $2 }' "$out/report.tsv"
 afs-dump -f 1 "$out/plan.afs" | awk -F '\t' 'NR > 1 { t += $12 + $13; n++ } END { printf "magnetic: %d passes, %.0f s of printing\n", n, t }'
 awk -F '\t' 'NR > 1 { c[$2]++ } END { printf "magnetic: %d current commands, %d projector switches, ending with %s\n", c["set"], c["projector-on"] + c["projector-off"], "zero" in c ? "zero current" : "?" }' "$out/commands.tsv"
-echo "magnetic: masks $out/mask-*.png, firmware header $out/field.h"
+echo "magnetic: masks $out/mask-*.png, firmware header $out/field.h, predicted look $out/predicted.png"

@@ -135,9 +135,20 @@ start_sim clamp
 send-field --imax 0.2 --device "$T/clamp.dev" "$T/short.afs" 2>/dev/null
 sleep 0.1; kill -TERM $sim; wait $sim
 is "$(awk -F '\t' 'NR > 1 && $3 == "set" { for (i = 4; i <= 8; i++) if ($i > 200 || $i < -200) bad++ } END { print bad + 0 }' "$T/clamp.log")" 0 "the controller never sees more than --imax"
+# The predicted appearance (a model fitted to reported figures): a flat print lit from
+# higher up is nearer its specular direction, so brighter.
+printf 'P2\n8 8\n255\n' > "$T/flat.pgm"; for i in $(seq 64); do echo 0; done >> "$T/flat.pgm"
+field-plan --height "$T/flat.pgm" --levels 1 --predict "$T/pred.png" -o "$T/flat.afs"
+is "$($PY "$TOP/tests/pngread.py" "$T/pred.png" | cut -d' ' -f1-2)" "52 40" "--predict: 3 elevations x 4 azimuths of 8 x 8"
+lo=$($PY "$TOP/tests/pngread.py" "$T/pred.png" 8 8 | tail -1 | cut -d' ' -f1)
+hi=$($PY "$TOP/tests/pngread.py" "$T/pred.png" 8 32 | tail -1 | cut -d' ' -f1)
+awk -v a="$lo" -v b="$hi" 'BEGIN { exit !(b > a) }'
+ok $? "a flat print is brighter lit from 70 degrees than from 30 ($hi > $lo)"
+
 # The documented pipeline.
 sh "$TOP/pipelines/magnetic.sh" "$T/pipe" > "$T/pipe.log" 2>&1
 ok $? "pipelines/magnetic.sh runs"
 like "$(cat "$T/pipe.log")" "magnetic: 8 passes, [0-9]+ s of printing" "a reset, six passes and the final cure"
 is "$(ls "$T/pipe" | grep -c '^mask-')" 6 "six masks"
+[ -s "$T/pipe/predicted.png" ]; ok $? "and the predicted look"
 done_testing
