@@ -32,12 +32,6 @@ static void read_set(const char *path, struct set *s)
 	s->n = (int)s->f.axis[0].count;
 }
 
-static int same_axis(const struct afs_axis *a, const struct afs_axis *b)
-{
-	return a->count == b->count && a->sampling == b->sampling && fabs(a->a - b->a) < 1e-12 &&
-	       fabs(a->b - b->b) < 1e-12;
-}
-
 static void correlate(const char *p1, const char *p2)
 {
 	struct afs_reader r1, r2;
@@ -121,7 +115,7 @@ int main(int argc, char **argv)
 	read_set(argv[optind], &sa);
 	if (argc - optind == 2) {
 		read_set(argv[optind + 1], &sb);
-		if (!same_axis(&sa.f.axis[1], &sb.f.axis[1]))
+		if (!afs_axis_same(&sa.f.axis[1], &sb.f.axis[1]))
 			die("%s: frame 1: theta_h axis does not match %s's", argv[optind + 1], argv[optind]);
 		b = &sb;
 	}

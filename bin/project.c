@@ -18,7 +18,7 @@ enum { O_INKS = 256, O_METRIC, O_ANGULAR, O_METHOD, O_ALPHA, O_K, O_SPATIAL, O_N
 static void same_theta(const struct curves *a, const struct curves *b, const char *an, const char *bn)
 {
 	const struct afs_axis *x = &a->f.axis[1], *y = &b->f.axis[1];
-	if (x->count != y->count || x->sampling != y->sampling || fabs(x->a - y->a) > 1e-12 || fabs(x->b - y->b) > 1e-12)
+	if (!afs_axis_same(x, y))
 		die("%s: frame 1: theta_h axis (%lld samples) does not match the inks' in %s (%lld samples)", bn,
 		    (long long)y->count, an, (long long)x->count);
 }

@@ -22,12 +22,11 @@ enum { O_ENV = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_COLUMNS, O_EXPOSURE, O_T
 /* An svBRDF as a flat print seen from the front, or wrapped on a cylinder whose axis
  * runs along the rows (thesis Figure 2.9): left to right is the print's columns,
  * top to bottom the normal turning away from the view. */
-static void render_svbrdf(const struct metric *m, const struct svbrdf *sv, int cylinder, int S,
-                          double gain, float *img, int W, int x0, int y0, int w, int h)
+static void render_svbrdf(const struct metric *m, const struct svbrdf *sv, int cylinder, double gain,
+                          float *img, int W, int x0, int y0, int w, int h)
 {
 	int n3 = 3 * m->ns, j, X, Y, c;
 	double *BI = xmalloc((size_t)sv->M * n3 * sizeof *BI);
-	(void)S;
 	for (j = 0; j < sv->M; j++)
 		metric_render(m, sv->basis.rho + (size_t)j * sv->basis.nh * 3, BI + (size_t)j * n3);
 	for (Y = 0; Y < h; Y++)
@@ -138,7 +137,7 @@ int main(int argc, char **argv)
 				}
 				metric_setup(&m, envname && !strcmp(envname, "point") ? "point" : "thesis", 4, angular,
 					     &sv.basis.f.axis[1], "the svBRDF");
-				render_svbrdf(&m, &sv, cyl, S, pow(2, exposure), img, W, pad + k2 * (pw + pad), pad, pw, ph);
+				render_svbrdf(&m, &sv, cyl, pow(2, exposure), img, W, pad + k2 * (pw + pad), pad, pw, ph);
 				meth = afs_meta_get(&sv.wf, "method");
 				if (labels)
 					font_draw(img, W, H, 3, pad + k2 * (pw + pad), pad + ph + 4, 2,

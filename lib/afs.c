@@ -113,6 +113,12 @@ int afs_axis_index(const struct afs_frame *f, const char *name)
 	return -1;
 }
 
+int afs_axis_same(const struct afs_axis *a, const struct afs_axis *b)
+{
+	return a->count == b->count && a->sampling == b->sampling && fabs(a->a - b->a) < 1e-12 &&
+	       fabs(a->b - b->b) < 1e-12;
+}
+
 void afs_meta_set(struct afs_frame *f, const char *key, const char *value)
 {
 	int i;

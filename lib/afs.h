@@ -38,8 +38,6 @@ struct afs_frame {
 	struct afs_meta *meta;
 };
 
-struct afs_kind;
-
 struct afs_reader {
 	FILE *fp;
 	const char *name;       /* for messages: the file name or "<stdin>" */
@@ -48,7 +46,6 @@ struct afs_reader {
 	uint64_t remaining;     /* payload bytes not yet read */
 	uint32_t crc;
 	struct afs_frame *cur;
-	const struct afs_kind *kind;
 	char err[512];
 };
 
@@ -71,6 +68,8 @@ void afs_axis_sampling(struct afs_axis *ax, int sampling, double a, double b);
 void afs_axis_labels(struct afs_axis *ax, char *const *labels);
 double afs_axis_coord(const struct afs_axis *ax, int64_t i);
 int afs_axis_index(const struct afs_frame *f, const char *name);  /* -1 if none */
+/* Same count and sampling (to 1e-12): two frames sample the axis alike. */
+int afs_axis_same(const struct afs_axis *a, const struct afs_axis *b);
 void afs_meta_set(struct afs_frame *f, const char *key, const char *value);
 const char *afs_meta_get(const struct afs_frame *f, const char *key);
 /* Sets program= and args= from argv, as every writer must. */

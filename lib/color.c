@@ -78,71 +78,6 @@ void xyz_from_rgb(const double rgb[3], double xyz[3])
 		xyz[i] = m[3 * i] * rgb[0] + m[3 * i + 1] * rgb[1] + m[3 * i + 2] * rgb[2];
 }
 
-/* The cube root dominates the metric's cost (three per rendered sample) and libm's
- * is slow: a bit-level first guess and Halley steps give full double precision. */
-static double fast_cbrt(double x)
-{
-	union { double d; uint64_t u; } v = {x};
-	double y, y3;
-	int i;
-	v.u = v.u / 3 + UINT64_C(0x2A9F7893782DA1CE);   /* exponent / 3, about 5 bits */
-	y = v.d;
-	for (i = 0; i < 3; i++) {
-		y3 = y * y * y;
-		y = y * (y3 + 2 * x) / (2 * y3 + x);
-	}
-	return y;
-}
-
-static double lab_f(double t, double *dt)
-{
-	const double e = 216.0 / 24389, k = 24389.0 / 27;
-	if (t > e) {
-		double c = fast_cbrt(t);
-		*dt = 1 / (3 * c * c);
-		return c;
-	}
-	*dt = k / 116;
-	return (k * t + 16) / 116;
-}
-
-void lab_from_xyz(const double xyz[3], double lab[3])
-{
-	double d, fx = lab_f(xyz[0] / d50_white[0], &d), fy = lab_f(xyz[1] / d50_white[1], &d),
-	       fz = lab_f(xyz[2] / d50_white[2], &d);
-	lab[0] = 116 * fy - 16;
-	lab[1] = 500 * (fx - fy);
-	lab[2] = 200 * (fy - fz);
-}
-
-void lab_from_rgb(const double rgb[3], double lab[3])
-{
-	double xyz[3];
-	xyz_from_rgb(rgb, xyz);
-	lab_from_xyz(xyz, lab);
-}
-
-void lab_from_rgb_jac(const double rgb[3], double lab[3], double jac[9])
-{
-	double xyz[3], f[3], df[3], J[9];
-	const double *m = rgb_to_xyz_d50;
-	int i, j;
-	xyz_from_rgb(rgb, xyz);
-	for (i = 0; i < 3; i++)
-		f[i] = lab_f(xyz[i] / d50_white[i], &df[i]), df[i] /= d50_white[i];
-	lab[0] = 116 * f[1] - 16;
-	lab[1] = 500 * (f[0] - f[1]);
-	lab[2] = 200 * (f[1] - f[2]);
-	/* d lab / d xyz is diagonal in f, then the RGB matrix */
-	memset(J, 0, sizeof J);
-	J[1] = 116 * df[1];
-	J[3] = 500 * df[0], J[4] = -500 * df[1];
-	J[7] = 200 * df[1], J[8] = -200 * df[2];
-	for (i = 0; i < 3; i++)
-		for (j = 0; j < 3; j++)
-			jac[3 * i + j] = J[3 * i] * m[j] + J[3 * i + 1] * m[3 + j] + J[3 * i + 2] * m[6 + j];
-}
-
 /* CIELAB's f(t) and f'(t) over a flat array, in the form compilers vectorise: the
  * cube root by a division-free Newton iteration on t^(-1/3) from a bit-level guess
  * (4 steps: 5 -> 80 bits), the linear toe selected afterwards. */
@@ -178,17 +113,22 @@ static void white_relative_n(const double *rgb, double *t, int n)
 				       d50_white[c];
 }
 
+/* L*, a*, b* of colour i from its f(X/Xn), f(Y/Yn), f(Z/Zn). */
+static void lab_from_f(const double *f, double *lab, int i)
+{
+	lab[3 * i] = 116 * f[3 * i + 1] - 16;
+	lab[3 * i + 1] = 500 * (f[3 * i] - f[3 * i + 1]);
+	lab[3 * i + 2] = 200 * (f[3 * i + 1] - f[3 * i + 2]);
+}
+
 void lab_from_rgb_n(const double *rgb, double *lab, int n)
 {
 	double buf[2 * 3 * 256], *t = n <= 256 ? buf : xmalloc(6 * (size_t)n * sizeof *t), *f = t + 3 * n;
 	int i;
 	white_relative_n(rgb, t, n);
 	lab_f_n(t, f, NULL, 3 * n);
-	for (i = 0; i < n; i++) {
-		lab[3 * i] = 116 * f[3 * i + 1] - 16;
-		lab[3 * i + 1] = 500 * (f[3 * i] - f[3 * i + 1]);
-		lab[3 * i + 2] = 200 * (f[3 * i + 1] - f[3 * i + 2]);
-	}
+	for (i = 0; i < n; i++)
+		lab_from_f(f, lab, i);
 	if (t != buf)
 		free(t);
 }
@@ -201,9 +141,7 @@ void lab_from_rgb_jac_n(const double *rgb, double *lab, double *jac, int n)
 	white_relative_n(rgb, t, n);
 	lab_f_n(t, f, df, 3 * n);
 	for (i = 0; i < n; i++) {
-		lab[3 * i] = 116 * f[3 * i + 1] - 16;
-		lab[3 * i + 1] = 500 * (f[3 * i] - f[3 * i + 1]);
-		lab[3 * i + 2] = 200 * (f[3 * i + 1] - f[3 * i + 2]);
+		lab_from_f(f, lab, i);
 		for (j = 0; j < 3; j++) {
 			double dx = df[3 * i] / d50_white[0] * m[j], dy = df[3 * i + 1] / d50_white[1] * m[3 + j];
 			double dz = df[3 * i + 2] / d50_white[2] * m[6 + j];
@@ -214,4 +152,23 @@ void lab_from_rgb_jac_n(const double *rgb, double *lab, double *jac, int n)
 	}
 	if (t != buf)
 		free(t);
+}
+
+/* The single-colour forms are the n = 1 case, so there is one cube root and one
+ * formula to trust. */
+void lab_from_xyz(const double xyz[3], double lab[3])
+{
+	double t[3] = {xyz[0] / d50_white[0], xyz[1] / d50_white[1], xyz[2] / d50_white[2]}, f[3];
+	lab_f_n(t, f, NULL, 3);
+	lab_from_f(f, lab, 0);
+}
+
+void lab_from_rgb(const double rgb[3], double lab[3])
+{
+	lab_from_rgb_n(rgb, lab, 1);
+}
+
+void lab_from_rgb_jac(const double rgb[3], double lab[3], double jac[9])
+{
+	lab_from_rgb_jac_n(rgb, lab, jac, 1);
 }

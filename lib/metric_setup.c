@@ -9,12 +9,6 @@
 #include "metric_setup.h"
 #include "util.h"
 
-static int same_axis(const struct afs_axis *a, const struct afs_axis *b)
-{
-	return a->count == b->count && a->sampling == b->sampling && fabs(a->a - b->a) < 1e-12 &&
-	       fabs(a->b - b->b) < 1e-12;
-}
-
 void metric_setup(struct metric *m, const char *name, double p, const char *angular,
                   const struct afs_axis *theta_h, const char *curves_name)
 {
@@ -35,7 +29,7 @@ void metric_setup(struct metric *m, const char *name, double p, const char *angu
 		afs_open_input(&r, angular);
 		eafs_next(&r, &af, "angular");
 		A = eafs_read_all_f64(&r, &af, &n);
-		if (!same_axis(&af.axis[1], theta_h))
+		if (!afs_axis_same(&af.axis[1], theta_h))
 			afs_die(&r, "theta_h axis (%lld samples) does not match the curves' (%lld samples, %s)",
 				(long long)af.axis[1].count, (long long)theta_h->count, curves_name);
 		if (r.fp != stdin)

@@ -70,7 +70,7 @@ double *sphere_matrix_latlong(const float *rgb, int w, int h, int maxw, const do
 {
 	int f = 1, W, H, x, y, s, n, nh = (int)theta_h->count, *cr;
 	float *small;
-	double frame[9], *R, *dir, *dw, centre = 0;
+	double frame[9], *R, *dir, centre = 0;
 	while (w / f > maxw)
 		f *= 2;
 	W = w / f, H = h / f;
@@ -84,10 +84,9 @@ double *sphere_matrix_latlong(const float *rgb, int w, int h, int maxw, const do
 			q[0] += (float)(p[0] * sa), q[1] += (float)(p[1] * sa), q[2] += (float)(p[2] * sa);
 		}
 	dir = xmalloc(3 * (size_t)W * H * sizeof *dir);
-	dw = xmalloc((size_t)W * H * sizeof *dw);
 	for (y = 0; y < H; y++)
 		for (x = 0; x < W; x++)
-			latlong_dir(x, y, W, H, dir + 3 * ((size_t)y * W + x)), dw[(size_t)y * W + x] = 1;
+			latlong_dir(x, y, W, H, dir + 3 * ((size_t)y * W + x));
 	camera_frame(view, frame);
 	n = sphere_pixels(S, NULL);
 	cr = xmalloc(2 * (size_t)n * sizeof *cr);
@@ -127,7 +126,6 @@ double *sphere_matrix_latlong(const float *rgb, int w, int h, int maxw, const do
 			R[i] /= centre;
 	free(small);
 	free(dir);
-	free(dw);
 	free(cr);
 	*npix = n;
 	return R;

@@ -1,7 +1,6 @@
 /* gamut.c: projection onto 57 inks (issue target 0.5 ms), against NLopt's SLSQP on
  * the same objective, gradient and start, side by side. */
 #include <math.h>
-#include <nlopt.h>
 #include <string.h>
 
 #include "angular.h"
@@ -9,32 +8,8 @@
 #include "brdf_table.h"
 #include "env.h"
 #include "gamut.h"
+#include "../nlopt_gamut.h"
 #include "rho.h"
-
-struct nctx {
-	const struct gamut *g;
-	const double *Y;
-};
-
-static double nobj(unsigned n, const double *x, double *grad, void *data)
-{
-	struct nctx *c = data;
-	(void)n;
-	return gamut_objective(c->g, x, c->Y, grad);
-}
-
-static double sum_one(unsigned n, const double *x, double *grad, void *data)
-{
-	double s = -1;
-	unsigned i;
-	(void)data;
-	for (i = 0; i < n; i++) {
-		s += x[i];
-		if (grad)
-			grad[i] = 1;
-	}
-	return s;
-}
 
 static void load(const char *path, int model, struct afs_axis *th, double **rho, int *n)
 {
@@ -55,7 +30,7 @@ int main(void)
 	struct metric m;
 	struct gamut g;
 	static double A[8100];
-	double *inks, *merl, t_ours, t_nl, Y[270], I[270], x[57], lb[57], ub[57], F, worse = 0, better = 0;
+	double *inks, *merl, t_ours, t_nl, Y[270], I[270], x[57], F, worse = 0, better = 0;
 	int nk, nm, i, q;
 	strcpy(to.name, "theta_o");
 	strcpy(th.name, "theta_h");
@@ -77,20 +52,11 @@ int main(void)
 	});
 	static double xn[100][57], fn[100];
 	BENCH(3, t_nl, for (i = 0; i < nm; i++) {
-		nlopt_opt o = nlopt_create(NLOPT_LD_SLSQP, (unsigned)nk);
-		struct nctx c = {&g, Y};
 		metric_render(&m, merl + (size_t)i * 270, I);
 		gamut_target(&g, I, Y);
 		for (q = 0; q < nk; q++)
-			xn[i][q] = 1.0 / nk, lb[q] = 0, ub[q] = 1;
-		nlopt_set_lower_bounds(o, lb);
-		nlopt_set_upper_bounds(o, ub);
-		nlopt_set_min_objective(o, nobj, &c);
-		nlopt_add_equality_constraint(o, sum_one, NULL, 1e-12);
-		nlopt_set_ftol_rel(o, 1e-12);
-		nlopt_set_maxeval(o, 20000);
-		nlopt_optimize(o, xn[i], &fn[i]);
-		nlopt_destroy(o);
+			xn[i][q] = 1.0 / nk;
+		fn[i] = nlopt_gamut_slsqp(&g, Y, xn[i], 1e-12);
 	});
 	/* the two optima, as distances (the p-th root of F) */
 	for (i = 0; i < nm; i++) {

@@ -2,7 +2,6 @@
  * kept; and quantitative versions of thesis Figure 2.9: contrast across an edge
  * between two out-of-gamut metals, variation along a gradient, and halo. */
 #include <math.h>
-#include <nlopt.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -13,6 +12,7 @@
 #include "rho.h"
 #include "svmap.h"
 #include "unit.h"
+#include "../nlopt_gamut.h"
 
 static struct afs_axis th, to;
 static struct metric m;
@@ -58,37 +58,12 @@ static const char *fig29_inks[] = {"lambert kd=0.5", "ggx kd=0.05 ks=1 alpha=0.0
 /* two out-of-gamut whites: brighter than any ink, and different from each other */
 static const char *whites[] = {"lambert kd=0.95", "lambert kd=0.7"};
 
-struct nctx {
-	const struct gamut *g;
-	const double *Y;
-};
-
-static double nobj(unsigned n, const double *x, double *grad, void *data)
-{
-	struct nctx *c = data;
-	(void)n;
-	return gamut_objective(c->g, x, c->Y, grad);
-}
-
-static double sum_one(unsigned n, const double *x, double *grad, void *data)
-{
-	double s = -1;
-	unsigned i;
-	(void)data;
-	for (i = 0; i < n; i++) {
-		s += x[i];
-		if (grad)
-			grad[i] = 1;
-	}
-	return s;
-}
-
 START_TEST(projection_agrees_with_slsqp)
 {
 	struct brdf_set inks = {0}, merl = {0};
 	struct reduction red = {REDUCE_MEAN, 45 * M_PI / 180};
 	struct gamut g;
-	double *W, rho[270], I[270], Y[270], x[12], xs[12], lb[12], ub[12], F, Fs;
+	double *W, rho[270], I[270], Y[270], x[12], xs[12], F, Fs;
 	int i, q, bad, worse = 0;
 	setup();
 	brdf_table_read("examples/inks/inks-12.tsv", -1, &inks);
@@ -98,22 +73,13 @@ START_TEST(projection_agrees_with_slsqp)
 		rho_from_brdf(&inks.b[i], &red, &th, W + i * 270, &bad);
 	gamut_init(&g, &m, 12, W);
 	for (i = 0; i < 100; i += 9) {
-		nlopt_opt o = nlopt_create(NLOPT_LD_SLSQP, 12);
-		struct nctx c = {&g, Y};
 		rho_from_brdf(&merl.b[i], &red, &th, rho, &bad);
 		metric_render(&m, rho, I);
 		gamut_target(&g, I, Y);
 		for (q = 0; q < 12; q++)
-			x[q] = xs[q] = 1.0 / 12, lb[q] = 0, ub[q] = 1;
+			x[q] = xs[q] = 1.0 / 12;
 		gamut_project(&g, Y, x, NULL, &F);
-		nlopt_set_lower_bounds(o, lb);
-		nlopt_set_upper_bounds(o, ub);
-		nlopt_set_min_objective(o, nobj, &c);
-		nlopt_add_equality_constraint(o, sum_one, NULL, 1e-12);
-		nlopt_set_ftol_rel(o, 1e-14);
-		nlopt_set_maxeval(o, 20000);
-		nlopt_optimize(o, xs, &Fs);
-		nlopt_destroy(o);
+		Fs = nlopt_gamut_slsqp(&g, Y, xs, 1e-14);
 		/* never worse than SLSQP by more than 1e-6 Delta E, and on the simplex */
 		if (pow(F, 0.25) > pow(fmax(Fs, 0), 0.25) + 1e-6)
 			worse++;
