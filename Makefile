@@ -4,7 +4,7 @@ PREFIX = /usr/local
 MANPREFIX = $(PREFIX)/share/man
 DESTDIR =
 
-PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric render svbrdf-gen project separate cluster field-plan send-field field-sim
+PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric render svbrdf-gen project separate cluster field-plan send-field field-sim route mesh-fibers
 
 BUILD = build
 OUT = bin
@@ -17,13 +17,13 @@ WARN += -Werror
 endif
 SAN =
 OPT = -O2
-CPPFLAGS = -D_GNU_SOURCE -DAPPFAB_VERSION=\"$(VERSION)\" -Ilib
+CPPFLAGS = -D_GNU_SOURCE -DAPPFAB_VERSION=\"$(VERSION)\" -Ilib -I/usr/include/coin -I/usr/include/eigen3
 CFLAGS = -std=c11 $(OPT) -g $(WARN) $(SAN) -fopenmp
-CXXFLAGS = -std=c++17 $(OPT) -g -Wall -Wextra $(SAN) $(CXXPKG)
-PKGS = OpenEXR OpenImageIO lcms2 openblas
+CXXFLAGS = -std=c++17 $(OPT) -g -Wall -Wextra -Wno-unused-parameter $(SAN) $(CXXPKG)
+PKGS = OpenEXR OpenImageIO lcms2 openblas ipopt
 CXXPKG = $$(pkg-config --cflags OpenEXR)
 LDFLAGS = $(SAN) -fopenmp
-LDLIBS = $$(pkg-config --libs $(PKGS)) -lz -lm -lstdc++
+LDLIBS = $$(pkg-config --libs $(PKGS)) -lcholmod -lgmp -lmpfr -lz -lm -lstdc++
 FUZZ_SECONDS = 20
 
 LIBSRC = $(sort $(wildcard lib/*.c))
@@ -45,7 +45,7 @@ $(BUILD)/lib/%.o: lib/%.c $(LIBHDR) | $(SETUP)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c -o $@ $<
 
 # the C++ bridges (one per C++-only library), compiled once
-$(BUILD)/lib/%.o: lib/%.cc lib/image.h | $(SETUP)
+$(BUILD)/lib/%.o: lib/%.cc $(LIBHDR) | $(SETUP)
 	@mkdir -p $(@D)
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c -o $@ $<
 

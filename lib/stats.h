@@ -8,5 +8,7 @@ double pearson(const double *x, const double *y, size_t n);
 double spearman(const double *x, const double *y, size_t n);
 /* ranks (1-based, ties averaged) of x into r. */
 void ranks(const double *x, size_t n, double *r);
+/* The median of x (sorted in place; the mean of the middle two for even n). */
+double stats_median(double *x, size_t n);
 
 #endif

@@ -1,0 +1,285 @@
+/* mesh-fibers: fibres grown through the fields route(1) solved: one per (u, v)
+ * pixel of the surface, from its base position (Newton on the base layout) along
+ * grad u x grad v until it meets the surface; per-point curvature and compression,
+ * per-fibre and bundle statistics (thesis Table 4.1). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "afs_io.h"
+#include "args.h"
+#include "fibre.h"
+#include "ofile.h"
+#include "stats.h"
+#include "util.h"
+
+enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING };
+
+static const char *fcols[] = {"base_x", "base_y", "u", "v", "target_x", "target_y", "target_z", "hit_x", "hit_y",
+                              "hit_z", "connected", "length", "mean_curvature", "max_curvature", "max_compression",
+                              "arrival_deg", "transmission", "drift", NULL};
+static const char *bcols[] = {"mean_curvature", "max_curvature", "max_compression", "length", "arrival_deg",
+                              "transmission", "drift", NULL};
+#define NF 18
+#define NB 7
+
+static const char *meta_need(const struct afs_reader *r, const struct afs_frame *f, const char *k)
+{
+	const char *v = afs_meta_get(f, k);
+	if (!v)
+		afs_die(r, "the %s frame has no %s= (not route's output?)", f->kind, k);
+	return v;
+}
+
+static double *table(struct afs_reader *r, struct afs_frame *f, const char *name, int cols, int64_t *rows)
+{
+	size_t n;
+	eafs_next(r, f, "table");
+	const char *t = afs_meta_get(f, "table");
+	if (!t || strcmp(t, name))
+		afs_die(r, "expected route's %s table, found %s", name, t ? t : "a table without table=");
+	if (f->axis[1].count != cols)
+		afs_die(r, "the %s table has %lld columns, expected %d", name, (long long)f->axis[1].count, cols);
+	*rows = f->axis[0].count;
+	return eafs_read_all_f64(r, f, &n);
+}
+
+static void read_route(struct afs_reader *r, struct fibre_field *F)
+{
+	struct afs_frame f;
+	struct route_grid *g = &F->g;
+	size_t n;
+	int64_t rows;
+	double rect[4];
+	memset(F, 0, sizeof *F);
+	eafs_next(r, &f, "grid");
+	if (f.axis[3].count != 2 || !f.axis[3].labels || strcmp(f.axis[3].labels[0], "u") || strcmp(f.axis[3].labels[1], "v"))
+		afs_die(r, "the grid needs channels u v");
+	g->nz = (int)f.axis[0].count, g->ny = (int)f.axis[1].count, g->nx = (int)f.axis[2].count;
+	g->h = f.axis[2].b;
+	if (fabs(f.axis[0].b - g->h) > 1e-9 * g->h || fabs(f.axis[1].b - g->h) > 1e-9 * g->h)
+		afs_die(r, "the grid's spacing differs between axes");
+	if (g->nx < 2 || g->ny < 2 || g->nz < 2)
+		afs_die(r, "the grid needs two nodes on every axis");
+	g->o[0] = f.axis[2].a, g->o[1] = f.axis[1].a, g->o[2] = f.axis[0].a;
+	g->kb = (int)parse_long(meta_need(r, &f, "base.k"), 1, g->nz - 2, "base.k");
+	F->zb = g->o[2] + g->kb * g->h;
+	F->uv = eafs_read_all_f64(r, &f, &n);
+	afs_frame_free(&f);
+	double *b = table(r, &f, "base", 4, &rows);
+	if (rows != TPS_COEF)
+		afs_die(r, "the base table has %lld rows, expected %d", (long long)rows, TPS_COEF);
+	if (parse_doubles(meta_need(r, &f, "tps.rect"), rect, 4, "tps.rect") != 4 || !(rect[2] > rect[0]) || !(rect[3] > rect[1]))
+		afs_die(r, "tps.rect must be four numbers lo_x,lo_y,hi_x,hi_y");
+	tps_init(&F->tps, rect, rect + 2);
+	for (int i = 0; i < TPS_COEF; i++)
+		F->alpha[0][i] = b[4 * i + 2], F->alpha[1][i] = b[4 * i + 3];
+	free(b);
+	afs_frame_free(&f);
+	double *v = table(r, &f, "vertices", 8, &rows);
+	if (rows < 3)
+		afs_die(r, "the surface has fewer than 3 vertices");
+	F->m.nv = (int)rows;
+	F->m.xyz = xmalloc(rows * 3 * sizeof(double));
+	F->m.uv = xmalloc(rows * 2 * sizeof(double));
+	F->nrm = xmalloc(rows * 3 * sizeof(double));
+	for (int64_t i = 0; i < rows; i++) {
+		memcpy(F->m.xyz + 3 * i, v + 8 * i, 3 * sizeof(double));
+		memcpy(F->m.uv + 2 * i, v + 8 * i + 3, 2 * sizeof(double));
+		memcpy(F->nrm + 3 * i, v + 8 * i + 5, 3 * sizeof(double));
+	}
+	free(v);
+	afs_frame_free(&f);
+	double *t = table(r, &f, "faces", 3, &rows);
+	if (rows < 1)
+		afs_die(r, "the surface has no faces");
+	F->m.nf = (int)rows;
+	F->m.tri = xmalloc(rows * 3 * sizeof(int));
+	for (int64_t i = 0; i < 3 * rows; i++) {
+		if (!(t[i] >= 0 && t[i] < F->m.nv) || t[i] != floor(t[i]))
+			afs_die(r, "face %lld refers to a vertex that does not exist", (long long)(i / 3 + 1));
+		F->m.tri[i] = (int)t[i];
+	}
+	free(t);
+	afs_frame_free(&f);
+}
+
+static double median_of(double *x, int n)
+{
+	return n ? stats_median(x, n) : NAN;
+}
+
+int main(int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		COMMON_LONGOPTS, {"fibres", required_argument, 0, O_FIBRES}, {"step", required_argument, 0, O_STEP},
+		{"stats", required_argument, 0, O_STATS}, {"timing", no_argument, 0, O_TIMING}, {0}};
+	const char *output = NULL, *statsfile = NULL;
+	int c, count = 1000, timing = 0;
+	double stepf = 0.25;
+	struct afs_reader r;
+	struct fibre_field F;
+	char err[256], s[64];
+
+	args_init(argc, argv);
+	while ((c = getopt_long(argc, argv, COMMON_SHORTOPTS, longopts, NULL)) != -1) {
+		if (c == O_FIBRES)
+			count = (int)parse_long(optarg, 1, 10000000, "--fibres");
+		else if (c == O_STEP) {
+			stepf = parse_double(optarg, "--step");
+			if (!(stepf > 0 && stepf <= 1))
+				usage_die("--step is a fraction of a voxel in (0, 1]");
+		} else if (c == O_STATS)
+			statsfile = optarg;
+		else if (c == O_TIMING)
+			timing = 1;
+		else
+			args_common(c, &output);
+	}
+	if (argc - optind > 1)
+		usage_die("one input at most");
+	afs_open_input(&r, optind < argc ? argv[optind] : "-");
+	read_route(&r, &F);
+	if (mesh_check_geometry(&F.m, err, sizeof err) < 0)
+		afs_die(&r, "the surface: %s", err);
+	fibre_field_gradients(&F);
+	F.tree = mesh_tree_new(&F.m);
+	F.density = route_surface_density(&F.m);
+	if (!(F.density > 0))
+		afs_die(&r, "the surface's (u, v) has no area");
+
+	struct timespec t0, t1;
+	clock_gettime(CLOCK_MONOTONIC, &t0);
+	double *tuv, *txyz, prefer[2] = {0, 0}, zmax = -INFINITY;
+	int nf = fibre_targets(&F.m, count, &tuv, &txyz);
+	for (int i = 0; i < F.m.nv; i++)
+		prefer[0] += F.m.xyz[3 * i] / F.m.nv, prefer[1] += F.m.xyz[3 * i + 1] / F.m.nv,
+		zmax = fmax(zmax, F.m.xyz[3 * i + 2]);
+	struct fibre *fib = xcalloc(nf > 0 ? nf : 1, sizeof *fib);
+	/* a fibre longer than this many times the base-to-top height loops */
+	double max_len = 4 * ((zmax - F.zb) + (F.g.nx + F.g.ny) * F.g.h);
+	int done = 0;
+	#pragma omp parallel for schedule(dynamic, 16)
+	for (int i = 0; i < nf; i++) {
+		double xy[2];
+		struct fibre *f = &fib[i];
+		f->uv[0] = tuv[2 * i], f->uv[1] = tuv[2 * i + 1];
+		memcpy(f->target, txyz + 3 * i, sizeof f->target);
+		if (tps_invert(&F.tps, F.alpha[0], F.alpha[1], f->uv, prefer, xy) == 0)
+			fibre_grow(&F, xy, stepf * F.g.h, max_len, f);
+		else
+			f->base[0] = f->base[1] = NAN;
+		fibre_measure(&F, f);
+		#pragma omp atomic
+		done++;
+		if ((i & 63) == 0)
+			#pragma omp critical
+			progress("growing fibres", done, nf);
+	}
+	progress_end();
+	clock_gettime(CLOCK_MONOTONIC, &t1);
+	int conn = 0;
+	size_t npts = 0;
+	for (int i = 0; i < nf; i++)
+		conn += fib[i].connected, npts += fib[i].n;
+	if (timing)
+		fprintf(stderr, "%s: %d fibres grown in %.3f s\n", argv0, nf,
+		        t1.tv_sec - t0.tv_sec + 1e-9 * (t1.tv_nsec - t0.tv_nsec));
+	if (conn == 0)
+		afs_die(&r, "no fibre reaches the surface (of %d grown): the fields do not connect the base to it", nf);
+
+	/* the bundle: medians and maxima over the connected fibres */
+	double *col = xmalloc(conn * sizeof *col), bundle[2][NB];
+	for (int k = 0; k < NB; k++) {
+		int m = 0;
+		for (int i = 0; i < nf; i++) {
+			const struct fibre *f = &fib[i];
+			double v[NB] = {f->mean_curv, f->max_curv, f->max_comp, f->length, f->arrival, f->transmission, f->drift};
+			if (f->connected)
+				col[m++] = v[k];
+		}
+		bundle[1][k] = -INFINITY;
+		for (int i = 0; i < m; i++)
+			bundle[1][k] = fmax(bundle[1][k], col[i]);
+		bundle[0][k] = median_of(col, m);
+	}
+	free(col);
+	if (!quiet) {
+		fprintf(stderr, "%s: %d of %d fibres reach the surface (%d do not)\n", argv0, conn, nf, nf - conn);
+		fprintf(stderr, "%-7s %14s %14s %15s %10s %11s %12s %9s\n", "", "mean curv/mm", "max curv/mm", "max compression",
+		        "length mm", "arrival deg", "transmission", "drift mm");
+		for (int rr = 0; rr < 2; rr++)
+			fprintf(stderr, "%-7s %14.4f %14.4f %15.3f %10.2f %11.2f %12.4f %9.3f\n", rr ? "max" : "median", bundle[rr][0],
+			        bundle[rr][1], bundle[rr][2], bundle[rr][3], bundle[rr][4], bundle[rr][5], bundle[rr][6]);
+	}
+	if (statsfile) {
+		FILE *fp = ofile_open(statsfile);
+		fprintf(fp, "stat");
+		for (int k = 0; k < NB; k++)
+			fprintf(fp, "\t%s", bcols[k]);
+		fprintf(fp, "\n");
+		for (int rr = 0; rr < 2; rr++) {
+			fprintf(fp, "%s", rr ? "max" : "median");
+			for (int k = 0; k < NB; k++)
+				fprintf(fp, "\t%.6g", bundle[rr][k]);
+			fprintf(fp, "\n");
+		}
+		ofile_commit(fp);
+	}
+
+	static const char *pcols[] = {"line", "x", "y", "z", "curvature", "compression", NULL};
+	static const char *brows[] = {"median", "max", NULL};
+	struct afs_frame f;
+	struct afs_writer w;
+	afs_frame_init(&f, "polylines", AFS_F64);
+	afs_add_axis(&f, "point", (int64_t)npts);
+	afs_axis_labels(afs_add_axis(&f, "channel", 6), (char **)pcols);
+	snprintf(s, sizeof s, "%d", nf);
+	afs_meta_set(&f, "fibres", s);
+	snprintf(s, sizeof s, "%d", conn);
+	afs_meta_set(&f, "connected", s);
+	snprintf(s, sizeof s, "%.17g", stepf * F.g.h);
+	afs_meta_set(&f, "step", s);
+	afs_meta_provenance(&f, argc, argv);
+	afs_open_output(&w, output);
+	eafs_write_header(&w, &f);
+	for (int i = 0; i < nf; i++)
+		for (int k = 0; k < fib[i].n; k++) {
+			double row[6] = {i, fib[i].p[3 * k], fib[i].p[3 * k + 1], fib[i].p[3 * k + 2], fib[i].curv[k], fib[i].comp[k]};
+			eafs_write_f64(&w, row, 6);
+		}
+	afs_frame_free(&f);
+	afs_frame_init(&f, "table", AFS_F64);
+	afs_add_axis(&f, "row", nf);
+	afs_axis_labels(afs_add_axis(&f, "col", NF), (char **)fcols);
+	afs_meta_set(&f, "table", "fibres");
+	afs_meta_provenance(&f, argc, argv);
+	eafs_write_header(&w, &f);
+	for (int i = 0; i < nf; i++) {
+		const struct fibre *q = &fib[i];
+		/* an unconnected fibre has no hit: its hit and drift are written as -1 */
+		double row[NF] = {q->base[0], q->base[1], q->uv[0], q->uv[1], q->target[0], q->target[1], q->target[2],
+		                  q->connected ? q->hit[0] : -1, q->connected ? q->hit[1] : -1, q->connected ? q->hit[2] : -1,
+		                  q->connected, q->length, q->mean_curv, q->max_curv, q->max_comp,
+		                  q->connected ? q->arrival : -1, q->transmission, q->connected ? q->drift : -1};
+		for (int k = 0; k < NF; k++)
+			if (!isfinite(row[k]))
+				row[k] = -1;
+		eafs_write_f64(&w, row, NF);
+	}
+	afs_frame_free(&f);
+	afs_frame_init(&f, "table", AFS_F64);
+	afs_axis_labels(afs_add_axis(&f, "row", 2), (char **)brows);
+	afs_axis_labels(afs_add_axis(&f, "col", NB), (char **)bcols);
+	afs_meta_set(&f, "table", "bundle");
+	afs_meta_provenance(&f, argc, argv);
+	eafs_write_header(&w, &f);
+	eafs_write_f64(&w, &bundle[0][0], 2 * NB);
+	afs_frame_free(&f);
+	afs_close_output(&w);
+	for (int i = 0; i < nf; i++)
+		fibre_free(&fib[i]);
+	free(fib), free(tuv), free(txyz);
+	return 0;
+}

@@ -1,0 +1,274 @@
+/* route: fibre routing by the implicit variational method (thesis 4.4): a
+ * parameterised surface in, the u and v fields on a voxel grid out, with the base
+ * layout and the surface itself, for mesh-fibers. formats/route.md has the frames. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "afs_io.h"
+#include "args.h"
+#include "mesh.h"
+#include "route.h"
+#include "util.h"
+
+enum { O_SPACING = 256, O_VOXELS, O_MARGIN, O_GAP, O_AXIS, O_LAYOUT, O_AFFINE, O_ENERGY, O_WK, O_WS,
+       O_SMOOTH, O_PARAM, O_RELAY, O_RELAYU, O_RELAYV, O_WALL, O_MAXMEM, O_TIMING, O_SEP, O_SCALE, O_ROOM };
+
+static void path_opt(struct route_opts *o, int c, const char *arg)
+{
+	double v[9];
+	struct route_path *q;
+	o->paths = xreallocarray(o->paths, o->npaths + 1, sizeof *o->paths);
+	q = &o->paths[o->npaths++];
+	memset(q, 0, sizeof *q);
+	if (c == O_RELAY) {
+		if (parse_doubles(arg, v, 5, "--relay") != 5)
+			usage_die("--relay needs U,V,X,Y,Z");
+		q->field = FIELD_BOTH, q->op = ROW_EQ, q->value[0] = v[0], q->value[1] = v[1];
+		memcpy(q->a, v + 2, sizeof q->a);
+	} else if (c == O_RELAYU || c == O_RELAYV) {
+		if (parse_doubles(arg, v, 4, "--relay-u/v") != 4)
+			usage_die("--relay-u and --relay-v need VALUE,X,Y,Z");
+		q->field = c == O_RELAYU ? FIELD_U : FIELD_V, q->op = ROW_EQ, q->value[0] = v[0];
+		memcpy(q->a, v + 1, sizeof q->a);
+	} else {
+		/* FIELD,OP,VALUE,X0,Y0,Z0,X1,Y1,Z1 */
+		char f[8], op[8];
+		int k = 0;
+		if (sscanf(arg, "%7[^,],%7[^,],%n", f, op, &k) != 2 || k == 0)
+			usage_die("--wall needs u|v,le|ge,VALUE,X0,Y0,Z0,X1,Y1,Z1");
+		if (parse_doubles(arg + k, v, 7, "--wall") != 7)
+			usage_die("--wall needs u|v,le|ge,VALUE,X0,Y0,Z0,X1,Y1,Z1");
+		if ((strcmp(f, "u") && strcmp(f, "v")) || (strcmp(op, "le") && strcmp(op, "ge")))
+			usage_die("--wall: the field is u or v and the side le or ge");
+		q->field = f[0] == 'u' ? FIELD_U : FIELD_V;
+		q->op = op[0] == 'l' ? ROW_LE : ROW_GE;
+		q->value[0] = v[0];
+		memcpy(q->a, v + 1, sizeof q->a);
+		memcpy(q->b, v + 4, sizeof q->b);
+	}
+}
+
+static void write_tables(struct afs_writer *w, const struct route_problem *p, const struct mesh *m,
+                         const double *nrm, const double *x, int argc, char **argv)
+{
+	static const char *bcols[] = {"cx", "cy", "alpha_u", "alpha_v", NULL};
+	static const char *vcols[] = {"x", "y", "z", "u", "v", "nx", "ny", "nz", NULL};
+	static const char *fcols[] = {"a", "b", "c", NULL};
+	struct afs_frame f;
+	double t[TPS_COEF * 4], *vt;
+	char s[128];
+	size_t N = route_nodes(&p->g);
+	const struct tps *tp = &p->tps;
+	for (int i = 0; i < TPS_COEF; i++) {
+		/* the affine terms' "centre" is the rectangle's, where they are centred */
+		t[4 * i] = i < TPS_N * TPS_N ? tp->c[i][0] : 0.5 * (tp->lo[0] + tp->hi[0]);
+		t[4 * i + 1] = i < TPS_N * TPS_N ? tp->c[i][1] : 0.5 * (tp->lo[1] + tp->hi[1]);
+		for (int fl = 0; fl < 2; fl++) {
+			double a;
+			if (p->layout)
+				a = x[fl * p->nvar + N + i];
+			else if (i < TPS_N * TPS_N)
+				a = 0;
+			else {
+				/* the fixed affine base in the basis's centred, scaled terms */
+				const double *A = p->affine[fl];
+				double cx = 0.5 * (tp->lo[0] + tp->hi[0]), cy = 0.5 * (tp->lo[1] + tp->hi[1]);
+				a = i == TPS_N * TPS_N ? A[0] + A[1] * cx + A[2] * cy : A[i - TPS_N * TPS_N] * tp->L;
+			}
+			t[4 * i + 2 + fl] = a;
+		}
+	}
+	afs_frame_init(&f, "table", AFS_F64);
+	afs_add_axis(&f, "row", TPS_COEF);
+	afs_axis_labels(afs_add_axis(&f, "col", 4), (char **)bcols);
+	afs_meta_set(&f, "table", "base");
+	afs_meta_set(&f, "base.kind", p->layout ? "layout" : "fixed");
+	snprintf(s, sizeof s, "%.17g,%.17g,%.17g,%.17g", tp->lo[0], tp->lo[1], tp->hi[0], tp->hi[1]);
+	afs_meta_set(&f, "tps.rect", s);
+	afs_meta_provenance(&f, argc, argv);
+	eafs_write_header(w, &f);
+	eafs_write_f64(w, t, TPS_COEF * 4);
+	afs_frame_free(&f);
+
+	vt = xmalloc((size_t)m->nv * 8 * sizeof *vt);
+	for (int i = 0; i < m->nv; i++) {
+		memcpy(vt + 8 * i, m->xyz + 3 * i, 3 * sizeof *vt);
+		memcpy(vt + 8 * i + 3, m->uv + 2 * i, 2 * sizeof *vt);
+		memcpy(vt + 8 * i + 5, nrm + 3 * i, 3 * sizeof *vt);
+	}
+	afs_frame_init(&f, "table", AFS_F64);
+	afs_add_axis(&f, "row", m->nv);
+	afs_axis_labels(afs_add_axis(&f, "col", 8), (char **)vcols);
+	afs_meta_set(&f, "table", "vertices");
+	afs_meta_provenance(&f, argc, argv);
+	eafs_write_header(w, &f);
+	eafs_write_f64(w, vt, (size_t)m->nv * 8);
+	afs_frame_free(&f);
+	free(vt);
+
+	afs_frame_init(&f, "table", AFS_I32);
+	afs_add_axis(&f, "row", m->nf);
+	afs_axis_labels(afs_add_axis(&f, "col", 3), (char **)fcols);
+	afs_meta_set(&f, "table", "faces");
+	afs_meta_provenance(&f, argc, argv);
+	eafs_write_header(w, &f);
+	eafs_write_raw(w, m->tri, (size_t)m->nf * 3);
+	afs_frame_free(&f);
+}
+
+int main(int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		COMMON_LONGOPTS, {"spacing", required_argument, 0, O_SPACING}, {"voxels", required_argument, 0, O_VOXELS},
+		{"margin", required_argument, 0, O_MARGIN}, {"base-gap", required_argument, 0, O_GAP},
+		{"axis", required_argument, 0, O_AXIS}, {"base-layout", no_argument, 0, O_LAYOUT},
+		{"base-affine", required_argument, 0, O_AFFINE}, {"energy", required_argument, 0, O_ENERGY},
+		{"wk", required_argument, 0, O_WK}, {"ws", required_argument, 0, O_WS},
+		{"smooth-normals", required_argument, 0, O_SMOOTH}, {"param", required_argument, 0, O_PARAM},
+		{"relay", required_argument, 0, O_RELAY}, {"relay-u", required_argument, 0, O_RELAYU},
+		{"relay-v", required_argument, 0, O_RELAYV}, {"wall", required_argument, 0, O_WALL},
+		{"max-memory", required_argument, 0, O_MAXMEM}, {"timing", no_argument, 0, O_TIMING},
+		{"sample-spacing", required_argument, 0, O_SEP}, {"scale", required_argument, 0, O_SCALE},
+		{"room", required_argument, 0, O_ROOM}, {0}};
+	static const char *axes[] = {"auto", "+x", "-x", "+y", "-y", "+z", "-z"};
+	static const char *ch[] = {"u", "v", NULL};
+	struct route_opts o = {.voxels = 40000, .sample_sep = 1.5, .margin = 4, .energy = ENERGY_TRIHARMONIC, .max_bytes = 8.0 * (1 << 30)};
+	const char *output = NULL, *param = "lscm";
+	int c, timing = 0, ineq[2] = {0, 0};
+	double scale = 1;
+	char err[512], s[256];
+	struct mesh m;
+	struct route_problem p;
+	struct route_energy e;
+	struct route_report rep = {0};
+	double R[3][3], *nrm, *x;
+
+	args_init(argc, argv);
+	while ((c = getopt_long(argc, argv, COMMON_SHORTOPTS, longopts, NULL)) != -1) {
+		switch (c) {
+		case O_SPACING: o.spacing = parse_double(optarg, "--spacing"); if (!(o.spacing > 0)) usage_die("--spacing must be positive"); break;
+		case O_VOXELS: o.voxels = parse_long(optarg, 512, 200000000, "--voxels"); break;
+		case O_MARGIN: o.margin = (int)parse_long(optarg, 2, 64, "--margin"); break;
+		case O_GAP: o.base_gap = parse_double(optarg, "--base-gap"); if (!(o.base_gap > 0)) usage_die("--base-gap must be positive"); break;
+		case O_AXIS:
+			for (o.axis = 0; o.axis < 7 && strcmp(optarg, axes[o.axis]); o.axis++)
+				;
+			if (o.axis == 7)
+				usage_die("--axis is auto, +x, -x, +y, -y, +z or -z");
+			break;
+		case O_LAYOUT: o.layout = 1; break;
+		case O_AFFINE:
+			if (parse_doubles(optarg, &o.affine[0][0], 6, "--base-affine") != 6)
+				usage_die("--base-affine needs U0,UX,UY,V0,VX,VY");
+			o.has_affine = 1;
+			break;
+		case O_ENERGY:
+			if (!strcmp(optarg, "triharmonic")) o.energy = ENERGY_TRIHARMONIC;
+			else if (!strcmp(optarg, "thin-plate")) o.energy = ENERGY_THINPLATE;
+			else usage_die("--energy is triharmonic or thin-plate");
+			break;
+		case O_WK: o.wk = parse_double(optarg, "--wk"); if (!(o.wk >= 0)) usage_die("--wk must be >= 0"); break;
+		case O_WS: o.ws = parse_double(optarg, "--ws"); if (!(o.ws >= 0)) usage_die("--ws must be >= 0"); break;
+		case O_SMOOTH: o.smooth = (int)parse_long(optarg, 0, 10000, "--smooth-normals"); break;
+		case O_PARAM:
+			param = optarg;
+			if (strcmp(param, "lscm") && strcmp(param, "dcm") && strcmp(param, "mvc") && strcmp(param, "arap"))
+				usage_die("--param is lscm, dcm, mvc or arap");
+			break;
+		case O_RELAY: case O_RELAYU: case O_RELAYV: case O_WALL: path_opt(&o, c, optarg); break;
+		case O_MAXMEM: o.max_bytes = parse_double(optarg, "--max-memory") * (1 << 30); if (!(o.max_bytes > 0)) usage_die("--max-memory must be positive"); break;
+		case O_TIMING: timing = 1; break;
+		case O_ROOM: o.room = parse_double(optarg, "--room"); if (!(o.room >= 0)) usage_die("--room must be >= 0"); break;
+		case O_SCALE: scale = parse_double(optarg, "--scale"); if (!(scale > 0)) usage_die("--scale must be positive"); break;
+		case O_SEP: o.sample_sep = parse_double(optarg, "--sample-spacing"); if (!(o.sample_sep >= 0.5)) usage_die("--sample-spacing must be at least 0.5 (voxels)"); break;
+		default: args_common(c, &output);
+		}
+	}
+	if (argc - optind != 1)
+		usage_die("one mesh file is needed (OFF, OBJ or PLY)");
+	const char *in = argv[optind];
+	if (mesh_read(in, &m, err, sizeof err) < 0 || mesh_check_geometry(&m, err, sizeof err) < 0 ||
+	    mesh_check_manifold(&m, !m.uv, err, sizeof err) < 0)
+		die("%s: %s", in, err);
+	for (int i = 0; i < 3 * m.nv; i++)
+		m.xyz[i] *= scale;
+	if (mesh_self_intersects(&m))
+		die("%s: the surface intersects itself (CGAL): fibres could not end on it", in);
+	if (!m.uv && mesh_parameterize(&m, param, err, sizeof err) < 0)
+		die("%s: %s", in, err);
+	nrm = xmalloc((size_t)m.nv * 3 * sizeof *nrm);
+	mesh_vertex_normals(&m, nrm, o.smooth);
+	if (route_setup(&p, &m, nrm, &o, R, err, sizeof err) < 0)
+		die("%s: %s", in, err);
+	route_energy_build(&e, &p);
+	for (size_t r = 0; r < p.nrows; r++)
+		if (p.rows[r].op != ROW_EQ)
+			for (int f = 0; f < 2; f++)
+				ineq[f] |= p.rows[r].field == FIELD_BOTH || p.rows[r].field == f + 1;
+	x = xcalloc(p.nvar * 2, sizeof *x);
+	if (!ineq[0] || !ineq[1])
+		if (route_solve(&p, &e, x, &rep, o.max_bytes, err, sizeof err) < 0)
+			die("%s: %s", in, err);
+	for (int f = 0; f < 2; f++)
+		if (ineq[f] && route_solve_ipopt(&p, &e, f, x, &rep, err, sizeof err) < 0)
+			die("%s: %s", in, err);
+	if (timing)
+		fprintf(stderr, "%s: %d x %d x %d = %zu voxels, %zu constraints: factor %.3f s, solve %.3f s, "
+		        "factor nonzeros %.0f\n", argv0, p.g.nx, p.g.ny, p.g.nz, route_nodes(&p.g), p.nrows,
+		        rep.t_factor, rep.t_solve, rep.lnz);
+
+	struct afs_frame f;
+	struct afs_writer w;
+	afs_frame_init(&f, "grid", AFS_F64);
+	afs_axis_sampling(afs_add_axis(&f, "z", p.g.nz), AFS_REGULAR, p.g.o[2], p.g.h);
+	afs_axis_sampling(afs_add_axis(&f, "y", p.g.ny), AFS_REGULAR, p.g.o[1], p.g.h);
+	afs_axis_sampling(afs_add_axis(&f, "x", p.g.nx), AFS_REGULAR, p.g.o[0], p.g.h);
+	afs_axis_labels(afs_add_axis(&f, "channel", 2), (char **)ch);
+	snprintf(s, sizeof s, "%d", p.g.kb);
+	afs_meta_set(&f, "base.k", s);
+	snprintf(s, sizeof s, "%.17g", p.g.o[2] + p.g.kb * p.g.h);
+	afs_meta_set(&f, "base.z", s);
+	snprintf(s, sizeof s, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", R[0][0], R[0][1], R[0][2],
+	         R[1][0], R[1][1], R[1][2], R[2][0], R[2][1], R[2][2]);
+	afs_meta_set(&f, "frame.rotation", s);
+	afs_meta_set(&f, "energy", o.energy == ENERGY_TRIHARMONIC ? "triharmonic" : "thin-plate");
+	snprintf(s, sizeof s, "%.17g", o.wk);
+	afs_meta_set(&f, "wk", s);
+	snprintf(s, sizeof s, "%.17g", o.ws);
+	afs_meta_set(&f, "ws", s);
+	afs_meta_set(&f, "base.kind", o.layout ? "layout" : "fixed");
+	snprintf(s, sizeof s, "%.17g", route_surface_density(&m));
+	afs_meta_set(&f, "surface.density", s);
+	snprintf(s, sizeof s, "%zu", p.nsurf / 2);
+	afs_meta_set(&f, "surface.samples", s);
+	for (int fl = 0; fl < 2; fl++) {
+		char k[32];
+		snprintf(k, sizeof k, "solver.%c", "uv"[fl]);
+		afs_meta_set(&f, k, rep.solver[fl]);
+		snprintf(k, sizeof k, "feasibility.%c", "uv"[fl]);
+		snprintf(s, sizeof s, "%.3g", rep.feas[fl]);
+		afs_meta_set(&f, k, s);
+		snprintf(k, sizeof k, "kkt.%c", "uv"[fl]);
+		snprintf(s, sizeof s, "%.3g", rep.kkt[fl]);
+		afs_meta_set(&f, k, s);
+	}
+	afs_meta_provenance(&f, argc, argv);
+	afs_open_output(&w, output);
+	eafs_write_header(&w, &f);
+	size_t N = route_nodes(&p.g);
+	double buf[2 * 4096];
+	for (size_t i = 0; i < N; i += 4096) {
+		size_t k = N - i < 4096 ? N - i : 4096;
+		for (size_t j = 0; j < k; j++)
+			buf[2 * j] = x[i + j], buf[2 * j + 1] = x[p.nvar + i + j];
+		eafs_write_f64(&w, buf, 2 * k);
+	}
+	afs_frame_free(&f);
+	write_tables(&w, &p, &m, nrm, x, argc, argv);
+	afs_close_output(&w);
+	route_energy_free(&e);
+	free(p.rows), free(x), free(nrm), free(o.paths);
+	mesh_free(&m);
+	return 0;
+}

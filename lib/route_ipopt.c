@@ -1,0 +1,178 @@
+/* route_ipopt.c: routing with inequality path constraints (thesis 4.4.4: walls,
+ * obstacles with a chosen side) is a sparse convex QP; IPOPT solves it (its
+ * interior point method on MUMPS), one field at a time. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <IpStdCInterface.h>
+
+#include "route.h"
+#include "util.h"
+
+struct qp {
+	const struct route_problem *p;
+	const struct route_energy *e;
+	int fld;
+	size_t *rows;   /* the constraint rows this field uses */
+	int m;
+	double *hx;
+};
+
+static int uses(const struct route_row *r, int fld)
+{
+	return r->field == FIELD_BOTH || r->field == fld + 1;
+}
+
+static Bool eval_f(Index n, Number *x, Bool new_x, Number *obj, UserDataPtr ud)
+{
+	struct qp *q = ud;
+	size_t N = route_nodes(&q->p->g);
+	double s = 0;
+	route_energy_apply(q->e, &q->p->g, x, q->hx);
+	for (size_t i = 0; i < N; i++)
+		s += 0.5 * x[i] * q->hx[i];
+	for (Index i = 0; i < n; i++)
+		s -= q->e->f[q->fld * q->p->nvar + i] * x[i];
+	*obj = s;
+	return 1;
+}
+
+static Bool eval_grad_f(Index n, Number *x, Bool new_x, Number *g, UserDataPtr ud)
+{
+	struct qp *q = ud;
+	size_t N = route_nodes(&q->p->g);
+	route_energy_apply(q->e, &q->p->g, x, g);
+	for (Index i = (Index)N; i < n; i++)
+		g[i] = 0;
+	for (Index i = 0; i < n; i++)
+		g[i] -= q->e->f[q->fld * q->p->nvar + i];
+	return 1;
+}
+
+static Bool eval_g(Index n, Number *x, Bool new_x, Index m, Number *g, UserDataPtr ud)
+{
+	struct qp *q = ud;
+	for (Index r = 0; r < m; r++) {
+		const struct route_row *w = &q->p->rows[q->rows[r]];
+		double s = 0;
+		for (int a = 0; a < w->n; a++)
+			s += w->c[a] * x[w->idx[a]];
+		g[r] = s;
+	}
+	return 1;
+}
+
+static Bool eval_jac(Index n, Number *x, Bool new_x, Index m, Index nj, Index *ir, Index *jc,
+                     Number *v, UserDataPtr ud)
+{
+	struct qp *q = ud;
+	Index t = 0;
+	for (Index r = 0; r < m; r++) {
+		const struct route_row *w = &q->p->rows[q->rows[r]];
+		for (int a = 0; a < w->n; a++, t++)
+			if (v)
+				v[t] = w->c[a];
+			else
+				ir[t] = r, jc[t] = (Index)w->idx[a];
+	}
+	return 1;
+}
+
+static Bool eval_h(Index n, Number *x, Bool new_x, Number of, Index m, Number *lam, Bool new_lam,
+                   Index nh, Index *ir, Index *jc, Number *v, UserDataPtr ud)
+{
+	struct qp *q = ud;
+	const struct route_energy *e = q->e;
+	size_t N = route_nodes(&q->p->g);
+	Index t = 0;
+	for (size_t i = 0; i < N; i++)
+		for (int o = 0; o < e->noff && e->loff[o] <= 0; o++) {
+			double h = e->val[i * e->noff + o];
+			if (h == 0)
+				continue;
+			if (v)
+				v[t] = of * h;
+			else
+				ir[t] = (Index)i, jc[t] = (Index)((long)i + e->loff[o]);
+			t++;
+		}
+	return 1;
+}
+
+int route_solve_ipopt(const struct route_problem *p, const struct route_energy *e, int fld,
+                      double *x, struct route_report *rep, char *err, size_t errlen)
+{
+	struct qp q = {p, e, fld, NULL, 0, NULL};
+	size_t N = route_nodes(&p->g), nv = p->nvar;
+	Index nj = 0, nh = 0;
+	struct timespec t0, t1;
+	clock_gettime(CLOCK_MONOTONIC, &t0);
+	q.rows = xmalloc((p->nrows + 1) * sizeof *q.rows);
+	for (size_t r = 0; r < p->nrows; r++)
+		if (uses(&p->rows[r], fld))
+			q.rows[q.m++] = r, nj += p->rows[r].n;
+	for (size_t i = 0; i < N; i++)
+		for (int o = 0; o < e->noff && e->loff[o] <= 0; o++)
+			nh += e->val[i * e->noff + o] != 0;
+	double *xl = xmalloc(nv * sizeof *xl), *xu = xmalloc(nv * sizeof *xu);
+	double *gl = xmalloc(q.m * sizeof *gl), *gu = xmalloc(q.m * sizeof *gu);
+	for (size_t i = 0; i < nv; i++)
+		xl[i] = -1e20, xu[i] = 1e20;
+	for (int r = 0; r < q.m; r++) {
+		const struct route_row *w = &p->rows[q.rows[r]];
+		gl[r] = w->op == ROW_LE ? -1e20 : w->b[fld];
+		gu[r] = w->op == ROW_GE ? 1e20 : w->b[fld];
+	}
+	q.hx = xmalloc(nv * sizeof *q.hx);
+	IpoptProblem ip = CreateIpoptProblem((Index)nv, xl, xu, q.m, gl, gu, nj, nh, 0, eval_f, eval_g,
+	                                     eval_grad_f, eval_jac, eval_h);
+	AddIpoptIntOption(ip, "print_level", 0);
+	AddIpoptStrOption(ip, "sb", "yes");
+	AddIpoptStrOption(ip, "hessian_constant", "yes");
+	AddIpoptStrOption(ip, "jac_c_constant", "yes");
+	AddIpoptStrOption(ip, "jac_d_constant", "yes");
+	AddIpoptStrOption(ip, "mehrotra_algorithm", "yes");
+	AddIpoptNumOption(ip, "tol", 1e-12);
+	AddIpoptIntOption(ip, "max_iter", 500);
+	double obj, *g = xmalloc((q.m + 1) * sizeof *g), *mg = xmalloc((q.m + 1) * sizeof *mg);
+	memset(x + fld * nv, 0, nv * sizeof *x);
+	enum ApplicationReturnStatus st = IpoptSolve(ip, x + fld * nv, g, &obj, mg, NULL, NULL, &q);
+	FreeIpoptProblem(ip);
+	clock_gettime(CLOCK_MONOTONIC, &t1);
+	rep->t_solve += t1.tv_sec - t0.tv_sec + 1e-9 * (t1.tv_nsec - t0.tv_nsec);
+	rep->solver[fld] = "ipopt";
+	rep->iters[fld] = -1;
+	/* the report: worst violation of any row, and stationarity with IPOPT's
+	 * multipliers (its sign convention: grad f + J^T mult_g = 0) */
+	double fe = 0, xs = 1e-300, sm = 0, sc = 1e-300;
+	for (size_t i = 0; i < N; i++)
+		xs = fmax(xs, fabs(x[fld * nv + i]));
+	for (int r = 0; r < q.m; r++) {
+		double v = fmax(gl[r] - g[r], g[r] - gu[r]);
+		fe = fmax(fe, fmax(v, 0));
+	}
+	double *gr = xmalloc(nv * sizeof *gr);
+	eval_grad_f((Index)nv, x + fld * nv, 1, gr, &q);
+	for (size_t i = 0; i < nv; i++)
+		sc = fmax(sc, fabs(gr[i]));
+	for (int r = 0; r < q.m; r++) {
+		const struct route_row *w = &p->rows[q.rows[r]];
+		for (int a = 0; a < w->n; a++)
+			gr[w->idx[a]] += mg[r] * w->c[a];
+	}
+	for (size_t i = 0; i < nv; i++)
+		sm = fmax(sm, fabs(gr[i]));
+	rep->feas[fld] = fe / xs;
+	rep->kkt[fld] = sm / sc;
+	free(gr), free(g), free(mg), free(xl), free(xu), free(gl), free(gu), free(q.hx), free(q.rows);
+	if (st == Infeasible_Problem_Detected) {
+		snprintf(err, errlen, "the path constraints are infeasible for field %c (IPOPT)", "uv"[fld]);
+		return -1;
+	}
+	if (st != Solve_Succeeded && st != Solved_To_Acceptable_Level) {
+		snprintf(err, errlen, "IPOPT did not solve field %c (status %d)", "uv"[fld], (int)st);
+		return -1;
+	}
+	return 0;
+}

@@ -1,0 +1,351 @@
+/* route_setup.c: from a parameterised mesh to the routing problem: the frame, the
+ * grid, the surface samples and every constraint row of eq. 4.5 and 4.4.4. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "route.h"
+#include "util.h"
+
+#define RERR(...) do { snprintf(err, errlen, __VA_ARGS__); return -1; } while (0)
+
+static void rotation_to_z(const double a[3], double R[3][3])
+{
+	/* Rodrigues: the rotation taking unit a to +z about a x z */
+	double c = a[2], k[3] = {a[1], -a[0], 0}, s = hypot(k[0], k[1]);
+	memset(R, 0, 9 * sizeof(double));
+	if (s < 1e-12) {
+		R[0][0] = 1, R[1][1] = c > 0 ? 1 : -1, R[2][2] = c > 0 ? 1 : -1;
+		return;
+	}
+	k[0] /= s, k[1] /= s;
+	double K[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++) {
+			double k2 = 0;
+			for (int l = 0; l < 3; l++)
+				k2 += K[i][l] * K[l][j];
+			R[i][j] = (i == j) + s * K[i][j] + (1 - c) * k2;
+		}
+}
+
+static void rot(double R[3][3], const double a[3], double b[3])
+{
+	double t[3];
+	for (int i = 0; i < 3; i++)
+		t[i] = R[i][0] * a[0] + R[i][1] * a[1] + R[i][2] * a[2];
+	memcpy(b, t, sizeof t);
+}
+
+double route_surface_density(const struct mesh *m)
+{
+	double auv = 0, a3 = 0;
+	for (int f = 0; f < m->nf; f++) {
+		const double *p = m->uv + 2 * m->tri[3 * f], *q = m->uv + 2 * m->tri[3 * f + 1],
+		             *r = m->uv + 2 * m->tri[3 * f + 2];
+		auv += 0.5 * fabs((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]));
+		a3 += mesh_face_area(m, f);
+	}
+	return a3 > 0 ? auv / a3 : 0;
+}
+
+/* least squares u = a0 + a1 x + a2 y over the vertices, area-weighted */
+static int affine_fit(const struct mesh *m, double A[2][3])
+{
+	double M[3][3] = {{0}}, r[2][3] = {{0}};
+	double *w = xcalloc(m->nv, sizeof *w);
+	for (int f = 0; f < m->nf; f++)
+		for (int k = 0; k < 3; k++)
+			w[m->tri[3 * f + k]] += mesh_face_area(m, f);
+	for (int i = 0; i < m->nv; i++) {
+		double b[3] = {1, m->xyz[3 * i], m->xyz[3 * i + 1]};
+		for (int a = 0; a < 3; a++) {
+			for (int c = 0; c < 3; c++)
+				M[a][c] += w[i] * b[a] * b[c];
+			for (int fl = 0; fl < 2; fl++)
+				r[fl][a] += w[i] * b[a] * m->uv[2 * i + fl];
+		}
+	}
+	free(w);
+	double det = M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+	             M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+	if (!(fabs(det) > 1e-300))
+		return -1;
+	for (int fl = 0; fl < 2; fl++)
+		for (int a = 0; a < 3; a++) {
+			/* Cramer: column a replaced by r */
+			double T[3][3];
+			memcpy(T, M, sizeof T);
+			for (int c = 0; c < 3; c++)
+				T[c][a] = r[fl][c];
+			A[fl][a] = (T[0][0] * (T[1][1] * T[2][2] - T[1][2] * T[2][1]) - T[0][1] * (T[1][0] * T[2][2] - T[1][2] * T[2][0]) +
+			            T[0][2] * (T[1][0] * T[2][1] - T[1][1] * T[2][0])) / det;
+		}
+	return 0;
+}
+
+static void grid_for(struct route_grid *g, const double lo[3], const double hi[3], double zb, double h, int M)
+{
+	g->h = h;
+	g->o[0] = lo[0] - M * h, g->o[1] = lo[1] - M * h, g->o[2] = zb - M * h;
+	g->nx = (int)ceil((hi[0] - lo[0]) / h - 1e-9) + 2 * M + 1;
+	g->ny = (int)ceil((hi[1] - lo[1]) / h - 1e-9) + 2 * M + 1;
+	g->nz = (int)ceil((hi[2] - zb) / h - 1e-9) + 2 * M + 1;
+	g->kb = M;
+}
+
+static void surface_rows(struct route_problem *p, const struct mesh *m, const double *nrm)
+{
+	const struct route_grid *g = &p->g;
+	size_t ncell = (size_t)(g->nx - 1) * (g->ny - 1) * (g->nz - 1);
+	struct samp { double x[3], uv[2], n[3], d; } *best = xcalloc(ncell, sizeof *best);
+	unsigned char *has = xcalloc(ncell, 1);
+	/* candidates at a quarter voxel on every face; one sample per cell survives
+	 * (the one nearest the cell's centre), so no cell is asked for more than
+	 * its nodes can give */
+	for (int f = 0; f < m->nf; f++) {
+		const int *t = m->tri + 3 * f;
+		double e = 0;
+		for (int k = 0; k < 3; k++) {
+			const double *a = m->xyz + 3 * t[k], *b = m->xyz + 3 * t[(k + 1) % 3];
+			e = fmax(e, sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2])));
+		}
+		int s = (int)ceil(e / (0.25 * g->h));
+		if (s < 1)
+			s = 1;
+		for (int i = 0; i < s; i++)
+			for (int j = 0; i + j < s; j++)
+				for (int up = 0; up < 2 && i + j + up < s; up++) {
+					/* centroid of a sub-triangle of the s x s subdivision */
+					double b1 = (i + (up ? 2.0 : 1.0) / 3) / s, b2 = (j + (up ? 2.0 : 1.0) / 3) / s, b0 = 1 - b1 - b2;
+					struct samp c;
+					int ci[3], ok = 1;
+					for (int d = 0; d < 3; d++) {
+						c.x[d] = b0 * m->xyz[3 * t[0] + d] + b1 * m->xyz[3 * t[1] + d] + b2 * m->xyz[3 * t[2] + d];
+						c.n[d] = b0 * nrm[3 * t[0] + d] + b1 * nrm[3 * t[1] + d] + b2 * nrm[3 * t[2] + d];
+						ci[d] = (int)floor((c.x[d] - g->o[d]) / g->h);
+					}
+					if (ci[0] < 0 || ci[1] < 0 || ci[2] < 0 || ci[0] >= g->nx - 1 || ci[1] >= g->ny - 1 || ci[2] >= g->nz - 1)
+						ok = 0;
+					if (!ok)
+						continue;
+					for (int d = 0; d < 2; d++)
+						c.uv[d] = b0 * m->uv[2 * t[0] + d] + b1 * m->uv[2 * t[1] + d] + b2 * m->uv[2 * t[2] + d];
+					c.d = 0;
+					for (int d = 0; d < 3; d++) {
+						double q = c.x[d] - (g->o[d] + (ci[d] + 0.5) * g->h);
+						c.d += q * q;
+					}
+					size_t cell = ((size_t)ci[2] * (g->ny - 1) + ci[1]) * (g->nx - 1) + ci[0];
+					if (!has[cell] || c.d < best[cell].d)
+						best[cell] = c, has[cell] = 1;
+				}
+	}
+	/* then a greedy Poisson-disk pass in cell order: samples at least `sep` apart.
+	 * Two constraints per sample must stay well below the nodes around the
+	 * surface, or the rows become dependent and, the surface being curved,
+	 * inconsistent */
+	double sep = p->sample_sep * g->h;
+	int bn[3];
+	bn[0] = (int)ceil((g->nx - 1) * g->h / sep) + 1, bn[1] = (int)ceil((g->ny - 1) * g->h / sep) + 1;
+	bn[2] = (int)ceil((g->nz - 1) * g->h / sep) + 1;
+	size_t nb = (size_t)bn[0] * bn[1] * bn[2];
+	long *head = xmalloc(nb * sizeof *head), *next = xmalloc(ncell * sizeof *next);
+	for (size_t i = 0; i < nb; i++)
+		head[i] = -1;
+	for (size_t cell = 0; cell < ncell; cell++) {
+		struct route_row r = {0};
+		double w[3][8], l;
+		int bi[3], ok = 1;
+		if (!has[cell])
+			continue;
+		struct samp *s = &best[cell];
+		for (int d = 0; d < 3; d++)
+			bi[d] = (int)((s->x[d] - g->o[d]) / sep);
+		for (int dz = -1; dz <= 1 && ok; dz++)
+			for (int dy = -1; dy <= 1 && ok; dy++)
+				for (int dx = -1; dx <= 1 && ok; dx++) {
+					int q[3] = {bi[0] + dx, bi[1] + dy, bi[2] + dz};
+					if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= bn[0] || q[1] >= bn[1] || q[2] >= bn[2])
+						continue;
+					for (long k = head[((size_t)q[2] * bn[1] + q[1]) * bn[0] + q[0]]; k >= 0 && ok; k = next[k]) {
+						double dd = 0;
+						for (int d = 0; d < 3; d++)
+							dd += (best[k].x[d] - s->x[d]) * (best[k].x[d] - s->x[d]);
+						ok = dd >= sep * sep;
+					}
+				}
+		if (!ok)
+			continue;
+		size_t b = ((size_t)bi[2] * bn[1] + bi[1]) * bn[0] + bi[0];
+		next[cell] = head[b], head[b] = (long)cell;
+		r.field = FIELD_BOTH, r.op = ROW_EQ, r.augment = 1, r.n = 8;
+		route_trilinear(g, s->x, -1, r.idx, r.c);
+		r.b[0] = s->uv[0], r.b[1] = s->uv[1];
+		route_add_row(p, &r);
+		l = sqrt(s->n[0] * s->n[0] + s->n[1] * s->n[1] + s->n[2] * s->n[2]);
+		if (!(l > 0))
+			continue;
+		for (int d = 0; d < 3; d++)
+			route_trilinear(g, s->x, d, r.idx, w[d]);
+		for (int a = 0; a < 8; a++)
+			r.c[a] = (s->n[0] * w[0][a] + s->n[1] * w[1][a] + s->n[2] * w[2][a]) / l;
+		r.b[0] = r.b[1] = 0;
+		route_add_row(p, &r);
+	}
+	free(head);
+	free(next);
+	p->nsurf = p->nrows;
+	free(best);
+	free(has);
+}
+
+static void base_rows(struct route_problem *p)
+{
+	const struct route_grid *g = &p->g;
+	size_t N = route_nodes(g);
+	for (int j = 0; j < g->ny; j++)
+		for (int i = 0; i < g->nx; i++) {
+			struct route_row r = {0};
+			double x = g->o[0] + i * g->h, y = g->o[1] + j * g->h;
+			r.field = FIELD_BOTH, r.op = ROW_EQ, r.augment = 1;
+			r.idx[0] = GIDX(g, i, j, g->kb), r.c[0] = 1, r.n = 1;
+			if (p->layout) {
+				double hb[TPS_COEF];
+				tps_basis(&p->tps, x, y, hb);
+				for (int a = 0; a < TPS_COEF; a++)
+					r.idx[1 + a] = N + a, r.c[1 + a] = -hb[a];
+				r.n = 1 + TPS_COEF;
+			} else
+				for (int f = 0; f < 2; f++)
+					r.b[f] = p->affine[f][0] + p->affine[f][1] * x + p->affine[f][2] * y;
+			route_add_row(p, &r);
+			/* fibres leave the base along its normal: du/dz = 0, centred */
+			struct route_row d = {0};
+			d.field = FIELD_BOTH, d.op = ROW_EQ, d.augment = 1, d.n = 2;
+			d.idx[0] = GIDX(g, i, j, g->kb + 1), d.c[0] = 1;
+			d.idx[1] = GIDX(g, i, j, g->kb - 1), d.c[1] = -1;
+			route_add_row(p, &d);
+		}
+}
+
+static int path_rows(struct route_problem *p, const struct route_opts *o, double R[3][3], char *err, size_t errlen)
+{
+	const struct route_grid *g = &p->g;
+	for (int k = 0; k < o->npaths; k++) {
+		const struct route_path *q = &o->paths[k];
+		struct route_row r = {0};
+		if (q->op == ROW_EQ) {
+			double x[3];
+			rot(R, q->a, x);
+			if (route_trilinear(g, x, -1, r.idx, r.c) < 0)
+				RERR("relay point %d (%g, %g, %g) lies outside the grid", k + 1, q->a[0], q->a[1], q->a[2]);
+			r.n = 8, r.op = ROW_EQ, r.field = q->field;
+			r.augment = q->field == FIELD_BOTH;
+			r.b[0] = q->field == FIELD_V ? q->value[0] : q->value[0];
+			r.b[1] = q->field == FIELD_BOTH ? q->value[1] : q->value[0];
+			route_add_row(p, &r);
+			continue;
+		}
+		int count = 0;
+		double Rt[3][3];
+		for (int i = 0; i < 3; i++)
+			for (int j = 0; j < 3; j++)
+				Rt[i][j] = R[j][i];
+		for (int kz = 0; kz < g->nz; kz++)
+			for (int j = 0; j < g->ny; j++)
+				for (int i = 0; i < g->nx; i++) {
+					double x[3] = {g->o[0] + i * g->h, g->o[1] + j * g->h, g->o[2] + kz * g->h}, y[3];
+					rot(Rt, x, y);  /* back to the mesh's frame, where the box is given */
+					int in = 1;
+					for (int d = 0; d < 3; d++)
+						in &= y[d] >= fmin(q->a[d], q->b[d]) && y[d] <= fmax(q->a[d], q->b[d]);
+					if (!in)
+						continue;
+					struct route_row w = {0};
+					w.n = 1, w.idx[0] = GIDX(g, i, j, kz), w.c[0] = 1;
+					w.op = q->op, w.field = q->field, w.b[0] = w.b[1] = q->value[0];
+					route_add_row(p, &w);
+					count++;
+				}
+		if (!count)
+			RERR("wall %d holds no grid node", k + 1);
+	}
+	return 0;
+}
+
+int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct route_opts *o,
+                double R[3][3], char *err, size_t errlen)
+{
+	double ax[3] = {0, 0, 0}, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+	memset(p, 0, sizeof *p);
+	if (o->axis == 0) {
+		for (int f = 0; f < m->nf; f++) {
+			double fn[3], a = mesh_face_area(m, f);
+			mesh_face_normal(m, f, fn);
+			for (int d = 0; d < 3; d++)
+				ax[d] += a * fn[d];
+		}
+	} else
+		ax[(o->axis - 1) / 2] = (o->axis - 1) % 2 ? -1 : 1;
+	double l = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
+	if (!(l > 1e-9 * (1 + fabs(ax[0]) + fabs(ax[1]) + fabs(ax[2]))))
+		RERR("the surface faces no direction on average: choose the base with --axis");
+	for (int d = 0; d < 3; d++)
+		ax[d] /= l;
+	rotation_to_z(ax, R);
+	for (int i = 0; i < m->nv; i++) {
+		rot(R, m->xyz + 3 * i, m->xyz + 3 * i);
+		rot(R, n + 3 * i, n + 3 * i);
+		for (int d = 0; d < 3; d++)
+			lo[d] = fmin(lo[d], m->xyz[3 * i + d]), hi[d] = fmax(hi[d], m->xyz[3 * i + d]);
+	}
+	for (int d = 0; d < 2; d++)
+		lo[d] -= o->room, hi[d] += o->room;
+	double ext = fmax(hi[0] - lo[0], hi[1] - lo[1]);
+	if (!(ext > 0))
+		RERR("the surface has no extent across the base");
+	/* the spacing: given, or the one whose grid has about o->voxels nodes */
+	double h = o->spacing, gap;
+	int M = o->margin;
+	if (!(h > 0)) {
+		double a = ext * 1e-4, b = ext;
+		for (int it = 0; it < 100; it++) {
+			double mid = sqrt(a * b);
+			gap = o->base_gap > 0 ? o->base_gap : fmax(0.25 * ext, (M + 1) * mid);
+			grid_for(&p->g, lo, hi, lo[2] - gap, mid, M);
+			if ((double)route_nodes(&p->g) > o->voxels)
+				a = mid;
+			else
+				b = mid;
+		}
+		h = b;
+	}
+	gap = o->base_gap > 0 ? o->base_gap : fmax(0.25 * ext, (M + 1) * h);
+	double zb = lo[2] - gap;
+	if (gap < 2 * h)
+		RERR("the base is %.3g mm below the surface, closer than two voxels (%.3g mm): it would "
+		     "intersect the surface's cells", gap, 2 * h);
+	grid_for(&p->g, lo, hi, zb, h, M);
+	struct route_grid *g = &p->g;
+	if (g->nx < 8 || g->ny < 8 || g->nz < 8)
+		RERR("grid %d x %d x %d is too coarse (8 nodes a side at least): lower --spacing", g->nx, g->ny, g->nz);
+	double N = (double)g->nx * g->ny * g->nz;
+	/* the energy rows, the matrix and a factor of at least a few times it */
+	double need = N * 93 * 8 * 4 + N * 120.0;
+	if (N > 2e8 || need > o->max_bytes)
+		RERR("a grid of %d x %d x %d = %.0f voxels needs about %.1f GiB (limit %.1f GiB): use a "
+		     "coarser --spacing", g->nx, g->ny, g->nz, N, need / (1 << 30), o->max_bytes / (1 << 30));
+	p->sample_sep = o->sample_sep;
+	p->energy = o->energy, p->wk = o->wk, p->ws = o->ws, p->layout = o->layout;
+	if (o->has_affine)
+		memcpy(p->affine, o->affine, sizeof p->affine);
+	else if (affine_fit(m, p->affine) < 0 && !o->layout)
+		RERR("the surface's (u, v) does not follow its position over the base: give --base-affine or --base-layout");
+	double blo[2] = {g->o[0], g->o[1]}, bhi[2] = {g->o[0] + (g->nx - 1) * h, g->o[1] + (g->ny - 1) * h};
+	tps_init(&p->tps, blo, bhi);
+	p->nvar = route_nodes(g) + (o->layout ? TPS_COEF : 0);
+	surface_rows(p, m, n);
+	base_rows(p);
+	return path_rows(p, o, R, err, errlen);
+}

@@ -1,0 +1,354 @@
+/* route_solve.c: the equality-constrained quadratic program of eq. 4.5, exactly.
+ * The shared constraints are added to the energy as rho |A_c x - b_c|^2 (the
+ * augmented Lagrangian), which leaves the optimum unchanged and makes the matrix
+ * K = H + rho A_c^T A_c positive definite; K is factored once by CHOLMOD
+ * (supernodal, on OpenBLAS) for both fields. The multipliers then solve the Schur
+ * system A K^-1 A^T lambda = A K^-1 F - b by conjugate gradients, two solves with
+ * the factor per step; with the augmentation its spectrum clusters at 1/rho, so
+ * few steps are needed. Iterative refinement on the full KKT system follows. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <suitesparse/cholmod.h>
+
+#include "route.h"
+#include "util.h"
+
+static double now(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static int row_active(const struct route_row *r, int fld)
+{
+	return r->op == ROW_EQ && (r->field == FIELD_BOTH || r->field == fld + 1);
+}
+
+static int find_off(const struct route_energy *e, long d)
+{
+	for (int o = 0; o < e->noff; o++)
+		if (e->loff[o] == d)
+			return o;
+	return -1;
+}
+
+/* K = H + rho A_c^T A_c as CHOLMOD's upper-triangular CSC. */
+static cholmod_sparse *assemble(const struct route_problem *p, const struct route_energy *e, double rho,
+                                cholmod_common *cc)
+{
+	size_t N = route_nodes(&p->g), nv = p->nvar, na = nv - N, nnz = 0;
+	double *kv = xmalloc(N * e->noff * sizeof *kv), *ka = na ? xcalloc(nv * na, sizeof *ka) : NULL;
+	memcpy(kv, e->val, N * e->noff * sizeof *kv);
+	for (size_t r = 0; r < p->nrows; r++) {
+		const struct route_row *w = &p->rows[r];
+		if (!w->augment)
+			continue;
+		for (int a = 0; a < w->n; a++)
+			for (int b = 0; b < w->n; b++) {
+				size_t i = w->idx[a], j = w->idx[b];
+				double v = rho * w->c[a] * w->c[b];
+				if (i < N && j < N) {
+					int o = find_off(e, (long)j - (long)i);
+					if (o < 0)
+						die("internal: constraint couples nodes beyond the stencil");
+					kv[i * e->noff + o] += v;
+				} else if (j >= N)
+					ka[(j - N) * nv + i] += v;
+			}
+	}
+	for (size_t j = 0; j < N; j++)
+		for (int o = 0; o < e->noff && e->loff[o] <= 0; o++)
+			nnz += kv[j * e->noff + o] != 0;
+	for (size_t a = 0; a < na; a++)
+		for (size_t i = 0; i <= N + a; i++)
+			nnz += ka[a * nv + i] != 0;
+	cholmod_sparse *K = cholmod_allocate_sparse(nv, nv, nnz, 1, 1, 1, CHOLMOD_REAL, cc);
+	if (!K)
+		die("out of memory for the routing matrix (%zu nonzeros)", nnz);
+	int *Kp = K->p, *Ki = K->i;
+	double *Kx = K->x;
+	size_t t = 0;
+	for (size_t j = 0; j < N; j++) {
+		Kp[j] = (int)t;
+		/* offsets ascend, so row indices j + loff ascend too */
+		for (int o = 0; o < e->noff && e->loff[o] <= 0; o++) {
+			double v = kv[j * e->noff + o];
+			if (v != 0)
+				Ki[t] = (int)((long)j + e->loff[o]), Kx[t++] = v;
+		}
+	}
+	for (size_t a = 0; a < na; a++) {
+		Kp[N + a] = (int)t;
+		for (size_t i = 0; i <= N + a; i++)
+			if (ka[a * nv + i] != 0)
+				Ki[t] = (int)i, Kx[t++] = ka[a * nv + i];
+	}
+	Kp[nv] = (int)t;
+	free(kv);
+	free(ka);
+	return K;
+}
+
+struct ctx {
+	const struct route_problem *p;
+	const struct route_energy *e;
+	cholmod_factor *L;
+	cholmod_common *cc;
+	double rho;
+};
+
+/* y = K x for both columns (x, y: nvar x 2). */
+static void apply_K(const struct ctx *c, const double *x, double *y)
+{
+	const struct route_problem *p = c->p;
+	size_t N = route_nodes(&p->g), nv = p->nvar;
+	for (int f = 0; f < 2; f++) {
+		route_energy_apply(c->e, &p->g, x + f * nv, y + f * nv);
+		for (size_t i = N; i < nv; i++)
+			y[f * nv + i] = 0;
+	}
+	for (size_t r = 0; r < p->nrows; r++) {
+		const struct route_row *w = &p->rows[r];
+		if (!w->augment)
+			continue;
+		for (int f = 0; f < 2; f++) {
+			double s = 0;
+			for (int a = 0; a < w->n; a++)
+				s += w->c[a] * x[f * nv + w->idx[a]];
+			for (int a = 0; a < w->n; a++)
+				y[f * nv + w->idx[a]] += c->rho * w->c[a] * s;
+		}
+	}
+}
+
+static void solveK(const struct ctx *c, double *b)
+{
+	size_t nv = c->p->nvar;
+	cholmod_dense B = {0};
+	B.nrow = nv, B.ncol = 2, B.nzmax = 2 * nv, B.d = nv, B.x = b, B.xtype = CHOLMOD_REAL, B.dtype = CHOLMOD_DOUBLE;
+	cholmod_dense *X = cholmod_solve(CHOLMOD_A, c->L, &B, c->cc);
+	if (!X)
+		die("CHOLMOD solve failed (status %d)", c->cc->status);
+	memcpy(b, X->x, 2 * nv * sizeof *b);
+	cholmod_free_dense(&X, c->cc);
+}
+
+/* A^T lam (per field, only its active rows) into y; A x into lam-shaped out. */
+static void apply_At(const struct route_problem *p, const double *lam, double *y)
+{
+	size_t nv = p->nvar;
+	memset(y, 0, 2 * nv * sizeof *y);
+	for (size_t r = 0; r < p->nrows; r++)
+		for (int f = 0; f < 2; f++)
+			if (row_active(&p->rows[r], f))
+				for (int a = 0; a < p->rows[r].n; a++)
+					y[f * nv + p->rows[r].idx[a]] += p->rows[r].c[a] * lam[f * p->nrows + r];
+}
+
+static void apply_A(const struct route_problem *p, const double *x, double *out)
+{
+	size_t nv = p->nvar;
+	for (size_t r = 0; r < p->nrows; r++)
+		for (int f = 0; f < 2; f++) {
+			double s = 0;
+			if (row_active(&p->rows[r], f))
+				for (int a = 0; a < p->rows[r].n; a++)
+					s += p->rows[r].c[a] * x[f * nv + p->rows[r].idx[a]];
+			out[f * p->nrows + r] = s;
+		}
+}
+
+static double amax(const double *x, size_t n)
+{
+	double m = 0;
+	for (size_t i = 0; i < n; i++)
+		m = fmax(m, fabs(x[i]));
+	return m;
+}
+
+/* [K A^T; A 0] [x; lam] = [F; b] for both fields; returns CG steps (max of two). */
+static int kkt(const struct ctx *c, const double *F, const double *b, double *x, double *lam, double tol)
+{
+	const struct route_problem *p = c->p;
+	size_t nv = p->nvar, m = p->nrows;
+	double *r = xmalloc(2 * m * sizeof *r), *d = xmalloc(2 * m * sizeof *d), *q = xmalloc(2 * m * sizeof *q);
+	double *w = xmalloc(2 * nv * sizeof *w);
+	double rr[2], xs[2];
+	int it, done[2] = {0, 0}, steps = 0;
+	memcpy(x, F, 2 * nv * sizeof *x);
+	solveK(c, x);
+	memset(lam, 0, 2 * m * sizeof *lam);
+	apply_A(p, x, r);
+	for (size_t i = 0; i < 2 * m; i++)
+		r[i] = (i < m ? row_active(&p->rows[i], 0) : row_active(&p->rows[i - m], 1)) ? r[i] - b[i] : 0;
+	/* r is the constraint violation A x - b; CG drives it to zero */
+	memcpy(d, r, 2 * m * sizeof *d);
+	for (int f = 0; f < 2; f++) {
+		rr[f] = 0;
+		for (size_t i = 0; i < m; i++)
+			rr[f] += r[f * m + i] * r[f * m + i];
+	}
+	for (it = 0; it < 2000; it++) {
+		for (int f = 0; f < 2; f++) {
+			xs[f] = fmax(amax(x + f * nv, nv), 1e-300);
+			if (amax(r + f * m, m) <= tol * xs[f])
+				done[f] = 1;
+		}
+		if (done[0] && done[1])
+			break;
+		steps++;
+		for (int f = 0; f < 2; f++)
+			if (done[f])
+				memset(d + f * m, 0, m * sizeof *d);
+		apply_At(p, d, w);
+		solveK(c, w);
+		apply_A(p, w, q);
+		for (int f = 0; f < 2; f++) {
+			if (done[f])
+				continue;
+			double dq = 0, rn = 0;
+			for (size_t i = 0; i < m; i++)
+				dq += d[f * m + i] * q[f * m + i];
+			if (!(dq > 0)) {
+				done[f] = 1;
+				continue;
+			}
+			double al = rr[f] / dq;
+			for (size_t i = 0; i < m; i++) {
+				lam[f * m + i] += al * d[f * m + i];
+				r[f * m + i] -= al * q[f * m + i];
+				rn += r[f * m + i] * r[f * m + i];
+			}
+			for (size_t i = 0; i < nv; i++)
+				x[f * nv + i] -= al * w[f * nv + i];
+			for (size_t i = 0; i < m; i++)
+				d[f * m + i] = r[f * m + i] + rn / rr[f] * d[f * m + i];
+			rr[f] = rn;
+		}
+	}
+	free(r), free(d), free(q), free(w);
+	return steps;
+}
+
+int route_solve(const struct route_problem *p, const struct route_energy *e, double *x,
+                struct route_report *rep, double max_bytes, char *err, size_t errlen)
+{
+	size_t N = route_nodes(&p->g), nv = p->nvar, m = p->nrows;
+	cholmod_common cc;
+	struct ctx c = {p, e, NULL, &cc, 0};
+	double hd = 0, hnorm = 0, t0, t1;
+	for (size_t i = 0; i < N; i++) {
+		double rs = 0;
+		hd = fmax(hd, e->val[i * e->noff + e->noff / 2]);
+		for (int o = 0; o < e->noff; o++)
+			rs += fabs(e->val[i * e->noff + o]);
+		hnorm = fmax(hnorm, rs);
+	}
+	/* the augmentation weight: large enough to cluster the Schur spectrum, small
+	 * enough to keep K's conditioning within what double precision refines */
+	c.rho = (getenv("APPFAB_RHO") ? atof(getenv("APPFAB_RHO")) : 1e3) * (hd > 0 ? hd : 1);
+	cholmod_start(&cc);
+	cc.supernodal = CHOLMOD_SUPERNODAL;
+	cc.print = 0;
+	t0 = now();
+	cholmod_sparse *K = assemble(p, e, c.rho, &cc);
+	c.L = cholmod_analyze(K, &cc);
+	if (!c.L) {
+		cholmod_free_sparse(&K, &cc);
+		cholmod_finish(&cc);
+		snprintf(err, errlen, "CHOLMOD could not order the matrix (status %d)", cc.status);
+		return -1;
+	}
+	rep->lnz = cc.lnz;
+	if (cc.lnz * 8 * 1.2 > max_bytes) {
+		snprintf(err, errlen, "the factor would need %.1f GiB (limit %.1f GiB): use a coarser --spacing",
+		         cc.lnz * 8 * 1.2 / (1 << 30), max_bytes / (1 << 30));
+		cholmod_free_factor(&c.L, &cc), cholmod_free_sparse(&K, &cc), cholmod_finish(&cc);
+		return -1;
+	}
+	t1 = now();
+	cholmod_factorize(K, c.L, &cc);
+	if (getenv("APPFAB_ROUTE_DEBUG"))
+		fprintf(stderr, "route: assemble+analyse %.3f s, factorise %.3f s, rho %g\n", t1 - t0, now() - t1, c.rho);
+	if (cc.status != CHOLMOD_OK) {
+		snprintf(err, errlen, "the routing matrix is not positive definite: the constraints do not "
+		         "pin the fields down (CHOLMOD status %d)", cc.status);
+		cholmod_free_factor(&c.L, &cc), cholmod_free_sparse(&K, &cc), cholmod_finish(&cc);
+		return -1;
+	}
+	rep->t_factor = now() - t0;
+	t0 = now();
+	double *F = xmalloc(2 * nv * sizeof *F), *b = xcalloc(2 * m, sizeof *b), *lam = xmalloc(2 * m * sizeof *lam);
+	double *res = xmalloc(2 * nv * sizeof *res), *dx = xmalloc(2 * nv * sizeof *dx);
+	double *dl = xmalloc(2 * m * sizeof *dl), *ax = xmalloc(2 * m * sizeof *ax), *bres = xmalloc(2 * m * sizeof *bres);
+	memcpy(F, e->f, 2 * nv * sizeof *F);
+	for (size_t r = 0; r < m; r++) {
+		const struct route_row *w = &p->rows[r];
+		for (int f = 0; f < 2; f++)
+			if (row_active(w, f))
+				b[f * m + r] = w->b[f];
+		if (w->augment)
+			for (int f = 0; f < 2; f++)
+				for (int a = 0; a < w->n; a++)
+					F[f * nv + w->idx[a]] += c.rho * w->c[a] * w->b[f];
+	}
+	rep->iters[0] = rep->iters[1] = kkt(&c, F, b, x, lam, 1e-13);
+	for (int round = 0; round < 3; round++) {
+		/* refinement: the residuals of the true KKT system, solved for again */
+		apply_K(&c, x, res);
+		apply_At(p, lam, dx);
+		for (size_t i = 0; i < 2 * nv; i++)
+			res[i] = F[i] - res[i] - dx[i];
+		apply_A(p, x, ax);
+		for (size_t i = 0; i < 2 * m; i++)
+			bres[i] = b[i] - ax[i];
+		rep->iters[0] += kkt(&c, res, bres, dx, dl, 1e-3);
+		for (size_t i = 0; i < 2 * nv; i++)
+			x[i] += dx[i];
+		for (size_t i = 0; i < 2 * m; i++)
+			lam[i] += dl[i];
+	}
+	rep->iters[1] = rep->iters[0];
+	if (getenv("APPFAB_ROUTE_DEBUG"))
+		fprintf(stderr, "route: %d CG steps\n", rep->iters[0]);
+	rep->t_solve = now() - t0;
+	/* the report, in the original (unaugmented) problem: feasibility, and
+	 * stationarity H x - f + A^T lambda' with lambda' = lambda + rho (A_c x - b_c) */
+	apply_A(p, x, ax);
+	for (size_t r = 0; r < m; r++)
+		for (int f = 0; f < 2; f++)
+			dl[f * m + r] = lam[f * m + r] + (p->rows[r].augment ? c.rho * (ax[f * m + r] - b[f * m + r]) : 0);
+	apply_At(p, dl, dx);
+	for (int f = 0; f < 2; f++) {
+		double fe = 0, sm = 0, sc = hnorm * amax(x + f * nv, nv);
+		route_energy_apply(e, &p->g, x + f * nv, res + f * nv);
+		for (size_t i = N; i < nv; i++)
+			res[f * nv + i] = 0;
+		for (size_t r = 0; r < m; r++)
+			if (row_active(&p->rows[r], f))
+				fe = fmax(fe, fabs(ax[f * m + r] - b[f * m + r]));
+		for (size_t i = 0; i < nv; i++) {
+			double hx = res[f * nv + i], s = hx - e->f[f * nv + i] + dx[f * nv + i];
+			sm = fmax(sm, fabs(s));
+			sc = fmax(sc, fabs(e->f[f * nv + i]));
+		}
+		rep->feas[f] = fe / fmax(amax(x + f * nv, N), 1e-300);
+		rep->kkt[f] = sm / fmax(sc, 1e-300);
+		rep->solver[f] = "cholmod";
+	}
+	free(F), free(b), free(lam), free(res), free(dx), free(dl), free(ax), free(bres);
+	cholmod_free_factor(&c.L, &cc);
+	cholmod_free_sparse(&K, &cc);
+	cholmod_finish(&cc);
+	for (int f = 0; f < 2; f++)
+		if (!(rep->feas[f] <= 1e-8)) {
+			snprintf(err, errlen, "the constraints are infeasible: field %c misses them by %.3g "
+			         "(relative) at the optimum of their least violation", "uv"[f], rep->feas[f]);
+			return -1;
+		}
+	return 0;
+}
