@@ -12,7 +12,7 @@
 #include "util.h"
 
 enum { O_SPACING = 256, O_VOXELS, O_MARGIN, O_GAP, O_AXIS, O_LAYOUT, O_AFFINE, O_ENERGY, O_WK, O_WS,
-       O_SMOOTH, O_PARAM, O_RELAY, O_RELAYU, O_RELAYV, O_WALL, O_MAXMEM, O_TIMING, O_SEP, O_SCALE, O_ROOM };
+       O_SMOOTH, O_PARAM, O_RELAY, O_RELAYU, O_RELAYV, O_WALL, O_MAXMEM, O_TIMING, O_SEP, O_SCALE, O_ROOM, O_BASEZ };
 
 static void path_opt(struct route_opts *o, int c, const char *arg)
 {
@@ -130,7 +130,7 @@ int main(int argc, char **argv)
 		{"relay-v", required_argument, 0, O_RELAYV}, {"wall", required_argument, 0, O_WALL},
 		{"max-memory", required_argument, 0, O_MAXMEM}, {"timing", no_argument, 0, O_TIMING},
 		{"sample-spacing", required_argument, 0, O_SEP}, {"scale", required_argument, 0, O_SCALE},
-		{"room", required_argument, 0, O_ROOM}, {0}};
+		{"room", required_argument, 0, O_ROOM}, {"base-z", required_argument, 0, O_BASEZ}, {0}};
 	static const char *axes[] = {"auto", "+x", "-x", "+y", "-y", "+z", "-z"};
 	static const char *ch[] = {"u", "v", NULL};
 	struct route_opts o = {.voxels = 40000, .sample_sep = 1.5, .margin = 4, .energy = ENERGY_TRIHARMONIC, .max_bytes = 8.0 * (1 << 30)};
@@ -179,6 +179,7 @@ int main(int argc, char **argv)
 		case O_RELAY: case O_RELAYU: case O_RELAYV: case O_WALL: path_opt(&o, c, optarg); break;
 		case O_MAXMEM: o.max_bytes = parse_double(optarg, "--max-memory") * (1 << 30); if (!(o.max_bytes > 0)) usage_die("--max-memory must be positive"); break;
 		case O_TIMING: timing = 1; break;
+		case O_BASEZ: o.base_z = parse_double(optarg, "--base-z"); o.has_base_z = 1; break;
 		case O_ROOM: o.room = parse_double(optarg, "--room"); if (!(o.room >= 0)) usage_die("--room must be >= 0"); break;
 		case O_SCALE: scale = parse_double(optarg, "--scale"); if (!(scale > 0)) usage_die("--scale must be positive"); break;
 		case O_SEP: o.sample_sep = parse_double(optarg, "--sample-spacing"); if (!(o.sample_sep >= 0.5)) usage_die("--sample-spacing must be at least 0.5 (voxels)"); break;

@@ -157,19 +157,31 @@ void fibre_measure(const struct fibre_field *F, struct fibre *f)
 			cross(gu, gv, c);
 			f->comp[i] = F->density > 0 ? norm(c) / F->density : 0;
 		}
-		if (i > 0 && i + 1 < f->n) {
-			/* the circle through three consecutive points: 2 sin(angle) / chord */
-			const double *a = p - 3, *b = p + 3;
-			double e1[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]}, e2[3] = {b[0] - p[0], b[1] - p[1], b[2] - p[2]};
-			double ch[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, x[3], l1 = norm(e1), l2 = norm(e2), lc = norm(ch);
-			cross(e1, e2, x);
-			if (l1 > 0 && l2 > 0 && lc > 0)
-				f->curv[i] = 2 * norm(x) / (l1 * l2 * lc);
-		}
 		f->max_comp = fmax(f->max_comp, f->comp[i]);
 	}
-	if (f->n > 2)
-		f->curv[0] = f->curv[1], f->curv[f->n - 1] = f->curv[f->n - 2];
+	/* curvature |dT/ds| from the field's unit tangents at the points: points
+	 * on a chord (the last, where the fibre meets the surface) would bias an
+	 * estimate from positions alone */
+	double *T = xmalloc((size_t)(f->n > 0 ? f->n : 1) * 3 * sizeof *T), *sarc = xmalloc((size_t)(f->n > 0 ? f->n : 1) * sizeof *sarc);
+	for (int i = 0; i < f->n; i++) {
+		double *p = f->p + 3 * i, d[3];
+		int a = i + 1 < f->n ? i : i - 1;
+		for (int k = 0; k < 3; k++)
+			d[k] = a >= 0 && f->n > 1 ? f->p[3 * (a + 1) + k] - f->p[3 * a + k] : 0;
+		sarc[i] = i ? sarc[i - 1] + sqrt((p[0] - p[-3]) * (p[0] - p[-3]) + (p[1] - p[-2]) * (p[1] - p[-2]) + (p[2] - p[-1]) * (p[2] - p[-1])) : 0;
+		if (tangent(F, p, 1, T + 3 * i) < 0)
+			memcpy(T + 3 * i, d, sizeof d);
+		if (T[3 * i] * d[0] + T[3 * i + 1] * d[1] + T[3 * i + 2] * d[2] < 0)
+			for (int k = 0; k < 3; k++)
+				T[3 * i + k] = -T[3 * i + k];
+	}
+	for (int i = 0; i < f->n && f->n > 1; i++) {
+		int a = i > 0 ? i - 1 : 0, b = i + 1 < f->n ? i + 1 : i;
+		double d[3] = {T[3 * b] - T[3 * a], T[3 * b + 1] - T[3 * a + 1], T[3 * b + 2] - T[3 * a + 2]};
+		f->curv[i] = sarc[b] > sarc[a] ? norm(d) / (sarc[b] - sarc[a]) : 0;
+	}
+	free(T);
+	free(sarc);
 	for (int i = 0; i + 1 < f->n; i++) {
 		double *p = f->p + 3 * i, d[3] = {p[3] - p[0], p[4] - p[1], p[5] - p[2]}, l = norm(d);
 		double k = 0.5 * (f->curv[i] + f->curv[i + 1]);

@@ -112,6 +112,8 @@ struct route_opts {
 	int margin;                     /* nodes beyond the surface and below the base */
 	double base_gap;                /* mm below the surface's lowest point; 0 default */
 	double room;                    /* mm of grid beside the surface's box */
+	int has_base_z;
+	double base_z;                  /* the base plane, routing frame */
 	int axis;                       /* 0 auto (mean normal), else 1..6 = +x -x +y -y +z -z */
 	int layout, energy, smooth;
 	double wk, ws, sample_sep;

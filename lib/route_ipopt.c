@@ -108,17 +108,37 @@ int route_solve_ipopt(const struct route_problem *p, const struct route_energy *
 	Index nj = 0, nh = 0;
 	struct timespec t0, t1;
 	clock_gettime(CLOCK_MONOTONIC, &t0);
+	double *xl = xmalloc(nv * sizeof *xl), *xu = xmalloc(nv * sizeof *xu);
+	for (size_t i = 0; i < nv; i++)
+		xl[i] = -1e20, xu[i] = 1e20;
 	q.rows = xmalloc((p->nrows + 1) * sizeof *q.rows);
-	for (size_t r = 0; r < p->nrows; r++)
-		if (uses(&p->rows[r], fld))
-			q.rows[q.m++] = r, nj += p->rows[r].n;
+	for (size_t r = 0; r < p->nrows; r++) {
+		const struct route_row *w = &p->rows[r];
+		if (!uses(w, fld))
+			continue;
+		if (w->op != ROW_EQ && w->n == 1 && w->c[0] > 0) {
+			/* a wall at one node is a bound on that node: IPOPT treats bounds
+			 * natively, and contradictory ones are caught here */
+			double v = w->b[fld] / w->c[0];
+			size_t i = w->idx[0];
+			if (w->op == ROW_LE)
+				xu[i] = fmin(xu[i], v);
+			else
+				xl[i] = fmax(xl[i], v);
+			if (xl[i] > xu[i]) {
+				snprintf(err, errlen, "the path constraints are infeasible: field %c must be at least %g "
+				         "and at most %g at one node", "uv"[fld], xl[i], xu[i]);
+				free(xl), free(xu), free(q.rows);
+				return -1;
+			}
+			continue;
+		}
+		q.rows[q.m++] = r, nj += w->n;
+	}
 	for (size_t i = 0; i < N; i++)
 		for (int o = 0; o < e->noff && e->loff[o] <= 0; o++)
 			nh += e->val[i * e->noff + o] != 0;
-	double *xl = xmalloc(nv * sizeof *xl), *xu = xmalloc(nv * sizeof *xu);
-	double *gl = xmalloc(q.m * sizeof *gl), *gu = xmalloc(q.m * sizeof *gu);
-	for (size_t i = 0; i < nv; i++)
-		xl[i] = -1e20, xu[i] = 1e20;
+	double *gl = xmalloc((q.m + 1) * sizeof *gl), *gu = xmalloc((q.m + 1) * sizeof *gu);
 	for (int r = 0; r < q.m; r++) {
 		const struct route_row *w = &p->rows[q.rows[r]];
 		gl[r] = w->op == ROW_LE ? -1e20 : w->b[fld];
@@ -134,10 +154,11 @@ int route_solve_ipopt(const struct route_problem *p, const struct route_energy *
 	AddIpoptStrOption(ip, "jac_d_constant", "yes");
 	AddIpoptStrOption(ip, "mehrotra_algorithm", "yes");
 	AddIpoptNumOption(ip, "tol", 1e-12);
-	AddIpoptIntOption(ip, "max_iter", 500);
+	AddIpoptIntOption(ip, "max_iter", 300);
 	double obj, *g = xmalloc((q.m + 1) * sizeof *g), *mg = xmalloc((q.m + 1) * sizeof *mg);
 	memset(x + fld * nv, 0, nv * sizeof *x);
-	enum ApplicationReturnStatus st = IpoptSolve(ip, x + fld * nv, g, &obj, mg, NULL, NULL, &q);
+	double *zl = xcalloc(nv, sizeof *zl), *zu = xcalloc(nv, sizeof *zu);
+	enum ApplicationReturnStatus st = IpoptSolve(ip, x + fld * nv, g, &obj, mg, zl, zu, &q);
 	FreeIpoptProblem(ip);
 	clock_gettime(CLOCK_MONOTONIC, &t1);
 	rep->t_solve += t1.tv_sec - t0.tv_sec + 1e-9 * (t1.tv_nsec - t0.tv_nsec);
@@ -152,6 +173,8 @@ int route_solve_ipopt(const struct route_problem *p, const struct route_energy *
 		double v = fmax(gl[r] - g[r], g[r] - gu[r]);
 		fe = fmax(fe, fmax(v, 0));
 	}
+	for (size_t i = 0; i < nv; i++)
+		fe = fmax(fe, fmax(xl[i] - x[fld * nv + i], x[fld * nv + i] - xu[i]));
 	double *gr = xmalloc(nv * sizeof *gr);
 	eval_grad_f((Index)nv, x + fld * nv, 1, gr, &q);
 	for (size_t i = 0; i < nv; i++)
@@ -162,16 +185,17 @@ int route_solve_ipopt(const struct route_problem *p, const struct route_energy *
 			gr[w->idx[a]] += mg[r] * w->c[a];
 	}
 	for (size_t i = 0; i < nv; i++)
-		sm = fmax(sm, fabs(gr[i]));
+		sm = fmax(sm, fabs(gr[i] - zl[i] + zu[i]));
 	rep->feas[fld] = fe / xs;
 	rep->kkt[fld] = sm / sc;
-	free(gr), free(g), free(mg), free(xl), free(xu), free(gl), free(gu), free(q.hx), free(q.rows);
+	free(gr), free(g), free(mg), free(zl), free(zu), free(xl), free(xu), free(gl), free(gu), free(q.hx), free(q.rows);
 	if (st == Infeasible_Problem_Detected) {
 		snprintf(err, errlen, "the path constraints are infeasible for field %c (IPOPT)", "uv"[fld]);
 		return -1;
 	}
 	if (st != Solve_Succeeded && st != Solved_To_Acceptable_Level) {
-		snprintf(err, errlen, "IPOPT did not solve field %c (status %d)", "uv"[fld], (int)st);
+		snprintf(err, errlen, "IPOPT did not solve field %c (status %d%s)", "uv"[fld], (int)st,
+		         st == Maximum_Iterations_Exceeded ? ": the path constraints may be infeasible" : "");
 		return -1;
 	}
 	return 0;

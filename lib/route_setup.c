@@ -300,6 +300,22 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 		for (int d = 0; d < 3; d++)
 			lo[d] = fmin(lo[d], m->xyz[3 * i + d]), hi[d] = fmax(hi[d], m->xyz[3 * i + d]);
 	}
+	if (o->has_affine) {
+		/* a given base map: the grid must also hold the base region it names,
+		 * the preimage of the surface's (u, v) box */
+		const double (*A)[3] = o->affine;
+		double det = A[0][1] * A[1][2] - A[0][2] * A[1][1], ul[2] = {INFINITY, INFINITY}, uh[2] = {-INFINITY, -INFINITY};
+		if (!(fabs(det) > 0))
+			RERR("--base-affine is singular: two fibres would share a base point");
+		for (int i = 0; i < m->nv; i++)
+			for (int d = 0; d < 2; d++)
+				ul[d] = fmin(ul[d], m->uv[2 * i + d]), uh[d] = fmax(uh[d], m->uv[2 * i + d]);
+		for (int c = 0; c < 4; c++) {
+			double du = (c & 1 ? uh[0] : ul[0]) - A[0][0], dv = (c & 2 ? uh[1] : ul[1]) - A[1][0];
+			double x = (A[1][2] * du - A[0][2] * dv) / det, y = (-A[1][1] * du + A[0][1] * dv) / det;
+			lo[0] = fmin(lo[0], x), hi[0] = fmax(hi[0], x), lo[1] = fmin(lo[1], y), hi[1] = fmax(hi[1], y);
+		}
+	}
 	for (int d = 0; d < 2; d++)
 		lo[d] -= o->room, hi[d] += o->room;
 	double ext = fmax(hi[0] - lo[0], hi[1] - lo[1]);
@@ -313,7 +329,7 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 		for (int it = 0; it < 100; it++) {
 			double mid = sqrt(a * b);
 			gap = o->base_gap > 0 ? o->base_gap : fmax(0.25 * ext, (M + 1) * mid);
-			grid_for(&p->g, lo, hi, lo[2] - gap, mid, M);
+			grid_for(&p->g, lo, hi, o->has_base_z ? fmin(o->base_z, lo[2]) : lo[2] - gap, mid, M);
 			if ((double)route_nodes(&p->g) > o->voxels)
 				a = mid;
 			else
@@ -323,6 +339,12 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 	}
 	gap = o->base_gap > 0 ? o->base_gap : fmax(0.25 * ext, (M + 1) * h);
 	double zb = lo[2] - gap;
+	if (o->has_base_z) {
+		zb = o->base_z, gap = lo[2] - zb;
+		if (gap < 2 * h)
+			RERR("the base at z = %g meets the surface (its lowest point is at z = %g; the base "
+			     "must be two voxels, %.3g mm, below it)", zb, lo[2], 2 * h);
+	}
 	if (gap < 2 * h)
 		RERR("the base is %.3g mm below the surface, closer than two voxels (%.3g mm): it would "
 		     "intersect the surface's cells", gap, 2 * h);

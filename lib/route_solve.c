@@ -192,11 +192,19 @@ static int kkt(const struct ctx *c, const double *F, const double *b, double *x,
 		for (size_t i = 0; i < m; i++)
 			rr[f] += r[f * m + i] * r[f * m + i];
 	}
-	for (it = 0; it < 2000; it++) {
+	double mark[2] = {INFINITY, INFINITY};
+	for (it = 0; it < 1000; it++) {
 		for (int f = 0; f < 2; f++) {
+			double ra = amax(r + f * m, m);
 			xs[f] = fmax(amax(x + f * nv, nv), 1e-300);
-			if (amax(r + f * m, m) <= tol * xs[f])
+			if (ra <= tol * xs[f])
 				done[f] = 1;
+			/* stalled: inconsistent rows leave a violation CG cannot remove */
+			if (it % 25 == 0) {
+				if (it > 0 && ra > 0.9 * mark[f])
+					done[f] = 1;
+				mark[f] = ra;
+			}
 		}
 		if (done[0] && done[1])
 			break;
@@ -346,8 +354,8 @@ int route_solve(const struct route_problem *p, const struct route_energy *e, dou
 	cholmod_finish(&cc);
 	for (int f = 0; f < 2; f++)
 		if (!(rep->feas[f] <= 1e-8)) {
-			snprintf(err, errlen, "the constraints are infeasible: field %c misses them by %.3g "
-			         "(relative) at the optimum of their least violation", "uv"[f], rep->feas[f]);
+			snprintf(err, errlen, "the constraints are infeasible: field %c cannot meet them (violation "
+			         "%.3g, relative; 1e-8 is the tolerance)", "uv"[f], rep->feas[f]);
 			return -1;
 		}
 	return 0;

@@ -1,7 +1,8 @@
 """mkbad.py CASE GOOD BAD: writes a defective copy of the first frame of stream GOOD.
 
 Cases: truncated-header, truncated-payload, bad-magic, bad-version, header-crc,
-payload-crc, absurd-dims, nan (the first payload value of a float frame made NaN,
+payload-crc, absurd-dims, flat-fields (an f64 frame's values all 0.5, the rest of
+the stream kept), nan (the first payload value of a float frame made NaN,
 with both CRCs recomputed, so only the value rule can catch it).
 """
 import struct
@@ -55,6 +56,11 @@ elif case == "absurd-dims":
 elif case == "nan":
     nan = struct.pack("<f", float("nan")) if ptype == "f32" else struct.pack("<d", float("nan"))
     out = frame(text, nan + payload[len(nan):])
+elif case == "flat-fields":
+    # a grid whose u and v are constant: no tangent anywhere; later frames kept
+    import array
+    vals = array.array("d", [0.5] * (plen // 8)).tobytes()
+    out = frame(text, vals) + bytes(open(good, "rb").read()[end:])
 else:
     sys.exit("mkbad.py: unknown case " + case)
 open(bad, "wb").write(out)

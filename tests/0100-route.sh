@@ -1,0 +1,124 @@
+#!/bin/sh
+# route and mesh-fibers: the cases of issue 5 (thesis 4.4), checked against what
+# the geometry says the answer must be.
+. "$(dirname "$0")/lib.sh"
+F="$PY $TOP/tests/fibres.py"
+S="$PY $TOP/examples/fibres/shapes.py"
+meta() { afs-info "$1" | sed -n "s/^  meta $2=//p" | head -n 1; }
+lt() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a < b) }'; }
+$S plane 20 10 > "$T/plane.obj"
+$S turn 20 10 > "$T/turn.obj"
+$S dome 30 12 > "$T/dome.obj"
+$S dome 30 12 in > "$T/dome-in.obj"
+
+# A plane over a parallel base with identity (u, v): u = x/W exactly, fibres
+# straight, arriving at 0 degrees, with the straight-fibre transmission.
+route --voxels 8000 -o "$T/plane.afs" "$T/plane.obj"
+ok $? "route: plane"
+for f in u v; do
+	lt "$(meta "$T/plane.afs" feasibility.$f)" 1e-8; ok $? "plane: constraints on $f met to 1e-8 ($(meta "$T/plane.afs" feasibility.$f))"
+	lt "$(meta "$T/plane.afs" kkt.$f)" 1e-8; ok $? "plane: KKT residual of $f below 1e-8 ($(meta "$T/plane.afs" kkt.$f))"
+done
+lt "$($F linear "$T/plane.afs" 20)" 1e-8; ok $? "plane: the fields are (x, y)/W to 1e-8"
+mesh-fibers -q --fibres 400 -o "$T/plane-f.afs" "$T/plane.afs"
+is "$($F count "$T/plane-f.afs")" "400 400" "plane: all 400 fibres reach the surface"
+lt "$($F stat "$T/plane-f.afs" max_curvature max)" 1e-6; ok $? "plane: zero curvature"
+lt "$($F stat "$T/plane-f.afs" arrival_deg max)" 1e-4; ok $? "plane: fibres arrive along the normal"
+lt "$($F stat "$T/plane-f.afs" drift max)" 1e-6; ok $? "plane: each fibre ends where its (u, v) says"
+gap=$(afs-info "$T/plane.afs" | sed -n 's/^  meta base.z=-//p')
+near "$($F stat "$T/plane-f.afs" transmission median)" "$(awk -v g="$gap" 'BEGIN { print exp(-0.37 * g / 10) }')" 1e-6 \
+	"plane: transmission of a straight fibre is exp(-0.37 L)"
+
+# A 90-degree turn (Figure 4.9): fibres leave the base upwards and meet the
+# standing square along +x.
+route --voxels 10000 --axis +z --base-affine 0,0,0.05,0,-0.05,0 -o "$T/turn.afs" "$T/turn.obj"
+ok $? "route: 90-degree turn"
+mesh-fibers -q --fibres 400 -o "$T/turn-f.afs" "$T/turn.afs"
+set -- $($F count "$T/turn-f.afs")
+lt "$(($1 * 9 / 10))" "$2"; ok $? "turn: over 90% of fibres connect ($2 of $1)"
+set -- $($F ends "$T/turn-f.afs")
+lt 0.99 "$1"; ok $? "turn: fibres leave the base along +z ($1)"
+lt 0.99 "$2"; ok $? "turn: fibres arrive along +x ($2)"
+lt "$($F stat "$T/turn-f.afs" arrival_deg median)" 5; ok $? "turn: median arrival angle under 5 degrees"
+
+# Hemispheres looking out and in (Figure 4.14); base layout straightens them.
+route --voxels 12000 -o "$T/dome.afs" "$T/dome.obj" && route --voxels 12000 --base-layout -o "$T/dome-l.afs" "$T/dome.obj"
+ok $? "route: outward hemisphere, fixed base and base layout"
+mesh-fibers -q --fibres 600 -o "$T/dome-f.afs" "$T/dome.afs" && mesh-fibers -q --fibres 600 -o "$T/dome-lf.afs" "$T/dome-l.afs"
+for v in dome-f dome-lf; do
+	set -- $($F count "$T/$v.afs")
+	lt "$(($1 * 9 / 10))" "$2"; ok $? "$v: over 90% of fibres connect ($2 of $1)"
+done
+lt "$($F stat "$T/dome-lf.afs" max_curvature median)" "$($F stat "$T/dome-f.afs" max_curvature median)"
+ok $? "outward hemisphere: base layout lowers the median max curvature"
+route --voxels 12000 --room 15 --base-layout --ws 0.001 -o "$T/in.afs" "$T/dome-in.obj"
+ok $? "route: inward-looking hemisphere with room and stretch prior"
+mesh-fibers -q --fibres 600 -o "$T/in-f.afs" "$T/in.afs"
+set -- $($F count "$T/in-f.afs")
+lt "$(($1 * 98 / 100))" "$2"; ok $? "inward hemisphere: over 98% connect ($2 of $1)"
+lt "$($F stat "$T/in-f.afs" arrival_deg median)" 5; ok $? "inward hemisphere: median arrival under 5 degrees"
+
+# Triharmonic against thin-plate (Figure 4.10) on an S-bend: similar mean
+# curvature, but thin-plate concentrates it.
+for e in triharmonic thin-plate; do
+	route --voxels 15000 --base-gap 20 --base-affine 0.5,0.05,0,0,0,0.05 --energy $e -o "$T/s-$e.afs" "$T/plane.obj" &&
+		mesh-fibers -q --fibres 300 -o "$T/s-$e-f.afs" "$T/s-$e.afs"
+	ok $? "route: S-bend, $e"
+done
+m3=$($F stat "$T/s-triharmonic-f.afs" mean_curvature median) m2=$($F stat "$T/s-thin-plate-f.afs" mean_curvature median)
+near "$m2" "$m3" "$(awk -v a="$m3" 'BEGIN { print 0.15 * a }')" "S-bend: median mean curvature within 15% ($m2 against $m3)"
+x3=$($F stat "$T/s-triharmonic-f.afs" max_curvature max) x2=$($F stat "$T/s-thin-plate-f.afs" max_curvature max)
+lt "$(awk -v a="$x3" 'BEGIN { print 1.4 * a }')" "$x2"; ok $? "S-bend: thin-plate's max curvature is over 1.4x ($x2 against $x3)"
+
+# A bottleneck (Figure 4.16b): walls u <= 0 left of x = 6 and u >= 1 right of
+# x = 14 at mid-height; IPOPT solves u. Without them fibres span [0, 20].
+walls="--wall u,le,0,-10,-10,-11,6,30,-9 --wall u,ge,1,14,-10,-11,30,30,-9"
+route --voxels 5000 --base-gap 20 $walls -o "$T/bn.afs" "$T/plane.obj"
+ok $? "route: bottleneck walls"
+is "$(meta "$T/bn.afs" solver.u) $(meta "$T/bn.afs" solver.v)" "ipopt cholmod" "bottleneck: u by IPOPT, v by CHOLMOD"
+lt "$(meta "$T/bn.afs" feasibility.u)" 1e-8; ok $? "bottleneck: IPOPT meets every constraint"
+h=$(afs-info "$T/bn.afs" | sed -n 's/.* x=[0-9]* (regular [^ ]* \([^)]*\)).*/\1/p')
+mesh-fibers -q --fibres 300 -o "$T/bn-f.afs" "$T/bn.afs"
+set -- $($F slot "$T/bn-f.afs" -11 -9)
+lt "$(awk -v h="$h" 'BEGIN { print 6 - h }')" "$1"; ok $? "bottleneck: no fibre left of the left wall ($1)"
+lt "$2" "$(awk -v h="$h" 'BEGIN { print 14 + h }')"; ok $? "bottleneck: no fibre right of the right wall ($2)"
+route --voxels 5000 --base-gap 20 -o "$T/nobn.afs" "$T/plane.obj" && mesh-fibers -q --fibres 300 -o "$T/nobn-f.afs" "$T/nobn.afs"
+set -- $($F slot "$T/nobn-f.afs" -11 -9)
+lt "$1" 2; ok $? "without walls fibres pass where the walls were ($1)"
+
+# The same equality problem by IPOPT (an inactive wall sends u there) and by
+# CHOLMOD: one optimum.
+route --voxels 5000 --base-gap 20 --wall u,ge,-100,0,0,-8,20,20,-3 -o "$T/peer.afs" "$T/plane.obj"
+lt "$($F diff "$T/peer.afs" "$T/nobn.afs")" 1e-6; ok $? "IPOPT and CHOLMOD agree on the optimum"
+
+# A relay point (Figure 4.16a): the fields take the relay's (u, v) there.
+route --voxels 8000 --base-gap 20 --relay 0.5,0.5,13,10,-10 -o "$T/relay.afs" "$T/plane.obj"
+set -- $($F at "$T/relay.afs" 13 10 -10)
+near "$1" 0.5 1e-8 "relay: u = 0.5 at the relay point"
+near "$2" 0.5 1e-8 "relay: v = 0.5 at the relay point"
+set -- $($F at "$T/nobn.afs" 13 10 -10)
+lt 0.6 "$1"; ok $? "without the relay u there is x/W ($1)"
+
+# The face (nefertiti.off, libcgal-demo), parameterised by LSCM, with and
+# without base layout: base layout lowers median mean and max curvature.
+face=$TOP/data/meshes/nefertiti.off
+if [ -f "$face" ]; then
+	route --voxels 15000 --scale 15 -o "$T/face.afs" "$face" && route --voxels 15000 --scale 15 --base-layout -o "$T/face-l.afs" "$face"
+	ok $? "route: face, fixed base and base layout"
+	mesh-fibers -q --fibres 800 -o "$T/face-f.afs" "$T/face.afs" && mesh-fibers -q --fibres 800 -o "$T/face-lf.afs" "$T/face-l.afs"
+	for s in mean_curvature max_curvature; do
+		a=$($F stat "$T/face-f.afs" $s median) b=$($F stat "$T/face-lf.afs" $s median)
+		lt "$b" "$(awk -v a="$a" 'BEGIN { print 0.85 * a }')"; ok $? "face: base layout cuts the median $s by over 15% ($a to $b)"
+	done
+else
+	skip "no data/meshes/nefertiti.off (make data)"
+	skip "no face"
+	skip "no face"
+fi
+
+# Reproducible: the same bytes twice.
+route --voxels 8000 --base-layout -o "$T/again.afs" "$T/plane.obj" && route --voxels 8000 --base-layout -o "$T/again2.afs" "$T/plane.obj"
+cmp -s "$T/again.afs" "$T/again2.afs"; ok $? "route: the same bytes on a rerun"
+mesh-fibers -q --fibres 300 -o "$T/a1.afs" "$T/again.afs" && mesh-fibers -q --fibres 300 -o "$T/a2.afs" "$T/again.afs"
+cmp -s "$T/a1.afs" "$T/a2.afs"; ok $? "mesh-fibers: the same bytes on a rerun"
+done_testing
