@@ -205,29 +205,6 @@ int main(int argc, char **argv)
 		bundle[0][k] = median_of(col, m);
 	}
 	free(col);
-	if (!quiet) {
-		fprintf(stderr, "%s: %d of %d fibres reach the surface (%d do not)\n", argv0, conn, nf, nf - conn);
-		fprintf(stderr, "%-7s %14s %14s %15s %10s %11s %12s %9s\n", "", "mean curv/mm", "max curv/mm", "max compression",
-		        "length mm", "arrival deg", "transmission", "drift mm");
-		for (int rr = 0; rr < 2; rr++)
-			fprintf(stderr, "%-7s %14.4f %14.4f %15.3f %10.2f %11.2f %12.4f %9.3f\n", rr ? "max" : "median", bundle[rr][0],
-			        bundle[rr][1], bundle[rr][2], bundle[rr][3], bundle[rr][4], bundle[rr][5], bundle[rr][6]);
-	}
-	if (statsfile) {
-		FILE *fp = ofile_open(statsfile);
-		fprintf(fp, "stat");
-		for (int k = 0; k < NB; k++)
-			fprintf(fp, "\t%s", bcols[k]);
-		fprintf(fp, "\n");
-		for (int rr = 0; rr < 2; rr++) {
-			fprintf(fp, "%s", rr ? "max" : "median");
-			for (int k = 0; k < NB; k++)
-				fprintf(fp, "\t%.6g", bundle[rr][k]);
-			fprintf(fp, "\n");
-		}
-		ofile_commit(fp);
-	}
-
 	static const char *pcols[] = {"line", "x", "y", "z", "curvature", "compression", NULL};
 	static const char *brows[] = {"median", "max", NULL};
 	struct afs_frame f;
@@ -242,6 +219,7 @@ int main(int argc, char **argv)
 	snprintf(s, sizeof s, "%.17g", stepf * F.g.h);
 	afs_meta_set(&f, "step", s);
 	afs_meta_provenance(&f, argc, argv);
+	FILE *sfp = statsfile ? ofile_open(statsfile) : NULL;
 	afs_open_output(&w, output);
 	eafs_write_header(&w, &f);
 	for (int i = 0; i < nf; i++)
@@ -277,7 +255,32 @@ int main(int argc, char **argv)
 	eafs_write_header(&w, &f);
 	eafs_write_f64(&w, &bundle[0][0], 2 * NB);
 	afs_frame_free(&f);
+	if (sfp) {
+		FILE *fp = sfp;
+		fprintf(fp, "stat");
+		for (int k = 0; k < NB; k++)
+			fprintf(fp, "\t%s", bcols[k]);
+		fprintf(fp, "\n");
+		for (int rr = 0; rr < 2; rr++) {
+			fprintf(fp, "%s", rr ? "max" : "median");
+			for (int k = 0; k < NB; k++)
+				fprintf(fp, "\t%.6g", bundle[rr][k]);
+			fprintf(fp, "\n");
+		}
+	}
+
+	/* both outputs are temporaries until both are whole */
 	afs_close_output(&w);
+	if (sfp)
+		ofile_commit(sfp);
+	if (!quiet) {
+		fprintf(stderr, "%s: %d of %d fibres reach the surface (%d do not)\n", argv0, conn, nf, nf - conn);
+		fprintf(stderr, "%-7s %14s %14s %15s %10s %11s %12s %9s\n", "", "mean curv/mm", "max curv/mm", "max compression",
+		        "length mm", "arrival deg", "transmission", "drift mm");
+		for (int rr = 0; rr < 2; rr++)
+			fprintf(stderr, "%-7s %14.4f %14.4f %15.3f %10.2f %11.2f %12.4f %9.3f\n", rr ? "max" : "median", bundle[rr][0],
+			        bundle[rr][1], bundle[rr][2], bundle[rr][3], bundle[rr][4], bundle[rr][5], bundle[rr][6]);
+	}
 	for (int i = 0; i < nf; i++)
 		fibre_free(&fib[i]);
 	free(fib), free(tuv), free(txyz);

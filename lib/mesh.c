@@ -38,7 +38,7 @@ int mesh_read_obj(const char *path, struct mesh *m, char *err, size_t errlen)
 	FILE *fp = fopen(path, "r");
 	char line[4096];
 	double *vt = NULL;
-	int nvt = 0, cvt = 0, cv = 0, cf = 0, lineno = 0, anyvt = 0;
+	int nvt = 0, cvt = 0, cv = 0, cf = 0, lineno = 0, anyvt = 0, *tvt = NULL;
 	memset(m, 0, sizeof *m);
 	if (!fp) {
 		snprintf(err, errlen, "cannot open: %s", strerror(errno));
@@ -72,26 +72,17 @@ int mesh_read_obj(const char *path, struct mesh *m, char *err, size_t errlen)
 			}
 			if (k < 3)
 				MERR("line %d: a face needs at least 3 vertices", lineno);
-			for (int i = 0; i < k; i++) {
-				if (tix[i] < 0)
-					continue;
-				if (!anyvt) {
-					m->uv = xmalloc((size_t)(m->nv > 0 ? m->nv : 1) * 2 * sizeof(double));
-					for (int j = 0; j < 2 * m->nv; j++)
-						m->uv[j] = NAN;
-					anyvt = 1;
-				}
-				double *u = m->uv + 2 * idx[i];
-				/* one (u, v) per vertex: routing needs a continuous map */
-				if (!isnan(u[0]) && (u[0] != vt[2 * tix[i]] || u[1] != vt[2 * tix[i] + 1]))
-					MERR("line %d: vertex %d has two texture coordinates (a seam); routing "
-					     "needs one (u, v) per vertex", lineno, idx[i] + 1);
-				u[0] = vt[2 * tix[i]], u[1] = vt[2 * tix[i] + 1];
-			}
+			for (int i = 0; i < k; i++)
+				anyvt |= tix[i] >= 0;
 			for (int i = 1; i + 1 < k; i++) {
-				if (m->nf == cf)
-					cf = cf ? 2 * cf : 1024, m->tri = xreallocarray(m->tri, cf, 3 * sizeof(int));
-				m->tri[3 * m->nf] = idx[0], m->tri[3 * m->nf + 1] = idx[i], m->tri[3 * m->nf + 2] = idx[i + 1];
+				if (m->nf == cf) {
+					cf = cf ? 2 * cf : 1024;
+					m->tri = xreallocarray(m->tri, cf, 3 * sizeof(int));
+					tvt = xreallocarray(tvt, cf, 3 * sizeof(int));
+				}
+				int c[3] = {0, i, i + 1};
+				for (int q = 0; q < 3; q++)
+					m->tri[3 * m->nf + q] = idx[c[q]], tvt[3 * m->nf + q] = tix[c[q]];
 				m->nf++;
 			}
 		}
@@ -102,18 +93,34 @@ int mesh_read_obj(const char *path, struct mesh *m, char *err, size_t errlen)
 	fp = NULL;
 	if (m->nv == 0 || m->nf == 0)
 		MERR("no vertices or no faces");
-	if (m->uv) {
-		m->uv = xreallocarray(m->uv, m->nv, 2 * sizeof(double));
+	if (anyvt) {
+		/* vertices may follow the faces in OBJ: (u, v) is resolved at the end */
+		m->uv = xmalloc((size_t)m->nv * 2 * sizeof(double));
+		for (int j = 0; j < 2 * m->nv; j++)
+			m->uv[j] = NAN;
+		for (int c = 0; c < 3 * m->nf; c++) {
+			double *u = m->uv + 2 * m->tri[c];
+			int t = tvt[c];
+			if (t < 0)
+				continue;
+			/* one (u, v) per vertex: routing needs a continuous map */
+			if (!isnan(u[0]) && (u[0] != vt[2 * t] || u[1] != vt[2 * t + 1]))
+				MERR("vertex %d has two texture coordinates (a seam); routing needs one (u, v) per vertex",
+				     m->tri[c] + 1);
+			u[0] = vt[2 * t], u[1] = vt[2 * t + 1];
+		}
 		for (int i = 0; i < m->nv; i++)
 			if (isnan(m->uv[2 * i]))
 				MERR("vertex %d has no texture coordinate while others do", i + 1);
 	}
 	free(vt);
+	free(tvt);
 	return 0;
 fail:
 	if (fp)
 		fclose(fp);
 	free(vt);
+	free(tvt);
 	mesh_free(m);
 	return -1;
 }

@@ -17,6 +17,8 @@ field-plan --height "$T/bump.pgm" --levels 2 --align 0.05 --cure 0.02 --final-cu
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n' | afs-pack -k table -a row:1 -a col > "$T/good-table.afs"
 
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n1\t3\t4\n' > "$T/good.tsv"
+$PY "$TOP/examples/fibres/shapes.py" plane 20 4 > "$T/good.obj"
+route --voxels 1000 -o "$T/good-route.afs" "$T/good.obj"
 
 # Programs reading TSV tables get their own defects.
 tsv_cases='empty|empty input
@@ -32,6 +34,20 @@ merl_cases='empty|MERL file has 0 bytes, expected|not a MERL file
 truncated-merl|MERL file has 1000 bytes, expected 34992012
 wrong-dims|MERL dimensions are 90 x 91 x 180, expected 90 x 90 x 180
 long-merl|MERL file has 34992020 bytes, expected 34992012
+unreadable|cannot open
+unwritable|cannot create
+devfull|write error: No space left on device'
+
+# Meshes for route; the last few are good meshes made bad by arguments.
+mesh_cases='empty|no vertices or no faces
+not-manifold|not an oriented 2-manifold
+not-disk|not a topological disk
+degenerate|face [0-9]+ is degenerate
+nan-coord|vertex [0-9]+ has a coordinate that is not a finite number
+self-intersecting|the surface intersects itself
+base-meets|the base at z = [-0-9.e]+ meets the surface
+huge-grid|a grid of .* voxels needs about .* GiB
+infeasible|the constraints are infeasible
 unreadable|cannot open
 unwritable|cannot create
 devfull|write error: No space left on device'
@@ -56,7 +72,9 @@ check_case() {  # program args kind case want
 	good=$T/good-$( [ "$kind" = any ] && echo rho || echo "$kind").afs
 	[ "$kind" = tsv ] && good=$T/good.tsv
 	[ "$kind" = merl ] && good=$T/good.merl
-	in=$T/in-$c.afs out=$T/out/result.afs
+	[ "$kind" = mesh ] && good=$T/good.obj
+	in=$T/in-$c.afs out=$T/out/result.afs extra=
+	[ "$kind" = mesh ] && in=$T/in-$c.obj
 	rm -rf "$T/out"; mkdir -p "$T/out"
 	case $c in
 	empty) : > "$in" ;;
@@ -68,14 +86,24 @@ check_case() {  # program args kind case want
 	short-row) sed '2s/\t2$//' "$good" > "$in" ;;
 	wrong-kind) [ "$kind" = any ] && return; cp "$T/good-table.afs" "$in" ;;
 	nan) [ "$kind" = angular ] && return; $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in" ;;
-	unreadable) in=$T/no-such-file.afs ;;
+	not-manifold) printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n' > "$in" ;;
+	not-disk) printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n' > "$in" ;;
+	degenerate) { cat "$good"; printf 'v 0 0 1\nv 1 0 1\nv 2 0 1\nvt 0 0\nvt 0 0\nvt 0 0\nf -3/-3 -2/-2 -1/-1\n'; } > "$in" ;;
+	nan-coord) sed '1s/^v [^ ]*/v nan/' "$good" > "$in" ;;
+	self-intersecting) printf 'v 0 0 0\nv 2 0 0\nv 0 2 0\nv 0.5 0.5 -1\nv 0.5 0.5 1\nv 3 3 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 0 0\nvt 0 1\nvt 1 1\nf 1/1 2/2 3/3\nf 4/4 5/5 6/6\n' > "$in" ;;
+	base-meets) cp "$good" "$in"; extra="--base-z 0" ;;
+	huge-grid) cp "$good" "$in"; extra="--spacing 0.001" ;;
+	infeasible) cp "$good" "$in"; extra="--relay 0.2,0.2,10,10,-2 --relay 0.8,0.8,10,10,-2" ;;
+	unreadable) in=$T/no-such-file.afs; [ "$kind" = mesh ] && in=$T/no-such-file.obj ;;
 	unwritable) case $args in *'{out}'*) out=$T/no-such-dir/result.afs; cp "$good" "$in" ;; *) return ;; esac ;;
 	devfull) cp "$good" "$in" ;;
 	*) $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in" ;;
 	esac
 	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g")
+	a="$a $extra"
 	if [ "$c" = devfull ]; then
 		case $args in *'{out}'*) a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#/dev/full#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g") ;; esac
+		a="$a $extra"
 		# shellcheck disable=SC2086
 		$prog $a > /dev/full 2> "$T/err"
 	else
@@ -96,6 +124,9 @@ grep -v '^#' "$TOP/tests/badinput.tsv" | while IFS='	' read -r prog kind args sk
 	list=$cases
 	[ "$kind" = tsv ] && list=$tsv_cases
 	[ "$kind" = merl ] && list=$merl_cases
+	[ "$kind" = mesh ] && list=$mesh_cases
+	[ "$kind" = route ] && list="$cases
+flat-fields|frame 4: no fibre reaches the surface"
 	printf '%s\n' "$list" | while IFS='|' read -r c want; do
 		case ",$skipped," in *",$c,"*) continue ;; esac
 		check_case "$prog" "$args" "$kind" "$c" "$want"
