@@ -14,7 +14,7 @@
 #include "stats.h"
 #include "util.h"
 
-enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING };
+enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE };
 
 static const char *fcols[] = {"base_x", "base_y", "u", "v", "target_x", "target_y", "target_z", "hit_x", "hit_y",
                               "hit_z", "connected", "length", "mean_curvature", "max_curvature", "max_compression",
@@ -114,8 +114,8 @@ int main(int argc, char **argv)
 {
 	static const struct option longopts[] = {
 		COMMON_LONGOPTS, {"fibres", required_argument, 0, O_FIBRES}, {"step", required_argument, 0, O_STEP},
-		{"stats", required_argument, 0, O_STATS}, {"timing", no_argument, 0, O_TIMING}, {0}};
-	const char *output = NULL, *statsfile = NULL;
+		{"stats", required_argument, 0, O_STATS}, {"timing", no_argument, 0, O_TIMING}, {"picture", required_argument, 0, O_PICTURE}, {0}};
+	const char *output = NULL, *statsfile = NULL, *picture = NULL;
 	int c, count = 1000, timing = 0;
 	double stepf = 0.25;
 	struct afs_reader r;
@@ -134,6 +134,8 @@ int main(int argc, char **argv)
 			statsfile = optarg;
 		else if (c == O_TIMING)
 			timing = 1;
+		else if (c == O_PICTURE)
+			picture = optarg;
 		else
 			args_common(c, &output);
 	}
@@ -273,6 +275,8 @@ int main(int argc, char **argv)
 	afs_close_output(&w);
 	if (sfp)
 		ofile_commit(sfp);
+	if (picture && fibre_picture(picture, fib, nf, &F, err, sizeof err) < 0)
+		die("%s: %s", picture, err);
 	if (!quiet) {
 		fprintf(stderr, "%s: %d of %d fibres reach the surface (%d do not)\n", argv0, conn, nf, nf - conn);
 		fprintf(stderr, "%-7s %14s %14s %15s %10s %11s %12s %9s\n", "", "mean curv/mm", "max curv/mm", "max compression",

@@ -45,4 +45,9 @@ void fibre_free(struct fibre *f);
  * (n x 2) and the surface points they name (n x 3). Returns n. */
 int fibre_targets(const struct mesh *m, int count, double **uv, double **xyz);
 
+/* A PNG (any OpenImageIO format) of a sample of fibres by curvature and of the
+ * base parameterisation (lib/fibre_picture.c). */
+int fibre_picture(const char *path, const struct fibre *fib, int nf, const struct fibre_field *F,
+                  char *err, size_t errlen);
+
 #endif

@@ -68,3 +68,9 @@ double stats_median(double *x, size_t n)
 	qsort(x, n, sizeof *x, cmp_double);
 	return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
 }
+
+double stats_quantile(double *x, size_t n, double q)
+{
+	qsort(x, n, sizeof *x, cmp_double);
+	return x[(size_t)(q * (n - 1) + 0.5)];
+}

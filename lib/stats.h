@@ -10,5 +10,7 @@ double spearman(const double *x, const double *y, size_t n);
 void ranks(const double *x, size_t n, double *r);
 /* The median of x (sorted in place; the mean of the middle two for even n). */
 double stats_median(double *x, size_t n);
+/* The q-quantile of x (nearest rank; sorted in place). */
+double stats_quantile(double *x, size_t n, double q);
 
 #endif

@@ -1,0 +1,67 @@
+#!/bin/sh
+# route.sh: fibre routing figures (issue 5 targets: the face at 45k voxels and the
+# sphere at 48k optimised in under 10 s each, peak memory under 4 GiB, factor and
+# solve reported apart; 5,000 fibres grown in under 5 s), the base-layout
+# comparison of thesis 4.4.3 on the face, and IPOPT solving the same equality
+# problem as a peer. Medians of three runs.
+set -eu
+top=$(cd "$(dirname "$0")/../.." && pwd)
+PATH=$top/bin:$PATH
+t=$(mktemp -d)
+trap 'rm -rf "$t"' EXIT
+face=$top/data/meshes/nefertiti.off
+[ -f "$face" ] || { echo "route.sh: no $face (make data)" >&2; exit 1; }
+python3 "$top/examples/fibres/shapes.py" dome 30 16 > "$t/dome.obj"
+
+med() { sort -g | sed -n 2p; }
+# NAME MESH ARGS...: factor, solve, wall time and peak memory of route
+run() {
+	name=$1 mesh=$2
+	shift 2
+	for i in 1 2 3; do
+		/usr/bin/time -f 'time %e %M' route -q --timing "$@" -o "$t/$name.afs" "$mesh" 2>&1 |
+			sed -n 's/.*factor \([0-9.]*\) s, solve \([0-9.]*\) s.*/\1 \2/p; s/^time //p' | tr '\n' ' '
+		echo
+	done > "$t/$name.runs"
+	awk '{ print $1 }' "$t/$name.runs" | med | awk -v n="$name" '{ print n "_factor", $1, "s" }'
+	awk '{ print $2 }' "$t/$name.runs" | med | awk -v n="$name" '{ print n "_solve", $1, "s" }'
+	awk '{ print $3 }' "$t/$name.runs" | med | awk -v n="$name" '{ print n "_total", $1, "s" }'
+	awk '{ print $4 }' "$t/$name.runs" | med | awk -v n="$name" '{ printf "%s_peak_memory %.0f MiB\n", n, $1 / 1024 }'
+	afs-info "$t/$name.afs" | sed -n '1s/.* z=\([0-9]*\) .* y=\([0-9]*\) .* x=\([0-9]*\) .*/\1 \2 \3/p' |
+		awk -v n="$name" '{ print n "_voxels", $1 * $2 * $3, "count" }'
+}
+run route_face45k "$face" --scale 15 --voxels 45000
+run route_face45k_layout "$face" --scale 15 --voxels 45000 --base-layout
+run route_sphere48k "$t/dome.obj" --voxels 48000
+
+for i in 1 2 3; do
+	mesh-fibers -q --timing --fibres 5000 -o "$t/ff.afs" "$t/route_face45k_layout.afs" 2>&1 | sed -n 's/.* in \([0-9.]*\) s/\1/p'
+done | med | awk '{ print "mesh_fibers_grow_5000", $1, "s" }'
+
+# the thesis's comparison: base layout against the fixed base, 5,000 fibres
+mesh-fibers -q --fibres 5000 --stats "$t/fixed.tsv" -o "$t/f1.afs" "$t/route_face45k.afs"
+mesh-fibers -q --fibres 5000 --stats "$t/layout.tsv" -o "$t/f2.afs" "$t/route_face45k_layout.afs"
+for s in mean_curvature max_curvature max_compression; do
+	a=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/fixed.tsv")
+	b=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/layout.tsv")
+	echo "face_median_${s}_fixed $a $( [ $s = max_compression ] && echo ratio || echo 1/mm)"
+	echo "face_median_${s}_layout $b $( [ $s = max_compression ] && echo ratio || echo 1/mm)"
+	awk -v a="$a" -v b="$b" -v s="$s" 'BEGIN { printf "face_layout_change_median_%s %+.1f %%\n", s, 100 * (b - a) / a }'
+done
+
+# peer: IPOPT (MUMPS) on the face's u, sent there by a wall no node reaches
+/usr/bin/time -f 'time %e' route -q --scale 15 --voxels 45000 --wall u,ge,-1000,-1000,-1000,-1000,1000,1000,1000 \
+	-o "$t/peer.afs" "$face" 2> "$t/peer.time"
+p=$(sed -n 's/^time //p' "$t/peer.time")
+c=$(awk '{ print $3 }' "$t/route_face45k.runs" | med)
+echo "route_face45k_ipopt_peer $p s"
+awk -v p="$p" -v c="$c" 'BEGIN { printf "route_face45k_speedup_over_ipopt %.1f ratio\n", p / c }'
+
+# the stretch prior trades the curvature gain against compression (thesis Fig. 4.12)
+route -q --scale 15 --voxels 45000 --base-layout --ws 0.0001 -o "$t/ws.afs" "$face"
+mesh-fibers -q --fibres 5000 --stats "$t/ws.tsv" -o "$t/f3.afs" "$t/ws.afs"
+for s in mean_curvature max_curvature max_compression; do
+	a=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/fixed.tsv")
+	b=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/ws.tsv")
+	awk -v a="$a" -v b="$b" -v s="$s" 'BEGIN { printf "face_layout_ws1e-4_change_median_%s %+.1f %%\n", s, 100 * (b - a) / a }'
+done
