@@ -181,10 +181,10 @@ int main(int argc, char **argv)
 	}
 	progress_end();
 	clock_gettime(CLOCK_MONOTONIC, &t1);
-	int conn = 0;
+	int conn = 0, wrong = 0;
 	size_t npts = 0;
 	for (int i = 0; i < nf; i++)
-		conn += fib[i].connected, npts += fib[i].n;
+		conn += fib[i].connected, wrong += fib[i].wrong_side, npts += fib[i].n;
 	if (timing)
 		fprintf(stderr, "%s: %d fibres grown in %.3f s\n", argv0, nf,
 		        t1.tv_sec - t0.tv_sec + 1e-9 * (t1.tv_nsec - t0.tv_nsec));
@@ -218,6 +218,8 @@ int main(int argc, char **argv)
 	afs_meta_set(&f, "fibres", s);
 	snprintf(s, sizeof s, "%d", conn);
 	afs_meta_set(&f, "connected", s);
+	snprintf(s, sizeof s, "%d", wrong);
+	afs_meta_set(&f, "wrong_side", s);
 	snprintf(s, sizeof s, "%.17g", stepf * F.g.h);
 	afs_meta_set(&f, "step", s);
 	afs_meta_provenance(&f, argc, argv);
@@ -278,7 +280,8 @@ int main(int argc, char **argv)
 	if (picture && fibre_picture(picture, fib, nf, &F, err, sizeof err) < 0)
 		die("%s: %s", picture, err);
 	if (!quiet) {
-		fprintf(stderr, "%s: %d of %d fibres reach the surface (%d do not)\n", argv0, conn, nf, nf - conn);
+		fprintf(stderr, "%s: %d of %d fibres reach the surface (%d do not, %d of them from its front)\n", argv0,
+		        conn, nf, nf - conn, wrong);
 		fprintf(stderr, "%-7s %14s %14s %15s %10s %11s %12s %9s\n", "", "mean curv/mm", "max curv/mm", "max compression",
 		        "length mm", "arrival deg", "transmission", "drift mm");
 		for (int rr = 0; rr < 2; rr++)

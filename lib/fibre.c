@@ -93,6 +93,7 @@ void fibre_grow(const struct fibre_field *F, const double base[2], double step, 
 	double p[3] = {base[0], base[1], F->zb}, t[3], s = 1, len = 0;
 	f->n = 0;
 	f->connected = 0;
+	f->wrong_side = 0;
 	f->base[0] = base[0], f->base[1] = base[1];
 	push(f, p);
 	if (tangent(F, p, 1, t) < 0)
@@ -131,8 +132,14 @@ void fibre_grow(const struct fibre_field *F, const double base[2], double step, 
 			if (!(l > 0))
 				for (int d = 0; d < 3; d++)
 					dir[d] = k4[d], l = 1;
-			double c = fabs(fn[0] * dir[0] + fn[1] * dir[1] + fn[2] * dir[2]) / l;
-			f->arrival = acos(fmin(1, c)) * 180 / M_PI;
+			double c = (fn[0] * dir[0] + fn[1] * dir[1] + fn[2] * dir[2]) / l;
+			f->arrival = acos(fmin(1, fabs(c))) * 180 / M_PI;
+			/* light leaves the surface on its normal's side: a fibre reaching it
+			 * from that side has crossed the open space in front of the display */
+			if (c <= 0) {
+				f->connected = 0;
+				f->wrong_side = 1;
+			}
 			return;
 		}
 		if (np[2] < F->zb - F->g.h)

@@ -22,7 +22,7 @@ struct fibre {
 	int n, cap;
 	double *p;              /* n x 3 */
 	double *curv, *comp;    /* per point: 1/mm, and density over the surface's */
-	int connected;
+	int connected, wrong_side;      /* wrong_side: met the surface from its front */
 	double base[2], uv[2], target[3], hit[3];
 	double length, mean_curv, max_curv, max_comp, arrival, transmission, drift;
 };
@@ -35,7 +35,8 @@ int fibre_sample(const struct fibre_field *F, const double p[3], double uv[2], d
 double fibre_attenuation(double R_cm);
 /* Grows from base point (x, y) along t = grad u x grad v by RK4 steps of `step`
  * mm until the segment of a step crosses the surface (AABB tree), the fibre
- * leaves the grid, falls below the base or runs past max_len mm. */
+ * leaves the grid, falls below the base or runs past max_len mm. A fibre that meets
+ * the surface from the side its normal points to does not connect. */
 void fibre_grow(const struct fibre_field *F, const double base[2], double step, double max_len, struct fibre *f);
 /* Per-point curvature and compression, and the fibre's statistics. */
 void fibre_measure(const struct fibre_field *F, struct fibre *f);

@@ -45,6 +45,14 @@ echo "== a make-driven print build: svBRDF in, separations out, reproducible"
 make -s -C "$top/examples/print" OUT="$out/print" check | tail -1
 
 echo
-echo "== still to come (open issues): the cluster program of its own, svBRDFs from"
-echo "   parametric maps, fibre routing (route, mesh-fibers), magnetic-flake printing"
-echo "   (field-plan, send-field)."
+echo "== magnetic-flake printing: a logo's bump map planned into passes (thesis 3.6)"
+sh "$top/pipelines/magnetic.sh" "$out/magnetic"
+
+echo
+echo "== printed optical fibres: routing the face and two hemispheres (thesis 4.4)"
+sh "$top/pipelines/fibres.sh" "$out/fibres"
+
+echo
+echo "== still to come (open issues): fibre meshes, 3MF, voxel slices and projector"
+echo "   images (issue 6); spiral and line field schedules chosen from targets, label"
+echo "   images and mask dithering (issue 7)."
