@@ -4,7 +4,7 @@ PREFIX = /usr/local
 MANPREFIX = $(PREFIX)/share/man
 DESTDIR =
 
-PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric render svbrdf-gen project separate cluster field-plan send-field field-sim route mesh-fibers
+PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric render svbrdf-gen project separate cluster field-plan send-field field-sim route mesh-fibers fibre-warp
 
 BUILD = build
 OUT = bin
@@ -17,13 +17,13 @@ WARN += -Werror
 endif
 SAN =
 OPT = -O2
-CPPFLAGS = -D_GNU_SOURCE -DAPPFAB_VERSION=\"$(VERSION)\" -Ilib -I/usr/include/coin -I/usr/include/eigen3
+CPPFLAGS = -D_GNU_SOURCE -DAPPFAB_VERSION=\"$(VERSION)\" -Ilib -I/usr/include/coin -I/usr/include/eigen3 -I/usr/include/lib3mf
 CFLAGS = -std=c11 $(OPT) -g $(WARN) $(SAN) -fopenmp
 CXXFLAGS = -std=c++17 $(OPT) -g -Wall -Wextra -Wno-unused-parameter $(SAN) $(CXXPKG)
 PKGS = OpenEXR OpenImageIO lcms2 openblas ipopt
 CXXPKG = $$(pkg-config --cflags OpenEXR)
 LDFLAGS = $(SAN) -fopenmp
-LDLIBS = $$(pkg-config --libs $(PKGS)) -lcholmod -lgmp -lmpfr -lz -lm -lstdc++
+LDLIBS = $$(pkg-config --libs $(PKGS)) -l3MF -lcholmod -lgmp -lmpfr -lz -lm -lstdc++
 FUZZ_SECONDS = 20
 
 LIBSRC = $(sort $(wildcard lib/*.c))

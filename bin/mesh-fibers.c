@@ -14,14 +14,15 @@
 #include "stats.h"
 #include "util.h"
 
-enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE };
+enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF };
 
 static const char *fcols[] = {"base_x", "base_y", "u", "v", "target_x", "target_y", "target_z", "hit_x", "hit_y",
                               "hit_z", "connected", "length", "mean_curvature", "max_curvature", "max_compression",
-                              "arrival_deg", "transmission", "drift", NULL};
+                              "arrival_deg", "transmission", "drift", "min_core", "hex0_x", "hex0_y", "hex1_x",
+                              "hex1_y", "hex2_x", "hex2_y", "hex3_x", "hex3_y", "hex4_x", "hex4_y", "hex5_x", "hex5_y", NULL};
 static const char *bcols[] = {"mean_curvature", "max_curvature", "max_compression", "length", "arrival_deg",
                               "transmission", "drift", NULL};
-#define NF 18
+#define NF 31
 #define NB 7
 
 static const char *meta_need(const struct afs_reader *r, const struct afs_frame *f, const char *k)
@@ -114,8 +115,16 @@ int main(int argc, char **argv)
 {
 	static const struct option longopts[] = {
 		COMMON_LONGOPTS, {"fibres", required_argument, 0, O_FIBRES}, {"step", required_argument, 0, O_STEP},
-		{"stats", required_argument, 0, O_STATS}, {"timing", no_argument, 0, O_TIMING}, {"picture", required_argument, 0, O_PICTURE}, {0}};
-	const char *output = NULL, *statsfile = NULL, *picture = NULL;
+		{"stats", required_argument, 0, O_STATS}, {"timing", no_argument, 0, O_TIMING}, {"picture", required_argument, 0, O_PICTURE},
+		{"lattice", required_argument, 0, O_LATTICE}, {"gap", required_argument, 0, O_GAP},
+		{"resolution", required_argument, 0, O_RES}, {"cores-stl", required_argument, 0, O_CORES},
+		{"max-triangles", required_argument, 0, O_MAXTRI}, {"tolerance", required_argument, 0, O_TOL},
+		{"max-segment", required_argument, 0, O_SEG},
+		{"cladding-stl", required_argument, 0, O_CLAD}, {"3mf", required_argument, 0, O_3MF}, {0}};
+	const char *output = NULL, *statsfile = NULL, *picture = NULL, *cores = NULL, *clad = NULL, *tmf = NULL;
+	int hex = 1;
+	long maxtri = 0;
+	double gap = 0.15, res = 0.042, tol = 3, maxseg = 2;
 	int c, count = 1000, timing = 0;
 	double stepf = 0.25;
 	struct afs_reader r;
@@ -136,11 +145,43 @@ int main(int argc, char **argv)
 			timing = 1;
 		else if (c == O_PICTURE)
 			picture = optarg;
+		else if (c == O_LATTICE) {
+			if (strcmp(optarg, "hex") && strcmp(optarg, "square"))
+				usage_die("--lattice is hex or square");
+			hex = !strcmp(optarg, "hex");
+		} else if (c == O_GAP)
+			gap = parse_double(optarg, "--gap");
+		else if (c == O_RES) {
+			res = parse_double(optarg, "--resolution");
+			if (!(res > 0))
+				usage_die("--resolution must be positive");
+		} else if (c == O_CORES)
+			cores = optarg;
+		else if (c == O_CLAD)
+			clad = optarg;
+		else if (c == O_3MF)
+			tmf = optarg;
+		else if (c == O_MAXTRI)
+			maxtri = parse_long(optarg, 12, 2000000000, "--max-triangles");
+		else if (c == O_TOL) {
+			tol = parse_double(optarg, "--tolerance");
+			if (!(tol > 0 && tol < 90))
+				usage_die("--tolerance is in degrees, between 0 and 90");
+		} else if (c == O_SEG) {
+			maxseg = parse_double(optarg, "--max-segment");
+			if (!(maxseg > 0))
+				usage_die("--max-segment must be positive");
+		}
 		else
 			args_common(c, &output);
 	}
 	if (argc - optind > 1)
 		usage_die("one input at most");
+	if ((cores || clad || tmf) && !hex)
+		usage_die("core meshes need hexagonal sections: --lattice hex");
+	/* the printer cannot print a cladding wall thinner than its resolution */
+	if (!(gap >= res))
+		die("--gap %g mm is below the printer's resolution of %g mm: the cladding would not print", gap, res);
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
 	read_route(&r, &F);
 	if (mesh_check_geometry(&F.m, err, sizeof err) < 0)
@@ -154,7 +195,7 @@ int main(int argc, char **argv)
 	struct timespec t0, t1;
 	clock_gettime(CLOCK_MONOTONIC, &t0);
 	double *tuv, *txyz, prefer[2] = {0, 0}, zmax = -INFINITY;
-	int nf = fibre_targets(&F.m, count, &tuv, &txyz);
+	int *ij, nf = fibre_targets(&F.m, count, hex, &tuv, &txyz, &ij);
 	for (int i = 0; i < F.m.nv; i++)
 		prefer[0] += F.m.xyz[3 * i] / F.m.nv, prefer[1] += F.m.xyz[3 * i + 1] / F.m.nv,
 		zmax = fmax(zmax, F.m.xyz[3 * i + 2]);
@@ -191,6 +232,79 @@ int main(int argc, char **argv)
 	if (conn == 0)
 		afs_die(&r, "no fibre reaches the surface (of %d grown): the fields do not connect the base to it", nf);
 
+	/* hexagonal sections, their width distribution, and the core meshes */
+	int collapsed = 0;
+	double core_q[3] = {NAN, NAN, NAN};
+	struct trimesh cm = {0}, clm = {0};
+	double t_bool = 0;
+	if (hex) {
+		int *nb = xmalloc((size_t)(nf > 0 ? nf : 1) * 6 * sizeof *nb);
+		size_t np = 0, q = 0;
+		fibre_neighbours(ij, nf, nb);
+		collapsed = fibre_sections(&F, fib, nf, nb, gap);
+		for (int i = 0; i < nf; i++)
+			np += fib[i].connected ? fib[i].n : 0;
+		double *cw = xmalloc((np + 1) * sizeof *cw);
+		for (int i = 0; i < nf; i++)
+			for (int k = 0; fib[i].connected && k < fib[i].n; k++)
+				cw[q++] = fib[i].core[k];
+		core_q[0] = stats_quantile(cw, q, 0), core_q[1] = stats_quantile(cw, q, 0.5), core_q[2] = stats_quantile(cw, q, 1);
+		free(cw);
+		free(nb);
+		if (cores || clad || tmf) {
+			int *keep = NULL, cap = 0;
+			for (int round = 0; round < 12; round++) {
+				long ntri = 0;
+				trimesh_free(&cm);
+	trimesh_free(&clm);
+				for (int i = 0; i < nf; i++) {
+					if (!fib[i].connected)
+						continue;
+					if (fib[i].n > cap)
+						cap = fib[i].n, keep = xreallocarray(keep, cap, sizeof *keep);
+					int nk = fibre_core_sections(&fib[i], tol * M_PI / 180, maxseg, keep);
+					fibre_core_mesh(&fib[i], keep, nk, 0, &cm);
+					ntri += 12L * nk;
+				}
+				/* over the budget: coarser sections, twice as tolerant */
+				if (!maxtri || ntri <= maxtri)
+					break;
+				tol *= 2, maxseg *= 2;
+			}
+			if (maxtri && cm.nf > maxtri)
+				die("the cores need %d triangles even at %.0f degrees tolerance: over --max-triangles %ld", cm.nf, tol, maxtri);
+			if (clad || tmf) {
+				/* the cladding: the display solid minus the cores, pushed through
+				 * its faces so the cut leaves clean openings */
+				struct trimesh solid, ext = {0};
+				double *capp;
+				int ncap, outside = 0;
+				if (display_solid(&F.m, F.zb, &solid, &capp, &ncap, err, sizeof err) < 0)
+					afs_die(&r, "the display solid: %s", err);
+				for (int i = 0; i < nf; i++)
+					outside += fib[i].connected && !polygon_inside(capp, ncap, fib[i].base[0], fib[i].base[1]);
+				if (outside)
+					afs_die(&r, "%d fibres start outside the display solid's base (the surface's shadow): no cladding "
+					        "can hold them", outside);
+				for (int i = 0; i < nf; i++)
+					if (fib[i].connected) {
+						int nk = fibre_core_sections(&fib[i], tol * M_PI / 180, maxseg, keep);
+						fibre_core_mesh(&fib[i], keep, nk, fmax(gap, 0.05), &ext);
+					}
+				struct timespec b0, b1;
+				clock_gettime(CLOCK_MONOTONIC, &b0);
+				if (trimesh_difference(&solid, &ext, &clm, err, sizeof err) < 0)
+					afs_die(&r, "the cladding: %s", err);
+				clock_gettime(CLOCK_MONOTONIC, &b1);
+				t_bool = b1.tv_sec - b0.tv_sec + 1e-9 * (b1.tv_nsec - b0.tv_nsec);
+				trimesh_free(&solid);
+				trimesh_free(&ext);
+				free(capp);
+			}
+			free(keep);
+		}
+	}
+
 	/* the bundle: medians and maxima over the connected fibres */
 	double *col = xmalloc(conn * sizeof *col), bundle[2][NB];
 	for (int k = 0; k < NB; k++) {
@@ -220,6 +334,14 @@ int main(int argc, char **argv)
 	afs_meta_set(&f, "connected", s);
 	snprintf(s, sizeof s, "%d", wrong);
 	afs_meta_set(&f, "wrong_side", s);
+	if (hex) {
+		snprintf(s, sizeof s, "%.6g,%.6g,%.6g", core_q[0], core_q[1], core_q[2]);
+		afs_meta_set(&f, "core.min_median_max", s);
+		snprintf(s, sizeof s, "%.17g", gap);
+		afs_meta_set(&f, "gap", s);
+		snprintf(s, sizeof s, "%d", collapsed);
+		afs_meta_set(&f, "sections.collapsed", s);
+	}
 	snprintf(s, sizeof s, "%.17g", stepf * F.g.h);
 	afs_meta_set(&f, "step", s);
 	afs_meta_provenance(&f, argc, argv);
@@ -245,6 +367,9 @@ int main(int argc, char **argv)
 		                  q->connected ? q->hit[0] : -1, q->connected ? q->hit[1] : -1, q->connected ? q->hit[2] : -1,
 		                  q->connected, q->length, q->mean_curv, q->max_curv, q->max_comp,
 		                  q->connected ? q->arrival : -1, q->transmission, q->connected ? q->drift : -1};
+		row[18] = q->connected && q->sec ? q->min_core : -1;
+		for (int k = 0; k < 12; k++)
+			row[19 + k] = q->connected && q->sec ? q->sec[3 * (k / 2) + k % 2] : -1;
 		for (int k = 0; k < NF; k++)
 			if (!isfinite(row[k]))
 				row[k] = -1;
@@ -273,6 +398,18 @@ int main(int argc, char **argv)
 		}
 	}
 
+	FILE *cfp = NULL;
+	if (cores)
+		stl_write(cores, &cm, "appfab mesh-fibers: fibre cores, mm");
+	if (clad)
+		stl_write(clad, &clm, "appfab mesh-fibers: cladding, mm");
+	if (tmf) {
+		struct threemf_object o[2] = {{"fibre cores", "VeroClear (core)", &cm, {225, 235, 255}},
+		                              {"cladding", "Support (cladding)", &clm, {110, 110, 110}}};
+		if (threemf_write(tmf, o, 2, err, sizeof err) < 0)
+			die("%s: %s", tmf, err);
+	}
+	(void)cfp;
 	/* both outputs are temporaries until both are whole */
 	afs_close_output(&w);
 	if (sfp)
@@ -282,6 +419,14 @@ int main(int argc, char **argv)
 	if (!quiet) {
 		fprintf(stderr, "%s: %d of %d fibres reach the surface (%d do not, %d of them from its front)\n", argv0,
 		        conn, nf, nf - conn, wrong);
+		if (hex)
+			fprintf(stderr, "%s: core width (across flats) %.3f / %.3f / %.3f mm (min / median / max), gap %.3f mm, "
+			        "%d collapsed sections%s\n", argv0, core_q[0], core_q[1], core_q[2], gap, collapsed,
+			        cores ? "" : "");
+		if (cores || clad || tmf)
+			fprintf(stderr, "%s: core mesh %d triangles, %d vertices\n", argv0, cm.nf, cm.nv);
+		if (clad || tmf)
+			fprintf(stderr, "%s: cladding %d triangles (the boolean took %.2f s)\n", argv0, clm.nf, t_bool);
 		fprintf(stderr, "%-7s %14s %14s %15s %10s %11s %12s %9s\n", "", "mean curv/mm", "max curv/mm", "max compression",
 		        "length mm", "arrival deg", "transmission", "drift mm");
 		for (int rr = 0; rr < 2; rr++)
@@ -290,6 +435,8 @@ int main(int argc, char **argv)
 	}
 	for (int i = 0; i < nf; i++)
 		fibre_free(&fib[i]);
-	free(fib), free(tuv), free(txyz);
+	free(fib), free(tuv), free(txyz), free(ij);
+	trimesh_free(&cm);
+	trimesh_free(&clm);
 	return 0;
 }

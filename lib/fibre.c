@@ -209,11 +209,11 @@ void fibre_measure(const struct fibre_field *F, struct fibre *f)
 
 void fibre_free(struct fibre *f)
 {
-	free(f->p), free(f->curv), free(f->comp);
+	free(f->p), free(f->curv), free(f->comp), free(f->sec), free(f->core);
 	memset(f, 0, sizeof *f);
 }
 
-int fibre_targets(const struct mesh *m, int count, double **uvo, double **xyzo)
+int fibre_targets(const struct mesh *m, int count, int hex, double **uvo, double **xyzo, int **ijo)
 {
 	double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY}, area = 0;
 	for (int i = 0; i < m->nv; i++)
@@ -225,8 +225,10 @@ int fibre_targets(const struct mesh *m, int count, double **uvo, double **xyzo)
 	}
 	/* a square lattice in (u, v) with one point per area/count: the display's
 	 * pixels. A bucket grid over the uv triangles finds the face of each */
-	double s = sqrt(area / count);
-	int nu = (int)floor((hi[0] - lo[0]) / s) + 1, nv = (int)floor((hi[1] - lo[1]) / s) + 1;
+	/* square: one point per s^2; hexagonal: rows s sqrt(3)/2 apart, every other
+	 * one shifted by s/2, one point per s^2 sqrt(3)/2, six neighbours each */
+	double s = sqrt(area / count / (hex ? sqrt(3) / 2 : 1)), rs = hex ? s * sqrt(3) / 2 : s;
+	int nu = (int)floor((hi[0] - lo[0]) / s) + 1, nv = (int)floor((hi[1] - lo[1]) / rs) + 1;
 	int B = (int)ceil(sqrt((double)m->nf)) + 1;
 	int *start = xcalloc((size_t)B * B + 1, sizeof *start), *pos = xmalloc(((size_t)B * B + 1) * sizeof *pos), *lst = NULL;
 	double bw = (hi[0] - lo[0]) / B + 1e-300, bh = (hi[1] - lo[1]) / B + 1e-300;
@@ -254,11 +256,12 @@ int fibre_targets(const struct mesh *m, int count, double **uvo, double **xyzo)
 		}
 	}
 	double *uv = xmalloc((size_t)nu * nv * 2 * sizeof *uv), *xyz = xmalloc((size_t)nu * nv * 3 * sizeof *xyz);
+	int *ij = xmalloc((size_t)nu * nv * 2 * sizeof *ij);
 	int n = 0;
 	for (int j = 0; j < nv; j++)
 		for (int i = 0; i < nu; i++) {
-			double q[2] = {lo[0] + (i + 0.5) * s + 0.5 * ((hi[0] - lo[0]) - nu * s),
-			               lo[1] + (j + 0.5) * s + 0.5 * ((hi[1] - lo[1]) - nv * s)};
+			double q[2] = {lo[0] + (i + 0.5 + (hex && (j & 1) ? 0.5 : 0)) * s + 0.5 * ((hi[0] - lo[0]) - nu * s),
+			               lo[1] + (j + 0.5) * rs + 0.5 * ((hi[1] - lo[1]) - nv * rs)};
 			int bi = (int)((q[0] - lo[0]) / bw), bj = (int)((q[1] - lo[1]) / bh);
 			if (bi < 0 || bj < 0 || bi >= B || bj >= B)
 				continue;
@@ -274,6 +277,7 @@ int fibre_targets(const struct mesh *m, int count, double **uvo, double **xyzo)
 				if (l0 < -1e-12 || l1 < -1e-12 || l2 < -1e-12)
 					continue;
 				uv[2 * n] = q[0], uv[2 * n + 1] = q[1];
+				ij[2 * n] = i, ij[2 * n + 1] = j;
 				for (int d = 0; d < 3; d++)
 					xyz[3 * n + d] = l0 * m->xyz[3 * m->tri[3 * f] + d] + l1 * m->xyz[3 * m->tri[3 * f + 1] + d] +
 					                 l2 * m->xyz[3 * m->tri[3 * f + 2] + d];
@@ -285,5 +289,9 @@ int fibre_targets(const struct mesh *m, int count, double **uvo, double **xyzo)
 	free(pos);
 	free(lst);
 	*uvo = uv, *xyzo = xyz;
+	if (ijo)
+		*ijo = ij;
+	else
+		free(ij);
 	return n;
 }

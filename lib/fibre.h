@@ -25,6 +25,9 @@ struct fibre {
 	int connected, wrong_side;      /* wrong_side: met the surface from its front */
 	double base[2], uv[2], target[3], hit[3];
 	double length, mean_curv, max_curv, max_comp, arrival, transmission, drift;
+	double *sec;            /* n x 6 x 3: the hexagonal section's vertices at each point */
+	double *core;           /* n: the core's width across its narrowest pair of sides, mm */
+	double min_core;
 };
 
 /* Central-difference gradients at the nodes (one-sided at the grid's faces). */
@@ -42,9 +45,52 @@ void fibre_grow(const struct fibre_field *F, const double base[2], double step, 
 void fibre_measure(const struct fibre_field *F, struct fibre *f);
 void fibre_free(struct fibre *f);
 
-/* Uniform samples of the surface's (u, v) domain, about `count` of them: uv
- * (n x 2) and the surface points they name (n x 3). Returns n. */
-int fibre_targets(const struct mesh *m, int count, double **uv, double **xyz);
+/* Uniform samples of the surface's (u, v) domain, about `count` of them, on a
+ * hexagonal (hex) or square lattice: uv (n x 2), the surface points they name
+ * (n x 3) and, if ij is not NULL, their lattice indices (n x 2). Returns n. */
+int fibre_targets(const struct mesh *m, int count, int hex, double **uv, double **xyz, int **ij);
+
+/* The six lattice neighbours of each fibre (n x 6, -1 where none), counter-
+ * clockwise in (u, v), from the hexagonal lattice indices of fibre_targets. */
+void fibre_neighbours(const int *ij, int n, int *nb);
+/* Hexagonal sections at every point of every connected fibre with cladding gap
+ * `gap` mm (lib/fibre_section.c). Returns how many sections collapsed (neighbours
+ * nearer than the gap). */
+int fibre_sections(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, double gap);
+
+/* Triangle meshes built here (vertices n x 3, faces n x 3). */
+struct trimesh {
+	int nv, nf, capv, capf;
+	double *v;
+	int *f;
+};
+/* The sections a core mesh keeps (into keep, at most f->n): both ends, and where
+ * the direction or width changed by tol or max_seg mm passed. Returns how many. */
+int fibre_core_sections(const struct fibre *f, double tol, double max_seg, int *keep);
+/* Appends fibre f's closed hexagonal tube through the kept sections to m, its
+ * ends pushed ext mm further out along the fibre. */
+void fibre_core_mesh(const struct fibre *f, const int *keep, int nk, double ext, struct trimesh *m);
+void trimesh_free(struct trimesh *m);
+/* Binary STL through a temporary (lib/stl.c); `what` fills the 80-byte header. */
+void stl_write(const char *path, const struct trimesh *m, const char *what);
+
+/* 3MF bodies: a mesh, its name, and an object-level base material. */
+struct threemf_object {
+	const char *name, *material;
+	const struct trimesh *mesh;
+	unsigned char rgb[3];
+};
+/* One 3MF file through lib3mf (lib/threemf_bridge.cc), via a renamed temporary. */
+int threemf_write(const char *path, const struct threemf_object *obj, int n, char *err, size_t errlen);
+/* The display object (lib/display_solid.c): the surface closed by walls straight
+ * down from its boundary to the base plane z = zb and a cap there. The surface must
+ * have one boundary loop whose shadow on the base is a simple polygon. */
+int display_solid(const struct mesh *q, double zb, struct trimesh *out, double **cap, int *ncap, char *err, size_t errlen);
+/* Is (x, y) inside the polygon (n points, x y pairs)? */
+int polygon_inside(const double *poly, int n, double x, double y);
+/* out = a minus b by CGAL's corefinement; checked closed and free of
+ * self-intersections (lib/mesh_bridge.cc). */
+int trimesh_difference(const struct trimesh *a, const struct trimesh *b, struct trimesh *out, char *err, size_t errlen);
 
 /* A PNG (any OpenImageIO format) of a sample of fibres by curvature and of the
  * base parameterisation (lib/fibre_picture.c). */

@@ -1,0 +1,149 @@
+/* display_solid.c: the solid between the base and the surface, the body the
+ * cladding is cut from: the surface, walls straight down from its boundary, and
+ * the boundary's shadow on the base as a cap (ear clipping). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fibre.h"
+#include "util.h"
+
+#define DERR(...) do { snprintf(err, errlen, __VA_ARGS__); goto fail; } while (0)
+
+static double cross2(const double *a, const double *b, const double *c)
+{
+	return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+int polygon_inside(const double *poly, int n, double x, double y)
+{
+	int in = 0;
+	for (int i = 0, j = n - 1; i < n; j = i++) {
+		const double *a = poly + 2 * i, *b = poly + 2 * j;
+		if ((a[1] > y) != (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0])
+			in = !in;
+	}
+	return in;
+}
+
+static int cmp(const void *a, const void *b)
+{
+	long long x = *(const long long *)a, y = *(const long long *)b;
+	return (x > y) - (x < y);
+}
+
+static void add_tri(struct trimesh *m, int a, int b, int c)
+{
+	if (m->nf == m->capf)
+		m->capf = m->capf ? 2 * m->capf : 1024, m->f = xreallocarray(m->f, m->capf, 3 * sizeof *m->f);
+	m->f[3 * m->nf] = a, m->f[3 * m->nf + 1] = b, m->f[3 * m->nf + 2] = c;
+	m->nf++;
+}
+
+int display_solid(const struct mesh *q, double zb, struct trimesh *out, double **capo, int *ncap, char *err, size_t errlen)
+{
+	/* boundary edges: directed edges whose reverse no face has */
+	int ne = 3 * q->nf, nb = 0, *from = NULL, *to = NULL, *next = NULL, *loop = NULL, *idx = NULL;
+	double *poly = NULL;
+	long long *key = xmalloc(ne * sizeof *key);
+	memset(out, 0, sizeof *out);
+	for (int e = 0; e < ne; e++)
+		key[e] = (long long)q->tri[e] * q->nv + q->tri[3 * (e / 3) + (e % 3 + 1) % 3];
+	long long *sorted = xmalloc(ne * sizeof *sorted);
+	memcpy(sorted, key, ne * sizeof *sorted);
+	qsort(sorted, ne, sizeof *sorted, cmp);
+	from = xmalloc(ne * sizeof *from), to = xmalloc(ne * sizeof *to);
+	for (int e = 0; e < ne; e++) {
+		int a = q->tri[e], b = q->tri[3 * (e / 3) + (e % 3 + 1) % 3];
+		long long rev = (long long)b * q->nv + a;
+		if (!bsearch(&rev, sorted, ne, sizeof *sorted, cmp))
+			from[nb] = a, to[nb] = b, nb++;
+	}
+	free(sorted);
+	free(key);
+	if (nb < 3)
+		DERR("the surface has no boundary: a display solid needs an open surface");
+	next = xmalloc(q->nv * sizeof *next);
+	for (int i = 0; i < q->nv; i++)
+		next[i] = -1;
+	for (int e = 0; e < nb; e++)
+		next[from[e]] = to[e];
+	int start = from[0];
+	for (int e = 1; e < nb; e++)
+		start = from[e] < start ? from[e] : start;
+	loop = xmalloc((nb + 1) * sizeof *loop);
+	int nl = 0;
+	for (int v = start; nl <= nb; v = next[v]) {
+		if (v < 0)
+			DERR("the surface's boundary is not a loop");
+		loop[nl++] = v;
+		if (next[v] == start)
+			break;
+	}
+	if (nl != nb)
+		DERR("the surface has %d boundary loops or a pinched boundary: one loop is needed", nb == nl ? 1 : 2);
+	/* vertices: the surface's, then the boundary's shadows */
+	out->nv = out->capv = q->nv + nl;
+	out->v = xmalloc(out->nv * 3 * sizeof *out->v);
+	memcpy(out->v, q->xyz, q->nv * 3 * sizeof *out->v);
+	poly = xmalloc(nl * 2 * sizeof *poly);
+	for (int i = 0; i < nl; i++) {
+		out->v[3 * (q->nv + i)] = q->xyz[3 * loop[i]], out->v[3 * (q->nv + i) + 1] = q->xyz[3 * loop[i] + 1];
+		out->v[3 * (q->nv + i) + 2] = zb;
+		poly[2 * i] = q->xyz[3 * loop[i]], poly[2 * i + 1] = q->xyz[3 * loop[i] + 1];
+	}
+	for (int f = 0; f < q->nf; f++)
+		add_tri(out, q->tri[3 * f], q->tri[3 * f + 1], q->tri[3 * f + 2]);
+	for (int i = 0; i < nl; i++) {
+		int a = loop[i], b = loop[(i + 1) % nl], a1 = q->nv + i, b1 = q->nv + (i + 1) % nl;
+		add_tri(out, a, a1, b1);
+		add_tri(out, a, b1, b);
+	}
+	/* the loop runs counter-clockwise seen from above when the surface faces up */
+	double area = 0;
+	for (int i = 0; i < nl; i++)
+		area += poly[2 * i] * poly[2 * ((i + 1) % nl) + 1] - poly[2 * ((i + 1) % nl)] * poly[2 * i + 1];
+	if (!(area > 0))
+		DERR("the surface's boundary does not wind around it seen from the base: it is not a height field over the base");
+	idx = xmalloc(nl * sizeof *idx);
+	for (int i = 0; i < nl; i++)
+		idx[i] = i;
+	int m = nl, guard = 0;
+	while (m > 3 && guard < 4 * nl * nl) {
+		int found = 0;
+		for (int i = 0; i < m && !found; i++) {
+			int ia = idx[(i + m - 1) % m], ib = idx[i], ic = idx[(i + 1) % m];
+			const double *A = poly + 2 * ia, *B = poly + 2 * ib, *C = poly + 2 * ic;
+			if (cross2(A, B, C) <= 0)
+				continue;
+			int ear = 1;
+			for (int k = 0; k < m && ear; k++) {
+				int ik = idx[k];
+				if (ik == ia || ik == ib || ik == ic)
+					continue;
+				const double *P = poly + 2 * ik;
+				ear = !(cross2(A, B, P) >= 0 && cross2(B, C, P) >= 0 && cross2(C, A, P) >= 0);
+			}
+			if (!ear)
+				continue;
+			/* the cap faces down: clockwise seen from above */
+			add_tri(out, q->nv + ia, q->nv + ic, q->nv + ib);
+			memmove(idx + i, idx + i + 1, (m - i - 1) * sizeof *idx);
+			m--, found = 1;
+		}
+		if (!found)
+			DERR("the surface's shadow on the base is not a simple polygon");
+		guard++;
+	}
+	if (m == 3)
+		add_tri(out, q->nv + idx[0], q->nv + idx[2], q->nv + idx[1]);
+	out->capf = out->nf;
+	*capo = poly, *ncap = nl;
+	free(from), free(to), free(next), free(loop), free(idx);
+	return 0;
+fail:
+	free(from), free(to), free(next), free(loop), free(idx), free(poly);
+	trimesh_free(out);
+	return -1;
+}

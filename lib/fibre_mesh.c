@@ -1,0 +1,109 @@
+/* fibre_mesh.c: one closed, consistently oriented hexagonal tube per fibre: the
+ * sections where the fibre turns or its section changes, joined by quads, capped
+ * at both ends. Straight stretches get few sections: printer software chokes on
+ * triangle counts (thesis 4.3.2). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fibre.h"
+#include "util.h"
+
+static void tri(struct trimesh *m, int a, int b, int c)
+{
+	if (m->nf == m->capf) {
+		m->capf = m->capf ? 2 * m->capf : 4096;
+		m->f = xreallocarray(m->f, m->capf, 3 * sizeof *m->f);
+	}
+	m->f[3 * m->nf] = a, m->f[3 * m->nf + 1] = b, m->f[3 * m->nf + 2] = c;
+	m->nf++;
+}
+
+static int vert(struct trimesh *m, const double *x)
+{
+	if (m->nv == m->capv) {
+		m->capv = m->capv ? 2 * m->capv : 4096;
+		m->v = xreallocarray(m->v, m->capv, 3 * sizeof *m->v);
+	}
+	memcpy(m->v + 3 * m->nv, x, 3 * sizeof *x);
+	return m->nv++;
+}
+
+static double angle(const double *a, const double *b)
+{
+	double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+	double la = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), lb = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+	return la > 0 && lb > 0 ? acos(fmax(-1, fmin(1, d / (la * lb)))) : 0;
+}
+
+int fibre_core_sections(const struct fibre *f, double tol, double max_seg, int *keep)
+{
+	int n = 0, last = 0;
+	double arc = 0;
+	if (f->n < 2)
+		return 0;
+	keep[n++] = 0;
+	for (int j = 1; j + 1 < f->n; j++) {
+		const double *p = f->p + 3 * j;
+		double dl[3] = {p[0] - p[-3], p[1] - p[-2], p[2] - p[-1]};
+		double t0[3], t1[3];
+		arc += sqrt(dl[0] * dl[0] + dl[1] * dl[1] + dl[2] * dl[2]);
+		for (int c = 0; c < 3; c++)
+			t0[c] = f->p[3 * (last + 1) + c] - f->p[3 * last + c], t1[c] = f->p[3 * (j + 1) + c] - p[c];
+		/* a new section when the direction turned by tol radians, the section's
+		 * width changed by tol (relative), or max_seg mm went by */
+		double cw = fabs(f->core[j] - f->core[last]) / fmax(f->core[last], 1e-9);
+		if (angle(t0, t1) > tol || cw > tol || arc > max_seg)
+			keep[n++] = j, last = j, arc = 0;
+	}
+	keep[n++] = f->n - 1;
+	return n;
+}
+
+void fibre_core_mesh(const struct fibre *f, const int *keep, int nk, double ext, struct trimesh *m)
+{
+	int base = m->nv, c0, c1;
+	double cen[3], t0[3], t1[3], l0 = 0, l1 = 0;
+	/* the end directions, for pushing the ends ext mm out (through the base and
+	 * the surface, so a boolean cuts clean openings) */
+	for (int c = 0; c < 3; c++) {
+		t0[c] = f->p[3 * keep[0] + c] - f->p[3 * keep[1] + c];
+		t1[c] = f->p[3 * keep[nk - 1] + c] - f->p[3 * keep[nk - 2] + c];
+		l0 += t0[c] * t0[c], l1 += t1[c] * t1[c];
+	}
+	l0 = sqrt(l0), l1 = sqrt(l1);
+	for (int c = 0; c < 3; c++)
+		t0[c] *= l0 > 0 ? ext / l0 : 0, t1[c] *= l1 > 0 ? ext / l1 : 0;
+	for (int s = 0; s < nk; s++)
+		for (int k = 0; k < 6; k++) {
+			double x[3];
+			for (int c = 0; c < 3; c++)
+				x[c] = f->sec[18 * keep[s] + 3 * k + c] + (s == 0 ? t0[c] : s == nk - 1 ? t1[c] : 0);
+			vert(m, x);
+		}
+	for (int c = 0; c < 3; c++)
+		cen[c] = f->p[3 * keep[0] + c] + t0[c];
+	c0 = vert(m, cen);
+	for (int c = 0; c < 3; c++)
+		cen[c] = f->p[3 * keep[nk - 1] + c] + t1[c];
+	c1 = vert(m, cen);
+	/* section vertices run counter-clockwise about the tangent, so (a_k, a_k+1,
+	 * b_k+1) faces outwards */
+	for (int s = 0; s + 1 < nk; s++)
+		for (int k = 0; k < 6; k++) {
+			int a = base + 6 * s + k, a1 = base + 6 * s + (k + 1) % 6, b = a + 6, b1 = a1 + 6;
+			tri(m, a, a1, b1);
+			tri(m, a, b1, b);
+		}
+	for (int k = 0; k < 6; k++) {
+		tri(m, c0, base + (k + 1) % 6, base + k);
+		tri(m, c1, base + 6 * (nk - 1) + k, base + 6 * (nk - 1) + (k + 1) % 6);
+	}
+}
+
+void trimesh_free(struct trimesh *m)
+{
+	free(m->v);
+	free(m->f);
+	memset(m, 0, sizeof *m);
+}
