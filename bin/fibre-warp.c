@@ -63,6 +63,15 @@ int main(int argc, char **argv)
 		usage_die("one input at most");
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
 	eafs_next(&r, &f, "polylines");
+	{
+		/* not needed here, but read so its values are checked like any input's */
+		double buf[6 * 1024];
+		for (uint64_t left = afs_frame_elements(&f); left > 0;) {
+			size_t k = left < 6 * 1024 ? (size_t)left : 6 * 1024;
+			eafs_read_f64(&r, buf, k);
+			left -= k;
+		}
+	}
 	afs_frame_free(&f);
 	eafs_next(&r, &f, "table");
 	if (!afs_meta_get(&f, "table") || strcmp(afs_meta_get(&f, "table"), "fibres"))

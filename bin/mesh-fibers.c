@@ -181,7 +181,8 @@ int main(int argc, char **argv)
 		usage_die("core meshes need hexagonal sections: --lattice hex");
 	/* the printer cannot print a cladding wall thinner than its resolution */
 	if (!(gap >= res))
-		die("--gap %g mm is below the printer's resolution of %g mm: the cladding would not print", gap, res);
+		die("%s: --gap %g mm is below the printer's resolution of %g mm: the cladding would not print",
+		    optind < argc ? argv[optind] : "<stdin>", gap, res);
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
 	read_route(&r, &F);
 	if (mesh_check_geometry(&F.m, err, sizeof err) < 0)

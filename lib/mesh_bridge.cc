@@ -288,6 +288,9 @@ extern "C" int trimesh_difference(const struct trimesh *a, const struct trimesh 
 		return fail(err, errlen, "a body for the boolean is not closed");
 	if (PMP::does_self_intersect(A))
 		return fail(err, errlen, "the display solid intersects itself");
+	if (PMP::does_self_intersect(B))
+		return fail(err, errlen, "the fibre cores intersect each other or themselves (sharp bends or "
+		                         "sections computed apart): no boolean on them");
 	bool ok;
 	try {
 		ok = PMP::corefine_and_compute_difference(A, B, R);

@@ -19,6 +19,8 @@ printf 'row\tcol.0\tcol.1\n0\t1\t2\n' | afs-pack -k table -a row:1 -a col > "$T/
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n1\t3\t4\n' > "$T/good.tsv"
 $PY "$TOP/examples/fibres/shapes.py" plane 20 4 > "$T/good.obj"
 route --voxels 1000 -o "$T/good-route.afs" "$T/good.obj"
+mesh-fibers -q --fibres 40 -o "$T/good-fibres.afs" "$T/good-route.afs"
+printf 'P6 2 2 255\n123456789012' > "$T/good-texture.ppm"
 
 # Programs reading TSV tables get their own defects.
 tsv_cases='empty|empty input
@@ -60,7 +62,7 @@ bad-magic|frame 1: bad magic
 bad-version|frame 1: unsupported version 2
 header-crc|frame 1: header CRC mismatch
 payload-crc|frame 1: payload CRC mismatch
-absurd-dims|frame 1: (shape overflows|payload .* exceeds the limit|payload length|kind inks: axis material needs labels)
+absurd-dims|frame 1: (shape overflows|payload .* exceeds the limit|payload length|kind inks: axis material needs labels|kind polylines: channel axis needs labels)
 nan|frame 1: NaN in payload
 wrong-kind|frame 1: kind table, expected
 unreadable|cannot open
@@ -94,12 +96,14 @@ check_case() {  # program args kind case want
 	base-meets) cp "$good" "$in"; extra="--base-z 0" ;;
 	huge-grid) cp "$good" "$in"; extra="--spacing 0.001" ;;
 	infeasible) cp "$good" "$in"; extra="--relay 0.2,0.2,10,10,-2 --relay 0.8,0.8,10,10,-2" ;;
+	low-gap) cp "$good" "$in"; extra="--gap 0.01" ;;
+	bad-texture) cp "$good" "$in"; printf 'not an image' > "$T/bad-texture.png"; extra="--texture $T/bad-texture.png" ;;
 	unreadable) in=$T/no-such-file.afs; [ "$kind" = mesh ] && in=$T/no-such-file.obj ;;
 	unwritable) case $args in *'{out}'*) out=$T/no-such-dir/result.afs; cp "$good" "$in" ;; *) return ;; esac ;;
 	devfull) cp "$good" "$in" ;;
 	*) $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in" ;;
 	esac
-	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g")
+	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-texture}#$T/good-texture.ppm#g")
 	a="$a $extra"
 	if [ "$c" = devfull ]; then
 		case $args in *'{out}'*) a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#/dev/full#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g") ;; esac
@@ -113,6 +117,7 @@ check_case() {  # program args kind case want
 	st=$?
 	name=$in
 	[ "$c" = unwritable ] && name=$out
+	[ "$c" = bad-texture ] && name=$T/bad-texture.png
 	[ "$c" = devfull ] && case $args in *'{out}'*) name=/dev/full ;; *) name='<stdout>' ;; esac
 	is "$st" 1 "$prog $args: $c: exit 1"
 	is "$(wc -l < "$T/err" | tr -d ' ')" 1 "$prog $args: $c: one line on stderr"
@@ -126,7 +131,10 @@ grep -v '^#' "$TOP/tests/badinput.tsv" | while IFS='	' read -r prog kind args sk
 	[ "$kind" = merl ] && list=$merl_cases
 	[ "$kind" = mesh ] && list=$mesh_cases
 	[ "$kind" = route ] && list="$cases
-flat-fields|frame 4: no fibre reaches the surface"
+flat-fields|frame 4: no fibre reaches the surface
+low-gap|--gap 0.01 mm is below the printer's resolution"
+	[ "$kind" = fibres ] && list="$cases
+bad-texture|cannot|(not|no) .*image|could not"
 	printf '%s\n' "$list" | while IFS='|' read -r c want; do
 		case ",$skipped," in *",$c,"*) continue ;; esac
 		check_case "$prog" "$args" "$kind" "$c" "$want"

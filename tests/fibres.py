@@ -10,6 +10,13 @@ read with formats/afs.py (a second reader, independent of the C one).
   ends F              median z-component of the first segment's direction and
                       median x-component of the last one (connected fibres)
   slot F Z0 Z1        min and max x of the points of connected fibres in Z0 <= z <= Z1
+  hexgap F            the smallest distance between two connected fibres' base
+                      hexagons, and the smallest hexagon area
+  roundtrip A B       the fraction of B's lit pixels within 0.1 of A (PPM images
+                      of one size)
+  pixels P F X0 Y0 X1 Y1 N   for N connected fibres spread over the table: the
+                      projector image P's grey level at each fibre's base centre
+                      (base rectangle X0..Y1) and the fibre's transmission
 """
 import os
 import sys
@@ -53,6 +60,31 @@ def fibre_table(path):
     cols = list(t.axis("col").labels)
     d = t.data
     return d[d[:, cols.index("connected")] > 0.5], cols
+
+
+def ppm(path):
+    b = open(path, "rb").read()
+    parts, pos = [], 0
+    while len(parts) < 4:
+        while b[pos:pos + 1].isspace():
+            pos += 1
+        end = pos
+        while not b[end:end + 1].isspace():
+            end += 1
+        parts.append(b[pos:end])
+        pos = end
+    w, h = int(parts[1]), int(parts[2])
+    return np.frombuffer(b[pos + 1:pos + 1 + 3 * w * h], dtype=np.uint8).reshape(h, w, 3) / 255.0
+
+
+def segdist(p, a, b):
+    t = np.clip(np.dot(p - a, b - a) / max(np.dot(b - a, b - a), 1e-300), 0, 1)
+    return np.hypot(*(a + t * (b - a) - p))
+
+
+def polydist(P, Q):
+    return min(min(segdist(p, Q[k], Q[(k + 1) % 6]) for p in P for k in range(6)),
+               min(segdist(q, P[k], P[(k + 1) % 6]) for q in Q for k in range(6)))
 
 
 def main(a):
@@ -102,6 +134,34 @@ def main(a):
             first.append(d0[2] / np.linalg.norm(d0))
             last.append(d1[0] / np.linalg.norm(d1))
         print("%.6g %.6g" % (np.median(first), np.median(last)))
+    elif cmd == "hexgap":
+        d, cols = fibre_table(a[2])
+        hx = d[:, cols.index("hex0_x"):cols.index("hex0_x") + 12].reshape(-1, 6, 2)
+        c = hx.mean(axis=1)
+        best, area = np.inf, np.inf
+        for i in range(len(hx)):
+            p = hx[i]
+            area = min(area, 0.5 * abs(np.dot(p[:, 0], np.roll(p[:, 1], -1)) - np.dot(p[:, 1], np.roll(p[:, 0], -1))))
+            near = np.nonzero(np.hypot(*(c - c[i]).T) < 3 * np.median(np.ptp(p, axis=0)))[0]
+            for j in near:
+                if j <= i:
+                    continue
+                best = min(best, polydist(p, hx[j]))
+        print("%.6g %.6g" % (best, area))
+    elif cmd == "roundtrip":
+        A, B = ppm(a[2]), ppm(a[3])
+        lit = B.sum(axis=2) > 0.05
+        good = (np.abs(A - B).max(axis=2) < 0.1) & lit
+        print("%.4f" % (good.sum() / max(lit.sum(), 1)))
+    elif cmd == "pixels":
+        P = ppm(a[2])
+        d, cols = fibre_table(a[3])
+        x0, y0, x1, y1 = map(float, a[4:8])
+        H, W = P.shape[:2]
+        for k in np.linspace(0, len(d) - 1, int(a[8])).astype(int):
+            bx, by = d[k, cols.index("base_x")], d[k, cols.index("base_y")]
+            px, py = int((bx - x0) / (x1 - x0) * W), int((y1 - by) / (y1 - y0) * H)
+            print("%.6g %.6g" % (P[py, px, 0], d[k, cols.index("transmission")]))
     else:
         sys.exit(__doc__)
 

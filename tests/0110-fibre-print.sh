@@ -1,0 +1,81 @@
+#!/bin/sh
+# Printable fibre bundles and displays (issue 6): hexagonal sections that keep the
+# cladding gap, closed core meshes that tools nobody here wrote accept, the
+# cladding boolean, 3MF, and the projector warp.
+. "$(dirname "$0")/lib.sh"
+F="$PY $TOP/tests/fibres.py"
+lt() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a < b) }'; }
+$PY "$TOP/examples/fibres/shapes.py" plane 20 10 > "$T/plane.obj"
+$PY "$TOP/examples/fibres/shapes.py" dome 30 12 > "$T/dome.obj"
+route -q --voxels 8000 -o "$T/plane.afs" "$T/plane.obj"
+
+mesh-fibers -q --fibres 60 --gap 0.2 --cores-stl "$T/cores.stl" --cladding-stl "$T/clad.stl" --3mf "$T/plane.3mf" \
+	-o "$T/pf.afs" "$T/plane.afs"
+ok $? "mesh-fibers: cores, cladding and 3MF of a plane display"
+set -- $($F count "$T/pf.afs")
+conn=$2
+set -- $($F hexgap "$T/pf.afs")
+lt 0.199 "$1"; ok $? "neighbouring core hexagons at the base stay the 0.2 mm gap apart ($1)"
+lt 0 "$2"; ok $? "no core hexagon collapses ($2 mm^2 the smallest)"
+admesh "$T/cores.stl" > "$T/admesh" 2>&1
+like "$(grep 'Total disconnected facets' "$T/admesh")" ': +0 +0$' "admesh: the cores have no open edges"
+like "$(grep 'Backwards edges' "$T/admesh")" ': +0$' "admesh: the cores are consistently oriented"
+like "$(grep 'Number of parts' "$T/admesh")" ": +$conn " "admesh: one closed part per connected fibre ($conn)"
+vc=$(sed -n 's/.*Volume *: *\([0-9.]*\).*/\1/p' "$T/admesh")
+admesh "$T/clad.stl" > "$T/admesh2" 2>&1
+like "$(grep 'Total disconnected facets' "$T/admesh2")" ': +0 +0$' "admesh: the cladding has no open edges"
+vl=$(sed -n 's/.*Volume *: *\([0-9.]*\).*/\1/p' "$T/admesh2")
+zb=$(afs-info "$T/plane.afs" | sed -n 's/^  meta base.z=//p')
+# the display solid is the 20 x 20 mm square over the base; the cores are cut out
+# of it (the outermost cores reach a little past its walls, so not all of them)
+vs=$(awk -v z="$zb" 'BEGIN { print -400 * z }')
+lt "$vl" "$(awk -v s="$vs" -v c="$vc" 'BEGIN { print s - 0.8 * c }')"; ok $? "the cores are cut out of the solid ($vs mm^3): cladding $vl, cores $vc"
+lt 0 "$vl"; ok $? "the cladding is a body"
+if command -v prusa-slicer > /dev/null; then
+	for f in cores.stl clad.stl; do
+		prusa-slicer --info "$T/$f" > "$T/ps" 2>&1
+		like "$(grep manifold "$T/ps")" 'manifold = yes' "PrusaSlicer: $f is manifold"
+	done
+	prusa-slicer --info "$T/plane.3mf" > "$T/ps" 2>&1
+	is "$(grep -c 'manifold = yes' "$T/ps")" 2 "PrusaSlicer loads the 3MF: two manifold objects"
+else
+	skip "prusa-slicer is not installed (.ci/setup-debian installs it)"
+	skip "prusa-slicer is not installed"
+	skip "prusa-slicer is not installed"
+fi
+mesh-fibers -q --fibres 60 --gap 0.2 --cores-stl "$T/cores2.stl" --3mf "$T/plane2.3mf" -o "$T/pf2.afs" "$T/plane.afs"
+cmp -s "$T/cores.stl" "$T/cores2.stl" && cmp -s "$T/plane.3mf" "$T/plane2.3mf"
+ok $? "STL and 3MF: the same bytes on a rebuild"
+
+# a budget: fewer sections where the fibres are straight enough
+route -q --voxels 8000 -o "$T/dome.afs" "$T/dome.obj"
+mesh-fibers -q --fibres 300 --cores-stl "$T/d1.stl" -o "$T/df.afs" "$T/dome.afs"
+mesh-fibers -q --fibres 300 --cores-stl "$T/d2.stl" --max-triangles 20000 -o /dev/null "$T/dome.afs"
+t1=$(od -An -tu4 -j80 -N4 "$T/d1.stl" | tr -d ' ') t2=$(od -An -tu4 -j80 -N4 "$T/d2.stl" | tr -d ' ')
+lt "$t2" 20001; ok $? "--max-triangles 20000 is kept ($t2 triangles, $t1 without)"
+lt "$t2" "$t1"; ok $? "the budget coarsens the mesh"
+
+# the projector warp: a checkerboard onto the hemisphere's base and back again
+$PY -c "
+w = 256
+import sys
+sys.stdout.buffer.write(b'P6 %d %d 255\n' % (w, w) + bytes(v for y in range(w) for x in range(w)
+    for v in ((255, 255, 255) if (x // 32 + y // 32) % 2 == 0 else (200, 30, 30))))" > "$T/checker.ppm"
+rect=-40,-40,40,40
+fibre-warp --texture "$T/checker.ppm" --base $rect --size 800x800 -o "$T/proj.ppm" "$T/df.afs"
+ok $? "fibre-warp: the projector image of a checkerboard"
+fibre-warp --camera "$T/proj.ppm" --base $rect --size 256x256 -o "$T/back.ppm" "$T/df.afs"
+ok $? "fibre-warp: and back onto the surface's texture"
+fr=$($F roundtrip "$T/checker.ppm" "$T/back.ppm")
+lt 0.75 "$fr"; ok $? "the round trip gives back the texture ($fr of the texels)"
+printf 'P6 4 4 255\n' > "$T/white.ppm"
+$PY -c "import sys; sys.stdout.buffer.write(bytes([255] * 48))" >> "$T/white.ppm"
+fibre-warp --texture "$T/white.ppm" --base $rect --size 800x800 --compensate -o "$T/comp.ppm" "$T/df.afs"
+$F pixels "$T/comp.ppm" "$T/df.afs" -40 -40 40 40 12 > "$T/px"
+# every fibre dimmed to the 5th percentile's transmission: level x transmission is one constant
+spread=$(awk '{ v = $1 * $2; if ($1 < 0.999) { if (!n++ || v < lo) lo = v; if (v > hi) hi = v } } END { print n ? (hi - lo) / hi : 1 }' "$T/px")
+lt "$spread" 0.03; ok $? "compensation evens out the transmission (spread $spread of level x transmission)"
+fibre-warp --texture "$T/white.ppm" --base $rect --size 800x800 -o "$T/flat.ppm" "$T/df.afs"
+$F pixels "$T/flat.ppm" "$T/df.afs" -40 -40 40 40 12 > "$T/px2"
+is "$(awk '$1 < 0.999' "$T/px2" | wc -l | tr -d ' ')" 0 "without compensation every core is lit fully"
+done_testing
