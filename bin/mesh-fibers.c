@@ -234,6 +234,8 @@ int main(int argc, char **argv)
 		afs_die(&r, "no fibre reaches the surface (of %d grown): the fields do not connect the base to it", nf);
 
 	/* hexagonal sections, their width distribution, and the core meshes */
+	struct timespec m0, m1;
+	clock_gettime(CLOCK_MONOTONIC, &m0);
 	int collapsed = 0;
 	double core_q[3] = {NAN, NAN, NAN};
 	struct trimesh cm = {0}, clm = {0};
@@ -296,6 +298,7 @@ int main(int argc, char **argv)
 				clock_gettime(CLOCK_MONOTONIC, &b0);
 				if (trimesh_difference(&solid, &ext, &clm, err, sizeof err) < 0)
 					afs_die(&r, "the cladding: %s", err);
+				trimesh_canonical(&clm);
 				clock_gettime(CLOCK_MONOTONIC, &b1);
 				t_bool = b1.tv_sec - b0.tv_sec + 1e-9 * (b1.tv_nsec - b0.tv_nsec);
 				trimesh_free(&solid);
@@ -305,6 +308,11 @@ int main(int argc, char **argv)
 			free(keep);
 		}
 	}
+
+	clock_gettime(CLOCK_MONOTONIC, &m1);
+	if (timing)
+		fprintf(stderr, "%s: sections and core mesh in %.3f s (of which the cladding boolean %.3f s)\n", argv0,
+		        m1.tv_sec - m0.tv_sec + 1e-9 * (m1.tv_nsec - m0.tv_nsec) - t_bool, t_bool);
 
 	/* the bundle: medians and maxima over the connected fibres */
 	double *col = xmalloc(conn * sizeof *col), bundle[2][NB];

@@ -71,6 +71,9 @@ int fibre_core_sections(const struct fibre *f, double tol, double max_seg, int *
  * ends pushed ext mm further out along the fibre. */
 void fibre_core_mesh(const struct fibre *f, const int *keep, int nk, double ext, struct trimesh *m);
 void trimesh_free(struct trimesh *m);
+/* Sorts vertices by position and faces by index: the same triangles give the
+ * same arrays whatever order a library produced them in. */
+void trimesh_canonical(struct trimesh *m);
 /* Binary STL through a temporary (lib/stl.c); `what` fills the 80-byte header. */
 void stl_write(const char *path, const struct trimesh *m, const char *what);
 

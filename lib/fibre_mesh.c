@@ -107,3 +107,50 @@ void trimesh_free(struct trimesh *m)
 	free(m->f);
 	memset(m, 0, sizeof *m);
 }
+
+static const double *canon_v;
+
+static int by_position(const void *a, const void *b)
+{
+	const double *p = canon_v + 3 * *(const int *)a, *q = canon_v + 3 * *(const int *)b;
+	for (int k = 0; k < 3; k++)
+		if (p[k] != q[k])
+			return p[k] < q[k] ? -1 : 1;
+	return 0;
+}
+
+static int by_face(const void *a, const void *b)
+{
+	const int *p = a, *q = b;
+	for (int k = 0; k < 3; k++)
+		if (p[k] != q[k])
+			return p[k] < q[k] ? -1 : 1;
+	return 0;
+}
+
+void trimesh_canonical(struct trimesh *m)
+{
+	/* vertices sorted by position, each face rotated to start at its smallest
+	 * index (orientation kept), faces sorted: a library's internal order, which
+	 * may follow memory addresses, no longer reaches the file */
+	int *ord = xmalloc((size_t)(m->nv > 0 ? m->nv : 1) * sizeof *ord), *inv = xmalloc((size_t)(m->nv > 0 ? m->nv : 1) * sizeof *inv);
+	double *v = xmalloc((size_t)(m->nv > 0 ? m->nv : 1) * 3 * sizeof *v);
+	for (int i = 0; i < m->nv; i++)
+		ord[i] = i;
+	canon_v = m->v;
+	qsort(ord, m->nv, sizeof *ord, by_position);
+	for (int i = 0; i < m->nv; i++)
+		inv[ord[i]] = i, memcpy(v + 3 * i, m->v + 3 * ord[i], 3 * sizeof *v);
+	memcpy(m->v, v, (size_t)m->nv * 3 * sizeof *v);
+	for (int f = 0; f < m->nf; f++) {
+		int a = inv[m->f[3 * f]], b = inv[m->f[3 * f + 1]], c = inv[m->f[3 * f + 2]];
+		if (b < a && b < c)
+			m->f[3 * f] = b, m->f[3 * f + 1] = c, m->f[3 * f + 2] = a;
+		else if (c < a && c < b)
+			m->f[3 * f] = c, m->f[3 * f + 1] = a, m->f[3 * f + 2] = b;
+		else
+			m->f[3 * f] = a, m->f[3 * f + 1] = b, m->f[3 * f + 2] = c;
+	}
+	qsort(m->f, m->nf, 3 * sizeof *m->f, by_face);
+	free(ord), free(inv), free(v);
+}

@@ -1,9 +1,11 @@
 #!/bin/sh
-# fibres.sh [OUTDIR]: fibre routing for three displays (thesis Figure 4.14): the
-# face (nefertiti.off from libcgal-demo, parameterised by LSCM, base layout), a
+# fibres.sh [OUTDIR]: fibre displays (thesis 4.4, 4.5, Figure 4.14). The face
+# (nefertiti.off from libcgal-demo, parameterised by LSCM, base layout), a
 # hemisphere looking out, and one looking in (the sensing dome of 4.5.2, which
-# needs room beside it and a stretch prior). Each: route, grow, the bundle table,
-# and a picture of the fibres and the base.
+# needs room beside it and a stretch prior): each routed, grown, measured and
+# drawn. The hemisphere also becomes a print (core and cladding STL, a 3MF), and
+# the face and the hemisphere get projector images of a checkerboard and of a
+# picture; the inward dome turns a camera image of its base back into a texture.
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
 PATH=$top/bin:$PATH
@@ -11,19 +13,33 @@ out=${1:-$top/build/fibres}
 mkdir -p "$out"
 python3 "$top/examples/fibres/shapes.py" dome 30 16 > "$out/dome.obj"
 python3 "$top/examples/fibres/shapes.py" dome 30 16 in > "$out/dome-in.obj"
+python3 -c "import sys; w = 256; sys.stdout.buffer.write(b'P6 %d %d 255\n' % (w, w) + bytes(v for y in range(w)
+	for x in range(w) for v in ((255, 255, 255) if (x // 32 + y // 32) % 2 == 0 else (200, 30, 30))))" > "$out/checker.ppm"
 
-one() {  # NAME MESH FIBRES ROUTE-OPTIONS...
-	name=$1 mesh=$2 nf=$3
-	shift 3
+one() {  # NAME MESH FIBRES "MESH-FIBERS OPTIONS" ROUTE-OPTIONS...
+	name=$1 mesh=$2 nf=$3 mo=$4
+	shift 4
 	route -q "$@" -o "$out/$name-route.afs" "$mesh"
-	mesh-fibers -q --fibres "$nf" --stats "$out/$name-stats.tsv" --picture "$out/$name.png" \
+	# shellcheck disable=SC2086
+	mesh-fibers -q --fibres "$nf" --stats "$out/$name-stats.tsv" --picture "$out/$name.png" $mo \
 		-o "$out/$name-fibres.afs" "$out/$name-route.afs"
 	afs-info "$out/$name-fibres.afs" | sed -n '1,4s/^  meta \(fibres\|connected\)=//p' | tr '\n' ' ' |
 		awk -v n="$name" '{ printf "fibres: %-8s %d of %d fibres connect;", n, $2, $1 }'
 	awk -F '\t' '$1 == "median" { printf " median mean curvature %.4f/mm, max curvature %.4f/mm, max compression %.2f, transmission %.3f\n", $2, $3, $4, $7 }' \
 		"$out/$name-stats.tsv"
 }
-one face "$top/data/meshes/nefertiti.off" 5000 --scale 15 --voxels 30000 --base-layout --ws 0.0001
-one dome "$out/dome.obj" 3000 --voxels 30000 --base-layout
-one dome-in "$out/dome-in.obj" 2000 --voxels 30000 --room 15 --base-layout --ws 0.001
-echo "fibres: pictures $out/face.png $out/dome.png $out/dome-in.png; bundle tables $out/*-stats.tsv"
+one face "$top/data/meshes/nefertiti.off" 5000 "--cores-stl $out/face-cores.stl" --scale 15 --voxels 30000 --base-layout --ws 0.0001
+one dome "$out/dome.obj" 1500 "--cores-stl $out/dome-cores.stl --cladding-stl $out/dome-cladding.stl --3mf $out/dome.3mf" \
+	--voxels 30000 --base-layout
+one dome-in "$out/dome-in.obj" 2000 "" --voxels 30000 --room 15 --base-layout --ws 0.001
+for d in face dome; do
+	fibre-warp --texture "$out/checker.ppm" -o "$out/$d-projector-checker.png" "$out/$d-fibres.afs"
+	if [ -f "$top/data/env/city.exr" ]; then
+		fibre-warp --texture "$top/data/env/city.exr" --compensate -o "$out/$d-projector-picture.png" "$out/$d-fibres.afs"
+	fi
+done
+# sensing: a bright spot seen on the inward dome's base, back onto its (u, v)
+fibre-warp --texture "$out/checker.ppm" -o "$out/dome-in-base.png" "$out/dome-in-fibres.afs"
+fibre-warp --camera "$out/dome-in-base.png" --size 256x256 -o "$out/dome-in-sensed.png" "$out/dome-in-fibres.afs"
+echo "fibres: pictures $out/face.png $out/dome.png $out/dome-in.png; projector images $out/*-projector-*.png"
+echo "fibres: print files $out/dome.3mf, $out/dome-cores.stl, $out/dome-cladding.stl, $out/face-cores.stl"

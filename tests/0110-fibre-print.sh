@@ -78,4 +78,8 @@ lt "$spread" 0.03; ok $? "compensation evens out the transmission (spread $sprea
 fibre-warp --texture "$T/white.ppm" --base $rect --size 800x800 -o "$T/flat.ppm" "$T/df.afs"
 $F pixels "$T/flat.ppm" "$T/df.afs" -40 -40 40 40 12 > "$T/px2"
 is "$(awk '$1 < 0.999' "$T/px2" | wc -l | tr -d ' ')" 0 "without compensation every core is lit fully"
+
+# the make-driven display build (examples/display): the same bytes twice
+r=$(make -s -C "$TOP/examples/display" BIN="$APPFAB_BIN" OUT="$T/display" check 2>&1 | tail -n 1)
+like "$r" "^display build: reproducible \(10 files identical\)" "examples/display: a rebuild gives the same 10 files"
 done_testing

@@ -65,3 +65,15 @@ for s in mean_curvature max_curvature max_compression; do
 	b=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/ws.tsv")
 	awk -v a="$a" -v b="$b" -v s="$s" 'BEGIN { printf "face_layout_ws1e-4_change_median_%s %+.1f %%\n", s, 100 * (b - a) / a }'
 done
+
+# meshing (issue 6 target: 5,000 fibres with hexagons and the core mesh under 10 s;
+# the cladding boolean reported apart, with its memory)
+for i in 1 2 3; do
+	mesh-fibers -q --timing --fibres 5000 --cores-stl "$t/cores.stl" -o "$t/mf.afs" "$t/route_face45k_layout.afs" 2>&1 |
+		awk '/grown in/ { g = $(NF - 1) } /sections and core mesh/ { m = $7 } END { print g + m }'
+done | med | awk '{ print "mesh_fibers_face_5000_grow_sections_cores", $1, "s" }'
+python3 "$top/examples/fibres/shapes.py" dome 30 16 > "$t/dome.obj"
+route -q --voxels 30000 --base-layout -o "$t/dl.afs" "$t/dome.obj"
+/usr/bin/time -f 'peak %M' mesh-fibers -q --timing --fibres 1500 --cladding-stl "$t/clad.stl" -o "$t/mf2.afs" "$t/dl.afs" 2> "$t/bool.log"
+sed -n 's/.*cladding boolean \([0-9.]*\) s.*/cladding_boolean_hemisphere_1500 \1 s/p' "$t/bool.log"
+sed -n 's/^peak \([0-9]*\)/\1/p' "$t/bool.log" | awk '{ printf "cladding_boolean_hemisphere_1500_peak_memory %.0f MiB\n", $1 / 1024 }'
