@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <errno.h>
+#include <sys/stat.h>
 
 #include "afs_io.h"
 #include "args.h"
@@ -14,7 +16,7 @@
 #include "stats.h"
 #include "util.h"
 
-enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF };
+enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER };
 
 static const char *fcols[] = {"base_x", "base_y", "u", "v", "target_x", "target_y", "target_z", "hit_x", "hit_y",
                               "hit_z", "connected", "length", "mean_curvature", "max_curvature", "max_compression",
@@ -120,8 +122,10 @@ int main(int argc, char **argv)
 		{"resolution", required_argument, 0, O_RES}, {"cores-stl", required_argument, 0, O_CORES},
 		{"max-triangles", required_argument, 0, O_MAXTRI}, {"tolerance", required_argument, 0, O_TOL},
 		{"max-segment", required_argument, 0, O_SEG},
-		{"cladding-stl", required_argument, 0, O_CLAD}, {"3mf", required_argument, 0, O_3MF}, {0}};
-	const char *output = NULL, *statsfile = NULL, *picture = NULL, *cores = NULL, *clad = NULL, *tmf = NULL;
+		{"cladding-stl", required_argument, 0, O_CLAD}, {"3mf", required_argument, 0, O_3MF},
+		{"slices", required_argument, 0, O_SLICES}, {"dpi", required_argument, 0, O_DPI}, {"layer", required_argument, 0, O_LAYER}, {0}};
+	const char *output = NULL, *statsfile = NULL, *picture = NULL, *cores = NULL, *clad = NULL, *tmf = NULL, *slices = NULL;
+	double dpi[2] = {600, 300}, layer = 0.027;
 	int hex = 1;
 	long maxtri = 0;
 	double gap = 0.15, res = 0.042, tol = 3, maxseg = 2;
@@ -161,6 +165,16 @@ int main(int argc, char **argv)
 			clad = optarg;
 		else if (c == O_3MF)
 			tmf = optarg;
+		else if (c == O_SLICES)
+			slices = optarg;
+		else if (c == O_DPI) {
+			if (parse_doubles(optarg, dpi, 2, "--dpi") != 2 || !(dpi[0] > 0 && dpi[1] > 0))
+				usage_die("--dpi is X,Y (positive)");
+		} else if (c == O_LAYER) {
+			layer = parse_double(optarg, "--layer");
+			if (!(layer > 0))
+				usage_die("--layer must be positive");
+		}
 		else if (c == O_MAXTRI)
 			maxtri = parse_long(optarg, 12, 2000000000, "--max-triangles");
 		else if (c == O_TOL) {
@@ -177,7 +191,7 @@ int main(int argc, char **argv)
 	}
 	if (argc - optind > 1)
 		usage_die("one input at most");
-	if ((cores || clad || tmf) && !hex)
+	if ((cores || clad || tmf || slices) && !hex)
 		usage_die("core meshes need hexagonal sections: --lattice hex");
 	/* the printer cannot print a cladding wall thinner than its resolution */
 	if (!(gap >= res))
@@ -196,7 +210,8 @@ int main(int argc, char **argv)
 	struct timespec t0, t1;
 	clock_gettime(CLOCK_MONOTONIC, &t0);
 	double *tuv, *txyz, prefer[2] = {0, 0}, zmax = -INFINITY;
-	int *ij, nf = fibre_targets(&F.m, count, hex, &tuv, &txyz, &ij);
+	double lat[4];
+	int *ij, nf = fibre_targets(&F.m, count, hex, &tuv, &txyz, &ij, lat);
 	for (int i = 0; i < F.m.nv; i++)
 		prefer[0] += F.m.xyz[3 * i] / F.m.nv, prefer[1] += F.m.xyz[3 * i + 1] / F.m.nv,
 		zmax = fmax(zmax, F.m.xyz[3 * i + 2]);
@@ -425,6 +440,12 @@ int main(int argc, char **argv)
 		ofile_commit(sfp);
 	if (picture && fibre_picture(picture, fib, nf, &F, err, sizeof err) < 0)
 		die("%s: %s", picture, err);
+	if (slices) {
+		if (mkdir(slices, 0777) < 0 && errno != EEXIST)
+			die("%s: cannot create: %s", slices, strerror(errno));
+		if (fibre_slices(slices, &F, fib, nf, ij, lat, gap, dpi[0], dpi[1], layer, err, sizeof err) < 0)
+			die("%s: %s", slices, err);
+	}
 	if (!quiet) {
 		fprintf(stderr, "%s: %d of %d fibres reach the surface (%d do not, %d of them from its front)\n", argv0,
 		        conn, nf, nf - conn, wrong);

@@ -213,8 +213,9 @@ void fibre_free(struct fibre *f)
 	memset(f, 0, sizeof *f);
 }
 
-int fibre_targets(const struct mesh *m, int count, int hex, double **uvo, double **xyzo, int **ijo)
+int fibre_targets(const struct mesh *m, int count, int hex, double **uvo, double **xyzo, int **ijo, double *lat)
 {
+	double dummy[4], *last_lattice = lat ? lat : dummy;
 	double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY}, area = 0;
 	for (int i = 0; i < m->nv; i++)
 		for (int d = 0; d < 2; d++)
@@ -255,6 +256,9 @@ int fibre_targets(const struct mesh *m, int count, int hex, double **uvo, double
 				}
 		}
 	}
+	last_lattice[0] = lo[0] + 0.5 * s + 0.5 * ((hi[0] - lo[0]) - nu * s);
+	last_lattice[1] = lo[1] + 0.5 * rs + 0.5 * ((hi[1] - lo[1]) - nv * rs);
+	last_lattice[2] = s, last_lattice[3] = rs;
 	double *uv = xmalloc((size_t)nu * nv * 2 * sizeof *uv), *xyz = xmalloc((size_t)nu * nv * 3 * sizeof *xyz);
 	int *ij = xmalloc((size_t)nu * nv * 2 * sizeof *ij);
 	int n = 0;

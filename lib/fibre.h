@@ -47,8 +47,9 @@ void fibre_free(struct fibre *f);
 
 /* Uniform samples of the surface's (u, v) domain, about `count` of them, on a
  * hexagonal (hex) or square lattice: uv (n x 2), the surface points they name
- * (n x 3) and, if ij is not NULL, their lattice indices (n x 2). Returns n. */
-int fibre_targets(const struct mesh *m, int count, int hex, double **uv, double **xyz, int **ij);
+ * (n x 3) and, if ij is not NULL, their lattice indices (n x 2); lat (if not NULL)
+ * gets the (u, v) of lattice point (0, 0), the spacing and the row spacing. Returns n. */
+int fibre_targets(const struct mesh *m, int count, int hex, double **uv, double **xyz, int **ij, double *lat);
 
 /* The six lattice neighbours of each fibre (n x 6, -1 where none), counter-
  * clockwise in (u, v), from the hexagonal lattice indices of fibre_targets. */
@@ -94,6 +95,13 @@ int polygon_inside(const double *poly, int n, double x, double y);
 /* out = a minus b by CGAL's corefinement; checked closed and free of
  * self-intersections (lib/mesh_bridge.cc). */
 int trimesh_difference(const struct trimesh *a, const struct trimesh *b, struct trimesh *out, char *err, size_t errlen);
+
+/* Voxel slices into dir (lib/fibre_slices.c): one 8-bit PNG per layer of
+ * `layer` mm at dpi_x x dpi_y (255 core, 128 cladding, 0 empty) and manifest.tsv.
+ * lat: the hexagonal lattice's u0, v0, spacing and row spacing; ij from
+ * fibre_targets. */
+int fibre_slices(const char *dir, const struct fibre_field *F, const struct fibre *fib, int nf, const int *ij,
+                 const double lat[4], double gap, double dpi_x, double dpi_y, double layer, char *err, size_t errlen);
 
 /* A PNG (any OpenImageIO format) of a sample of fibres by curvature and of the
  * base parameterisation (lib/fibre_picture.c). */

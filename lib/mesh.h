@@ -40,6 +40,9 @@ void mesh_tree_free(struct mesh_tree *t);
 /* The intersection of segment pq with the mesh nearest p: 1 and hit, face; 0 none. */
 int mesh_tree_segment(const struct mesh_tree *t, const double p[3], const double q[3],
                       double hit[3], int *face);
+/* The heights at which the vertical line through (x, y) crosses the mesh above z0,
+ * ascending, at most max of them. Returns how many. */
+int mesh_tree_vertical_hits(const struct mesh_tree *t, double x, double y, double z0, double *zs, int max);
 /* Squared distance from p to the mesh, the closest point and its face. */
 double mesh_tree_closest(const struct mesh_tree *t, const double p[3], double cp[3], int *face);
 

@@ -323,3 +323,25 @@ extern "C" int trimesh_difference(const struct trimesh *a, const struct trimesh 
 	out->capv = out->nv, out->capf = out->nf;
 	return 0;
 }
+
+extern "C" int mesh_tree_vertical_hits(const struct mesh_tree *t, double x, double y, double z0, double *zs, int max)
+{
+	/* every crossing of the vertical line through (x, y) above z0, ascending */
+	K::Ray_3 ray(K::Point_3(x, y, z0), K::Direction_3(0, 0, 1));
+	std::vector<Tree::Intersection_and_primitive_id<K::Ray_3>::Type> hits;
+	t->tree.all_intersections(ray, std::back_inserter(hits));
+	std::vector<double> z;
+	for (auto &h : hits)
+		if (const K::Point_3 *p = boost::get<K::Point_3>(&h.first))
+			z.push_back(p->z());
+		else if (const K::Segment_3 *s = boost::get<K::Segment_3>(&h.first))
+			z.push_back(0.5 * (s->source().z() + s->target().z()));
+	std::sort(z.begin(), z.end());
+	/* an edge shared by two faces is met twice: count it once */
+	int n = 0;
+	for (std::size_t i = 0; i < z.size(); i++)
+		if (n == 0 || fabs(z[i] - zs[n - 1]) > 1e-9 * (1 + fabs(z[i])))
+			if (n < max)
+				zs[n++] = z[i];
+	return n;
+}

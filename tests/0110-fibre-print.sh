@@ -47,6 +47,22 @@ mesh-fibers -q --fibres 60 --gap 0.2 --cores-stl "$T/cores2.stl" --3mf "$T/plane
 cmp -s "$T/cores.stl" "$T/cores2.stl" && cmp -s "$T/plane.3mf" "$T/plane2.3mf"
 ok $? "STL and 3MF: the same bytes on a rebuild"
 
+# voxel slices at 100 dpi, 0.5 mm layers: the first layer over the base is core
+# at a fibre's centre, cladding half-way to its neighbour, empty beside the display
+mesh-fibers -q --fibres 60 --gap 0.2 --slices "$T/slices" --dpi 100,100 --layer 0.5 -o "$T/pf3.afs" "$T/plane.afs"
+ok $? "mesh-fibers: voxel slices"
+nl=$(grep -c '^[0-9]' "$T/slices/manifest.tsv")
+is "$nl" "$(awk -v z="$zb" 'BEGIN { printf "%d", -z / 0.5 + 0.999 }')" "one slice per 0.5 mm from the base to the surface ($nl)"
+set -- $(afs-dump -f 2 "$T/pf3.afs" | awk -F '\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i }
+	NR > 1 && $c["connected"] == 1 { x[++n] = $c["base_x"]; y[n] = $c["base_y"] }
+	END { b = 1e9; for (k = 2; k <= n; k++) { d = (x[k] - x[1]) ^ 2 + (y[k] - y[1]) ^ 2; if (d < b) { b = d; m = k } }
+		print x[1], y[1], (x[1] + x[m]) / 2, (y[1] + y[m]) / 2 }')
+px() { awk -v x="$1" -v y="$2" 'BEGIN { printf "%d %d", x / 0.254, (20 - y) / 0.254 }'; }
+is "$($PY "$TOP/tests/pngread.py" "$T/slices/slice-00000.png" $(px "$1" "$2") | tail -n 1)" 255 "slice: core at a fibre's centre"
+is "$($PY "$TOP/tests/pngread.py" "$T/slices/slice-00000.png" $(px "$3" "$4") | tail -n 1)" 128 "slice: cladding between two fibres"
+mesh-fibers -q --fibres 60 --gap 0.2 --slices "$T/slices2" --dpi 100,100 --layer 0.5 -o /dev/null "$T/plane.afs"
+is "$(cd "$T/slices" && for f in *; do cmp -s "$f" "../slices2/$f" || echo "$f"; done)" "" "slices: the same bytes on a rerun"
+
 # a budget: fewer sections where the fibres are straight enough
 route -q --voxels 8000 -o "$T/dome.afs" "$T/dome.obj"
 mesh-fibers -q --fibres 300 --cores-stl "$T/d1.stl" -o "$T/df.afs" "$T/dome.afs"
