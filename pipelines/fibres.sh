@@ -28,18 +28,23 @@ one() {  # NAME MESH FIBRES "MESH-FIBERS OPTIONS" ROUTE-OPTIONS...
 	awk -F '\t' '$1 == "median" { printf " median mean curvature %.4f/mm, max curvature %.4f/mm, max compression %.2f, transmission %.3f\n", $2, $3, $4, $7 }' \
 		"$out/$name-stats.tsv"
 }
-one face "$top/data/meshes/nefertiti.off" 5000 "--cores-stl $out/face-cores.stl" --scale 15 --voxels 30000 --base-layout --ws 0.0001
+# the face's cores intersect where neighbouring sections were computed apart, so
+# it has no cladding boolean and no 3MF (see the README): cores and voxel slices
+one face "$top/data/meshes/nefertiti.off" 5000 "--cores-stl $out/face-cores.stl --slices $out/face-slices --dpi 150,150 --layer 0.5" \
+	--scale 15 --voxels 30000 --base-layout --ws 0.0001
 one dome "$out/dome.obj" 1500 "--cores-stl $out/dome-cores.stl --cladding-stl $out/dome-cladding.stl --3mf $out/dome.3mf" \
 	--voxels 30000 --base-layout
 one dome-in "$out/dome-in.obj" 2000 "" --voxels 30000 --room 15 --base-layout --ws 0.001
 for d in face dome; do
 	fibre-warp --texture "$out/checker.ppm" -o "$out/$d-projector-checker.png" "$out/$d-fibres.afs"
 	if [ -f "$top/data/env/city.exr" ]; then
-		fibre-warp --texture "$top/data/env/city.exr" --compensate -o "$out/$d-projector-picture.png" "$out/$d-fibres.afs"
+		# before and after evening out the fibres' transmission
+		fibre-warp --texture "$top/data/env/city.exr" -o "$out/$d-projector-picture.png" "$out/$d-fibres.afs"
+		fibre-warp --texture "$top/data/env/city.exr" --compensate -o "$out/$d-projector-picture-compensated.png" "$out/$d-fibres.afs"
 	fi
 done
 # sensing: a bright spot seen on the inward dome's base, back onto its (u, v)
 fibre-warp --texture "$out/checker.ppm" -o "$out/dome-in-base.png" "$out/dome-in-fibres.afs"
 fibre-warp --camera "$out/dome-in-base.png" --size 256x256 -o "$out/dome-in-sensed.png" "$out/dome-in-fibres.afs"
 echo "fibres: pictures $out/face.png $out/dome.png $out/dome-in.png; projector images $out/*-projector-*.png"
-echo "fibres: print files $out/dome.3mf, $out/dome-cores.stl, $out/dome-cladding.stl, $out/face-cores.stl"
+echo "fibres: print files $out/dome.3mf, $out/dome-cores.stl, $out/dome-cladding.stl, $out/face-cores.stl; voxel slices $out/face-slices/"
