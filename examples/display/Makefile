@@ -28,15 +28,5 @@ $(OUT)/checker.ppm:
 $(OUT)/projector.png: $(OUT)/fibres.afs $(OUT)/checker.ppm
 	$(BIN)/fibre-warp --texture $(OUT)/checker.ppm --compensate -o $@ $(OUT)/fibres.afs
 
-check:
-	rm -rf $(OUT) $(OUT).first
-	$(MAKE) all
-	mv $(OUT) $(OUT).first
-	$(MAKE) all
-	@for f in $$(cd $(OUT) && ls); do cmp $(OUT).first/$$f $(OUT)/$$f || exit 1; done; \
-		echo "display build: reproducible ($$(ls $(OUT) | wc -l) files identical)"
-
-clean:
-	rm -rf $(OUT) $(OUT).first
-
-.PHONY: all check clean
+BUILD_NAME = display
+include $(TOP)/examples/reproducible.mk

@@ -27,15 +27,5 @@ $(OUT)/separations.done: $(OUT)/print.afs
 	$(BIN)/render -q --size 96 -o $(OUT)/side-by-side.png $(OUT)/target.afs $(OUT)/print.afs
 	@touch $@
 
-check:
-	rm -rf $(OUT) $(OUT).first
-	$(MAKE) all
-	mv $(OUT) $(OUT).first
-	$(MAKE) all
-	@for f in $$(cd $(OUT) && ls); do cmp $(OUT).first/$$f $(OUT)/$$f || exit 1; done; \
-		echo "print build: reproducible ($$(ls $(OUT) | wc -l) files identical)"
-
-clean:
-	rm -rf $(OUT) $(OUT).first
-
-.PHONY: all check clean
+BUILD_NAME = print
+include $(TOP)/examples/reproducible.mk
