@@ -250,6 +250,11 @@ int main(int argc, char **argv)
 		snprintf(k, sizeof k, "feasibility.%c", "uv"[fl]);
 		snprintf(s, sizeof s, "%.3g", rep.feas[fl]);
 		afs_meta_set(&f, k, s);
+		if (rep.iters[fl] >= 0) {
+			snprintf(k, sizeof k, "cg_steps.%c", "uv"[fl]);
+			snprintf(s, sizeof s, "%d", rep.iters[fl]);
+			afs_meta_set(&f, k, s);
+		}
 		snprintf(k, sizeof k, "kkt.%c", "uv"[fl]);
 		snprintf(s, sizeof s, "%.3g", rep.kkt[fl]);
 		afs_meta_set(&f, k, s);

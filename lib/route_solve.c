@@ -248,7 +248,7 @@ int route_solve(const struct route_problem *p, const struct route_energy *e, dou
 	size_t N = route_nodes(&p->g), nv = p->nvar, m = p->nrows;
 	cholmod_common cc;
 	struct ctx c = {p, e, NULL, &cc, 0};
-	double hd = 0, hnorm = 0, t0, t1;
+	double hd = 0, hnorm = 0, t0;
 	for (size_t i = 0; i < N; i++) {
 		double rs = 0;
 		hd = fmax(hd, e->val[i * e->noff + e->noff / 2]);
@@ -258,7 +258,7 @@ int route_solve(const struct route_problem *p, const struct route_energy *e, dou
 	}
 	/* the augmentation weight: large enough to cluster the Schur spectrum, small
 	 * enough to keep K's conditioning within what double precision refines */
-	c.rho = (getenv("APPFAB_RHO") ? atof(getenv("APPFAB_RHO")) : 1e3) * (hd > 0 ? hd : 1);
+	c.rho = 1e3 * (hd > 0 ? hd : 1);
 	cholmod_start(&cc);
 	cc.supernodal = CHOLMOD_SUPERNODAL;
 	cc.print = 0;
@@ -278,10 +278,7 @@ int route_solve(const struct route_problem *p, const struct route_energy *e, dou
 		cholmod_free_factor(&c.L, &cc), cholmod_free_sparse(&K, &cc), cholmod_finish(&cc);
 		return -1;
 	}
-	t1 = now();
 	cholmod_factorize(K, c.L, &cc);
-	if (getenv("APPFAB_ROUTE_DEBUG"))
-		fprintf(stderr, "route: assemble+analyse %.3f s, factorise %.3f s, rho %g\n", t1 - t0, now() - t1, c.rho);
 	if (cc.status != CHOLMOD_OK) {
 		snprintf(err, errlen, "the routing matrix is not positive definite: the constraints do not "
 		         "pin the fields down (CHOLMOD status %d)", cc.status);
@@ -321,8 +318,6 @@ int route_solve(const struct route_problem *p, const struct route_energy *e, dou
 			lam[i] += dl[i];
 	}
 	rep->iters[1] = rep->iters[0];
-	if (getenv("APPFAB_ROUTE_DEBUG"))
-		fprintf(stderr, "route: %d CG steps\n", rep->iters[0]);
 	rep->t_solve = now() - t0;
 	/* the report, in the original (unaugmented) problem: feasibility, and
 	 * stationarity H x - f + A^T lambda' with lambda' = lambda + rho (A_c x - b_c) */
