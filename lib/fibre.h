@@ -30,6 +30,10 @@ struct fibre {
 	double min_core;
 };
 
+/* Reads route's frames (lib/fibre_read.c), dying with the stream's message on a
+ * defect. */
+struct afs_reader;
+void fibre_field_read(struct afs_reader *r, struct fibre_field *F);
 /* Central-difference gradients at the nodes (one-sided at the grid's faces). */
 void fibre_field_gradients(struct fibre_field *F);
 /* Trilinear u, v and gradients at p: -1 outside the grid. */

@@ -242,7 +242,8 @@ static int path_rows(struct route_problem *p, const struct route_opts *o, double
 				RERR("relay point %d (%g, %g, %g) lies outside the grid", k + 1, q->a[0], q->a[1], q->a[2]);
 			r.n = 8, r.op = ROW_EQ, r.field = q->field;
 			r.augment = q->field == FIELD_BOTH;
-			r.b[0] = q->field == FIELD_V ? q->value[0] : q->value[0];
+			/* a one-field relay carries its value in value[0] */
+			r.b[0] = q->value[0];
 			r.b[1] = q->field == FIELD_BOTH ? q->value[1] : q->value[0];
 			route_add_row(p, &r);
 			continue;
