@@ -49,10 +49,10 @@ echo "== magnetic-flake printing: a logo's bump map planned into passes (thesis 
 sh "$top/pipelines/magnetic.sh" "$out/magnetic"
 
 echo
-echo "== printed optical fibres: routing the face and two hemispheres (thesis 4.4)"
+echo "== printed optical fibres: the face and two hemispheres routed, printed and warped (thesis 4.4, 4.5)"
 sh "$top/pipelines/fibres.sh" "$out/fibres"
 
 echo
-echo "== still to come (open issues): fibre meshes, 3MF, voxel slices and projector"
-echo "   images (issue 6); spiral and line field schedules chosen from targets, label"
-echo "   images and mask dithering (issue 7)."
+echo "== still to come (open issues): the face's cladding and 3MF (its cores intersect;"
+echo "   issue 6); spiral and line field schedules chosen from targets, label images"
+echo "   and mask dithering (issue 7)."
