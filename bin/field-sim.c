@@ -18,7 +18,7 @@
 #include "ofile.h"
 #include "util.h"
 
-enum { O_LOG = 256, O_LINK, O_WATCHDOG };
+enum { O_LOG = 256, O_LINK, O_WATCHDOG, O_SPIN, O_MUTE, O_NAK };
 
 static volatile sig_atomic_t stop;
 static void on_term(int s) { (void)s; stop = 1; }
@@ -34,10 +34,12 @@ int main(int argc, char **argv)
 {
 	static const struct option longopts[] = {
 		COMMON_LONGOPTS, {"log", required_argument, 0, O_LOG}, {"link", required_argument, 0, O_LINK},
-		{"watchdog-ms", required_argument, 0, O_WATCHDOG}, {0}};
+		{"watchdog-ms", required_argument, 0, O_WATCHDOG}, {"spin", no_argument, 0, O_SPIN},
+		{"mute-after", required_argument, 0, O_MUTE}, {"nak-every", required_argument, 0, O_NAK}, {0}};
 	const char *output = NULL, *logpath = NULL, *link = NULL;
 	double wd = 200, last = 0;
-	int c, m, fd, live = 0, n = 0;
+	int c, m, fd, live = 0, n = 0, spin = 0;
+	long mute = -1, nak = 0, frames = 0;
 	unsigned char buf[512];
 	struct timespec t0;
 	FILE *log;
@@ -49,6 +51,9 @@ int main(int argc, char **argv)
 		case O_LOG: logpath = optarg; break;
 		case O_LINK: link = optarg; break;
 		case O_WATCHDOG: wd = parse_double(optarg, "--watchdog-ms"); break;
+		case O_SPIN: spin = 1; break;
+		case O_MUTE: mute = parse_long(optarg, 0, 1L << 30, "--mute-after"); break;
+		case O_NAK: nak = parse_long(optarg, 1, 1L << 30, "--nak-every"); break;
 		default: args_common(c, &output);
 		}
 	}
@@ -79,7 +84,9 @@ int main(int argc, char **argv)
 		int hold = open(ptsname(fd), O_RDWR | O_NOCTTY);
 		while (!stop) {
 			struct pollfd pf = {fd, POLLIN, 0};
-			int r = poll(&pf, 1, 5), k;
+			/* --spin polls like a microcontroller's loop(): waking from a sleep
+			 * costs milliseconds on a virtual machine, which is not the link's delay */
+			int r = poll(&pf, 1, spin ? 0 : 5), k;
 			if (live && now_ms(&t0) - last > wd) {
 				fprintf(log, "%.3f\t-\twatchdog\t0\t0\t0\t0\t0\n", now_ms(&t0));
 				live = 0;
@@ -104,6 +111,15 @@ int main(int argc, char **argv)
 					break;
 				L = buf[3];
 				ack[0] = 0x5A, ack[1] = buf[1], ack[2] = fp_crc8(buf + 1, 3 + L) == buf[4 + L] ? 0 : 1;
+				if (!ack[2] && mute >= 0 && frames >= mute) {
+					/* a hung controller: takes nothing, answers nothing */
+					memmove(buf, buf + 5 + L, (size_t)(n - 5 - L));
+					n -= 5 + L;
+					continue;
+				}
+				if (!ack[2] && nak && (frames + 1) % nak == 0)
+					ack[2] = 1;   /* as if the line had corrupted this frame */
+				frames += !ack[2] || nak;
 				if (!ack[2]) {
 					double t = now_ms(&t0);
 					last = t;

@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <poll.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,20 +14,34 @@
 
 #include "afs_io.h"
 #include "args.h"
+#include "field_acks.h"
 #include "field_protocol.h"
 #include "magnet.h"
 #include "schedule.h"
 #include "util.h"
 
-enum { O_RATE = 256, O_IMAX, O_DRY, O_DEVICE, O_BAUD, O_DECODE, O_PROJECTOR, O_REALTIME, O_RCTAU };
+enum { O_RATE = 256, O_IMAX, O_DRY, O_DEVICE, O_BAUD, O_DECODE, O_PROJECTOR, O_REALTIME, O_RCTAU, O_ACKTO, O_NOACK };
 enum { CMD_SET = FIELD_SET, CMD_ZERO = FIELD_ZERO, CMD_PROJECTOR = FIELD_PROJECTOR };
 
 static int out_fd = -1;
 static const char *out_name = "<stdout>";
 static unsigned char seq;
+static volatile sig_atomic_t safe_sent;   /* nothing but zero frames since the last */
+static struct field_acks acks;
+static int tracking;                     /* a device that answers */
+static double ack_timeout = 100;
+
+static double now_ms(void)
+{
+	struct timespec t;
+	clock_gettime(CLOCK_MONOTONIC, &t);
+	return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
+}
 
 static int frame(unsigned char *f, int cmd, const unsigned char *pay, int len)
 {
+	if (tracking)
+		acks_sent(&acks, seq, now_ms());
 	return fp_frame(f, seq++, cmd, pay, len);
 }
 
@@ -35,14 +50,44 @@ static void send_safe_state(void)
 {
 	unsigned char f[16], off = 0;
 	int n;
-	if (out_fd < 0)
+	if (out_fd < 0 || safe_sent)
 		return;
+	safe_sent = 1;
 	n = frame(f, CMD_ZERO, NULL, 0);
 	if (write(out_fd, f, (size_t)n) < 0)
 		return;
 	n = frame(f, CMD_PROJECTOR, &off, 1);
 	if (write(out_fd, f, (size_t)n) < 0)
 		return;
+}
+
+/* Reads what the controller has answered, waiting at most wait_ms for the first
+ * byte; a controller that stops answering, or refuses frame after frame, ends the
+ * run with the magnets zeroed. */
+static void read_acks(int wait_ms)
+{
+	struct pollfd pf = {out_fd, POLLIN, 0};
+	unsigned char b[256];
+	double age;
+	int s = 0;
+	while (poll(&pf, 1, wait_ms) > 0) {
+		ssize_t k = read(out_fd, b, sizeof b);
+		if (k <= 0)
+			break;
+		acks_feed(&acks, b, (int)k);
+		wait_ms = 0;
+	}
+	if (acks.refused_run >= 10) {
+		send_safe_state();
+		die("%s: %d frames in a row refused by the controller (checksum errors): the link is "
+		    "corrupting commands", out_name, acks.refused_run);
+	}
+	age = acks_oldest(&acks, now_ms(), &s);
+	if (age > ack_timeout) {
+		send_safe_state();
+		die("%s: frame %d not acknowledged within %g ms: the controller is not answering",
+		    out_name, s, ack_timeout);
+	}
 }
 
 static void on_signal(int sig)
@@ -68,6 +113,7 @@ static void put(const unsigned char *f, int n)
 		}
 		f += k, n -= (int)k;
 	}
+	safe_sent = 0;
 }
 
 static int decode(void)
@@ -129,11 +175,12 @@ int main(int argc, char **argv)
 		{"dry-run", no_argument, 0, O_DRY}, {"device", required_argument, 0, O_DEVICE},
 		{"baud", required_argument, 0, O_BAUD}, {"decode", no_argument, 0, O_DECODE},
 		{"projector", required_argument, 0, O_PROJECTOR}, {"realtime", no_argument, 0, O_REALTIME},
-		{"rc-tau", required_argument, 0, O_RCTAU}, {0}};
+		{"rc-tau", required_argument, 0, O_RCTAU}, {"ack-timeout", required_argument, 0, O_ACKTO},
+		{"no-ack", no_argument, 0, O_NOACK}, {0}};
 	const char *output = NULL, *device = NULL, *projector = NULL;
 	double rate = 100, imax = 0.7, rctau = 0, *plan, *coef, prev[NMAG] = {0};
 	long baud = 115200;
-	int c, dry = 0, realtime = 0, p, m, np, clamped = 0;
+	int c, dry = 0, realtime = 0, p, m, np, clamped = 0, noack = 0;
 	struct afs_reader r;
 	struct afs_frame f, cf;
 	struct field_fit fit;
@@ -153,13 +200,15 @@ int main(int argc, char **argv)
 		case O_PROJECTOR: projector = optarg; break;
 		case O_REALTIME: realtime = 1; break;
 		case O_RCTAU: rctau = parse_double(optarg, "--rc-tau"); break;
+		case O_ACKTO: ack_timeout = parse_double(optarg, "--ack-timeout"); break;
+		case O_NOACK: noack = 1; break;
 		default: args_common(c, &output);
 		}
 	}
 	if (dry == !!device)
 		usage_die("give --dry-run (commands to standard output) or --device PATH");
-	if (!(rate >= 1 && rate <= 2000) || !(imax > 0 && imax <= 5) || rctau < 0)
-		usage_die("--rate in [1, 2000] Hz, --imax in (0, 5] A, --rc-tau >= 0");
+	if (!(rate >= 1 && rate <= 2000) || !(imax > 0 && imax <= 5) || rctau < 0 || !(ack_timeout >= 10))
+		usage_die("--rate in [1, 2000] Hz, --imax in (0, 5] A, --rc-tau >= 0, --ack-timeout >= 10 ms");
 	if (argc - optind > 1)
 		usage_die("one plan at most");
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
@@ -182,8 +231,9 @@ int main(int argc, char **argv)
 	fit.scale = 1, fit.imax = imax;
 
 	/* from here on the magnets may carry current: every exit zeroes them */
+	acks_init(&acks);
 	if (device)
-		open_device(device, baud), out_name = device;
+		open_device(device, baud), out_name = device, tracking = !noack;
 	else
 		out_fd = STDOUT_FILENO;
 	signal(SIGINT, on_signal);
@@ -232,8 +282,8 @@ int main(int argc, char **argv)
 				pay[2 * m] = (unsigned char)(mA & 0xff), pay[2 * m + 1] = (unsigned char)((uint16_t)mA >> 8);
 			}
 			put(fr, frame(fr, CMD_SET, pay, 10));
-			if (device)
-				tcflush(out_fd, TCIFLUSH);   /* the acknowledgements are not checked yet */
+			if (tracking)
+				read_acks(0);
 			if (realtime || device) {
 				next.tv_nsec += (long)(1e9 / rate);
 				while (next.tv_nsec >= 1000000000L)
@@ -248,5 +298,27 @@ int main(int argc, char **argv)
 		progress("passes", p + 1, np);
 	}
 	progress_end();
+	if (tracking) {
+		/* the run is over only when the controller has taken the zero frames; one
+		 * refused (a corrupted byte) is sent again */
+		int tries, s;
+		for (tries = 0; tries < 5; tries++) {
+			unsigned char zs = seq;
+			double end;
+			safe_sent = 0;
+			send_safe_state();
+			end = now_ms() + ack_timeout;
+			while (acks_oldest(&acks, now_ms(), &s) >= 0 && now_ms() < end)
+				read_acks(1);
+			read_acks(0);
+			if (!acks.status[zs] && !acks.status[(unsigned char)(zs + 1)])
+				break;
+		}
+		if (tries == 5)
+			die("%s: the controller refused the zero frames five times: check the magnets", out_name);
+		if (acks.refused)
+			warn("%s: %ld of %ld frames refused by the controller (checksum errors); the next "
+			     "command replaced each", out_name, acks.refused, acks.sent);
+	}
 	return EXIT_OK;
 }

@@ -100,10 +100,11 @@ err=$(send-field --dry-run "$T/bad.afs" 2>&1 > "$T/none.bin"); st=$?
 is "$st:$err" "1:send-field: $T/bad.afs: frame 1: pass 2: intensity 1.5 is outside (0, 1]" "a plan out of range is refused"
 is "$(wc -c < "$T/none.bin" | tr -d ' ')" 0 "before any current is sent"
 # Against the simulated controller on a pseudo-terminal.
-start_sim() {  # start_sim NAME: a simulator logging to $T/NAME.log, device $T/NAME.dev
-	field-sim --link "$T/$1.dev" --log "$T/$1.log" &
+start_sim() {  # start_sim NAME [OPTIONS]: a simulator logging to $T/NAME.log, device $T/NAME.dev
+	name=$1; shift
+	field-sim --link "$T/$name.dev" --log "$T/$name.log" "$@" &
 	sim=$!
-	for i in $(seq 50); do [ -e "$T/$1.dev" ] && break; sleep 0.05; done
+	for i in $(seq 50); do [ -e "$T/$name.dev" ] && break; sleep 0.05; done
 }
 field-plan --height "$T/bump.pgm" --levels 2 --align 0.3 --cure 0.1 --final-cure 0.05 -o "$T/short.afs"
 start_sim run
@@ -135,6 +136,29 @@ start_sim clamp
 send-field --imax 0.2 --device "$T/clamp.dev" "$T/short.afs" 2>/dev/null
 sleep 0.1; kill -TERM $sim; wait $sim
 is "$(awk -F '\t' 'NR > 1 && $3 == "set" { for (i = 4; i <= 8; i++) if ($i > 200 || $i < -200) bad++ } END { print bad + 0 }' "$T/clamp.log")" 0 "the controller never sees more than --imax"
+
+# Acknowledgements: a controller that hangs after 30 frames ends the run with an
+# error within the 100 ms allowed (its own watchdog zeroes it); a noisy line's single
+# refusals are counted; refusal after refusal is an error.
+start_sim mute --mute-after 30
+err=$(send-field --device "$T/mute.dev" "$T/plan.afs" 2>&1); st=$?
+sleep 0.3; kill -TERM $sim; wait $sim
+is "$st:$err" "1:send-field: $T/mute.dev: frame 30 not acknowledged within 100 ms: the controller is not answering" "a hung controller is noticed"
+is "$(awk -F '\t' '$3 == "set"' "$T/mute.log" | wc -l | tr -d ' ')" 30 "it took 30 commands"
+is "$(tail -n 1 "$T/mute.log" | cut -f3)" watchdog "and its watchdog zeroed the magnets"
+start_sim nak --nak-every 7
+err=$(send-field --device "$T/nak.dev" "$T/short.afs" 2>&1); st=$?
+sleep 0.1; kill -TERM $sim; wait $sim
+is "$st" 0 "every 7th frame refused: the run still ends"
+like "$err" "^send-field: $T/nak.dev: [0-9]+ of [0-9]+ frames refused by the controller \\(checksum errors\\); the next command replaced each$" "and the refusals are reported"
+refused=$(echo "$err" | sed 's/.*: \([0-9]*\) of \([0-9]*\) frames.*/\1 \2/')
+awk -v r="$refused" 'BEGIN { split(r, a, " "); exit !(a[1] >= int(a[2] / 7) - 1 && a[1] <= int(a[2] / 7) + 2) }'
+ok $? "one in seven ($refused)"
+is "$(tail -n 2 "$T/nak.log" | cut -f3 | tr '\n' ' ')" "zero projector-off " "the zero frames were taken at the end"
+start_sim deaf --nak-every 1
+err=$(send-field --device "$T/deaf.dev" "$T/short.afs" 2>&1); st=$?
+sleep 0.1; kill -TERM $sim; wait $sim
+is "$st:$err" "1:send-field: $T/deaf.dev: 10 frames in a row refused by the controller (checksum errors): the link is corrupting commands" "refusal after refusal is an error"
 # The predicted appearance (a model fitted to reported figures): a flat print lit from
 # higher up is nearer its specular direction, so brighter.
 printf 'P2\n8 8\n255\n' > "$T/flat.pgm"; for i in $(seq 64); do echo 0; done >> "$T/flat.pgm"

@@ -15,7 +15,7 @@ for i in 1 2 3; do
 done | sort -g | sed -n 2p | awk '{ print "field_plan_1024x1024", $1, "s" }'
 printf 'P2\n4 2\n255\n0 50 100 150 0 50 100 150\n' > "$t/b.pgm"
 field-plan --height "$t/b.pgm" --levels 2 --align 1.5 --cure 0.5 --final-cure 0 -o "$t/p.afs"
-field-sim --link "$t/dev" --log "$t/log" &
+field-sim --spin --link "$t/dev" --log "$t/log" &
 sim=$!
 for i in $(seq 50); do [ -e "$t/dev" ] && break; sleep 0.05; done
 send-field --device "$t/dev" "$t/p.afs"
