@@ -273,7 +273,8 @@ int main(int argc, char **argv)
 				int16_t mA;
 				prev[m] = want;
 				if (fabs(cmd) > imax) {
-					if (!clamped++)
+					/* over by less than the protocol's 1 mA is the fit's rounding */
+					if (fabs(cmd) > imax + 5e-4 && !clamped++)
 						warn("pass %d: %.0f mA asked of magnet %d, clamped to %.0f mA", p + 1,
 						     fabs(cmd) * 1e3, m, imax * 1e3);
 					cmd = cmd > 0 ? imax : -imax;

@@ -5,6 +5,8 @@
 
 #include "flake_lobe.h"
 
+double lobe_spiral_step(double tau) { return 1 / (1 + exp(-(tau - 0.3) / 0.03)); }
+
 void lobe_from_pass(const struct pass *p, struct lobe *l)
 {
 	double tilt, s;
@@ -13,12 +15,12 @@ void lobe_from_pass(const struct pass *p, struct lobe *l)
 	if (p->kind == SCHED_RESET || p->kind == SCHED_CURE)
 		l->n[0] = l->n[1] = 0, l->n[2] = 1;
 	tilt = acos(fmin(1, l->n[2])) * 180 / M_PI;
-	l->width = 13 - 3.5 * p->intensity + 0.1 * tilt;
+	l->width = LOBE_W_UNALIGNED - LOBE_W_DROP * p->intensity + LOBE_W_TILT * tilt;
 	l->ratio = 1;
 	l->radius = 0.2 * tilt;
 	if (p->kind == SCHED_SPIRAL || p->kind == SCHED_LINE) {
-		s = 1 / (1 + exp(-(p->tau - 0.3) / 0.03));   /* the sudden transition */
-		l->width += 8 * s;
+		s = lobe_spiral_step(p->tau);
+		l->width += LOBE_W_SPIRAL * s;
 	}
 	if (p->kind == SCHED_LINE) {
 		l->ratio = 2.5;
@@ -27,7 +29,7 @@ void lobe_from_pass(const struct pass *p, struct lobe *l)
 	/* the same energy in a wider lobe is dimmer */
 	l->amplitude = 9.5 * 9.5 / (l->width * l->width * l->ratio);
 	if (p->kind == SCHED_SPIRAL || p->kind == SCHED_LINE)
-		l->amplitude *= 1 - 0.7 / (1 + exp(-(p->tau - 0.3) / 0.03));
+		l->amplitude *= 1 - 0.7 * lobe_spiral_step(p->tau);
 }
 
 double lobe_eval(const struct lobe *l, const double h[3])

@@ -20,6 +20,15 @@ struct lobe {
 	double amplitude;
 };
 
+/* The model's width constants (degrees): unaligned width, its drop at full circular
+ * intensity, growth per degree of tilt, and the spiral's widening at tau = 1. */
+#define LOBE_W_UNALIGNED 13.0
+#define LOBE_W_DROP 3.5
+#define LOBE_W_TILT 0.1
+#define LOBE_W_SPIRAL 8.0
+
+/* The spiral's sudden transition: 0 for tau well below 0.3, 1 well above. */
+double lobe_spiral_step(double tau);
 void lobe_from_pass(const struct pass *p, struct lobe *l);
 /* The lobe's value for half vector h (unit). */
 double lobe_eval(const struct lobe *l, const double h[3]);

@@ -48,7 +48,9 @@ extern "C" int image_read(const char *path, int *w, int *h, int *nch, float **px
 		return -1;
 	}
 	if (!in->read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, p)) {
-		snprintf(err, errlen, "%s", in->geterror().c_str());
+		/* some readers (PNM) fail on truncated pixels without saying so */
+		std::string why = in->geterror();
+		snprintf(err, errlen, "cannot read image: %s", why.empty() ? "its pixels are truncated or corrupt" : why.c_str());
 		free(p);
 		return -1;
 	}

@@ -15,6 +15,10 @@ svbrdf-gen --case edge --size 4x2 "$T/good-rho2.afs" > "$T/good-svbrdf.afs"
 printf 'P2\n4 2\n255\n0 50 100 150 0 50 100 150\n' > "$T/bump.pgm"
 field-plan --height "$T/bump.pgm" --levels 2 --align 0.05 --cure 0.02 --final-cure 0.01 -o "$T/good-field-plan.afs"
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n' | afs-pack -k table -a row:1 -a col > "$T/good-table.afs"
+printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n0\t10\t0\t-\t-\n1\t0\t0\t15\t-\n' > "$T/good-targets.tsv"
+printf 'P2\n4 2\n255\n0 1 1 0 0 1 1 0\n' > "$T/good-labels.pgm"
+cp "$T/bump.pgm" "$T/good-image.pgm"
+field-plan --write-calibration "$T/good-cal.tsv"
 
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n1\t3\t4\n' > "$T/good.tsv"
 $PY "$TOP/examples/fibres/shapes.py" plane 20 4 > "$T/good.obj"
@@ -54,6 +58,29 @@ unreadable|cannot open
 unwritable|cannot create
 devfull|write error: No space left on device'
 
+# field-plan's own inputs: a target table, a target image, a magnet calibration.
+targets_cases='empty|line 1: not a target table
+bad-label|line 2: label 300 is not an integer in 0..255
+far-width|line 3: lobe width 40 degrees is out of reach at tilt 0
+far-tilt|line 2: tilt 80 degrees is outside \[0, 60\]
+not-a-number|line 2: field 2 is not a number
+unreadable|cannot open
+unwritable|cannot create
+devfull|write error: No space left on device'
+image_cases='empty|cannot read image
+not-an-image|cannot read image
+steep|pixel \(0, 0\): tilt 76.0 degrees is beyond --max-tilt 60
+unreadable|cannot read image: Could not open
+unwritable|cannot create
+devfull|write error: No space left on device'
+cal_cases='empty|line 1: not a calibration table
+one-position|1 positions: at least 2 are needed
+singular|the magnets. response is singular
+not-a-number|line 2: field 4 is not a finite number
+unreadable|cannot open
+unwritable|cannot create
+devfull|write error: No space left on device'
+
 # case name | expected stderr (extended regex, after "program: input: ")
 cases='empty|empty input
 truncated-header|frame 1: truncated header
@@ -75,8 +102,10 @@ check_case() {  # program args kind case want
 	[ "$kind" = tsv ] && good=$T/good.tsv
 	[ "$kind" = merl ] && good=$T/good.merl
 	[ "$kind" = mesh ] && good=$T/good.obj
+	case $kind in targets|cal) good=$T/good-$kind.tsv ;; image) good=$T/good-image.pgm ;; esac
 	in=$T/in-$c.afs out=$T/out/result.afs extra=
 	[ "$kind" = mesh ] && in=$T/in-$c.obj
+	case $kind in targets|cal) in=$T/in-$c.tsv ;; image) in=$T/in-$c.pgm ;; esac
 	rm -rf "$T/out"; mkdir -p "$T/out"
 	case $c in
 	empty) : > "$in" ;;
@@ -84,7 +113,14 @@ check_case() {  # program args kind case want
 	truncated-merl) head -c 1000 "$good" > "$in" ;;
 	wrong-dims) { head -c 4 "$good"; printf '\133\0\0\0'; tail -c +9 "$good"; } > "$in" ;;
 	long-merl) { cat "$good"; printf '12345678'; } > "$in" ;;
-	not-a-number) sed '2s/1/x1/' "$good" > "$in" ;;
+	not-a-number) case $kind in targets) sed '2s/\t10\t/\tten\t/' "$good" ;; cal) sed '2s/\t[^\t]*/\tx/3' "$good" ;; *) sed '2s/1/x1/' "$good" ;; esac > "$in" ;;
+	bad-label) sed '2s/^0/300/' "$good" > "$in" ;;
+	far-width) sed '3s/\t15\t/\t40\t/' "$good" > "$in" ;;
+	far-tilt) sed '2s/\t10\t/\t80\t/' "$good" > "$in" ;;
+	not-an-image) printf 'P2\n4 2\n255\n0 1\n' > "$in" ;;
+	steep) printf 'P2\n4 2\n255\n0 255 0 255 0 255 0 255\n' > "$in" ;;
+	one-position) head -n 2 "$good" > "$in" ;;
+	singular) awk -F '\t' -v OFS='\t' 'NR > 1 { for (i = 4; i <= 6; i++) $i = 0 } { print }' "$good" > "$in" ;;
 	short-row) sed '2s/\t2$//' "$good" > "$in" ;;
 	wrong-kind) [ "$kind" = any ] && return; cp "$T/good-table.afs" "$in" ;;
 	nan) [ "$kind" = angular ] && return; $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in" ;;
@@ -98,15 +134,15 @@ check_case() {  # program args kind case want
 	infeasible) cp "$good" "$in"; extra="--relay 0.2,0.2,10,10,-2 --relay 0.8,0.8,10,10,-2" ;;
 	low-gap) cp "$good" "$in"; extra="--gap 0.01" ;;
 	bad-texture) cp "$good" "$in"; printf 'not an image' > "$T/bad-texture.png"; extra="--texture $T/bad-texture.png" ;;
-	unreadable) in=$T/no-such-file.afs; [ "$kind" = mesh ] && in=$T/no-such-file.obj ;;
+	unreadable) in=$T/no-such-file.afs; [ "$kind" = mesh ] && in=$T/no-such-file.obj; [ "$kind" = image ] && in=$T/no-such-file.pgm ;;
 	unwritable) case $args in *'{out}'*) out=$T/no-such-dir/result.afs; cp "$good" "$in" ;; *) return ;; esac ;;
 	devfull) cp "$good" "$in" ;;
 	*) $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in" ;;
 	esac
-	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-texture}#$T/good-texture.ppm#g")
+	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-texture}#$T/good-texture.ppm#g; s#{good-labels}#$T/good-labels.pgm#g; s#{good-image}#$T/good-image.pgm#g")
 	a="$a $extra"
 	if [ "$c" = devfull ]; then
-		case $args in *'{out}'*) a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#/dev/full#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g") ;; esac
+		case $args in *'{out}'*) a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#/dev/full#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-labels}#$T/good-labels.pgm#g; s#{good-image}#$T/good-image.pgm#g") ;; esac
 		a="$a $extra"
 		# shellcheck disable=SC2086
 		$prog $a > /dev/full 2> "$T/err"
@@ -130,6 +166,9 @@ grep -v '^#' "$TOP/tests/badinput.tsv" | while IFS='	' read -r prog kind args sk
 	[ "$kind" = tsv ] && list=$tsv_cases
 	[ "$kind" = merl ] && list=$merl_cases
 	[ "$kind" = mesh ] && list=$mesh_cases
+	[ "$kind" = targets ] && list=$targets_cases
+	[ "$kind" = image ] && list=$image_cases
+	[ "$kind" = cal ] && list=$cal_cases
 	[ "$kind" = route ] && list="$cases
 flat-fields|frame 4: no fibre reaches the surface
 low-gap|--gap 0.01 mm is below the printer's resolution"

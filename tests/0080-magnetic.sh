@@ -169,10 +169,72 @@ hi=$($PY "$TOP/tests/pngread.py" "$T/pred.png" 8 32 | tail -1 | cut -d' ' -f1)
 awk -v a="$lo" -v b="$hi" 'BEGIN { exit !(b > a) }'
 ok $? "a flat print is brighter lit from 70 degrees than from 30 ($hi > $lo)"
 
+# Targets from a label image and a table: the narrowest lobe at a tilt is circular,
+# a wider one spiral, a stretched one a line field along its tangent.
+printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n7\t0\t0\t16\t-\n3\t20\t90\t-\t-\n9\t0\t0\t-\t-\n5\t10\t0\t-\t45\n' > "$T/targets.tsv"
+{ printf 'P2\n16 8\n255\n'; for y in 1 2 3 4 5 6 7 8; do for x in $(seq 0 15); do printf '%d ' $((x < 4 ? 7 : x < 8 ? 3 : 5)); done; echo; done; } > "$T/labels.pgm"
+field-plan --labels "$T/labels.pgm" --targets "$T/targets.tsv" --align 1 --cure 0.5 --final-cure 0.2 --masks "$T/lmask" -o "$T/lplan.afs"
+ok $? "field-plan --labels --targets"
+afs-dump -f 1 "$T/lplan.afs" > "$T/lplan.tsv"
+is "$(awk 'NR > 1 { printf "%s ", $2 }' "$T/lplan.tsv")" "0 2 1 3 4 " "reset, spiral (16 degrees), circular, line, cure: the table's order, unused label 9 left out"
+is "$(awk -F '\t' 'NR == 4 { printf "%.4f %.4f %.4f %s", $3, $4, $5, $6 }' "$T/lplan.tsv")" "0.0000 0.3420 0.9397 1" "the circular pass: tilt 20 towards +y at full intensity"
+is "$(awk -F '\t' 'NR == 5 { printf "%.4f %.4f", $3 * $8 + $4 * $9 + $5 * $10, $8 * 0.7071 + $9 * 0.7071 }' "$T/lplan.tsv")" "0.0000 0.9924" "the line pass: its tangent orthogonal to the normal, 45 degrees in the plane"
+sp=$(awk -F '\t' 'NR == 3 { print $7 }' "$T/lplan.tsv")
+awk -v t="$sp" 'BEGIN { exit !(t > 0.25 && t < 0.4) }'
+ok $? "a 16-degree lobe at tilt 0 takes a spiral with tau near its 0.3 transition ($sp)"
+is "$($PY "$TOP/tests/pngread.py" "$T/lmask-01.png" --block-means | awk 'NR > 1 { printf "%.2f ", $3 }')" "0.50 0.00 " "the spiral pass cures the label-7 columns"
+printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n7\t0\t0\t16\t-\n' > "$T/t1.tsv"
+err=$(field-plan --labels "$T/labels.pgm" --targets "$T/t1.tsv" -o "$T/none.afs" 2>&1); st=$?
+is "$st:$err" "1:field-plan: $T/labels.pgm: pixel (4, 0): label 3 is not in $T/t1.tsv" "a label the table lacks"
+printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n7\t0\t0\t30\t-\n' > "$T/t2.tsv"
+is "$(field-plan --labels "$T/labels.pgm" --targets "$T/t2.tsv" -o "$T/none.afs" 2>&1)" "field-plan: $T/t2.tsv: line 2: lobe width 30 degrees is out of reach at tilt 0 (9.50 to 17.50)" "a lobe width out of reach"
+printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n7\t75\t0\t-\t-\n' > "$T/t3.tsv"
+is "$(field-plan --labels "$T/labels.pgm" --targets "$T/t3.tsv" -o "$T/none.afs" 2>&1)" "field-plan: $T/t3.tsv: line 2: tilt 75 degrees is outside [0, 60] (--max-tilt)" "a tilt out of reach"
+is "$(ls "$T"/none.afs 2>/dev/null)" "" "and nothing written"
+
+# A spread map: lobes widen (and the print darkens) where it rises.
+printf 'P2\n32 8\n255\n' > "$T/flat32.pgm"; for i in $(seq 256); do echo 0; done >> "$T/flat32.pgm"
+{ printf 'P2\n32 8\n255\n'; for y in 1 2 3 4 5 6 7 8; do for x in $(seq 0 31); do printf '%d ' $((x * 255 / 31)); done; echo; done; } > "$T/spread.pgm"
+field-plan --height "$T/flat32.pgm" --spread "$T/spread.pgm" --levels 4 --predict "$T/spred.png" -o "$T/splan.afs"
+ok $? "field-plan --spread"
+afs-dump -f 1 "$T/splan.afs" | awk 'NR > 2 && $2 != 4 { c[$2]++ } END { exit !(c[1] >= 1 && c[2] >= 1) }'
+ok $? "narrow lobes from circular passes, wide ones from spiral passes"
+lum=$(for x in 2 10 18 26; do $PY "$TOP/tests/pngread.py" "$T/spred.png" $((4 + 3 * 36 + x)) $((4 + 2 * 12 + 4)) | tail -1 | cut -d' ' -f1; done | tr '\n' ' ')
+echo "$lum" | awk '{ exit !($1 > $2 && $2 > $3 && $3 > $4) }'
+ok $? "predicted (70 degrees up): darker quarter by quarter ($lum)"
+
+# A tangent map: two halves brushed across each other become two line passes.
+{ printf 'P3\n16 8\n255\n'; for y in 1 2 3 4 5 6 7 8; do for x in $(seq 0 15); do [ $x -lt 8 ] && printf '255 128 128 ' || printf '128 255 128 '; done; echo; done; } > "$T/tangent.ppm"
+is "$(field-plan --height "$T/flat.pgm" --tangent "$T/tangent.ppm" -o "$T/none.afs" 2>&1)" "field-plan: $T/tangent.ppm: 16 x 8, the normals are 8 x 8" "a tangent map of another size"
+printf 'P2\n16 8\n255\n' > "$T/flat16.pgm"; for i in $(seq 128); do echo 0; done >> "$T/flat16.pgm"
+field-plan --height "$T/flat16.pgm" --tangent "$T/tangent.ppm" --levels 2 --masks "$T/tmask" -o "$T/tplan.afs"
+is "$(afs-dump -f 1 "$T/tplan.afs" | awk -F '\t' 'NR > 2 && $2 == 3 { printf "%.0f %.0f\n", ($8 < 0 ? -$8 : $8), ($9 < 0 ? -$9 : $9) }' | sort | tr '\n' '|')" "0 1|1 0|" "two line passes, tangents along x and along y"
+xp=$(afs-dump -f 1 "$T/tplan.afs" | awk -F '\t' 'NR > 2 && $2 == 3 { k++; if ($8 > 0.5 || $8 < -0.5) print k }')
+is "$($PY "$TOP/tests/pngread.py" "$T/tmask-0$xp.png" --block-means | awk 'NR > 1 { printf "%.0f ", $3 }')" "1 0 " "the x-tangent pass cures the left half"
+
+# Dithering between masks follows a tilt ramp that two passes cannot: the 8 x 8 block
+# means of the normals printed stay near the wanted ones between the two passes'.
+{ printf 'P3\n64 16\n255\n'; for y in $(seq 16); do awk 'BEGIN { for (x = 0; x < 64; x++) { nx = -0.3 + 0.6 * (x + 0.5) / 64
+	printf "%d 128 %d ", (nx + 1) / 2 * 255 + 0.5, (sqrt(1 - nx * nx) + 1) / 2 * 255 + 0.5 } print "" }'; done; } > "$T/ramp.ppm"
+for d in hard dither; do
+	opt=; [ $d = dither ] && opt=--dither
+	field-plan --normals "$T/ramp.ppm" --levels 2 $opt --masks "$T/$d" -o "$T/$d.afs"
+	afs-dump -f 1 "$T/$d.afs" | awk -F '\t' 'NR == 3 || NR == 4 { print $3 }' > "$T/$d.nx"
+	$PY "$TOP/tests/pngread.py" "$T/$d-01.png" --block-means | awk 'NR > 1 { print $3 }' > "$T/$d.f1"
+	err=$(awk -v nxf="$T/$d.nx" 'BEGIN { getline a < nxf; getline b < nxf }
+		{ bx = (NR - 1) % 8; want = -0.3 + 0.6 * (bx * 8 + 4) / 64; got = $1 * a + (1 - $1) * b
+		  if ((want - a) * (want - b) < 0) { e += (got > want ? got - want : want - got); m++ } }
+		END { printf "%.4f", e / m }' "$T/$d.f1")
+	eval "err_$d=$err"
+done
+awk -v a="$err_dither" -v b="$err_hard" 'BEGIN { exit !(a < b / 3) }'
+ok $? "--dither: block-mean normal error $err_dither, against $err_hard without"
+
 # The documented pipeline.
 sh "$TOP/pipelines/magnetic.sh" "$T/pipe" > "$T/pipe.log" 2>&1
 ok $? "pipelines/magnetic.sh runs"
-like "$(cat "$T/pipe.log")" "magnetic: 8 passes, [0-9]+ s of printing" "a reset, six passes and the final cure"
-is "$(ls "$T/pipe" | grep -c '^mask-')" 6 "six masks"
-[ -s "$T/pipe/predicted.png" ]; ok $? "and the predicted look"
+like "$(cat "$T/pipe.log")" "magnetic: 16 passes, [0-9]+ s of printing" "a reset, 14 passes and the final cure"
+like "$(cat "$T/pipe.log")" "magnetic: schedules: [1-9][0-9]* circular, 1 spiral, [1-9][0-9]* line" "circular (the bumps), spiral (the dark background), line (the ring)"
+is "$(ls "$T/pipe" | grep -c '^mask-')" 14 "14 masks"
+[ -s "$T/pipe/predicted.png" ] && [ -s "$T/pipe/label-predicted.png" ]; ok $? "and the predicted looks"
 done_testing

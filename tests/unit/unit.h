@@ -4,3 +4,4 @@ Suite *suite_crc32(void);
 Suite *suite_afs(void);
 Suite *suite_reflect(void);
 Suite *suite_gamut(void);
+Suite *suite_flake(void);
