@@ -57,4 +57,19 @@ want=$(awk '/field_coef/ { for (i = 0; i < 5; i++) getline; gsub(/[{},f]/, " ");
 z=$(awk -F '\t' '$1 == 0 && $2 == "magnet" && $3 == 4 { print $4 }' "$T/dirout")
 near "$z" "$want" 1 "an upward field: the z magnet carries the polynomial's constant term ($z mA)"
 is "$(grep '^end' "$T/dirout" | sed -n 1,2p | cut -f4 | tr '\n' ' ')" "700 -700 " "30 A asked: clamped to 700 mA"
+
+# The sketch builds for an Arduino Uno with Debian's arduino-mk (a copy of the folder,
+# so nothing is built inside the source tree); no warning comes from our files.
+if [ -f /usr/share/arduino/Arduino.mk ] && command -v avr-gcc > /dev/null; then
+	mkdir "$T/fw"
+	cp "$FW/field.ino" "$FW/controller.h" "$FW/Makefile" "$T/field.h" "$T/fw/"
+	make -s -C "$T/fw" > "$T/avr.log" 2>&1
+	ok $? "field.ino compiles for the ATmega328P"
+	is "$(grep -E '(field\.ino|controller\.h|field\.h):[0-9]+' "$T/avr.log" | head -3)" "" "without a warning in our files"
+	flash=$(avr-size "$T"/fw/build-uno/*.elf | awk 'NR == 2 { print $1 + $2 }')
+	awk -v f="$flash" 'BEGIN { exit !(f > 1000 && f < 32256) }'
+	ok $? "and fits the Uno's 31.5 KiB of flash ($flash bytes)"
+else
+	ok 0 "# SKIP arduino-mk or gcc-avr missing (sh .ci/setup-debian installs them)"
+fi
 done_testing

@@ -2,7 +2,8 @@
 // shields or one with five channels: PWM pins drive the magnets through the RC
 // filters, direction pins set each magnet's polarity). The logic is controller.h,
 // tested on the host; this file only binds it to the board.
-// Build: field-plan --header field.h, then compile with the Arduino IDE or arduino-cli.
+// Build: field-plan --header field.h, then make (Makefile: arduino-mk, for an Uno),
+// or the Arduino IDE.
 #include "field.h"
 #include "controller.h"
 
