@@ -19,7 +19,7 @@ SAN =
 OPT = -O2
 CPPFLAGS = -D_GNU_SOURCE -DAPPFAB_VERSION=\"$(VERSION)\" -Ilib -I/usr/include/coin -I/usr/include/eigen3 -I/usr/include/lib3mf
 CFLAGS = -std=c11 $(OPT) -g $(WARN) $(SAN) -fopenmp
-CXXFLAGS = -std=c++17 $(OPT) -g -Wall -Wextra -Wno-unused-parameter $(SAN) $(CXXPKG)
+CXXFLAGS = -std=c++17 $(OPT) -g -Wall -Wextra -Wno-unused-parameter $(SAN) $(CXXPKG) -fopenmp
 PKGS = OpenEXR OpenImageIO lcms2 openblas ipopt
 CXXPKG = $$(pkg-config --cflags OpenEXR)
 LDFLAGS = $(SAN) -fopenmp

@@ -173,47 +173,67 @@ int main(int argc, char **argv)
 	int collapsed = 0;
 	double core_q[3] = {NAN, NAN, NAN};
 	struct trimesh cm = {0}, clm = {0};
-	double t_bool = 0;
+	double t_bool = 0, t_cross = 0;
+	long shrunk = 0;
 	if (hex) {
 		int *nb = xmalloc((size_t)(nf > 0 ? nf : 1) * 6 * sizeof *nb);
 		size_t np = 0, q = 0;
 		fibre_neighbours(ij, nf, nb);
 		collapsed = fibre_sections(&F, fib, nf, nb, gap);
-		for (int i = 0; i < nf; i++)
-			np += fib[i].connected ? fib[i].n : 0;
-		double *cw = xmalloc((np + 1) * sizeof *cw);
-		for (int i = 0; i < nf; i++)
-			for (int k = 0; fib[i].connected && k < fib[i].n; k++)
-				cw[q++] = fib[i].core[k];
-		core_q[0] = stats_quantile(cw, q, 0), core_q[1] = stats_quantile(cw, q, 0.5), core_q[2] = stats_quantile(cw, q, 1);
-		free(cw);
-		free(nb);
 		if (cores || clad || tmf) {
-			int *keep = NULL, cap = 0;
+			int *keep = NULL, cap = 0, fa, fb;
+			double at[3], ext = fmax(gap, 0.05);
+			struct trimesh ext_m = {0};
 			for (int round = 0; round < 12; round++) {
 				long ntri = 0;
-				trimesh_free(&cm);
-	trimesh_free(&clm);
 				for (int i = 0; i < nf; i++) {
 					if (!fib[i].connected)
 						continue;
 					if (fib[i].n > cap)
 						cap = fib[i].n, keep = xreallocarray(keep, cap, sizeof *keep);
-					int nk = fibre_core_sections(&fib[i], tol * M_PI / 180, maxseg, keep);
-					fibre_core_mesh(&fib[i], keep, nk, 0, &cm);
-					ntri += 12L * nk;
+					ntri += 12L * fibre_core_sections(&fib[i], tol * M_PI / 180, maxseg, keep);
 				}
 				/* over the budget: coarser sections, twice as tolerant */
 				if (!maxtri || ntri <= maxtri)
 					break;
 				tol *= 2, maxseg *= 2;
 			}
+			free(keep);
+			/* thinned where tubes cross: the cores as printed, and (for the boolean)
+			 * pushed out through the base and the surface; thinning one may make
+			 * the other cross again, so until both are clean */
+			struct timespec c0, c1;
+			clock_gettime(CLOCK_MONOTONIC, &c0);
+			for (int pass = 0;; pass++) {
+				long before, left;
+				if (clad || tmf) {
+					trimesh_free(&ext_m);
+					left = fibre_cores_untangled(fib, nf, nb, tol * M_PI / 180, maxseg, ext, 0.8, pass < 3 ? 12 : 0,
+					                             &ext_m, &shrunk, &fa, &fb, at);
+					if (left)
+						afs_die(&r, "the cladding: the cores of fibres %d and %d still cross near (%.2f, %.2f, %.2f) "
+						        "after thinning (%ld crossing faces): no boolean on them", fa, fb, at[0], at[1], at[2], left);
+				}
+				before = shrunk;
+				trimesh_free(&cm);
+				left = fibre_cores_untangled(fib, nf, nb, tol * M_PI / 180, maxseg, 0, 0.8, 12, &cm, &shrunk, &fa, &fb, at);
+				if (left)
+					afs_die(&r, "the cores of fibres %d and %d still cross near (%.2f, %.2f, %.2f) after thinning (%ld "
+					        "crossing faces)", fa, fb, at[0], at[1], at[2], left);
+				/* nothing thinned since the pushed-out copy was built: it is current */
+				if (!(clad || tmf) || shrunk == before)
+					break;
+				if (pass == 6)
+					afs_die(&r, "the cladding: thinning the cores and their pushed-out copy did not settle");
+			}
+			clock_gettime(CLOCK_MONOTONIC, &c1);
+			t_cross = c1.tv_sec - c0.tv_sec + 1e-9 * (c1.tv_nsec - c0.tv_nsec);
 			if (maxtri && cm.nf > maxtri)
 				die("the cores need %d triangles even at %.0f degrees tolerance: over --max-triangles %ld", cm.nf, tol, maxtri);
 			if (clad || tmf) {
 				/* the cladding: the display solid minus the cores, pushed through
 				 * its faces so the cut leaves clean openings */
-				struct trimesh solid, ext = {0};
+				struct trimesh solid;
 				double *capp;
 				int ncap, outside = 0;
 				if (display_solid(&F.m, F.zb, &solid, &capp, &ncap, err, sizeof err) < 0)
@@ -223,30 +243,35 @@ int main(int argc, char **argv)
 				if (outside)
 					afs_die(&r, "%d fibres start outside the display solid's base (the surface's shadow): no cladding "
 					        "can hold them", outside);
-				for (int i = 0; i < nf; i++)
-					if (fib[i].connected) {
-						int nk = fibre_core_sections(&fib[i], tol * M_PI / 180, maxseg, keep);
-						fibre_core_mesh(&fib[i], keep, nk, fmax(gap, 0.05), &ext);
-					}
 				struct timespec b0, b1;
 				clock_gettime(CLOCK_MONOTONIC, &b0);
-				if (trimesh_difference(&solid, &ext, &clm, err, sizeof err) < 0)
+				/* ext_m was checked tube by tube against its neighbours above */
+				if (trimesh_difference(&solid, &ext_m, 1, &clm, err, sizeof err) < 0)
 					afs_die(&r, "the cladding: %s", err);
 				trimesh_canonical(&clm);
 				clock_gettime(CLOCK_MONOTONIC, &b1);
 				t_bool = b1.tv_sec - b0.tv_sec + 1e-9 * (b1.tv_nsec - b0.tv_nsec);
 				trimesh_free(&solid);
-				trimesh_free(&ext);
+				trimesh_free(&ext_m);
 				free(capp);
 			}
-			free(keep);
 		}
+		free(nb);
+		/* the width distribution, after any thinning */
+		for (int i = 0; i < nf; i++)
+			np += fib[i].connected ? fib[i].n : 0;
+		double *cw = xmalloc((np + 1) * sizeof *cw);
+		for (int i = 0; i < nf; i++)
+			for (int k = 0; fib[i].connected && k < fib[i].n; k++)
+				cw[q++] = fib[i].core[k];
+		core_q[0] = stats_quantile(cw, q, 0), core_q[1] = stats_quantile(cw, q, 0.5), core_q[2] = stats_quantile(cw, q, 1);
+		free(cw);
 	}
 
 	clock_gettime(CLOCK_MONOTONIC, &m1);
 	if (timing)
-		fprintf(stderr, "%s: sections and core mesh in %.3f s (of which the cladding boolean %.3f s)\n", argv0,
-		        m1.tv_sec - m0.tv_sec + 1e-9 * (m1.tv_nsec - m0.tv_nsec) - t_bool, t_bool);
+		fprintf(stderr, "%s: sections and core mesh in %.3f s (crossing checks and thinning %.3f s), the cladding "
+		        "boolean %.3f s\n", argv0, m1.tv_sec - m0.tv_sec + 1e-9 * (m1.tv_nsec - m0.tv_nsec) - t_bool, t_cross, t_bool);
 
 	/* the bundle: medians and maxima over the connected fibres */
 	double *col = xmalloc(conn * sizeof *col), bundle[2][NB];
@@ -284,6 +309,8 @@ int main(int argc, char **argv)
 		afs_meta_set(&f, "gap", s);
 		snprintf(s, sizeof s, "%d", collapsed);
 		afs_meta_set(&f, "sections.collapsed", s);
+		snprintf(s, sizeof s, "%ld", shrunk);
+		afs_meta_set(&f, "sections.thinned", s);
 	}
 	snprintf(s, sizeof s, "%.17g", stepf * F.g.h);
 	afs_meta_set(&f, "step", s);

@@ -96,9 +96,25 @@ int threemf_write(const char *path, const struct threemf_object *obj, int n, cha
 int display_solid(const struct mesh *q, double zb, struct trimesh *out, double **cap, int *ncap, char *err, size_t errlen);
 /* Is (x, y) inside the polygon (n points, x y pairs)? */
 int polygon_inside(const double *poly, int n, double x, double y);
-/* out = a minus b by CGAL's corefinement; checked closed and free of
- * self-intersections (lib/mesh_bridge.cc). */
-int trimesh_difference(const struct trimesh *a, const struct trimesh *b, struct trimesh *out, char *err, size_t errlen);
+/* The pairs of faces of m that intersect (besides sharing a vertex or an edge):
+ * their number, and at most maxpairs of them into pairs (lib/mesh_bridge.cc). */
+long trimesh_crossings(const struct trimesh *m, int *pairs, long maxpairs);
+/* Do triangles a and b (9 coordinates each) meet? Exact predicates; degenerate
+ * triangles meet nothing (lib/crossing_bridge.cc). */
+int triangles_intersect(const double *a, const double *b);
+/* The cores of the connected fibres as one mesh (ends pushed ext mm out), with the
+ * sections shrunk about the fibre where tubes cross, by `shrink` a round, until no
+ * tubes cross or `rounds` pass (lib/fibre_untangle.c). Tubes are tested against
+ * themselves and their lattice neighbours nb (6 per fibre, from fibre_neighbours)
+ * and the neighbours' neighbours. Sections to keep come from
+ * fibre_core_sections once. Returns the crossings left; *shrunk adds the sections
+ * shrunk (each once); where a crossing is left, *fa, *fb name two fibres and at[3] a point. */
+long fibre_cores_untangled(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext,
+                           double shrink, int rounds, struct trimesh *m, long *shrunk, int *fa, int *fb, double at[3]);
+/* out = a minus b by CGAL's corefinement; a, b and out checked closed and free of
+ * self-intersections, except b when b_checked says the caller has (lib/mesh_bridge.cc). */
+int trimesh_difference(const struct trimesh *a, const struct trimesh *b, int b_checked, struct trimesh *out, char *err,
+                       size_t errlen);
 
 /* Voxel slices into dir (lib/fibre_slices.c): one 8-bit PNG per layer of
  * `layer` mm at dpi_x x dpi_y (255 core, 128 cladding, 0 empty) and manifest.tsv.

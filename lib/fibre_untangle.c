@@ -1,0 +1,324 @@
+/* fibre_untangle.c: cores that cross get thinner where they cross. Sections are
+ * built in each fibre's own normal plane, so where neighbours are not parallel
+ * (the face's fibres fan out and turn at different heights) the gap held in one
+ * fibre's plane does not hold between the tubes drawn through both; and a sharp
+ * bend folds a wide tube onto itself. Shrinking the sections at the crossing faces
+ * toward the fibre's axis removes both without moving any fibre. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fibre.h"
+#include "util.h"
+
+#define MAXPAIRS 200000
+
+/* The fibre a face of the joined mesh belongs to, and its two sections. */
+static int face_owner(const long *fo, int nc, long face, const int *const *keep, const int *nk, int *s0, int *s1)
+{
+	int lo = 0, hi = nc - 1;
+	while (lo < hi) {
+		int mid = (lo + hi + 1) / 2;
+		if (fo[mid] <= face)
+			lo = mid;
+		else
+			hi = mid - 1;
+	}
+	long L = face - fo[lo];
+	int n = nk[lo];
+	if (L < 12L * (n - 1)) {
+		*s0 = keep[lo][L / 12], *s1 = keep[lo][L / 12 + 1];
+	} else {
+		/* the caps alternate: start, end */
+		*s0 = *s1 = (L - 12L * (n - 1)) % 2 ? keep[lo][n - 1] : keep[lo][0];
+	}
+	return lo;
+}
+
+/* A tube's faces in groups, each inside a capsule (an axis segment and a radius):
+ * its segments (12 faces from one kept section to the next) and its two caps (6
+ * faces each, interleaved). Neighbouring tubes' capsules stay apart by about the
+ * cladding gap, so few pairs of groups need their triangles tested; boxes of long
+ * slanted faces would overlap all the time. */
+struct chunk {
+	double a[3], b[3], r;
+	long f0;
+	int n, stride;
+};
+
+static void centroid6(const struct trimesh *m, long v0, double *c)
+{
+	c[0] = c[1] = c[2] = 0;
+	for (int k = 0; k < 6; k++)
+		for (int e = 0; e < 3; e++)
+			c[e] += m->v[3 * (v0 + k) + e] / 6;
+}
+
+static double dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+/* Squared distance between segments p0 p1 and q0 q1 (Ericson, Real-Time Collision
+ * Detection, 5.1.9). */
+static double seg_seg2(const double *p0, const double *p1, const double *q0, const double *q1)
+{
+	double d1[3], d2[3], r[3], a, e, f, s, t, c, b, den, x[3];
+	for (int k = 0; k < 3; k++)
+		d1[k] = p1[k] - p0[k], d2[k] = q1[k] - q0[k], r[k] = p0[k] - q0[k];
+	a = dot(d1, d1), e = dot(d2, d2), f = dot(d2, r);
+	if (a <= 1e-300 && e <= 1e-300)
+		return dot(r, r);
+	if (a <= 1e-300) {
+		s = 0, t = fmin(fmax(f / e, 0), 1);
+	} else {
+		c = dot(d1, r);
+		if (e <= 1e-300) {
+			t = 0, s = fmin(fmax(-c / a, 0), 1);
+		} else {
+			b = dot(d1, d2), den = a * e - b * b;
+			s = den > 0 ? fmin(fmax((b * f - c * e) / den, 0), 1) : 0;
+			t = (b * s + f) / e;
+			if (t < 0)
+				t = 0, s = fmin(fmax(-c / a, 0), 1);
+			else if (t > 1)
+				t = 1, s = fmin(fmax((b - c) / a, 0), 1);
+		}
+	}
+	for (int k = 0; k < 3; k++)
+		x[k] = p0[k] + d1[k] * s - q0[k] - d2[k] * t;
+	return dot(x, x);
+}
+
+static void chunk_capsule(const struct trimesh *m, struct chunk *k)
+{
+	k->r = 0;
+	for (int q = 0; q < k->n; q++) {
+		const int *t = m->f + 3 * (k->f0 + (long)q * k->stride);
+		for (int e = 0; e < 3; e++) {
+			const double *v = m->v + 3 * (size_t)t[e];
+			k->r = fmax(k->r, sqrt(seg_seg2(k->a, k->b, v, v)));
+		}
+	}
+}
+
+static int capsules_meet(const struct chunk *a, const struct chunk *b)
+{
+	double R = a->r + b->r;
+	return seg_seg2(a->a, a->b, b->a, b->b) <= R * R * (1 + 1e-9) + 1e-18;
+}
+
+static int share_vertex(const struct trimesh *m, long f, long g)
+{
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			if (m->f[3 * f + i] == m->f[3 * g + j])
+				return 1;
+	return 0;
+}
+
+static void face_coords(const struct trimesh *m, long f, double *x)
+{
+	for (int e = 0; e < 3; e++)
+		memcpy(x + 3 * e, m->v + 3 * (size_t)m->f[3 * f + e], 3 * sizeof *x);
+}
+
+struct hits {
+	long n, cap;
+	long *f;
+};
+
+/* each face's box, 6 floats: most face pairs of two capsules that meet are
+ * told apart by their boxes before the exact test */
+static int face_boxes_meet(const float *box, long f, long g)
+{
+	const float *a = box + 6 * f, *b = box + 6 * g;
+	return !(a[0] > b[3] || b[0] > a[3] || a[1] > b[4] || b[1] > a[4] || a[2] > b[5] || b[2] > a[5]);
+}
+
+static void chunk_pair(const struct trimesh *m, const float *box, const struct chunk *a, const struct chunk *b,
+                       int same_tube, int same_chunk, struct hits *h)
+{
+	double x[9], y[9];
+	for (int p = 0; p < a->n; p++) {
+		long f = a->f0 + (long)p * a->stride;
+		face_coords(m, f, x);
+		for (int q = same_chunk ? p + 1 : 0; q < b->n; q++) {
+			long g = b->f0 + (long)q * b->stride;
+			if (!face_boxes_meet(box, f, g))
+				continue;
+			/* faces of one tube that share a vertex are neighbours on it */
+			if (same_tube && share_vertex(m, f, g))
+				continue;
+			face_coords(m, g, y);
+			if (!triangles_intersect(x, y))
+				continue;
+			if (h->n == h->cap)
+				h->cap = h->cap ? 2 * h->cap : 16, h->f = xreallocarray(h->f, h->cap, 2 * sizeof *h->f);
+			h->f[2 * h->n] = f, h->f[2 * h->n + 1] = g, h->n++;
+		}
+	}
+}
+
+/* The crossing face pairs among the candidate tube pairs, in candidate order. */
+static long crossings(const struct trimesh *m, const long *fo, const long *vo, const int *nk, int nc, const int *cand,
+                      long ncand, int *pairs, long maxpairs)
+{
+	long *co = xmalloc((size_t)(nc + 1) * sizeof *co), n = 0;
+	struct chunk *ch;
+	struct hits *h = xcalloc((size_t)(ncand > 0 ? ncand : 1), sizeof *h);
+	co[0] = 0;
+	for (int c = 0; c < nc; c++)
+		co[c + 1] = co[c] + nk[c] + 1;
+	ch = xmalloc((size_t)(co[nc] > 0 ? co[nc] : 1) * sizeof *ch);
+	float *box = xmalloc((size_t)(m->nf > 0 ? m->nf : 1) * 6 * sizeof *box);
+	#pragma omp parallel for schedule(static)
+	for (long f = 0; f < m->nf; f++) {
+		/* rounded outwards, so a float box never misses a touch */
+		float *b = box + 6 * f;
+		for (int c = 0; c < 3; c++) {
+			double lo = INFINITY, hi = -INFINITY;
+			for (int e = 0; e < 3; e++)
+				lo = fmin(lo, m->v[3 * (size_t)m->f[3 * f + e] + c]), hi = fmax(hi, m->v[3 * (size_t)m->f[3 * f + e] + c]);
+			b[c] = nextafterf((float)lo, -INFINITY), b[3 + c] = nextafterf((float)hi, INFINITY);
+		}
+	}
+	#pragma omp parallel for schedule(dynamic, 32)
+	for (int c = 0; c < nc; c++) {
+		struct chunk *k = ch + co[c];
+		long caps = fo[c] + 12L * (nk[c] - 1), ends = vo[c] + 6L * nk[c];
+		for (int s = 0; s + 1 < nk[c]; s++) {
+			k[s] = (struct chunk){{0}, {0}, 0, fo[c] + 12L * s, 12, 1};
+			centroid6(m, vo[c] + 6L * s, k[s].a), centroid6(m, vo[c] + 6L * (s + 1), k[s].b);
+		}
+		/* the caps: from the end ring's centre to the cap's centre vertex */
+		k[nk[c] - 1] = (struct chunk){{0}, {0}, 0, caps, 6, 2};
+		centroid6(m, vo[c], k[nk[c] - 1].a);
+		memcpy(k[nk[c] - 1].b, m->v + 3 * ends, sizeof k->b);
+		k[nk[c]] = (struct chunk){{0}, {0}, 0, caps + 1, 6, 2};
+		centroid6(m, vo[c] + 6L * (nk[c] - 1), k[nk[c]].a);
+		memcpy(k[nk[c]].b, m->v + 3 * (ends + 1), sizeof k->b);
+		for (int s = 0; s <= nk[c]; s++)
+			chunk_capsule(m, &k[s]);
+	}
+	#pragma omp parallel for schedule(dynamic, 64)
+	for (long q = 0; q < ncand; q++) {
+		int a = cand[2 * q], b = cand[2 * q + 1];
+		for (long i = co[a]; i < co[a + 1]; i++)
+			for (long j = a == b ? i : co[b]; j < co[b + 1]; j++)
+				if (capsules_meet(&ch[i], &ch[j]))
+					chunk_pair(m, box, &ch[i], &ch[j], a == b, i == j, &h[q]);
+	}
+	for (long q = 0; q < ncand; q++) {
+		for (long k = 0; k < h[q].n; k++, n++)
+			if (n < maxpairs)
+				pairs[2 * n] = (int)h[q].f[2 * k], pairs[2 * n + 1] = (int)h[q].f[2 * k + 1];
+		free(h[q].f);
+	}
+	free(h), free(ch), free(co), free(box);
+	return n;
+}
+
+static void shrink_section(struct fibre *f, int j, double k)
+{
+	const double *p = f->p + 3 * j;
+	double *sv = f->sec + 18 * j;
+	for (int q = 0; q < 6; q++)
+		for (int c = 0; c < 3; c++)
+			sv[3 * q + c] = p[c] + k * (sv[3 * q + c] - p[c]);
+	f->core[j] *= k;
+}
+
+/* Candidate pairs of tubes (compact indices, a <= b): each with itself, its
+ * neighbours and theirs. */
+static long candidates(const int *nb, const int *idx, int nc, int nf, int **out)
+{
+	int *comp = xmalloc((size_t)(nf > 0 ? nf : 1) * sizeof *comp), *cand;
+	long n = 0;
+	for (int i = 0; i < nf; i++)
+		comp[i] = -1;
+	for (int c = 0; c < nc; c++)
+		comp[idx[c]] = c;
+	cand = xmalloc((size_t)(nc > 0 ? nc : 1) * 2 * 19 * sizeof *cand);
+	for (int c = 0; c < nc; c++) {
+		int ring[19], nr = 0, i = idx[c];
+		ring[nr++] = c;
+		for (int k = 0; k < 6; k++) {
+			int m = nb[6 * i + k];
+			if (m < 0)
+				continue;
+			for (int l = -1; l < 6; l++) {
+				int q = l < 0 ? m : nb[6 * m + l], cq, seen = 0;
+				if (q < 0 || (cq = comp[q]) < c)
+					continue;
+				for (int r = 0; r < nr; r++)
+					seen |= ring[r] == cq;
+				if (!seen && nr < 19)
+					ring[nr++] = cq;
+			}
+		}
+		for (int r = 0; r < nr; r++)
+			cand[2 * n] = c, cand[2 * n + 1] = ring[r], n++;
+	}
+	free(comp);
+	*out = cand;
+	return n;
+}
+
+long fibre_cores_untangled(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext,
+                           double shrink, int rounds, struct trimesh *m, long *shrunk, int *fa, int *fb, double at[3])
+{
+	int nc = 0, *idx = xmalloc((size_t)(nf > 0 ? nf : 1) * sizeof *idx), *nk, **keep;
+	long *fo, *vo, left = 0;
+	int *pairs = xmalloc(2 * (size_t)MAXPAIRS * sizeof *pairs);
+	unsigned char **mark;
+	for (int i = 0; i < nf; i++)
+		if (fib[i].connected && fib[i].n >= 2)
+			idx[nc++] = i;
+	nk = xmalloc((size_t)(nc > 0 ? nc : 1) * sizeof *nk);
+	keep = xmalloc((size_t)(nc > 0 ? nc : 1) * sizeof *keep);
+	mark = xmalloc((size_t)(nc > 0 ? nc : 1) * sizeof *mark);
+	fo = xmalloc((size_t)(nc + 1) * sizeof *fo);
+	vo = xmalloc((size_t)(nc + 1) * sizeof *vo);
+	for (int c = 0; c < nc; c++) {
+		keep[c] = xmalloc((size_t)fib[idx[c]].n * sizeof **keep);
+		nk[c] = fibre_core_sections(&fib[idx[c]], tol, max_seg, keep[c]);
+		mark[c] = xcalloc((size_t)fib[idx[c]].n, 1);
+	}
+	int *cand;
+	long ncand = candidates(nb, idx, nc, nf, &cand);
+	for (int round = 0;; round++) {
+		memset(m, 0, sizeof *m);
+		for (int c = 0; c < nc; c++) {
+			fo[c] = m->nf, vo[c] = m->nv;
+			fibre_core_mesh(&fib[idx[c]], keep[c], nk[c], ext, m);
+		}
+		fo[nc] = m->nf;
+		left = crossings(m, fo, vo, nk, nc, cand, ncand, pairs, MAXPAIRS);
+		if (!left || round == rounds)
+			break;
+		for (long k = 0; k < left && k < MAXPAIRS; k++)
+			for (int e = 0; e < 2; e++) {
+				int s0, s1, c = face_owner(fo, nc, pairs[2 * k + e], (const int *const *)keep, nk, &s0, &s1);
+				mark[c][s0] |= 1, mark[c][s1] |= 1;
+			}
+		for (int c = 0; c < nc; c++)
+			for (int j = 0; j < fib[idx[c]].n; j++)
+				if (mark[c][j] & 1) {
+					/* bit 1: shrunk before, counted once */
+					shrink_section(&fib[idx[c]], j, shrink);
+					*shrunk += !(mark[c][j] & 2);
+					mark[c][j] = 2;
+				}
+		trimesh_free(m);
+	}
+	if (left) {
+		int s0, s1, a = face_owner(fo, nc, pairs[0], (const int *const *)keep, nk, &s0, &s1);
+		int b = face_owner(fo, nc, pairs[1], (const int *const *)keep, nk, &s0, &s1);
+		const int *f = m->f + 3 * (size_t)pairs[0];
+		*fa = idx[a], *fb = idx[b];
+		for (int c = 0; c < 3; c++)
+			at[c] = (m->v[3 * f[0] + c] + m->v[3 * f[1] + c] + m->v[3 * f[2] + c]) / 3;
+	}
+	for (int c = 0; c < nc; c++)
+		free(keep[c]), free(mark[c]);
+	free(keep), free(mark), free(nk), free(fo), free(vo), free(idx), free(pairs), free(cand);
+	return left;
+}
