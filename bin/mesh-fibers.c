@@ -16,7 +16,7 @@
 #include "stats.h"
 #include "util.h"
 
-enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER };
+enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER, O_NOTHIN };
 
 static const char *fcols[] = {"base_x", "base_y", "u", "v", "target_x", "target_y", "target_z", "hit_x", "hit_y",
                               "hit_z", "connected", "length", "mean_curvature", "max_curvature", "max_compression",
@@ -42,10 +42,11 @@ int main(int argc, char **argv)
 		{"max-triangles", required_argument, 0, O_MAXTRI}, {"tolerance", required_argument, 0, O_TOL},
 		{"max-segment", required_argument, 0, O_SEG},
 		{"cladding-stl", required_argument, 0, O_CLAD}, {"3mf", required_argument, 0, O_3MF},
-		{"slices", required_argument, 0, O_SLICES}, {"dpi", required_argument, 0, O_DPI}, {"layer", required_argument, 0, O_LAYER}, {0}};
+		{"slices", required_argument, 0, O_SLICES}, {"dpi", required_argument, 0, O_DPI}, {"layer", required_argument, 0, O_LAYER},
+		{"no-thin", no_argument, 0, O_NOTHIN}, {0}};
 	const char *output = NULL, *statsfile = NULL, *picture = NULL, *cores = NULL, *clad = NULL, *tmf = NULL, *slices = NULL;
 	double dpi[2] = {600, 300}, layer = 0.027;
-	int hex = 1;
+	int hex = 1, thin = 1;
 	long maxtri = 0;
 	double gap = 0.15, res = 0.042, tol = 3, maxseg = 2;
 	int c, count = 1000, timing = 0;
@@ -86,6 +87,8 @@ int main(int argc, char **argv)
 			tmf = optarg;
 		else if (c == O_SLICES)
 			slices = optarg;
+		else if (c == O_NOTHIN)
+			thin = 0;
 		else if (c == O_DPI) {
 			if (parse_doubles(optarg, dpi, 2, "--dpi") != 2 || !(dpi[0] > 0 && dpi[1] > 0))
 				usage_die("--dpi is X,Y (positive)");
@@ -181,8 +184,8 @@ int main(int argc, char **argv)
 		fibre_neighbours(ij, nf, nb);
 		collapsed = fibre_sections(&F, fib, nf, nb, gap);
 		if (cores || clad || tmf) {
-			int *keep = NULL, cap = 0, fa, fb;
-			double at[3], ext = fmax(gap, 0.05);
+			int *keep = NULL, cap = 0;
+			double ext = fmax(gap, 0.05);
 			struct trimesh ext_m = {0};
 			for (int round = 0; round < 12; round++) {
 				long ntri = 0;
@@ -204,28 +207,9 @@ int main(int argc, char **argv)
 			 * the other cross again, so until both are clean */
 			struct timespec c0, c1;
 			clock_gettime(CLOCK_MONOTONIC, &c0);
-			for (int pass = 0;; pass++) {
-				long before, left;
-				if (clad || tmf) {
-					trimesh_free(&ext_m);
-					left = fibre_cores_untangled(fib, nf, nb, tol * M_PI / 180, maxseg, ext, 0.8, pass < 3 ? 12 : 0,
-					                             &ext_m, &shrunk, &fa, &fb, at);
-					if (left)
-						afs_die(&r, "the cladding: the cores of fibres %d and %d still cross near (%.2f, %.2f, %.2f) "
-						        "after thinning (%ld crossing faces): no boolean on them", fa, fb, at[0], at[1], at[2], left);
-				}
-				before = shrunk;
-				trimesh_free(&cm);
-				left = fibre_cores_untangled(fib, nf, nb, tol * M_PI / 180, maxseg, 0, 0.8, 12, &cm, &shrunk, &fa, &fb, at);
-				if (left)
-					afs_die(&r, "the cores of fibres %d and %d still cross near (%.2f, %.2f, %.2f) after thinning (%ld "
-					        "crossing faces)", fa, fb, at[0], at[1], at[2], left);
-				/* nothing thinned since the pushed-out copy was built: it is current */
-				if (!(clad || tmf) || shrunk == before)
-					break;
-				if (pass == 6)
-					afs_die(&r, "the cladding: thinning the cores and their pushed-out copy did not settle");
-			}
+			if (fibre_cores_thinned(fib, nf, nb, tol * M_PI / 180, maxseg, clad || tmf ? ext : -1, thin, &cm, &ext_m,
+			                        &shrunk, err, sizeof err) < 0)
+				afs_die(&r, "%s", err);
 			clock_gettime(CLOCK_MONOTONIC, &c1);
 			t_cross = c1.tv_sec - c0.tv_sec + 1e-9 * (c1.tv_nsec - c0.tv_nsec);
 			if (maxtri && cm.nf > maxtri)

@@ -96,9 +96,6 @@ int threemf_write(const char *path, const struct threemf_object *obj, int n, cha
 int display_solid(const struct mesh *q, double zb, struct trimesh *out, double **cap, int *ncap, char *err, size_t errlen);
 /* Is (x, y) inside the polygon (n points, x y pairs)? */
 int polygon_inside(const double *poly, int n, double x, double y);
-/* The pairs of faces of m that intersect (besides sharing a vertex or an edge):
- * their number, and at most maxpairs of them into pairs (lib/mesh_bridge.cc). */
-long trimesh_crossings(const struct trimesh *m, int *pairs, long maxpairs);
 /* Do triangles a and b (9 coordinates each) meet? Exact predicates; degenerate
  * triangles meet nothing (lib/crossing_bridge.cc). */
 int triangles_intersect(const double *a, const double *b);
@@ -111,6 +108,12 @@ int triangles_intersect(const double *a, const double *b);
  * shrunk (each once); where a crossing is left, *fa, *fb name two fibres and at[3] a point. */
 long fibre_cores_untangled(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext,
                            double shrink, int rounds, struct trimesh *m, long *shrunk, int *fa, int *fb, double at[3]);
+/* The cores (into cores) and, when ext >= 0, the copy pushed ext mm out for the
+ * cladding boolean (into pushed), both free of crossings: thinned by
+ * fibre_cores_untangled, or with thin 0 refused where they cross. 0, or -1 with
+ * the fibres and place in err. */
+int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, int thin,
+                        struct trimesh *cores, struct trimesh *pushed, long *shrunk, char *err, size_t errlen);
 /* out = a minus b by CGAL's corefinement; a, b and out checked closed and free of
  * self-intersections, except b when b_checked says the caller has (lib/mesh_bridge.cc). */
 int trimesh_difference(const struct trimesh *a, const struct trimesh *b, int b_checked, struct trimesh *out, char *err,

@@ -5,6 +5,7 @@
  * bend folds a wide tube onto itself. Shrinking the sections at the crossing faces
  * toward the fibre's axis removes both without moving any fibre. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -321,4 +322,42 @@ long fibre_cores_untangled(struct fibre *fib, int nf, const int *nb, double tol,
 		free(keep[c]), free(mark[c]);
 	free(keep), free(mark), free(nk), free(fo), free(vo), free(idx), free(pairs), free(cand);
 	return left;
+}
+
+int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, int thin,
+                        struct trimesh *cores, struct trimesh *pushed, long *shrunk, char *err, size_t errlen)
+{
+	int fa = 0, fb = 0, rounds = thin ? 12 : 0;
+	double at[3] = {0, 0, 0};
+	long left;
+	const char *how = thin ? "still cross after thinning" : "cross (--no-thin)";
+	for (int pass = 0;; pass++) {
+		long before;
+		if (ext >= 0) {
+			trimesh_free(pushed);
+			/* after three passes the sections are left as they are */
+			left = fibre_cores_untangled(fib, nf, nb, tol, max_seg, ext, 0.8, pass < 3 ? rounds : 0, pushed, shrunk,
+			                             &fa, &fb, at);
+			if (left) {
+				snprintf(err, errlen, "the cladding: the cores of fibres %d and %d %s near (%.2f, %.2f, %.2f), %ld "
+				         "crossing faces: no boolean on them", fa, fb, how, at[0], at[1], at[2], left);
+				return -1;
+			}
+		}
+		before = *shrunk;
+		trimesh_free(cores);
+		left = fibre_cores_untangled(fib, nf, nb, tol, max_seg, 0, 0.8, rounds, cores, shrunk, &fa, &fb, at);
+		if (left) {
+			snprintf(err, errlen, "the cores of fibres %d and %d %s near (%.2f, %.2f, %.2f), %ld crossing faces", fa, fb,
+			         how, at[0], at[1], at[2], left);
+			return -1;
+		}
+		/* nothing thinned since the pushed-out copy was built: it is current */
+		if (ext < 0 || *shrunk == before)
+			return 0;
+		if (pass == 6) {
+			snprintf(err, errlen, "the cladding: thinning the cores and their pushed-out copy did not settle");
+			return -1;
+		}
+	}
 }

@@ -278,23 +278,6 @@ static void to_sm(const struct trimesh *m, ESM &sm)
 		sm.add_face(v[m->f[3 * f]], v[m->f[3 * f + 1]], v[m->f[3 * f + 2]]);
 }
 
-extern "C" long trimesh_crossings(const struct trimesh *m, int *pairs, long maxpairs)
-{
-	// the same predicates the boolean's own check uses (exact)
-	typedef CGAL::Surface_mesh<EK::Point_3> SM;
-	SM sm;
-	std::vector<SM::Vertex_index> v(m->nv);
-	std::vector<std::pair<SM::Face_index, SM::Face_index>> hits;
-	for (int i = 0; i < m->nv; i++)
-		v[i] = sm.add_vertex(EK::Point_3(m->v[3 * i], m->v[3 * i + 1], m->v[3 * i + 2]));
-	for (int f = 0; f < m->nf; f++)
-		sm.add_face(v[m->f[3 * f]], v[m->f[3 * f + 1]], v[m->f[3 * f + 2]]);
-	PMP::self_intersections(sm, std::back_inserter(hits));
-	for (long k = 0; k < (long)hits.size() && k < maxpairs; k++)
-		pairs[2 * k] = (int)hits[k].first, pairs[2 * k + 1] = (int)hits[k].second;
-	return (long)hits.size();
-}
-
 extern "C" int trimesh_difference(const struct trimesh *a, const struct trimesh *b, int b_checked, struct trimesh *out,
                                   char *err, size_t errlen)
 {

@@ -47,6 +47,30 @@ mesh-fibers -q --fibres 60 --gap 0.2 --cores-stl "$T/cores2.stl" --3mf "$T/plane
 cmp -s "$T/cores.stl" "$T/cores2.stl" && cmp -s "$T/plane.3mf" "$T/plane2.3mf"
 ok $? "STL and 3MF: the same bytes on a rebuild"
 
+# A small dome: neighbours' sections are computed in planes apart where the fibres
+# fan out, and its cores cross; refused with --no-thin, thinned where they cross
+# otherwise, and then the cladding boolean goes through.
+$PY "$TOP/examples/fibres/shapes.py" dome 20 12 > "$T/dome20.obj"
+route -q --voxels 8000 --base-layout -o "$T/d20.afs" "$T/dome20.obj"
+err=$(mesh-fibers -q --no-thin --fibres 400 --cores-stl "$T/d20x.stl" -o "$T/none.afs" "$T/d20.afs" 2>&1); st=$?
+is "$st" 1 "--no-thin: crossing cores are an error"
+like "$err" "^mesh-fibers: $T/d20.afs: frame 4: the cores of fibres [0-9]+ and [0-9]+ cross \\(--no-thin\\) near \\([-0-9.]+, [-0-9.]+, [-0-9.]+\\), [0-9]+ crossing faces$" "naming two fibres and the place"
+[ ! -e "$T/none.afs" ] && [ ! -e "$T/d20x.stl" ]; ok $? "and nothing written"
+mesh-fibers -q --fibres 400 --cores-stl "$T/d20c.stl" --cladding-stl "$T/d20cl.stl" --3mf "$T/d20.3mf" -o "$T/d20f.afs" "$T/d20.afs"
+ok $? "thinned: cores, cladding and 3MF of the small dome"
+th=$(afs-info "$T/d20f.afs" | sed -n 's/^  meta sections.thinned=//p')
+lt 0 "$th"; ok $? "some sections thinned ($th)"
+cmin=$(afs-info "$T/d20f.afs" | sed -n 's/^  meta core.min_median_max=\([^,]*\),.*/\1/p')
+lt 0.042 "$cmin"; ok $? "the thinnest core ($cmin mm) still above the printer's resolution"
+admesh "$T/d20cl.stl" > "$T/admesh3" 2>&1
+like "$(grep 'Total disconnected facets' "$T/admesh3")" ': +0 +0$' "admesh: the dome's cladding has no open edges"
+if command -v prusa-slicer > /dev/null; then
+	prusa-slicer --info "$T/d20.3mf" > "$T/ps" 2>&1
+	is "$(grep -c 'manifold = yes' "$T/ps")" 2 "PrusaSlicer loads the dome's 3MF: two manifold objects"
+else
+	skip "prusa-slicer is not installed"
+fi
+
 # voxel slices at 100 dpi, 0.5 mm layers: the first layer over the base is core
 # at a fibre's centre, cladding half-way to its neighbour, empty beside the display
 mesh-fibers -q --fibres 60 --gap 0.2 --slices "$T/slices" --dpi 100,100 --layer 0.5 -o "$T/pf3.afs" "$T/plane.afs"

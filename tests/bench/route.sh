@@ -35,7 +35,7 @@ run route_face45k_layout "$face" --scale 15 --voxels 45000 --base-layout
 run route_sphere48k "$t/dome.obj" --voxels 48000
 
 for i in 1 2 3; do
-	mesh-fibers -q --timing --fibres 5000 -o "$t/ff.afs" "$t/route_face45k_layout.afs" 2>&1 | sed -n 's/.* in \([0-9.]*\) s/\1/p'
+	mesh-fibers -q --timing --fibres 5000 -o "$t/ff.afs" "$t/route_face45k_layout.afs" 2>&1 | sed -n 's/.* grown in \([0-9.]*\) s$/\1/p'
 done | med | awk '{ print "mesh_fibers_grow_5000", $1, "s" }'
 
 # the thesis's comparison: base layout against the fixed base, 5,000 fibres
@@ -77,3 +77,10 @@ route -q --voxels 30000 --base-layout -o "$t/dl.afs" "$t/dome.obj"
 /usr/bin/time -f 'peak %M' mesh-fibers -q --timing --fibres 1500 --cladding-stl "$t/clad.stl" -o "$t/mf2.afs" "$t/dl.afs" 2> "$t/bool.log"
 sed -n 's/.*cladding boolean \([0-9.]*\) s.*/cladding_boolean_hemisphere_1500 \1 s/p' "$t/bool.log"
 sed -n 's/^peak \([0-9]*\)/\1/p' "$t/bool.log" | awk '{ printf "cladding_boolean_hemisphere_1500_peak_memory %.0f MiB\n", $1 / 1024 }'
+# the face's whole print: cores thinned where they cross, cladding, 3MF (one run: a minute)
+/usr/bin/time -f 'peak %M' mesh-fibers -q --timing --fibres 5000 --cores-stl "$t/fc.stl" --cladding-stl "$t/fcl.stl" \
+	--3mf "$t/face.3mf" -o "$t/mf3.afs" "$t/route_face45k_layout.afs" 2> "$t/fbool.log"
+sed -n 's/.*crossing checks and thinning \([0-9.]*\) s.*/mesh_fibers_face_5000_crossings_and_thinning \1 s/p' "$t/fbool.log"
+sed -n 's/.*cladding boolean \([0-9.]*\) s.*/cladding_boolean_face_5000 \1 s/p' "$t/fbool.log"
+sed -n 's/^peak \([0-9]*\)/\1/p' "$t/fbool.log" | awk '{ printf "cladding_boolean_face_5000_peak_memory %.0f MiB\n", $1 / 1024 }'
+afs-info "$t/mf3.afs" | sed -n 's/^  meta sections.thinned=\(.*\)/face_5000_sections_thinned \1 count/p'
