@@ -177,16 +177,22 @@ int main(int argc, char **argv)
 	double core_q[3] = {NAN, NAN, NAN};
 	struct trimesh cm = {0}, clm = {0};
 	double t_bool = 0, t_cross = 0;
-	long shrunk = 0;
+	long shrunk = 0, clipped = 0;
 	if (hex) {
 		int *nb = xmalloc((size_t)(nf > 0 ? nf : 1) * 6 * sizeof *nb);
 		size_t np = 0, q = 0;
 		fibre_neighbours(ij, nf, nb);
 		collapsed = fibre_sections(&F, fib, nf, nb, gap);
 		if (cores || clad || tmf) {
-			int *keep = NULL, cap = 0;
-			double ext = fmax(gap, 0.05);
-			struct trimesh ext_m = {0};
+			int *keep = NULL, cap = 0, ncap = 0, have_solid;
+			double ext = fmax(gap, 0.05), *capp = NULL;
+			struct trimesh ext_m = {0}, solid = {0};
+			/* the display solid, whose walls the outermost sections must not pass */
+			have_solid = display_solid(&F.m, F.zb, &solid, &capp, &ncap, err, sizeof err) == 0;
+			if (!have_solid && (clad || tmf))
+				afs_die(&r, "the display solid: %s", err);
+			if (have_solid)
+				clipped = fibre_sections_inside(fib, nf, capp, ncap, gap / 2);
 			for (int round = 0; round < 12; round++) {
 				long ntri = 0;
 				for (int i = 0; i < nf; i++) {
@@ -217,11 +223,7 @@ int main(int argc, char **argv)
 			if (clad || tmf) {
 				/* the cladding: the display solid minus the cores, pushed through
 				 * its faces so the cut leaves clean openings */
-				struct trimesh solid;
-				double *capp;
-				int ncap, outside = 0;
-				if (display_solid(&F.m, F.zb, &solid, &capp, &ncap, err, sizeof err) < 0)
-					afs_die(&r, "the display solid: %s", err);
+				int outside = 0;
 				for (int i = 0; i < nf; i++)
 					outside += fib[i].connected && !polygon_inside(capp, ncap, fib[i].base[0], fib[i].base[1]);
 				if (outside)
@@ -235,10 +237,10 @@ int main(int argc, char **argv)
 				trimesh_canonical(&clm);
 				clock_gettime(CLOCK_MONOTONIC, &b1);
 				t_bool = b1.tv_sec - b0.tv_sec + 1e-9 * (b1.tv_nsec - b0.tv_nsec);
-				trimesh_free(&solid);
 				trimesh_free(&ext_m);
-				free(capp);
 			}
+			trimesh_free(&solid);
+			free(capp);
 		}
 		free(nb);
 		/* the width distribution, after any thinning */
@@ -295,6 +297,8 @@ int main(int argc, char **argv)
 		afs_meta_set(&f, "sections.collapsed", s);
 		snprintf(s, sizeof s, "%ld", shrunk);
 		afs_meta_set(&f, "sections.thinned", s);
+		snprintf(s, sizeof s, "%ld", clipped);
+		afs_meta_set(&f, "sections.inside_walls", s);
 	}
 	snprintf(s, sizeof s, "%.17g", stepf * F.g.h);
 	afs_meta_set(&f, "step", s);

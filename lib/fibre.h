@@ -96,6 +96,10 @@ int threemf_write(const char *path, const struct threemf_object *obj, int n, cha
 int display_solid(const struct mesh *q, double zb, struct trimesh *out, double **cap, int *ncap, char *err, size_t errlen);
 /* Is (x, y) inside the polygon (n points, x y pairs)? */
 int polygon_inside(const double *poly, int n, double x, double y);
+/* Pulls section vertices towards their fibre until they are inside the shadow
+ * polygon and margin mm from its edges (the display solid's walls), for fibres
+ * whose point is inside; returns how many sections changed (lib/fibre_walls.c). */
+long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n, double margin);
 /* Do triangles a and b (9 coordinates each) meet? Exact predicates; degenerate
  * triangles meet nothing (lib/crossing_bridge.cc). */
 int triangles_intersect(const double *a, const double *b);

@@ -1,6 +1,6 @@
 #!/bin/sh
 # demo.sh: the main job on the embedded example data (make demo). It runs what exists
-# and says what is still to come. Outputs go to build/demo/.
+# and says what is not done. Outputs go to build/demo/.
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
 PATH=$top/bin:$PATH
@@ -53,6 +53,6 @@ echo "== printed optical fibres: the face and two hemispheres routed, printed an
 sh "$top/pipelines/fibres.sh" "$out/fibres"
 
 echo
-echo "== still to come (open issues): the face's cladding and 3MF (its cores intersect;"
-echo "   issue 6); spiral and line field schedules chosen from targets, label images"
-echo "   and mask dithering (issue 7)."
+echo "== not done: the firmware has been compiled for an Arduino Uno but not run on a board;"
+echo "   a fixed-base hemisphere's rim fibres start outside its shadow, so it gets no cladding"
+echo "   (the demo uses the base layout); see the README."

@@ -27,9 +27,10 @@ like "$(grep 'Total disconnected facets' "$T/admesh2")" ': +0 +0$' "admesh: the 
 vl=$(sed -n 's/.*Volume *: *\([0-9.]*\).*/\1/p' "$T/admesh2")
 zb=$(afs-info "$T/plane.afs" | sed -n 's/^  meta base.z=//p')
 # the display solid is the 20 x 20 mm square over the base; the cores are cut out
-# of it (the outermost cores reach a little past its walls, so not all of them)
+# of it, and the outermost ones kept inside its walls: the two fill it
 vs=$(awk -v z="$zb" 'BEGIN { print -400 * z }')
-lt "$vl" "$(awk -v s="$vs" -v c="$vc" 'BEGIN { print s - 0.8 * c }')"; ok $? "the cores are cut out of the solid ($vs mm^3): cladding $vl, cores $vc"
+near "$(awk -v l="$vl" -v c="$vc" 'BEGIN { print l + c }')" "$vs" "$(awk -v s="$vs" 'BEGIN { print 0.005 * s }')" "cladding $vl + cores $vc mm^3 fill the solid's $vs, cores inside its walls"
+lt 0 "$(afs-info "$T/pf.afs" | sed -n 's/^  meta sections.inside_walls=//p')"; ok $? "the edge fibres' sections were pulled inside the walls"
 lt 0 "$vl"; ok $? "the cladding is a body"
 if command -v prusa-slicer > /dev/null; then
 	for f in cores.stl clad.stl; do
