@@ -177,7 +177,7 @@ int main(int argc, char **argv)
 	double core_q[3] = {NAN, NAN, NAN};
 	struct trimesh cm = {0}, clm = {0};
 	double t_bool = 0, t_cross = 0;
-	long shrunk = 0, clipped = 0;
+	long shrunk = 0, clipped = 0, thin_cores = 0;
 	if (hex) {
 		int *nb = xmalloc((size_t)(nf > 0 ? nf : 1) * 6 * sizeof *nb);
 		size_t np = 0, q = 0;
@@ -251,6 +251,11 @@ int main(int argc, char **argv)
 			for (int k = 0; fib[i].connected && k < fib[i].n; k++)
 				cw[q++] = fib[i].core[k];
 		core_q[0] = stats_quantile(cw, q, 0), core_q[1] = stats_quantile(cw, q, 0.5), core_q[2] = stats_quantile(cw, q, 1);
+		for (size_t k = 0; k < q; k++)
+			thin_cores += cw[k] > 0 && cw[k] < res;
+		if (thin_cores && (cores || clad || tmf))
+			warn("%s: %ld sections are narrower than the printer's resolution of %g mm (the thinnest %.3g mm): "
+			     "edge fibres near the walls or thinned where tubes crossed", r.name, thin_cores, res, core_q[0]);
 		free(cw);
 	}
 
@@ -299,6 +304,8 @@ int main(int argc, char **argv)
 		afs_meta_set(&f, "sections.thinned", s);
 		snprintf(s, sizeof s, "%ld", clipped);
 		afs_meta_set(&f, "sections.inside_walls", s);
+		snprintf(s, sizeof s, "%ld", thin_cores);
+		afs_meta_set(&f, "sections.below_resolution", s);
 	}
 	snprintf(s, sizeof s, "%.17g", stepf * F.g.h);
 	afs_meta_set(&f, "step", s);

@@ -45,7 +45,7 @@ echo "== a make-driven print build: svBRDF in, separations out, reproducible"
 make -s -C "$top/examples/print" OUT="$out/print" check | tail -1
 
 echo
-echo "== magnetic-flake printing: a logo's bump map planned into passes (thesis 3.6)"
+echo "== magnetic-flake printing: a logo's bump, spread and tangent maps, and a label image, planned into passes (thesis 3.6-3.8)"
 sh "$top/pipelines/magnetic.sh" "$out/magnetic"
 
 echo
