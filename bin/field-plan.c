@@ -291,7 +291,7 @@ int main(int argc, char **argv)
 	if (labels) {
 		nt = targets_from_labels(labels, targets, max_tilt, intensity, &im, &label, tg);
 	} else {
-		size_t n = (size_t)im.w * im.h;
+		size_t n;
 		double *centre;
 		targets_from_images(height, normals, spread, tangent, bump, max_tilt, intensity, &im);
 		n = (size_t)im.w * im.h;
@@ -341,15 +341,10 @@ int main(int argc, char **argv)
 	afs_frame_init(&f, "field-plan", AFS_F64);
 	afs_add_axis(&f, "pass", np);
 	afs_axis_labels(afs_add_axis(&f, "channel", PLAN_CHANNELS), (char **)plan_channels);
-	{
-		char b[64];
-		snprintf(b, sizeof b, "%.9g", fit.scale);
-		afs_meta_set(&f, "full_field_mt", b);
-		snprintf(b, sizeof b, "%.9g", imax);
-		afs_meta_set(&f, "imax_a", b);
-		if (masks)
-			afs_meta_set(&f, "masks", masks);
-	}
+	afs_meta_setf(&f, "full_field_mt", "%.9g", fit.scale);
+	afs_meta_setf(&f, "imax_a", "%.9g", imax);
+	if (masks)
+		afs_meta_set(&f, "masks", masks);
 	afs_meta_provenance(&f, argc, argv);
 	eafs_write_header(&w, &f);
 	eafs_write_f64(&w, plan, (size_t)np * PLAN_CHANNELS);

@@ -117,9 +117,11 @@ int main(int argc, char **argv)
 					n -= 5 + L;
 					continue;
 				}
-				if (!ack[2] && nak && (frames + 1) % nak == 0)
-					ack[2] = 1;   /* as if the line had corrupted this frame */
-				frames += !ack[2] || nak;
+				if (!ack[2]) {
+					frames++;
+					if (nak && frames % nak == 0)
+						ack[2] = 1;   /* as if the line had corrupted this frame */
+				}
 				if (!ack[2]) {
 					double t = now_ms(&t0);
 					last = t;

@@ -53,7 +53,7 @@ int main(int argc, char **argv)
 	double stepf = 0.25;
 	struct afs_reader r;
 	struct fibre_field F;
-	char err[256], s[64];
+	char err[256];
 
 	args_init(argc, argv);
 	while ((c = getopt_long(argc, argv, COMMON_SHORTOPTS, longopts, NULL)) != -1) {
@@ -287,28 +287,18 @@ int main(int argc, char **argv)
 	afs_frame_init(&f, "polylines", AFS_F64);
 	afs_add_axis(&f, "point", (int64_t)npts);
 	afs_axis_labels(afs_add_axis(&f, "channel", 6), (char **)pcols);
-	snprintf(s, sizeof s, "%d", nf);
-	afs_meta_set(&f, "fibres", s);
-	snprintf(s, sizeof s, "%d", conn);
-	afs_meta_set(&f, "connected", s);
-	snprintf(s, sizeof s, "%d", wrong);
-	afs_meta_set(&f, "wrong_side", s);
+	afs_meta_setf(&f, "fibres", "%d", nf);
+	afs_meta_setf(&f, "connected", "%d", conn);
+	afs_meta_setf(&f, "wrong_side", "%d", wrong);
 	if (hex) {
-		snprintf(s, sizeof s, "%.6g,%.6g,%.6g", core_q[0], core_q[1], core_q[2]);
-		afs_meta_set(&f, "core.min_median_max", s);
-		snprintf(s, sizeof s, "%.17g", gap);
-		afs_meta_set(&f, "gap", s);
-		snprintf(s, sizeof s, "%d", collapsed);
-		afs_meta_set(&f, "sections.collapsed", s);
-		snprintf(s, sizeof s, "%ld", shrunk);
-		afs_meta_set(&f, "sections.thinned", s);
-		snprintf(s, sizeof s, "%ld", clipped);
-		afs_meta_set(&f, "sections.inside_walls", s);
-		snprintf(s, sizeof s, "%ld", thin_cores);
-		afs_meta_set(&f, "sections.below_resolution", s);
+		afs_meta_setf(&f, "core.min_median_max", "%.6g,%.6g,%.6g", core_q[0], core_q[1], core_q[2]);
+		afs_meta_setf(&f, "gap", "%.17g", gap);
+		afs_meta_setf(&f, "sections.collapsed", "%d", collapsed);
+		afs_meta_setf(&f, "sections.thinned", "%ld", shrunk);
+		afs_meta_setf(&f, "sections.inside_walls", "%ld", clipped);
+		afs_meta_setf(&f, "sections.below_resolution", "%ld", thin_cores);
 	}
-	snprintf(s, sizeof s, "%.17g", stepf * F.g.h);
-	afs_meta_set(&f, "step", s);
+	afs_meta_setf(&f, "step", "%.17g", stepf * F.g.h);
 	afs_meta_provenance(&f, argc, argv);
 	FILE *sfp = statsfile ? ofile_open(statsfile) : NULL;
 	afs_open_output(&w, output);

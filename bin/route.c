@@ -57,7 +57,6 @@ static void write_tables(struct afs_writer *w, const struct route_problem *p, co
 	static const char *fcols[] = {"a", "b", "c", NULL};
 	struct afs_frame f;
 	double t[TPS_COEF * 4], *vt;
-	char s[128];
 	size_t N = route_nodes(&p->g);
 	const struct tps *tp = &p->tps;
 	for (int i = 0; i < TPS_COEF; i++) {
@@ -84,8 +83,7 @@ static void write_tables(struct afs_writer *w, const struct route_problem *p, co
 	afs_axis_labels(afs_add_axis(&f, "col", 4), (char **)bcols);
 	afs_meta_set(&f, "table", "base");
 	afs_meta_set(&f, "base.kind", p->layout ? "layout" : "fixed");
-	snprintf(s, sizeof s, "%.17g,%.17g,%.17g,%.17g", tp->lo[0], tp->lo[1], tp->hi[0], tp->hi[1]);
-	afs_meta_set(&f, "tps.rect", s);
+	afs_meta_setf(&f, "tps.rect", "%.17g,%.17g,%.17g,%.17g", tp->lo[0], tp->lo[1], tp->hi[0], tp->hi[1]);
 	afs_meta_provenance(&f, argc, argv);
 	eafs_write_header(w, &f);
 	eafs_write_f64(w, t, TPS_COEF * 4);
@@ -137,7 +135,7 @@ int main(int argc, char **argv)
 	const char *output = NULL, *param = "lscm";
 	int c, timing = 0, ineq[2] = {0, 0};
 	double scale = 1;
-	char err[512], s[256];
+	char err[512];
 	struct mesh m;
 	struct route_problem p;
 	struct route_energy e;
@@ -226,38 +224,28 @@ int main(int argc, char **argv)
 	afs_axis_sampling(afs_add_axis(&f, "y", p.g.ny), AFS_REGULAR, p.g.o[1], p.g.h);
 	afs_axis_sampling(afs_add_axis(&f, "x", p.g.nx), AFS_REGULAR, p.g.o[0], p.g.h);
 	afs_axis_labels(afs_add_axis(&f, "channel", 2), (char **)ch);
-	snprintf(s, sizeof s, "%d", p.g.kb);
-	afs_meta_set(&f, "base.k", s);
-	snprintf(s, sizeof s, "%.17g", p.g.o[2] + p.g.kb * p.g.h);
-	afs_meta_set(&f, "base.z", s);
-	snprintf(s, sizeof s, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", R[0][0], R[0][1], R[0][2],
+	afs_meta_setf(&f, "base.k", "%d", p.g.kb);
+	afs_meta_setf(&f, "base.z", "%.17g", p.g.o[2] + p.g.kb * p.g.h);
+	afs_meta_setf(&f, "frame.rotation", "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", R[0][0], R[0][1], R[0][2],
 	         R[1][0], R[1][1], R[1][2], R[2][0], R[2][1], R[2][2]);
-	afs_meta_set(&f, "frame.rotation", s);
 	afs_meta_set(&f, "energy", o.energy == ENERGY_TRIHARMONIC ? "triharmonic" : "thin-plate");
-	snprintf(s, sizeof s, "%.17g", o.wk);
-	afs_meta_set(&f, "wk", s);
-	snprintf(s, sizeof s, "%.17g", o.ws);
-	afs_meta_set(&f, "ws", s);
+	afs_meta_setf(&f, "wk", "%.17g", o.wk);
+	afs_meta_setf(&f, "ws", "%.17g", o.ws);
 	afs_meta_set(&f, "base.kind", o.layout ? "layout" : "fixed");
-	snprintf(s, sizeof s, "%.17g", route_surface_density(&m));
-	afs_meta_set(&f, "surface.density", s);
-	snprintf(s, sizeof s, "%zu", p.nsurf / 2);
-	afs_meta_set(&f, "surface.samples", s);
+	afs_meta_setf(&f, "surface.density", "%.17g", route_surface_density(&m));
+	afs_meta_setf(&f, "surface.samples", "%zu", p.nsurf / 2);
 	for (int fl = 0; fl < 2; fl++) {
 		char k[32];
 		snprintf(k, sizeof k, "solver.%c", "uv"[fl]);
 		afs_meta_set(&f, k, rep.solver[fl]);
 		snprintf(k, sizeof k, "feasibility.%c", "uv"[fl]);
-		snprintf(s, sizeof s, "%.3g", rep.feas[fl]);
-		afs_meta_set(&f, k, s);
+		afs_meta_setf(&f, k, "%.3g", rep.feas[fl]);
 		if (rep.iters[fl] >= 0) {
 			snprintf(k, sizeof k, "cg_steps.%c", "uv"[fl]);
-			snprintf(s, sizeof s, "%d", rep.iters[fl]);
-			afs_meta_set(&f, k, s);
+			afs_meta_setf(&f, k, "%d", rep.iters[fl]);
 		}
 		snprintf(k, sizeof k, "kkt.%c", "uv"[fl]);
-		snprintf(s, sizeof s, "%.3g", rep.kkt[fl]);
-		afs_meta_set(&f, k, s);
+		afs_meta_setf(&f, k, "%.3g", rep.kkt[fl]);
 	}
 	afs_meta_provenance(&f, argc, argv);
 	afs_open_output(&w, output);

@@ -134,6 +134,16 @@ void afs_meta_set(struct afs_frame *f, const char *key, const char *value)
 	f->nmeta++;
 }
 
+void afs_meta_setf(struct afs_frame *f, const char *key, const char *fmt, ...)
+{
+	char v[1024];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(v, sizeof v, fmt, ap);
+	va_end(ap);
+	afs_meta_set(f, key, v);
+}
+
 const char *afs_meta_get(const struct afs_frame *f, const char *key)
 {
 	int i;

@@ -71,6 +71,8 @@ int afs_axis_index(const struct afs_frame *f, const char *name);  /* -1 if none 
 /* Same count and sampling (to 1e-12): two frames sample the axis alike. */
 int afs_axis_same(const struct afs_axis *a, const struct afs_axis *b);
 void afs_meta_set(struct afs_frame *f, const char *key, const char *value);
+/* afs_meta_set with a printf-formatted value (numbers, mostly). */
+void afs_meta_setf(struct afs_frame *f, const char *key, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 const char *afs_meta_get(const struct afs_frame *f, const char *key);
 /* Sets program= and args= from argv, as every writer must. */
 void afs_meta_provenance(struct afs_frame *f, int argc, char **argv);
