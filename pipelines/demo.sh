@@ -16,7 +16,7 @@ afs-dump --coords "$out/two.afs"
 echo
 echo "== reflectance: the 100 fitted MERL materials as rho curves, pictured under the"
 echo "   synthetic 1/f environment and under a real map (full integration)"
-rho-sample -q --model abc --table "$top/../shared/data/merl-abc.tsv" -o "$out/merl.afs"
+rho-sample -q --model abc --table "$top/examples/merl/merl-abc.tsv" -o "$out/merl.afs"
 render -q --size 64 --columns 10 -o "$out/merl-1f.png" "$out/merl.afs"
 render -q --size 64 --columns 10 --map "$top/data/env/city.exr" -o "$out/merl-city.png" "$out/merl.afs"
 metric -q "$out/merl.afs" -o "$out/merl-1f.afs"

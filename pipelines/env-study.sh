@@ -15,7 +15,7 @@ maps=${MAPS:-"city courtyard forest interior night studio sunrise sunset"}
 
 # The sets: the 100 fitted MERL materials; a grey Ward set with kd + ks <= 1 and
 # roughness up to 0.25 (as thesis 2.4.1); the synthetic inks once issue 4 adds them.
-rho-sample -q --model abc --table "$top/../shared/data/merl-abc.tsv" -o "$out/merl.afs"
+rho-sample -q --model abc --table "$top/examples/merl/merl-abc.tsv" -o "$out/merl.afs"
 awk 'BEGIN { OFS = "\t"; print "name", "kd", "ks", "alpha"
 	split("0.02 0.05 0.1 0.25", a, " ")
 	for (i = 0; i <= 4; i++) for (j = 0; j <= 4 - i; j++) for (k = 1; k <= 4; k++) {

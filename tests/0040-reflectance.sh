@@ -1,7 +1,7 @@
 #!/bin/sh
 # rho-sample, env-precompute, metric and render as programs.
 . "$(dirname "$0")/lib.sh"
-ABC=$SHARED/data/merl-abc.tsv
+ABC=$TOP/examples/merl/merl-abc.tsv
 
 # Lambert: every sample is kd / pi, in every cell.
 rho-sample --model lambert --kd 0.5,0.25,1 --name white > "$T/lam.afs"

@@ -8,7 +8,7 @@ sh "$EX/inks/make-inks.sh" >/dev/null 2>&1 || true
 ( cd "$EX/inks" && git diff --quiet -- . 2>/dev/null ); ok $? "examples/inks/ is what make-inks.sh writes"
 
 # Single BRDFs: the 100 MERL materials onto 12 inks.
-rho-sample -q --model abc --table "$SHARED/data/merl-abc.tsv" -o "$T/merl.afs"
+rho-sample -q --model abc --table "$TOP/examples/merl/merl-abc.tsv" -o "$T/merl.afs"
 project --inks "$T/inks.afs" "$T/merl.afs" > "$T/proj.afs"
 ok $? "project: single BRDFs"
 got=$(afs-dump "$T/proj.afs" | awk -F '\t' 'NR > 1 { s = 0; for (j = 2; j <= 13; j++) { if ($j < 0) neg++; s += $j } if (s < 0.999999 || s > 1.000001) off++; n++ } END { print n, neg + 0, off + 0 }')

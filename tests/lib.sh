@@ -4,7 +4,6 @@ set -u
 : "${APPFAB_BIN:=$(cd "$(dirname "$0")/.." && pwd)/bin}"
 TOP=$(cd "$(dirname "$0")/.." && pwd)
 PATH=$APPFAB_BIN:$PATH
-SHARED=$TOP/../shared
 T=$(mktemp -d "${TMPDIR:-/tmp}/appfab-test.XXXXXX")
 trap 'rm -rf "$T"' EXIT
 n=0

@@ -40,7 +40,7 @@ int main(void)
 	env_matrix(&e, &to, &th, A);
 	metric_init_angular(&m, METRIC_THESIS, 4, &to, &th, A);
 	load("examples/inks/inks-57.tsv", -1, &th, &inks, &nk);
-	load("../shared/data/merl-abc.tsv", BRDF_ABC, &th, &merl, &nm);
+	load("examples/merl/merl-abc.tsv", BRDF_ABC, &th, &merl, &nm);
 	gamut_init(&g, &m, nk, inks);
 	/* ours: every MERL material once per run, from the uniform start */
 	BENCH(5, t_ours, for (i = 0; i < nm; i++) {

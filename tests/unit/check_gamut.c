@@ -67,7 +67,7 @@ START_TEST(projection_agrees_with_slsqp)
 	int i, q, bad, worse = 0;
 	setup();
 	brdf_table_read("examples/inks/inks-12.tsv", -1, &inks);
-	brdf_table_read("../shared/data/merl-abc.tsv", BRDF_ABC, &merl);
+	brdf_table_read("examples/merl/merl-abc.tsv", BRDF_ABC, &merl);
 	W = malloc(12 * 270 * sizeof *W);
 	for (i = 0; i < 12; i++)
 		rho_from_brdf(&inks.b[i], &red, &th, W + i * 270, &bad);
