@@ -17,7 +17,10 @@ WARN += -Werror
 endif
 SAN =
 OPT = -O2
-CPPFLAGS = -D_GNU_SOURCE -DAPPFAB_VERSION=\"$(VERSION)\" -Ilib -I/usr/include/coin -I/usr/include/eigen3 -I/usr/include/lib3mf
+# lib/ has one folder per part of the house (formats/stream.md, Layout in README.md):
+# every folder is on the include path and in the library, by rule.
+LIBDIRS = $(sort $(patsubst %/,%,$(dir $(wildcard lib/*/*.c lib/*/*.cc lib/*/*.h))))
+CPPFLAGS = -D_GNU_SOURCE -DAPPFAB_VERSION=\"$(VERSION)\" $(LIBDIRS:%=-I%) -I/usr/include/coin -I/usr/include/eigen3 -I/usr/include/lib3mf
 CFLAGS = -std=c11 $(OPT) -g $(WARN) $(SAN) -fopenmp
 CXXFLAGS = -std=c++17 $(OPT) -g -Wall -Wextra -Wno-unused-parameter $(SAN) $(CXXPKG) -fopenmp
 PKGS = OpenEXR OpenImageIO lcms2 openblas ipopt
@@ -26,9 +29,9 @@ LDFLAGS = $(SAN) -fopenmp
 LDLIBS = $$(pkg-config --libs $(PKGS)) -l3MF -lcholmod -lgmp -lmpfr -lz -lm -lstdc++
 FUZZ_SECONDS = 20
 
-LIBSRC = $(sort $(wildcard lib/*.c))
-LIBCXX = $(sort $(wildcard lib/*.cc))
-LIBHDR = $(wildcard lib/*.h)
+LIBSRC = $(sort $(wildcard lib/*/*.c))
+LIBCXX = $(sort $(wildcard lib/*/*.cc))
+LIBHDR = $(sort $(wildcard lib/*/*.h))
 LIBOBJ = $(LIBSRC:lib/%.c=$(BUILD)/lib/%.o) $(LIBCXX:lib/%.cc=$(BUILD)/lib/%.o)
 BINS = $(PROGS:%=$(OUT)/%)
 SETUP = $(BUILD)/.setup-ok
@@ -53,9 +56,9 @@ $(BUILD)/libappfab.a: $(LIBOBJ)
 	rm -f $@
 	$(AR) rcs $@ $(LIBOBJ)
 
-$(BUILD)/gen/%.usage.h: bin/%.1 lib/man2usage.awk
+$(BUILD)/gen/%.usage.h: bin/%.1 lib/stream/man2usage.awk
 	@mkdir -p $(@D)
-	awk -v prog=$* -f lib/man2usage.awk $< > $@.tmp && mv $@.tmp $@
+	awk -v prog=$* -f lib/stream/man2usage.awk $< > $@.tmp && mv $@.tmp $@
 
 $(BINS): $(OUT)/%: bin/%.c $(BUILD)/gen/%.usage.h $(BUILD)/libappfab.a
 	@mkdir -p $(@D)
@@ -93,7 +96,9 @@ bench: all $(BENCHES)
 	@for b in $(BENCHES); do $$b || exit 1; done
 	@for b in tests/bench/*.sh; do sh $$b || exit 1; done
 
-FUZZLIB = lib/afs.c lib/afs_kinds.c lib/crc32.c lib/util.c lib/ofile.c
+# the fuzz target is the stream reader and the helpers under it: lib/stream/ less
+# the option parser (which needs a program's generated usage text)
+FUZZLIB = $(filter-out lib/stream/args.c,$(wildcard lib/stream/*.c))
 fuzz: | $(SETUP)
 	@mkdir -p $(BUILD)/fuzz/corpus
 	$(CLANG) $(CPPFLAGS) -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined \
@@ -111,9 +116,12 @@ data/.fetched: .ci/fetch-data
 demo: all data
 	sh pipelines/demo.sh
 
+# pkg-config: everything a program calling any of libappfab's functions links with
+PCLIBS = -l3MF -lcholmod -lgmp -lmpfr -lz -lm -lstdc++ -fopenmp
 appfab.pc: Makefile
-	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: appfab\nDescription: computational fabrication of appearance: the appfab stream and its mathematics\nVersion: %s\nLibs: -L$${libdir} -lappfab -lz -lm -lstdc++\nRequires: OpenEXR OpenImageIO lcms2 openblas\nCflags: -I$${includedir}/appfab\n' \
-		'$(PREFIX)' '$(VERSION)' > $(BUILD)/appfab.pc
+	@mkdir -p $(BUILD)
+	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: appfab\nDescription: computational fabrication of appearance: the appfab stream and its mathematics\nVersion: %s\nLibs: -L$${libdir} -lappfab %s\nRequires: %s\nCflags: -I$${includedir}/appfab -fopenmp\n' \
+		'$(PREFIX)' '$(VERSION)' '$(PCLIBS)' '$(PKGS)' > $(BUILD)/appfab.pc
 
 install: all appfab.pc
 	mkdir -p $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \

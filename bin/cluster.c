@@ -6,7 +6,7 @@
 #include "afs_io.h"
 #include "args.h"
 #include "metric_setup.h"
-#include "svmap.h"
+#include "svbrdf_map.h"
 #include "util.h"
 
 enum { O_K = 256, O_SPATIAL, O_SEED, O_METRIC, O_ANGULAR };

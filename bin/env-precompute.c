@@ -9,7 +9,7 @@
 #include "angular.h"
 #include "args.h"
 #include "env.h"
-#include "image.h"
+#include "image_io.h"
 #include "latlong.h"
 #include "util.h"
 

@@ -8,11 +8,11 @@
 
 #include "afs_io.h"
 #include "args.h"
-#include "image.h"
-#include "stats.h"
-#include "tonemap.h"
+#include "image_io.h"
+#include "correlation.h"
+#include "picture.h"
 #include "util.h"
-#include "warp.h"
+#include "display_warp.h"
 
 enum { O_TEXTURE = 256, O_CAMERA, O_SIZE, O_BASE, O_COMP };
 

@@ -8,15 +8,15 @@
 
 #include "afs_io.h"
 #include "args.h"
-#include "image.h"
+#include "image_io.h"
 #include "dither.h"
 #include "kmeans.h"
-#include "flake_lobe.h"
-#include "flake_targets.h"
+#include "lobe_model.h"
+#include "target_table.h"
 #include "magnet.h"
 #include "ofile.h"
-#include "schedule.h"
-#include "tonemap.h"
+#include "field_schedule.h"
+#include "picture.h"
 #include "util.h"
 
 enum { O_CAL = 256, O_WCAL, O_HEIGHT, O_NORMALS, O_BUMP, O_LEVELS, O_INT, O_ALIGN, O_CURE, O_FINAL,
@@ -142,7 +142,7 @@ static int targets_from_labels(const char *labels, const char *table, double max
 
 /* The planned print under point lights (elevations 30, 50, 70 degrees down the rows,
  * azimuths 0, 90, 180, 270 across), seen from above: a picture of the model of
- * lib/flake_lobe.h, fitted to reported figures, not a measurement. */
+ * lib/magnetic/lobe_model.h, fitted to reported figures, not a measurement. */
 static void predict(const char *path, const struct img *im, const int *label, const double *plan)
 {
 	static const double elev[3] = {30, 50, 70}, azim[4] = {0, 90, 180, 270};

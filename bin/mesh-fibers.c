@@ -13,7 +13,7 @@
 #include "args.h"
 #include "fibre.h"
 #include "ofile.h"
-#include "stats.h"
+#include "correlation.h"
 #include "util.h"
 
 enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER, O_NOTHIN };

@@ -9,7 +9,7 @@
 #include "metric.h"
 #include "metric_setup.h"
 #include "sphere.h"
-#include "stats.h"
+#include "correlation.h"
 #include "util.h"
 
 enum { O_METRIC = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_P, O_CORRELATE };

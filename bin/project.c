@@ -7,9 +7,9 @@
 #include "afs_io.h"
 #include "args.h"
 #include "gamut.h"
-#include "image.h"
+#include "image_io.h"
 #include "metric_setup.h"
-#include "svmap.h"
+#include "svbrdf_map.h"
 #include "util.h"
 
 enum { O_INKS = 256, O_METRIC, O_ANGULAR, O_METHOD, O_ALPHA, O_K, O_SPATIAL, O_NEIGH, O_QUANT, O_SEED,

@@ -8,13 +8,13 @@
 #include "args.h"
 #include "env.h"
 #include "font.h"
-#include "image.h"
+#include "image_io.h"
 #include "latlong.h"
 #include "metric.h"
 #include "metric_setup.h"
 #include "svbrdf.h"
 #include "sphere.h"
-#include "tonemap.h"
+#include "picture.h"
 #include "util.h"
 
 enum { O_ENV = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_COLUMNS, O_EXPOSURE, O_TONEMAP, O_NOLABELS, O_SHAPE };

@@ -10,7 +10,7 @@
 #include "brdf_table.h"
 #include "ofile.h"
 #include "rho.h"
-#include "rho_tab.h"
+#include "rho_table.h"
 #include "util.h"
 
 enum { O_MODEL = 256, O_TABLE, O_MERL, O_TABULATED, O_SAMPLES, O_REDUCTION, O_TYPE, O_NAME,

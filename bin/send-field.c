@@ -17,7 +17,7 @@
 #include "field_acks.h"
 #include "field_protocol.h"
 #include "magnet.h"
-#include "schedule.h"
+#include "field_schedule.h"
 #include "util.h"
 
 enum { O_RATE = 256, O_IMAX, O_DRY, O_DEVICE, O_BAUD, O_DECODE, O_PROJECTOR, O_REALTIME, O_RCTAU, O_ACKTO, O_NOACK };

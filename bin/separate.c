@@ -8,9 +8,9 @@
 
 #include "afs_io.h"
 #include "args.h"
-#include "image.h"
+#include "image_io.h"
 #include "svbrdf.h"
-#include "tonemap.h"
+#include "picture.h"
 #include "util.h"
 
 enum { O_PREFIX = 256, O_NOHALFTONE };

@@ -6,7 +6,7 @@
 
 #include "afs_io.h"
 #include "args.h"
-#include "image.h"
+#include "image_io.h"
 #include "latlong.h"
 #include "svbrdf.h"
 #include "util.h"

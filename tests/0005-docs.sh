@@ -11,7 +11,7 @@ for p in $progs; do
 	done
 	w=$(LC_ALL=C groff -man -ww -z "$m" 2>&1)
 	is "$w" "" "$p(1) renders without roff warnings"
-	syn=$(awk -v prog="$p" -f "$TOP/lib/man2usage.awk" "$m" | sed -n 's/^\t"usage: \(.*\)\\n"[;]*$/\1/p' | head -1)
+	syn=$(awk -v prog="$p" -f "$TOP/lib/stream/man2usage.awk" "$m" | sed -n 's/^\t"usage: \(.*\)\\n"[;]*$/\1/p' | head -1)
 	like "$($p --help | sed -n 2,3p)" "usage: " "$p --help prints a usage"
 	is "$($p --help | grep '^usage: ')" "usage: $(echo "$syn" | sed 's/\\"/"/g')" "$p --help matches its man page"
 	grep -q "^| \`$p\` " "$TOP/README.md"

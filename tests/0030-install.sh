@@ -11,6 +11,7 @@ for p in $(sed -n 's/^PROGS = //p' "$TOP/Makefile"); do
 done
 [ -f "$d/usr/lib/libappfab.a" ] && [ -f "$d/usr/include/appfab/afs.h" ]
 ok $? "library and headers are installed"
+is "$(cd "$TOP/lib" && ls */*.h | wc -l | tr -d ' ')" "$(ls "$d/usr/include/appfab" | wc -l | tr -d ' ')" "every header of every lib/ folder is installed"
 cat > "$T/w.c" <<'C'
 #include <afs.h>
 int main(void)
@@ -31,6 +32,92 @@ cc -o "$T/w" "$T/w.c" $flags 2> "$T/cc.log"
 ok $? "a program links against the installed libappfab"
 [ -s "$T/cc.log" ] && sed 's/^/# /' "$T/cc.log"
 is "$("$T/w" | afs-dump | tail -1)" "0	1	2.5	4" "and writes a frame afs-dump reads"
+
+# The wings through pkg-config alone: a gamut projection (the thesis metric, two inks
+# and a target half way between them) and a fibre routing (a plane over its base,
+# CHOLMOD, then the same field by IPOPT), which pull in CGAL's, lcms2's, CHOLMOD's,
+# IPOPT's and OpenMP's libraries.
+cat > "$T/g.c" <<'C'
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <afs.h>
+#include <angular.h>
+#include <env.h>
+#include <gamut.h>
+#include <mesh.h>
+#include <metric.h>
+#include <route.h>
+int main(int argc, char **argv)
+{
+	static double A[90 * 90], I[270], Y[270];
+	struct afs_axis th = {0}, to = {0};
+	struct env e;
+	struct metric m;
+	struct gamut g;
+	double x[2] = {1, 0}, F;
+	strcpy(th.name, "theta_h");
+	strcpy(to.name, "theta_o");
+	th.count = to.count = 90;
+	afs_axis_sampling(&th, AFS_MIDPOINT, 0, M_PI / 2);
+	afs_axis_sampling(&to, AFS_MIDPOINT, 0, M_PI / 2);
+	env_init_invf(&e);
+	env_matrix(&e, &to, &th, A);
+	metric_init_angular(&m, METRIC_THESIS, 4, &to, &th, A);
+	/* grey curves, one three times the other: rho is per channel, 90 x 3 */
+	static double inks[2 * 270], target[270];
+	for (int i = 0; i < 270; i++) {
+		inks[i] = 0.05;
+		inks[270 + i] = 0.15;
+		target[i] = 0.25 * 0.05 + 0.75 * 0.15;
+	}
+	gamut_init(&g, &m, 2, inks);
+	metric_render(&m, target, I);
+	gamut_target(&g, I, Y);
+	gamut_project(&g, Y, x, NULL, &F);
+	printf("%.4f %.4f\n", x[0], x[1]);
+
+	struct mesh me = {0};
+	struct route_problem p;
+	struct route_energy en;
+	struct route_opts o = {0};
+	struct route_report rep;
+	double R[3][3], *n, *u, *ui;
+	char err[256];
+	if (mesh_read(argv[1], &me, err, sizeof err) < 0)
+		return fprintf(stderr, "%s\n", err), 1;
+	o.voxels = 8000;
+	o.sample_sep = 1.5;
+	o.margin = 4;
+	o.energy = ENERGY_TRIHARMONIC;
+	o.wk = 0;
+	o.max_bytes = 1e9;
+	n = malloc(me.nv * 3 * sizeof *n);
+	mesh_vertex_normals(&me, n, 0);
+	if (route_setup(&p, &me, n, &o, R, err, sizeof err) < 0)
+		return fprintf(stderr, "%s\n", err), 1;
+	route_energy_build(&en, &p);
+	u = calloc(p.nvar * 2, sizeof *u);
+	ui = calloc(p.nvar * 2, sizeof *ui);
+	if (route_solve(&p, &en, u, &rep, o.max_bytes, err, sizeof err) < 0 ||
+	    route_solve_ipopt(&p, &en, 0, ui, &rep, err, sizeof err) < 0)
+		return fprintf(stderr, "%s\n", err), 1;
+	double d = 0;
+	for (size_t i = 0; i < p.nvar; i++)
+		d = fmax(d, fabs(u[i] - ui[i]));
+	printf("%s %.0e\n", d < 1e-6 ? "agree" : "differ", d < 1e-6 ? 0.0 : d);
+	(void)argc;
+	return 0;
+}
+C
+$PY "$TOP/examples/fibres/shapes.py" plane 20 10 > "$T/plane.obj"
+cc -o "$T/g" "$T/g.c" $flags 2> "$T/cc.log"
+ok $? "a program calling the gamut and routing functions links with pkg-config's flags alone"
+[ -s "$T/cc.log" ] && sed 's/^/# /' "$T/cc.log"
+is "$("$T/g" "$T/plane.obj" 2> "$T/g.log" | tr '\n' ' ')" "0.2500 0.7500 agree 0e+00 " \
+	"it finds the mixture of two inks and CHOLMOD and IPOPT agree on the plane's u"
+[ -s "$T/g.log" ] && sed 's/^/# /' "$T/g.log" | head -5
 make -s -C "$TOP" uninstall DESTDIR="$d" PREFIX=/usr > "$T/log" 2>&1
 is "$(find "$d" -type f | wc -l | tr -d ' ')" 0 "make uninstall removes every installed file"
 done_testing

@@ -3,8 +3,8 @@
 #include <math.h>
 
 #include "field_acks.h"
-#include "flake_lobe.h"
-#include "flake_target.h"
+#include "lobe_model.h"
+#include "lobe_inverse.h"
 #include "unit.h"
 
 START_TEST(target_round_trip)

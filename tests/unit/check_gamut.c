@@ -10,7 +10,7 @@
 #include "env.h"
 #include "gamut.h"
 #include "rho.h"
-#include "svmap.h"
+#include "svbrdf_map.h"
 #include "unit.h"
 #include "../nlopt_gamut.h"
 

@@ -14,7 +14,7 @@
 #include "merl.h"
 #include "metric.h"
 #include "rho.h"
-#include "stats.h"
+#include "correlation.h"
 #include "unit.h"
 
 static struct brdf ward(void)

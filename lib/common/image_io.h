@@ -1,0 +1,28 @@
+/* image_io.h: raster images in and out, through C++-only libraries kept behind C
+ * functions (lib/common/image_exr.cc for OpenEXR, lib/common/image_oiio.cc for OpenImageIO).
+ * Pixels are interleaved floats, row 0 at the top. Functions return 0, or -1 with a
+ * one-line reason in err. */
+#ifndef APPFAB_IMAGE_H
+#define APPFAB_IMAGE_H
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* An EXR's R, G, B channels (A ignored), via OpenEXR. */
+int exr_read_rgb(const char *path, int *w, int *h, float **rgb, char *err, size_t errlen);
+/* A multi-channel EXR with named float channels (e.g. one per ink), via OpenEXR. */
+int exr_write_channels(const char *path, int w, int h, int nch, const char *const *names,
+                       const float *px, char *err, size_t errlen);
+/* Any format OpenImageIO knows, chosen by the file name's extension; bits 8 or 16
+ * quantise to integers (values clamped to [0, 1]), 32 writes floats. */
+int image_write(const char *path, int w, int h, int nch, const float *px, int bits,
+                char *err, size_t errlen);
+/* Any image OpenImageIO reads, as floats (integer formats scaled to [0, 1]). */
+int image_read(const char *path, int *w, int *h, int *nch, float **px, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

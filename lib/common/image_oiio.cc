@@ -1,0 +1,63 @@
+// image_oiio.cc: OpenImageIO behind lib/common/image_io.h's C functions.
+#include <OpenImageIO/imageio.h>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+
+#include "image_io.h"
+
+using namespace OIIO;
+
+extern "C" int image_write(const char *path, int w, int h, int nch, const float *px, int bits,
+                           char *err, size_t errlen)
+{
+	auto out = ImageOutput::create(path);
+	if (!out) {
+		snprintf(err, errlen, "no image format for this file name: %s", geterror().c_str());
+		return -1;
+	}
+	TypeDesc t = bits == 8 ? TypeDesc::UINT8 : bits == 16 ? TypeDesc::UINT16 : TypeDesc::FLOAT;
+	ImageSpec spec(w, h, nch, t);
+	// a fixed time stamp (TIFF writes the current time otherwise): the same pixels
+	// must give the same bytes for make-driven print builds
+	spec.attribute("DateTime", "1970:01:01 00:00:00");
+	if (!out->open(path, spec)) {
+		snprintf(err, errlen, "cannot create: %s", out->geterror().c_str());
+		return -1;
+	}
+	if (!out->write_image(TypeDesc::FLOAT, px) || !out->close()) {
+		snprintf(err, errlen, "%s", out->geterror().c_str());
+		return -1;
+	}
+	return 0;
+}
+
+extern "C" int image_read(const char *path, int *w, int *h, int *nch, float **px, char *err, size_t errlen)
+{
+	auto in = ImageInput::open(path);
+	if (!in) {
+		snprintf(err, errlen, "cannot read image: %s", geterror().c_str());
+		return -1;
+	}
+	const ImageSpec &spec = in->spec();
+	size_t n = (size_t)spec.width * spec.height * spec.nchannels;
+	float *p = (float *)malloc(n * sizeof(float));
+	if (!p) {
+		snprintf(err, errlen, "out of memory");
+		return -1;
+	}
+	if (!in->read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, p)) {
+		/* some readers (PNM) fail on truncated pixels without saying so */
+		std::string why = in->geterror();
+		snprintf(err, errlen, "cannot read image: %s", why.empty() ? "its pixels are truncated or corrupt" : why.c_str());
+		free(p);
+		return -1;
+	}
+	*w = spec.width;
+	*h = spec.height;
+	*nch = spec.nchannels;
+	*px = p;
+	in->close();
+	return 0;
+}

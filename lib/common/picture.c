@@ -1,0 +1,80 @@
+/* picture.c: tone curves and the atomic picture writer. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "image_io.h"
+#include "picture.h"
+#include "util.h"
+
+int tonemap_parse(const char *s)
+{
+	if (!strcmp(s, "clamp")) return TONEMAP_CLAMP;
+	if (!strcmp(s, "reinhard")) return TONEMAP_REINHARD;
+	if (!strcmp(s, "filmic")) return TONEMAP_FILMIC;
+	return -1;
+}
+
+static double srgb(double v)
+{
+	v = v < 0 ? 0 : v > 1 ? 1 : v;
+	return v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1 / 2.4) - 0.055;
+}
+
+static double curve(double v, int tm)
+{
+	if (tm == TONEMAP_REINHARD)
+		return v / (1 + v);
+	if (tm == TONEMAP_FILMIC) {   /* Hable's curve, white point 4 */
+		const double A = 0.15, B = 0.5, C = 0.1, D = 0.2, E = 0.02, F = 0.3;
+		double x = 2 * v, wp = 4;
+#define HABLE(x) (((x) * (A * (x) + C * B) + D * E) / ((x) * (A * (x) + B) + D * F) - E / F)
+		return HABLE(x) / HABLE(wp);
+	}
+	return v;
+}
+
+static const char *ext(const char *path)
+{
+	const char *d = strrchr(path, '.');
+	return d ? d + 1 : "";
+}
+
+int image_write_atomic(const char *path, int w, int h, int nch, const float *img, int bits,
+                       char *err, size_t errlen)
+{
+	const char *e = ext(path);
+	char *tmp;
+	int rc;
+	struct stat st;
+	/* a device or FIFO is written in place: never rename over it */
+	if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+		return image_write(path, w, h, nch, img, bits, err, errlen);
+	/* the temporary keeps the extension: the library picks the format by it */
+	tmp = xmalloc(strlen(path) + 32);
+	sprintf(tmp, "%.*s.tmp%ld.%s", (int)(strlen(path) - strlen(e) - (*e ? 1 : 0)), path, (long)getpid(), e);
+	rc = image_write(tmp, w, h, nch, img, bits, err, errlen);
+	if (rc == 0 && rename(tmp, path) != 0) {
+		snprintf(err, errlen, "cannot rename into place");
+		rc = -1;
+	}
+	if (rc)
+		unlink(tmp);
+	free(tmp);
+	return rc;
+}
+
+int image_write_tonemapped(const char *path, float *img, int w, int h, int tm, char *err, size_t errlen)
+{
+	const char *e = ext(path);
+	int linear = !strcasecmp(e, "exr") || !strcasecmp(e, "hdr");
+	int bits = !strcasecmp(e, "tif") || !strcasecmp(e, "tiff") ? 16 : 8;
+	size_t i, n = (size_t)w * h * 3;
+	if (!linear)
+		for (i = 0; i < n; i++)
+			img[i] = (float)srgb(curve(img[i], tm));
+	return image_write_atomic(path, w, h, 3, img, linear ? 32 : bits, err, errlen);
+}

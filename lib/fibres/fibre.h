@@ -1,0 +1,138 @@
+/* fibre.h: growing fibres through routed fields (thesis 4.4.5) and their
+ * statistics (Table 4.1) with the measured attenuation model of 4.3.4. */
+#ifndef APPFAB_FIBRE_H
+#define APPFAB_FIBRE_H
+#include "mesh.h"
+#include "route.h"
+
+struct fibre_field {
+	struct route_grid g;
+	double *uv;             /* nodes x 2 */
+	double *grad;           /* nodes x 6: du/dx, du/dy, du/dz, dv/dx, dv/dy, dv/dz */
+	struct tps tps;
+	double alpha[2][TPS_COEF];
+	struct mesh m;          /* the surface, routing frame, with (u, v) */
+	double *nrm;
+	struct mesh_tree *tree;
+	double density;         /* the surface's mean |d(u,v)/dA|: compression 1 */
+	double zb;
+};
+
+struct fibre {
+	int n, cap;
+	double *p;              /* n x 3 */
+	double *curv, *comp;    /* per point: 1/mm, and density over the surface's */
+	int connected, wrong_side;      /* wrong_side: met the surface from its front */
+	double base[2], uv[2], target[3], hit[3];
+	double length, mean_curv, max_curv, max_comp, arrival, transmission, drift;
+	double *sec;            /* n x 6 x 3: the hexagonal section's vertices at each point */
+	double *core;           /* n: the core's width across its narrowest pair of sides, mm */
+	double min_core;
+};
+
+/* Reads route's frames (lib/fibres/fibre_read.c), dying with the stream's message on a
+ * defect. */
+struct afs_reader;
+void fibre_field_read(struct afs_reader *r, struct fibre_field *F);
+/* Central-difference gradients at the nodes (one-sided at the grid's faces). */
+void fibre_field_gradients(struct fibre_field *F);
+/* Trilinear u, v and gradients at p: -1 outside the grid. */
+int fibre_sample(const struct fibre_field *F, const double p[3], double uv[2], double gu[3], double gv[3]);
+/* Attenuation per cm at bending radius R cm: 0.37 + 2.5 exp(-1.1 R) (thesis 4.3.4). */
+double fibre_attenuation(double R_cm);
+/* Grows from base point (x, y) along t = grad u x grad v by RK4 steps of `step`
+ * mm until the segment of a step crosses the surface (AABB tree), the fibre
+ * leaves the grid, falls below the base or runs past max_len mm. A fibre that meets
+ * the surface from the side its normal points to does not connect. */
+void fibre_grow(const struct fibre_field *F, const double base[2], double step, double max_len, struct fibre *f);
+/* Per-point curvature and compression, and the fibre's statistics. */
+void fibre_measure(const struct fibre_field *F, struct fibre *f);
+void fibre_free(struct fibre *f);
+
+/* Uniform samples of the surface's (u, v) domain, about `count` of them, on a
+ * hexagonal (hex) or square lattice: uv (n x 2), the surface points they name
+ * (n x 3) and, if ij is not NULL, their lattice indices (n x 2); lat (if not NULL)
+ * gets the (u, v) of lattice point (0, 0), the spacing and the row spacing. Returns n. */
+int fibre_targets(const struct mesh *m, int count, int hex, double **uv, double **xyz, int **ij, double *lat);
+
+/* The six lattice neighbours of each fibre (n x 6, -1 where none), counter-
+ * clockwise in (u, v), from the hexagonal lattice indices of fibre_targets. */
+void fibre_neighbours(const int *ij, int n, int *nb);
+/* Hexagonal sections at every point of every connected fibre with cladding gap
+ * `gap` mm (lib/fibres/fibre_section.c). Returns how many sections collapsed (neighbours
+ * nearer than the gap). */
+int fibre_sections(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, double gap);
+
+/* Triangle meshes built here (vertices n x 3, faces n x 3). */
+struct trimesh {
+	int nv, nf, capv, capf;
+	double *v;
+	int *f;
+};
+/* The sections a core mesh keeps (into keep, at most f->n): both ends, and where
+ * the direction or width changed by tol or max_seg mm passed. Returns how many. */
+int fibre_core_sections(const struct fibre *f, double tol, double max_seg, int *keep);
+/* Appends fibre f's closed hexagonal tube through the kept sections to m, its
+ * ends pushed ext mm further out along the fibre. */
+void fibre_core_mesh(const struct fibre *f, const int *keep, int nk, double ext, struct trimesh *m);
+void trimesh_free(struct trimesh *m);
+/* Sorts vertices by position and faces by index: the same triangles give the
+ * same arrays whatever order a library produced them in. */
+void trimesh_canonical(struct trimesh *m);
+/* Binary STL through a temporary (lib/fibres/stl.c); `what` fills the 80-byte header. */
+void stl_write(const char *path, const struct trimesh *m, const char *what);
+
+/* 3MF bodies: a mesh, its name, and an object-level base material. */
+struct threemf_object {
+	const char *name, *material;
+	const struct trimesh *mesh;
+	unsigned char rgb[3];
+};
+/* One 3MF file through lib3mf (lib/fibres/threemf.cc), via a renamed temporary. */
+int threemf_write(const char *path, const struct threemf_object *obj, int n, char *err, size_t errlen);
+/* The display object (lib/fibres/display_solid.c): the surface closed by walls straight
+ * down from its boundary to the base plane z = zb and a cap there. The surface must
+ * have one boundary loop whose shadow on the base is a simple polygon. */
+int display_solid(const struct mesh *q, double zb, struct trimesh *out, double **cap, int *ncap, char *err, size_t errlen);
+/* Is (x, y) inside the polygon (n points, x y pairs)? */
+int polygon_inside(const double *poly, int n, double x, double y);
+/* Pulls section vertices towards their fibre until they are inside the shadow
+ * polygon and margin mm from its edges (the display solid's walls), for fibres
+ * whose point is inside; returns how many sections changed (lib/fibres/fibre_walls.c). */
+long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n, double margin);
+/* Do triangles a and b (9 coordinates each) meet? Exact predicates; degenerate
+ * triangles meet nothing (lib/fibres/crossing_cgal.cc). */
+int triangles_intersect(const double *a, const double *b);
+/* The cores of the connected fibres as one mesh (ends pushed ext mm out), with the
+ * sections shrunk about the fibre where tubes cross, by `shrink` a round, until no
+ * tubes cross or `rounds` pass (lib/fibres/fibre_untangle.c). Tubes are tested against
+ * themselves and their lattice neighbours nb (6 per fibre, from fibre_neighbours)
+ * and the neighbours' neighbours. Sections to keep come from
+ * fibre_core_sections once. Returns the crossings left; *shrunk adds the sections
+ * shrunk (each once); where a crossing is left, *fa, *fb name two fibres and at[3] a point. */
+long fibre_cores_untangled(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext,
+                           double shrink, int rounds, struct trimesh *m, long *shrunk, int *fa, int *fb, double at[3]);
+/* The cores (into cores) and, when ext >= 0, the copy pushed ext mm out for the
+ * cladding boolean (into pushed), both free of crossings: thinned by
+ * fibre_cores_untangled, or with thin 0 refused where they cross. 0, or -1 with
+ * the fibres and place in err. */
+int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, int thin,
+                        struct trimesh *cores, struct trimesh *pushed, long *shrunk, char *err, size_t errlen);
+/* out = a minus b by CGAL's corefinement; a, b and out checked closed and free of
+ * self-intersections, except b when b_checked says the caller has (lib/fibres/mesh_cgal.cc). */
+int trimesh_difference(const struct trimesh *a, const struct trimesh *b, int b_checked, struct trimesh *out, char *err,
+                       size_t errlen);
+
+/* Voxel slices into dir (lib/fibres/fibre_slices.c): one 8-bit PNG per layer of
+ * `layer` mm at dpi_x x dpi_y (255 core, 128 cladding, 0 empty) and manifest.tsv.
+ * lat: the hexagonal lattice's u0, v0, spacing and row spacing; ij from
+ * fibre_targets. */
+int fibre_slices(const char *dir, const struct fibre_field *F, const struct fibre *fib, int nf, const int *ij,
+                 const double lat[4], double gap, double dpi_x, double dpi_y, double layer, char *err, size_t errlen);
+
+/* A PNG (any OpenImageIO format) of a sample of fibres by curvature and of the
+ * base parameterisation (lib/fibres/fibre_picture.c). */
+int fibre_picture(const char *path, const struct fibre *fib, int nf, const struct fibre_field *F,
+                  char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,57 @@
+/* lobe_inverse.c: the empirical lobe model run backwards. */
+#include <math.h>
+#include <string.h>
+
+#include "lobe_model.h"
+#include "lobe_inverse.h"
+
+double target_tilt_deg(const double n[3]) { return acos(fmax(-1, fmin(1, n[2]))) * 180 / M_PI; }
+
+void target_width_range(double tilt, double imax, double *lo, double *hi)
+{
+	*lo = LOBE_W_UNALIGNED - LOBE_W_DROP * imax + LOBE_W_TILT * tilt;
+	*hi = *lo + LOBE_W_SPIRAL * lobe_spiral_step(1);
+}
+
+/* The spiral threshold whose widening is s of the full LOBE_W_SPIRAL. */
+static double tau_for_step(double s)
+{
+	double s0 = lobe_spiral_step(0), s1 = lobe_spiral_step(1), tau;
+	s = fmin(fmax(s, s0), s1);
+	tau = 0.3 + 0.03 * log(s / (1 - s));
+	return fmin(fmax(tau, 0), 1);
+}
+
+int pass_for_target(const struct flake_target *t, double imax, struct pass *p)
+{
+	double tilt = target_tilt_deg(t->n), lo, hi, w = t->width, top;
+	int clipped = 0;
+	target_width_range(tilt, imax, &lo, &hi);
+	if (w > 0 && (w < lo - 1e-9 || w > hi + 1e-9))
+		clipped = 1;
+	w = fmin(fmax(w, lo), hi);
+	memcpy(p->n, t->n, sizeof p->n);
+	p->intensity = imax, p->tau = 0;
+	memset(p->a, 0, sizeof p->a);
+	/* the widest a circular field makes: at the weakest intensity used */
+	top = LOBE_W_UNALIGNED - LOBE_W_DROP * TARGET_MIN_INTENSITY + LOBE_W_TILT * tilt;
+	if (t->aniso) {
+		double a[3] = {cos(t->phi), sin(t->phi), 0}, d, l;
+		int k;
+		p->kind = SCHED_LINE;
+		p->tau = tau_for_step((w - lo) / LOBE_W_SPIRAL);
+		d = a[0] * t->n[0] + a[1] * t->n[1];
+		for (k = 0; k < 3; k++)
+			a[k] -= d * t->n[k];
+		l = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+		for (k = 0; k < 3; k++)
+			p->a[k] = a[k] / l;
+	} else if (w <= top) {
+		p->kind = SCHED_CIRCULAR;
+		p->intensity = fmin(imax, (LOBE_W_UNALIGNED + LOBE_W_TILT * tilt - w) / LOBE_W_DROP);
+	} else {
+		p->kind = SCHED_SPIRAL;
+		p->tau = tau_for_step((w - lo) / LOBE_W_SPIRAL);
+	}
+	return clipped;
+}

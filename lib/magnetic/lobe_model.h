@@ -1,0 +1,36 @@
+/* lobe_model.h: a predicted appearance of flake prints: an empirical model from a pass's
+ * field schedule to its specular lobe. It is fitted to the figures reported in thesis
+ * 3.7, not measured here: the lobe centre is at the perceived normal; the width is
+ * 13 degrees unaligned, falling to 9.5 at full circular-field intensity and growing
+ * 0.1 degree per degree of tilt; spiral fields widen and darken it suddenly around
+ * tau = 0.3; line fields stretch it 2.5 : 1 along the tangent. The lobe is a
+ * Laplacian A exp(-|x| / b) rounded near its top (a Gaussian within radius r, which
+ * grows with tilt, as the thesis's rounded fits for higher tilts). */
+#ifndef APPFAB_FLAKE_LOBE_H
+#define APPFAB_FLAKE_LOBE_H
+
+#include "field_schedule.h"
+
+struct lobe {
+	double n[3];       /* centre direction */
+	double width;      /* b, degrees (minor axis for anisotropic lobes) */
+	double ratio;      /* major / minor width, 1 for isotropic */
+	double t[3];       /* major axis (line fields) */
+	double radius;     /* rounding radius r, degrees */
+	double amplitude;
+};
+
+/* The model's width constants (degrees): unaligned width, its drop at full circular
+ * intensity, growth per degree of tilt, and the spiral's widening at tau = 1. */
+#define LOBE_W_UNALIGNED 13.0
+#define LOBE_W_DROP 3.5
+#define LOBE_W_TILT 0.1
+#define LOBE_W_SPIRAL 8.0
+
+/* The spiral's sudden transition: 0 for tau well below 0.3, 1 well above. */
+double lobe_spiral_step(double tau);
+void lobe_from_pass(const struct pass *p, struct lobe *l);
+/* The lobe's value for half vector h (unit). */
+double lobe_eval(const struct lobe *l, const double h[3]);
+
+#endif

@@ -1,0 +1,459 @@
+/* svbrdf_map.c: the four svBRDF methods over one projection routine. The rendering is
+ * linear, so every pixel's target image is its weights times the basis images, and
+ * 270 numbers per pixel exist only while that pixel is being worked on. */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "kmeans.h"
+#include "svbrdf_map.h"
+#include "util.h"
+
+int svmap_method_parse(const char *s)
+{
+	if (!strcmp(s, "clip")) return SV_CLIP;
+	if (!strcmp(s, "convex")) return SV_CONVEX;
+	if (!strcmp(s, "gradient")) return SV_GRADIENT;
+	if (!strcmp(s, "cluster")) return SV_CLUSTER;
+	return -1;
+}
+
+struct ctx {
+	const struct gamut *g;
+	const struct svbrdf *sv;
+	double *BI;          /* M x ns x 3: the basis materials rendered */
+	int ns;
+	double spatial;
+	/* cluster: per-cluster displacement images and pixel-to-cluster interpolation */
+	int k, nn;
+	double *centre, *disp;
+};
+
+static void pixel_image(const struct ctx *c, size_t p, double *I)
+{
+	int j, s, M = c->sv->M, n = 3 * c->ns;
+	const float *w = c->sv->w + p * M;
+	memset(I, 0, (size_t)n * sizeof *I);
+	for (j = 0; j < M; j++)
+		if (w[j] != 0)
+			for (s = 0; s < n; s++)
+				I[s] += w[j] * c->BI[(size_t)j * n + s];
+}
+
+/* The clustering feature: the target's Lab image weighted by sqrt(w_s) (so squared
+ * distances are the metric's L2 form), then the position scaled by the spatial
+ * weight per image width. */
+static void pixel_feature(const void *vc, size_t p, double *f)
+{
+	const struct ctx *c = vc;
+	double I[3 * 512];
+	int s, cols = c->sv->cols, n = 3 * c->ns;
+	double L = c->sv->cols > c->sv->rows ? c->sv->cols : c->sv->rows;
+	pixel_image(c, p, I);
+	gamut_target(c->g, I, f);
+	for (s = 0; s < n; s++)
+		f[s] *= sqrt(c->g->m->w[s / 3]);
+	f[n] = c->spatial * (double)(p % cols) / L;
+	f[n + 1] = c->spatial * (double)(p / cols) / L;
+}
+
+/* The target of the final clip for the cluster method: the pixel's feature plus the
+ * clusters' displacements f(W x_k) - f(y_k), interpolated by inverse squared
+ * feature distance to the nn nearest cluster centres (after Lau et al.). The
+ * displacements are taken in the metric's feature space (CIELAB images), where
+ * adding them is perceptually even; I returns the feature itself. */
+static void displaced_feature(const struct ctx *c, size_t p, double *I, double *f)
+{
+	int n = 3 * c->ns, d = n + 2, q, j, s, best[16];
+	double bd[16], wsum = 0;
+	pixel_image(c, p, I);
+	pixel_feature(c, p, f);
+	for (q = 0; q < c->nn; q++)
+		bd[q] = INFINITY, best[q] = 0;
+	for (j = 0; j < c->k; j++) {
+		double d2 = 0;
+		for (s = 0; s < d; s++)
+			d2 += (f[s] - c->centre[(size_t)j * d + s]) * (f[s] - c->centre[(size_t)j * d + s]);
+		for (q = c->nn - 1; q >= 0 && d2 < bd[q]; q--)
+			if (q + 1 < c->nn)
+				bd[q + 1] = bd[q], best[q + 1] = best[q];
+		if (q + 1 < c->nn)
+			bd[q + 1] = d2, best[q + 1] = j;
+	}
+	for (q = 0; q < c->nn; q++) {
+		bd[q] = 1 / (bd[q] + 1e-9);
+		wsum += bd[q];
+	}
+	{
+		double Y[3 * 512];
+		gamut_target(c->g, I, Y);
+		for (s = 0; s < n; s++)
+			I[s] = Y[s];
+	}
+	for (q = 0; q < c->nn; q++)
+		for (s = 0; s < n; s++)
+			I[s] += bd[q] / wsum * c->disp[(size_t)best[q] * n + s];
+}
+
+static void uniform(double *x, int K)
+{
+	int i;
+	for (i = 0; i < K; i++)
+		x[i] = 1.0 / K;
+}
+
+/* Per-pixel projection, rows in parallel, each pixel starting from its left
+ * neighbour's solution; deterministic whatever the thread count. */
+static long clip_rows(const struct ctx *c, int displaced, float *X)
+{
+	const struct gamut *g = c->g;
+	int rows = c->sv->rows, cols = c->sv->cols, K = g->K, n = 3 * c->ns, r;
+	long total = 0;
+	#pragma omp parallel for schedule(dynamic) reduction(+:total)
+	for (r = 0; r < rows; r++) {
+		double *I = xmalloc((size_t)n * sizeof *I), *Y = xmalloc((size_t)n * sizeof *Y);
+		double *f = xmalloc((size_t)(n + 2) * sizeof *f), x[256], F;
+		int col, i;
+		uniform(x, K);
+		for (col = 0; col < cols; col++) {
+			size_t p = (size_t)r * cols + col;
+			if (displaced) {
+				displaced_feature(c, p, Y, f);
+			} else {
+				pixel_image(c, p, I);
+				gamut_target(g, I, Y);
+			}
+			total += gamut_project(g, Y, x, NULL, &F);
+			for (i = 0; i < K; i++)
+				X[p * K + i] = (float)x[i];
+		}
+		free(I);
+		free(Y);
+		free(f);
+		progress("projecting rows", r + 1, rows);
+	}
+	progress_end();
+	return total;
+}
+
+/* Plain clip: pixels with identical weights share one projection. */
+static long clip_unique(const struct ctx *c, float *X)
+{
+	const struct svbrdf *sv = c->sv;
+	size_t n = (size_t)sv->rows * sv->cols, cap = 1, i, nu = 0;
+	size_t *first, *table, *of;
+	int K = c->g->K, M = sv->M, ns3 = 3 * c->ns;
+	long total = 0;
+	long ch, nch;
+	while (cap < 2 * n)
+		cap *= 2;
+	table = xmalloc(cap * sizeof *table);
+	memset(table, 0xff, cap * sizeof *table);
+	first = xmalloc(n * sizeof *first);
+	of = xmalloc(n * sizeof *of);
+	for (i = 0; i < n; i++) {
+		const float *w = sv->w + i * M;
+		uint64_t h = 1469598103934665603ull;
+		size_t b, j;
+		for (j = 0; j < (size_t)M * sizeof(float); j++)
+			h = (h ^ ((const unsigned char *)w)[j]) * 1099511628211ull;
+		for (b = h & (cap - 1); table[b] != SIZE_MAX; b = (b + 1) & (cap - 1))
+			if (!memcmp(sv->w + first[table[b]] * M, w, (size_t)M * sizeof *w))
+				break;
+		if (table[b] == SIZE_MAX) {
+			table[b] = nu;
+			first[nu++] = i;
+		}
+		of[i] = table[b];
+	}
+	/* chunks of 64 unique pixels, each chunk warm-started in order */
+	nch = (long)((nu + 63) / 64);
+	{
+		double *Xu = xmalloc(nu * K * sizeof *Xu);
+		#pragma omp parallel for schedule(dynamic) reduction(+:total)
+		for (ch = 0; ch < nch; ch++) {
+			double *I = xmalloc((size_t)ns3 * sizeof *I), *Y = xmalloc((size_t)ns3 * sizeof *Y), x[256], F;
+			size_t u;
+			uniform(x, K);
+			for (u = (size_t)ch * 64; u < nu && u < (size_t)(ch + 1) * 64; u++) {
+				pixel_image(c, first[u], I);
+				gamut_target(c->g, I, Y);
+				total += gamut_project(c->g, Y, x, NULL, &F);
+				memcpy(Xu + u * K, x, (size_t)K * sizeof *x);
+			}
+			free(I);
+			free(Y);
+			progress("projecting", (double)ch + 1, (double)nch);
+		}
+		progress_end();
+		for (i = 0; i < n; i++)
+			for (int q = 0; q < K; q++)
+				X[i * K + q] = (float)Xu[of[i] * K + q];
+		free(Xu);
+	}
+	free(table);
+	free(first);
+	free(of);
+	return total;
+}
+
+/* The quantised final step of the thesis: only centres of the targets are
+ * projected. */
+static long clip_quantised(const struct ctx *c, int displaced, int N, unsigned long long seed, float *X);
+
+struct qctx {
+	const struct ctx *c;
+	int displaced;
+};
+
+static void target_feature(const void *vq, size_t p, double *f)
+{
+	const struct qctx *q = vq;
+	int n = 3 * q->c->ns, s;
+	double I[3 * 512], tmp[3 * 512 + 2];
+	if (q->displaced) {
+		displaced_feature(q->c, p, f, tmp);
+	} else {
+		pixel_image(q->c, p, I);
+		gamut_target(q->c->g, I, f);
+	}
+	for (s = 0; s < n; s++)
+		f[s] *= sqrt(q->c->g->m->w[s / 3]);
+}
+
+static long clip_quantised(const struct ctx *c, int displaced, int N, unsigned long long seed, float *X)
+{
+	size_t n = (size_t)c->sv->rows * c->sv->cols, i;
+	int d = 3 * c->ns, K = c->g->K, j, s;
+	int *label = xmalloc(n * sizeof *label);
+	double *centre = xmalloc((size_t)N * d * sizeof *centre), *Xc = xmalloc((size_t)N * K * sizeof *Xc);
+	struct qctx q = {c, displaced};
+	long total = 0;
+	kmeans(target_feature, &q, n, d, N, seed, 20, 20000, label, centre);
+	#pragma omp parallel for schedule(dynamic) reduction(+:total)
+	for (j = 0; j < N; j++) {
+		double Y[3 * 512], F;
+		for (s = 0; s < d; s++)
+			Y[s] = centre[(size_t)j * d + s] / sqrt(c->g->m->w[s / 3]);
+		uniform(Xc + (size_t)j * K, K);
+		total += gamut_project(c->g, Y, Xc + (size_t)j * K, NULL, &F);
+	}
+	for (i = 0; i < n; i++)
+		for (j = 0; j < K; j++)
+			X[i * K + j] = (float)Xc[(size_t)label[i] * K + j];
+	free(label);
+	free(centre);
+	free(Xc);
+	return total;
+}
+
+static long convex(const struct ctx *c, float *X)
+{
+	int M = c->sv->M, K = c->g->K, j, i, n3 = 3 * c->ns;
+	double *Xb = xmalloc((size_t)M * K * sizeof *Xb), Y[3 * 512], F;
+	size_t p, n = (size_t)c->sv->rows * c->sv->cols;
+	long total = 0;
+	/* map the basis; every pixel keeps its combination of it */
+	for (j = 0; j < M; j++) {
+		gamut_target(c->g, c->BI + (size_t)j * n3, Y);
+		uniform(Xb + (size_t)j * K, K);
+		total += gamut_project(c->g, Y, Xb + (size_t)j * K, NULL, &F);
+	}
+	for (p = 0; p < n; p++)
+		for (i = 0; i < K; i++) {
+			double v = 0;
+			for (j = 0; j < M; j++)
+				v += c->sv->w[p * M + j] * Xb[(size_t)j * K + i];
+			X[p * K + i] = (float)v;
+		}
+	free(Xb);
+	return total;
+}
+
+static long gradient(const struct ctx *c, double alpha, float *X)
+{
+	int rows = c->sv->rows, cols = c->sv->cols, K = c->g->K, n3 = 3 * c->ns, r, col, e = 0;
+	size_t n = (size_t)rows * cols, p, i;
+	double *Y = xmalloc(n * n3 * sizeof *Y), *I = xmalloc((size_t)n3 * sizeof *I), *Xd, F;
+	int *edges = xmalloc(4 * n * sizeof *edges);
+	struct joint jt;
+	long total;
+	if (n > 65536)
+		die("the gradient method takes at most 65536 pixels (%d x %d given); use cluster", cols, rows);
+	for (p = 0; p < n; p++) {
+		pixel_image(c, p, I);
+		gamut_target(c->g, I, Y + p * n3);
+	}
+	for (r = 0; r < rows; r++)
+		for (col = 0; col < cols; col++) {
+			if (col + 1 < cols)
+				edges[2 * e] = r * cols + col, edges[2 * e + 1] = r * cols + col + 1, e++;
+			if (r + 1 < rows)
+				edges[2 * e] = r * cols + col, edges[2 * e + 1] = (r + 1) * cols + col, e++;
+		}
+	/* start from the clipped solution: the difference terms then only pull away
+	 * from it where contrast was lost */
+	total = clip_unique(c, X);
+	Xd = xmalloc(n * K * sizeof *Xd);
+	for (i = 0; i < n * K; i++)
+		Xd[i] = X[i];
+	jt.n = (int)n, jt.Y = Y, jt.nedges = e, jt.edges = edges, jt.alpha = alpha;
+	total += gamut_project_joint(c->g, &jt, Xd, NULL, &F);
+	for (i = 0; i < n * K; i++)
+		X[i] = (float)Xd[i];
+	free(Y);
+	free(I);
+	free(Xd);
+	free(edges);
+	return total;
+}
+
+/* The clustering of the cluster method, as cluster(1) also writes it: labels, member
+ * counts and mean weights per cluster, and the touching pairs with the length of
+ * their shared boundary (4-neighbour pixel pairs). */
+static void cluster_regions(struct ctx *c, int k, unsigned long long seed, int *label, double *centre,
+                            double *wm, double *cnt, int **edges, int **border, int *nedges)
+{
+	int rows = c->sv->rows, cols = c->sv->cols, M = c->sv->M, d = 3 * c->ns + 2, j, s, r, col, e = 0;
+	size_t n = (size_t)rows * cols, p;
+	int *touch = xcalloc((size_t)k * k, sizeof *touch);
+	kmeans(pixel_feature, c, n, d, k, seed, 20, 20000, label, centre);
+	memset(wm, 0, (size_t)k * M * sizeof *wm);
+	memset(cnt, 0, (size_t)k * sizeof *cnt);
+	for (p = 0; p < n; p++) {
+		cnt[label[p]] += 1;
+		for (j = 0; j < M; j++)
+			wm[(size_t)label[p] * M + j] += c->sv->w[p * M + j];
+	}
+	for (j = 0; j < k; j++)
+		for (s = 0; s < M; s++)
+			wm[(size_t)j * M + s] = cnt[j] > 0 ? wm[(size_t)j * M + s] / cnt[j] : 1.0 / M;
+	for (r = 0; r < rows; r++)
+		for (col = 0; col < cols; col++) {
+			int a = label[(size_t)r * cols + col], b;
+			if (col + 1 < cols && (b = label[(size_t)r * cols + col + 1]) != a)
+				touch[(size_t)(a < b ? a : b) * k + (a < b ? b : a)]++;
+			if (r + 1 < rows && (b = label[(size_t)(r + 1) * cols + col]) != a)
+				touch[(size_t)(a < b ? a : b) * k + (a < b ? b : a)]++;
+		}
+	*edges = xmalloc((size_t)k * k * 2 * sizeof **edges);
+	*border = xmalloc((size_t)k * k * sizeof **border);
+	for (j = 0; j < k; j++)
+		for (s = j + 1; s < k; s++)
+			if (touch[(size_t)j * k + s]) {
+				(*edges)[2 * e] = j, (*edges)[2 * e + 1] = s;
+				(*border)[e++] = touch[(size_t)j * k + s];
+			}
+	*nedges = e;
+	free(touch);
+}
+
+void svbrdf_cluster(const struct metric *m, const struct svbrdf *sv, int k, double spatial,
+                    unsigned long long seed, int *label, double *meanw, double *count, int **edges,
+                    int **border, int *nedges)
+{
+	struct gamut g = {0};
+	struct ctx c = {0};
+	int j, n3 = 3 * m->ns;
+	g.m = m;
+	c.g = &g, c.sv = sv, c.ns = m->ns, c.spatial = spatial;
+	if ((size_t)k > (size_t)sv->rows * sv->cols)
+		die("k = %d clusters is more than the %zu pixels", k, (size_t)sv->rows * sv->cols);
+	c.BI = xmalloc((size_t)sv->M * n3 * sizeof *c.BI);
+	for (j = 0; j < sv->M; j++)
+		metric_render(m, sv->basis.rho + (size_t)j * sv->basis.nh * 3, c.BI + (size_t)j * n3);
+	{
+		double *centre = xmalloc((size_t)k * (n3 + 2) * sizeof *centre);
+		cluster_regions(&c, k, seed, label, centre, meanw, count, edges, border, nedges);
+		free(centre);
+	}
+	free(c.BI);
+}
+
+static long cluster(struct ctx *c, const struct svmap_opts *o, float *X)
+{
+	int K = c->g->K, M = c->sv->M, n3 = 3 * c->ns, d = n3 + 2, k = o->k, j, s, q, e, *edges, *border;
+	size_t n = (size_t)c->sv->rows * c->sv->cols;
+	int *label = xmalloc(n * sizeof *label);
+	double *centre = xmalloc((size_t)k * d * sizeof *centre), *wm = xmalloc((size_t)k * M * sizeof *wm);
+	double *cnt = xmalloc((size_t)k * sizeof *cnt), *Y = xmalloc((size_t)k * n3 * sizeof *Y);
+	double *Ik = xcalloc((size_t)k * n3, sizeof *Ik), *Xk = xmalloc((size_t)k * K * sizeof *Xk), F;
+	struct joint jt;
+	long total = 0;
+	if ((size_t)k > n)
+		die("k = %d clusters is more than the %zu pixels", k, n);
+	c->spatial = o->spatial;
+	cluster_regions(c, k, o->seed, label, centre, wm, cnt, &edges, &border, &e);
+	/* cluster means in weight space (so each mean is a BRDF), and their images */
+	for (j = 0; j < k; j++) {
+		for (q = 0; q < M; q++)
+			for (s = 0; s < n3; s++)
+				Ik[(size_t)j * n3 + s] += wm[(size_t)j * M + q] * c->BI[(size_t)q * n3 + s];
+		gamut_target(c->g, Ik + (size_t)j * n3, Y + (size_t)j * n3);
+	}
+	for (j = 0; j < k; j++) {
+		uniform(Xk + (size_t)j * K, K);
+		total += gamut_project(c->g, Y + (size_t)j * n3, Xk + (size_t)j * K, NULL, &F);
+	}
+	jt.n = k, jt.Y = Y, jt.nedges = e, jt.edges = edges, jt.alpha = o->alpha;
+	total += gamut_project_joint(c->g, &jt, Xk, NULL, &F);
+	/* displacements f(W x_k) - f(y_k) */
+	c->k = k;
+	c->nn = o->neighbours < k ? o->neighbours : k;
+	c->centre = centre;
+	c->disp = xmalloc((size_t)k * n3 * sizeof *c->disp);
+	for (j = 0; j < k; j++) {
+		double Ip[3 * 512];
+		gamut_render(c->g, Xk + (size_t)j * K, Ip);
+		gamut_target(c->g, Ip, c->disp + (size_t)j * n3);
+		for (s = 0; s < n3; s++)
+			c->disp[(size_t)j * n3 + s] -= Y[(size_t)j * n3 + s];
+	}
+	total += o->quantise ? clip_quantised(c, 1, o->quantise, o->seed, X) : clip_rows(c, 1, X);
+	free(label);
+	free(wm);
+	free(cnt);
+	free(Y);
+	free(Ik);
+	free(Xk);
+	free(edges);
+	free(border);
+	free(c->disp);
+	free(centre);
+	return total;
+}
+
+long svmap_run(const struct gamut *g, const struct svbrdf *sv, const struct svmap_opts *o,
+               float *X, float *err)
+{
+	struct ctx c = {0};
+	int j, n3 = 3 * g->m->ns;
+	size_t p, n = (size_t)sv->rows * sv->cols;
+	long total = 0;
+	if (g->m->ns > 512)
+		die("the metric has %d samples; svBRDF mapping takes at most 512", g->m->ns);
+	c.g = g, c.sv = sv, c.ns = g->m->ns;
+	c.BI = xmalloc((size_t)sv->M * n3 * sizeof *c.BI);
+	for (j = 0; j < sv->M; j++)
+		metric_render(g->m, sv->basis.rho + (size_t)j * sv->basis.nh * 3, c.BI + (size_t)j * n3);
+	switch (o->method) {
+	case SV_CLIP: total = o->quantise ? clip_quantised(&c, 0, o->quantise, o->seed, X) : clip_unique(&c, X); break;
+	case SV_CONVEX: total = convex(&c, X); break;
+	case SV_GRADIENT: total = gradient(&c, o->alpha, X); break;
+	case SV_CLUSTER: total = cluster(&c, o, X); break;
+	}
+	/* the error map: each printed pixel against its original target */
+	#pragma omp parallel for schedule(static)
+	for (p = 0; p < n; p++) {
+		double I[3 * 512], Y[3 * 512], x[256];
+		int i;
+		pixel_image(&c, p, I);
+		gamut_target(g, I, Y);
+		for (i = 0; i < g->K; i++)
+			x[i] = X[p * g->K + i];
+		err[p] = (float)pow(gamut_objective(g, x, Y, NULL), 1 / g->m->p);
+	}
+	free(c.BI);
+	return total;
+}
