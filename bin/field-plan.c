@@ -192,7 +192,7 @@ static void write_header(const char *path, const struct field_fit *fit)
 		fprintf(fp, "},\n");
 	}
 	fprintf(fp, "};\n");
-	ofile_commit(fp);
+	ofile_close(fp);
 }
 
 int main(int argc, char **argv)
@@ -267,7 +267,7 @@ int main(int argc, char **argv)
 	if (wcal) {
 		FILE *fp = ofile_open(wcal);
 		calibration_write(fp, &cal);
-		ofile_commit(fp);
+		ofile_close(fp);
 		if (!height && !normals && !report && !header)
 			return EXIT_OK;
 	}

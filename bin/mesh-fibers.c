@@ -363,16 +363,14 @@ int main(int argc, char **argv)
 		if (threemf_write(tmf, o, 2, err, sizeof err) < 0)
 			die("%s: %s", tmf, err);
 	}
-	/* both outputs are temporaries until both are whole */
+	/* every output stays a temporary until all are whole (ofile.h) */
 	afs_close_output(&w);
 	if (sfp)
-		ofile_commit(sfp);
+		ofile_close(sfp);
 	if (picture && fibre_picture(picture, fib, nf, &F, err, sizeof err) < 0)
 		die("%s: %s", picture, err);
 	if (slices) {
-		if (mkdir(slices, 0777) < 0 && errno != EEXIST)
-			die("%s: cannot create: %s", slices, strerror(errno));
-		if (fibre_slices(slices, &F, fib, nf, ij, lat, gap, dpi[0], dpi[1], layer, err, sizeof err) < 0)
+		if (fibre_slices(ofile_dir(slices, "manifest.tsv"), &F, fib, nf, ij, lat, gap, dpi[0], dpi[1], layer, err, sizeof err) < 0)
 			die("%s: %s", slices, err);
 	}
 	if (!quiet) {

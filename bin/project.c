@@ -9,6 +9,7 @@
 #include "gamut.h"
 #include "image_io.h"
 #include "metric_setup.h"
+#include "ofile.h"
 #include "svbrdf_map.h"
 #include "util.h"
 
@@ -150,15 +151,10 @@ int main(int argc, char **argv)
 		eafs_write_header(&w, &f);
 		eafs_write_raw(&w, err, n);
 		if (exr) {
-			/* atomically, like every output: a temporary renamed into place */
-			char e2[256], *tmp = xmalloc(strlen(exr) + 32);
-			sprintf(tmp, "%s.tmp%ld.exr", exr, (long)getpid());
-			if (exr_write_channels(tmp, sv.cols, sv.rows, inks.n, (const char *const *)inks.f.axis[0].labels,
-					       X, e2, sizeof e2) < 0 || rename(tmp, exr) != 0) {
-				unlink(tmp);
+			char e2[256];
+			if (exr_write_channels(ofile_path(exr), sv.cols, sv.rows, inks.n,
+			                       (const char *const *)inks.f.axis[0].labels, X, e2, sizeof e2) < 0)
 				die("%s: cannot create: %s", exr, e2);
-			}
-			free(tmp);
 		}
 		afs_close_output(&w);
 	}

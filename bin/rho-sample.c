@@ -103,7 +103,7 @@ int main(int argc, char **argv)
 			merl_from_brdf(&mt, &one);
 			if (merl_write(fp, &mt) < 0)
 				die_io(write_merl, "write error");
-			ofile_commit(fp);
+			ofile_close(fp);
 			merl_free(&mt);
 			return EXIT_OK;
 		}

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "image_io.h"
+#include "ofile.h"
 #include "picture.h"
 #include "util.h"
 
@@ -46,24 +47,12 @@ static const char *ext(const char *path)
 int image_write_atomic(const char *path, int w, int h, int nch, const float *img, int bits,
                        char *err, size_t errlen)
 {
-	const char *e = ext(path);
-	char *tmp;
-	int rc;
-	struct stat st;
-	/* a device or FIFO is written in place: never rename over it */
-	if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
-		return image_write(path, w, h, nch, img, bits, err, errlen);
-	/* the temporary keeps the extension: the library picks the format by it */
-	tmp = xmalloc(strlen(path) + 32);
-	sprintf(tmp, "%.*s.tmp%ld.%s", (int)(strlen(path) - strlen(e) - (*e ? 1 : 0)), path, (long)getpid(), e);
-	rc = image_write(tmp, w, h, nch, img, bits, err, errlen);
-	if (rc == 0 && rename(tmp, path) != 0) {
-		snprintf(err, errlen, "cannot rename into place");
-		rc = -1;
-	}
+	/* staged with the program's other outputs (ofile.h); the temporary keeps the
+	 * extension, by which the library picks the format */
+	const char *tmp = ofile_path(path);
+	int rc = image_write(tmp, w, h, nch, img, bits, err, errlen);
 	if (rc)
-		unlink(tmp);
-	free(tmp);
+		ofile_drop(tmp);
 	return rc;
 }
 

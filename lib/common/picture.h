@@ -8,8 +8,7 @@ enum { TONEMAP_CLAMP, TONEMAP_REINHARD, TONEMAP_FILMIC };
 int tonemap_parse(const char *s);
 /* Writes an RGB float image: float formats (exr, hdr) stay linear; integer ones
  * (png, tif, jpg) get the tone curve and the sRGB transfer function, 8 bits (16 for
- * tif). Atomically: a temporary renamed into place. */
-/* image_write through a temporary renamed into place (the extension kept). */
+ * tif). Staged with the program's other outputs (ofile.h). */
 int image_write_atomic(const char *path, int w, int h, int nch, const float *img, int bits,
                        char *err, size_t errlen);
 int image_write_tonemapped(const char *path, float *img, int w, int h, int tm, char *err, size_t errlen);

@@ -6,14 +6,14 @@
  * when it is at least half the gap inside that cell and the fibre reaches the
  * surface, cladding when it is elsewhere inside the display solid (above the base
  * and below the surface). */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fibre.h"
-#include "ofile.h"
-#include "picture.h"
+#include "image_io.h"
 #include "util.h"
 
 /* the lattice of fibre_targets: u = u0 + (i + (j odd) / 2) s, v = v0 + j rs */
@@ -97,8 +97,15 @@ int fibre_slices(const char *dir, const struct fibre_field *F, const struct fibr
 			nz[(size_t)y * W + x] = mesh_tree_vertical_hits(F->tree, lo[0] + (x + 0.5) * px, hi[1] - (y + 0.5) * py, F->zb,
 			                                                 zs + ((size_t)y * W + x) * MAXH, MAXH);
 	float *img = xmalloc((size_t)W * H * sizeof *img);
-	snprintf(path, sizeof path, "%s/manifest.tsv", dir);
-	FILE *man = ofile_open(path);
+	char mpath[4200];
+	snprintf(mpath, sizeof mpath, "%s/manifest.tsv", dir);
+	/* DIR is staged whole by the caller (ofile_dir): its files are written directly */
+	FILE *man = fopen(mpath, "w");
+	if (!man) {
+		snprintf(err, errlen, "%s: cannot create: %s", mpath, strerror(errno));
+		free(img), free(zs), free(nz), free(L.at);
+		return -1;
+	}
 	fprintf(man, "# appfab voxel slices: grey 255 core (VeroClear), 128 cladding (Support), 0 empty\n");
 	fprintf(man, "# %d x %d pixels at %g x %g dpi, x from %.6f mm, y down from %.6f mm (routing frame)\n", W, H, dpi_x, dpi_y, lo[0], hi[1]);
 	fprintf(man, "layer\tz_mm\tfile\n");
@@ -121,14 +128,13 @@ int fibre_slices(const char *dir, const struct fibre_field *F, const struct fibr
 				img[c] = v;
 			}
 		snprintf(path, sizeof path, "%s/slice-%05d.png", dir, l);
-		if (image_write_atomic(path, W, H, 1, img, 8, err, errlen) < 0)
+		if (image_write(path, W, H, 1, img, 8, err, errlen) < 0)
 			rc = -1;
 		fprintf(man, "%d\t%.6f\tslice-%05d.png\n", l, z, l);
 		progress("slicing", l + 1, nl);
 	}
 	progress_end();
-	if (rc == 0)
-		ofile_commit(man);
+	fshut(man, mpath);
 	free(img), free(zs), free(nz), free(L.at);
 	return rc;
 }

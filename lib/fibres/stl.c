@@ -46,5 +46,5 @@ void stl_write(const char *path, const struct trimesh *m, const char *what)
 			putf(fp, c[k]);
 		fputc(0, fp), fputc(0, fp);
 	}
-	ofile_commit(fp);
+	ofile_close(fp);
 }

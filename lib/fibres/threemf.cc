@@ -11,6 +11,7 @@
 #include <zlib.h>
 
 extern "C" {
+#include "ofile.h"
 #include "fibre.h"
 }
 
@@ -37,7 +38,7 @@ extern "C" int threemf_write(const char *path, const struct threemf_object *obj,
 	PLib3MFModelWriter *writer = nullptr;
 	DWORD matid = 0;
 	int rc = -1;
-	std::string tmp = std::string(path) + ".tmp" + std::to_string((long)getpid()) + ".3mf";
+	const char *tmp = ofile_path(path);     /* staged with the program's other outputs */
 	std::vector<PLib3MFModelMeshObject *> meshes;
 	TRY(lib3mf_createmodel(&model), "creating a model");
 	TRY(lib3mf_model_addbasematerialgroup(model, &mat), "adding materials");
@@ -72,18 +73,14 @@ extern "C" int threemf_write(const char *path, const struct threemf_object *obj,
 	if (n > 0)
 		TRY(lib3mf_model_setbuilduuidutf8(model, content_uuid(obj[0].mesh, 1000).c_str()), "setting the build's UUID");
 	TRY(lib3mf_model_querywriter(model, "3mf", &writer), "creating the writer");
-	if (lib3mf_writer_writetofileutf8(writer, tmp.c_str()) != 0) {
+	if (lib3mf_writer_writetofileutf8(writer, tmp) != 0) {
 		snprintf(err, errlen, "cannot write (lib3mf)");
-		unlink(tmp.c_str());
-		goto out;
-	}
-	if (rename(tmp.c_str(), path) != 0) {
-		snprintf(err, errlen, "cannot rename into place: %s", strerror(errno));
-		unlink(tmp.c_str());
 		goto out;
 	}
 	rc = 0;
 out:
+	if (rc)
+		ofile_drop(tmp);
 	if (writer)
 		lib3mf_release(writer);
 	for (auto m : meshes)

@@ -29,7 +29,7 @@ void afs_close_output(struct afs_writer *w)
 {
 	if (w->remaining)
 		die("%s: frame %d: payload incomplete", w->name, w->frameno);
-	ofile_commit(w->fp);
+	ofile_close(w->fp);
 }
 
 void afs_die(const struct afs_reader *r, const char *fmt, ...)
