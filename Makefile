@@ -81,7 +81,7 @@ $(BUILD)/tests/unit: $(UNITSRC) $(BUILD)/libappfab.a
 
 # make test: unit tests (Check, as TAP) and program tests (numbered shell scripts,
 # TAP), run by prove, first on the plain build and then on the sanitizer build.
-test: all $(BUILD)/tests/unit san data
+test: all $(BUILD)/tests/unit san data $(BENCHES)
 	APPFAB_BIN=$(CURDIR)/$(OUT) APPFAB_BUILD=$(CURDIR)/$(BUILD) prove -j2 tests/[0-9]*.sh
 	APPFAB_BIN=$(CURDIR)/build/san/bin APPFAB_BUILD=$(CURDIR)/build/san \
 		ASAN_OPTIONS=detect_leaks=0 prove -j2 tests/[0-9]*.sh

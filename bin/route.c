@@ -12,7 +12,7 @@
 #include "util.h"
 
 enum { O_SPACING = 256, O_VOXELS, O_MARGIN, O_GAP, O_AXIS, O_LAYOUT, O_AFFINE, O_ENERGY, O_WK, O_WS,
-       O_SMOOTH, O_PARAM, O_RELAY, O_RELAYU, O_RELAYV, O_WALL, O_MAXMEM, O_TIMING, O_SEP, O_SCALE, O_ROOM, O_BASEZ };
+       O_SMOOTH, O_PARAM, O_RELAY, O_RELAYU, O_RELAYV, O_WALL, O_MAXMEM, O_TIMING, O_SEP, O_SCALE, O_ROOM, O_BASEZ, O_SOLVER };
 
 static void path_opt(struct route_opts *o, int c, const char *arg)
 {
@@ -127,13 +127,14 @@ int main(int argc, char **argv)
 		{"relay", required_argument, 0, O_RELAY}, {"relay-u", required_argument, 0, O_RELAYU},
 		{"relay-v", required_argument, 0, O_RELAYV}, {"wall", required_argument, 0, O_WALL},
 		{"max-memory", required_argument, 0, O_MAXMEM}, {"timing", no_argument, 0, O_TIMING},
+		{"solver", required_argument, 0, O_SOLVER},
 		{"sample-spacing", required_argument, 0, O_SEP}, {"scale", required_argument, 0, O_SCALE},
 		{"room", required_argument, 0, O_ROOM}, {"base-z", required_argument, 0, O_BASEZ}, {0}};
 	static const char *axes[] = {"auto", "+x", "-x", "+y", "-y", "+z", "-z"};
 	static const char *ch[] = {"u", "v", NULL};
 	struct route_opts o = {.voxels = 40000, .sample_sep = 1.5, .margin = 4, .energy = ENERGY_TRIHARMONIC, .max_bytes = 8.0 * (1 << 30)};
 	const char *output = NULL, *param = "lscm";
-	int c, timing = 0, ineq[2] = {0, 0};
+	int c, timing = 0, ineq[2] = {0, 0}, use_ipopt = -1;
 	double scale = 1;
 	char err[512];
 	struct mesh m;
@@ -177,6 +178,11 @@ int main(int argc, char **argv)
 		case O_RELAY: case O_RELAYU: case O_RELAYV: case O_WALL: path_opt(&o, c, optarg); break;
 		case O_MAXMEM: o.max_bytes = parse_double(optarg, "--max-memory") * (1 << 30); if (!(o.max_bytes > 0)) usage_die("--max-memory must be positive"); break;
 		case O_TIMING: timing = 1; break;
+		case O_SOLVER:
+			if (!strcmp(optarg, "ipopt")) use_ipopt = 1;
+			else if (strcmp(optarg, "cholmod")) usage_die("--solver must be cholmod or ipopt");
+			else use_ipopt = 0;
+			break;
 		case O_BASEZ: o.base_z = parse_double(optarg, "--base-z"); o.has_base_z = 1; break;
 		case O_ROOM: o.room = parse_double(optarg, "--room"); if (!(o.room >= 0)) usage_die("--room must be >= 0"); break;
 		case O_SCALE: scale = parse_double(optarg, "--scale"); if (!(scale > 0)) usage_die("--scale must be positive"); break;
@@ -205,6 +211,10 @@ int main(int argc, char **argv)
 		if (p.rows[r].op != ROW_EQ)
 			for (int f = 0; f < 2; f++)
 				ineq[f] |= p.rows[r].field == FIELD_BOTH || p.rows[r].field == f + 1;
+	if (use_ipopt == 0 && (ineq[0] || ineq[1]))
+		die("%s: walls are inequalities, which --solver cholmod does not solve", in);
+	if (use_ipopt == 1)
+		ineq[0] = ineq[1] = 1;  /* the peer: IPOPT on the same equality problem */
 	x = xcalloc(p.nvar * 2, sizeof *x);
 	if (!ineq[0] || !ineq[1])
 		if (route_solve(&p, &e, x, &rep, o.max_bytes, err, sizeof err) < 0)

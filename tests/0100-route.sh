@@ -87,10 +87,17 @@ route --voxels 5000 --base-gap 20 -o "$T/nobn.afs" "$T/plane.obj" && mesh-fibers
 set -- $($F slot "$T/nobn-f.afs" -11 -9)
 lt "$1" 2; ok $? "without walls fibres pass where the walls were ($1)"
 
-# The same equality problem by IPOPT (an inactive wall sends u there) and by
-# CHOLMOD: one optimum.
-route --voxels 5000 --base-gap 20 --wall u,ge,-100,0,0,-8,20,20,-3 -o "$T/peer.afs" "$T/plane.obj"
+# The same equality problem by IPOPT alone (--solver ipopt) and by CHOLMOD: one
+# optimum, and residuals defined alike.
+route --voxels 5000 --base-gap 20 --solver ipopt -o "$T/peer.afs" "$T/plane.obj"
+is "$(meta "$T/peer.afs" solver.u) $(meta "$T/peer.afs" solver.v)" "ipopt ipopt" "--solver ipopt: both fields by IPOPT"
 lt "$($F diff "$T/peer.afs" "$T/nobn.afs")" 1e-6; ok $? "IPOPT and CHOLMOD agree on the optimum"
+for s in kkt.u kkt.v; do
+	lt "$(meta "$T/peer.afs" $s)" 1e-9; ok $? "IPOPT's $s is small ($(meta "$T/peer.afs" $s))"
+	lt "$(meta "$T/nobn.afs" $s)" 1e-9; ok $? "CHOLMOD's $s is small ($(meta "$T/nobn.afs" $s))"
+done
+err=$(route --voxels 5000 --base-gap 20 --solver cholmod --wall u,ge,-100,0,0,-8,20,20,-3 -o "$T/x.afs" "$T/plane.obj" 2>&1)
+is "$?:$err" "1:route: $T/plane.obj: walls are inequalities, which --solver cholmod does not solve" "--solver cholmod refuses walls"
 
 # A relay point (Figure 4.16a): the fields take the relay's (u, v) there.
 route --voxels 8000 --base-gap 20 --relay 0.5,0.5,13,10,-10 -o "$T/relay.afs" "$T/plane.obj"

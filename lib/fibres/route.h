@@ -90,6 +90,10 @@ struct route_report {
 	double lnz;                     /* nonzeros of the Cholesky factor */
 	const char *solver[2];
 };
+/* The scale of the KKT residual both solvers report, so the two figures mean the
+ * same: max(|H|_inf max|x|, max|f|) for one field's x and linear term f (nvar). */
+double route_kkt_scale(const struct route_energy *e, const struct route_grid *g, const double *x,
+                       const double *f, size_t nvar);
 /* Solves both fields; x is nvar x 2 (u then v). -1 and err: infeasible, too large,
  * or a numerical failure. */
 int route_solve(const struct route_problem *p, const struct route_energy *e, double *x,

@@ -197,3 +197,21 @@ void route_energy_free(struct route_energy *e)
 	free(e->f);
 	e->val = e->f = NULL;
 }
+
+double route_kkt_scale(const struct route_energy *e, const struct route_grid *g, const double *x,
+                       const double *f, size_t nvar)
+{
+	size_t N = route_nodes(g);
+	double hnorm = 0, xm = 0, fm = 0;
+	for (size_t i = 0; i < N; i++) {
+		double rs = 0;
+		for (int o = 0; o < e->noff; o++)
+			rs += fabs(e->val[i * e->noff + o]);
+		hnorm = fmax(hnorm, rs);
+	}
+	for (size_t i = 0; i < nvar; i++) {
+		xm = fmax(xm, fabs(x[i]));
+		fm = fmax(fm, fabs(f[i]));
+	}
+	return fmax(fmax(hnorm * xm, fm), 1e-300);
+}

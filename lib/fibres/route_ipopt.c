@@ -177,8 +177,7 @@ int route_solve_ipopt(const struct route_problem *p, const struct route_energy *
 		fe = fmax(fe, fmax(xl[i] - x[fld * nv + i], x[fld * nv + i] - xu[i]));
 	double *gr = xmalloc(nv * sizeof *gr);
 	eval_grad_f((Index)nv, x + fld * nv, 1, gr, &q);
-	for (size_t i = 0; i < nv; i++)
-		sc = fmax(sc, fabs(gr[i]));
+	sc = route_kkt_scale(e, &p->g, x + fld * nv, e->f + fld * nv, nv);
 	for (int r = 0; r < q.m; r++) {
 		const struct route_row *w = &p->rows[q.rows[r]];
 		for (int a = 0; a < w->n; a++)

@@ -248,14 +248,9 @@ int route_solve(const struct route_problem *p, const struct route_energy *e, dou
 	size_t N = route_nodes(&p->g), nv = p->nvar, m = p->nrows;
 	cholmod_common cc;
 	struct ctx c = {p, e, NULL, &cc, 0};
-	double hd = 0, hnorm = 0, t0;
-	for (size_t i = 0; i < N; i++) {
-		double rs = 0;
+	double hd = 0, t0;
+	for (size_t i = 0; i < N; i++)
 		hd = fmax(hd, e->val[i * e->noff + e->noff / 2]);
-		for (int o = 0; o < e->noff; o++)
-			rs += fabs(e->val[i * e->noff + o]);
-		hnorm = fmax(hnorm, rs);
-	}
 	/* the augmentation weight: large enough to cluster the Schur spectrum, small
 	 * enough to keep K's conditioning within what double precision refines */
 	c.rho = 1e3 * (hd > 0 ? hd : 1);
@@ -327,7 +322,7 @@ int route_solve(const struct route_problem *p, const struct route_energy *e, dou
 			dl[f * m + r] = lam[f * m + r] + (p->rows[r].augment ? c.rho * (ax[f * m + r] - b[f * m + r]) : 0);
 	apply_At(p, dl, dx);
 	for (int f = 0; f < 2; f++) {
-		double fe = 0, sm = 0, sc = hnorm * amax(x + f * nv, nv);
+		double fe = 0, sm = 0, sc = route_kkt_scale(e, &p->g, x + f * nv, e->f + f * nv, nv);
 		route_energy_apply(e, &p->g, x + f * nv, res + f * nv);
 		for (size_t i = N; i < nv; i++)
 			res[f * nv + i] = 0;
@@ -337,10 +332,9 @@ int route_solve(const struct route_problem *p, const struct route_energy *e, dou
 		for (size_t i = 0; i < nv; i++) {
 			double hx = res[f * nv + i], s = hx - e->f[f * nv + i] + dx[f * nv + i];
 			sm = fmax(sm, fabs(s));
-			sc = fmax(sc, fabs(e->f[f * nv + i]));
 		}
 		rep->feas[f] = fe / fmax(amax(x + f * nv, N), 1e-300);
-		rep->kkt[f] = sm / fmax(sc, 1e-300);
+		rep->kkt[f] = sm / sc;
 		rep->solver[f] = "cholmod";
 	}
 	free(F), free(b), free(lam), free(res), free(dx), free(dl), free(ax), free(bres);

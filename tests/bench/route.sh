@@ -9,16 +9,19 @@ top=$(cd "$(dirname "$0")/../.." && pwd)
 PATH=$top/bin:$PATH
 t=$(mktemp -d)
 trap 'rm -rf "$t"' EXIT
+# APPFAB_BENCH_TINY=1 (tests/0120): the same steps on a tiny case, to show they run
+V=45000 VS=48000 VD=30000 NF=5000 NB=1500 runs="1 2 3"
+[ -n "${APPFAB_BENCH_TINY:-}" ] && V=3000 VS=3000 VD=3000 NF=100 NB=60 runs=1
 face=$top/data/meshes/nefertiti.off
 [ -f "$face" ] || { echo "route.sh: no $face (make data)" >&2; exit 1; }
-python3 "$top/examples/fibres/shapes.py" dome 30 16 > "$t/dome.obj"
+/usr/bin/python3 "$top/examples/fibres/shapes.py" dome 30 16 > "$t/dome.obj"
 
-med() { sort -g | sed -n 2p; }
+med() { sort -g | awk '{ v[NR] = $0 } END { print v[int((NR + 1) / 2)] }'; }
 # NAME MESH ARGS...: factor, solve, wall time and peak memory of route
 run() {
 	name=$1 mesh=$2
 	shift 2
-	for i in 1 2 3; do
+	for i in $runs; do
 		/usr/bin/time -f 'time %e %M' route -q --timing "$@" -o "$t/$name.afs" "$mesh" 2>&1 |
 			sed -n 's/.*factor \([0-9.]*\) s, solve \([0-9.]*\) s.*/\1 \2/p; s/^time //p' | tr '\n' ' '
 		echo
@@ -30,17 +33,17 @@ run() {
 	afs-info "$t/$name.afs" | sed -n '1s/.* z=\([0-9]*\) .* y=\([0-9]*\) .* x=\([0-9]*\) .*/\1 \2 \3/p' |
 		awk -v n="$name" '{ print n "_voxels", $1 * $2 * $3, "count" }'
 }
-run route_face45k "$face" --scale 15 --voxels 45000
-run route_face45k_layout "$face" --scale 15 --voxels 45000 --base-layout
-run route_sphere48k "$t/dome.obj" --voxels 48000
+run route_face45k "$face" --scale 15 --voxels $V
+run route_face45k_layout "$face" --scale 15 --voxels $V --base-layout
+run route_sphere48k "$t/dome.obj" --voxels $VS
 
-for i in 1 2 3; do
-	mesh-fibers -q --timing --fibres 5000 -o "$t/ff.afs" "$t/route_face45k_layout.afs" 2>&1 | sed -n 's/.* grown in \([0-9.]*\) s$/\1/p'
+for i in $runs; do
+	mesh-fibers -q --timing --fibres $NF -o "$t/ff.afs" "$t/route_face45k_layout.afs" 2>&1 | sed -n 's/.* grown in \([0-9.]*\) s$/\1/p'
 done | med | awk '{ print "mesh_fibers_grow_5000", $1, "s" }'
 
 # the thesis's comparison: base layout against the fixed base, 5,000 fibres
-mesh-fibers -q --fibres 5000 --stats "$t/fixed.tsv" -o "$t/f1.afs" "$t/route_face45k.afs"
-mesh-fibers -q --fibres 5000 --stats "$t/layout.tsv" -o "$t/f2.afs" "$t/route_face45k_layout.afs"
+mesh-fibers -q --fibres $NF --stats "$t/fixed.tsv" -o "$t/f1.afs" "$t/route_face45k.afs"
+mesh-fibers -q --fibres $NF --stats "$t/layout.tsv" -o "$t/f2.afs" "$t/route_face45k_layout.afs"
 for s in mean_curvature max_curvature max_compression; do
 	a=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/fixed.tsv")
 	b=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/layout.tsv")
@@ -49,17 +52,31 @@ for s in mean_curvature max_curvature max_compression; do
 	awk -v a="$a" -v b="$b" -v s="$s" 'BEGIN { printf "face_layout_change_median_%s %+.1f %%\n", s, 100 * (b - a) / a }'
 done
 
-# peer: IPOPT (MUMPS) on the face's u, sent there by a wall no node reaches
-/usr/bin/time -f 'time %e' route -q --scale 15 --voxels 45000 --wall u,ge,-1000,-1000,-1000,-1000,1000,1000,1000 \
+# peer: IPOPT (MUMPS) alone on the same equality problem (--solver ipopt: no
+# CHOLMOD, no walls), one run (minutes); its answer checked against ours, and both
+# solvers' KKT residuals, defined alike (formats/route.md)
+/usr/bin/time -f 'time %e' route -q --timing --solver ipopt --scale 15 --voxels $V \
 	-o "$t/peer.afs" "$face" 2> "$t/peer.time"
 p=$(sed -n 's/^time //p' "$t/peer.time")
+ps=$(sed -n 's/.*solve \([0-9.]*\) s.*/\1/p' "$t/peer.time")
 c=$(awk '{ print $3 }' "$t/route_face45k.runs" | med)
-echo "route_face45k_ipopt_peer $p s"
+cs=$(awk '{ print $1 + $2 }' "$t/route_face45k.runs" | med)
+echo "route_face45k_ipopt_peer_total $p s"
+echo "route_face45k_ipopt_peer_solve $ps s"
+echo "route_face45k_cholmod_factor_and_solve $cs s"
 awk -v p="$p" -v c="$c" 'BEGIN { printf "route_face45k_speedup_over_ipopt %.1f ratio\n", p / c }'
+awk -v p="$ps" -v c="$cs" 'BEGIN { printf "route_face45k_solver_speedup_over_ipopt %.1f ratio\n", p / c }'
+echo "route_face45k_ipopt_max_difference_uv $(/usr/bin/python3 "$top/tests/fibres.py" diff "$t/peer.afs" "$t/route_face45k.afs") abs"
+for f in u v; do
+	for r in peer route_face45k; do
+		afs-info "$t/$r.afs" | sed -n "s/^  meta kkt.$f=\(.*\)/$r.kkt_$f \1 relative/p" | head -1 |
+			sed 's/^peer\./route_face45k_ipopt_/; s/^route_face45k\./route_face45k_cholmod_/'
+	done
+done
 
 # the stretch prior trades the curvature gain against compression (thesis Fig. 4.12)
-route -q --scale 15 --voxels 45000 --base-layout --ws 0.0001 -o "$t/ws.afs" "$face"
-mesh-fibers -q --fibres 5000 --stats "$t/ws.tsv" -o "$t/f3.afs" "$t/ws.afs"
+route -q --scale 15 --voxels $V --base-layout --ws 0.0001 -o "$t/ws.afs" "$face"
+mesh-fibers -q --fibres $NF --stats "$t/ws.tsv" -o "$t/f3.afs" "$t/ws.afs"
 for s in mean_curvature max_curvature max_compression; do
 	a=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/fixed.tsv")
 	b=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/ws.tsv")
@@ -68,17 +85,17 @@ done
 
 # meshing (issue 6 target: 5,000 fibres with hexagons and the core mesh under 10 s;
 # the cladding boolean reported apart, with its memory)
-for i in 1 2 3; do
-	mesh-fibers -q --timing --fibres 5000 --cores-stl "$t/cores.stl" -o "$t/mf.afs" "$t/route_face45k_layout.afs" 2>&1 |
+for i in $runs; do
+	mesh-fibers -q --timing --fibres $NF --cores-stl "$t/cores.stl" -o "$t/mf.afs" "$t/route_face45k_layout.afs" 2>&1 |
 		awk '/grown in/ { g = $(NF - 1) } /sections and core mesh/ { m = $7 } END { print g + m }'
 done | med | awk '{ print "mesh_fibers_face_5000_grow_sections_cores", $1, "s" }'
-python3 "$top/examples/fibres/shapes.py" dome 30 16 > "$t/dome.obj"
-route -q --voxels 30000 --base-layout -o "$t/dl.afs" "$t/dome.obj"
-/usr/bin/time -f 'peak %M' mesh-fibers -q --timing --fibres 1500 --cladding-stl "$t/clad.stl" -o "$t/mf2.afs" "$t/dl.afs" 2> "$t/bool.log"
+/usr/bin/python3 "$top/examples/fibres/shapes.py" dome 30 16 > "$t/dome.obj"
+route -q --voxels $VD --base-layout -o "$t/dl.afs" "$t/dome.obj"
+/usr/bin/time -f 'peak %M' mesh-fibers -q --timing --fibres $NB --cladding-stl "$t/clad.stl" -o "$t/mf2.afs" "$t/dl.afs" 2> "$t/bool.log"
 sed -n 's/.*cladding boolean \([0-9.]*\) s.*/cladding_boolean_hemisphere_1500 \1 s/p' "$t/bool.log"
 sed -n 's/^peak \([0-9]*\)/\1/p' "$t/bool.log" | awk '{ printf "cladding_boolean_hemisphere_1500_peak_memory %.0f MiB\n", $1 / 1024 }'
 # the face's whole print: cores thinned where they cross, cladding, 3MF (one run: a minute)
-/usr/bin/time -f 'peak %M' mesh-fibers -q --timing --fibres 5000 --cores-stl "$t/fc.stl" --cladding-stl "$t/fcl.stl" \
+/usr/bin/time -f 'peak %M' mesh-fibers -q --timing --fibres $NF --cores-stl "$t/fc.stl" --cladding-stl "$t/fcl.stl" \
 	--3mf "$t/face.3mf" -o "$t/mf3.afs" "$t/route_face45k_layout.afs" 2> "$t/fbool.log"
 sed -n 's/.*crossing checks and thinning \([0-9.]*\) s.*/mesh_fibers_face_5000_crossings_and_thinning \1 s/p' "$t/fbool.log"
 sed -n 's/.*cladding boolean \([0-9.]*\) s.*/cladding_boolean_face_5000 \1 s/p' "$t/fbool.log"
