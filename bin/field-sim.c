@@ -36,7 +36,7 @@ int main(int argc, char **argv)
 		COMMON_LONGOPTS, {"log", required_argument, 0, O_LOG}, {"link", required_argument, 0, O_LINK},
 		{"watchdog-ms", required_argument, 0, O_WATCHDOG}, {"spin", no_argument, 0, O_SPIN},
 		{"mute-after", required_argument, 0, O_MUTE}, {"nak-every", required_argument, 0, O_NAK}, {0}};
-	const char *output = NULL, *logpath = NULL, *link = NULL;
+	const char *logpath = NULL, *link = NULL;
 	double wd = 200, last = 0;
 	int c, m, fd, live = 0, n = 0, spin = 0;
 	long mute = -1, nak = 0, frames = 0;
@@ -54,7 +54,7 @@ int main(int argc, char **argv)
 		case O_SPIN: spin = 1; break;
 		case O_MUTE: mute = parse_long(optarg, 0, 1L << 30, "--mute-after"); break;
 		case O_NAK: nak = parse_long(optarg, 1, 1L << 30, "--nak-every"); break;
-		default: args_common(c, &output);
+		default: args_common(c, NULL);
 		}
 	}
 	if (!logpath || !link)

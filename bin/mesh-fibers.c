@@ -111,6 +111,7 @@ int main(int argc, char **argv)
 		else
 			args_common(c, &output);
 	}
+	afs_check_output(output);
 	if (argc - optind > 1)
 		usage_die("one input at most");
 	if ((cores || clad || tmf || slices) && !hex)

@@ -190,6 +190,7 @@ int main(int argc, char **argv)
 		default: args_common(c, &output);
 		}
 	}
+	afs_check_output(output);
 	if (argc - optind != 1)
 		usage_die("one mesh file is needed (OFF, OBJ or PLY)");
 	const char *in = argv[optind];

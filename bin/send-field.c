@@ -156,7 +156,8 @@ static int decode(void)
 static void open_device(const char *dev, long baud)
 {
 	struct termios tio;
-	speed_t sp = baud == 9600 ? B9600 : baud == 57600 ? B57600 : baud == 230400 ? B230400 : B115200;
+	speed_t sp = baud == 9600 ? B9600 : baud == 19200 ? B19200 : baud == 38400 ? B38400 : baud == 57600 ? B57600
+	           : baud == 115200 ? B115200 : B230400;
 	out_fd = open(dev, O_RDWR | O_NOCTTY);
 	if (out_fd < 0)
 		die("%s: cannot open: %s", dev, strerror(errno));
@@ -177,7 +178,7 @@ int main(int argc, char **argv)
 		{"projector", required_argument, 0, O_PROJECTOR}, {"realtime", no_argument, 0, O_REALTIME},
 		{"rc-tau", required_argument, 0, O_RCTAU}, {"ack-timeout", required_argument, 0, O_ACKTO},
 		{"no-ack", no_argument, 0, O_NOACK}, {0}};
-	const char *output = NULL, *device = NULL, *projector = NULL;
+	const char *device = NULL, *projector = NULL;
 	double rate = 100, imax = 0.7, rctau = 0, *plan, *coef, prev[NMAG] = {0};
 	long baud = 115200;
 	int c, dry = 0, realtime = 0, p, m, np, clamped = 0, noack = 0;
@@ -195,18 +196,24 @@ int main(int argc, char **argv)
 		case O_IMAX: imax = parse_double(optarg, "--imax"); break;
 		case O_DRY: dry = 1; break;
 		case O_DEVICE: device = optarg; break;
-		case O_BAUD: baud = parse_long(optarg, 9600, 230400, "--baud"); break;
+		case O_BAUD:
+			baud = parse_long(optarg, 9600, 230400, "--baud");
+			if (baud != 9600 && baud != 19200 && baud != 38400 && baud != 57600 && baud != 115200 && baud != 230400)
+				usage_die("--baud must be 9600, 19200, 38400, 57600, 115200 or 230400");
+			break;
 		case O_DECODE: return decode();
 		case O_PROJECTOR: projector = optarg; break;
 		case O_REALTIME: realtime = 1; break;
 		case O_RCTAU: rctau = parse_double(optarg, "--rc-tau"); break;
 		case O_ACKTO: ack_timeout = parse_double(optarg, "--ack-timeout"); break;
 		case O_NOACK: noack = 1; break;
-		default: args_common(c, &output);
+		default: args_common(c, NULL);
 		}
 	}
 	if (dry == !!device)
 		usage_die("give --dry-run (commands to standard output) or --device PATH");
+	if (dry && isatty(STDOUT_FILENO))
+		usage_die("standard output is a terminal: send --dry-run's binary commands into a file or a pipe");
 	if (!(rate >= 1 && rate <= 2000) || !(imax > 0 && imax <= 5) || rctau < 0 || !(ack_timeout >= 10))
 		usage_die("--rate in [1, 2000] Hz, --imax in (0, 5] A, --rc-tau >= 0, --ack-timeout >= 10 ms");
 	if (argc - optind > 1)

@@ -19,7 +19,7 @@ int main(int argc, char **argv)
 {
 	static const struct option longopts[] = {
 		COMMON_LONGOPTS, {"prefix", required_argument, 0, O_PREFIX}, {"no-halftone", no_argument, 0, O_NOHALFTONE}, {0}};
-	const char *output = NULL, *prefix = NULL;
+	const char *prefix = NULL;
 	int c, halftone = 1, i, y, K, W, H;
 	struct afs_reader r;
 	struct svbrdf sv = {0};
@@ -34,10 +34,10 @@ int main(int argc, char **argv)
 		else if (c == O_NOHALFTONE)
 			halftone = 0;
 		else
-			args_common(c, &output);
+			args_common(c, NULL);
 	}
-	if (!prefix || output)
-		usage_die("--prefix PATH is needed (files PATH-INK.tif, PATH-INK-dots.png); -o is not used");
+	if (!prefix)
+		usage_die("--prefix PATH is needed (files PATH-INK.tif, PATH-INK-dots.png)");
 	if (argc - optind > 1)
 		usage_die("one input at most");
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");

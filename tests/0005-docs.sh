@@ -14,6 +14,11 @@ for p in $progs; do
 	syn=$(awk -v prog="$p" -f "$TOP/lib/stream/man2usage.awk" "$m" | sed -n 's/^\t"usage: \(.*\)\\n"[;]*$/\1/p' | head -1)
 	like "$($p --help | sed -n 2,3p)" "usage: " "$p --help prints a usage"
 	is "$($p --help | grep '^usage: ')" "usage: $(echo "$syn" | sed 's/\\"/"/g')" "$p --help matches its man page"
+	h=$($p --help)
+	case $h in *"see above"*) ok 1 "$p --help says 'see above'" ;; *) ok 0 "$p --help never says 'see above'" ;; esac
+	ex=$(awk '/^\.SH EXAMPLES/ { e = 1; next } /^\.SH/ { e = 0 } e && !/^\./ { print; exit }' "$m" | sed 's/\\-/-/g; s/\\f[BIRP]//g')
+	like "$h" "$(printf '%s' "$ex" | sed 's/[][\.*^$|+?(){}]/\\&/g')" "$p --help shows the man page's first example"
+	like "$h" "$(sed -n '/^\.SH DESCRIPTION/{n;n;p;q}' "$m" | sed 's/\\-/-/g; s/\\f[BIRP]//g' | cut -d' ' -f1-4 | sed 's/[][\.*^$|+?(){}]/\\&/g')" "$p --help shows the description"
 	grep -q "^| \`$p\` " "$TOP/README.md"
 	ok $? "README lists $p"
 done

@@ -33,7 +33,7 @@ not-a-number|line 2: .x1. is not a f64 value
 short-row|line 2: 2 fields, expected 3
 unreadable|cannot open
 unwritable|cannot create
-devfull|write error: No space left on device'
+devfull|write error: No space left on device|cannot create.*No space left on device'
 
 # MERL files
 merl_cases='empty|MERL file has 0 bytes, expected|not a MERL file
@@ -42,7 +42,7 @@ wrong-dims|MERL dimensions are 90 x 91 x 180, expected 90 x 90 x 180
 long-merl|MERL file has 34992020 bytes, expected 34992012
 unreadable|cannot open
 unwritable|cannot create
-devfull|write error: No space left on device'
+devfull|write error: No space left on device|cannot create.*No space left on device'
 
 # Meshes for route; the last few are good meshes made bad by arguments.
 mesh_cases='empty|no vertices or no faces
@@ -56,7 +56,7 @@ huge-grid|a grid of .* voxels needs about .* GiB
 infeasible|the constraints are infeasible
 unreadable|cannot open
 unwritable|cannot create
-devfull|write error: No space left on device'
+devfull|write error: No space left on device|cannot create.*No space left on device'
 
 # field-plan's own inputs: a target table, a target image, a magnet calibration.
 targets_cases='empty|line 1: not a target table
@@ -66,20 +66,20 @@ far-tilt|line 2: tilt 80 degrees is outside \[0, 60\]
 not-a-number|line 2: field 2 is not a number
 unreadable|cannot open
 unwritable|cannot create
-devfull|write error: No space left on device'
+devfull|write error: No space left on device|cannot create.*No space left on device'
 image_cases='empty|cannot read image
 not-an-image|cannot read image
 steep|pixel \(0, 0\): tilt 76.0 degrees is beyond --max-tilt 60
 unreadable|cannot read image: Could not open
 unwritable|cannot create
-devfull|write error: No space left on device'
+devfull|write error: No space left on device|cannot create.*No space left on device'
 cal_cases='empty|line 1: not a calibration table
 one-position|1 positions: at least 2 are needed
 singular|the magnets. response is singular
 not-a-number|line 2: field 4 is not a finite number
 unreadable|cannot open
 unwritable|cannot create
-devfull|write error: No space left on device'
+devfull|write error: No space left on device|cannot create.*No space left on device'
 
 # case name | expected stderr (extended regex, after "program: input: ")
 cases='empty|empty input
@@ -94,7 +94,7 @@ nan|frame 1: NaN in payload
 wrong-kind|frame 1: kind table, expected
 unreadable|cannot open
 unwritable|cannot create
-devfull|write error: No space left on device'
+devfull|write error: No space left on device|cannot create.*No space left on device'
 
 check_case() {  # program args kind case want
 	prog=$1 args=$2 kind=$3 c=$4 want=$5
@@ -141,11 +141,23 @@ check_case() {  # program args kind case want
 	esac
 	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-texture}#$T/good-texture.ppm#g; s#{good-labels}#$T/good-labels.pgm#g; s#{good-image}#$T/good-image.pgm#g")
 	a="$a $extra"
-	if [ "$c" = devfull ]; then
+	full=
+	if [ "$c" = devfull ] && [ -n "$fullfs" ]; then
+		# a full file system, not /dev/full: the output and its staged temporary
+		# live there, so a file left behind would be seen
+		case $args in *'{out}'*)
+			mount -t tmpfs -o size=4k tmpfs "$T/out" && full=1
+			dd if=/dev/zero of="$T/out/.fill" bs=1024 count=64 2> /dev/null
+			;; esac
+	fi
+	if [ "$c" = devfull ] && [ -z "$full" ]; then
 		case $args in *'{out}'*) a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#/dev/full#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-labels}#$T/good-labels.pgm#g; s#{good-image}#$T/good-image.pgm#g") ;; esac
 		a="$a $extra"
 		# shellcheck disable=SC2086
 		$prog $a > /dev/full 2> "$T/err"
+	elif [ -n "$full" ]; then
+		# shellcheck disable=SC2086
+		$prog $a > "$T/stdout" 2> "$T/err"
 	else
 		# shellcheck disable=SC2086
 		$prog $a > "$T/stdout" 2> "$T/err"
@@ -155,12 +167,20 @@ check_case() {  # program args kind case want
 	[ "$c" = unwritable ] && name=$out
 	[ "$c" = bad-texture ] && name=$T/bad-texture.png
 	[ "$c" = devfull ] && case $args in *'{out}'*) name=/dev/full ;; *) name='<stdout>' ;; esac
+	[ -n "$full" ] && name=$out
 	is "$st" 1 "$prog $args: $c: exit 1"
 	is "$(wc -l < "$T/err" | tr -d ' ')" 1 "$prog $args: $c: one line on stderr"
 	like "$(cat "$T/err")" "^$prog: $name[^:]*: ($want)" "$prog $args: $c: message names program, input and defect"
-	is "$(ls -A "$T/out" | wc -l | tr -d ' ')" 0 "$prog $args: $c: no output file left"
+	is "$(ls -A "$T/out" | grep -v -x '.fill' | wc -l | tr -d ' ')" 0 "$prog $args: $c${full:+ (a full file system)}: no output file left"
+	[ -n "$full" ] && umount "$T/out"
 }
 
+trap 'umount "$T/out" 2> /dev/null; rm -rf "$T"' EXIT
+# as root, the devfull case writes to a full tmpfs; elsewhere to /dev/full
+fullfs=
+if [ "$(id -u)" = 0 ] && mkdir -p "$T/probe" && mount -t tmpfs -o size=4k tmpfs "$T/probe" 2> /dev/null; then
+	umount "$T/probe" && fullfs=1
+fi
 grep -v '^#' "$TOP/tests/badinput.tsv" | while IFS='	' read -r prog kind args skipped; do
 	list=$cases
 	[ "$kind" = tsv ] && list=$tsv_cases

@@ -3,6 +3,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "afs_io.h"
 #include "ofile.h"
@@ -19,9 +20,17 @@ void afs_open_input(struct afs_reader *r, const char *path)
 	afs_reader_init(r, fp, fp == stdin ? "<stdin>" : path);
 }
 
+void afs_check_output(const char *path)
+{
+	if ((!path || !strcmp(path, "-")) && isatty(STDOUT_FILENO))
+		usage_die("standard output is a terminal: write the stream with -o FILE or into a pipe");
+}
+
 void afs_open_output(struct afs_writer *w, const char *path)
 {
-	FILE *fp = ofile_open(path);
+	FILE *fp;
+	afs_check_output(path);
+	fp = ofile_open(path);
 	afs_writer_init(w, fp, fp == stdout ? "<stdout>" : path);
 }
 

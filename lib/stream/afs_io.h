@@ -6,6 +6,9 @@
 
 /* Opens PATH ("-" for stdin) for reading; the reader names it in messages. */
 void afs_open_input(struct afs_reader *r, const char *path);
+/* A usage error when PATH ("-" or NULL: stdout) is a terminal: programs whose work
+ * takes long call it before they start, afs_open_output always. */
+void afs_check_output(const char *path);
 /* Opens PATH ("-" for stdout) for atomic writing (see ofile.h). */
 void afs_open_output(struct afs_writer *w, const char *path);
 /* Commits the output: rename into place, or flush stdout. */

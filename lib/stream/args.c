@@ -39,6 +39,9 @@ void args_common(int c, const char **output)
 		quiet = 1;
 		return;
 	case 'o':
+		/* a program with no output file refuses -o rather than ignoring it */
+		if (!output)
+			usage_die("-o: %s writes no output file", argv0);
 		*output = optarg;
 		return;
 	case ':':
