@@ -6,6 +6,12 @@ DESTDIR =
 
 PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric render svbrdf-gen project separate cluster field-plan send-field field-sim route mesh-fibers fibre-warp
 
+# builds use every core (the test run's prove has its own -j); sub-makes share
+# the top one's job server
+ifeq ($(MAKELEVEL),0)
+MAKEFLAGS += -j$(shell nproc 2>/dev/null || echo 2)
+endif
+
 BUILD = build
 OUT = bin
 CC = gcc
@@ -65,8 +71,8 @@ $(BINS): $(OUT)/%: bin/%.c $(BUILD)/gen/%.usage.h $(BUILD)/libappfab.a
 	$(CC) $(CPPFLAGS) $(CFLAGS) -include $(BUILD)/gen/$*.usage.h -o $@ $< $(LDFLAGS) $(BUILD)/libappfab.a $(LDLIBS)
 
 # The sanitizer build: the same programs with ASan and UBSan, in build/san/bin.
-san:
-	$(MAKE) BUILD=build/san OUT=build/san/bin OPT=-O1 \
+san: $(SETUP)
+	$(MAKE) BUILD=build/san OUT=build/san/bin OPT=-O1 SETUP=$(SETUP) \
 		SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
 		build/san/bin/afs-info $(PROGS:%=build/san/bin/%) build/san/tests/unit
 

@@ -13,16 +13,9 @@
 #include "picture.h"
 #include "util.h"
 #include "display_warp.h"
+#include "fibre.h"
 
 enum { O_TEXTURE = 256, O_CAMERA, O_SIZE, O_BASE, O_COMP };
-
-static int col(const struct afs_reader *r, const struct afs_frame *f, const char *name)
-{
-	for (int64_t k = 0; f->axis[1].labels && k < f->axis[1].count; k++)
-		if (!strcmp(f->axis[1].labels[k], name))
-			return (int)k;
-	afs_die(r, "the fibres table has no column %s (mesh-fibers --lattice hex writes it)", name);
-}
 
 int main(int argc, char **argv)
 {
@@ -76,8 +69,8 @@ int main(int argc, char **argv)
 	eafs_next(&r, &f, "table");
 	if (!afs_meta_get(&f, "table") || strcmp(afs_meta_get(&f, "table"), "fibres"))
 		afs_die(&r, "expected mesh-fibers' fibres table");
-	int cc = col(&r, &f, "connected"), cb = col(&r, &f, "base_x"), cu = col(&r, &f, "u"), ct = col(&r, &f, "transmission"),
-	    ch = col(&r, &f, "hex0_x"), nc = (int)f.axis[1].count;
+	int cc = fibre_table_column(&r, &f, "connected"), cb = fibre_table_column(&r, &f, "base_x"), cu = fibre_table_column(&r, &f, "u"), ct = fibre_table_column(&r, &f, "transmission"),
+	    ch = fibre_table_column(&r, &f, "hex0_x"), nc = (int)f.axis[1].count;
 	size_t nall;
 	double *t = eafs_read_all_f64(&r, &f, &nall);
 	int rows = (int)f.axis[0].count, n = 0;

@@ -18,20 +18,6 @@
 
 enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER, O_NOTHIN };
 
-static const char *fcols[] = {"base_x", "base_y", "u", "v", "target_x", "target_y", "target_z", "hit_x", "hit_y",
-                              "hit_z", "connected", "length", "mean_curvature", "max_curvature", "max_compression",
-                              "arrival_deg", "transmission", "drift", "min_core", "hex0_x", "hex0_y", "hex1_x",
-                              "hex1_y", "hex2_x", "hex2_y", "hex3_x", "hex3_y", "hex4_x", "hex4_y", "hex5_x", "hex5_y", NULL};
-static const char *bcols[] = {"mean_curvature", "max_curvature", "max_compression", "length", "arrival_deg",
-                              "transmission", "drift", NULL};
-#define NF 31
-#define NB 7
-
-static double median_of(double *x, int n)
-{
-	return n ? stats_median(x, n) : NAN;
-}
-
 int main(int argc, char **argv)
 {
 	static const struct option longopts[] = {
@@ -178,7 +164,7 @@ int main(int argc, char **argv)
 	double core_q[3] = {NAN, NAN, NAN};
 	struct trimesh cm = {0}, clm = {0};
 	double t_bool = 0, t_cross = 0;
-	long shrunk = 0, clipped = 0, thin_cores = 0;
+	long shrunk = 0, clipped = 0, thin_cores = 0, kept = 0;
 	if (hex) {
 		int *nb = xmalloc((size_t)(nf > 0 ? nf : 1) * 6 * sizeof *nb);
 		size_t np = 0, q = 0;
@@ -204,6 +190,7 @@ int main(int argc, char **argv)
 					ntri += 12L * fibre_core_sections(&fib[i], tol * M_PI / 180, maxseg, keep);
 				}
 				/* over the budget: coarser sections, twice as tolerant */
+				kept = ntri / 12;
 				if (!maxtri || ntri <= maxtri)
 					break;
 				tol *= 2, maxseg *= 2;
@@ -266,23 +253,9 @@ int main(int argc, char **argv)
 		        "boolean %.3f s\n", argv0, m1.tv_sec - m0.tv_sec + 1e-9 * (m1.tv_nsec - m0.tv_nsec) - t_bool, t_cross, t_bool);
 
 	/* the bundle: medians and maxima over the connected fibres */
-	double *col = xmalloc(conn * sizeof *col), bundle[2][NB];
-	for (int k = 0; k < NB; k++) {
-		int m = 0;
-		for (int i = 0; i < nf; i++) {
-			const struct fibre *f = &fib[i];
-			double v[NB] = {f->mean_curv, f->max_curv, f->max_comp, f->length, f->arrival, f->transmission, f->drift};
-			if (f->connected)
-				col[m++] = v[k];
-		}
-		bundle[1][k] = -INFINITY;
-		for (int i = 0; i < m; i++)
-			bundle[1][k] = fmax(bundle[1][k], col[i]);
-		bundle[0][k] = median_of(col, m);
-	}
-	free(col);
+	double bundle[2][FIBRE_BUNDLE_NCOLS];
+	fibre_bundle(fib, nf, bundle);
 	static const char *pcols[] = {"line", "x", "y", "z", "curvature", "compression", NULL};
-	static const char *brows[] = {"median", "max", NULL};
 	struct afs_frame f;
 	struct afs_writer w;
 	afs_frame_init(&f, "polylines", AFS_F64);
@@ -296,6 +269,12 @@ int main(int argc, char **argv)
 		afs_meta_setf(&f, "gap", "%.17g", gap);
 		afs_meta_setf(&f, "sections.collapsed", "%d", collapsed);
 		afs_meta_setf(&f, "sections.thinned", "%ld", shrunk);
+		if (kept)
+			afs_meta_setf(&f, "sections.kept", "%ld", kept);
+		if (cm.nf)
+			afs_meta_setf(&f, "cores.triangles", "%d", cm.nf);
+		if (clm.nf)
+			afs_meta_setf(&f, "cladding.triangles", "%d", clm.nf);
 		afs_meta_setf(&f, "sections.inside_walls", "%ld", clipped);
 		afs_meta_setf(&f, "sections.below_resolution", "%ld", thin_cores);
 	}
@@ -310,49 +289,9 @@ int main(int argc, char **argv)
 			eafs_write_f64(&w, row, 6);
 		}
 	afs_frame_free(&f);
-	afs_frame_init(&f, "table", AFS_F64);
-	afs_add_axis(&f, "row", nf);
-	afs_axis_labels(afs_add_axis(&f, "col", NF), (char **)fcols);
-	afs_meta_set(&f, "table", "fibres");
-	afs_meta_provenance(&f, argc, argv);
-	eafs_write_header(&w, &f);
-	for (int i = 0; i < nf; i++) {
-		const struct fibre *q = &fib[i];
-		/* an unconnected fibre has no hit: its hit and drift are written as -1 */
-		double row[NF] = {q->base[0], q->base[1], q->uv[0], q->uv[1], q->target[0], q->target[1], q->target[2],
-		                  q->connected ? q->hit[0] : -1, q->connected ? q->hit[1] : -1, q->connected ? q->hit[2] : -1,
-		                  q->connected, q->length, q->mean_curv, q->max_curv, q->max_comp,
-		                  q->connected ? q->arrival : -1, q->transmission, q->connected ? q->drift : -1};
-		row[18] = q->connected && q->sec ? q->min_core : -1;
-		for (int k = 0; k < 12; k++)
-			row[19 + k] = q->connected && q->sec ? q->sec[3 * (k / 2) + k % 2] : -1;
-		for (int k = 0; k < NF; k++)
-			if (!isfinite(row[k]))
-				row[k] = -1;
-		eafs_write_f64(&w, row, NF);
-	}
-	afs_frame_free(&f);
-	afs_frame_init(&f, "table", AFS_F64);
-	afs_axis_labels(afs_add_axis(&f, "row", 2), (char **)brows);
-	afs_axis_labels(afs_add_axis(&f, "col", NB), (char **)bcols);
-	afs_meta_set(&f, "table", "bundle");
-	afs_meta_provenance(&f, argc, argv);
-	eafs_write_header(&w, &f);
-	eafs_write_f64(&w, &bundle[0][0], 2 * NB);
-	afs_frame_free(&f);
-	if (sfp) {
-		FILE *fp = sfp;
-		fprintf(fp, "stat");
-		for (int k = 0; k < NB; k++)
-			fprintf(fp, "\t%s", bcols[k]);
-		fprintf(fp, "\n");
-		for (int rr = 0; rr < 2; rr++) {
-			fprintf(fp, "%s", rr ? "max" : "median");
-			for (int k = 0; k < NB; k++)
-				fprintf(fp, "\t%.6g", bundle[rr][k]);
-			fprintf(fp, "\n");
-		}
-	}
+	fibre_tables_write(&w, fib, nf, (const double (*)[FIBRE_BUNDLE_NCOLS])bundle, argc, argv);
+	if (sfp)
+		fibre_bundle_tsv(sfp, (const double (*)[FIBRE_BUNDLE_NCOLS])bundle);
 
 	if (cores)
 		stl_write(cores, &cm, "appfab mesh-fibers: fibre cores, mm");

@@ -27,6 +27,13 @@ one() {  # NAME MESH FIBRES "MESH-FIBERS OPTIONS" ROUTE-OPTIONS...
 		awk -v n="$name" '{ printf "fibres: %-8s %d of %d fibres connect;", n, $2, $1 }'
 	awk -F '\t' '$1 == "median" { printf " median mean curvature %.4f/mm, max curvature %.4f/mm, max compression %.2f, transmission %.3f\n", $2, $3, $4, $7 }' \
 		"$out/$name-stats.tsv"
+	# the print's figures the README quotes
+	if [ -f "$out/$name-cladding.stl" ]; then
+		meta() { afs-info "$out/$name-fibres.afs" | sed -n "s/^  meta $1=//p" | head -1; }
+		parts=$(admesh "$out/$name-cladding.stl" 2> /dev/null | sed -n 's/^Number of parts *: *\([0-9]*\).*/\1/p')
+		printf 'fibres: %-8s %s of %s core sections thinned where tubes cross; cores %s triangles; cladding %s triangles in %s part(s)\n' \
+			"$name" "$(meta sections.thinned)" "$(meta sections.kept)" "$(meta cores.triangles)" "$(meta cladding.triangles)" "$parts"
+	fi
 }
 # the face: cores, cladding and 3MF (cores thinned where they cross), and voxel slices
 one face "$top/data/meshes/nefertiti.off" 5000 "--cores-stl $out/face-cores.stl --cladding-stl $out/face-cladding.stl --3mf $out/face.3mf --slices $out/face-slices --dpi 150,150 --layer 0.5" \

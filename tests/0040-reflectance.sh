@@ -58,21 +58,44 @@ is "$c" "1.0000 1.0000" "a uniform environment renders a white Lambertian sphere
 metric "$T/merl.afs" > "$T/D.afs"
 ok $? "metric on the MERL set"
 is "$(afs-dump "$T/D.afs" | awk 'NR > 1 { if ($(NR) != 0) bad++ } END { print bad + 0 }')" 0 "zero diagonal"
-asym=$(afs-dump "$T/D.afs" | awk 'NR > 1 { for (j = 2; j <= NF; j++) d[NR - 2, j - 2] = $j; n = NR - 1 } END { for (i = 0; i < n; i++) for (j = 0; j < n; j++) if (d[i, j] != d[j, i]) bad++; print bad + 0 }')
-is "$asym" 0 "symmetric"
+# two files of the same set: every pair computed both ways (one file computes each
+# pair once and mirrors it, which a symmetry check could not see through)
+cp "$T/merl.afs" "$T/merl2.afs"
+metric "$T/merl.afs" "$T/merl2.afs" > "$T/D2.afs"
+asym=$(afs-dump "$T/D2.afs" | awk 'NR > 1 { for (j = 2; j <= NF; j++) d[NR - 2, j - 2] = $j; n = NR - 1 } END { for (i = 0; i < n; i++) for (j = 0; j < n; j++) { e = d[i, j] - d[j, i]; if (e < 0) e = -e; if (e > 1e-9 * (d[i, j] + 1e-300)) bad++ } print bad + 0 }')
+is "$asym" 0 "symmetric: d(a, b) = d(b, a) computed apart, to 1e-9 relative"
+is "$(afs-dump "$T/D2.afs" | tail -n +2 | md5sum)" "$(afs-dump "$T/D.afs" | tail -n +2 | md5sum)" "... and the mirrored matrix is the same"
 metric "$T/merl.afs" "$T/lam.afs" > "$T/AB.afs"
 like "$(afs-info "$T/AB.afs")" "row=100 x col=1" "set against set"
 rho-sample --model lambert --kd 0.5 --samples 45 > "$T/lam45.afs"
 err=$(metric --angular "$T/A.afs" "$T/lam45.afs" 2>&1); st=$?
 is "$st" 1 "mismatched theta_h axes: exit 1"
 like "$err" "^metric: $T/A.afs: frame 1: theta_h axis \\(90 samples\\) does not match the curves' \\(45 samples" "mismatched theta_h axes: named"
-is "$(metric --correlate "$T/D.afs" "$T/D.afs" | head -2 | cut -f2 | tr '\n' ' ')" "1.000000 1.000000 " "a matrix correlates perfectly with itself"
+# correlations against numpy's, over the same pairs (the upper triangle)
+pycorr() {
+	$PY - "$1" "$2" "$TOP/formats" <<'PY'
+import sys
+sys.path.insert(0, sys.argv[3])
+import numpy as np, afs
+a, b = (np.asarray(list(afs.read(f))[0].data, float) for f in sys.argv[1:3])
+i, j = np.triu_indices(a.shape[0], 1)
+x, y = a[i, j], b[i, j]
+rank = lambda v: np.argsort(np.argsort(v)).astype(float)
+print("%.6f %.6f" % (np.corrcoef(x, y)[0, 1], np.corrcoef(rank(x), rank(y))[0, 1]))
+PY
+}
 for m in point rgb l2 cosine; do
 	metric --metric $m "$T/merl.afs" > "$T/D-$m.afs"
 	ok $? "metric --metric $m"
 done
-p=$(metric --correlate "$T/D.afs" "$T/D-point.afs" | awk '$1 == "pearson" { print $2 }')
-like "$p" "^0\\.[0-9]" "1/f and point correlate, but not perfectly ($p)"
+got=$(metric --correlate "$T/D.afs" "$T/D-point.afs" | awk '$1 == "pearson" || $1 == "spearman" { printf "%s ", $2 }')
+set -- $(pycorr "$T/D.afs" "$T/D-point.afs")
+set -- $got $1 $2
+near "$1" "$3" 1e-6 "metric --correlate: Pearson of 1/f and point as numpy computes it ($1)"
+near "$2" "$4" 1e-6 "metric --correlate: Spearman of 1/f and point as numpy computes it ($2)"
+got=$(metric --correlate "$T/D.afs" "$T/D-l2.afs" | awk '$1 == "pearson" { print $2 }')
+set -- $(pycorr "$T/D.afs" "$T/D-l2.afs")
+near "$got" "$1" 1e-6 "metric --correlate: Pearson of 1/f and L2 as numpy computes it ($got)"
 
 # render: a picture whose centre pixel is what the normalisation says.
 render --env point --size 65 --no-labels -o "$T/white.png" "$T/lam.afs"

@@ -22,6 +22,12 @@ if [ -f data/env/city.exr ] && [ -f data/env/night.exr ]; then
 	awk -v c="$c" -v p="$p" 'BEGIN { exit !(c > p) }'
 	ok $? "MERL under city: 1/f correlates better than point ($c > $p)"
 	is "$(wc -l < "$T/study/spectra.tsv" | tr -d ' ')" 3 "a spectrum exponent per map"
+	# the per-map figures the README reports for these two maps (to its two digits)
+	corr() { awk -F '\t' -v s="$1" -v e="$2" -v m="$3" '$1 == s && $2 == e && $3 == m { print $4 }' "$T/study/correlations.tsv"; }
+	near "$(corr merl 1f city)" 0.99 0.005 "README: MERL, 1/f against city 0.99 ($(corr merl 1f city))"
+	near "$(corr merl point city)" 0.785 0.0701 "README: MERL, point against the outdoor maps 0.72 to 0.85 (city $(corr merl point city))"
+	near "$(corr merl point night)" 0.975 0.0101 "README: MERL, point against the lamp-lit maps 0.97 to 0.98 (night $(corr merl point night))"
+	near "$(corr merl 1f night)" 0.835 0.0301 "README: MERL, 1/f against the lamp-lit maps 0.81 to 0.86 (night $(corr merl 1f night))"
 else
 	skip "no data/env: run 'make data' for the environment study test"
 fi

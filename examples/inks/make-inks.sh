@@ -1,10 +1,13 @@
 #!/bin/sh
-# make-inks.sh: writes the synthetic ink sets of this folder (see README.md here).
+# make-inks.sh [DIR]: writes the synthetic ink sets of this folder (see README.md
+# here) into DIR, this folder by default.
 # They are made from analytic models with plausible parameters, not measured: the
 # thesis's measured inks are not available. Rerun to regenerate; the test suite
 # checks that the committed files are what this script writes.
 set -eu
-cd "$(dirname "$0")"
+out=${1:-$(dirname "$0")}
+mkdir -p "$out"
+cd "$out"
 awk -v OFS='\t' '
 function clamp(v) { return v < 0 ? 0 : v > 1 ? 1 : v }
 # subtractive stacks: white paper times each layer transmittance (once for the

@@ -2,6 +2,8 @@
  * statistics (Table 4.1) with the measured attenuation model of 4.3.4. */
 #ifndef APPFAB_FIBRE_H
 #define APPFAB_FIBRE_H
+#include <stdio.h>
+
 #include "mesh.h"
 #include "route.h"
 
@@ -134,5 +136,23 @@ int fibre_slices(const char *dir, const struct fibre_field *F, const struct fibr
  * base parameterisation (lib/fibres/fibre_picture.c). */
 int fibre_picture(const char *path, const struct fibre *fib, int nf, const struct fibre_field *F,
                   char *err, size_t errlen);
+
+/* mesh-fibers' stream (lib/fibres/fibre_table.c; the columns in formats/route.md) */
+#define FIBRE_TABLE_NCOLS 31
+#define FIBRE_BUNDLE_NCOLS 7
+extern const char *const fibre_table_cols[FIBRE_TABLE_NCOLS + 1];
+extern const char *const fibre_bundle_cols[FIBRE_BUNDLE_NCOLS + 1];
+struct afs_writer;
+struct afs_reader;
+struct afs_frame;
+/* Median and max over the connected fibres of each bundle column. */
+void fibre_bundle(const struct fibre *fib, int nf, double bundle[2][FIBRE_BUNDLE_NCOLS]);
+/* The fibres table and the bundle table, after the polylines frame. */
+void fibre_tables_write(struct afs_writer *w, const struct fibre *fib, int nf,
+                        const double bundle[2][FIBRE_BUNDLE_NCOLS], int argc, char **argv);
+/* The bundle table as TSV (mesh-fibers --stats). */
+void fibre_bundle_tsv(FILE *fp, const double bundle[2][FIBRE_BUNDLE_NCOLS]);
+/* The index of column NAME of a fibres table frame; dies naming it when missing. */
+int fibre_table_column(const struct afs_reader *r, const struct afs_frame *f, const char *name);
 
 #endif

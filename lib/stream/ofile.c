@@ -244,7 +244,9 @@ static int commit_one(struct staged *p)
 	struct stat st;
 	if (p->is_dir && stat(p->final, &st) == 0 && S_ISDIR(st.st_mode)) {
 		/* a directory cannot be renamed over a non-empty one: move the old aside */
-		snprintf(p->old, sizeof p->old, "%.*s.oldXXXXXX", (int)(sizeof p->old - 16), p->tmp);
+		size_t n = strlen(p->tmp);     /* slot() left room for the suffix */
+		memcpy(p->old, p->tmp, n);
+		memcpy(p->old + n, ".oldXXXXXX", 11);
 		if (!mkdtemp(p->old) || rename(p->final, p->old) != 0) {
 			warn("%s: cannot move the earlier directory aside: %s", p->final, strerror(errno));
 			rmdir(p->old);

@@ -341,8 +341,9 @@ START_TEST(sh_spectrum_of_known_maps)
 			m[3 * (y * w + x)] = m[3 * (y * w + x) + 1] = m[3 * (y * w + x) + 2] = (float)v;
 		}
 	latlong_sh_energy(m, w, h, 16, e);
-	ck_assert_double_ge(sh_exponent(e, 1, 16), 1.7);
-	ck_assert_double_le(sh_exponent(e, 1, 16), 2.2);
+	/* the README's figure: k = 1.9 on this 256 x 128 map over l = 1..16 */
+	fprintf(stderr, "# synthetic 1/f map: spherical-harmonic exponent k = %.2f (l = 1..16)\n", sh_exponent(e, 1, 16));
+	ck_assert_double_eq_tol(sh_exponent(e, 1, 16), 1.9, 0.05);
 	free(m);
 }
 END_TEST
