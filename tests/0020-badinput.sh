@@ -63,7 +63,7 @@ targets_cases='empty|line 1: not a target table
 bad-label|line 2: label 300 is not an integer in 0..255
 far-width|line 3: lobe width 40 degrees is out of reach at tilt 0
 far-tilt|line 2: tilt 80 degrees is outside \[0, 60\]
-not-a-number|line 2: field 2 is not a number
+not-a-number|line 2: field 2 is not a finite number
 unreadable|cannot open
 unwritable|cannot create
 devfull|write error: No space left on device|cannot create.*No space left on device'

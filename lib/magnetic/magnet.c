@@ -7,6 +7,7 @@
 
 #include "linsolve.h"
 #include "magnet.h"
+#include "tsv.h"
 #include "util.h"
 
 static void dipole(const double at[3], const double m[3], const double x[3], double B[3])
@@ -60,38 +61,27 @@ void calibration_write(FILE *fp, const struct calibration *cal)
 
 void calibration_read(const char *path, struct calibration *cal)
 {
-	FILE *fp = fopen(path, "r");
-	char *line = NULL, *s, *end;
-	size_t cap = 0;
-	int lineno = 1, k;
-	if (!fp)
-		die("%s: cannot open: %s", path, strerror(errno));
-	if (getline(&line, &cap, fp) <= 0 || strncmp(line, "x_mm\ty_mm\tz_mm", 14))
-		die("%s: line 1: not a calibration table (header x_mm y_mm z_mm m0_bx ...)", path);
+	struct tsv t;
+	int k;
+	tsv_open(&t, path);
+	if (t.nhead < 3 || strcmp(t.head[0], "x_mm") || strcmp(t.head[1], "y_mm") || strcmp(t.head[2], "z_mm"))
+		tsv_die(&t, "not a calibration table (header x_mm y_mm z_mm m0_bx ...)");
 	cal->np = 0;
 	cal->pos = NULL;
 	cal->R = NULL;
-	while (getline(&line, &cap, fp) > 0) {
+	while (tsv_row(&t)) {
 		double v[3 + 3 * NMAG];
-		lineno++;
-		if (!line[strspn(line, " \t\r\n")])
-			continue;
-		for (k = 0, s = line; k < 3 + 3 * NMAG; k++, s = end) {
-			errno = 0;
-			v[k] = strtod(s, &end);
-			if (end == s || !isfinite(v[k]))
-				die("%s: line %d: field %d is not a finite number", path, lineno, k + 1);
-		}
-		if (end[strspn(end, " \t\r\n")])
-			die("%s: line %d: more than %d fields", path, lineno, 3 + 3 * NMAG);
+		for (k = 0; k < 3 + 3 * NMAG; k++)
+			v[k] = tsv_num(&t, k, 0);
+		if (t.nf > 3 + 3 * NMAG)
+			tsv_die(&t, "more than %d fields", 3 + 3 * NMAG);
 		cal->pos = xreallocarray(cal->pos, (size_t)cal->np + 1, 3 * sizeof *cal->pos);
 		cal->R = xreallocarray(cal->R, (size_t)cal->np + 1, NMAG * 3 * sizeof *cal->R);
 		memcpy(cal->pos + 3 * cal->np, v, 3 * sizeof *v);
 		memcpy(cal->R + cal->np * NMAG * 3, v + 3, NMAG * 3 * sizeof *v);
 		cal->np++;
 	}
-	free(line);
-	fclose(fp);
+	tsv_close(&t);
 	if (cal->np < 2)
 		die("%s: %d positions: at least 2 are needed to solve 5 currents (3 equations each)", path, cal->np);
 }

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "target_table.h"
+#include "tsv.h"
 #include "util.h"
 
 #define TANGENT_WEIGHT 0.5
@@ -36,65 +37,39 @@ void target_from_feature(const double *f, double imax, struct flake_target *t)
 }
 
 /* A number, or "-" for none (NAN). */
-static double field(char **s, const char *path, int lineno, int k, int dash_ok)
-{
-	char *end;
-	double v;
-	*s += strspn(*s, " \t");
-	if (dash_ok && **s == '-' && strchr(" \t\r\n", (*s)[1])) {
-		(*s)++;
-		return NAN;
-	}
-	errno = 0;
-	v = strtod(*s, &end);
-	if (end == *s || !isfinite(v))
-		die("%s: line %d: field %d is not a number%s", path, lineno, k, dash_ok ? " or -" : "");
-	*s = end;
-	return v;
-}
-
 void target_table_read(const char *path, double max_tilt, double imax, struct target_table *tab)
 {
-	FILE *fp = fopen(path, "r");
-	char *line = NULL, *s;
-	size_t cap = 0;
-	int lineno = 1, i;
-	if (!fp)
-		die("%s: cannot open: %s", path, strerror(errno));
-	if (getline(&line, &cap, fp) <= 0 || strncmp(line, "label\t", 6))
-		die("%s: line 1: not a target table (header label tilt_deg azimuth_deg width_deg tangent_deg)", path);
+	struct tsv t;
+	int i;
+	tsv_open(&t, path);
+	if (!t.nhead || strcmp(t.head[0], "label"))
+		tsv_die(&t, "not a target table (header label tilt_deg azimuth_deg width_deg tangent_deg)");
 	tab->n = 0;
-	while (getline(&line, &cap, fp) > 0) {
+	while (tsv_row(&t)) {
 		double lab, tilt, az, w, tg, lo, hi;
-		struct flake_target *t = tab->t + tab->n;
-		lineno++;
-		if (!line[strspn(line, " \t\r\n")])
-			continue;
-		s = line;
-		lab = field(&s, path, lineno, 1, 0), tilt = field(&s, path, lineno, 2, 0);
-		az = field(&s, path, lineno, 3, 0), w = field(&s, path, lineno, 4, 1), tg = field(&s, path, lineno, 5, 1);
-		if (s[strspn(s, " \t\r\n")])
-			die("%s: line %d: more than 5 fields", path, lineno);
+		struct flake_target *q = tab->t + tab->n;
+		if (t.nf > 5)
+			tsv_die(&t, "more than 5 fields");
+		lab = tsv_num(&t, 0, 0), tilt = tsv_num(&t, 1, 0), az = tsv_num(&t, 2, 0);
+		w = tsv_num(&t, 3, 1), tg = tsv_num(&t, 4, 1);
 		if (lab != floor(lab) || lab < 0 || lab > 255)
-			die("%s: line %d: label %g is not an integer in 0..255", path, lineno, lab);
+			tsv_die(&t, "label %g is not an integer in 0..255", lab);
 		for (i = 0; i < tab->n; i++)
 			if (tab->label[i] == (int)lab)
-				die("%s: line %d: label %d appears twice", path, lineno, (int)lab);
+				tsv_die(&t, "label %d appears twice", (int)lab);
 		if (!(tilt >= 0 && tilt <= max_tilt))
-			die("%s: line %d: tilt %g degrees is outside [0, %g] (--max-tilt)", path, lineno, tilt, max_tilt);
+			tsv_die(&t, "tilt %g degrees is outside [0, %g] (--max-tilt)", tilt, max_tilt);
 		target_width_range(tilt, imax, &lo, &hi);
 		if (!isnan(w) && (w < lo - 1e-6 || w > hi + 1e-6))
-			die("%s: line %d: lobe width %g degrees is out of reach at tilt %g (%.2f to %.2f)", path, lineno,
-			    w, tilt, lo, hi);
+			tsv_die(&t, "lobe width %g degrees is out of reach at tilt %g (%.2f to %.2f)", w, tilt, lo, hi);
 		tilt *= M_PI / 180, az *= M_PI / 180;
-		t->n[0] = sin(tilt) * cos(az), t->n[1] = sin(tilt) * sin(az), t->n[2] = cos(tilt);
-		t->width = isnan(w) ? 0 : w;
-		t->aniso = !isnan(tg);
-		t->phi = isnan(tg) ? 0 : tg * M_PI / 180;
+		q->n[0] = sin(tilt) * cos(az), q->n[1] = sin(tilt) * sin(az), q->n[2] = cos(tilt);
+		q->width = isnan(w) ? 0 : w;
+		q->aniso = !isnan(tg);
+		q->phi = isnan(tg) ? 0 : tg * M_PI / 180;
 		tab->label[tab->n++] = (int)lab;
 	}
-	free(line);
-	fclose(fp);
+	tsv_close(&t);
 	if (!tab->n)
 		die("%s: no targets", path);
 }

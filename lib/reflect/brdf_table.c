@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "brdf_table.h"
+#include "tsv.h"
 #include "util.h"
 
 void brdf_defaults(struct brdf *b, int model)
@@ -108,67 +109,38 @@ void brdf_set_add(struct brdf_set *set, const struct brdf *b, const char *name)
 	set->n++;
 }
 
-static int split_tabs(char *s, char **f, int max)
-{
-	int n = 0;
-	s[strcspn(s, "\r\n")] = '\0';
-	for (;;) {
-		if (n == max)
-			return -1;
-		f[n++] = s;
-		if (!(s = strchr(s, '\t')))
-			return n;
-		*s++ = '\0';
-	}
-}
-
 void brdf_table_read(const char *path, int model_default, struct brdf_set *set)
 {
-	FILE *fp = fopen(path, "r");
-	char *line = NULL, *hdr[64], *fld[64], *hline, err[256];
-	size_t cap = 0;
-	int nh, nf, i, lineno = 1, model_col = -1, name_col = -1;
-	if (!fp)
-		die("%s: cannot open: %s", path, strerror(errno));
-	if (getline(&line, &cap, fp) <= 0)
+	struct tsv t;
+	char err[256];
+	int i, model_col, name_col;
+	tsv_open(&t, path);
+	if (!t.nhead)
 		die("%s: empty input", path);
-	hline = xstrdup(line);
-	if ((nh = split_tabs(hline, hdr, 64)) < 0)
-		die("%s: line 1: more than 64 columns", path);
-	for (i = 0; i < nh; i++) {
-		if (!strcmp(hdr[i], "model")) model_col = i;
-		if (!strcmp(hdr[i], "name")) name_col = i;
-	}
+	model_col = tsv_col(&t, "model"), name_col = tsv_col(&t, "name");
 	if (model_col < 0 && model_default < 0)
-		die("%s: line 1: no 'model' column and no --model given", path);
-	while (getline(&line, &cap, fp) > 0) {
+		tsv_die(&t, "no 'model' column and no --model given");
+	while (tsv_row(&t)) {
 		struct brdf b;
 		int model = model_default;
 		char name[32];
-		lineno++;
-		if (!line[strspn(line, " \t\r\n")] || line[0] == '#')
-			continue;
-		if ((nf = split_tabs(line, fld, 64)) != nh)
-			die("%s: line %d: %d fields, the header has %d", path, lineno, nf < 0 ? 64 : nf, nh);
-		if (model_col >= 0 && (model = brdf_model_parse(fld[model_col])) < 0)
-			die("%s: line %d: unknown model '%s'", path, lineno, fld[model_col]);
+		if (t.nf != t.nhead)
+			tsv_die(&t, "%d fields, the header has %d", t.nf, t.nhead);
+		if (model_col >= 0 && (model = brdf_model_parse(t.f[model_col])) < 0)
+			tsv_die(&t, "unknown model '%s'", t.f[model_col]);
 		brdf_defaults(&b, model);
-		for (i = 0; i < nh; i++) {
+		for (i = 0; i < t.nhead; i++) {
 			if (i == model_col || i == name_col)
 				continue;
-			if (brdf_set_param(&b, hdr[i], fld[i], err, sizeof err) < 0)
-				die("%s: line %d: %s", path, lineno, err);
+			if (brdf_set_param(&b, t.head[i], t.f[i], err, sizeof err) < 0)
+				tsv_die(&t, "%s", err);
 		}
 		if (brdf_check(&b, err, sizeof err) < 0)
-			die("%s: line %d: %s", path, lineno, err);
+			tsv_die(&t, "%s", err);
 		snprintf(name, sizeof name, "m%d", set->n);
-		brdf_set_add(set, &b, name_col >= 0 ? fld[name_col] : name);
+		brdf_set_add(set, &b, name_col >= 0 ? t.f[name_col] : name);
 	}
-	if (ferror(fp))
-		die("%s: read error: %s", path, strerror(errno));
+	tsv_close(&t);
 	if (!set->n)
 		die("%s: no materials in the table", path);
-	free(hline);
-	free(line);
-	fclose(fp);
 }

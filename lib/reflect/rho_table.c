@@ -7,52 +7,36 @@
 
 #include "brdf_table.h"
 #include "rho_table.h"
+#include "tsv.h"
 #include "util.h"
 
 void rho_tab_read(const char *path, struct rho_tab *t)
 {
-	FILE *fp = fopen(path, "r");
-	char *line = NULL, *f[5], *p, *end;
-	size_t cap = 0;
-	int lineno = 1, k, cur = -1;
-	if (!fp)
-		die("%s: cannot open: %s", path, strerror(errno));
-	if (getline(&line, &cap, fp) <= 0)
+	struct tsv r;
+	int k, cur = -1;
+	tsv_open(&r, path);
+	if (!r.nhead)
 		die("%s: empty input", path);
-	line[strcspn(line, "\r\n")] = '\0';
-	if (strcmp(line, "name\ttheta_h_deg\tR\tG\tB"))
-		die("%s: line 1: header must be 'name theta_h_deg R G B' (tab separated)", path);
-	while (getline(&line, &cap, fp) > 0) {
+	if (r.nhead != 5 || strcmp(r.head[0], "name") || strcmp(r.head[1], "theta_h_deg") || strcmp(r.head[2], "R") ||
+	    strcmp(r.head[3], "G") || strcmp(r.head[4], "B"))
+		tsv_die(&r, "header must be 'name theta_h_deg R G B' (tab separated)");
+	while (tsv_row(&r)) {
 		double v[4];
-		lineno++;
-		line[strcspn(line, "\r\n")] = '\0';
-		if (!*line)
-			continue;
-		for (k = 0, p = line; k < 5; k++) {
-			f[k] = p;
-			p = strchr(p, '\t');
-			if (!p && k < 4)
-				die("%s: line %d: %d fields, expected 5", path, lineno, k + 1);
-			if (p)
-				*p++ = '\0';
-		}
-		if (p)
-			die("%s: line %d: more than 5 fields", path, lineno);
-		for (k = 0; k < 4; k++) {
-			errno = 0;
-			v[k] = strtod(f[k + 1], &end);
-			if (end == f[k + 1] || *end || !isfinite(v[k]))
-				die("%s: line %d: '%s' is not a finite number", path, lineno, f[k + 1]);
-		}
+		if (r.nf < 5)
+			tsv_die(&r, "%d fields, expected 5", r.nf);
+		if (r.nf > 5)
+			tsv_die(&r, "more than 5 fields");
+		for (k = 0; k < 4; k++)
+			v[k] = tsv_num(&r, k + 1, 0);
 		if (v[0] < 0 || v[0] > 90)
-			die("%s: line %d: theta_h_deg %g is outside [0, 90]", path, lineno, v[0]);
+			tsv_die(&r, "theta_h_deg %g is outside [0, 90]", v[0]);
 		if (v[1] < 0 || v[2] < 0 || v[3] < 0)
-			die("%s: line %d: negative reflectance", path, lineno);
-		if (cur < 0 || strcmp(t->name[cur], f[0])) {
-			char *lab = label_from_name(f[0]);
+			tsv_die(&r, "negative reflectance");
+		if (cur < 0 || strcmp(t->name[cur], r.f[0])) {
+			char *lab = label_from_name(r.f[0]);
 			for (k = 0; k < t->n; k++)
 				if (!strcmp(t->name[k], lab))
-					die("%s: line %d: curve '%s' is not contiguous", path, lineno, f[0]);
+					tsv_die(&r, "curve '%s' is not contiguous", r.f[0]);
 			cur = t->n++;
 			t->name = xreallocarray(t->name, (size_t)t->n, sizeof *t->name);
 			t->len = xreallocarray(t->len, (size_t)t->n, sizeof *t->len);
@@ -65,16 +49,15 @@ void rho_tab_read(const char *path, struct rho_tab *t)
 		}
 		k = t->len[cur]++;
 		if (k && v[0] <= t->deg[cur][k - 1])
-			die("%s: line %d: theta_h_deg must increase within a curve", path, lineno);
+			tsv_die(&r, "theta_h_deg must increase within a curve");
 		t->deg[cur] = xreallocarray(t->deg[cur], (size_t)k + 1, sizeof(double));
 		t->rgb[cur] = xreallocarray(t->rgb[cur], 3 * ((size_t)k + 1), sizeof(double));
 		t->deg[cur][k] = v[0];
 		memcpy(t->rgb[cur] + 3 * k, v + 1, 3 * sizeof(double));
 	}
+	tsv_close(&r);
 	if (!t->n)
 		die("%s: no curves", path);
-	free(line);
-	fclose(fp);
 }
 
 void rho_tab_resample(const struct rho_tab *t, const double *theta_h, int n, double *rho)
