@@ -9,35 +9,9 @@
 
 #include "afs_io.h"
 #include "args.h"
+#include "tsv.h"
 #include "util.h"
 
-static const char *inname;
-static long lineno;
-
-static _Noreturn __attribute__((format(printf, 1, 2))) void tsv_die(const char *fmt, ...)
-{
-	char msg[256];
-	va_list ap;
-	va_start(ap, fmt);
-	vsnprintf(msg, sizeof msg, fmt, ap);
-	va_end(ap);
-	die("%s: line %ld: %s", inname, lineno, msg);
-}
-
-/* Splits a line at tabs in place; returns the field count. */
-static int fields(char *s, char ***out, int *cap)
-{
-	int n = 0;
-	for (;;) {
-		if (n == *cap)
-			*out = xreallocarray(*out, (size_t)(*cap = *cap * 2 + 8), sizeof **out);
-		(*out)[n++] = s;
-		s = strchr(s, '\t');
-		if (!s)
-			return n;
-		*s++ = '\0';
-	}
-}
 
 static void parse_axis(struct afs_frame *f, const char *arg)
 {
@@ -80,7 +54,7 @@ static void parse_labels(struct afs_frame *f, const char *arg)
 	free(spec);
 }
 
-static void put_value(int type, void *buf, int j, const char *s)
+static void put_value(const struct tsv *t, int type, void *buf, int j, const char *s)
 {
 	char *end;
 	errno = 0;
@@ -102,7 +76,7 @@ static void put_value(int type, void *buf, int j, const char *s)
 	}
 	}
 	if (end == s || *end || errno == ERANGE)
-		tsv_die("'%s' is not a %s value", s, afs_type_name(type));
+		tsv_die(t, "'%s' is not a %s value", s, afs_type_name(type));
 }
 
 int main(int argc, char **argv)
@@ -112,14 +86,13 @@ int main(int argc, char **argv)
 		{"axis", required_argument, 0, 'a'}, {"labels", required_argument, 0, 'l'},
 		{"meta", required_argument, 0, 'm'}, {0}};
 	const char *output = NULL;
-	char *line = NULL, **fld = NULL;
+	char **fld;
 	const char *labspec[AFS_MAX_AXES + 8];
-	size_t linecap = 0;
-	int c, nlab = 0, cap = 0, n, k, lead, i;
+	int c, nlab = 0, n, k, lead, i;
+	struct tsv t;
 	struct afs_frame f;
 	struct afs_writer w;
 	struct afs_axis *last;
-	FILE *in = stdin;
 	uint64_t rows, row;
 	int64_t idx[AFS_MAX_AXES] = {0};
 	void *buf;
@@ -157,32 +130,29 @@ int main(int argc, char **argv)
 		parse_labels(&f, labspec[i]);
 	if (argc - optind > 1)
 		usage_die("one input at most");
-	inname = "<stdin>";
-	if (optind < argc && strcmp(argv[optind], "-")) {
-		inname = argv[optind];
-		if (!(in = fopen(inname, "r")))
-			die("%s: cannot open: %s", inname, strerror(errno));
-	}
+	if (optind < argc && strcmp(argv[optind], "-"))
+		tsv_open(&t, argv[optind]);
+	else
+		tsv_init(&t, stdin, "<stdin>");
+	t.every_line = 1;
 	for (i = 0; i < f.naxes - 1; i++)
 		if (!f.axis[i].count)
 			usage_die("-a %s: a count is needed for every axis but the last", f.axis[i].name);
 
 	lead = f.naxes - 1;
 	last = &f.axis[lead];
-	lineno = 1;
-	if (getline(&line, &linecap, in) <= 0)
-		die("%s: empty input", inname);
-	line[strcspn(line, "\n")] = '\0';
-	n = fields(line, &fld, &cap);
+	if (!t.nhead)
+		die("%s: empty input", t.name);
+	n = t.nhead, fld = t.head;
 	if (n <= lead)
-		tsv_die("header has %d fields, too few for %d axes", n, f.naxes);
+		tsv_die(&t, "header has %d fields, too few for %d axes", n, f.naxes);
 	for (k = 0; k < lead; k++)
 		if (strcmp(fld[k], f.axis[k].name))
-			tsv_die("header column '%s' should be axis name '%s'", fld[k], f.axis[k].name);
+			tsv_die(&t, "header column '%s' should be axis name '%s'", fld[k], f.axis[k].name);
 	if (!last->count)
 		last->count = n - lead;
 	if (n - lead != last->count)
-		tsv_die("header has %d columns for axis %s, expected %" PRId64, n - lead,
+		tsv_die(&t, "header has %d columns for axis %s, expected %" PRId64, n - lead,
 			last->name, last->count);
 	for (k = 0; k < n - lead; k++) {
 		char def[64];
@@ -204,33 +174,33 @@ int main(int argc, char **argv)
 	rows = afs_frame_elements(&f) / (uint64_t)last->count;
 	buf = xcalloc((size_t)last->count, 8);
 	for (row = 0; row < rows; row++) {
-		lineno++;
-		if (getline(&line, &linecap, in) <= 0 || line[0] == '\n')
-			tsv_die("the table ends early: %" PRIu64 " rows expected, got %" PRIu64,
-				rows, row);
-		line[strcspn(line, "\n")] = '\0';
-		if ((n = fields(line, &fld, &cap)) != lead + last->count)
-			tsv_die("%d fields, expected %" PRId64, n, lead + last->count);
+		n = tsv_row(&t);
+		if (n == 0)
+			t.lineno++;     /* the line that is missing */
+		if (n == 0 || (n == 1 && !t.f[0][0]))
+			tsv_die(&t, "the table ends early: %" PRIu64 " rows expected, got %" PRIu64, rows, row);
+		fld = t.f;
+		if (n != lead + last->count)
+			tsv_die(&t, "%d fields, expected %" PRId64, n, lead + last->count);
 		for (k = 0; k < lead; k++) {
 			char want[32];
 			snprintf(want, sizeof want, "%" PRId64, idx[k]);
 			if (strcmp(fld[k], want))
-				tsv_die("index '%s' of axis %s out of order, expected %" PRId64, fld[k],
+				tsv_die(&t, "index '%s' of axis %s out of order, expected %" PRId64, fld[k],
 					f.axis[k].name, idx[k]);
 		}
 		for (i = 0; i < last->count; i++)
-			put_value(f.type, buf, i, fld[lead + i]);
+			put_value(&t, f.type, buf, i, fld[lead + i]);
 		eafs_write_raw(&w, buf, (size_t)last->count);
 		for (k = lead - 1; k >= 0 && ++idx[k] == f.axis[k].count; k--)
 			idx[k] = 0;
 	}
-	while (lineno++, getline(&line, &linecap, in) > 0)
-		if (line[strspn(line, " \t\r\n")])
-			tsv_die("more rows than the shape holds (%" PRIu64 ")", rows);
+	while (tsv_row(&t))
+		if (t.f[0][strspn(t.f[0], " ")] || t.nf > 1)
+			tsv_die(&t, "more rows than the shape holds (%" PRIu64 ")", rows);
 	afs_close_output(&w);
 	free(buf);
-	free(fld);
-	free(line);
+	tsv_close(&t);
 	afs_frame_free(&f);
 	return EXIT_OK;
 }

@@ -67,7 +67,7 @@ void tsv_open(struct tsv *t, const char *path)
 int tsv_row(struct tsv *t)
 {
 	while (next_line(t))
-		if (t->line[strspn(t->line, " \t")] && t->line[0] != '#')
+		if (t->every_line || (t->line[strspn(t->line, " \t")] && t->line[0] != '#'))
 			return split(t);
 	t->nf = 0;
 	return 0;

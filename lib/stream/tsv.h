@@ -18,6 +18,8 @@ struct tsv {
 	int nf, capf;
 	char **head;            /* the header's fields */
 	int nhead;
+	int every_line;         /* set by the caller: blank and # lines are rows too
+	                         * (formats/tsv.md's data tables, where one is an error) */
 };
 
 /* Opens PATH and reads its header line; dies when it cannot be opened. An empty
@@ -25,7 +27,8 @@ struct tsv {
 void tsv_open(struct tsv *t, const char *path);
 /* The same on an open stream named NAME. */
 void tsv_init(struct tsv *t, FILE *fp, const char *name);
-/* Reads the next non-blank row; returns its number of fields, 0 at the end. */
+/* Reads the next row (not blank, not a comment, unless every_line); returns its
+ * number of fields (a blank line has one, empty), 0 at the end. */
 int tsv_row(struct tsv *t);
 /* The header's column named NAME, or -1. */
 int tsv_col(const struct tsv *t, const char *name);
