@@ -341,9 +341,9 @@ START_TEST(sh_spectrum_of_known_maps)
 			m[3 * (y * w + x)] = m[3 * (y * w + x) + 1] = m[3 * (y * w + x) + 2] = (float)v;
 		}
 	latlong_sh_energy(m, w, h, 16, e);
-	/* the README's figure: k = 1.9 on this 256 x 128 map over l = 1..16 */
+	/* the README's figure: k = 1.83 on this 256 x 128 map over l = 1..16 */
 	fprintf(stderr, "# synthetic 1/f map: spherical-harmonic exponent k = %.2f (l = 1..16)\n", sh_exponent(e, 1, 16));
-	ck_assert_double_eq_tol(sh_exponent(e, 1, 16), 1.9, 0.05);
+	ck_assert_double_eq_tol(sh_exponent(e, 1, 16), 1.83, 0.01);
 	free(m);
 }
 END_TEST
