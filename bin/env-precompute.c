@@ -9,6 +9,7 @@
 #include "angular.h"
 #include "args.h"
 #include "env.h"
+#include "metric_setup.h"
 #include "image_io.h"
 #include "latlong.h"
 #include "util.h"
@@ -93,12 +94,8 @@ int main(int argc, char **argv)
 	}
 	if (!!envname + !!profile + !!map != 1)
 		usage_die("give one environment: --env 1/f|point, --profile FILE or --map FILE.exr");
-	if (envname && (!strcmp(envname, "1/f") || !strcmp(envname, "invf")))
-		env_init_invf(&e);
-	else if (envname && !strcmp(envname, "point"))
-		env_init_point(&e);
-	else if (envname)
-		usage_die("--env: '%s' is not 1/f or point", envname);
+	if (envname)
+		env_setup(&e, envname);
 	else if (profile)
 		read_profile(profile, &e);
 	else {

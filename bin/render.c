@@ -103,6 +103,11 @@ int main(int argc, char **argv)
 		usage_die("-o FILE is needed (the format follows its extension: png, exr, tif, ...)");
 	if (!!envname + !!angular + !!map > 1)
 		usage_die("give one of --env, --angular, --map");
+	{
+		struct env e;
+		env_setup(&e, envname);         /* a name --env cannot take is refused here */
+	}
+	const char *envname_metric = envname && !strcmp(envname, "point") ? "point" : "thesis";
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
 	eafs_next(&r, &f, NULL);
 	if (strcmp(f.kind, "rho") && strcmp(f.kind, "inks"))
@@ -135,8 +140,7 @@ int main(int argc, char **argv)
 						die("%s: frame 2: missing (expected weights)", r2.name);
 					sv = s2;
 				}
-				metric_setup(&m, envname && !strcmp(envname, "point") ? "point" : "thesis", 4, angular,
-					     &sv.basis.f.axis[1], "the svBRDF");
+				metric_setup(&m, envname_metric, 4, angular, &sv.basis.f.axis[1], "the svBRDF");
 				render_svbrdf(&m, &sv, cyl, pow(2, exposure), img, W, pad + k2 * (pw + pad), pad, pw, ph);
 				meth = afs_meta_get(&sv.wf, "method");
 				if (labels)
@@ -158,32 +162,7 @@ int main(int argc, char **argv)
 	} else {
 		/* the radially symmetric case renders theta_o rows, looked up per pixel */
 		struct afs_frame af;
-		struct env e;
-		double *A;
-		afs_frame_init(&af, "angular", AFS_F64);
-		afs_axis_sampling(afs_add_axis(&af, "theta_o", 256), AFS_MIDPOINT, 0, M_PI / 2);
-		afs_add_axis(&af, "theta_h", 1);
-		af.axis[1] = f.axis[1];
-		af.axis[1].labels = NULL;
-		if (angular) {
-			struct afs_reader ar;
-			size_t na;
-			afs_frame_free(&af);
-			afs_open_input(&ar, angular);
-			eafs_next(&ar, &af, "angular");
-			A = eafs_read_all_f64(&ar, &af, &na);
-			if (af.axis[1].count != f.axis[1].count || af.axis[1].sampling != f.axis[1].sampling)
-				afs_die(&ar, "theta_h axis does not match the curves'");
-		} else {
-			if (envname && !strcmp(envname, "point"))
-				env_init_point(&e);
-			else if (!envname || !strcmp(envname, "1/f") || !strcmp(envname, "invf"))
-				env_init_invf(&e);
-			else
-				usage_die("--env: '%s' is not 1/f or point", envname);
-			A = xmalloc((size_t)(256 * f.axis[1].count) * sizeof *A);
-			env_matrix(&e, &af.axis[0], &af.axis[1], A);
-		}
+		double *A = angular_setup(&af, envname, angular, 256, &f.axis[1], "the curves");
 		metric_init_angular(&m, METRIC_THESIS, 4, &af.axis[0], &af.axis[1], A);
 		free(A);
 	}

@@ -71,6 +71,11 @@ rho-sample --model lambert --kd 0.5 --samples 45 > "$T/lam45.afs"
 err=$(metric --angular "$T/A.afs" "$T/lam45.afs" 2>&1); st=$?
 is "$st" 1 "mismatched theta_h axes: exit 1"
 like "$err" "^metric: $T/A.afs: frame 1: theta_h axis \\(90 samples\\) does not match the curves' \\(45 samples" "mismatched theta_h axes: named"
+# render takes its environment through the same code as metric: the same check
+err=$(render --angular "$T/A.afs" -o "$T/x.png" "$T/lam45.afs" 2>&1); st=$?
+like "$st:$err" "^1:render: $T/A.afs: frame 1: theta_h axis \\(90 samples\\) does not match the curves' \\(45 samples" "render: mismatched theta_h axes refused as metric refuses them"
+err=$(render --env sunny -o "$T/x.png" "$T/lam45.afs" 2>&1); st=$?
+is "$st:$(echo "$err" | head -1)" "2:render: --env: 'sunny' is not 1/f or point" "render: an unknown --env is a usage error"
 # correlations against numpy's, over the same pairs (the upper triangle)
 pycorr() {
 	$PY - "$1" "$2" "$TOP/formats" <<'PY'
