@@ -49,71 +49,6 @@ static void path_opt(struct route_opts *o, int c, const char *arg)
 	}
 }
 
-static void write_tables(struct afs_writer *w, const struct route_problem *p, const struct mesh *m,
-                         const double *nrm, const double *x, int argc, char **argv)
-{
-	static const char *bcols[] = {"cx", "cy", "alpha_u", "alpha_v", NULL};
-	static const char *vcols[] = {"x", "y", "z", "u", "v", "nx", "ny", "nz", NULL};
-	static const char *fcols[] = {"a", "b", "c", NULL};
-	struct afs_frame f;
-	double t[TPS_COEF * 4], *vt;
-	size_t N = route_nodes(&p->g);
-	const struct tps *tp = &p->tps;
-	for (int i = 0; i < TPS_COEF; i++) {
-		/* the affine terms' "centre" is the rectangle's, where they are centred */
-		t[4 * i] = i < TPS_N * TPS_N ? tp->c[i][0] : 0.5 * (tp->lo[0] + tp->hi[0]);
-		t[4 * i + 1] = i < TPS_N * TPS_N ? tp->c[i][1] : 0.5 * (tp->lo[1] + tp->hi[1]);
-		for (int fl = 0; fl < 2; fl++) {
-			double a;
-			if (p->layout)
-				a = x[fl * p->nvar + N + i];
-			else if (i < TPS_N * TPS_N)
-				a = 0;
-			else {
-				/* the fixed affine base in the basis's centred, scaled terms */
-				const double *A = p->affine[fl];
-				double cx = 0.5 * (tp->lo[0] + tp->hi[0]), cy = 0.5 * (tp->lo[1] + tp->hi[1]);
-				a = i == TPS_N * TPS_N ? A[0] + A[1] * cx + A[2] * cy : A[i - TPS_N * TPS_N] * tp->L;
-			}
-			t[4 * i + 2 + fl] = a;
-		}
-	}
-	afs_frame_init(&f, "table", AFS_F64);
-	afs_add_axis(&f, "row", TPS_COEF);
-	afs_axis_labels(afs_add_axis(&f, "col", 4), (char **)bcols);
-	afs_meta_set(&f, "table", "base");
-	afs_meta_set(&f, "base.kind", p->layout ? "layout" : "fixed");
-	afs_meta_setf(&f, "tps.rect", "%.17g,%.17g,%.17g,%.17g", tp->lo[0], tp->lo[1], tp->hi[0], tp->hi[1]);
-	afs_meta_provenance(&f, argc, argv);
-	eafs_write_header(w, &f);
-	eafs_write_f64(w, t, TPS_COEF * 4);
-	afs_frame_free(&f);
-
-	vt = xmalloc((size_t)m->nv * 8 * sizeof *vt);
-	for (int i = 0; i < m->nv; i++) {
-		memcpy(vt + 8 * i, m->xyz + 3 * i, 3 * sizeof *vt);
-		memcpy(vt + 8 * i + 3, m->uv + 2 * i, 2 * sizeof *vt);
-		memcpy(vt + 8 * i + 5, nrm + 3 * i, 3 * sizeof *vt);
-	}
-	afs_frame_init(&f, "table", AFS_F64);
-	afs_add_axis(&f, "row", m->nv);
-	afs_axis_labels(afs_add_axis(&f, "col", 8), (char **)vcols);
-	afs_meta_set(&f, "table", "vertices");
-	afs_meta_provenance(&f, argc, argv);
-	eafs_write_header(w, &f);
-	eafs_write_f64(w, vt, (size_t)m->nv * 8);
-	afs_frame_free(&f);
-	free(vt);
-
-	afs_frame_init(&f, "table", AFS_I32);
-	afs_add_axis(&f, "row", m->nf);
-	afs_axis_labels(afs_add_axis(&f, "col", 3), (char **)fcols);
-	afs_meta_set(&f, "table", "faces");
-	afs_meta_provenance(&f, argc, argv);
-	eafs_write_header(w, &f);
-	eafs_write_raw(w, m->tri, (size_t)m->nf * 3);
-	afs_frame_free(&f);
-}
 
 int main(int argc, char **argv)
 {
@@ -131,7 +66,6 @@ int main(int argc, char **argv)
 		{"sample-spacing", required_argument, 0, O_SEP}, {"scale", required_argument, 0, O_SCALE},
 		{"room", required_argument, 0, O_ROOM}, {"base-z", required_argument, 0, O_BASEZ}, {0}};
 	static const char *axes[] = {"auto", "+x", "-x", "+y", "-y", "+z", "-z"};
-	static const char *ch[] = {"u", "v", NULL};
 	struct route_opts o = {.voxels = 40000, .sample_sep = 1.5, .margin = 4, .energy = ENERGY_TRIHARMONIC, .max_bytes = 8.0 * (1 << 30)};
 	const char *output = NULL, *param = "lscm";
 	int c, timing = 0, ineq[2] = {0, 0}, use_ipopt = -1;
@@ -228,49 +162,9 @@ int main(int argc, char **argv)
 		        "factor nonzeros %.0f\n", argv0, p.g.nx, p.g.ny, p.g.nz, route_nodes(&p.g), p.nrows,
 		        rep.t_factor, rep.t_solve, rep.lnz);
 
-	struct afs_frame f;
 	struct afs_writer w;
-	afs_frame_init(&f, "grid", AFS_F64);
-	afs_axis_sampling(afs_add_axis(&f, "z", p.g.nz), AFS_REGULAR, p.g.o[2], p.g.h);
-	afs_axis_sampling(afs_add_axis(&f, "y", p.g.ny), AFS_REGULAR, p.g.o[1], p.g.h);
-	afs_axis_sampling(afs_add_axis(&f, "x", p.g.nx), AFS_REGULAR, p.g.o[0], p.g.h);
-	afs_axis_labels(afs_add_axis(&f, "channel", 2), (char **)ch);
-	afs_meta_setf(&f, "base.k", "%d", p.g.kb);
-	afs_meta_setf(&f, "base.z", "%.17g", p.g.o[2] + p.g.kb * p.g.h);
-	afs_meta_setf(&f, "frame.rotation", "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", R[0][0], R[0][1], R[0][2],
-	         R[1][0], R[1][1], R[1][2], R[2][0], R[2][1], R[2][2]);
-	afs_meta_set(&f, "energy", o.energy == ENERGY_TRIHARMONIC ? "triharmonic" : "thin-plate");
-	afs_meta_setf(&f, "wk", "%.17g", o.wk);
-	afs_meta_setf(&f, "ws", "%.17g", o.ws);
-	afs_meta_set(&f, "base.kind", o.layout ? "layout" : "fixed");
-	afs_meta_setf(&f, "surface.density", "%.17g", route_surface_density(&m));
-	afs_meta_setf(&f, "surface.samples", "%zu", p.nsurf / 2);
-	for (int fl = 0; fl < 2; fl++) {
-		char k[32];
-		snprintf(k, sizeof k, "solver.%c", "uv"[fl]);
-		afs_meta_set(&f, k, rep.solver[fl]);
-		snprintf(k, sizeof k, "feasibility.%c", "uv"[fl]);
-		afs_meta_setf(&f, k, "%.3g", rep.feas[fl]);
-		if (rep.iters[fl] >= 0) {
-			snprintf(k, sizeof k, "cg_steps.%c", "uv"[fl]);
-			afs_meta_setf(&f, k, "%d", rep.iters[fl]);
-		}
-		snprintf(k, sizeof k, "kkt.%c", "uv"[fl]);
-		afs_meta_setf(&f, k, "%.3g", rep.kkt[fl]);
-	}
-	afs_meta_provenance(&f, argc, argv);
 	afs_open_output(&w, output);
-	eafs_write_header(&w, &f);
-	size_t N = route_nodes(&p.g);
-	double buf[2 * 4096];
-	for (size_t i = 0; i < N; i += 4096) {
-		size_t k = N - i < 4096 ? N - i : 4096;
-		for (size_t j = 0; j < k; j++)
-			buf[2 * j] = x[i + j], buf[2 * j + 1] = x[p.nvar + i + j];
-		eafs_write_f64(&w, buf, 2 * k);
-	}
-	afs_frame_free(&f);
-	write_tables(&w, &p, &m, nrm, x, argc, argv);
+	route_write(&w, &p, &o, &rep, &m, nrm, x, (const double (*)[3])R, argc, argv);
 	afs_close_output(&w);
 	route_energy_free(&e);
 	free(p.rows), free(x), free(nrm), free(o.paths);

@@ -32,7 +32,7 @@ struct fibre {
 	double min_core;
 };
 
-/* Reads route's frames (lib/fibres/fibre_read.c), dying with the stream's message on a
+/* Reads route's frames (lib/fibres/route_stream.c), dying with the stream's message on a
  * defect. */
 struct afs_reader;
 void fibre_field_read(struct afs_reader *r, struct fibre_field *F);

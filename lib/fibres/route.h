@@ -131,5 +131,11 @@ struct route_opts {
  * above), fills p and the per-vertex normals n (rotated). R is the rotation. */
 int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct route_opts *o,
                 double R[3][3], char *err, size_t errlen);
+/* route's output (formats/route.md): the grid of u and v, the base table, the
+ * surface's vertices and faces (lib/fibres/route_stream.c, beside its reader). */
+struct afs_writer;
+void route_write(struct afs_writer *w, const struct route_problem *p, const struct route_opts *o,
+                 const struct route_report *rep, const struct mesh *m, const double *nrm, const double *x,
+                 const double R[3][3], int argc, char **argv);
 /* The surface's mean parameter density |d(u,v)/dA| (the compression normaliser). */
 double route_surface_density(const struct mesh *m);
