@@ -12,6 +12,7 @@
 #include "dither.h"
 #include "kmeans.h"
 #include "lobe_model.h"
+#include "plan_picture.h"
 #include "target_table.h"
 #include "magnet.h"
 #include "ofile.h"
@@ -23,177 +24,17 @@ enum { O_CAL = 256, O_WCAL, O_HEIGHT, O_NORMALS, O_BUMP, O_LEVELS, O_INT, O_ALIG
        O_FREQ, O_MASKS, O_HEADER, O_REPORT, O_IMAX, O_PREDICT, O_SPREAD, O_TANGENT, O_LABELS, O_TARGETS,
        O_DITHER, O_MAXTILT };
 
-struct img {
-	int w, h;
-	double *f;   /* w x h x TARGET_FEATURES */
-};
 
-static float *read_image(const char *path, int *w, int *h, int *ch)
-{
-	float *px;
-	char err[256];
-	if (image_read(path, w, h, ch, &px, err, sizeof err) < 0)
-		die("%s: %s", path, err);
-	return px;
-}
 
-static float *read_same_size(const char *path, const struct img *im, int *ch)
-{
-	int w, h;
-	float *px = read_image(path, &w, &h, ch);
-	if (w != im->w || h != im->h)
-		die("%s: %d x %d, the normals are %d x %d", path, w, h, im->w, im->h);
-	return px;
-}
 
-/* Per-pixel targets from a bump map (central differences of channel 0, bump = its
- * range in pixels) or a normal map (RGB = (n + 1) / 2), a spread map (0 the
- * narrowest lobe, 1 the widest the model reaches at the pixel's tilt) and a tangent
- * map (RG = (t + 1) / 2; shorter than 0.25: no anisotropy). */
-static void targets_from_images(const char *height, const char *normals, const char *spread, const char *tangent,
-                                double bump, double max_tilt, double imax, struct img *im)
-{
-	const char *src = height ? height : normals;
-	int ch, sch = 0, tch = 0, x, y;
-	float *px = read_image(src, &im->w, &im->h, &ch), *sp = NULL, *tg = NULL;
-	if (normals && ch < 3)
-		die("%s: a normal map needs three channels", normals);
-	if (spread)
-		sp = read_same_size(spread, im, &sch);
-	if (tangent && (tg = read_same_size(tangent, im, &tch)) && tch < 2)
-		die("%s: a tangent map needs two channels", tangent);
-	im->f = xmalloc((size_t)TARGET_FEATURES * im->w * im->h * sizeof *im->f);
-	for (y = 0; y < im->h; y++)
-		for (x = 0; x < im->w; x++) {
-			size_t i = (size_t)y * im->w + x;
-			struct flake_target t;
-			double *n = t.n, l, lo, hi;
-			if (height) {
-				int xl = x > 0 ? x - 1 : x, xr = x + 1 < im->w ? x + 1 : x, yu = y > 0 ? y - 1 : y, yd = y + 1 < im->h ? y + 1 : y;
-				double dx = (px[((size_t)y * im->w + xr) * ch] - px[((size_t)y * im->w + xl) * ch]) / (xr - xl ? xr - xl : 1);
-				double dy = (px[((size_t)yd * im->w + x) * ch] - px[((size_t)yu * im->w + x) * ch]) / (yd - yu ? yd - yu : 1);
-				n[0] = -bump * dx, n[1] = bump * dy, n[2] = 1;
-			} else {
-				const float *q = px + i * ch;
-				n[0] = 2 * q[0] - 1, n[1] = 2 * q[1] - 1, n[2] = 2 * q[2] - 1;
-				if (!(n[2] > 0))
-					die("%s: pixel (%d, %d): the normal points below the surface", normals, x, y);
-			}
-			l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-			n[0] /= l, n[1] /= l, n[2] /= l;
-			if (target_tilt_deg(n) > max_tilt)
-				die("%s: pixel (%d, %d): tilt %.1f degrees is beyond --max-tilt %g%s", src, x, y,
-				    target_tilt_deg(n), max_tilt, height ? " (lower --bump)" : "");
-			t.width = 0, t.aniso = 0, t.phi = 0;
-			if (sp) {
-				double v = fmin(fmax(sp[i * sch], 0), 1);
-				target_width_range(target_tilt_deg(n), imax, &lo, &hi);
-				t.width = lo + v * (hi - lo);
-			}
-			if (tg) {
-				double a = 2 * tg[i * tch] - 1, b = 2 * tg[i * tch + 1] - 1;
-				t.aniso = hypot(a, b) >= 0.25;
-				t.phi = atan2(b, a);
-			}
-			target_feature(&t, imax, im->f + i * TARGET_FEATURES);
-		}
-	free(px), free(sp), free(tg);
-}
 
-/* A label image (grey levels k / 255 name the table's labels) and its table: one
- * target per label used, in the table's order. Returns their number. */
-static int targets_from_labels(const char *labels, const char *table, double max_tilt, double imax,
-                               struct img *im, int **label, struct flake_target *tg)
-{
-	static struct target_table tab;
-	int ch, x, y, row[256], nt = 0, k;
-	float *px = read_image(labels, &im->w, &im->h, &ch);
-	size_t n = (size_t)im->w * im->h;
-	target_table_read(table, max_tilt, imax, &tab);
-	for (k = 0; k < 256; k++)
-		row[k] = -1;
-	for (k = 0; k < tab.n; k++)
-		row[tab.label[k]] = k;
-	*label = xmalloc(n * sizeof **label);
-	for (y = 0; y < im->h; y++)
-		for (x = 0; x < im->w; x++) {
-			double v = px[((size_t)y * im->w + x) * ch] * 255;
-			long lab = lround(v);
-			if (fabs(v - lab) > 0.02 || lab < 0 || lab > 255)
-				die("%s: pixel (%d, %d): %g is not a label (grey levels k / 255)", labels, x, y, v / 255);
-			if (row[lab] < 0)
-				die("%s: pixel (%d, %d): label %ld is not in %s", labels, x, y, lab, table);
-			(*label)[(size_t)y * im->w + x] = row[lab];
-		}
-	/* number the used labels in table order */
-	{
-		int used[256] = {0}, idx[256];
-		for (size_t i = 0; i < n; i++)
-			used[(*label)[i]] = 1;
-		for (k = 0; k < tab.n; k++)
-			if (used[k])
-				idx[k] = nt, tg[nt++] = tab.t[k];
-		for (size_t i = 0; i < n; i++)
-			(*label)[i] = idx[(*label)[i]];
-	}
-	free(px);
-	return nt;
-}
 
-/* The planned print under point lights (elevations 30, 50, 70 degrees down the rows,
- * azimuths 0, 90, 180, 270 across), seen from above: a picture of the model of
- * lib/magnetic/lobe_model.h, fitted to reported figures, not a measurement. */
-static void predict(const char *path, const struct img *im, const int *label, const double *plan)
-{
-	static const double elev[3] = {30, 50, 70}, azim[4] = {0, 90, 180, 270};
-	int W = im->w, H = im->h, pad = 4, GW = 4 * (W + pad) + pad, GH = 3 * (H + pad) + pad, i, j, x, y;
-	float *px = xcalloc((size_t)GW * GH * 3, sizeof *px);
-	char err[256];
-	for (i = 0; i < 3; i++)
-		for (j = 0; j < 4; j++) {
-			double e = elev[i] * M_PI / 180, a = azim[j] * M_PI / 180;
-			double l[3] = {cos(e) * cos(a), cos(e) * sin(a), sin(e)}, h[3] = {l[0], l[1], l[2] + 1}, len;
-			len = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
-			h[0] /= len, h[1] /= len, h[2] /= len;
-			for (y = 0; y < H; y++)
-				for (x = 0; x < W; x++) {
-					struct pass ps;
-					struct lobe lb;
-					char why[64];
-					float *o = px + 3 * ((size_t)(pad + i * (H + pad) + y) * GW + pad + j * (W + pad) + x);
-					pass_from_row(plan + (size_t)(label[(size_t)y * W + x] + 1) * PLAN_CHANNELS, &ps, why, sizeof why);
-					lobe_from_pass(&ps, &lb);
-					o[0] = o[1] = o[2] = (float)(0.03 + 0.9 * lobe_eval(&lb, h));
-				}
-		}
-	if (image_write_atomic(path, GW, GH, 3, px, 8, err, sizeof err) < 0)
-		die("%s: %s", path, err);
-	free(px);
-}
 
 static void target_feature_at(const void *ctx, size_t i, double *f)
 {
-	memcpy(f, ((const struct img *)ctx)->f + TARGET_FEATURES * i, TARGET_FEATURES * sizeof *f);
+	memcpy(f, ((const struct target_image *)ctx)->f + TARGET_FEATURES * i, TARGET_FEATURES * sizeof *f);
 }
 
-static void write_header(const char *path, const struct field_fit *fit)
-{
-	FILE *fp = ofile_open(path);
-	int m, i;
-	fprintf(fp, "/* generated by field-plan: currents (A) of the five magnets as 4th-degree\n"
-		    " * polynomials in the stereographic (u, v) of the wanted field direction,\n"
-		    " * monomials u^i v^j in the order i = 0..4, j = 0..4-i. Negate for z < 0. */\n");
-	fprintf(fp, "#define FIELD_SCALE_MT %.9g\n#define FIELD_IMAX_A %.9g\n", fit->scale, fit->imax);
-	fprintf(fp, "static const float field_coef[5][15] = {\n");
-	for (m = 0; m < NMAG; m++) {
-		fprintf(fp, "\t{");
-		for (i = 0; i < NPOLY; i++)
-			fprintf(fp, "%s%.9gf", i ? ", " : "", fit->coef[m][i] * fit->scale);
-		fprintf(fp, "},\n");
-	}
-	fprintf(fp, "};\n");
-	ofile_close(fp);
-}
 
 int main(int argc, char **argv)
 {
@@ -215,7 +56,7 @@ int main(int argc, char **argv)
 	int c, levels = 8, report = 0, k, np, dither = 0, nt;
 	struct calibration cal;
 	struct field_fit fit;
-	struct img im = {0};
+	struct target_image im = {0};
 	struct afs_frame f;
 	struct afs_writer w;
 	static struct flake_target tg[256];
@@ -282,18 +123,18 @@ int main(int argc, char **argv)
 		fshut(stdout, "<stdout>");
 	}
 	if (header)
-		write_header(header, &fit);
+		field_fit_write_header(header, &fit);
 	if (!!height + !!normals + !!labels != 1) {
 		if ((report || header) && !height && !normals && !labels)
 			return EXIT_OK;
 		usage_die("give one target: --height IMG (a bump map), --normals IMG, or --labels IMG with --targets TSV");
 	}
 	if (labels) {
-		nt = targets_from_labels(labels, targets, max_tilt, intensity, &im, &label, tg);
+		nt = target_labels_read(labels, targets, max_tilt, intensity, &im, &label, tg);
 	} else {
 		size_t n;
 		double *centre;
-		targets_from_images(height, normals, spread, tangent, bump, max_tilt, intensity, &im);
+		target_maps_read(height, normals, spread, tangent, bump, max_tilt, intensity, &im);
 		n = (size_t)im.w * im.h;
 		nt = levels < (int)n ? levels : (int)n;
 		label = xmalloc(n * sizeof *label);
@@ -336,7 +177,7 @@ int main(int argc, char **argv)
 		p.kind = SCHED_CURE, p.cure_s = final, p.freq = freq;
 		pass_to_row(&p, plan + (size_t)(nt + 1) * PLAN_CHANNELS);
 		if (predicted)
-			predict(predicted, &im, label, plan);
+			plan_predict_picture(predicted, &im, label, plan);
 	}
 	afs_frame_init(&f, "field-plan", AFS_F64);
 	afs_add_axis(&f, "pass", np);

@@ -36,6 +36,9 @@ int currents_solve(const struct calibration *cal, const double d[3], double cur[
 void currents_naive(const struct calibration *cal, const double d[3], double cur[NMAG]);
 /* Fits the polynomials over the upper hemisphere and scales to imax; -1 if singular. */
 int field_fit(const struct calibration *cal, double imax, struct field_fit *fit);
+/* The fit as a C header for the firmware (FIELD_SCALE_MT, FIELD_IMAX_A, field_coef),
+ * staged like every output (ofile.h). */
+void field_fit_write_header(const char *path, const struct field_fit *fit);
 /* The currents for direction d at full intensity (the lower hemisphere negated). */
 void field_currents(const struct field_fit *fit, const double d[3], double cur[NMAG]);
 /* Mean and largest angle (degrees) between wanted and achieved field over a grid of

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "target_table.h"
+#include "image_io.h"
 #include "tsv.h"
 #include "util.h"
 
@@ -72,4 +73,116 @@ void target_table_read(const char *path, double max_tilt, double imax, struct ta
 	tsv_close(&t);
 	if (!tab->n)
 		die("%s: no targets", path);
+}
+
+static float *read_image(const char *path, int *w, int *h, int *ch)
+{
+	float *px;
+	char err[256];
+	if (image_read(path, w, h, ch, &px, err, sizeof err) < 0)
+		die("%s: %s", path, err);
+	return px;
+}
+
+static float *read_same_size(const char *path, const struct target_image *im, int *ch)
+{
+	int w, h;
+	float *px = read_image(path, &w, &h, ch);
+	if (w != im->w || h != im->h)
+		die("%s: %d x %d, the normals are %d x %d", path, w, h, im->w, im->h);
+	return px;
+}
+
+/* Per-pixel targets from a bump map (central differences of channel 0, bump = its
+ * range in pixels) or a normal map (RGB = (n + 1) / 2), a spread map (0 the
+ * narrowest lobe, 1 the widest the model reaches at the pixel's tilt) and a tangent
+ * map (RG = (t + 1) / 2; shorter than 0.25: no anisotropy). */
+void target_maps_read(const char *height, const char *normals, const char *spread, const char *tangent,
+                                double bump, double max_tilt, double imax, struct target_image *im)
+{
+	const char *src = height ? height : normals;
+	int ch, sch = 0, tch = 0, x, y;
+	float *px = read_image(src, &im->w, &im->h, &ch), *sp = NULL, *tg = NULL;
+	if (normals && ch < 3)
+		die("%s: a normal map needs three channels", normals);
+	if (spread)
+		sp = read_same_size(spread, im, &sch);
+	if (tangent && (tg = read_same_size(tangent, im, &tch)) && tch < 2)
+		die("%s: a tangent map needs two channels", tangent);
+	im->f = xmalloc((size_t)TARGET_FEATURES * im->w * im->h * sizeof *im->f);
+	for (y = 0; y < im->h; y++)
+		for (x = 0; x < im->w; x++) {
+			size_t i = (size_t)y * im->w + x;
+			struct flake_target t;
+			double *n = t.n, l, lo, hi;
+			if (height) {
+				int xl = x > 0 ? x - 1 : x, xr = x + 1 < im->w ? x + 1 : x, yu = y > 0 ? y - 1 : y, yd = y + 1 < im->h ? y + 1 : y;
+				double dx = (px[((size_t)y * im->w + xr) * ch] - px[((size_t)y * im->w + xl) * ch]) / (xr - xl ? xr - xl : 1);
+				double dy = (px[((size_t)yd * im->w + x) * ch] - px[((size_t)yu * im->w + x) * ch]) / (yd - yu ? yd - yu : 1);
+				n[0] = -bump * dx, n[1] = bump * dy, n[2] = 1;
+			} else {
+				const float *q = px + i * ch;
+				n[0] = 2 * q[0] - 1, n[1] = 2 * q[1] - 1, n[2] = 2 * q[2] - 1;
+				if (!(n[2] > 0))
+					die("%s: pixel (%d, %d): the normal points below the surface", normals, x, y);
+			}
+			l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+			n[0] /= l, n[1] /= l, n[2] /= l;
+			if (target_tilt_deg(n) > max_tilt)
+				die("%s: pixel (%d, %d): tilt %.1f degrees is beyond --max-tilt %g%s", src, x, y,
+				    target_tilt_deg(n), max_tilt, height ? " (lower --bump)" : "");
+			t.width = 0, t.aniso = 0, t.phi = 0;
+			if (sp) {
+				double v = fmin(fmax(sp[i * sch], 0), 1);
+				target_width_range(target_tilt_deg(n), imax, &lo, &hi);
+				t.width = lo + v * (hi - lo);
+			}
+			if (tg) {
+				double a = 2 * tg[i * tch] - 1, b = 2 * tg[i * tch + 1] - 1;
+				t.aniso = hypot(a, b) >= 0.25;
+				t.phi = atan2(b, a);
+			}
+			target_feature(&t, imax, im->f + i * TARGET_FEATURES);
+		}
+	free(px), free(sp), free(tg);
+}
+
+/* A label image (grey levels k / 255 name the table's labels) and its table: one
+ * target per label used, in the table's order. Returns their number. */
+int target_labels_read(const char *labels, const char *table, double max_tilt, double imax,
+                               struct target_image *im, int **label, struct flake_target *tg)
+{
+	static struct target_table tab;
+	int ch, x, y, row[256], nt = 0, k;
+	float *px = read_image(labels, &im->w, &im->h, &ch);
+	size_t n = (size_t)im->w * im->h;
+	target_table_read(table, max_tilt, imax, &tab);
+	for (k = 0; k < 256; k++)
+		row[k] = -1;
+	for (k = 0; k < tab.n; k++)
+		row[tab.label[k]] = k;
+	*label = xmalloc(n * sizeof **label);
+	for (y = 0; y < im->h; y++)
+		for (x = 0; x < im->w; x++) {
+			double v = px[((size_t)y * im->w + x) * ch] * 255;
+			long lab = lround(v);
+			if (fabs(v - lab) > 0.02 || lab < 0 || lab > 255)
+				die("%s: pixel (%d, %d): %g is not a label (grey levels k / 255)", labels, x, y, v / 255);
+			if (row[lab] < 0)
+				die("%s: pixel (%d, %d): label %ld is not in %s", labels, x, y, lab, table);
+			(*label)[(size_t)y * im->w + x] = row[lab];
+		}
+	/* number the used labels in table order */
+	{
+		int used[256] = {0}, idx[256];
+		for (size_t i = 0; i < n; i++)
+			used[(*label)[i]] = 1;
+		for (k = 0; k < tab.n; k++)
+			if (used[k])
+				idx[k] = nt, tg[nt++] = tab.t[k];
+		for (size_t i = 0; i < n; i++)
+			(*label)[i] = idx[(*label)[i]];
+	}
+	free(px);
+	return nt;
 }

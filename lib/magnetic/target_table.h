@@ -21,4 +21,22 @@ void target_table_read(const char *path, double max_tilt, double imax, struct ta
 void target_feature(const struct flake_target *t, double imax, double *f);
 void target_from_feature(const double *f, double imax, struct flake_target *t);
 
+/* Per-pixel targets as features (TARGET_FEATURES a pixel, lib/magnetic/lobe_inverse.h). */
+struct target_image {
+	int w, h;
+	double *f;   /* w x h x TARGET_FEATURES */
+};
+/* Per-pixel targets from a bump map (central differences of channel 0, bump = its
+ * range in pixels) or a normal map (RGB = (n + 1) / 2), a spread map (0 the
+ * narrowest lobe, 1 the widest the model reaches at the pixel's tilt) and a tangent
+ * map (RG = (t + 1) / 2; shorter than 0.25: no anisotropy). Dies naming the image
+ * and pixel of a target out of reach. */
+void target_maps_read(const char *height, const char *normals, const char *spread, const char *tangent,
+                      double bump, double max_tilt, double imax, struct target_image *im);
+/* A label image (grey levels k / 255 name the table's labels) and its table: one
+ * target per label used, in the table's order, into tg; label gets each pixel's.
+ * Returns their number. */
+int target_labels_read(const char *labels, const char *table, double max_tilt, double imax,
+                       struct target_image *im, int **label, struct flake_target *tg);
+
 #endif
