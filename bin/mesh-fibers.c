@@ -160,92 +160,20 @@ int main(int argc, char **argv)
 	/* hexagonal sections, their width distribution, and the core meshes */
 	struct timespec m0, m1;
 	clock_gettime(CLOCK_MONOTONIC, &m0);
-	int collapsed = 0;
-	double core_q[3] = {NAN, NAN, NAN};
-	struct trimesh cm = {0}, clm = {0};
-	double t_bool = 0, t_cross = 0;
-	long shrunk = 0, clipped = 0, thin_cores = 0, kept = 0;
+	struct fibre_print pr = {0};
+	struct fibre_print_opts po = {gap, res, tol, maxseg, maxtri, thin, cores || clad || tmf, clad || tmf};
 	if (hex) {
-		int *nb = xmalloc((size_t)(nf > 0 ? nf : 1) * 6 * sizeof *nb);
-		size_t np = 0, q = 0;
-		fibre_neighbours(ij, nf, nb);
-		collapsed = fibre_sections(&F, fib, nf, nb, gap);
-		if (cores || clad || tmf) {
-			int *keep = NULL, cap = 0, ncap = 0, have_solid;
-			double ext = fmax(gap, 0.05), *capp = NULL;
-			struct trimesh ext_m = {0}, solid = {0};
-			/* the display solid, whose walls the outermost sections must not pass */
-			have_solid = display_solid(&F.m, F.zb, &solid, &capp, &ncap, err, sizeof err) == 0;
-			if (!have_solid && (clad || tmf))
-				afs_die(&r, "the display solid: %s", err);
-			if (have_solid)
-				clipped = fibre_sections_inside(fib, nf, capp, ncap, gap / 2);
-			for (int round = 0; round < 12; round++) {
-				long ntri = 0;
-				for (int i = 0; i < nf; i++) {
-					if (!fib[i].connected)
-						continue;
-					if (fib[i].n > cap)
-						cap = fib[i].n, keep = xreallocarray(keep, cap, sizeof *keep);
-					ntri += 12L * fibre_core_sections(&fib[i], tol * M_PI / 180, maxseg, keep);
-				}
-				/* over the budget: coarser sections, twice as tolerant */
-				kept = ntri / 12;
-				if (!maxtri || ntri <= maxtri)
-					break;
-				tol *= 2, maxseg *= 2;
-			}
-			free(keep);
-			/* thinned where tubes cross: the cores as printed, and (for the boolean)
-			 * pushed out through the base and the surface; thinning one may make
-			 * the other cross again, so until both are clean */
-			struct timespec c0, c1;
-			clock_gettime(CLOCK_MONOTONIC, &c0);
-			if (fibre_cores_thinned(fib, nf, nb, tol * M_PI / 180, maxseg, clad || tmf ? ext : -1, thin, &cm, &ext_m,
-			                        &shrunk, err, sizeof err) < 0)
-				afs_die(&r, "%s", err);
-			clock_gettime(CLOCK_MONOTONIC, &c1);
-			t_cross = c1.tv_sec - c0.tv_sec + 1e-9 * (c1.tv_nsec - c0.tv_nsec);
-			if (maxtri && cm.nf > maxtri)
-				die("the cores need %d triangles even at %.0f degrees tolerance: over --max-triangles %ld", cm.nf, tol, maxtri);
-			if (clad || tmf) {
-				/* the cladding: the display solid minus the cores, pushed through
-				 * its faces so the cut leaves clean openings */
-				int outside = 0;
-				for (int i = 0; i < nf; i++)
-					outside += fib[i].connected && !polygon_inside(capp, ncap, fib[i].base[0], fib[i].base[1]);
-				if (outside)
-					afs_die(&r, "%d fibres start outside the display solid's base (the surface's shadow): no cladding "
-					        "can hold them", outside);
-				struct timespec b0, b1;
-				clock_gettime(CLOCK_MONOTONIC, &b0);
-				/* ext_m was checked tube by tube against its neighbours above */
-				if (trimesh_difference(&solid, &ext_m, 1, &clm, err, sizeof err) < 0)
-					afs_die(&r, "the cladding: %s", err);
-				trimesh_canonical(&clm);
-				clock_gettime(CLOCK_MONOTONIC, &b1);
-				t_bool = b1.tv_sec - b0.tv_sec + 1e-9 * (b1.tv_nsec - b0.tv_nsec);
-				trimesh_free(&ext_m);
-			}
-			trimesh_free(&solid);
-			free(capp);
-		}
-		free(nb);
-		/* the width distribution, after any thinning */
-		for (int i = 0; i < nf; i++)
-			np += fib[i].connected ? fib[i].n : 0;
-		double *cw = xmalloc((np + 1) * sizeof *cw);
-		for (int i = 0; i < nf; i++)
-			for (int k = 0; fib[i].connected && k < fib[i].n; k++)
-				cw[q++] = fib[i].core[k];
-		core_q[0] = stats_quantile(cw, q, 0), core_q[1] = stats_quantile(cw, q, 0.5), core_q[2] = stats_quantile(cw, q, 1);
-		for (size_t k = 0; k < q; k++)
-			thin_cores += cw[k] > 0 && cw[k] < res;
-		if (thin_cores && (cores || clad || tmf))
+		if (fibre_print_build(&F, fib, nf, ij, &po, &pr, err, sizeof err) < 0)
+			afs_die(&r, "%s", err);
+		if (pr.below_resolution && (cores || clad || tmf))
 			warn("%s: %ld sections are narrower than the printer's resolution of %g mm (the thinnest %.3g mm): "
-			     "edge fibres near the walls or thinned where tubes crossed", r.name, thin_cores, res, core_q[0]);
-		free(cw);
+			     "edge fibres near the walls or thinned where tubes crossed", r.name, pr.below_resolution, res,
+			     pr.core_q[0]);
 	}
+	int collapsed = pr.collapsed;
+	double *core_q = pr.core_q, t_bool = pr.t_bool, t_cross = pr.t_cross;
+	long shrunk = pr.thinned, clipped = pr.inside_walls, thin_cores = pr.below_resolution, kept = pr.kept;
+	struct trimesh cm = pr.cores, clm = pr.cladding;
 
 	clock_gettime(CLOCK_MONOTONIC, &m1);
 	if (timing)

@@ -155,4 +155,27 @@ void fibre_bundle_tsv(FILE *fp, const double bundle[2][FIBRE_BUNDLE_NCOLS]);
 /* The index of column NAME of a fibres table frame; dies naming it when missing. */
 int fibre_table_column(const struct afs_reader *r, const struct afs_frame *f, const char *name);
 
+/* The printable bundle (lib/fibres/fibre_print.c). */
+struct fibre_print_opts {
+	double gap;             /* cladding gap, mm */
+	double resolution;      /* the printer's, mm: narrower sections are counted */
+	double tolerance_deg;   /* a core mesh keeps a section where the fibre turns this much */
+	double max_segment;     /* ... or after this many mm */
+	long max_triangles;     /* budget for the cores; 0 none */
+	int thin;               /* thin crossing cores (else refuse) */
+	int meshes;             /* build the core meshes */
+	int cladding;           /* and the cladding */
+};
+struct fibre_print {
+	int collapsed;                  /* sections whose neighbours were nearer than the gap */
+	long inside_walls, thinned, kept, below_resolution;
+	double core_q[3];               /* core widths: min, median, max (mm) */
+	struct trimesh cores, cladding;
+	double t_cross, t_bool;         /* seconds: crossing checks and thinning, the boolean */
+};
+/* Sections for every connected fibre (ij: lattice indices of fibre_targets), and
+ * with o->meshes the cores and with o->cladding the cladding. -1 and err on failure. */
+int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, const int *ij,
+                      const struct fibre_print_opts *o, struct fibre_print *pr, char *err, size_t errlen);
+
 #endif

@@ -1,0 +1,102 @@
+/* fibre_print.c: from grown fibres to what a multi-material printer takes (thesis
+ * 4.3.2, 4.4.5): hexagonal sections with the cladding gap, kept inside the display
+ * solid's walls, the closed core tubes (thinned where they cross) under a triangle
+ * budget, and the cladding as the solid minus the cores. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "correlation.h"
+#include "fibre.h"
+#include "util.h"
+
+static double since(const struct timespec *t0)
+{
+	struct timespec t1;
+	clock_gettime(CLOCK_MONOTONIC, &t1);
+	return t1.tv_sec - t0->tv_sec + 1e-9 * (t1.tv_nsec - t0->tv_nsec);
+}
+
+int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, const int *ij,
+                      const struct fibre_print_opts *o, struct fibre_print *pr, char *err, size_t errlen)
+{
+	char e2[512];
+	double tol = o->tolerance_deg, seg = o->max_segment;
+	pr->core_q[0] = pr->core_q[1] = pr->core_q[2] = NAN;
+	int *nb = xmalloc((size_t)(nf > 0 ? nf : 1) * 6 * sizeof *nb);
+	size_t np = 0, q = 0;
+	fibre_neighbours(ij, nf, nb);
+	pr->collapsed = fibre_sections(F, fib, nf, nb, o->gap);
+	if (o->meshes) {
+		int *keep = NULL, cap = 0, ncap = 0, have_solid;
+		double ext = fmax(o->gap, 0.05), *capp = NULL;
+		struct trimesh ext_m = {0}, solid = {0};
+		/* the display solid, whose walls the outermost sections must not pass */
+		have_solid = display_solid(&F->m, F->zb, &solid, &capp, &ncap, e2, sizeof e2) == 0;
+		if (!have_solid && (o->cladding))
+			return snprintf(err, errlen, "the display solid: %s", e2), -1;
+		if (have_solid)
+			pr->inside_walls = fibre_sections_inside(fib, nf, capp, ncap, o->gap / 2);
+		for (int round = 0; round < 12; round++) {
+			long ntri = 0;
+			for (int i = 0; i < nf; i++) {
+				if (!fib[i].connected)
+					continue;
+				if (fib[i].n > cap)
+					cap = fib[i].n, keep = xreallocarray(keep, cap, sizeof *keep);
+				ntri += 12L * fibre_core_sections(&fib[i], tol * M_PI / 180, seg, keep);
+			}
+			/* over the budget: coarser sections, twice as tolerant */
+			pr->kept = ntri / 12;
+			if (!o->max_triangles || ntri <= o->max_triangles)
+				break;
+			tol *= 2, seg *= 2;
+		}
+		free(keep);
+		/* thinned where tubes cross: the cores as printed, and (for the boolean)
+		 * pushed out through the base and the surface; thinning one may make
+		 * the other cross again, so until both are clean */
+		struct timespec c0;
+		clock_gettime(CLOCK_MONOTONIC, &c0);
+		if (fibre_cores_thinned(fib, nf, nb, tol * M_PI / 180, seg, o->cladding ? ext : -1, o->thin, &pr->cores, &ext_m,
+		                        &pr->thinned, e2, sizeof e2) < 0)
+			return snprintf(err, errlen, "%s", e2), -1;
+		pr->t_cross = since(&c0);
+		if (o->max_triangles && pr->cores.nf > o->max_triangles)
+			return snprintf(err, errlen, "the cores need %d triangles even at %.0f degrees tolerance: over --max-triangles %ld", pr->cores.nf, tol, o->max_triangles), -1;
+		if (o->cladding) {
+			/* the cladding: the display solid minus the cores, pushed through
+			 * its faces so the cut leaves clean openings */
+			int outside = 0;
+			for (int i = 0; i < nf; i++)
+				outside += fib[i].connected && !polygon_inside(capp, ncap, fib[i].base[0], fib[i].base[1]);
+			if (outside)
+				return snprintf(err, errlen, "%d fibres start outside the display solid's base (the surface's shadow): no cladding "
+				        "can hold them", outside), -1;
+			struct timespec b0;
+			clock_gettime(CLOCK_MONOTONIC, &b0);
+			/* ext_m was checked tube by tube against its neighbours above */
+			if (trimesh_difference(&solid, &ext_m, 1, &pr->cladding, e2, sizeof e2) < 0)
+				return snprintf(err, errlen, "the cladding: %s", e2), -1;
+			trimesh_canonical(&pr->cladding);
+			pr->t_bool = since(&b0);
+			trimesh_free(&ext_m);
+		}
+		trimesh_free(&solid);
+		free(capp);
+	}
+	free(nb);
+	/* the width distribution, after any thinning */
+	for (int i = 0; i < nf; i++)
+		np += fib[i].connected ? fib[i].n : 0;
+	double *cw = xmalloc((np + 1) * sizeof *cw);
+	for (int i = 0; i < nf; i++)
+		for (int k = 0; fib[i].connected && k < fib[i].n; k++)
+			cw[q++] = fib[i].core[k];
+	pr->core_q[0] = stats_quantile(cw, q, 0), pr->core_q[1] = stats_quantile(cw, q, 0.5), pr->core_q[2] = stats_quantile(cw, q, 1);
+	for (size_t k = 0; k < q; k++)
+		pr->below_resolution += cw[k] > 0 && cw[k] < o->resolution;
+	free(cw);
+	return 0;
+}
