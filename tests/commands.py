@@ -83,10 +83,12 @@ while todo:
 
 bad = 0
 for w in sorted(found):
-    if (w in KEYWORDS or w in functions or w in progs or not re.match(r"^[A-Za-z][\w.+-]*$", w)
-            or w.endswith(".sh") or w.endswith(".py")):
+    system = re.match(r"^/(usr/)?s?bin/[\w.+-]+$", w)    # called by its full path
+    if not system and (w in KEYWORDS or w in functions or w in progs or not re.match(r"^[A-Za-z][\w.+-]*$", w)
+                       or w.endswith(".sh") or w.endswith(".py")):
         continue
-    path = shutil.which(w, path="/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin")
+    path = w if system and os.path.exists(w) else None if system else \
+        shutil.which(w, path="/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin")
     if not path:
         print("%s\t-\t-\tnot found (%s)" % (w, os.path.relpath(found[w], top)))
         bad = 1
