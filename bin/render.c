@@ -68,7 +68,6 @@ int main(int argc, char **argv)
 	struct afs_reader r;
 	struct afs_frame f;
 	struct metric m = {0};
-	size_t nel;
 	float *img, white[3] = {0.9f, 0.9f, 0.9f};
 	int *cr;
 	char err[256];
@@ -109,15 +108,12 @@ int main(int argc, char **argv)
 	}
 	const char *envname_metric = envname && !strcmp(envname, "point") ? "point" : "thesis";
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
-	eafs_next(&r, &f, NULL);
-	if (strcmp(f.kind, "rho") && strcmp(f.kind, "inks"))
-		afs_die(&r, "kind %s, expected rho or inks", f.kind);
-	rho = eafs_read_all_f64(&r, &f, &nel);
-	n = (int)f.axis[0].count;
+	/* every input is read one way: curves, then weights when it is an svBRDF */
+	struct svbrdf sv = {0};
+	curves_read(&r, &sv.basis);
+	f = sv.basis.f, rho = sv.basis.rho, n = sv.basis.n;
 	{
 		/* svBRDFs (curves then weights): side by side, one panel per input */
-		struct svbrdf sv = {0};
-		sv.basis.f = f, sv.basis.rho = rho, sv.basis.n = n, sv.basis.nh = (int)f.axis[1].count;
 		if (svbrdf_read_weights(&r, &sv)) {
 			int ninp = argc - optind > 0 ? argc - optind : 1, pw, ph = S, k2, ypad = labels ? 14 : 0;
 			if (map)
