@@ -38,7 +38,10 @@ FUZZ_SECONDS = 20
 LIBSRC = $(sort $(wildcard lib/*/*.c))
 LIBCXX = $(sort $(wildcard lib/*/*.cc))
 LIBHDR = $(sort $(wildcard lib/*/*.h))
-LIBOBJ = $(LIBSRC:lib/%.c=$(BUILD)/lib/%.o) $(LIBCXX:lib/%.cc=$(BUILD)/lib/%.o)
+# The C++ bridges' objects: the sanitizer build links the plain build's (CGAL's
+# templates take minutes to compile and are not what the sanitizers are for)
+CXXOBJDIR = $(BUILD)
+LIBOBJ = $(LIBSRC:lib/%.c=$(BUILD)/lib/%.o) $(LIBCXX:lib/%.cc=$(CXXOBJDIR)/lib/%.o)
 BINS = $(PROGS:%=$(OUT)/%)
 SETUP = $(BUILD)/.setup-ok
 
@@ -71,8 +74,8 @@ $(BINS): $(OUT)/%: bin/%.c $(BUILD)/gen/%.usage.h $(BUILD)/libappfab.a
 	$(CC) $(CPPFLAGS) $(CFLAGS) -include $(BUILD)/gen/$*.usage.h -o $@ $< $(LDFLAGS) $(BUILD)/libappfab.a $(LDLIBS)
 
 # The sanitizer build: the same programs with ASan and UBSan, in build/san/bin.
-san: $(SETUP)
-	$(MAKE) BUILD=build/san OUT=build/san/bin OPT=-O1 SETUP=$(SETUP) \
+san: $(SETUP) $(LIBCXX:lib/%.cc=build/lib/%.o)
+	$(MAKE) BUILD=build/san OUT=build/san/bin OPT=-O1 SETUP=$(SETUP) CXXOBJDIR=build \
 		SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
 		build/san/bin/afs-info $(PROGS:%=build/san/bin/%) build/san/tests/unit
 
