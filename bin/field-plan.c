@@ -192,14 +192,14 @@ int main(int argc, char **argv)
 	afs_frame_free(&f);
 	afs_frame_init(&f, "table", AFS_F64);
 	afs_add_axis(&f, "row", NMAG);
-	afs_add_axis(&f, "col", NPOLY);
-	afs_meta_set(&f, "role", "current-polynomials");
+	afs_add_axis(&f, "col", 3);
+	afs_meta_set(&f, "role", "current-matrix");
 	afs_meta_provenance(&f, argc, argv);
 	eafs_write_header(&w, &f);
-	coef = xmalloc(NMAG * NPOLY * sizeof *coef);
-	for (k = 0; k < NMAG * NPOLY; k++)
-		coef[k] = fit.coef[k / NPOLY][k % NPOLY] * fit.scale;
-	eafs_write_f64(&w, coef, NMAG * NPOLY);
+	coef = xmalloc(NMAG * 3 * sizeof *coef);
+	for (k = 0; k < NMAG * 3; k++)
+		coef[k] = fit.M[k / 3][k % 3];
+	eafs_write_f64(&w, coef, NMAG * 3);
 	afs_close_output(&w);
 	return EXIT_OK;
 }

@@ -1,7 +1,8 @@
-/* field-sim: a device simulator for the field controller: speaks the protocol of
- * formats/field-protocol.md on a pseudo-terminal, logs what the magnets would carry
- * and when, acknowledges frames, and runs the watchdog that zeroes every output when
- * no valid frame has come for a while. */
+/* field-sim: the field controller on a pseudo-terminal: the firmware's own logic
+ * (field_controller.h) bound to a log instead of pins, so a host can be tested
+ * against exactly what the board runs. Faults a real link has are injected on the
+ * way in and out: a hung controller, refused frames, corrupted answers, missing or
+ * foreign announcements. */
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
@@ -14,20 +15,69 @@
 #include <unistd.h>
 
 #include "args.h"
+#include "field_controller.h"
 #include "field_protocol.h"
-#include "ofile.h"
+#include "magnet.h"
 #include "util.h"
 
-enum { O_LOG = 256, O_LINK, O_WATCHDOG, O_SPIN, O_MUTE, O_NAK };
+enum { O_LOG = 256, O_LINK, O_WATCHDOG, O_SPIN, O_MUTE, O_NAK, O_LIMIT, O_AVERSION, O_NOANN, O_CORRUPT };
+
+struct sim {
+	int fd;
+	FILE *log;
+	struct timespec t0;
+	int announce_version, no_announce;
+	long corrupt_every, answers;
+};
 
 static volatile sig_atomic_t stop;
 static void on_term(int s) { (void)s; stop = 1; }
 
-static double now_ms(const struct timespec *t0)
+static double now_ms(const struct sim *s)
 {
 	struct timespec t;
 	clock_gettime(CLOCK_MONOTONIC, &t);
-	return (t.tv_sec - t0->tv_sec) * 1e3 + (t.tv_nsec - t0->tv_nsec) / 1e6;
+	return (t.tv_sec - s->t0.tv_sec) * 1e3 + (t.tv_nsec - s->t0.tv_nsec) / 1e6;
+}
+
+static void set_current(void *ctx, int m, int16_t mA) { (void)ctx, (void)m, (void)mA; }
+static void projector(void *ctx, int on) { (void)ctx, (void)on; }
+static uint32_t millis(void *ctx) { return (uint32_t)now_ms(ctx); }
+
+static void send(void *ctx, const uint8_t *p, int n)
+{
+	struct sim *s = ctx;
+	uint8_t b[8];
+	memcpy(b, p, (size_t)n);
+	if (n == 8) {
+		if (s->no_announce)
+			return;
+		b[1] = (uint8_t)s->announce_version;
+		b[7] = fp_crc8(b + 1, 6);
+	} else if (s->corrupt_every && ++s->answers % s->corrupt_every == 0) {
+		b[2] ^= 0x40;   /* the line flips a bit: the answer's checksum no longer holds */
+	}
+	if (write(s->fd, b, (size_t)n) < 0)
+		(void)0;   /* nobody reading: answers are lost, as on a real line */
+}
+
+static void log_frame(struct sim *s, const struct controller *c)
+{
+	static const char *const refused[] = {"ok", "refused-checksum", "refused-unknown", "refused-stale"};
+	int m;
+	fprintf(s->log, "%.3f\t%u\t", now_ms(s), c->seq);
+	if (c->status != FC_OK)
+		fprintf(s->log, "%s\t\t\t\t\t\n", refused[c->status & 3]);
+	else if (c->cmd == FIELD_PROJECTOR)
+		fprintf(s->log, "projector-%s\t\t\t\t\t\n", c->proj ? "on" : "off");
+	else if (c->cmd == FIELD_IDENTIFY)
+		fprintf(s->log, "identify\t\t\t\t\t\n");
+	else {
+		fprintf(s->log, "%s", c->cmd == FIELD_SET ? "set" : c->cmd == FIELD_ZERO ? "zero" : "direction");
+		for (m = 0; m < FC_CHANNELS; m++)
+			fprintf(s->log, "\t%d", c->cur[m]);
+		fputc('\n', s->log);
+	}
 }
 
 int main(int argc, char **argv)
@@ -35,14 +85,19 @@ int main(int argc, char **argv)
 	static const struct option longopts[] = {
 		COMMON_LONGOPTS, {"log", required_argument, 0, O_LOG}, {"link", required_argument, 0, O_LINK},
 		{"watchdog-ms", required_argument, 0, O_WATCHDOG}, {"spin", no_argument, 0, O_SPIN},
-		{"mute-after", required_argument, 0, O_MUTE}, {"nak-every", required_argument, 0, O_NAK}, {0}};
+		{"mute-after", required_argument, 0, O_MUTE}, {"nak-every", required_argument, 0, O_NAK},
+		{"limit", required_argument, 0, O_LIMIT}, {"announce-version", required_argument, 0, O_AVERSION},
+		{"no-announce", no_argument, 0, O_NOANN}, {"corrupt-acks", required_argument, 0, O_CORRUPT}, {0}};
 	const char *logpath = NULL, *link = NULL;
-	double wd = 200, last = 0;
-	int c, m, fd, live = 0, n = 0, spin = 0;
+	int c, m, n = 0, spin = 0, hold;
 	long mute = -1, nak = 0, frames = 0;
 	unsigned char buf[512];
-	struct timespec t0;
-	FILE *log;
+	static float matrix[NMAG][3];
+	struct sim s = {.announce_version = FC_VERSION};
+	struct fc_board b = {set_current, projector, send, millis, &s, 700, 200, (const float (*)[3])matrix};
+	struct controller ctl;
+	struct calibration cal;
+	struct field_fit fit;
 	struct termios tio;
 
 	args_init(argc, argv);
@@ -50,106 +105,94 @@ int main(int argc, char **argv)
 		switch (c) {
 		case O_LOG: logpath = optarg; break;
 		case O_LINK: link = optarg; break;
-		case O_WATCHDOG: wd = parse_double(optarg, "--watchdog-ms"); break;
+		case O_WATCHDOG: b.watchdog_ms = (uint16_t)parse_long(optarg, 10, 10000, "--watchdog-ms"); break;
 		case O_SPIN: spin = 1; break;
 		case O_MUTE: mute = parse_long(optarg, 0, 1L << 30, "--mute-after"); break;
 		case O_NAK: nak = parse_long(optarg, 1, 1L << 30, "--nak-every"); break;
+		case O_LIMIT: b.limit_mA = (uint16_t)parse_long(optarg, 1, 20000, "--limit"); break;
+		case O_AVERSION: s.announce_version = (int)parse_long(optarg, 0, 255, "--announce-version"); break;
+		case O_NOANN: s.no_announce = 1; break;
+		case O_CORRUPT: s.corrupt_every = parse_long(optarg, 1, 1L << 30, "--corrupt-acks"); break;
 		default: args_common(c, NULL);
 		}
 	}
 	if (!logpath || !link)
 		usage_die("--log FILE and --link PATH are needed");
-	fd = posix_openpt(O_RDWR | O_NOCTTY);
-	if (fd < 0 || grantpt(fd) < 0 || unlockpt(fd) < 0)
+	/* the firmware's field.h as field-plan --header makes it for the simulated
+	 * magnets, at this controller's limit */
+	calibration_simulate(&cal);
+	if (field_fit(&cal, b.limit_mA / 1e3, &fit) < 0)
+		die("the simulated magnets' response is singular");
+	for (m = 0; m < NMAG * 3; m++)
+		matrix[m / 3][m % 3] = (float)fit.M[m / 3][m % 3];
+	s.fd = posix_openpt(O_RDWR | O_NOCTTY);
+	if (s.fd < 0 || grantpt(s.fd) < 0 || unlockpt(s.fd) < 0)
 		die("cannot open a pseudo-terminal: %s", strerror(errno));
-	/* acknowledgements nobody reads must not block the simulator */
-	fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
-	if (tcgetattr(fd, &tio) == 0) {
+	/* answers nobody reads must not block the simulator */
+	fcntl(s.fd, F_SETFL, fcntl(s.fd, F_GETFL) | O_NONBLOCK);
+	if (tcgetattr(s.fd, &tio) == 0) {
 		cfmakeraw(&tio);
-		tcsetattr(fd, TCSANOW, &tio);
+		tcsetattr(s.fd, TCSANOW, &tio);
 	}
 	unlink(link);
-	if (symlink(ptsname(fd), link) < 0)
-		die("%s: cannot link to %s: %s", link, ptsname(fd), strerror(errno));
-	log = fopen(logpath, "w");
-	if (!log)
+	if (symlink(ptsname(s.fd), link) < 0)
+		die("%s: cannot link to %s: %s", link, ptsname(s.fd), strerror(errno));
+	s.log = fopen(logpath, "w");
+	if (!s.log)
 		die("%s: cannot create: %s", logpath, strerror(errno));
-	setvbuf(log, NULL, _IOLBF, 0);
+	setvbuf(s.log, NULL, _IOLBF, 0);
 	signal(SIGTERM, on_term);
 	signal(SIGINT, on_term);
-	clock_gettime(CLOCK_MONOTONIC, &t0);
-	fprintf(log, "t_ms\tseq\tevent\tm0_mA\tm1_mA\tm2_mA\tm3_mA\tm4_mA\n");
-	{
-		/* keep a slave descriptor open so the master sees no hang-up before a client */
-		int hold = open(ptsname(fd), O_RDWR | O_NOCTTY);
-		while (!stop) {
-			struct pollfd pf = {fd, POLLIN, 0};
-			/* --spin polls like a microcontroller's loop(): waking from a sleep
-			 * costs milliseconds on a virtual machine, which is not the link's delay */
-			int r = poll(&pf, 1, spin ? 0 : 5), k;
-			if (live && now_ms(&t0) - last > wd) {
-				fprintf(log, "%.3f\t-\twatchdog\t0\t0\t0\t0\t0\n", now_ms(&t0));
-				live = 0;
-			}
-			if (r <= 0)
+	clock_gettime(CLOCK_MONOTONIC, &s.t0);
+	fprintf(s.log, "t_ms\tseq\tevent\tm0_mA\tm1_mA\tm2_mA\tm3_mA\tm4_mA\n");
+	/* a slave descriptor kept open: the master sees no hang-up before a client; the
+	 * boot announcement waits in the line for whoever opens it */
+	hold = open(ptsname(s.fd), O_RDWR | O_NOCTTY);
+	fc_init(&ctl, &b);
+	while (!stop) {
+		struct pollfd pf = {s.fd, POLLIN, 0};
+		/* --spin polls like a microcontroller's loop(): waking from a sleep costs
+		 * milliseconds on a virtual machine, which is not the link's delay */
+		int r = poll(&pf, 1, spin ? 0 : 5), k;
+		if (fc_poll(&ctl))
+			fprintf(s.log, "%.3f\t-\twatchdog\t0\t0\t0\t0\t0\n", now_ms(&s));
+		if (r <= 0)
+			continue;
+		k = (int)read(s.fd, buf + n, sizeof buf - (size_t)n);
+		if (k <= 0) {
+			if (errno == EINTR || errno == EAGAIN)
 				continue;
-			k = (int)read(fd, buf + n, sizeof buf - (size_t)n);
-			if (k <= 0) {
-				if (errno == EINTR || errno == EAGAIN)
-					continue;
-				break;
-			}
-			n += k;
-			for (;;) {
-				int L, i;
-				unsigned char ack[3];
-				for (i = 0; i < n && buf[i] != 0xA5; i++)
-					;
-				memmove(buf, buf + i, (size_t)(n - i));
-				n -= i;
-				if (n < 5 || n < 5 + buf[3])
-					break;
-				L = buf[3];
-				ack[0] = 0x5A, ack[1] = buf[1], ack[2] = fp_crc8(buf + 1, 3 + L) == buf[4 + L] ? 0 : 1;
-				if (!ack[2] && mute >= 0 && frames >= mute) {
-					/* a hung controller: takes nothing, answers nothing */
-					memmove(buf, buf + 5 + L, (size_t)(n - 5 - L));
-					n -= 5 + L;
-					continue;
-				}
-				if (!ack[2]) {
-					frames++;
-					if (nak && frames % nak == 0)
-						ack[2] = 1;   /* as if the line had corrupted this frame */
-				}
-				if (!ack[2]) {
-					double t = now_ms(&t0);
-					last = t;
-					if (buf[2] == 1 && L == 10) {
-						fprintf(log, "%.3f\t%u\tset", t, buf[1]);
-						for (m = 0; m < 5; m++)
-							fprintf(log, "\t%d", (int16_t)(buf[4 + 2 * m] | buf[5 + 2 * m] << 8));
-						fputc('\n', log);
-						live = 1;
-					} else if (buf[2] == 2) {
-						fprintf(log, "%.3f\t%u\tzero\t0\t0\t0\t0\t0\n", t, buf[1]);
-						live = 0;
-					} else if (buf[2] == 3) {
-						fprintf(log, "%.3f\t%u\tprojector-%s\t\t\t\t\t\n", t, buf[1], L && buf[4] ? "on" : "off");
-					} else {
-						ack[2] = 2;
-					}
-				}
-				if (write(fd, ack, 3) < 0)
-					(void)0;
-				memmove(buf, buf + 5 + L, (size_t)(n - 5 - L));
-				n -= 5 + L;
-			}
+			break;
 		}
-		if (hold >= 0)
-			close(hold);
+		n += k;
+		/* whole frames, so faults can be put on single ones */
+		for (;;) {
+			int L, i, good;
+			for (i = 0; i < n && buf[i] != 0xA5; i++)
+				;
+			memmove(buf, buf + i, (size_t)(n - i));
+			n -= i;
+			if (n < 4 || n < 5 + buf[3])
+				break;
+			L = buf[3];
+			/* the faults act on commands; identify frames always go through */
+			good = fp_crc8(buf + 1, 3 + L) == buf[4 + L] && buf[2] != FIELD_IDENTIFY;
+			if (mute >= 0 && frames >= mute) {
+				/* a hung controller: takes nothing, answers nothing */
+			} else {
+				if (good && ++frames && nak && frames % nak == 0)
+					buf[4 + L] ^= 0xFF;   /* as if the line had corrupted this frame */
+				for (i = 0; i < 5 + L; i++)
+					if (fc_byte(&ctl, buf[i]))
+						log_frame(&s, &ctl);
+			}
+			memmove(buf, buf + 5 + L, (size_t)(n - 5 - L));
+			n -= 5 + L;
+		}
 	}
+	if (hold >= 0)
+		close(hold);
 	unlink(link);
-	fclose(log);
+	fclose(s.log);
 	return EXIT_OK;
 }

@@ -1,151 +1,59 @@
 /* send-field: runs a field plan: time-sampled currents for the five magnets, framed
  * as formats/field-protocol.md, to a serial device or (--dry-run) standard output;
- * --decode turns such a stream back into a table. Every way out zeroes the magnets. */
+ * --decode turns such a stream back into a table. Every way out zeroes the magnets
+ * and turns the UV off (lib/magnetic/field_link.c). */
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
-#include <poll.h>
-#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
-#include <termios.h>
-#include <time.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "afs_io.h"
 #include "args.h"
-#include "field_acks.h"
+#include "field_link.h"
 #include "field_protocol.h"
 #include "magnet.h"
 #include "field_schedule.h"
 #include "util.h"
 
-enum { O_RATE = 256, O_IMAX, O_DRY, O_DEVICE, O_BAUD, O_DECODE, O_PROJECTOR, O_REALTIME, O_RCTAU, O_ACKTO, O_NOACK };
-enum { CMD_SET = FIELD_SET, CMD_ZERO = FIELD_ZERO, CMD_PROJECTOR = FIELD_PROJECTOR };
-
-static int out_fd = -1;
-static const char *out_name = "<stdout>";
-static unsigned char seq;
-static volatile sig_atomic_t safe_sent;   /* nothing but zero frames since the last */
-static struct field_acks acks;
-static int tracking;                     /* a device that answers */
-static double ack_timeout = 100;
-
-static double now_ms(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
-}
-
-static int frame(unsigned char *f, int cmd, const unsigned char *pay, int len)
-{
-	if (tracking)
-		acks_sent(&acks, seq, now_ms());
-	return fp_frame(f, seq++, cmd, pay, len);
-}
-
-/* Async-signal-safe: plain write(2) of fixed frames. */
-static void send_safe_state(void)
-{
-	unsigned char f[16], off = 0;
-	int n;
-	if (out_fd < 0 || safe_sent)
-		return;
-	safe_sent = 1;
-	n = frame(f, CMD_ZERO, NULL, 0);
-	if (write(out_fd, f, (size_t)n) < 0)
-		return;
-	n = frame(f, CMD_PROJECTOR, &off, 1);
-	if (write(out_fd, f, (size_t)n) < 0)
-		return;
-}
-
-/* Reads what the controller has answered, waiting at most wait_ms for the first
- * byte; a controller that stops answering, or refuses frame after frame, ends the
- * run with the magnets zeroed. */
-static void read_acks(int wait_ms)
-{
-	struct pollfd pf = {out_fd, POLLIN, 0};
-	unsigned char b[256];
-	double age;
-	int s = 0;
-	while (poll(&pf, 1, wait_ms) > 0) {
-		ssize_t k = read(out_fd, b, sizeof b);
-		if (k <= 0)
-			break;
-		acks_feed(&acks, b, (int)k);
-		wait_ms = 0;
-	}
-	if (acks.refused_run >= 10) {
-		send_safe_state();
-		die("%s: %d frames in a row refused by the controller (checksum errors): the link is "
-		    "corrupting commands", out_name, acks.refused_run);
-	}
-	age = acks_oldest(&acks, now_ms(), &s);
-	if (age > ack_timeout) {
-		send_safe_state();
-		die("%s: frame %d not acknowledged within %g ms: the controller is not answering",
-		    out_name, s, ack_timeout);
-	}
-}
-
-static void on_signal(int sig)
-{
-	send_safe_state();
-	out_fd = -1;
-	_exit(128 + sig);
-}
-
-static void put(const unsigned char *f, int n)
-{
-	while (n > 0) {
-		ssize_t k = write(out_fd, f, (size_t)n);
-		if (k < 0) {
-			if (errno == EINTR)
-				continue;
-			/* a lost device or a closed pipe: try to leave the magnets at zero */
-			int e = errno;
-			send_safe_state();
-			out_fd = -1;
-			errno = e;
-			die_io(out_name, "write error");
-		}
-		f += k, n -= (int)k;
-	}
-	safe_sent = 0;
-}
+enum { O_RATE = 256, O_IMAX, O_DRY, O_DEVICE, O_BAUD, O_DECODE, O_PROJECTOR, O_REALTIME, O_RCTAU, O_ACKTO, O_NOACK,
+       O_PTIMEOUT, O_ANNTO };
+/* a rotating field sampled fewer times a turn is a polygon, at 2 a line */
+#define MIN_SAMPLES_PER_TURN 10
 
 static int decode(void)
 {
-	unsigned char h[4], pay[256], crc;
+	unsigned char h[4], pay[256], crc, b[260];
 	long t = 0;
+	int m;
 	printf("seq\tcmd\tm0_mA\tm1_mA\tm2_mA\tm3_mA\tm4_mA\n");
 	while (fread(h, 1, 1, stdin) == 1) {
-		if (h[0] != 0xA5)
+		if (h[0] != FIELD_SYNC)
 			die("<stdin>: byte %ld: expected the sync byte 0xA5", t);
 		efread(h + 1, 1, 3, stdin, "<stdin>");
 		efread(pay, 1, h[3], stdin, "<stdin>");
 		efread(&crc, 1, 1, stdin, "<stdin>");
-		{
-			unsigned char b[260];
-			memcpy(b, h + 1, 3);
-			memcpy(b + 3, pay, h[3]);
-			if (fp_crc8(b, 3 + h[3]) != crc)
-				die("<stdin>: frame %u: checksum mismatch", h[1]);
-		}
-		if (h[2] == CMD_SET && h[3] == 10) {
-			int m;
+		memcpy(b, h + 1, 3);
+		memcpy(b + 3, pay, h[3]);
+		if (fp_crc8(b, 3 + h[3]) != crc)
+			die("<stdin>: frame %u: checksum mismatch", h[1]);
+		if (h[2] == FIELD_SET && h[3] == 10) {
 			printf("%u\tset", h[1]);
 			for (m = 0; m < 5; m++)
 				printf("\t%d", (int16_t)(pay[2 * m] | pay[2 * m + 1] << 8));
 			putchar('\n');
-		} else if (h[2] == CMD_ZERO) {
+		} else if (h[2] == FIELD_ZERO && h[3] == 0) {
 			printf("%u\tzero\t0\t0\t0\t0\t0\n", h[1]);
-		} else if (h[2] == CMD_PROJECTOR) {
-			printf("%u\tprojector-%s\t\t\t\t\t\n", h[1], h[3] && pay[0] ? "on" : "off");
+		} else if (h[2] == FIELD_PROJECTOR && h[3] == 1) {
+			printf("%u\tprojector-%s\t\t\t\t\t\n", h[1], pay[0] ? "on" : "off");
+		} else if (h[2] == FIELD_DIRECTION && h[3] == 7) {
+			printf("%u\tdirection\t%d\t%d\t%d\t%u\t\n", h[1], (int16_t)(pay[0] | pay[1] << 8),
+			       (int16_t)(pay[2] | pay[3] << 8), (int16_t)(pay[4] | pay[5] << 8), pay[6]);
+		} else if (h[2] == FIELD_IDENTIFY && h[3] == 0) {
+			printf("%u\tidentify\t\t\t\t\t\n", h[1]);
 		} else {
-			die("<stdin>: frame %u: unknown command %u", h[1], h[2]);
+			die("<stdin>: frame %u: unknown command %u of %u bytes", h[1], h[2], h[3]);
 		}
 		t += 5 + h[3];
 	}
@@ -153,20 +61,46 @@ static int decode(void)
 	return EXIT_OK;
 }
 
-static void open_device(const char *dev, long baud)
+/* The projector command for one pass, run without a shell while the field is held;
+ * a command that hangs is killed. */
+static void run_projector(struct field_link *l, const char *prog, int pass, const char *mask, double timeout_s, double rate)
 {
-	struct termios tio;
-	speed_t sp = baud == 9600 ? B9600 : baud == 19200 ? B19200 : baud == 38400 ? B38400 : baud == 57600 ? B57600
-	           : baud == 115200 ? B115200 : B230400;
-	out_fd = open(dev, O_RDWR | O_NOCTTY);
-	if (out_fd < 0)
-		die("%s: cannot open: %s", dev, strerror(errno));
-	if (tcgetattr(out_fd, &tio) == 0) {
-		cfmakeraw(&tio);
-		cfsetispeed(&tio, sp);
-		cfsetospeed(&tio, sp);
-		tcsetattr(out_fd, TCSANOW, &tio);
+	char num[16];
+	char *av[] = {(char *)prog, num, (char *)mask, NULL};
+	long long end, next = link_now_ns();
+	int pid, st;
+	snprintf(num, sizeof num, "%d", pass);
+	pid = fork();
+	if (pid < 0)
+		die("cannot start the projector command: %s", strerror(errno));
+	if (pid == 0) {
+		setpgid(0, 0);
+		/* standard output may be the command stream */
+		if (l->fd == STDOUT_FILENO)
+			dup2(STDERR_FILENO, STDOUT_FILENO);
+		sigprocmask(SIG_UNBLOCK, link_held_signals(), NULL);
+		execvp(prog, av);
+		fprintf(stderr, "send-field: %s: cannot run: %s\n", prog, strerror(errno));
+		_exit(127);
 	}
+	setpgid(pid, pid);
+	link_child(pid);
+	end = next + (long long)(timeout_s * 1e9);
+	while (waitpid(pid, &st, WNOHANG) == 0) {
+		if (link_now_ns() > end) {
+			kill(-pid, SIGKILL);
+			waitpid(pid, &st, 0);
+			link_child(0);
+			die("pass %d: the projector command %s did not finish within %g s (--projector-timeout)", pass, prog, timeout_s);
+		}
+		link_hold(l);
+		next += (long long)(1e9 / rate);
+		link_wait(l, next);
+	}
+	link_child(0);
+	if (!WIFEXITED(st) || WEXITSTATUS(st) != 0)
+		die("pass %d: the projector command %s %s %s failed (%s %d)", pass, prog, num, mask,
+		    WIFEXITED(st) ? "exit status" : "signal", WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st));
 }
 
 int main(int argc, char **argv)
@@ -177,15 +111,18 @@ int main(int argc, char **argv)
 		{"baud", required_argument, 0, O_BAUD}, {"decode", no_argument, 0, O_DECODE},
 		{"projector", required_argument, 0, O_PROJECTOR}, {"realtime", no_argument, 0, O_REALTIME},
 		{"rc-tau", required_argument, 0, O_RCTAU}, {"ack-timeout", required_argument, 0, O_ACKTO},
-		{"no-ack", no_argument, 0, O_NOACK}, {0}};
-	const char *device = NULL, *projector = NULL;
-	double rate = 100, imax = 0.7, rctau = 0, *plan, *coef, prev[NMAG] = {0};
+		{"no-ack", no_argument, 0, O_NOACK}, {"projector-timeout", required_argument, 0, O_PTIMEOUT},
+		{"announce-timeout", required_argument, 0, O_ANNTO}, {0}};
+	const char *device = NULL, *projector = NULL, *masks, *s;
+	double rate = 100, imax = -1, plan_imax, rctau = 0, ack_timeout = 100, ptimeout = 30, anto = 3000;
+	double *plan, *mat, prev[NMAG] = {0};
 	long baud = 115200;
-	int c, dry = 0, realtime = 0, p, m, np, clamped = 0, noack = 0;
+	int c, dry = 0, realtime = 0, p, m, np, scaled = 0, noack = 0;
 	struct afs_reader r;
 	struct afs_frame f, cf;
 	struct field_fit fit;
-	struct timespec next;
+	struct field_link link;
+	long long next;
 	size_t n;
 	char err[256];
 
@@ -207,6 +144,8 @@ int main(int argc, char **argv)
 		case O_RCTAU: rctau = parse_double(optarg, "--rc-tau"); break;
 		case O_ACKTO: ack_timeout = parse_double(optarg, "--ack-timeout"); break;
 		case O_NOACK: noack = 1; break;
+		case O_PTIMEOUT: ptimeout = parse_double(optarg, "--projector-timeout"); break;
+		case O_ANNTO: anto = parse_double(optarg, "--announce-timeout"); break;
 		default: args_common(c, NULL);
 		}
 	}
@@ -214,58 +153,91 @@ int main(int argc, char **argv)
 		usage_die("give --dry-run (commands to standard output) or --device PATH");
 	if (dry && isatty(STDOUT_FILENO))
 		usage_die("standard output is a terminal: send --dry-run's binary commands into a file or a pipe");
-	if (!(rate >= 1 && rate <= 2000) || !(imax > 0 && imax <= 5) || rctau < 0 || !(ack_timeout >= 10))
+	if (!(rate >= 1 && rate <= 2000) || !(imax == -1 || (imax > 0 && imax <= 5)) || rctau < 0 || !(ack_timeout >= 10))
 		usage_die("--rate in [1, 2000] Hz, --imax in (0, 5] A, --rc-tau >= 0, --ack-timeout >= 10 ms");
+	if (!(ptimeout > 0) || !(anto >= 100))
+		usage_die("--projector-timeout > 0 s and --announce-timeout >= 100 ms");
 	if (argc - optind > 1)
 		usage_die("one plan at most");
+
+	/* everything about the plan is checked before the first frame */
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
 	eafs_next(&r, &f, "field-plan");
 	if (f.axis[1].count != PLAN_CHANNELS)
 		afs_die(&r, "%lld channels, a plan has %d", (long long)f.axis[1].count, PLAN_CHANNELS);
+	s = afs_meta_get(&f, "imax_a");
+	if (!s || !(strtod(s, NULL) > 0 && strtod(s, NULL) <= 5))
+		afs_die(&r, "no meta imax_a in (0, 5] A: the plan does not say its largest current");
+	plan_imax = strtod(s, NULL);
+	if (imax > plan_imax * (1 + 1e-9))
+		die("--imax %g A is above the plan's %g A (meta imax_a): the plan never asks more than its own", imax, plan_imax);
+	if (imax < 0)
+		imax = plan_imax;
+	masks = afs_meta_get(&f, "masks");
+	for (s = masks; s && *s; s++)
+		if ((unsigned char)*s < 0x20 || *s == 0x7f)
+			afs_die(&r, "meta masks holds the control character 0x%02x: not a path a projector should get",
+			        (unsigned char)*s);
 	plan = eafs_read_all_f64(&r, &f, &n);
 	np = (int)f.axis[0].count;
 	for (p = 0; p < np; p++) {
 		struct pass ps;
 		if (pass_from_row(plan + (size_t)p * PLAN_CHANNELS, &ps, err, sizeof err) < 0)
 			afs_die(&r, "pass %d: %s", p + 1, err);
+		if (ps.kind != SCHED_CURE && rate < MIN_SAMPLES_PER_TURN * ps.freq)
+			afs_die(&r, "pass %d: a %g Hz field sampled at --rate %g Hz gets %.1f commands a turn; at least %d "
+			        "are needed (--rate %g or more)", p + 1, ps.freq, rate, rate / ps.freq, MIN_SAMPLES_PER_TURN,
+			        MIN_SAMPLES_PER_TURN * ps.freq);
 	}
 	eafs_next(&r, &cf, "table");
-	if (cf.axis[0].count != NMAG || cf.axis[1].count != NPOLY)
-		afs_die(&r, "the current polynomials must be %d x %d", NMAG, NPOLY);
-	coef = eafs_read_all_f64(&r, &cf, &n);
-	for (m = 0; m < NMAG * NPOLY; m++)
-		fit.coef[m / NPOLY][m % NPOLY] = coef[m];
-	fit.scale = 1, fit.imax = imax;
+	if (cf.axis[0].count != NMAG || cf.axis[1].count != 3)
+		afs_die(&r, "the current matrix must be %d x 3 (a plan of protocol %d; make it again with field-plan)",
+		        NMAG, FIELD_PROTOCOL_VERSION);
+	mat = eafs_read_all_f64(&r, &cf, &n);
+	for (m = 0; m < NMAG * 3; m++)
+		fit.M[m / 3][m % 3] = mat[m];
+	fit.scale = 1, fit.imax = plan_imax;
 
 	/* from here on the magnets may carry current: every exit zeroes them */
-	acks_init(&acks);
-	if (device)
-		open_device(device, baud), out_name = device, tracking = !noack;
-	else
-		out_fd = STDOUT_FILENO;
-	signal(SIGINT, on_signal);
-	signal(SIGTERM, on_signal);
-	signal(SIGHUP, on_signal);
-	atexit(send_safe_state);
-	clock_gettime(CLOCK_MONOTONIC, &next);
+	link_hold_signals();
+	if (device) {
+		link_open_device(&link, device, baud, ack_timeout, !noack);
+		if (noack) {
+			warn("%s: --no-ack: the controller's version and current limit are not checked", device);
+		} else {
+			const struct field_announce *a = link_announce(&link, anto);
+			if (a->version != FIELD_PROTOCOL_VERSION || a->channels != NMAG)
+				die("%s: the controller speaks protocol %d with %d channels; send-field speaks %d with %d: "
+				    "flash examples/firmware", device, a->version, a->channels, FIELD_PROTOCOL_VERSION, NMAG);
+			if (a->limit_ma < lround(imax * 1e3))
+				die("%s: the controller's limit is %d mA, the plan needs %.0f mA (meta imax_a; --imax %g "
+				    "scales the field down)", device, a->limit_ma, imax * 1e3, a->limit_ma / 1e3);
+		}
+	} else {
+		link_open_stdout(&link);
+	}
+	next = link_now_ns();
 	for (p = 0; p < np; p++) {
 		struct pass ps;
 		long k, nk;
-		unsigned char fr[32], on = 1;
+		unsigned char on = 1, off = 0;
 		pass_from_row(plan + (size_t)p * PLAN_CHANNELS, &ps, err, sizeof err);
 		nk = lround((ps.align_s + ps.cure_s) * rate);
 		if (projector && ps.kind != SCHED_RESET) {
-			char cmd[4096];
-			const char *mk = afs_meta_get(&f, "masks");
-			snprintf(cmd, sizeof cmd, "%s %d %s", projector, p, mk ? mk : "white");
-			if (system(cmd) != 0)
-				die("projector command failed for pass %d: %s", p + 1, cmd);
+			char mask[4096];
+			if (masks && ps.kind != SCHED_CURE)
+				snprintf(mask, sizeof mask, "%s-%02d.png", masks, p);
+			else
+				snprintf(mask, sizeof mask, "white");
+			run_projector(&link, projector, p, mask, ptimeout, rate);
+			/* the pass's clock starts now, not when the command began */
+			next = link_now_ns();
 		}
 		for (k = 0; k < nk; k++) {
-			double t = k / rate, B[3], len, cur[NMAG], d[3];
-			unsigned char pay[10];
+			double t = k / rate, B[3], len, cur[NMAG], d[3], cmd[NMAG], big = 0;
+			short mA[NMAG];
 			if (k == lround(ps.align_s * rate) && ps.cure_s > 0)
-				put(fr, frame(fr, CMD_PROJECTOR, &on, 1));
+				link_send(&link, FIELD_PROJECTOR, &on, 1);
 			schedule_field(&ps, t, B);
 			len = sqrt(B[0] * B[0] + B[1] * B[1] + B[2] * B[2]);
 			if (len > 0) {
@@ -276,57 +248,34 @@ int main(int argc, char **argv)
 			}
 			for (m = 0; m < NMAG; m++) {
 				/* the first-order RC filter lags: lead it by tau dI/dt */
-				double want = cur[m] * len, cmd = want + rctau * (want - prev[m]) * rate;
-				int16_t mA;
+				double want = cur[m] * len;
+				cmd[m] = want + rctau * (want - prev[m]) * rate;
 				prev[m] = want;
-				if (fabs(cmd) > imax) {
-					/* over by less than the protocol's 1 mA is the fit's rounding */
-					if (fabs(cmd) > imax + 5e-4 && !clamped++)
-						warn("pass %d: %.0f mA asked of magnet %d, clamped to %.0f mA", p + 1,
-						     fabs(cmd) * 1e3, m, imax * 1e3);
-					cmd = cmd > 0 ? imax : -imax;
-				}
-				mA = (int16_t)lround(cmd * 1e3);
-				pay[2 * m] = (unsigned char)(mA & 0xff), pay[2 * m + 1] = (unsigned char)((uint16_t)mA >> 8);
+				big = fmax(big, fabs(cmd[m]));
 			}
-			put(fr, frame(fr, CMD_SET, pay, 10));
-			if (tracking)
-				read_acks(0);
-			if (realtime || device) {
-				next.tv_nsec += (long)(1e9 / rate);
-				while (next.tv_nsec >= 1000000000L)
-					next.tv_nsec -= 1000000000L, next.tv_sec++;
-				clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL);
+			/* over by less than the protocol's 1 mA is rounding */
+			if (big > imax + 5e-4 && !scaled++)
+				warn("pass %d: %.0f mA asked of a magnet; all five scaled by %.3f to %.0f mA, keeping the "
+				     "field's direction", p + 1, big * 1e3, imax / big, imax * 1e3);
+			for (m = 0; m < NMAG; m++) {
+				double v = big > imax ? cmd[m] * imax / big : cmd[m];
+				mA[m] = (short)lround(v * 1e3);
 			}
+			link_set(&link, mA);
+			if (realtime || device)
+				next += (long long)(1e9 / rate);
+			link_wait(&link, realtime || device ? next : 0);
 		}
-		if (ps.cure_s > 0) {
-			unsigned char offb = 0;
-			put(fr, frame(fr, CMD_PROJECTOR, &offb, 1));
-		}
+		if (ps.cure_s > 0)
+			link_send(&link, FIELD_PROJECTOR, &off, 1);
 		progress("passes", p + 1, np);
 	}
 	progress_end();
-	if (tracking) {
-		/* the run is over only when the controller has taken the zero frames; one
-		 * refused (a corrupted byte) is sent again */
-		int tries, s;
-		for (tries = 0; tries < 5; tries++) {
-			unsigned char zs = seq;
-			double end;
-			safe_sent = 0;
-			send_safe_state();
-			end = now_ms() + ack_timeout;
-			while (acks_oldest(&acks, now_ms(), &s) >= 0 && now_ms() < end)
-				read_acks(1);
-			read_acks(0);
-			if (!acks.status[zs] && !acks.status[(unsigned char)(zs + 1)])
-				break;
-		}
-		if (tries == 5)
-			die("%s: the controller refused the zero frames five times: check the magnets", out_name);
-		if (acks.refused)
-			warn("%s: %ld of %ld frames refused by the controller (checksum errors); the next "
-			     "command replaced each", out_name, acks.refused, acks.sent);
-	}
+	/* the run is over only when the controller has taken the zero frames */
+	if (link_safe_stop(&link) < 0)
+		die("%s: the controller refused the zero frames five times: check the magnets", link.name);
+	if (link.acks.refused || link.acks.corrupt)
+		warn("%s: %ld of %ld frames refused by the controller (checksum errors), %ld answers corrupted; the "
+		     "next command replaced each", link.name, link.acks.refused, link.acks.sent, link.acks.corrupt);
 	return EXIT_OK;
 }

@@ -9,7 +9,7 @@ get() { awk -F '\t' -v k="$1" '$1 == k { print $2 }' "$T/report"; }
 mean=$(get angle_error_mean_deg) max=$(get angle_error_max_deg) nmean=$(get naive_angle_error_mean_deg) nmax=$(get naive_angle_error_max_deg)
 awk -v a="$mean" -v b="$nmean" -v c="$max" -v d="$nmax" 'BEGIN { exit !(a < b && c < d) }'
 ok $? "angle error: 5 magnets $mean/$max degrees, naive $nmean/$nmax (mean/max)"
-near "$(get full_field_mT)" 12.56 0.05 "full field at 0.7 A in the simulated geometry"
+near "$(get full_field_mT)" 12.357 0.001 "full field at 0.7 A in the simulated geometry (the exact least-squares map)"
 
 # A measured calibration goes through the same path; too few positions are refused.
 field-plan --write-calibration "$T/cal.tsv"
@@ -24,9 +24,9 @@ like "$(field-plan --intensity 1.5 --report 2>&1)" "intensity 1.5 is outside \\(
 
 # The firmware header compiles.
 field-plan --header "$T/field.h"
-printf '#include "field.h"\nint main(void) { return field_coef[4][0] > 0 ? 0 : 1; }\n' > "$T/fw.c"
+printf '#include "field.h"\nint main(void) { return field_matrix[4][2] > 0 && FIELD_PLAN_IMAX_MA == 700 ? 0 : 1; }\n' > "$T/fw.c"
 cc -o "$T/fw" -I"$T" "$T/fw.c" && "$T/fw"
-ok $? "the C header of the polynomials compiles (z magnet positive for an upward field)"
+ok $? "the C header of the current matrix compiles (z magnet positive for an upward field, 700 mA)"
 
 # A bump map: a ramp in x, three normals, reset first, final cure last, masks partition it.
 { printf 'P2\n16 8\n255\n'; for y in 1 2 3 4 5 6 7 8; do for x in $(seq 0 15); do printf '%d ' $((x < 8 ? x * 20 : (15 - x) * 20)); done; echo; done; } > "$T/bump.pgm"
@@ -70,22 +70,43 @@ awk -v w="$worst" 'BEGIN { exit !(w < 20) }'
 ok $? "pass 1: the field stays within 20 degrees of the plane orthogonal to its normal (worst $worst)"
 send-field --dry-run --imax 0.2 "$T/plan.afs" 2> "$T/warn" | send-field --decode > "$T/clamp.tsv"
 is "$(awk 'NR > 1 && $2 == "set" { for (i = 3; i <= 7; i++) if ($i > 200 || $i < -200) bad++ } END { print bad + 0 }' "$T/clamp.tsv")" 0 "--imax 0.2: no current above 200 mA"
-like "$(cat "$T/warn")" "^send-field: pass 1: [0-9]+ mA asked of magnet [0-9], clamped to 200 mA$" "and one warning says so"
+like "$(cat "$T/warn")" "^send-field: pass 1: [0-9]+ mA asked of a magnet; all five scaled by 0\\.[0-9]+ to 200 mA, keeping the field's direction$" "and one warning says so"
+# scaled together, not clamped one by one: every frame's field points where the plan's does
+paste "$T/cmd.tsv" "$T/clamp.tsv" | awk -F '\t' 'NR > 1 && $2 == "set" { d = 0; n1 = 0; n2 = 0
+	for (i = 3; i <= 7; i++) { d += $i * $(i + 7); n1 += $i * $i; n2 += $(i + 7) * $(i + 7) }
+	if (n1 > 0) { c = d / sqrt(n1 * n2); if (c < worst || worst == "") worst = c } } END { printf "%.6f", worst }' > "$T/cos"
+awk -v c="$(cat "$T/cos")" 'BEGIN { exit !(c > 0.99999) }'
+ok $? "the scaled currents are parallel to the planned ones (worst cosine $(cat "$T/cos"))"
 
-# Interrupted: SIGINT mid-run leaves zero current and the projector off.
+# Signals: every one that ends the process ends it through the zeroing path, whole
+# frames only (the stream decodes), also when a second signal follows at once. dfl runs
+# a command with SIGINT and SIGQUIT at their defaults (a shell's background job
+# ignores them, and send-field keeps a signal ignored at start ignored); it execs, so
+# only in the background.
 # wait_for FILE BYTES: until FILE holds that much (at most 10 s, so slow builds pass)
 wait_for() { for i in $(seq 200); do [ "$(wc -c < "$1" 2>/dev/null || echo 0)" -ge "$2" ] && return; sleep 0.05; done; }
-send-field --dry-run --realtime "$T/plan.afs" > "$T/int.bin" &
-pid=$!
-wait_for "$T/int.bin" 300
-kill -INT $pid
-wait $pid
-is "$?" 130 "SIGINT ends the run (128 + 2)"
-send-field --decode < "$T/int.bin" > "$T/int.tsv"
-is "$(tail -n 2 "$T/int.tsv" | cut -f2 | tr '\n' ' ')" "zero projector-off " "and the last commands are zero current and projector off"
-sent=$(awk 'NR > 1 && $2 == "set"' "$T/int.tsv" | wc -l | tr -d ' ')
-awk -v k="$sent" 'BEGIN { exit !(k >= 20 && k < 570) }'
-ok $? "interrupted part way ($sent of 570 commands sent)"
+dfl() { exec $PY -c 'import os, signal, sys
+for s in (signal.SIGINT, signal.SIGQUIT): signal.signal(s, signal.SIG_DFL)
+os.execvp(sys.argv[1], sys.argv[1:])' "$@"; }
+for sig in INT QUIT TERM HUP USR1 USR2 ALRM XCPU PROF RTMIN SEGV TERM+USR1; do
+	dfl send-field --dry-run --realtime "$T/plan.afs" > "$T/int.bin" 2> "$T/int.err" &
+	pid=$!
+	wait_for "$T/int.bin" 300
+	first=${sig%+*}
+	kill -s "$first" $pid
+	[ "$first" != "$sig" ] && kill -s "${sig#*+}" $pid
+	wait $pid
+	st=$?
+	num=$(kill -l "$first" 2>/dev/null || $PY -c "import signal; print(int(signal.SIG$first))")
+	send-field --decode < "$T/int.bin" > "$T/int.tsv" 2>&1
+	got="$st $(tail -n 2 "$T/int.tsv" | cut -f2 | tr '\n' ' ')"
+	sent=$(awk 'NR > 1 && $2 == "set"' "$T/int.tsv" | wc -l | tr -d ' ')
+	[ "$sent" -ge 20 ] && [ "$sent" -lt 570 ] || got="$got (sent $sent)"
+	# of two signals at once either may be the one taken
+	[ "$sig" = TERM+USR1 ] && [ "$st" = 138 ] && got="$((128 + num))${got#138}"
+	is "$got" "$((128 + num)) zero projector-off " "SIG$sig mid-run ($sent of 570 frames): exit 128 + $num, whole frames, then zero and projector off"
+done
+like "$(cat "$T/int.err")" "^send-field: (Terminated|User defined signal 1): the magnets are zeroed and the UV is off$" "and it says so on standard error"
 
 # A closed pipe is quiet; a corrupt stream is caught; a plan out of range refused.
 err=$( (send-field --dry-run "$T/plan.afs" | head -c 100 > /dev/null) 2>&1)
@@ -93,7 +114,7 @@ is "$err" "" "send-field | head: nothing on stderr"
 printf '\245\000\001\012' > "$T/short.bin"
 like "$(send-field --decode < "$T/short.bin" 2>&1)" "unexpected end of file" "a truncated command stream"
 afs-dump -f 1 "$T/plan.afs" | awk -F '\t' -v OFS='\t' 'NR == 3 { $6 = 1.5 } { print }' |
-	afs-pack -k field-plan -a pass:5 -a channel > "$T/p1.afs"
+	afs-pack -k field-plan -m imax_a=0.7 -a pass:5 -a channel > "$T/p1.afs"
 afs-dump -f 2 "$T/plan.afs" | afs-pack -k table -a row:5 -a col > "$T/p2.afs"
 cat "$T/p1.afs" "$T/p2.afs" > "$T/bad.afs"
 err=$(send-field --dry-run "$T/bad.afs" 2>&1 > "$T/none.bin"); st=$?
@@ -143,14 +164,16 @@ is "$(awk -F '\t' 'NR > 1 && $3 == "set" { for (i = 4; i <= 8; i++) if ($i > 200
 start_sim mute --mute-after 30
 err=$(send-field --device "$T/mute.dev" "$T/plan.afs" 2>&1); st=$?
 sleep 0.3; kill -TERM $sim; wait $sim
-is "$st:$err" "1:send-field: $T/mute.dev: frame 30 not acknowledged within 100 ms: the controller is not answering" "a hung controller is noticed"
+nl='
+'
+is "$st:$err" "1:send-field: $T/mute.dev: frame 31 not acknowledged within 100 ms: the controller is not answering${nl}send-field: $T/mute.dev: the zero frames were not confirmed (5 tries): the controller's watchdog is the last guard; check that the magnets and the UV are off" "a hung controller is noticed (frame 31: 0 was the identify), and the zeroing could not be confirmed"
 is "$(awk -F '\t' '$3 == "set"' "$T/mute.log" | wc -l | tr -d ' ')" 30 "it took 30 commands"
 is "$(tail -n 1 "$T/mute.log" | cut -f3)" watchdog "and its watchdog zeroed the magnets"
 start_sim nak --nak-every 7
 err=$(send-field --device "$T/nak.dev" "$T/short.afs" 2>&1); st=$?
 sleep 0.1; kill -TERM $sim; wait $sim
 is "$st" 0 "every 7th frame refused: the run still ends"
-like "$err" "^send-field: $T/nak.dev: [0-9]+ of [0-9]+ frames refused by the controller \\(checksum errors\\); the next command replaced each$" "and the refusals are reported"
+like "$err" "^send-field: $T/nak.dev: [0-9]+ of [0-9]+ frames refused by the controller \\(checksum errors\\), 0 answers corrupted; the next command replaced each$" "and the refusals are reported"
 refused=$(echo "$err" | sed 's/.*: \([0-9]*\) of \([0-9]*\) frames.*/\1 \2/')
 awk -v r="$refused" 'BEGIN { split(r, a, " "); exit !(a[1] >= int(a[2] / 7) - 1 && a[1] <= int(a[2] / 7) + 2) }'
 ok $? "one in seven ($refused)"
@@ -158,7 +181,7 @@ is "$(tail -n 2 "$T/nak.log" | cut -f3 | tr '\n' ' ')" "zero projector-off " "th
 start_sim deaf --nak-every 1
 err=$(send-field --device "$T/deaf.dev" "$T/short.afs" 2>&1); st=$?
 sleep 0.1; kill -TERM $sim; wait $sim
-is "$st:$err" "1:send-field: $T/deaf.dev: 10 frames in a row refused by the controller (checksum errors): the link is corrupting commands" "refusal after refusal is an error"
+is "$st:$err" "1:send-field: $T/deaf.dev: 10 frames in a row refused by the controller (checksum errors): the link is corrupting commands${nl}send-field: $T/deaf.dev: the zero frames were not confirmed (5 tries): the controller's watchdog is the last guard; check that the magnets and the UV are off" "refusal after refusal is an error"
 # The predicted appearance (a model fitted to reported figures): a flat print lit from
 # higher up is nearer its specular direction, so brighter.
 printf 'P2\n8 8\n255\n' > "$T/flat.pgm"; for i in $(seq 64); do echo 0; done >> "$T/flat.pgm"

@@ -2,6 +2,7 @@
 # and arduino-core-avr (.ci/setup-debian installs them). field.h comes first:
 #   field-plan --header field.h && make
 # tests/0090-firmware.sh builds a copy of this folder the same way.
+# field_controller.h links to lib/magnetic/, where the simulator finds it too.
 BOARD_TAG = uno
 ARDUINO_DIR = /usr/share/arduino
 CXXFLAGS_STD = -std=gnu++11

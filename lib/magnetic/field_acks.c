@@ -1,6 +1,7 @@
 /* field_acks.c: matching acknowledgements to the frames sent. Sequence numbers wrap
  * at 256; at 100 Hz and a 100 ms timeout no more than a few dozen are ever in flight,
- * so a table indexed by the number is enough. */
+ * so a table indexed by the number is enough, and "sent before s" is the 127 numbers
+ * below s. */
 #include <string.h>
 
 #include "field_acks.h"
@@ -12,31 +13,66 @@ void acks_sent(struct field_acks *a, unsigned char seq, double now_ms)
 {
 	a->sent_ms[seq] = now_ms;
 	a->pending[seq] = 1;
+	a->status[seq] = ACK_NONE;
 	a->sent++;
+}
+
+static void answered(struct field_acks *a, unsigned char s, unsigned char st)
+{
+	int k;
+	if (!a->pending[s]) {
+		a->unknown++;
+		return;
+	}
+	a->pending[s] = 0;
+	a->status[s] = st;
+	if (st == FIELD_OK) {
+		a->acked++;
+		a->refused_run = 0;
+	} else {
+		a->refused++;
+		a->refused_run++;
+	}
+	for (k = 1; k < 128; k++) {
+		unsigned char t = (unsigned char)(s - k);
+		if (a->pending[t])
+			a->pending[t] = 0, a->unanswered++;
+	}
+}
+
+static int message_len(unsigned char start)
+{
+	return start == FIELD_ACK ? FIELD_ACK_LEN : start == FIELD_ANNOUNCE ? FIELD_ANNOUNCE_LEN : 0;
 }
 
 void acks_feed(struct field_acks *a, const unsigned char *p, int n)
 {
-	int i;
+	int i, len;
 	for (i = 0; i < n; i++) {
-		if (a->nb == 0 && p[i] != FIELD_ACK)
+		if (a->nb == 0 && !message_len(p[i]))
 			continue;
 		a->buf[a->nb++] = p[i];
-		if (a->nb < 3)
+		len = message_len(a->buf[0]);
+		if (a->nb < len)
 			continue;
-		a->nb = 0;
-		if (!a->pending[a->buf[1]]) {
-			a->unknown++;
+		if (fp_crc8(a->buf + 1, len - 2) != a->buf[len - 1]) {
+			/* a corrupted message: read its bytes again from the second on */
+			unsigned char rest[8];
+			a->corrupt++;
+			memcpy(rest, a->buf + 1, (size_t)(len - 1));
+			a->nb = 0;
+			acks_feed(a, rest, len - 1);
 			continue;
 		}
-		a->pending[a->buf[1]] = 0;
-		a->status[a->buf[1]] = a->buf[2];
-		if (a->buf[2] == 0) {
-			a->acked++;
-			a->refused_run = 0;
+		a->nb = 0;
+		if (a->buf[0] == FIELD_ACK) {
+			answered(a, a->buf[1], a->buf[2]);
 		} else {
-			a->refused++;
-			a->refused_run++;
+			a->announced = 1;
+			a->an.version = a->buf[1];
+			a->an.channels = a->buf[2];
+			a->an.limit_ma = a->buf[3] | a->buf[4] << 8;
+			a->an.watchdog_ms = a->buf[5] | a->buf[6] << 8;
 		}
 	}
 }

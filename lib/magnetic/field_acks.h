@@ -1,22 +1,36 @@
-/* field_acks.h: the host's bookkeeping of the controller's acknowledgements
- * (formats/field-protocol.md): which frames are still unanswered, and since when. */
+/* field_acks.h: the host's reading of what the controller says (formats/field-protocol.md):
+ * acknowledgements, each with its checksum, matched to the frames sent, and the
+ * controller's announcement of itself. */
 #ifndef APPFAB_FIELD_ACKS_H
 #define APPFAB_FIELD_ACKS_H
+
+enum { ACK_NONE = 0xFF };   /* status of a frame whose own answer never came */
+
+struct field_announce {
+	int version, channels;
+	int limit_ma, watchdog_ms;
+};
 
 struct field_acks {
 	double sent_ms[256];        /* when each sequence number was last sent */
 	unsigned char pending[256];
-	unsigned char status[256];  /* the last answer to each: 0 ok, else refused */
-	unsigned char buf[3];
+	unsigned char status[256];  /* the last answer to each: 0 ok, else refused, or ACK_NONE */
+	unsigned char buf[8];
 	int nb;
 	long sent, acked, refused, unknown;   /* unknown: answers to frames not pending */
+	long corrupt;                         /* answers that failed their checksum */
+	long unanswered;                      /* frames overtaken by a later answer */
 	int refused_run;                      /* refusals in a row */
+	int announced;                        /* an announcement has come */
+	struct field_announce an;
 };
 
 void acks_init(struct field_acks *a);
 void acks_sent(struct field_acks *a, unsigned char seq, double now_ms);
-/* Feeds bytes read from the device; bytes before an acknowledgement's start byte
- * are skipped. */
+/* Feeds bytes read from the device. Bytes before a start byte are skipped; a message
+ * whose checksum fails is counted and the search goes on from its second byte. An
+ * answer to frame s settles every frame sent before s that is still waiting: the
+ * controller has seen later commands, which replace them. */
 void acks_feed(struct field_acks *a, const unsigned char *p, int n);
 /* Age in ms of the oldest unanswered frame, or -1 when none waits; its sequence
  * number in *seq. */

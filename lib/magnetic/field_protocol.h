@@ -1,8 +1,15 @@
-/* field_protocol.h: frames of formats/field-protocol.md, for send-field and field-sim. */
+/* field_protocol.h: frames of formats/field-protocol.md, for send-field and field-sim.
+ * The controller's side (lib/magnetic/field_controller.h) spells the same numbers for
+ * the firmware, which links nothing of appfab; tests/0090 runs one against the other. */
 #ifndef APPFAB_FIELD_PROTOCOL_H
 #define APPFAB_FIELD_PROTOCOL_H
 
-enum { FIELD_SYNC = 0xA5, FIELD_ACK = 0x5A, FIELD_SET = 1, FIELD_ZERO = 2, FIELD_PROJECTOR = 3 };
+#define FIELD_PROTOCOL_VERSION 2
+
+enum { FIELD_SYNC = 0xA5, FIELD_ACK = 0x5A, FIELD_ANNOUNCE = 0x5B };
+enum { FIELD_SET = 1, FIELD_ZERO = 2, FIELD_PROJECTOR = 3, FIELD_DIRECTION = 4, FIELD_IDENTIFY = 5 };
+enum { FIELD_OK = 0, FIELD_BADCRC = 1, FIELD_UNKNOWN = 2, FIELD_STALE = 3 };
+enum { FIELD_ACK_LEN = 4, FIELD_ANNOUNCE_LEN = 8 };
 
 /* CRC-8, polynomial 0x07, initial 0. */
 unsigned char fp_crc8(const unsigned char *p, int n);

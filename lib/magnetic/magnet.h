@@ -1,11 +1,11 @@
 /* magnet.h: the five electromagnets of the flake printer (thesis 3.5.1): their
  * response at positions of the printing plane, the currents that make a wanted field
- * over several positions at once, and the polynomial the firmware evaluates. */
+ * over several positions at once, and the current map the firmware applies. */
 #ifndef APPFAB_MAGNET_H
 #define APPFAB_MAGNET_H
+#include <stdio.h>
 
 #define NMAG 5
-#define NPOLY 15   /* monomials u^i v^j, i + j <= 4 */
 
 /* Field per unit current: at position p (mm, printing plane z = 0), magnet m gives
  * R[(p * NMAG + m) * 3 + c] mT/A along axis c. */
@@ -16,8 +16,8 @@ struct calibration {
 };
 
 struct field_fit {
-	double coef[NMAG][NPOLY];   /* currents (A) per unit wanted field, as polynomials */
-	double scale;               /* field (mT) reached when the largest current is imax */
+	double M[NMAG][3];   /* currents (A) at full intensity for a unit field direction */
+	double scale;        /* field (mT) at full intensity: the largest current is imax */
 	double imax;                /* A */
 };
 
@@ -34,12 +34,13 @@ void calibration_write(FILE *fp, const struct calibration *cal);
 int currents_solve(const struct calibration *cal, const double d[3], double cur[NMAG]);
 /* One magnet per axis: the pair on x with opposite signs for d_x, likewise y, z alone. */
 void currents_naive(const struct calibration *cal, const double d[3], double cur[NMAG]);
-/* Fits the polynomials over the upper hemisphere and scales to imax; -1 if singular. */
+/* The least-squares map from direction to currents, scaled so that no unit
+ * direction asks more than imax of any magnet; -1 if singular. */
 int field_fit(const struct calibration *cal, double imax, struct field_fit *fit);
-/* The fit as a C header for the firmware (FIELD_SCALE_MT, FIELD_IMAX_A, field_coef),
+/* The map as a C header for the firmware (FIELD_SCALE_MT, FIELD_PLAN_IMAX_MA, field_matrix),
  * staged like every output (ofile.h). */
 void field_fit_write_header(const char *path, const struct field_fit *fit);
-/* The currents for direction d at full intensity (the lower hemisphere negated). */
+/* The currents for unit direction d at full intensity. */
 void field_currents(const struct field_fit *fit, const double d[3], double cur[NMAG]);
 /* Mean and largest angle (degrees) between wanted and achieved field over a grid of
  * directions and every calibration position; naive != 0 for the one-per-axis drive. */

@@ -1,0 +1,1 @@
+../../lib/magnetic/field_controller.h

@@ -1,0 +1,307 @@
+/* field_link.c: see field_link.h. Signals are read from a signalfd polled beside the
+ * device, so a held signal is taken within one wait, never inside a write. */
+#include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/signalfd.h>
+#include <termios.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "field_link.h"
+#include "field_protocol.h"
+#include "util.h"
+
+static sigset_t held;
+static int sig_fd = -1;
+static struct field_link *the_link;
+static int child_pid;
+static int stop_done, stop_result;
+/* the frame being written: a crash or the zeroing path finishes it first, so a zero
+ * frame is never spliced into it */
+static unsigned char inflight[32];
+static volatile int inflight_off, inflight_len;
+
+/* The signals whose default is to end the process and that can wait for a checkpoint. */
+static const int async_sigs[] = {SIGHUP, SIGINT, SIGQUIT, SIGUSR1, SIGUSR2, SIGPIPE, SIGALRM, SIGTERM, SIGSTKFLT,
+                                 SIGXCPU, SIGXFSZ, SIGVTALRM, SIGPROF, SIGIO, SIGPWR};
+/* Those that cannot wait: the process is failing where it stands. */
+static const int sync_sigs[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP, SIGSYS, SIGABRT};
+
+long long link_now_ns(void)
+{
+	struct timespec t;
+	clock_gettime(CLOCK_MONOTONIC, &t);
+	return t.tv_sec * 1000000000LL + t.tv_nsec;
+}
+
+static double now_ms(void) { return link_now_ns() / 1e6; }
+
+/* Async-signal-safe: plain write(2), at most timeout_ms waiting for room. */
+static int write_all(int fd, const unsigned char *p, int n, int timeout_ms)
+{
+	while (n > 0) {
+		struct pollfd pf = {fd, POLLOUT, 0};
+		ssize_t k;
+		if (poll(&pf, 1, timeout_ms) == 0)
+			return errno = ETIMEDOUT, -1;
+		k = write(fd, p, (size_t)n);
+		if (k < 0) {
+			if (errno == EINTR || errno == EAGAIN)
+				continue;
+			return -1;
+		}
+		p += k, n -= (int)k;
+	}
+	return 0;
+}
+
+static void finish_inflight(int fd)
+{
+	if (inflight_off < inflight_len && write_all(fd, inflight + inflight_off, inflight_len - inflight_off, 100) == 0)
+		inflight_off = inflight_len;
+}
+
+static void on_crash(int sig)
+{
+	struct field_link *l = the_link;
+	unsigned char f[16], off = 0;
+	int n;
+	if (l && l->fd >= 0 && !stop_done) {
+		finish_inflight(l->fd);
+		n = fp_frame(f, l->seq++, FIELD_ZERO, NULL, 0);
+		write_all(l->fd, f, n, 100);
+		n = fp_frame(f, l->seq++, FIELD_PROJECTOR, &off, 1);
+		write_all(l->fd, f, n, 100);
+	}
+	if (child_pid > 0)
+		kill(-child_pid, SIGKILL);
+	_exit(128 + sig);
+}
+
+static void at_exit(void)
+{
+	if (the_link && link_safe_stop(the_link) < 0)
+		warn("%s: the zero frames were not confirmed (5 tries): the controller's watchdog is the last guard; "
+		     "check that the magnets and the UV are off", the_link->name);
+}
+
+void link_hold_signals(void)
+{
+	struct sigaction sa;
+	size_t i;
+	sigemptyset(&held);
+	for (i = 0; i < sizeof async_sigs / sizeof *async_sigs; i++) {
+		/* a signal ignored at start (nohup) stays ignored */
+		if (sigaction(async_sigs[i], NULL, &sa) == 0 && sa.sa_handler != SIG_IGN)
+			sigaddset(&held, async_sigs[i]);
+	}
+	for (i = SIGRTMIN; (int)i <= SIGRTMAX; i++)
+		if (sigaction((int)i, NULL, &sa) == 0 && sa.sa_handler != SIG_IGN)
+			sigaddset(&held, (int)i);
+	sigprocmask(SIG_BLOCK, &held, NULL);
+	sig_fd = signalfd(-1, &held, SFD_CLOEXEC | SFD_NONBLOCK);
+	if (sig_fd < 0)
+		die("signalfd: %s", strerror(errno));
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = on_crash;
+	sigfillset(&sa.sa_mask);
+	for (i = 0; i < sizeof sync_sigs / sizeof *sync_sigs; i++)
+		sigaction(sync_sigs[i], &sa, NULL);
+	atexit(at_exit);
+}
+
+const sigset_t *link_held_signals(void) { return &held; }
+
+void link_child(int pid) { child_pid = pid; }
+
+static void link_init(struct field_link *l, int fd, const char *name)
+{
+	memset(l, 0, sizeof *l);
+	l->fd = fd;
+	l->name = name;
+	l->ack_timeout_ms = 100;
+	acks_init(&l->acks);
+	the_link = l;
+}
+
+void link_open_device(struct field_link *l, const char *dev, long baud, double ack_timeout_ms, int tracking)
+{
+	struct termios tio;
+	speed_t sp = baud == 9600 ? B9600 : baud == 19200 ? B19200 : baud == 38400 ? B38400 : baud == 57600 ? B57600
+	           : baud == 115200 ? B115200 : B230400;
+	int fd = open(dev, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+	if (fd < 0)
+		die("%s: cannot open: %s", dev, strerror(errno));
+	if (tcgetattr(fd, &tio) == 0) {
+		cfmakeraw(&tio);
+		cfsetispeed(&tio, sp);
+		cfsetospeed(&tio, sp);
+		tcsetattr(fd, TCSANOW, &tio);
+		/* what the line held before this run is not an answer to it */
+		tcflush(fd, TCIFLUSH);
+	}
+	link_init(l, fd, dev);
+	l->tracking = tracking;
+	l->ack_timeout_ms = ack_timeout_ms;
+}
+
+void link_open_stdout(struct field_link *l) { link_init(l, STDOUT_FILENO, "<stdout>"); }
+
+static void take_signal(struct field_link *l, int sig)
+{
+	if (child_pid > 0)
+		kill(-child_pid, SIGTERM);
+	if (link_safe_stop(l) == 0)
+		warn("%s: the magnets are zeroed and the UV is off", strsignal(sig));
+	else
+		warn("%s: the zero frames were not confirmed: check that the magnets and the UV are off", strsignal(sig));
+	the_link = NULL;
+	_exit(128 + sig);
+}
+
+static void check_signals(struct field_link *l)
+{
+	struct signalfd_siginfo si;
+	if (sig_fd >= 0 && read(sig_fd, &si, sizeof si) == (ssize_t)sizeof si)
+		take_signal(l, (int)si.ssi_signo);
+}
+
+static void read_answers(struct field_link *l)
+{
+	unsigned char b[256];
+	ssize_t k;
+	while ((k = read(l->fd, b, sizeof b)) > 0)
+		acks_feed(&l->acks, b, (int)k);
+}
+
+static void put(struct field_link *l, const unsigned char *f, int n)
+{
+	long long since = link_now_ns();
+	memcpy(inflight, f, (size_t)n);
+	inflight_off = 0, inflight_len = n;
+	while (inflight_off < inflight_len) {
+		struct pollfd pf[2] = {{l->fd, POLLOUT, 0}, {sig_fd, POLLIN, 0}};
+		ssize_t k;
+		poll(pf, sig_fd >= 0 ? 2 : 1, 50);
+		check_signals(l);
+		if (!(pf[0].revents & (POLLOUT | POLLERR | POLLHUP))) {
+			if (l->tracking && link_now_ns() - since > l->ack_timeout_ms * 1e6)
+				die("%s: the device took no data for %g ms", l->name, l->ack_timeout_ms);
+			continue;
+		}
+		k = write(l->fd, inflight + inflight_off, (size_t)(inflight_len - inflight_off));
+		if (k < 0) {
+			if (errno == EINTR || errno == EAGAIN)
+				continue;
+			inflight_len = 0;
+			if (errno == EPIPE) {
+				/* a closed pipe is quiet; nothing more can go through it */
+				the_link = NULL;
+				exit(EXIT_ERR);
+			}
+			die_io(l->name, "write error");
+		}
+		inflight_off += (int)k;
+	}
+}
+
+void link_send(struct field_link *l, int cmd, const unsigned char *pay, int len)
+{
+	unsigned char f[32];
+	if (l->tracking)
+		acks_sent(&l->acks, l->seq, now_ms());
+	put(l, f, fp_frame(f, l->seq++, cmd, pay, len));
+}
+
+void link_set(struct field_link *l, const short mA[5])
+{
+	int m;
+	for (m = 0; m < 5; m++)
+		l->last_set[2 * m] = (unsigned char)(mA[m] & 0xff), l->last_set[2 * m + 1] = (unsigned char)((unsigned short)mA[m] >> 8);
+	link_send(l, FIELD_SET, l->last_set, 10);
+}
+
+void link_hold(struct field_link *l) { link_send(l, FIELD_SET, l->last_set, 10); }
+
+void link_wait(struct field_link *l, long long deadline_ns)
+{
+	for (;;) {
+		struct pollfd pf[2] = {{sig_fd, POLLIN, 0}, {l->fd, POLLIN, 0}};
+		long long left = deadline_ns - link_now_ns();
+		double age;
+		int s = 0;
+		poll(pf, l->tracking ? 2 : 1, left > 0 ? (int)((left + 999999) / 1000000) : 0);
+		check_signals(l);
+		if (l->tracking) {
+			read_answers(l);
+			if (l->acks.refused_run >= 10)
+				die("%s: %d frames in a row refused by the controller (checksum errors): the link is "
+				    "corrupting commands", l->name, l->acks.refused_run);
+			age = acks_oldest(&l->acks, now_ms(), &s);
+			if (age > l->ack_timeout_ms)
+				die("%s: frame %d not acknowledged within %g ms: the controller is not answering",
+				    l->name, s, l->ack_timeout_ms);
+		}
+		if (link_now_ns() >= deadline_ns)
+			return;
+	}
+}
+
+const struct field_announce *link_announce(struct field_link *l, double timeout_ms)
+{
+	long long end = link_now_ns() + (long long)(timeout_ms * 1e6), next = 0;
+	while (!l->acks.announced) {
+		struct pollfd pf[2] = {{l->fd, POLLIN, 0}, {sig_fd, POLLIN, 0}};
+		long long now = link_now_ns();
+		if (now >= end)
+			die("%s: no announcement from the controller within %g ms: not a field controller, or "
+			    "firmware older than protocol %d", l->name, timeout_ms, FIELD_PROTOCOL_VERSION);
+		if (now >= next) {
+			unsigned char f[8];
+			/* bytes a booting board's bootloader swallows are asked again */
+			put(l, f, fp_frame(f, l->seq++, FIELD_IDENTIFY, NULL, 0));
+			next = now + 250000000LL;
+		}
+		poll(pf, 2, 10);
+		check_signals(l);
+		read_answers(l);
+	}
+	return &l->acks.an;
+}
+
+int link_safe_stop(struct field_link *l)
+{
+	int tries, s;
+	if (stop_done)
+		return stop_result;
+	stop_done = 1, stop_result = 0;
+	if (l->fd < 0)
+		return 0;
+	finish_inflight(l->fd);
+	for (tries = 0; tries < 5; tries++) {
+		unsigned char f[16], off = 0, z = l->seq;
+		long long end;
+		int n, bad;
+		if (l->tracking)
+			acks_sent(&l->acks, z, now_ms()), acks_sent(&l->acks, (unsigned char)(z + 1), now_ms());
+		n = fp_frame(f, l->seq++, FIELD_ZERO, NULL, 0);
+		bad = write_all(l->fd, f, n, 100) < 0;
+		n = fp_frame(f, l->seq++, FIELD_PROJECTOR, &off, 1);
+		bad |= write_all(l->fd, f, n, 100) < 0;
+		if (!l->tracking)
+			return stop_result = bad ? -1 : 0;
+		end = link_now_ns() + (long long)(l->ack_timeout_ms * 1e6);
+		while (acks_oldest(&l->acks, now_ms(), &s) >= 0 && link_now_ns() < end) {
+			struct pollfd pf = {l->fd, POLLIN, 0};
+			poll(&pf, 1, 1);
+			read_answers(l);
+		}
+		if (l->acks.status[z] == FIELD_OK && l->acks.status[(unsigned char)(z + 1)] == FIELD_OK)
+			return 0;
+	}
+	return stop_result = -1;
+}
