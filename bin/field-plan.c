@@ -97,6 +97,9 @@ int main(int argc, char **argv)
 		usage_die("frequency in (0, 50] Hz, times >= 0 and --imax > 0 are needed");
 	if (!(max_tilt > 0 && max_tilt < 90))
 		usage_die("--max-tilt %g is outside (0, 90) degrees", max_tilt);
+	for (const char *q = masks; q && *q; q++)
+		if ((unsigned char)*q < 0x20 || *q == 0x7f)
+			usage_die("--masks holds the control character 0x%02x: give a plain path prefix", (unsigned char)*q);
 	if (!labels != !targets)
 		usage_die("--labels IMG and --targets TSV go together");
 	if (labels && (spread || tangent || dither))

@@ -96,6 +96,22 @@ unreadable|cannot open
 unwritable|cannot create
 devfull|write error: No space left on device|cannot create.*No space left on device'
 
+mkplan() {  # mkplan CASE GOOD OUT: the good field plan with one defect
+	np=$(afs-dump -f 1 "$2" | awk 'END { print NR - 1 }')
+	set -- "$1" "$2" "$3" -m imax_a=0.7
+	[ "$1" = no-imax ] && set -- "$1" "$2" "$3"
+	[ "$1" = control-masks ] && set -- "$@" -m "masks=pm$(printf '\001')x"
+	c=$1 good=$2 out=$3; shift 3
+	afs-dump -f 1 "$good" | awk -F '\t' -v OFS='\t' -v c="$c" 'c == "fast-field" && NR == 3 { $11 = 20 } { print }' |
+		afs-pack -k field-plan "$@" -a pass:"$np" -a channel > "$out"
+	if [ "$c" = old-plan ]; then
+		awk 'BEGIN { printf "row"; for (k = 0; k < 15; k++) printf "\tcol.%d", k; print ""
+			for (m = 0; m < 5; m++) { printf "%d", m; for (k = 0; k < 15; k++) printf "\t0.1"; print "" } }'
+	else
+		afs-dump -f 2 "$good"
+	fi | afs-pack -k table -a row:5 -a col >> "$out"
+}
+
 check_case() {  # program args kind case want
 	prog=$1 args=$2 kind=$3 c=$4 want=$5
 	good=$T/good-$( [ "$kind" = any ] && echo rho || echo "$kind").afs
@@ -114,6 +130,7 @@ check_case() {  # program args kind case want
 	wrong-dims) { head -c 4 "$good"; printf '\133\0\0\0'; tail -c +9 "$good"; } > "$in" ;;
 	long-merl) { cat "$good"; printf '12345678'; } > "$in" ;;
 	not-a-number) case $kind in targets) sed '2s/\t10\t/\tten\t/' "$good" ;; cal) sed '2s/\t[^\t]*/\tx/3' "$good" ;; *) sed '2s/1/x1/' "$good" ;; esac > "$in" ;;
+	no-imax|control-masks|fast-field|old-plan) mkplan "$c" "$good" "$in" ;;
 	bad-label) sed '2s/^0/300/' "$good" > "$in" ;;
 	far-width) sed '3s/\t15\t/\t40\t/' "$good" > "$in" ;;
 	far-tilt) sed '2s/\t10\t/\t80\t/' "$good" > "$in" ;;
@@ -192,6 +209,11 @@ grep -v '^#' "$TOP/tests/badinput.tsv" | while IFS='	' read -r prog kind args sk
 	[ "$kind" = route ] && list="$cases
 flat-fields|frame 4: no fibre reaches the surface
 low-gap|--gap 0.01 mm is below the printer's resolution"
+	[ "$kind" = field-plan ] && list="$cases
+no-imax|frame 1: no meta imax_a
+control-masks|frame 1: meta masks holds the control character 0x01
+fast-field|frame 1: pass 2: a 20 Hz field sampled at --rate 100 Hz gets 5.0 commands a turn
+old-plan|frame 2: the current matrix must be 5 x 3"
 	[ "$kind" = fibres ] && list="$cases
 bad-texture|cannot|(not|no) .*image|could not"
 	printf '%s\n' "$list" | while IFS='|' read -r c want; do

@@ -182,6 +182,84 @@ start_sim deaf --nak-every 1
 err=$(send-field --device "$T/deaf.dev" "$T/short.afs" 2>&1); st=$?
 sleep 0.1; kill -TERM $sim; wait $sim
 is "$st:$err" "1:send-field: $T/deaf.dev: 10 frames in a row refused by the controller (checksum errors): the link is corrupting commands${nl}send-field: $T/deaf.dev: the zero frames were not confirmed (5 tries): the controller's watchdog is the last guard; check that the magnets and the UV are off" "refusal after refusal is an error"
+
+# The controller says who it is; send-field refuses one that does not match the plan.
+start_sim silent --no-announce
+err=$(send-field --device "$T/silent.dev" --announce-timeout 500 "$T/short.afs" 2>&1); st=$?
+kill -TERM $sim; wait $sim
+is "$st:$(echo "$err" | head -n 1)" "1:send-field: $T/silent.dev: no announcement from the controller within 500 ms: not a field controller, or firmware older than protocol 2" "a controller that does not announce itself"
+is "$(awk -F '\t' '$3 == "set"' "$T/silent.log" | wc -l | tr -d ' ')" 0 "is sent no current"
+start_sim old --announce-version 1
+err=$(send-field --device "$T/old.dev" "$T/short.afs" 2>&1); st=$?
+kill -TERM $sim; wait $sim
+is "$st:$(echo "$err" | head -n 1)" "1:send-field: $T/old.dev: the controller speaks protocol 1 with 5 channels; send-field speaks 2 with 5: flash examples/firmware" "a controller of another protocol version"
+start_sim weak --limit 500
+err=$(send-field --device "$T/weak.dev" "$T/short.afs" 2>&1); st=$?
+kill -TERM $sim; wait $sim
+is "$st:$(echo "$err" | head -n 1)" "1:send-field: $T/weak.dev: the controller's limit is 500 mA, the plan needs 700 mA (meta imax_a; --imax 0.5 scales the field down)" "a controller whose limit is below the plan's imax"
+is "$(awk -F '\t' '$3 == "set"' "$T/weak.log" | wc -l | tr -d ' ')" 0 "is sent no current"
+start_sim weak2 --limit 500
+send-field --device "$T/weak2.dev" --imax 0.5 "$T/short.afs" 2> /dev/null
+ok $? "with --imax 0.5 the plan runs on the 500 mA controller"
+kill -TERM $sim; wait $sim
+is "$(awk -F '\t' 'NR > 1 && $3 == "set" { for (i = 4; i <= 8; i++) if ($i > 500 || $i < -500) bad++ } END { print bad + 0 }' "$T/weak2.log")" 0 "and never above 500 mA"
+err=$(send-field --dry-run --imax 0.9 "$T/short.afs" 2>&1 > /dev/null); st=$?
+is "$st:$err" "1:send-field: --imax 0.9 A is above the plan's 0.7 A (meta imax_a): the plan never asks more than its own" "--imax above the plan's"
+
+# Answers with bad checksums are counted; a later answer stands for the lost one.
+start_sim noisy --corrupt-acks 5
+err=$(send-field --device "$T/noisy.dev" "$T/short.afs" 2>&1); st=$?
+sleep 0.1; kill -TERM $sim; wait $sim
+is "$st" 0 "every 5th answer corrupted on the way back: the run still ends"
+like "$err" "^send-field: $T/noisy.dev: 0 of [0-9]+ frames refused by the controller \\(checksum errors\\), [1-9][0-9]* answers corrupted; the next command replaced each$" "and the corrupted answers are reported"
+is "$(tail -n 2 "$T/noisy.log" | cut -f3 | tr '\n' ' ')" "zero projector-off " "the zero frames were taken"
+
+# A signal against the controller: zeroed by frames the controller confirmed, not by
+# its watchdog.
+start_sim sig
+dfl send-field --device "$T/sig.dev" "$T/plan.afs" 2> "$T/sig.err" &
+sf=$!
+wait_for "$T/sig.log" 3000
+kill -USR1 $sf; wait $sf; st=$?
+sleep 0.3; kill -TERM $sim; wait $sim
+is "$st:$(tail -n 2 "$T/sig.log" | cut -f3 | tr '\n' ' ')$(grep -c watchdog "$T/sig.log")" "138:zero projector-off 0" "SIGUSR1: exit 138, zero and projector off confirmed, no watchdog needed"
+
+# The projector command runs without a shell, with the pass and its mask; the field
+# is held meanwhile (no watchdog trip) and the pass's clock starts after it.
+field-plan --height "$T/bump.pgm" --levels 2 --align 0.3 --cure 0.1 --final-cure 0.05 --masks "$T/pm;touch INJECTED" -o "$T/proj.afs"
+printf '#!/bin/sh\nprintf "%%s|%%s\\n" "$1" "$2" >> "%s/proj.args"\nsleep 0.5\n' "$T" > "$T/proj.sh"; chmod +x "$T/proj.sh"
+start_sim proj
+(cd "$T" && send-field --device "$T/proj.dev" --projector "$T/proj.sh" "$T/proj.afs")
+ok $? "send-field --projector runs"
+sleep 0.1; kill -TERM $sim; wait $sim
+[ ! -e "$T/INJECTED" ]; ok $? "a mask prefix with shell syntax reaches no shell"
+is "$(cat "$T/proj.args" | tr '\n' ' ')" "1|$T/pm;touch INJECTED-01.png 2|$T/pm;touch INJECTED-02.png 3|white " "the projector gets each pass and its mask file"
+is "$(grep -c watchdog "$T/proj.log")" 0 "the field is held while the projector command runs (1.5 s in all)"
+close=$(awk -F '\t' '$3 == "set" { if (p != "" && $1 - p < 2) k++; p = $1 } END { print k + 0 }' "$T/proj.log")
+awk -v k="$close" 'BEGIN { exit !(k <= 5) }'
+ok $? "and the pacing restarts after it: $close of the set frames under 2 ms apart"
+printf '#!/bin/sh\nsleep 30\n' > "$T/hang.sh"; chmod +x "$T/hang.sh"
+start_sim hang
+t0=$(date +%s)
+err=$(send-field --device "$T/hang.dev" --projector "$T/hang.sh" --projector-timeout 1 "$T/proj.afs" 2>&1); st=$?
+t1=$(date +%s)
+sleep 0.1; kill -TERM $sim; wait $sim
+is "$st:$err" "1:send-field: pass 1: the projector command $T/hang.sh did not finish within 1 s (--projector-timeout)" "a projector command that hangs is killed"
+[ $((t1 - t0)) -le 4 ]; ok $? "within the timeout ($((t1 - t0)) s)"
+is "$(tail -n 2 "$T/hang.log" | cut -f3 | tr '\n' ' ')" "zero projector-off " "and the run ends zeroed"
+pgrep -f "$T/hang.sh" > /dev/null; ok $((! $?)) "the hung command is gone"
+printf '#!/bin/sh\nexit 3\n' > "$T/fail.sh"; chmod +x "$T/fail.sh"
+err=$(send-field --dry-run --projector "$T/fail.sh" "$T/proj.afs" 2>&1 > /dev/null); st=$?
+is "$st:$err" "1:send-field: pass 1: the projector command $T/fail.sh 1 $T/pm;touch INJECTED-01.png failed (exit status 3)" "a projector command that fails"
+err=$(field-plan --height "$T/bump.pgm" --masks "$(printf 'a\tb')" -o "$T/none.afs" 2>&1); st=$?
+is "$st:$(echo "$err" | head -n 1)" "2:field-plan: --masks holds the control character 0x09: give a plain path prefix" "a mask prefix with a control character is refused at the start"
+
+# The field's frequency against the command rate: 20 Hz at 100 commands a second.
+field-plan --height "$T/bump.pgm" --levels 2 --freq 20 -o "$T/fast.afs"
+err=$(send-field --dry-run "$T/fast.afs" 2>&1 > "$T/none.bin"); st=$?
+is "$st:$err" "1:send-field: $T/fast.afs: frame 1: pass 1: a 20 Hz field sampled at --rate 100 Hz gets 5.0 commands a turn; at least 10 are needed (--rate 200 or more)" "--freq 20 against --rate 100"
+send-field --dry-run --rate 200 "$T/fast.afs" > /dev/null; ok $? "--rate 200 takes it"
+
 # The predicted appearance (a model fitted to reported figures): a flat print lit from
 # higher up is nearer its specular direction, so brighter.
 printf 'P2\n8 8\n255\n' > "$T/flat.pgm"; for i in $(seq 64); do echo 0; done >> "$T/flat.pgm"

@@ -198,11 +198,11 @@ static void put(struct field_link *l, const unsigned char *f, int n)
 			if (errno == EINTR || errno == EAGAIN)
 				continue;
 			inflight_len = 0;
-			if (errno == EPIPE) {
-				/* a closed pipe is quiet; nothing more can go through it */
+			/* a stream that failed takes no zero frames either; a closed pipe is quiet */
+			if (l->fd == STDOUT_FILENO)
 				the_link = NULL;
+			if (errno == EPIPE)
 				exit(EXIT_ERR);
-			}
 			die_io(l->name, "write error");
 		}
 		inflight_off += (int)k;
