@@ -4,7 +4,7 @@
 # background dark (wide spiral-field lobes, as the thesis's logo print) and a tangent
 # map that brushes the ring along its circumference (line fields). They become a plan
 # of passes with their UV masks (dithered between passes) and the firmware's current
-# polynomials, and a dry run of send-field shows the commands the controller would
+# matrix, and a dry run of send-field shows the commands the controller would
 # get. A second plan comes from a label image and a target table.
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -27,7 +27,7 @@ awk 'BEGIN { n = 128; print "P3\n" n " " n "\n255"
 			if (r > 40 && r < 52) s = s int(127.5 - 127 * (y - 64) / r) " " int(127.5 + 127 * (x - 64) / r) " 128 "
 			else s = s "128 128 128 " }
 		print s } }' > "$out/tangent.ppm"
-field-plan --report > "$out/report.tsv"
+field-plan --report "$out/report.tsv"
 field-plan --height "$out/logo.pgm" --bump 6 --spread "$out/spread.pgm" --tangent "$out/tangent.ppm" \
 	--levels 14 --dither --masks "$out/mask" --header "$out/field.h" --predict "$out/predicted.png" -o "$out/plan.afs"
 printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n0\t0\t0\t16\t-\n1\t15\t0\t-\t-\n2\t15\t180\t-\t-\n3\t0\t0\t12\t45\n' > "$out/targets.tsv"
@@ -39,7 +39,7 @@ field-plan --labels "$out/labels.pgm" --targets "$out/targets.tsv" --masks "$out
 	--predict "$out/label-predicted.png" -o "$out/label-plan.afs"
 send-field --dry-run "$out/plan.afs" > "$out/commands.bin"
 send-field --decode < "$out/commands.bin" > "$out/commands.tsv"
-awk -F '\t' '$1 ~ /angle_error/ { printf "magnetic: %s %s\n", $1, $2 }' "$out/report.tsv"
+awk -F '\t' '$1 ~ /^(full_field|dense_|protocol_)/ { printf "magnetic: %s %s\n", $1, $2 }' "$out/report.tsv"
 afs-dump -f 1 "$out/plan.afs" | awk -F '\t' 'NR > 1 { t += $12 + $13; n++ } END { printf "magnetic: %d passes, %.0f s of printing\n", n, t }'
 awk -F '\t' 'NR > 1 { c[$2]++ } END { printf "magnetic: %d current commands, %d projector switches, ending with %s\n", c["set"], c["projector-on"] + c["projector-off"], "zero" in c ? "zero current" : "?" }' "$out/commands.tsv"
 afs-dump -f 1 "$out/plan.afs" | awk -F '\t' 'NR > 1 { c[$2]++ } END { printf "magnetic: schedules: %d circular, %d spiral, %d line\n", c[1], c[2], c[3] }'

@@ -2,25 +2,52 @@
 # Magnetic-flake printing: field-plan and send-field.
 . "$(dirname "$0")/lib.sh"
 
-# The five-magnet solve beats the naive one-magnet-per-axis drive (simulated geometry).
-field-plan --report > "$T/report"
-ok $? "field-plan --report"
-get() { awk -F '\t' -v k="$1" '$1 == k { print $2 }' "$T/report"; }
-mean=$(get angle_error_mean_deg) max=$(get angle_error_max_deg) nmean=$(get naive_angle_error_mean_deg) nmax=$(get naive_angle_error_max_deg)
-awk -v a="$mean" -v b="$nmean" -v c="$max" -v d="$nmax" 'BEGIN { exit !(a < b && c < d) }'
-ok $? "angle error: 5 magnets $mean/$max degrees, naive $nmean/$nmax (mean/max)"
-near "$(get full_field_mT)" 12.357 0.001 "full field at 0.7 A in the simulated geometry (the exact least-squares map)"
-
-# A measured calibration goes through the same path; too few positions are refused.
+# The simulated magnets (finite cylinders, formats/field-plan.md): the quadrature
+# against the closed-form field on a cylinder's axis, at the centre.
 field-plan --write-calibration "$T/cal.tsv"
 is "$(wc -l < "$T/cal.tsv" | tr -d ' ')" 26 "the simulated calibration: 25 positions"
-is "$(field-plan --calibration "$T/cal.tsv" --report | sed -n 3p)" "$(sed -n 3p "$T/report")" "reading it back gives the same solve"
+is "$($PY - "$T/cal.tsv" <<'PY'
+import math, sys
+rows = [list(map(float, l.split("\t"))) for l in open(sys.argv[1]).read().split("\n")[1:] if l]
+c = [r for r in rows if r[0] == 0 and r[1] == 0][0]
+# B on the axis at z from the face of a cylinder (length L, radius a) magnetised at M:
+# mu0 M / 2 ((z + L) / hypot(z + L, a) - z / hypot(z, a)); the x pair makes 9 mT at 0.7 A
+f = lambda z, L, a: (z + L) / math.hypot(z + L, a) - z / math.hypot(z, a)
+x = 9 / 1.4
+print("%.4f %.4f" % (c[3] / -x, c[3 + 12 + 2] / (x * f(16, 25, 20) / f(20, 25, 20))))
+PY
+)" "1.0000 0.9999" "the +x magnet's centre field is 9 / 1.4 mT/A, the z magnet's the closed form's to 0.02%"
+
+# The report: in sample, out of sample on a dense grid, the thesis's protocol, the
+# perceived normal; the five-magnet solve beats the naive drive everywhere.
+field-plan --report "$T/report" > "$T/stdout"
+ok $? "field-plan --report FILE"
+is "$(wc -c < "$T/stdout" | tr -d ' ')" 0 "and nothing on standard output"
+get() { awk -F '\t' -v k="$1" '$1 == k { print $2 }' "$T/report"; }
+near "$(get full_field_mT)" 5.837 0.001 "full field at 0.7 A in the simulated geometry (the exact least-squares map)"
+for w in in_sample dense centre protocol; do
+	mean=$(get ${w}_angle_error_mean_deg) max=$(get ${w}_angle_error_max_deg) nmean=$(get ${w}_naive_angle_error_mean_deg) nmax=$(get ${w}_naive_angle_error_max_deg)
+	awk -v a="$mean" -v b="$nmean" -v c="$max" -v d="$nmax" 'BEGIN { exit !(a < b && c < d) }'
+	ok $? "$w: angle error of 5 magnets $mean/$max degrees, naive $nmean/$nmax (mean/max)"
+done
+is "$(get dense_positions):$(get dense_area_mm):$(get centre_positions)" "289:8:81" "the dense grid: 17 x 17 over 8 x 8 mm; the centre 9 x 9 over 2 x 2 mm"
+like "$(get dense_normal_error_mean_deg):$(get dense_normal_error_max_deg)" "^[0-9]\.[0-9][0-9]:[0-9]\.[0-9][0-9]$" "the perceived normal's error is reported ($(get dense_normal_error_mean_deg)/$(get dense_normal_error_max_deg))"
+# the README's figures are the report's
+for k in protocol_angle_error_mean_deg protocol_angle_error_max_deg protocol_naive_angle_error_mean_deg protocol_naive_angle_error_max_deg dense_angle_error_max_deg dense_normal_error_max_deg full_field_mT; do
+	grep -q "$k $(get $k)" "$TOP/README.md"; ok $? "README quotes $k $(get $k)"
+done
+
+# A measured calibration goes through the same path, with a leave-one-out error;
+# too few positions are refused.
+field-plan --calibration "$T/cal.tsv" --report "$T/mreport"
+is "$(sed -n 2,8p "$T/mreport")" "$(sed -n 2,8p "$T/report")" "reading it back gives the same solve"
+like "$(grep leave_one_out "$T/mreport" | cut -f2 | tr '\n' ' ')" "^[0-9]+\.[0-9]+ [0-9]+\.[0-9]+ $" "and a leave-one-out error"
 head -n 2 "$T/cal.tsv" > "$T/cal1.tsv"
-err=$(field-plan --calibration "$T/cal1.tsv" --report 2>&1); st=$?
+err=$(field-plan --calibration "$T/cal1.tsv" --report "$T/r1" 2>&1); st=$?
 is "$st:$err" "1:field-plan: $T/cal1.tsv: 1 positions: at least 2 are needed to solve 5 currents (3 equations each)" "a calibration with too few positions"
 awk -F '\t' -v OFS='\t' 'NR > 1 { for (i = 4; i <= 6; i++) $i = 0 } { print }' "$T/cal.tsv" > "$T/dead.tsv"
-like "$(field-plan --calibration "$T/dead.tsv" --report 2>&1)" "the magnets' response is singular" "a magnet that does nothing makes the response singular"
-like "$(field-plan --intensity 1.5 --report 2>&1)" "intensity 1.5 is outside \\(0, 1\\]" "intensity out of range is a usage error"
+like "$(field-plan --calibration "$T/dead.tsv" --report "$T/r1" 2>&1)" "the magnets' response is singular" "a magnet that does nothing makes the response singular"
+like "$(field-plan --intensity 1.5 --report "$T/r1" 2>&1)" "intensity 1.5 is outside \\(0, 1\\]" "intensity out of range is a usage error"
 
 # The firmware header compiles.
 field-plan --header "$T/field.h"
@@ -30,8 +57,9 @@ ok $? "the C header of the current matrix compiles (z magnet positive for an upw
 
 # A bump map: a ramp in x, three normals, reset first, final cure last, masks partition it.
 { printf 'P2\n16 8\n255\n'; for y in 1 2 3 4 5 6 7 8; do for x in $(seq 0 15); do printf '%d ' $((x < 8 ? x * 20 : (15 - x) * 20)); done; echo; done; } > "$T/bump.pgm"
-field-plan --height "$T/bump.pgm" --levels 3 --align 1 --cure 0.5 --final-cure 0.2 --masks "$T/mask" -o "$T/plan.afs"
+field-plan --height "$T/bump.pgm" --levels 3 --align 1 --cure 0.5 --final-cure 0.2 --masks "$T/mask" -o "$T/plan.afs" 2> "$T/summary"
 ok $? "field-plan on a bump map"
+is "$(cat "$T/summary")" "field-plan: 5 passes (1 reset, 3 circular, 0 spiral, 0 line, 1 final cure), tilt 9 to 17 degrees, 6 s of printing (0 min 06 s)" "a summary on standard error: passes by schedule, tilts, time (1 + 3 x 1.5 + 0.2 s)"
 is "$(afs-dump -f 1 "$T/plan.afs" | awk 'NR > 1 { printf "%s ", $2 }')" "0 1 1 1 4 " "passes: reset, three circular, final cure"
 is "$(ls "$T" | grep -c '^mask-')" 3 "a mask per curing pass"
 sum=0

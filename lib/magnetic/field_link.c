@@ -230,11 +230,9 @@ void link_hold(struct field_link *l) { link_send(l, FIELD_SET, l->last_set, 10);
 void link_wait(struct field_link *l, long long deadline_ns)
 {
 	for (;;) {
-		struct pollfd pf[2] = {{sig_fd, POLLIN, 0}, {l->fd, POLLIN, 0}};
-		long long left = deadline_ns - link_now_ns();
+		long long now;
 		double age;
 		int s = 0;
-		poll(pf, l->tracking ? 2 : 1, left > 0 ? (int)((left + 999999) / 1000000) : 0);
 		check_signals(l);
 		if (l->tracking) {
 			read_answers(l);
@@ -246,8 +244,16 @@ void link_wait(struct field_link *l, long long deadline_ns)
 				die("%s: frame %d not acknowledged within %g ms: the controller is not answering",
 				    l->name, s, l->ack_timeout_ms);
 		}
-		if (link_now_ns() >= deadline_ns)
+		now = link_now_ns();
+		if (now >= deadline_ns)
 			return;
+		/* an absolute sleep keeps the schedule to the timer's precision; answers and
+		 * held signals wait in their descriptors, looked at every 10 ms at least */
+		{
+			long long until = deadline_ns < now + 10000000LL ? deadline_ns : now + 10000000LL;
+			struct timespec ts = {until / 1000000000LL, until % 1000000000LL};
+			clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL);
+		}
 	}
 }
 

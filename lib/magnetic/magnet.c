@@ -12,38 +12,90 @@
 #include "tsv.h"
 #include "util.h"
 
-static void dipole(const double at[3], const double m[3], const double x[3], double B[3])
+/* The magnets of thesis 3.5.1: iron-core electromagnets, 40 mm across on x and z,
+ * 50 mm on y, packed so the four side faces are 20 mm from the centre (the medium
+ * magnet's radius) and the z face 16 mm below the printing plane. Lengths are not in
+ * the thesis: 25 and 27 mm, the catalogue proportions of such magnets. Each is a
+ * cylinder magnetised along its axis in proportion to the current, the same per
+ * ampere for both sizes (equal coils, 20 ohm each), fixed so that the x pair at
+ * 0.7 A makes 9 mT at the centre (the thesis's field). Nothing here is fitted to the
+ * errors the report prints. */
+struct magnet_shape {
+	double face[3];   /* centre of the face towards the print, mm */
+	double axis[3];   /* unit, from the face towards the centre: the field's sign at 1 A */
+	double radius, length;   /* mm */
+};
+
+static const struct magnet_shape magnets[NMAG] = {
+	{{20, 0, 0}, {-1, 0, 0}, 20, 25}, {{-20, 0, 0}, {1, 0, 0}, 20, 25},
+	{{0, 20, 0}, {0, -1, 0}, 25, 27}, {{0, -20, 0}, {0, 1, 0}, 25, 27},
+	{{0, 0, -16}, {0, 0, 1}, 20, 25}};
+
+/* B (T) at x (mm) of the cylinder magnetised at 1 A/m: two end discs of magnetic
+ * surface charge +-1 (the face towards the print positive), by a midpoint rule over
+ * equal-area rings, fine enough at the 16 mm and more the print lies from any face. */
+static void cylinder(const struct magnet_shape *g, const double x[3], double B[3])
 {
-	/* B = mu0 / 4 pi (3 (m.r^) r^ - m) / r^3, in mT for m in A m^2 and r in mm */
-	double r[3] = {x[0] - at[0], x[1] - at[1], x[2] - at[2]};
-	double d = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]), mr, k;
-	int c;
+	enum { NR = 32, NA = 64 };
+	double u[3], v[3], l;
+	int end, i, j, c;
+	if (fabs(g->axis[2]) < 0.9)
+		u[0] = -g->axis[1], u[1] = g->axis[0], u[2] = 0;
+	else
+		u[0] = 1, u[1] = 0, u[2] = 0;
+	l = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
 	for (c = 0; c < 3; c++)
-		r[c] /= d;
-	mr = m[0] * r[0] + m[1] * r[1] + m[2] * r[2];
-	k = 1e-7 / pow(d * 1e-3, 3) * 1e3;
-	for (c = 0; c < 3; c++)
-		B[c] = k * (3 * mr * r[c] - m[c]);
+		u[c] /= l;
+	v[0] = g->axis[1] * u[2] - g->axis[2] * u[1], v[1] = g->axis[2] * u[0] - g->axis[0] * u[2];
+	v[2] = g->axis[0] * u[1] - g->axis[1] * u[0];
+	B[0] = B[1] = B[2] = 0;
+	for (end = 0; end < 2; end++) {
+		/* the back face lies a length behind the front, away from the centre */
+		double sign = end ? -1 : 1, back = end ? g->length : 0, w = M_PI * g->radius * g->radius / (NR * NA) * 1e-6;
+		for (i = 0; i < NR; i++)
+			for (j = 0; j < NA; j++) {
+				double r = g->radius * sqrt((i + 0.5) / NR), ph = 2 * M_PI * (j + 0.5) / NA, d[3], dd;
+				for (c = 0; c < 3; c++)
+					d[c] = (x[c] - (g->face[c] - back * g->axis[c] + r * (cos(ph) * u[c] + sin(ph) * v[c]))) * 1e-3;
+				dd = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+				for (c = 0; c < 3; c++)
+					B[c] += 1e-7 * sign * w * d[c] / (dd * dd * dd);   /* mu0 / 4 pi */
+			}
+	}
 }
 
-void calibration_simulate(struct calibration *cal)
+void calibration_simulate_grid(struct calibration *cal, double half, double step)
 {
-	/* magnet centres (mm) and axes; a moment of 0.52 A m^2 per ampere (iron core) */
-	static const double at[NMAG][3] = {{20, 0, 0}, {-20, 0, 0}, {0, 20, 0}, {0, -20, 0}, {0, 0, -16}};
-	static const double ax[NMAG][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, 1}};
-	int i, j, m, p = 0;
-	cal->np = 25;
-	cal->pos = xmalloc(25 * 3 * sizeof *cal->pos);
-	cal->R = xmalloc(25 * NMAG * 3 * sizeof *cal->R);
-	for (j = 0; j < 5; j++)
-		for (i = 0; i < 5; i++, p++) {
-			double x[3] = {-4 + 2 * i, -4 + 2 * j, 0};
+	static const double centre[3] = {0, 0, 0};
+	double b0[3], mpa;
+	int k = (int)lround(2 * half / step) + 1, i, j, m, c, p = 0;
+	/* magnetisation per ampere: the x pair at 0.7 A makes 9 mT at the centre */
+	cylinder(&magnets[0], centre, b0);
+	mpa = 9e-3 / (2 * 0.7 * fabs(b0[0]));
+	cal->np = k * k;
+	cal->pos = xmalloc((size_t)cal->np * 3 * sizeof *cal->pos);
+	cal->R = xmalloc((size_t)cal->np * NMAG * 3 * sizeof *cal->R);
+	for (j = 0; j < k; j++)
+		for (i = 0; i < k; i++, p++) {
+			double x[3] = {-half + step * i, -half + step * j, 0};
 			memcpy(cal->pos + 3 * p, x, sizeof x);
 			for (m = 0; m < NMAG; m++) {
-				double mm[3] = {0.52 * ax[m][0], 0.52 * ax[m][1], 0.52 * ax[m][2]};
-				dipole(at[m], mm, x, cal->R + (p * NMAG + m) * 3);
+				double B[3];
+				cylinder(&magnets[m], x, B);
+				for (c = 0; c < 3; c++)
+					cal->R[(p * NMAG + m) * 3 + c] = B[c] * mpa * 1e3;   /* mT per A */
 			}
 		}
+}
+
+void calibration_simulate(struct calibration *cal) { calibration_simulate_grid(cal, 4, 2); }
+
+void calibration_free(struct calibration *cal)
+{
+	free(cal->pos);
+	free(cal->R);
+	cal->pos = cal->R = NULL;
+	cal->np = 0;
 }
 
 void calibration_write(FILE *fp, const struct calibration *cal)
@@ -173,33 +225,122 @@ void field_currents(const struct field_fit *fit, const double d[3], double cur[N
 		cur[m] = fit->M[m][0] * d[0] + fit->M[m][1] * d[1] + fit->M[m][2] * d[2];
 }
 
-void field_angle_error(const struct calibration *cal, const struct field_fit *fit, int naive,
-                       double *mean, double *max)
+/* The field magnet set m makes at position p for currents cur. */
+static void field_at(const struct calibration *cal, int p, const double cur[NMAG], double B[3])
 {
-	static double dirs[1024][3];
-	int n = hemisphere(dirs, 1024), k, p, m, c, cnt = 0;
-	double sum = 0, worst = 0;
-	for (k = 0; k < n; k++) {
-		double cur[NMAG];
+	int m, c;
+	B[0] = B[1] = B[2] = 0;
+	for (m = 0; m < NMAG; m++)
+		for (c = 0; c < 3; c++)
+			B[c] += cal->R[(p * NMAG + m) * 3 + c] * cur[m];
+}
+
+static double angle_deg(const double a[3], const double b[3])
+{
+	double la = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), lb = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+	double dot = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) / (la * lb);
+	return acos(fmax(-1, fmin(1, dot))) * 180 / M_PI;
+}
+
+void field_angle_error(const struct calibration *solve, const struct calibration *eval, const struct field_fit *fit,
+                       int naive, const double (*dirs)[3], int ndirs, struct field_error *e)
+{
+	static double grid[1024][3];
+	int k, p;
+	double sum = 0;
+	if (!dirs)
+		ndirs = hemisphere(grid, 1024), dirs = (const double (*)[3])grid;
+	e->mean = e->max = 0, e->n = 0;
+	for (k = 0; k < ndirs; k++) {
+		double cur[NMAG], B[3];
 		if (naive)
-			currents_naive(cal, dirs[k], cur);
+			currents_naive(solve, dirs[k], cur);
 		else
 			field_currents(fit, dirs[k], cur);
-		for (p = 0; p < cal->np; p++) {
-			double B[3] = {0, 0, 0}, len, dot;
-			for (m = 0; m < NMAG; m++)
-				for (c = 0; c < 3; c++)
-					B[c] += cal->R[(p * NMAG + m) * 3 + c] * cur[m];
-			len = sqrt(B[0] * B[0] + B[1] * B[1] + B[2] * B[2]);
-			dot = (B[0] * dirs[k][0] + B[1] * dirs[k][1] + B[2] * dirs[k][2]) / len;
-			dot = acos(fmax(-1, fmin(1, dot))) * 180 / M_PI;
-			sum += dot;
-			worst = fmax(worst, dot);
-			cnt++;
+		for (p = 0; p < eval->np; p++) {
+			double a;
+			field_at(eval, p, cur, B);
+			a = angle_deg(B, dirs[k]);
+			sum += a;
+			e->max = fmax(e->max, a);
+			e->n++;
 		}
 	}
-	*mean = sum / cnt;
-	*max = worst;
+	e->mean = sum / e->n;
+}
+
+void field_normal_error(const struct calibration *eval, const struct field_fit *fit, double max_tilt_deg,
+                        struct field_error *e)
+{
+	static double grid[1024][3];
+	int n = hemisphere(grid, 1024), k, p, c;
+	double sum = 0;
+	e->mean = e->max = 0, e->n = 0;
+	for (k = 0; k < n; k++) {
+		const double *nn = grid[k];
+		double u[3], v[3], cu[NMAG], cv[NMAG], l;
+		if (acos(nn[2]) * 180 / M_PI > max_tilt_deg + 1e-9)
+			continue;
+		/* u, v: an orthonormal basis of the plane the circular field turns in */
+		if (fabs(nn[2]) < 0.9)
+			u[0] = -nn[1], u[1] = nn[0], u[2] = 0;
+		else
+			u[0] = 0, u[1] = -nn[2], u[2] = nn[1];
+		l = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+		for (c = 0; c < 3; c++)
+			u[c] /= l;
+		v[0] = nn[1] * u[2] - nn[2] * u[1], v[1] = nn[2] * u[0] - nn[0] * u[2], v[2] = nn[0] * u[1] - nn[1] * u[0];
+		field_currents(fit, u, cu);
+		field_currents(fit, v, cv);
+		for (p = 0; p < eval->np; p++) {
+			/* currents are linear in the direction: the achieved field sweeps the
+			 * plane of its images of u and v, and the flakes lie in that plane */
+			double a[3], b[3], w[3], err;
+			field_at(eval, p, cu, a);
+			field_at(eval, p, cv, b);
+			w[0] = a[1] * b[2] - a[2] * b[1], w[1] = a[2] * b[0] - a[0] * b[2], w[2] = a[0] * b[1] - a[1] * b[0];
+			err = angle_deg(w, nn);
+			err = fmin(err, 180 - err);
+			sum += err;
+			e->max = fmax(e->max, err);
+			e->n++;
+		}
+	}
+	e->mean = sum / e->n;
+}
+
+int field_error_leave_one_out(const struct calibration *cal, double imax, struct field_error *e)
+{
+	struct calibration sub, one;
+	struct field_fit f;
+	double sum = 0;
+	int p, q, k;
+	if (cal->np < 3)
+		return -1;
+	sub.np = cal->np - 1;
+	sub.pos = xmalloc((size_t)sub.np * 3 * sizeof *sub.pos);
+	sub.R = xmalloc((size_t)sub.np * NMAG * 3 * sizeof *sub.R);
+	e->mean = e->max = 0, e->n = 0;
+	for (p = 0; p < cal->np; p++) {
+		struct field_error ep;
+		for (q = 0, k = 0; q < cal->np; q++)
+			if (q != p) {
+				memcpy(sub.pos + 3 * k, cal->pos + 3 * q, 3 * sizeof *sub.pos);
+				memcpy(sub.R + k * NMAG * 3, cal->R + q * NMAG * 3, NMAG * 3 * sizeof *sub.R);
+				k++;
+			}
+		if (field_fit(&sub, imax, &f) < 0)
+			return free(sub.pos), free(sub.R), -1;
+		one.np = 1, one.pos = cal->pos + 3 * p, one.R = cal->R + p * NMAG * 3;
+		field_angle_error(&sub, &one, &f, 0, NULL, 0, &ep);
+		sum += ep.mean * ep.n;
+		e->max = fmax(e->max, ep.max);
+		e->n += ep.n;
+	}
+	e->mean = sum / e->n;
+	free(sub.pos);
+	free(sub.R);
+	return 0;
 }
 
 void field_fit_write_header(const char *path, const struct field_fit *fit)

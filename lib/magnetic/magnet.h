@@ -23,9 +23,12 @@ struct field_fit {
 
 /* The thesis geometry as iron-core solenoids modelled by point dipoles: +x, -x, +y,
  * -y magnets 20 mm from the centre pointing at it, the z magnet 16 mm below pointing
- * up; moments chosen so 0.7 A gives about 9 mT at the centre from a pair. Positions
- * on a grid x = -4..4 mm, step 2 (an 8 x 8 mm square). */
+ * up; moments chosen so 0.7 A gives about 9 mT at the centre from a pair. _grid
+ * samples a square of half-width half (mm) at step; the calibration of the plain
+ * one is x, y = -4..4 mm, step 2 (an 8 x 8 mm square, 25 positions). */
+void calibration_simulate_grid(struct calibration *cal, double half, double step);
 void calibration_simulate(struct calibration *cal);
+void calibration_free(struct calibration *cal);
 /* Reads or writes the TSV form (formats/field-plan.md); read dies with file and line. */
 void calibration_read(const char *path, struct calibration *cal);
 void calibration_write(FILE *fp, const struct calibration *cal);
@@ -42,9 +45,23 @@ int field_fit(const struct calibration *cal, double imax, struct field_fit *fit)
 void field_fit_write_header(const char *path, const struct field_fit *fit);
 /* The currents for unit direction d at full intensity. */
 void field_currents(const struct field_fit *fit, const double d[3], double cur[NMAG]);
-/* Mean and largest angle (degrees) between wanted and achieved field over a grid of
- * directions and every calibration position; naive != 0 for the one-per-axis drive. */
-void field_angle_error(const struct calibration *cal, const struct field_fit *fit, int naive,
-                       double *mean, double *max);
+struct field_error {
+	double mean, max;   /* degrees */
+	long n;             /* directions x positions */
+};
+
+/* Angles between wanted and achieved field: currents from fit (or, naive != 0, the
+ * one-per-axis drive from solve's centre), fields from eval's responses, over dirs
+ * (NULL: a grid of the upper hemisphere). eval need not be solve: out of sample. */
+void field_angle_error(const struct calibration *solve, const struct calibration *eval, const struct field_fit *fit,
+                       int naive, const double (*dirs)[3], int ndirs, struct field_error *e);
+/* The error in the perceived normal: for each normal n up to max_tilt_deg from z, the
+ * angle between n and the normal of the plane the achieved circular field sweeps at
+ * each of eval's positions. */
+void field_normal_error(const struct calibration *eval, const struct field_fit *fit, double max_tilt_deg,
+                        struct field_error *e);
+/* For a measured calibration: each position left out of the solve in turn and the
+ * angle error measured there; -1 with fewer than 3 positions or a singular solve. */
+int field_error_leave_one_out(const struct calibration *cal, double imax, struct field_error *e);
 
 #endif
