@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,6 +17,7 @@
 #include "util.h"
 
 static sigset_t held;
+static pthread_t main_thread;
 static int sig_fd = -1;
 static struct field_link *the_link;
 static int child_pid;
@@ -82,6 +84,10 @@ static void on_crash(int sig)
 	_exit(128 + sig);
 }
 
+/* A thread a library started before the signals were held (OpenBLAS's pool) may
+ * take a process signal: it hands it to the main thread, where it waits its turn. */
+static void forward(int sig) { pthread_kill(main_thread, sig); }
+
 static void at_exit(void)
 {
 	if (the_link && link_safe_stop(the_link) < 0)
@@ -102,10 +108,18 @@ void link_hold_signals(void)
 	for (i = SIGRTMIN; (int)i <= SIGRTMAX; i++)
 		if (sigaction((int)i, NULL, &sa) == 0 && sa.sa_handler != SIG_IGN)
 			sigaddset(&held, (int)i);
+	main_thread = pthread_self();
 	sigprocmask(SIG_BLOCK, &held, NULL);
 	sig_fd = signalfd(-1, &held, SFD_CLOEXEC | SFD_NONBLOCK);
 	if (sig_fd < 0)
 		die("signalfd: %s", strerror(errno));
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = forward;
+	sigfillset(&sa.sa_mask);
+	sa.sa_flags = SA_RESTART;
+	for (i = 1; (int)i < NSIG; i++)
+		if (sigismember(&held, (int)i))
+			sigaction((int)i, &sa, NULL);
 	memset(&sa, 0, sizeof sa);
 	sa.sa_handler = on_crash;
 	sigfillset(&sa.sa_mask);

@@ -1,10 +1,12 @@
 /* check_flake.c: the lobe model inverted (flake_target) gives back the wanted lobe;
- * the acknowledgement bookkeeping of send-field (field_acks). */
+ * the acknowledgement bookkeeping of send-field (field_acks); the current matrix. */
 #include <math.h>
 
 #include "field_acks.h"
+#include "field_protocol.h"
 #include "lobe_model.h"
 #include "lobe_inverse.h"
+#include "magnet.h"
 #include "unit.h"
 
 START_TEST(target_round_trip)
@@ -55,29 +57,89 @@ START_TEST(target_out_of_reach)
 }
 END_TEST
 
+/* An acknowledgement as the controller sends it: 0x5A, seq, status, CRC-8 of the two. */
+static int ack(unsigned char *p, int seq, int status)
+{
+	p[0] = 0x5A, p[1] = (unsigned char)seq, p[2] = (unsigned char)status, p[3] = fp_crc8(p + 1, 2);
+	return 4;
+}
+
 START_TEST(acks_match_frames)
 {
 	struct field_acks a;
-	unsigned char in[] = {0x00, 0x5A, 3, 0, 0x5A, 4, 1, 0x5A, 9, 0};
-	int s = -1;
+	unsigned char in[64];
+	int s = -1, n = 0;
 	acks_init(&a);
 	acks_sent(&a, 3, 0), acks_sent(&a, 4, 1), acks_sent(&a, 5, 2);
-	acks_feed(&a, in, 2);            /* noise skipped; an answer split over reads */
-	acks_feed(&a, in + 2, (int)sizeof in - 2);
-	ck_assert_int_eq(a.acked, 1);
+	in[n++] = 0x00;                       /* noise before a start byte is skipped */
+	n += ack(in + n, 4, 1);
+	n += ack(in + n, 9, 0);
+	acks_feed(&a, in, 3);                 /* an answer split over reads */
+	acks_feed(&a, in + 3, n - 3);
 	ck_assert_int_eq(a.refused, 1);
-	ck_assert_int_eq(a.unknown, 1);  /* 9 was never sent */
+	ck_assert_int_eq(a.unknown, 1);       /* 9 was never sent */
+	/* the answer to 4 settles 3, sent before it: the controller has seen later commands */
+	ck_assert_int_eq(a.unanswered, 1);
+	ck_assert_int_eq(a.status[3], ACK_NONE);
 	ck_assert_double_eq(acks_oldest(&a, 10, &s), 8);
 	ck_assert_int_eq(s, 5);
-	in[4] = 0x5A, in[5] = 5, in[6] = 0;
-	acks_feed(&a, in + 4, 3);
+	/* a corrupted answer is counted and changes nothing; the good one after it counts */
+	n = ack(in, 5, 0);
+	in[2] ^= 0x40;
+	n += ack(in + n, 5, 0);
+	acks_feed(&a, in, n);
+	ck_assert_int_eq(a.corrupt, 1);
+	ck_assert_int_eq(a.acked, 1);
 	ck_assert_double_eq(acks_oldest(&a, 10, &s), -1);
-	/* sequence numbers wrap */
-	acks_sent(&a, 255, 20), acks_sent(&a, 0, 21);
-	in[4] = 0x5A, in[5] = 0, in[6] = 0;
-	acks_feed(&a, in + 4, 3);
+	/* sequence numbers wrap: 0 comes after 255, so its answer settles 255 */
+	acks_sent(&a, 254, 20), acks_sent(&a, 255, 20), acks_sent(&a, 0, 21);
+	acks_feed(&a, in, ack(in, 254, 0));
 	ck_assert_double_eq(acks_oldest(&a, 30, &s), 10);
 	ck_assert_int_eq(s, 255);
+	acks_feed(&a, in, ack(in, 0, 0));
+	ck_assert_double_eq(acks_oldest(&a, 30, &s), -1);
+	ck_assert_int_eq(a.status[255], ACK_NONE);
+}
+END_TEST
+
+START_TEST(announcement_read)
+{
+	struct field_acks a;
+	unsigned char in[12] = {0x5A, 0x5B, 2, 5, 0xBC, 0x02, 0xC8, 0x00, 0};
+	acks_init(&a);
+	in[8] = fp_crc8(in + 2, 6);
+	acks_feed(&a, in, 9);   /* a stray 0x5A first: its "CRC" fails, the announcement after it is found */
+	ck_assert_int_eq(a.announced, 1);
+	ck_assert_int_eq(a.an.version, 2);
+	ck_assert_int_eq(a.an.channels, 5);
+	ck_assert_int_eq(a.an.limit_ma, 700);
+	ck_assert_int_eq(a.an.watchdog_ms, 200);
+}
+END_TEST
+
+START_TEST(current_matrix_exact)
+{
+	/* the matrix is the least-squares solve for every direction, and no unit
+	 * direction asks more than imax of any magnet, while some asks exactly that */
+	struct calibration cal;
+	struct field_fit fit;
+	double big = 0;
+	int k, m;
+	calibration_simulate(&cal);
+	ck_assert_int_eq(field_fit(&cal, 0.7, &fit), 0);
+	for (k = 0; k < 2000; k++) {
+		double th = acos(1 - 2 * (k + 0.5) / 2000), ph = k * 2.399963229728653;
+		double d[3] = {sin(th) * cos(ph), sin(th) * sin(ph), cos(th)}, a[NMAG], b[NMAG];
+		field_currents(&fit, d, a);
+		currents_solve(&cal, d, b);
+		for (m = 0; m < NMAG; m++) {
+			ck_assert_double_eq_tol(a[m], b[m] * fit.scale, 1e-12);
+			big = fmax(big, fabs(a[m]));
+		}
+	}
+	ck_assert(big <= 0.7 + 1e-12);
+	ck_assert(big > 0.7 * 0.999);
+	calibration_free(&cal);
 }
 END_TEST
 
@@ -88,6 +150,8 @@ Suite *suite_flake(void)
 	tcase_add_test(tc, target_round_trip);
 	tcase_add_test(tc, target_out_of_reach);
 	tcase_add_test(tc, acks_match_frames);
+	tcase_add_test(tc, announcement_read);
+	tcase_add_test(tc, current_matrix_exact);
 	suite_add_tcase(s, tc);
 	return s;
 }
