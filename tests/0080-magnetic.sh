@@ -307,7 +307,7 @@ ok $? "field-plan --labels --targets"
 afs-dump -f 1 "$T/lplan.afs" > "$T/lplan.tsv"
 is "$(awk 'NR > 1 { printf "%s ", $2 }' "$T/lplan.tsv")" "0 2 1 3 4 " "reset, spiral (16 degrees), circular, line, cure: the table's order, unused label 9 left out"
 is "$(awk -F '\t' 'NR == 4 { printf "%.4f %.4f %.4f %s", $3, $4, $5, $6 }' "$T/lplan.tsv")" "0.0000 0.3420 0.9397 1" "the circular pass: tilt 20 towards +y at full intensity"
-is "$(awk -F '\t' 'NR == 5 { printf "%.4f %.4f", $3 * $8 + $4 * $9 + $5 * $10, $8 * 0.7071 + $9 * 0.7071 }' "$T/lplan.tsv")" "0.0000 0.9924" "the line pass: its tangent orthogonal to the normal, 45 degrees in the plane"
+is "$(awk -F '\t' 'NR == 5 { printf "%.4f %.4f %.4f %.2f", $8, $9, $10, $7 }' "$T/lplan.tsv")" "0.7071 0.7071 0.0000 0.45" "the line pass: its tangent at 45 degrees in the print plane (the one measured), after a spiral of tau 0.45 (a line field after a circular one does nothing)"
 sp=$(awk -F '\t' 'NR == 3 { print $7 }' "$T/lplan.tsv")
 awk -v t="$sp" 'BEGIN { exit !(t > 0.25 && t < 0.4) }'
 ok $? "a 16-degree lobe at tilt 0 takes a spiral with tau near its 0.3 transition ($sp)"

@@ -47,13 +47,15 @@ void schedule_field(const struct pass *p, double t, double B[3])
 		return;
 	}
 	/* spiral (and the first half of a line pass): a thresholded Gaussian from the
-	 * circular field towards the vertical, renormalised */
+	 * circular field towards the normal, renormalised. The thesis measured spirals
+	 * about z only and conjectures that a tilted one moves towards its normal
+	 * (3.6.3): unmeasured (formats/field-plan.md). */
 	{
 		double span = p->kind == SCHED_LINE ? p->align_s / 2 : p->align_s, s = span / 3;
 		f = fmax(exp(-(t / s) * (t / s)), 1 - p->tau);
 	}
 	for (k = 0; k < 3; k++)
-		B[k] = f * c[k] + (1 - f) * z[k];
+		B[k] = f * c[k] + (1 - f) * n[k];
 	l = sqrt(B[0] * B[0] + B[1] * B[1] + B[2] * B[2]);
 	for (k = 0; k < 3; k++)
 		B[k] *= p->intensity / l;

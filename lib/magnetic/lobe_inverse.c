@@ -7,10 +7,12 @@
 
 double target_tilt_deg(const double n[3]) { return acos(fmax(-1, fmin(1, n[2]))) * 180 / M_PI; }
 
-void target_width_range(double tilt, double imax, double *lo, double *hi)
+void target_width_range(double tilt, double imax, int aniso, double *lo, double *hi)
 {
 	*lo = LOBE_W_UNALIGNED - LOBE_W_DROP * imax + LOBE_W_TILT * tilt;
 	*hi = *lo + LOBE_W_SPIRAL * lobe_spiral_step(1);
+	if (aniso)
+		*lo += LOBE_W_SPIRAL * lobe_spiral_step(LINE_MIN_TAU);
 }
 
 /* The spiral threshold whose widening is s of the full LOBE_W_SPIRAL. */
@@ -26,7 +28,7 @@ int pass_for_target(const struct flake_target *t, double imax, struct pass *p)
 {
 	double tilt = target_tilt_deg(t->n), lo, hi, w = t->width, top;
 	int clipped = 0;
-	target_width_range(tilt, imax, &lo, &hi);
+	target_width_range(tilt, imax, t->aniso, &lo, &hi);
 	if (w > 0 && (w < lo - 1e-9 || w > hi + 1e-9))
 		clipped = 1;
 	w = fmin(fmax(w, lo), hi);
@@ -36,16 +38,14 @@ int pass_for_target(const struct flake_target *t, double imax, struct pass *p)
 	/* the widest a circular field makes: at the weakest intensity used */
 	top = LOBE_W_UNALIGNED - LOBE_W_DROP * TARGET_MIN_INTENSITY + LOBE_W_TILT * tilt;
 	if (t->aniso) {
-		double a[3] = {cos(t->phi), sin(t->phi), 0}, d, l;
-		int k;
+		double a[3] = {cos(t->phi), sin(t->phi), 0};
+		/* a line field acts only on flakes a spiral has freed (thesis 3.6.4): at
+		 * least the logo's tau = 0.45 (thesis 3.8), more for a wider lobe; the
+		 * tangent stays in the print plane, the only one measured (3.7.3) */
 		p->kind = SCHED_LINE;
-		p->tau = tau_for_step((w - lo) / LOBE_W_SPIRAL);
-		d = a[0] * t->n[0] + a[1] * t->n[1];
-		for (k = 0; k < 3; k++)
-			a[k] -= d * t->n[k];
-		l = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-		for (k = 0; k < 3; k++)
-			p->a[k] = a[k] / l;
+		target_width_range(tilt, imax, 0, &lo, &hi);
+		p->tau = fmax(LINE_MIN_TAU, tau_for_step((w - lo) / LOBE_W_SPIRAL));
+		memcpy(p->a, a, sizeof a);
 	} else if (w <= top) {
 		p->kind = SCHED_CIRCULAR;
 		p->intensity = fmin(imax, (LOBE_W_UNALIGNED + LOBE_W_TILT * tilt - w) / LOBE_W_DROP);

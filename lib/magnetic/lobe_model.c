@@ -23,7 +23,9 @@ void lobe_from_pass(const struct pass *p, struct lobe *l)
 		l->width += LOBE_W_SPIRAL * s;
 	}
 	if (p->kind == SCHED_LINE) {
-		l->ratio = 2.5;
+		/* after a circular field (no spiral) the flakes are already planar and the
+		 * line field does nothing (thesis 3.6.4); after a spiral, 2.5 : 1 (3.7.3) */
+		l->ratio = 1 + (LOBE_LINE_RATIO - 1) * lobe_spiral_step(p->tau);
 		memcpy(l->t, p->a, sizeof l->t);
 	}
 	/* the same energy in a wider lobe is dimmer */

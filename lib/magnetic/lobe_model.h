@@ -3,7 +3,8 @@
  * 3.7, not measured here: the lobe centre is at the perceived normal; the width is
  * 13 degrees unaligned, falling to 9.5 at full circular-field intensity and growing
  * 0.1 degree per degree of tilt; spiral fields widen and darken it suddenly around
- * tau = 0.3; line fields stretch it 2.5 : 1 along the tangent. The lobe is a
+ * tau = 0.3; line fields after a spiral stretch it 2.5 : 1 along the tangent, and
+ * after a circular field not at all. The lobe is a
  * Laplacian A exp(-|x| / b) rounded near its top (a Gaussian within radius r, which
  * grows with tilt, as the thesis's rounded fits for higher tilts). */
 #ifndef APPFAB_FLAKE_LOBE_H
@@ -26,6 +27,8 @@ struct lobe {
 #define LOBE_W_DROP 3.5
 #define LOBE_W_TILT 0.1
 #define LOBE_W_SPIRAL 8.0
+/* The axis ratio of a line field after a spiral (thesis 3.7.3: 2.5, from 2.3 to 2.9). */
+#define LOBE_LINE_RATIO 2.5
 
 /* The spiral's sudden transition: 0 for tau well below 0.3, 1 well above. */
 double lobe_spiral_step(double tau);

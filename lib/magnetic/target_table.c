@@ -19,7 +19,7 @@
 void target_feature(const struct flake_target *t, double imax, double *f)
 {
 	double lo, hi;
-	target_width_range(target_tilt_deg(t->n), imax, &lo, &hi);
+	target_width_range(target_tilt_deg(t->n), imax, t->aniso, &lo, &hi);
 	memcpy(f, t->n, 3 * sizeof *f);
 	f[3] = fmax(0, t->width - lo) * M_PI / 180;
 	f[4] = t->aniso ? TANGENT_WEIGHT * cos(2 * t->phi) : 0;
@@ -30,10 +30,10 @@ void target_from_feature(const double *f, double imax, struct flake_target *t)
 {
 	double l = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]), lo, hi;
 	t->n[0] = f[0] / l, t->n[1] = f[1] / l, t->n[2] = f[2] / l;
-	target_width_range(target_tilt_deg(t->n), imax, &lo, &hi);
-	t->width = lo + f[3] * 180 / M_PI;
 	/* a cluster is stretched when most of its weight is */
 	t->aniso = hypot(f[4], f[5]) > TANGENT_WEIGHT / 2;
+	target_width_range(target_tilt_deg(t->n), imax, t->aniso, &lo, &hi);
+	t->width = lo + f[3] * 180 / M_PI;
 	t->phi = atan2(f[5], f[4]) / 2;
 }
 
@@ -60,7 +60,7 @@ void target_table_read(const char *path, double max_tilt, double imax, struct ta
 				tsv_die(&t, "label %d appears twice", (int)lab);
 		if (!(tilt >= 0 && tilt <= max_tilt))
 			tsv_die(&t, "tilt %g degrees is outside [0, %g] (--max-tilt)", tilt, max_tilt);
-		target_width_range(tilt, imax, &lo, &hi);
+		target_width_range(tilt, imax, !isnan(tg), &lo, &hi);
 		if (!isnan(w) && (w < lo - 1e-6 || w > hi + 1e-6))
 			tsv_die(&t, "lobe width %g degrees is out of reach at tilt %g (%.2f to %.2f)", w, tilt, lo, hi);
 		tilt *= M_PI / 180, az *= M_PI / 180;
@@ -132,15 +132,15 @@ void target_maps_read(const char *height, const char *normals, const char *sprea
 				die("%s: pixel (%d, %d): tilt %.1f degrees is beyond --max-tilt %g%s", src, x, y,
 				    target_tilt_deg(n), max_tilt, height ? " (lower --bump)" : "");
 			t.width = 0, t.aniso = 0, t.phi = 0;
-			if (sp) {
-				double v = fmin(fmax(sp[i * sch], 0), 1);
-				target_width_range(target_tilt_deg(n), imax, &lo, &hi);
-				t.width = lo + v * (hi - lo);
-			}
 			if (tg) {
 				double a = 2 * tg[i * tch] - 1, b = 2 * tg[i * tch + 1] - 1;
 				t.aniso = hypot(a, b) >= 0.25;
 				t.phi = atan2(b, a);
+			}
+			if (sp) {
+				double v = fmin(fmax(sp[i * sch], 0), 1);
+				target_width_range(target_tilt_deg(n), imax, t.aniso, &lo, &hi);
+				t.width = lo + v * (hi - lo);
 			}
 			target_feature(&t, imax, im->f + i * TARGET_FEATURES);
 		}

@@ -19,7 +19,7 @@ START_TEST(target_round_trip)
 				struct flake_target t = {{sin(tilt) * cos(az), sin(tilt) * sin(az), cos(tilt)}, 0, ia, 0.4 + it};
 				struct pass p = {0};
 				struct lobe l;
-				target_width_range(tilt * 180 / M_PI, 1, &lo, &hi);
+				target_width_range(tilt * 180 / M_PI, 1, ia, &lo, &hi);
 				t.width = lo + (hi - lo) * iw / 20.0;
 				ck_assert_int_eq(pass_for_target(&t, 1, &p), 0);
 				kinds[p.kind]++;
@@ -28,10 +28,13 @@ START_TEST(target_round_trip)
 				ck_assert_double_eq_tol(l.n[0] * t.n[0] + l.n[1] * t.n[1] + l.n[2] * t.n[2], 1, 1e-12);
 				ck_assert(p.tau >= 0 && p.tau <= 1 && p.intensity >= TARGET_MIN_INTENSITY - 1e-12 && p.intensity <= 1);
 				if (ia) {
-					/* the tangent: orthogonal to the normal, in the azimuth asked */
-					ck_assert_double_eq(l.ratio, 2.5);
-					ck_assert_double_eq_tol(p.a[0] * t.n[0] + p.a[1] * t.n[1] + p.a[2] * t.n[2], 0, 1e-12);
-					ck_assert(p.a[0] * cos(t.phi) + p.a[1] * sin(t.phi) > 0.9);
+					/* after its spiral: stretched 2.5 : 1, the tangent in the print
+					 * plane at the azimuth asked */
+					ck_assert(p.tau >= LINE_MIN_TAU);
+					ck_assert_double_eq_tol(l.ratio, 2.5, 0.02);
+					ck_assert_double_eq_tol(p.a[0], cos(t.phi), 1e-12);
+					ck_assert_double_eq_tol(p.a[1], sin(t.phi), 1e-12);
+					ck_assert_double_eq(p.a[2], 0);
 				}
 			}
 	/* narrow lobes are circular, wide ones spiral, stretched ones line */
@@ -54,6 +57,39 @@ START_TEST(target_out_of_reach)
 	t.width = 0;   /* unspecified: the narrowest, not clipped */
 	ck_assert_int_eq(pass_for_target(&t, 0.8, &p), 0);
 	ck_assert_double_eq(p.intensity, 0.8);
+}
+END_TEST
+
+START_TEST(line_needs_spiral)
+{
+	/* thesis 3.6.4: after a circular field a line field does nothing; after a spiral it
+	 * stretches the lobe 2.5 : 1; the planner always puts a spiral of tau >= 0.45 first */
+	struct pass p = {SCHED_LINE, {0, 0, 1}, 1, 0, {1, 0, 0}, 2, 45, 20};
+	struct flake_target t = {{0, 0, 1}, 0, 1, 0.3};
+	struct lobe l;
+	lobe_from_pass(&p, &l);
+	ck_assert_double_eq_tol(l.ratio, 1, 1e-3);
+	p.tau = 0.45;
+	lobe_from_pass(&p, &l);
+	ck_assert_double_eq_tol(l.ratio, 2.5, 0.02);
+	ck_assert_int_eq(pass_for_target(&t, 1, &p), 0);
+	ck_assert_int_eq(p.kind, SCHED_LINE);
+	ck_assert(p.tau >= 0.45);
+	ck_assert_double_eq_tol(p.a[0], cos(0.3), 1e-12);
+	ck_assert_double_eq_tol(p.a[2], 0, 1e-12);
+}
+END_TEST
+
+START_TEST(tilted_spiral_moves_towards_normal)
+{
+	/* the thesis's conjecture (3.6.3), unmeasured: past the threshold the field leans
+	 * from the circle's plane towards n, not towards z */
+	double n[3] = {sin(0.4), 0, cos(0.4)}, B[3], c;
+	struct pass p = {SCHED_SPIRAL, {n[0], n[1], n[2]}, 1, 1, {0, 0, 0}, 2, 30, 0};
+	schedule_field(&p, 30, B);   /* the end of the alignment: f = 1 - tau = 0 */
+	c = (B[0] * n[0] + B[1] * n[1] + B[2] * n[2]) / sqrt(B[0] * B[0] + B[1] * B[1] + B[2] * B[2]);
+	ck_assert_double_eq_tol(c, 1, 1e-7);   /* f = max(e^-9, 0) */
+	ck_assert(fabs(B[2] / sqrt(B[0] * B[0] + B[1] * B[1] + B[2] * B[2]) - cos(0.4)) < 1e-3);
 }
 END_TEST
 
@@ -149,6 +185,8 @@ Suite *suite_flake(void)
 	TCase *tc = tcase_create("core");
 	tcase_add_test(tc, target_round_trip);
 	tcase_add_test(tc, target_out_of_reach);
+	tcase_add_test(tc, line_needs_spiral);
+	tcase_add_test(tc, tilted_spiral_moves_towards_normal);
 	tcase_add_test(tc, acks_match_frames);
 	tcase_add_test(tc, announcement_read);
 	tcase_add_test(tc, current_matrix_exact);
