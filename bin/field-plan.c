@@ -196,11 +196,11 @@ int main(int argc, char **argv)
 		usage_die("give one target: --height IMG (a bump map), --normals IMG, or --labels IMG with --targets TSV");
 	}
 	if (labels) {
-		nt = target_labels_read(labels, targets, max_tilt, intensity, &im, &label, tg);
+		nt = target_labels_read(labels, targets, max_tilt, lobe_level(intensity, fit.scale), &im, &label, tg);
 	} else {
 		size_t n;
 		double *centre;
-		target_maps_read(height, normals, spread, tangent, bump, max_tilt, intensity, &im);
+		target_maps_read(height, normals, spread, tangent, bump, max_tilt, lobe_level(intensity, fit.scale), &im);
 		n = (size_t)im.w * im.h;
 		nt = levels < (int)n ? levels : (int)n;
 		label = xmalloc(n * sizeof *label);
@@ -209,7 +209,7 @@ int main(int argc, char **argv)
 		if (dither)
 			dither_nearest(im.w, im.h, TARGET_FEATURES, im.f, centre, nt, label);
 		for (k = 0; k < nt; k++)
-			target_from_feature(centre + (size_t)k * TARGET_FEATURES, intensity, tg + k);
+			target_from_feature(centre + (size_t)k * TARGET_FEATURES, lobe_level(intensity, fit.scale), tg + k);
 		free(centre);
 	}
 	/* an output that cannot be made fails before any mask is written */
@@ -225,7 +225,7 @@ int main(int argc, char **argv)
 		p.n[2] = 1;
 		pass_to_row(&p, plan);
 		for (k = 0; k < nt; k++) {
-			pass_for_target(tg + k, intensity, &p);
+			pass_for_target(tg + k, intensity, fit.scale, &p);
 			p.freq = freq, p.align_s = align, p.cure_s = cure;
 			pass_to_row(&p, plan + (size_t)(k + 1) * PLAN_CHANNELS);
 			if (masks) {
@@ -243,7 +243,7 @@ int main(int argc, char **argv)
 		p.kind = SCHED_CURE, p.cure_s = final, p.freq = freq;
 		pass_to_row(&p, plan + (size_t)(nt + 1) * PLAN_CHANNELS);
 		if (predicted)
-			plan_predict_picture(predicted, &im, label, plan);
+			plan_predict_picture(predicted, &im, label, plan, fit.scale);
 	}
 	afs_frame_init(&f, "field-plan", AFS_F64);
 	afs_add_axis(&f, "pass", np);

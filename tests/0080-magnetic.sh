@@ -316,7 +316,8 @@ printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n7\t0\t0\t16\t-\n' 
 err=$(field-plan --labels "$T/labels.pgm" --targets "$T/t1.tsv" -o "$T/none.afs" 2>&1); st=$?
 is "$st:$err" "1:field-plan: $T/labels.pgm: pixel (4, 0): label 3 is not in $T/t1.tsv" "a label the table lacks"
 printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n7\t0\t0\t30\t-\n' > "$T/t2.tsv"
-is "$(field-plan --labels "$T/labels.pgm" --targets "$T/t2.tsv" -o "$T/none.afs" 2>&1)" "field-plan: $T/t2.tsv: line 2: lobe width 30 degrees is out of reach at tilt 0 (9.50 to 17.50)" "a lobe width out of reach"
+is "$(field-plan --labels "$T/labels.pgm" --targets "$T/t2.tsv" -o "$T/none.afs" 2>&1)" "field-plan: $T/t2.tsv: line 2: lobe width 30 degrees is out of reach at tilt 0 (10.73 to 18.73)" "a lobe width out of reach (the simulated magnets' 5.84 mT align less than the thesis's 9 mT)"
+is "$(field-plan --imax 0.35 --labels "$T/labels.pgm" --targets "$T/t2.tsv" -o "$T/none.afs" 2>&1)" "field-plan: $T/t2.tsv: line 2: lobe width 30 degrees is out of reach at tilt 0 (11.87 to 19.87)" "half the current, half the millitesla: wider lobes (13 - 3.5 x 2.92 / 9)"
 printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n7\t75\t0\t-\t-\n' > "$T/t3.tsv"
 is "$(field-plan --labels "$T/labels.pgm" --targets "$T/t3.tsv" -o "$T/none.afs" 2>&1)" "field-plan: $T/t3.tsv: line 2: tilt 75 degrees is outside [0, 60] (--max-tilt)" "a tilt out of reach"
 is "$(ls "$T"/none.afs 2>/dev/null)" "" "and nothing written"

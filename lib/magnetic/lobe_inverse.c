@@ -7,9 +7,9 @@
 
 double target_tilt_deg(const double n[3]) { return acos(fmax(-1, fmin(1, n[2]))) * 180 / M_PI; }
 
-void target_width_range(double tilt, double imax, int aniso, double *lo, double *hi)
+void target_width_range(double tilt, double reach, int aniso, double *lo, double *hi)
 {
-	*lo = LOBE_W_UNALIGNED - LOBE_W_DROP * imax + LOBE_W_TILT * tilt;
+	*lo = LOBE_W_UNALIGNED - LOBE_W_DROP * reach + LOBE_W_TILT * tilt;
 	*hi = *lo + LOBE_W_SPIRAL * lobe_spiral_step(1);
 	if (aniso)
 		*lo += LOBE_W_SPIRAL * lobe_spiral_step(LINE_MIN_TAU);
@@ -24,11 +24,12 @@ static double tau_for_step(double s)
 	return fmin(fmax(tau, 0), 1);
 }
 
-int pass_for_target(const struct flake_target *t, double imax, struct pass *p)
+int pass_for_target(const struct flake_target *t, double imax, double full_mt, struct pass *p)
 {
+	double reach = lobe_level(imax, full_mt);
 	double tilt = target_tilt_deg(t->n), lo, hi, w = t->width, top;
 	int clipped = 0;
-	target_width_range(tilt, imax, t->aniso, &lo, &hi);
+	target_width_range(tilt, reach, t->aniso, &lo, &hi);
 	if (w > 0 && (w < lo - 1e-9 || w > hi + 1e-9))
 		clipped = 1;
 	w = fmin(fmax(w, lo), hi);
@@ -43,12 +44,15 @@ int pass_for_target(const struct flake_target *t, double imax, struct pass *p)
 		 * least the logo's tau = 0.45 (thesis 3.8), more for a wider lobe; the
 		 * tangent stays in the print plane, the only one measured (3.7.3) */
 		p->kind = SCHED_LINE;
-		target_width_range(tilt, imax, 0, &lo, &hi);
+		target_width_range(tilt, reach, 0, &lo, &hi);
 		p->tau = fmax(LINE_MIN_TAU, tau_for_step((w - lo) / LOBE_W_SPIRAL));
 		memcpy(p->a, a, sizeof a);
 	} else if (w <= top) {
 		p->kind = SCHED_CIRCULAR;
-		p->intensity = fmin(imax, (LOBE_W_UNALIGNED + LOBE_W_TILT * tilt - w) / LOBE_W_DROP);
+		/* the level the width needs, as a fraction of this plan's full field; the
+		 * narrowest lobe takes the whole field even where it saturates */
+		double level = fmin(reach, (LOBE_W_UNALIGNED + LOBE_W_TILT * tilt - w) / LOBE_W_DROP);
+		p->intensity = level >= reach - 1e-12 ? imax : level * LOBE_B_FULL_MT / full_mt;
 	} else {
 		p->kind = SCHED_SPIRAL;
 		p->tau = tau_for_step((w - lo) / LOBE_W_SPIRAL);

@@ -17,15 +17,17 @@ struct flake_target {
 
 /* The spiral before a line field: the thesis's logo (3.8, Figure 3.25) used tau = 0.45. */
 #define LINE_MIN_TAU 0.45
-/* The weakest circular field used to widen a lobe: below it flakes barely align. */
+/* The weakest alignment level used to widen a lobe: below it flakes barely align. */
 #define TARGET_MIN_INTENSITY 0.1
 
-/* The lobe widths reachable at a normal's tilt with intensities up to imax; an
- * anisotropic lobe needs its spiral first, so it is never narrower than that makes it. */
-void target_width_range(double tilt_deg, double imax, int aniso, double *lo, double *hi);
-/* Fills kind, n, intensity, tau and a of p (times and frequency stay the caller's).
- * Returns 0, or 1 when the width was out of reach and the nearest one taken. */
-int pass_for_target(const struct flake_target *t, double imax, struct pass *p);
+/* The lobe widths reachable at a normal's tilt with alignment levels up to reach
+ * (lobe_level of the largest intensity); an anisotropic lobe needs its spiral first,
+ * so it is never narrower than that makes it. */
+void target_width_range(double tilt_deg, double reach, int aniso, double *lo, double *hi);
+/* Fills kind, n, intensity (a fraction, at most imax, of the plan's full field of
+ * full_mt), tau and a of p (times and frequency stay the caller's). Returns 0, or 1
+ * when the width was out of reach and the nearest one taken. */
+int pass_for_target(const struct flake_target *t, double imax, double full_mt, struct pass *p);
 double target_tilt_deg(const double n[3]);
 
 #endif

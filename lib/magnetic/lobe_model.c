@@ -7,7 +7,9 @@
 
 double lobe_spiral_step(double tau) { return 1 / (1 + exp(-(tau - 0.3) / 0.03)); }
 
-void lobe_from_pass(const struct pass *p, struct lobe *l)
+double lobe_level(double intensity, double full_mt) { return fmin(1, intensity * full_mt / LOBE_B_FULL_MT); }
+
+void lobe_from_pass(const struct pass *p, double full_mt, struct lobe *l)
 {
 	double tilt, s;
 	memset(l, 0, sizeof *l);
@@ -15,7 +17,7 @@ void lobe_from_pass(const struct pass *p, struct lobe *l)
 	if (p->kind == SCHED_RESET || p->kind == SCHED_CURE)
 		l->n[0] = l->n[1] = 0, l->n[2] = 1;
 	tilt = acos(fmin(1, l->n[2])) * 180 / M_PI;
-	l->width = LOBE_W_UNALIGNED - LOBE_W_DROP * p->intensity + LOBE_W_TILT * tilt;
+	l->width = LOBE_W_UNALIGNED - LOBE_W_DROP * lobe_level(p->intensity, full_mt) + LOBE_W_TILT * tilt;
 	l->ratio = 1;
 	l->radius = 0.2 * tilt;
 	if (p->kind == SCHED_SPIRAL || p->kind == SCHED_LINE) {

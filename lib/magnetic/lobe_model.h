@@ -1,7 +1,7 @@
 /* lobe_model.h: a predicted appearance of flake prints: an empirical model from a pass's
  * field schedule to its specular lobe. It is fitted to the figures reported in thesis
  * 3.7, not measured here: the lobe centre is at the perceived normal; the width is
- * 13 degrees unaligned, falling to 9.5 at full circular-field intensity and growing
+ * 13 degrees unaligned, falling to 9.5 in a 9 mT circular field and growing
  * 0.1 degree per degree of tilt; spiral fields widen and darken it suddenly around
  * tau = 0.3; line fields after a spiral stretch it 2.5 : 1 along the tangent, and
  * after a circular field not at all. The lobe is a
@@ -30,9 +30,17 @@ struct lobe {
 /* The axis ratio of a line field after a spiral (thesis 3.7.3: 2.5, from 2.3 to 2.9). */
 #define LOBE_LINE_RATIO 2.5
 
+/* The field at which the thesis measured its narrowest lobes (3.7.1: 9.5 degrees at
+ * its strongest field, 9 mT, 3.5.1): widths are keyed to millitesla through it. */
+#define LOBE_B_FULL_MT 9.0
+
+/* How aligned a field leaves the flakes, 0..1: the field (intensity times the
+ * plan's full field, mT) as a fraction of LOBE_B_FULL_MT, at most 1 (the thesis
+ * saw no narrower lobes; stronger fields may give them, unmeasured). */
+double lobe_level(double intensity, double full_mt);
 /* The spiral's sudden transition: 0 for tau well below 0.3, 1 well above. */
 double lobe_spiral_step(double tau);
-void lobe_from_pass(const struct pass *p, struct lobe *l);
+void lobe_from_pass(const struct pass *p, double full_mt, struct lobe *l);
 /* The lobe's value for half vector h (unit). */
 double lobe_eval(const struct lobe *l, const double h[3]);
 

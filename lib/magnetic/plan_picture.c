@@ -10,7 +10,8 @@
 /* The planned print under point lights (elevations 30, 50, 70 degrees down the rows,
  * azimuths 0, 90, 180, 270 across), seen from above: a picture of the model of
  * lib/magnetic/lobe_model.h, fitted to reported figures, not a measurement. */
-void plan_predict_picture(const char *path, const struct target_image *im, const int *label, const double *plan)
+void plan_predict_picture(const char *path, const struct target_image *im, const int *label, const double *plan,
+                          double full_mt)
 {
 	static const double elev[3] = {30, 50, 70}, azim[4] = {0, 90, 180, 270};
 	int W = im->w, H = im->h, pad = 4, GW = 4 * (W + pad) + pad, GH = 3 * (H + pad) + pad, i, j, x, y;
@@ -29,7 +30,7 @@ void plan_predict_picture(const char *path, const struct target_image *im, const
 					char why[64];
 					float *o = px + 3 * ((size_t)(pad + i * (H + pad) + y) * GW + pad + j * (W + pad) + x);
 					pass_from_row(plan + (size_t)(label[(size_t)y * W + x] + 1) * PLAN_CHANNELS, &ps, why, sizeof why);
-					lobe_from_pass(&ps, &lb);
+					lobe_from_pass(&ps, full_mt, &lb);
 					o[0] = o[1] = o[2] = (float)(0.03 + 0.9 * lobe_eval(&lb, h));
 				}
 		}

@@ -7,6 +7,7 @@
  * azimuths 0, 90, 180, 270 across), seen from above, written to PATH: a picture of
  * the model of lib/magnetic/lobe_model.h, not a measurement. label gives each
  * pixel's pass row in plan (PLAN_CHANNELS a row, after the reset). */
-void plan_predict_picture(const char *path, const struct target_image *im, const int *label, const double *plan);
+void plan_predict_picture(const char *path, const struct target_image *im, const int *label, const double *plan,
+                          double full_mt);
 
 #endif

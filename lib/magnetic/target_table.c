@@ -16,29 +16,29 @@
 
 /* Widths are kept relative to the narrowest at each tilt, so that a cluster of
  * narrowest lobes at varied tilts stays the narrowest at its mean tilt. */
-void target_feature(const struct flake_target *t, double imax, double *f)
+void target_feature(const struct flake_target *t, double reach, double *f)
 {
 	double lo, hi;
-	target_width_range(target_tilt_deg(t->n), imax, t->aniso, &lo, &hi);
+	target_width_range(target_tilt_deg(t->n), reach, t->aniso, &lo, &hi);
 	memcpy(f, t->n, 3 * sizeof *f);
 	f[3] = fmax(0, t->width - lo) * M_PI / 180;
 	f[4] = t->aniso ? TANGENT_WEIGHT * cos(2 * t->phi) : 0;
 	f[5] = t->aniso ? TANGENT_WEIGHT * sin(2 * t->phi) : 0;
 }
 
-void target_from_feature(const double *f, double imax, struct flake_target *t)
+void target_from_feature(const double *f, double reach, struct flake_target *t)
 {
 	double l = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]), lo, hi;
 	t->n[0] = f[0] / l, t->n[1] = f[1] / l, t->n[2] = f[2] / l;
 	/* a cluster is stretched when most of its weight is */
 	t->aniso = hypot(f[4], f[5]) > TANGENT_WEIGHT / 2;
-	target_width_range(target_tilt_deg(t->n), imax, t->aniso, &lo, &hi);
+	target_width_range(target_tilt_deg(t->n), reach, t->aniso, &lo, &hi);
 	t->width = lo + f[3] * 180 / M_PI;
 	t->phi = atan2(f[5], f[4]) / 2;
 }
 
 /* A number, or "-" for none (NAN). */
-void target_table_read(const char *path, double max_tilt, double imax, struct target_table *tab)
+void target_table_read(const char *path, double max_tilt, double reach, struct target_table *tab)
 {
 	struct tsv t;
 	int i;
@@ -60,7 +60,7 @@ void target_table_read(const char *path, double max_tilt, double imax, struct ta
 				tsv_die(&t, "label %d appears twice", (int)lab);
 		if (!(tilt >= 0 && tilt <= max_tilt))
 			tsv_die(&t, "tilt %g degrees is outside [0, %g] (--max-tilt)", tilt, max_tilt);
-		target_width_range(tilt, imax, !isnan(tg), &lo, &hi);
+		target_width_range(tilt, reach, !isnan(tg), &lo, &hi);
 		if (!isnan(w) && (w < lo - 1e-6 || w > hi + 1e-6))
 			tsv_die(&t, "lobe width %g degrees is out of reach at tilt %g (%.2f to %.2f)", w, tilt, lo, hi);
 		tilt *= M_PI / 180, az *= M_PI / 180;
@@ -98,7 +98,7 @@ static float *read_same_size(const char *path, const struct target_image *im, in
  * narrowest lobe, 1 the widest the model reaches at the pixel's tilt) and a tangent
  * map (RG = (t + 1) / 2; shorter than 0.25: no anisotropy). */
 void target_maps_read(const char *height, const char *normals, const char *spread, const char *tangent,
-                                double bump, double max_tilt, double imax, struct target_image *im)
+                                double bump, double max_tilt, double reach, struct target_image *im)
 {
 	const char *src = height ? height : normals;
 	int ch, sch = 0, tch = 0, x, y;
@@ -139,24 +139,24 @@ void target_maps_read(const char *height, const char *normals, const char *sprea
 			}
 			if (sp) {
 				double v = fmin(fmax(sp[i * sch], 0), 1);
-				target_width_range(target_tilt_deg(n), imax, t.aniso, &lo, &hi);
+				target_width_range(target_tilt_deg(n), reach, t.aniso, &lo, &hi);
 				t.width = lo + v * (hi - lo);
 			}
-			target_feature(&t, imax, im->f + i * TARGET_FEATURES);
+			target_feature(&t, reach, im->f + i * TARGET_FEATURES);
 		}
 	free(px), free(sp), free(tg);
 }
 
 /* A label image (grey levels k / 255 name the table's labels) and its table: one
  * target per label used, in the table's order. Returns their number. */
-int target_labels_read(const char *labels, const char *table, double max_tilt, double imax,
+int target_labels_read(const char *labels, const char *table, double max_tilt, double reach,
                                struct target_image *im, int **label, struct flake_target *tg)
 {
 	static struct target_table tab;
 	int ch, x, y, row[256], nt = 0, k;
 	float *px = read_image(labels, &im->w, &im->h, &ch);
 	size_t n = (size_t)im->w * im->h;
-	target_table_read(table, max_tilt, imax, &tab);
+	target_table_read(table, max_tilt, reach, &tab);
 	for (k = 0; k < 256; k++)
 		row[k] = -1;
 	for (k = 0; k < tab.n; k++)

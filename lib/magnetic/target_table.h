@@ -16,10 +16,10 @@ struct target_table {
 };
 
 /* Reads the table; dies with file and line on a malformed row, a tilt beyond
- * max_tilt or a width out of reach at intensities up to imax. */
-void target_table_read(const char *path, double max_tilt, double imax, struct target_table *tab);
-void target_feature(const struct flake_target *t, double imax, double *f);
-void target_from_feature(const double *f, double imax, struct flake_target *t);
+ * max_tilt or a width out of reach at alignment levels up to reach (lobe_level). */
+void target_table_read(const char *path, double max_tilt, double reach, struct target_table *tab);
+void target_feature(const struct flake_target *t, double reach, double *f);
+void target_from_feature(const double *f, double reach, struct flake_target *t);
 
 /* Per-pixel targets as features (TARGET_FEATURES a pixel, lib/magnetic/lobe_inverse.h). */
 struct target_image {
@@ -32,11 +32,11 @@ struct target_image {
  * map (RG = (t + 1) / 2; shorter than 0.25: no anisotropy). Dies naming the image
  * and pixel of a target out of reach. */
 void target_maps_read(const char *height, const char *normals, const char *spread, const char *tangent,
-                      double bump, double max_tilt, double imax, struct target_image *im);
+                      double bump, double max_tilt, double reach, struct target_image *im);
 /* A label image (grey levels k / 255 name the table's labels) and its table: one
  * target per label used, in the table's order, into tg; label gets each pixel's.
  * Returns their number. */
-int target_labels_read(const char *labels, const char *table, double max_tilt, double imax,
+int target_labels_read(const char *labels, const char *table, double max_tilt, double reach,
                        struct target_image *im, int **label, struct flake_target *tg);
 
 #endif

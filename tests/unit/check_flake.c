@@ -21,9 +21,9 @@ START_TEST(target_round_trip)
 				struct lobe l;
 				target_width_range(tilt * 180 / M_PI, 1, ia, &lo, &hi);
 				t.width = lo + (hi - lo) * iw / 20.0;
-				ck_assert_int_eq(pass_for_target(&t, 1, &p), 0);
+				ck_assert_int_eq(pass_for_target(&t, 1, LOBE_B_FULL_MT, &p), 0);
 				kinds[p.kind]++;
-				lobe_from_pass(&p, &l);
+				lobe_from_pass(&p, LOBE_B_FULL_MT, &l);
 				ck_assert_double_eq_tol(l.width, t.width, 1e-3);
 				ck_assert_double_eq_tol(l.n[0] * t.n[0] + l.n[1] * t.n[1] + l.n[2] * t.n[2], 1, 1e-12);
 				ck_assert(p.tau >= 0 && p.tau <= 1 && p.intensity >= TARGET_MIN_INTENSITY - 1e-12 && p.intensity <= 1);
@@ -47,16 +47,38 @@ START_TEST(target_out_of_reach)
 	struct flake_target t = {{0, 0, 1}, 5, 0, 0};
 	struct pass p = {0};
 	struct lobe l;
-	ck_assert_int_eq(pass_for_target(&t, 1, &p), 1);
-	lobe_from_pass(&p, &l);
+	ck_assert_int_eq(pass_for_target(&t, 1, LOBE_B_FULL_MT, &p), 1);
+	lobe_from_pass(&p, LOBE_B_FULL_MT, &l);
 	ck_assert_double_eq_tol(l.width, 9.5, 1e-9);   /* the narrowest there is */
 	t.width = 40;
-	ck_assert_int_eq(pass_for_target(&t, 1, &p), 1);
+	ck_assert_int_eq(pass_for_target(&t, 1, LOBE_B_FULL_MT, &p), 1);
 	ck_assert_int_eq(p.kind, SCHED_SPIRAL);
 	ck_assert_double_eq_tol(p.tau, 1, 1e-6);
 	t.width = 0;   /* unspecified: the narrowest, not clipped */
-	ck_assert_int_eq(pass_for_target(&t, 0.8, &p), 0);
+	ck_assert_int_eq(pass_for_target(&t, 0.8, LOBE_B_FULL_MT, &p), 0);
 	ck_assert_double_eq(p.intensity, 0.8);
+}
+END_TEST
+
+START_TEST(lobes_keyed_to_millitesla)
+{
+	/* the same pass on magnets half as strong aligns the flakes half as much: the
+	 * lobe is wider, and the planner asks a larger fraction for the same width */
+	struct pass p = {SCHED_CIRCULAR, {0, 0, 1}, 1, 0, {0, 0, 0}, 2, 45, 20};
+	struct flake_target t = {{0, 0, 1}, 12, 0, 0};
+	struct lobe l;
+	lobe_from_pass(&p, 9, &l);
+	ck_assert_double_eq_tol(l.width, 9.5, 1e-12);
+	lobe_from_pass(&p, 4.5, &l);
+	ck_assert_double_eq_tol(l.width, 13 - 3.5 * 0.5, 1e-12);
+	lobe_from_pass(&p, 18, &l);   /* past the thesis's field: no narrower (unmeasured) */
+	ck_assert_double_eq_tol(l.width, 9.5, 1e-12);
+	ck_assert_int_eq(pass_for_target(&t, 1, 9, &p), 0);
+	ck_assert_double_eq_tol(p.intensity, 1 / 3.5, 1e-12);
+	ck_assert_int_eq(pass_for_target(&t, 1, 4.5, &p), 0);
+	ck_assert_double_eq_tol(p.intensity, 2 / 3.5, 1e-12);
+	lobe_from_pass(&p, 4.5, &l);
+	ck_assert_double_eq_tol(l.width, 12, 1e-12);
 }
 END_TEST
 
@@ -67,12 +89,12 @@ START_TEST(line_needs_spiral)
 	struct pass p = {SCHED_LINE, {0, 0, 1}, 1, 0, {1, 0, 0}, 2, 45, 20};
 	struct flake_target t = {{0, 0, 1}, 0, 1, 0.3};
 	struct lobe l;
-	lobe_from_pass(&p, &l);
+	lobe_from_pass(&p, LOBE_B_FULL_MT, &l);
 	ck_assert_double_eq_tol(l.ratio, 1, 1e-3);
 	p.tau = 0.45;
-	lobe_from_pass(&p, &l);
+	lobe_from_pass(&p, LOBE_B_FULL_MT, &l);
 	ck_assert_double_eq_tol(l.ratio, 2.5, 0.02);
-	ck_assert_int_eq(pass_for_target(&t, 1, &p), 0);
+	ck_assert_int_eq(pass_for_target(&t, 1, LOBE_B_FULL_MT, &p), 0);
 	ck_assert_int_eq(p.kind, SCHED_LINE);
 	ck_assert(p.tau >= 0.45);
 	ck_assert_double_eq_tol(p.a[0], cos(0.3), 1e-12);
@@ -185,6 +207,7 @@ Suite *suite_flake(void)
 	TCase *tc = tcase_create("core");
 	tcase_add_test(tc, target_round_trip);
 	tcase_add_test(tc, target_out_of_reach);
+	tcase_add_test(tc, lobes_keyed_to_millitesla);
 	tcase_add_test(tc, line_needs_spiral);
 	tcase_add_test(tc, tilted_spiral_moves_towards_normal);
 	tcase_add_test(tc, acks_match_frames);
