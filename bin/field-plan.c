@@ -3,6 +3,8 @@
  * print passes: field schedules, UV masks, and the magnets' current polynomials
  * (formats/field-plan.md). */
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -13,6 +15,7 @@
 #include "kmeans.h"
 #include "lobe_model.h"
 #include "plan_picture.h"
+#include "target_cells.h"
 #include "target_table.h"
 #include "magnet.h"
 #include "ofile.h"
@@ -22,7 +25,9 @@
 
 enum { O_CAL = 256, O_WCAL, O_HEIGHT, O_NORMALS, O_BUMP, O_LEVELS, O_INT, O_ALIGN, O_CURE, O_FINAL,
        O_FREQ, O_MASKS, O_HEADER, O_REPORT, O_IMAX, O_PREDICT, O_SPREAD, O_TANGENT, O_LABELS, O_TARGETS,
-       O_DITHER, O_MAXTILT };
+       O_DITHER, O_MAXTILT, O_PITCH, O_RES, O_BUMPUM };
+/* the tilt the lobe model's widths were fitted up to */
+#define FITTED_TILT_DEG 30
 
 
 
@@ -78,6 +83,21 @@ static void write_report(const char *path, const struct calibration *cal, int si
 	ofile_close(fp);
 }
 
+/* Warnings about the plan, said once it is written: an error after them would
+ * leave two lines for one failure. */
+static char notes[4][512];
+static int nnotes;
+
+static void note(const char *fmt, ...)
+{
+	va_list ap;
+	if (nnotes == 4)
+		return;
+	va_start(ap, fmt);
+	vsnprintf(notes[nnotes++], sizeof notes[0], fmt, ap);
+	va_end(ap);
+}
+
 /* For the person at the printer: passes by schedule, tilt range, printing time. */
 static void plan_summary(const double *plan, int np)
 {
@@ -118,11 +138,14 @@ int main(int argc, char **argv)
 		{"imax", required_argument, 0, O_IMAX}, {"predict", required_argument, 0, O_PREDICT},
 		{"spread", required_argument, 0, O_SPREAD}, {"tangent", required_argument, 0, O_TANGENT},
 		{"labels", required_argument, 0, O_LABELS}, {"targets", required_argument, 0, O_TARGETS},
-		{"dither", no_argument, 0, O_DITHER}, {"max-tilt", required_argument, 0, O_MAXTILT}, {0}};
+		{"dither", no_argument, 0, O_DITHER}, {"max-tilt", required_argument, 0, O_MAXTILT},
+		{"pitch", required_argument, 0, O_PITCH}, {"resolution", required_argument, 0, O_RES},
+		{"bump-um", required_argument, 0, O_BUMPUM}, {0}};
 	const char *output = NULL, *calpath = NULL, *wcal = NULL, *height = NULL, *normals = NULL, *masks = NULL, *header = NULL;
 	const char *predicted = NULL, *report = NULL, *spread = NULL, *tangent = NULL, *labels = NULL, *targets = NULL;
-	double bump = 4, intensity = 1, align = 45, cure = 20, final = 30, freq = 2, imax = 0.7, max_tilt = 60, *plan, *coef;
-	int c, levels = 8, k, np, dither = 0, nt;
+	double pitch = 250, resolution = 250, bump_um = -1, bump = -1, intensity = 1, align = 45, cure = 20, final = 30, freq = 2, imax = 0.7, max_tilt = 60, *plan, *coef;
+	int c, levels = 8, k, np, dither = 0, nt, cell;
+	struct cell_detail cd;
 	struct calibration cal;
 	struct field_fit fit;
 	struct target_image im = {0};
@@ -139,7 +162,7 @@ int main(int argc, char **argv)
 		case O_WCAL: wcal = optarg; break;
 		case O_HEIGHT: height = optarg; break;
 		case O_NORMALS: normals = optarg; break;
-		case O_BUMP: bump = parse_double(optarg, "--bump"); break;
+		case O_BUMP: bump = parse_double(optarg, "--bump"); if (!(bump >= 0)) usage_die("--bump must be >= 0"); break;
 		case O_LEVELS: levels = (int)parse_long(optarg, 1, 64, "--levels"); break;
 		case O_INT: intensity = parse_double(optarg, "--intensity"); break;
 		case O_ALIGN: align = parse_double(optarg, "--align"); break;
@@ -157,6 +180,9 @@ int main(int argc, char **argv)
 		case O_TARGETS: targets = optarg; break;
 		case O_DITHER: dither = 1; break;
 		case O_MAXTILT: max_tilt = parse_double(optarg, "--max-tilt"); break;
+		case O_PITCH: pitch = parse_double(optarg, "--pitch"); break;
+		case O_RES: resolution = parse_double(optarg, "--resolution"); break;
+		case O_BUMPUM: bump_um = parse_double(optarg, "--bump-um"); break;
 		default: args_common(c, &output);
 		}
 	}
@@ -169,6 +195,12 @@ int main(int argc, char **argv)
 	for (const char *q = masks; q && *q; q++)
 		if ((unsigned char)*q < 0x20 || *q == 0x7f)
 			usage_die("--masks holds the control character 0x%02x: give a plain path prefix", (unsigned char)*q);
+	if (!(pitch > 0 && pitch <= 1e4) || !(resolution > 0 && resolution <= 1e5))
+		usage_die("--pitch in (0, 10000] um and --resolution in (0, 100000] um");
+	if (bump >= 0 && bump_um >= 0)
+		usage_die("--bump (pixels) or --bump-um (micrometres), not both");
+	bump = bump_um >= 0 ? bump_um / pitch : bump >= 0 ? bump : 4;
+	cell = (int)fmax(1, lround(resolution / pitch));
 	if (!labels != !targets)
 		usage_die("--labels IMG and --targets TSV go together");
 	if (labels && (spread || tangent || dither))
@@ -197,20 +229,49 @@ int main(int argc, char **argv)
 	}
 	if (labels) {
 		nt = target_labels_read(labels, targets, max_tilt, lobe_level(intensity, fit.scale), &im, &label, tg);
+		labels_detail(label, im.w, im.h, cell, &cd);
+		if (cd.detailed)
+			note("%s: %ld pixels lie in regions narrower than the printable %g um (the first at pixel (%d, "
+			     "%d)): they blur (--resolution)", labels, cd.detailed, resolution, cd.x, cd.y);
 	} else {
+		struct target_image cells;
 		size_t n;
 		double *centre;
+		int *cell_label;
 		target_maps_read(height, normals, spread, tangent, bump, max_tilt, lobe_level(intensity, fit.scale), &im);
-		n = (size_t)im.w * im.h;
+		/* one pass per printable cell: clusters and dithering on the cells */
+		target_cells(&im, cell, &cells, &cd);
+		if (cd.detailed)
+			note("%s: %ld of %ld cells of %g um hold detail below the printable pitch (normals %.1f degrees apart, "
+			     "the most at pixel (%d, %d)): each prints as its mean", height ? height : normals, cd.detailed,
+			     cd.cells, resolution, cd.worst_deg, cd.x, cd.y);
+		n = (size_t)cells.w * cells.h;
 		nt = levels < (int)n ? levels : (int)n;
-		label = xmalloc(n * sizeof *label);
+		cell_label = xmalloc(n * sizeof *cell_label);
+		label = xmalloc((size_t)im.w * im.h * sizeof *label);
 		centre = xmalloc((size_t)nt * TARGET_FEATURES * sizeof *centre);
-		kmeans(target_feature_at, &im, n, TARGET_FEATURES, nt, 1, 50, 50000, label, centre);
+		kmeans(target_feature_at, &cells, n, TARGET_FEATURES, nt, 1, 50, 50000, cell_label, centre);
 		if (dither)
-			dither_nearest(im.w, im.h, TARGET_FEATURES, im.f, centre, nt, label);
+			dither_nearest(cells.w, cells.h, TARGET_FEATURES, cells.f, centre, nt, cell_label);
+		cells_expand(cell_label, cell, im.w, im.h, label);
 		for (k = 0; k < nt; k++)
 			target_from_feature(centre + (size_t)k * TARGET_FEATURES, lobe_level(intensity, fit.scale), tg + k);
 		free(centre);
+		free(cell_label);
+		free(cells.f);
+	}
+	{
+		double worst = 0, span = 0;
+		for (k = 0; k < nt; k++)
+			worst = fmax(worst, target_tilt_deg(tg[k].n));
+		if (worst > FITTED_TILT_DEG)
+			note("a target tilts %.1f degrees: the lobe model is fitted up to %d (thesis 3.7.1); beyond, its "
+			     "widths are extrapolated", worst, FITTED_TILT_DEG);
+		for (k = 0; k < cal.np; k++)
+			span = fmax(span, 2 * fmax(fabs(cal.pos[3 * k]), fabs(cal.pos[3 * k + 1])));
+		if (fmax(im.w, im.h) * pitch / 1e3 > span + 1e-9)
+			note("the print is %.2f x %.2f mm (%g um a pixel); the calibration covers %.2g x %.2g mm, where "
+			     "the currents were solved", im.w * pitch / 1e3, im.h * pitch / 1e3, pitch, span, span);
 	}
 	/* an output that cannot be made fails before any mask is written */
 	afs_open_output(&w, output);
@@ -250,6 +311,10 @@ int main(int argc, char **argv)
 	afs_axis_labels(afs_add_axis(&f, "channel", PLAN_CHANNELS), (char **)plan_channels);
 	afs_meta_setf(&f, "full_field_mt", "%.9g", fit.scale);
 	afs_meta_setf(&f, "imax_a", "%.9g", imax);
+	afs_meta_setf(&f, "width_mm", "%.9g", im.w * pitch / 1e3);
+	afs_meta_setf(&f, "height_mm", "%.9g", im.h * pitch / 1e3);
+	afs_meta_setf(&f, "pitch_um", "%.9g", pitch);
+	afs_meta_setf(&f, "resolution_um", "%.9g", resolution);
 	if (masks)
 		afs_meta_set(&f, "masks", masks);
 	afs_meta_provenance(&f, argc, argv);
@@ -269,5 +334,7 @@ int main(int argc, char **argv)
 	afs_close_output(&w);
 	if (!quiet)
 		plan_summary(plan, np);
+	for (k = 0; k < nnotes; k++)
+		warn("%s", notes[k]);
 	return EXIT_OK;
 }

@@ -28,14 +28,14 @@ awk 'BEGIN { n = 128; print "P3\n" n " " n "\n255"
 			else s = s "128 128 128 " }
 		print s } }' > "$out/tangent.ppm"
 field-plan --report "$out/report.tsv"
-field-plan --height "$out/logo.pgm" --bump 6 --spread "$out/spread.pgm" --tangent "$out/tangent.ppm" \
+field-plan --height "$out/logo.pgm" --pitch 50 --bump-um 300 --spread "$out/spread.pgm" --tangent "$out/tangent.ppm" \
 	--levels 14 --dither --masks "$out/mask" --header "$out/field.h" --predict "$out/predicted.png" -o "$out/plan.afs"
 printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n0\t0\t0\t16\t-\n1\t15\t0\t-\t-\n2\t15\t180\t-\t-\n3\t0\t0\t-\t45\n' > "$out/targets.tsv"
 awk 'BEGIN { n = 96; print "P2\n" n " " n "\n255"
 	for (y = 0; y < n; y++) { s = ""
 		for (x = 0; x < n; x++) s = s (y < 16 || y >= 80 ? 0 : x < 32 ? 1 : x < 64 ? 2 : 3) " "
 		print s } }' > "$out/labels.pgm"
-field-plan --labels "$out/labels.pgm" --targets "$out/targets.tsv" --masks "$out/label-mask" \
+field-plan --labels "$out/labels.pgm" --targets "$out/targets.tsv" --pitch 50 --masks "$out/label-mask" \
 	--predict "$out/label-predicted.png" -o "$out/label-plan.afs"
 send-field --dry-run "$out/plan.afs" > "$out/commands.bin"
 send-field --decode < "$out/commands.bin" > "$out/commands.tsv"

@@ -112,6 +112,42 @@ mkplan() {  # mkplan CASE GOOD OUT: the good field plan with one defect
 	fi | afs-pack -k table -a row:5 -a col >> "$out"
 }
 
+# The controller send-field meets is an input too: field-sim with one fault, the
+# plan good. Exit 1, one line naming program and device, and no current sent.
+controller_cases='silent|no announcement from the controller within 300 ms
+old-firmware|the controller speaks protocol 1 with 5 channels
+weak-driver|the controller.s limit is 500 mA, the plan needs 700 mA
+projector-hangs|the projector command .* did not finish within 0.3 s'
+check_controller() {  # program args case want
+	prog=$1 c=$3 want=$4 dev=$T/sim-$3.dev opt= plan=$T/good-field-plan.afs cargs=$2
+	case $c in
+	silent) opt=--no-announce; cargs="$cargs --announce-timeout 300" ;;
+	old-firmware) opt="--announce-version 1" ;;
+	weak-driver) opt="--limit 500" ;;
+	projector-hangs) printf '#!/bin/sh\nsleep 30\n' > "$T/hang.sh"; chmod +x "$T/hang.sh"
+		cargs="$cargs --projector $T/hang.sh --projector-timeout 0.3" ;;
+	esac
+	# shellcheck disable=SC2086
+	field-sim --link "$dev" --log "$T/sim.log" $opt &
+	sim=$!
+	for i in $(seq 50); do [ -e "$dev" ] && break; sleep 0.05; done
+	a=$(printf '%s' "$cargs" | sed "s#{dev}#$dev#g; s#{good-field-plan}#$plan#g")
+	# shellcheck disable=SC2086
+	$prog $a > "$T/stdout" 2> "$T/err"
+	st=$?
+	kill -TERM $sim; wait $sim
+	name=$dev
+	[ "$c" = projector-hangs ] && name="pass 1"
+	is "$st" 1 "$prog $cargs: $c: exit 1"
+	is "$(wc -l < "$T/err" | tr -d ' ')" 1 "$prog $cargs: $c: one line on stderr"
+	like "$(cat "$T/err")" "^$prog: $name[^:]*: ($want)" "$prog $cargs: $c: message names program, device and defect"
+	if [ "$c" = projector-hangs ]; then
+		is "$(tail -n 2 "$T/sim.log" | cut -f3 | tr '\n' ' ')" "zero projector-off " "$prog $cargs: $c: the run ends zeroed"
+	else
+		is "$(awk -F '\t' '$3 == "set" { for (i = 4; i <= 8; i++) if ($i != 0) k++ } END { print k + 0 }' "$T/sim.log")" 0 "$prog $cargs: $c: no current sent"
+	fi
+}
+
 check_case() {  # program args kind case want
 	prog=$1 args=$2 kind=$3 c=$4 want=$5
 	good=$T/good-$( [ "$kind" = any ] && echo rho || echo "$kind").afs
@@ -216,6 +252,12 @@ fast-field|frame 1: pass 2: a 20 Hz field sampled at --rate 100 Hz gets 5.0 comm
 old-plan|frame 2: the current matrix must be 5 x 3"
 	[ "$kind" = fibres ] && list="$cases
 bad-texture|cannot|(not|no) .*image|could not"
+	if [ "$kind" = controller ]; then
+		printf '%s\n' "$controller_cases" | while IFS='|' read -r c want; do
+			check_controller "$prog" "$args" "$c" "$want"
+		done
+		continue
+	fi
 	printf '%s\n' "$list" | while IFS='|' read -r c want; do
 		case ",$skipped," in *",$c,"*) continue ;; esac
 		check_case "$prog" "$args" "$kind" "$c" "$want"

@@ -360,6 +360,31 @@ done
 awk -v a="$err_dither" -v b="$err_hard" 'BEGIN { exit !(a < b / 3) }'
 ok $? "--dither: block-mean normal error $err_dither, against $err_hard without"
 
+# Physical scale: mask pixels of 31.25 um plan at the printable 250 um, one pass per
+# 8 x 8 cell; detail finer than that is warned about; heights can be micrometres.
+field-plan --normals "$T/ramp.ppm" --levels 2 --dither --pitch 31.25 --masks "$T/cm" -o "$T/cm.afs" 2> "$T/cm.err"
+ok $? "field-plan --pitch 31.25 (cells of 8 pixels)"
+is "$($PY "$TOP/tests/pngread.py" "$T/cm-01.png" --block-means | awk 'NR > 1 && $3 != 0 && $3 != 1' | wc -l | tr -d ' ')" 0 "every 250 um cell is cured by one pass: its mask is all 0 or all 1"
+is "$(grep -c 'detail below' "$T/cm.err")" 0 "a smooth ramp has no detail below the pitch"
+is "$(afs-dump -f 1 "$T/cm.afs" > /dev/null; afs-info "$T/cm.afs" | grep -E 'meta (width_mm|height_mm|pitch_um)' | tr -d ' ' | tr '\n' ' ')" "metawidth_mm=2 metaheight_mm=0.5 metapitch_um=31.25 " "the plan says its size and pitch"
+{ printf 'P3\n64 16\n255\n'; for y in $(seq 16); do awk 'BEGIN { for (x = 0; x < 64; x++) { nx = (int(x / 2) % 2 ? 0.26 : -0.26)
+	printf "%d 128 %d ", (nx + 1) / 2 * 255 + 0.5, (sqrt(1 - nx * nx) + 1) / 2 * 255 + 0.5 } print "" }'; done; } > "$T/stripes.ppm"
+field-plan --normals "$T/stripes.ppm" --levels 2 --pitch 31.25 -o "$T/st.afs" 2> "$T/st.err"
+like "$(grep detail "$T/st.err")" "^field-plan: $T/stripes.ppm: 16 of 16 cells of 250 um hold detail below the printable pitch \\(normals 1[45]\\.[0-9] degrees apart" "stripes 62.5 um wide: every cell warns"
+{ printf 'P2\n32 8\n255\n'; for y in $(seq 8); do for x in $(seq 0 31); do [ "$x" -ge 16 ] && [ "$x" -lt 18 ] && printf '1 ' || printf '0 '; done; echo; done; } > "$T/thin.pgm"
+printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n0\t0\t0\t-\t-\n1\t10\t0\t-\t-\n' > "$T/thin.tsv"
+field-plan --labels "$T/thin.pgm" --targets "$T/thin.tsv" --pitch 31.25 -o "$T/thin.afs" 2> "$T/thin.err"
+like "$(grep narrower "$T/thin.err")" "^field-plan: $T/thin.pgm: 16 pixels lie in regions narrower than the printable 250 um \\(the first at pixel \\(16, 0\\)\\)" "a label stripe 2 pixels (62.5 um) wide"
+field-plan --height "$T/bump.pgm" --levels 3 --bump-um 1000 -o "$T/um.afs" 2> /dev/null
+field-plan --height "$T/bump.pgm" --levels 3 --bump 4 -o "$T/px.afs" 2> /dev/null
+is "$(afs-dump -f 1 "$T/um.afs" | md5sum)" "$(afs-dump -f 1 "$T/px.afs" | md5sum)" "--bump-um 1000 at 250 um a pixel is --bump 4 (pixels)"
+field-plan --height "$T/bump.pgm" --levels 3 --bump-um 1000 --pitch 125 -o "$T/um2.afs" 2> /dev/null
+field-plan --height "$T/bump.pgm" --levels 3 --bump 8 --pitch 125 -o "$T/px2.afs" 2> /dev/null
+is "$(afs-dump -f 1 "$T/um2.afs" | md5sum)" "$(afs-dump -f 1 "$T/px2.afs" | md5sum)" "and at 125 um a pixel it is --bump 8"
+printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n0\t40\t0\t-\t-\n1\t0\t0\t-\t-\n' > "$T/steep.tsv"
+like "$(field-plan --labels "$T/thin.pgm" --targets "$T/steep.tsv" -o "$T/steep.afs" 2>&1)" "field-plan: a target tilts 40.0 degrees: the lobe model is fitted up to 30 \\(thesis 3.7.1\\)" "a tilt beyond the fitted 30 degrees is a warning"
+like "$(field-plan --normals "$T/ramp.ppm" --levels 2 -o "$T/big.afs" 2>&1)" "field-plan: the print is 16.00 x 4.00 mm \\(250 um a pixel\\); the calibration covers 8 x 8 mm" "a print larger than the calibrated square is a warning"
+
 # The documented pipeline.
 sh "$TOP/pipelines/magnetic.sh" "$T/pipe" > "$T/pipe.log" 2>&1
 ok $? "pipelines/magnetic.sh runs"

@@ -17,7 +17,8 @@ awk -v N=$N 'BEGIN { print "P2\n" N " " N "\n255"; for (y = 0; y < N; y++) { s =
 	for (x = 0; x < N; x++) s = s int(127.5 + 127.5 * sin(sqrt((x - N / 2) ^ 2 + (y - N / 2) ^ 2) / 20)) " "
 	print s } }' > "$t/rings.pgm"
 for i in $runs; do
-	/usr/bin/time -f '%e' field-plan -q --height "$t/rings.pgm" --levels 8 --masks "$t/m" -o "$t/plan.afs" 2>&1
+	/usr/bin/time -f '%e' -o "$t/time" field-plan -q --height "$t/rings.pgm" --levels 8 --masks "$t/m" -o "$t/plan.afs" 2> /dev/null
+	cat "$t/time"
 done | sort -g | med | awk -v N=$N '{ print "field_plan_" N "x" N, $1, "s" }'
 # the same with a spread ramp, a tangent map and dithering: 6-d features, error diffusion
 awk -v N=$N 'BEGIN { print "P2\n" N " " N "\n255"; for (y = 0; y < N; y++) { s = ""
@@ -27,8 +28,9 @@ awk -v N=$N 'BEGIN { print "P3\n" N " " N "\n255"; for (y = 0; y < N; y++) { s =
 	for (x = 0; x < N; x++) s = s (y < N / 2 ? "255 128 128 " : "128 128 128 ")
 	print s } }' > "$t/tangent.ppm"
 for i in $runs; do
-	/usr/bin/time -f '%e' field-plan -q --height "$t/rings.pgm" --spread "$t/spread.pgm" --tangent "$t/tangent.ppm" \
-		--dither --levels 8 --masks "$t/m" -o "$t/plan.afs" 2>&1
+	/usr/bin/time -f '%e' -o "$t/time" field-plan -q --height "$t/rings.pgm" --spread "$t/spread.pgm" --tangent "$t/tangent.ppm" \
+		--dither --levels 8 --masks "$t/m" -o "$t/plan.afs" 2> /dev/null
+	cat "$t/time"
 done | sort -g | med | awk -v N=$N '{ print "field_plan_" N "x" N "_spread_tangent_dither", $1, "s" }'
 printf 'P2\n4 2\n255\n0 50 100 150 0 50 100 150\n' > "$t/b.pgm"
 field-plan --height "$t/b.pgm" --levels 2 --align 1.5 --cure 0.5 --final-cure 0 -o "$t/p.afs"
