@@ -234,6 +234,33 @@ is "$(awk -F '\t' 'NR > 1 && $3 == "set" { for (i = 4; i <= 8; i++) if ($i > 500
 err=$(send-field --dry-run --imax 0.9 "$T/short.afs" 2>&1 > /dev/null); st=$?
 is "$st:$err" "1:send-field: --imax 0.9 A is above the plan's 0.7 A (meta imax_a): the plan never asks more than its own" "--imax above the plan's"
 
+# field-sim takes every command of the protocol: a field-direction frame goes through
+# the current matrix of the simulated magnets at its limit (the header's).
+start_sim dir
+ack=$($PY - "$T/dir.dev" <<'PY'
+import os, struct, sys, time
+def crc8(p):
+    c = 0
+    for x in p:
+        c ^= x
+        for _ in range(8):
+            c = ((c << 1) ^ 0x07) & 0xFF if c & 0x80 else (c << 1) & 0xFF
+    return c
+fd = os.open(sys.argv[1], os.O_RDWR | os.O_NOCTTY)
+body = bytes([7, 4, 7]) + struct.pack("<hhhB", 0, 0, 10000, 255)
+os.write(fd, b"\xa5" + body + bytes([crc8(body)]))
+got, end = b"", time.time() + 2
+while time.time() < end and b"\x5a\x07" not in got:
+    got += os.read(fd, 64)
+i = got.index(b"\x5a\x07")
+print("%d %d" % (got[i + 2], got[i + 3] == crc8(got[i + 1 : i + 3])))
+PY
+)
+sleep 0.1; kill -TERM $sim; wait $sim
+is "$ack" "0 1" "a direction frame is acknowledged ok, with a good CRC"
+want=$(awk '/^static const float field_matrix/ { for (i = 0; i < 5; i++) getline; gsub(/[{},f]/, " "); printf "%d", $3 * 1000 + 0.5; exit }' "$T/field.h")
+is "$(awk -F '\t' '$3 == "direction" { print $8 }' "$T/dir.log")" "$want" "and drives the z magnet with the matrix's z entry ($want mA)"
+
 # Answers with bad checksums are counted; a later answer stands for the lost one.
 start_sim noisy --corrupt-acks 5
 err=$(send-field --device "$T/noisy.dev" "$T/short.afs" 2>&1); st=$?
