@@ -237,18 +237,12 @@ is "$st:$err" "1:send-field: --imax 0.9 A is above the plan's 0.7 A (meta imax_a
 # field-sim takes every command of the protocol: a field-direction frame goes through
 # the current matrix of the simulated magnets at its limit (the header's).
 start_sim dir
-ack=$($PY - "$T/dir.dev" <<'PY'
+ack=$($PY - "$T/dir.dev" "$TOP/tests" <<'PY'
 import os, struct, sys, time
-def crc8(p):
-    c = 0
-    for x in p:
-        c ^= x
-        for _ in range(8):
-            c = ((c << 1) ^ 0x07) & 0xFF if c & 0x80 else (c << 1) & 0xFF
-    return c
+sys.path.insert(0, sys.argv[2])
+from fieldframes import crc8, frame
 fd = os.open(sys.argv[1], os.O_RDWR | os.O_NOCTTY)
-body = bytes([7, 4, 7]) + struct.pack("<hhhB", 0, 0, 10000, 255)
-os.write(fd, b"\xa5" + body + bytes([crc8(body)]))
+os.write(fd, frame(7, 4, struct.pack("<hhhB", 0, 0, 10000, 255)))
 got, end = b"", time.time() + 2
 while time.time() < end and b"\x5a\x07" not in got:
     got += os.read(fd, 64)

@@ -39,29 +39,8 @@ PY
 "$T/host" < "$T/bad.bin" > "$T/badout"
 like "$(grep nak "$T/badout")" "^10	nak	1	1$" "a bad checksum is answered with status 1"
 
-# Frames by hand: frames.py writes a stream from lines "SEQ CMD PAYLOAD-HEX" and
-# "gap N" (N x 10 ms of silence).
-cat > "$T/frames.py" <<'PY'
-import sys
-def crc8(p):
-    c = 0
-    for x in p:
-        c ^= x
-        for _ in range(8):
-            c = ((c << 1) ^ 0x07) & 0xFF if c & 0x80 else (c << 1) & 0xFF
-    return c
-out = bytearray()
-for line in sys.stdin:
-    w = line.split()
-    if w[0] == "gap":
-        out += bytes([0xFF, int(w[1])])
-        continue
-    pay = bytes.fromhex(w[2]) if len(w) > 2 else b""
-    body = bytes([int(w[0]), int(w[1]), len(pay)]) + pay
-    out += b"\xa5" + body + bytes([crc8(body)])
-sys.stdout.buffer.write(out)
-PY
-frames() { $PY "$T/frames.py" > "$T/f.bin" && "$T/host" "$@" < "$T/f.bin"; }
+# Frames by hand (tests/fieldframes.py): lines "SEQ CMD PAYLOAD-HEX" and "gap N".
+frames() { $PY "$TOP/tests/fieldframes.py" > "$T/f.bin" && "$T/host" "$@" < "$T/f.bin"; }
 le() { $PY -c 'import struct, sys; print(struct.pack("<%dh" % (len(sys.argv) - 1), *map(int, sys.argv[1:])).hex())' "$@"; }
 
 # It announces itself at power-on: protocol 2, 5 channels, its limit, its watchdog.
