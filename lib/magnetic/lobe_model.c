@@ -26,8 +26,14 @@ void lobe_from_pass(const struct pass *p, double full_mt, struct lobe *l)
 	}
 	if (p->kind == SCHED_LINE) {
 		/* after a circular field (no spiral) the flakes are already planar and the
-		 * line field does nothing (thesis 3.6.4); after a spiral, 2.5 : 1 (3.7.3) */
-		l->ratio = 1 + (LOBE_LINE_RATIO - 1) * lobe_spiral_step(p->tau);
+		 * line field does nothing (thesis 3.6.4); after a spiral the thesis's polar
+		 * plot (3.7.3: camera on the normal, light at 45 degrees elevation, so the
+		 * half vector 22.5 degrees off) has axes 2.5 : 1. The lobe's widths take
+		 * the ratio that makes that plot's: along the tangent the lobe at X falls
+		 * by exp(-X / (R b)), across by exp(-X / b), and their quotient is P. */
+		double P = 1 + (LOBE_LINE_RATIO - 1) * lobe_spiral_step(p->tau), r = 0.2 * tilt;
+		double X = sqrt(LOBE_POLAR_HALF_DEG * LOBE_POLAR_HALF_DEG + r * r) - r, q = 1 - l->width * log(P) / X;
+		l->ratio = q > 1 / LOBE_MAX_RATIO ? 1 / q : LOBE_MAX_RATIO;
 		memcpy(l->t, p->a, sizeof l->t);
 	}
 	/* the same energy in a wider lobe is dimmer */

@@ -3,8 +3,9 @@
  * 3.7, not measured here: the lobe centre is at the perceived normal; the width is
  * 13 degrees unaligned, falling to 9.5 in a 9 mT circular field and growing
  * 0.1 degree per degree of tilt; spiral fields widen and darken it suddenly around
- * tau = 0.3; line fields after a spiral stretch it 2.5 : 1 along the tangent, and
- * after a circular field not at all. The lobe is a
+ * tau = 0.3; line fields after a spiral stretch it along the tangent so that its
+ * polar plot at 45 degrees elevation has axes 2.5 : 1, and after a circular field
+ * not at all. The lobe is a
  * Laplacian A exp(-|x| / b) rounded near its top (a Gaussian within radius r, which
  * grows with tilt, as the thesis's rounded fits for higher tilts). */
 #ifndef APPFAB_FLAKE_LOBE_H
@@ -15,7 +16,7 @@
 struct lobe {
 	double n[3];       /* centre direction */
 	double width;      /* b, degrees (minor axis for anisotropic lobes) */
-	double ratio;      /* major / minor width, 1 for isotropic */
+	double ratio;      /* major / minor width, 1 for isotropic (not the polar plot's ratio) */
 	double t[3];       /* major axis (line fields) */
 	double radius;     /* rounding radius r, degrees */
 	double amplitude;
@@ -27,8 +28,13 @@ struct lobe {
 #define LOBE_W_DROP 3.5
 #define LOBE_W_TILT 0.1
 #define LOBE_W_SPIRAL 8.0
-/* The axis ratio of a line field after a spiral (thesis 3.7.3: 2.5, from 2.3 to 2.9). */
+/* The axis ratio of a line field after a spiral (thesis 3.7.3: 2.5, from 2.3 to 2.9),
+ * as the thesis measured it: a polar plot of the BRDF at 45 degrees of light
+ * elevation with the camera on the normal, the half vector LOBE_POLAR_HALF_DEG off. A
+ * lobe too wide for that ratio at that angle gets LOBE_MAX_RATIO. */
 #define LOBE_LINE_RATIO 2.5
+#define LOBE_POLAR_HALF_DEG 22.5
+#define LOBE_MAX_RATIO 10.0
 
 /* The field at which the thesis measured its narrowest lobes (3.7.1: 9.5 degrees at
  * its strongest field, 9 mT, 3.5.1): widths are keyed to millitesla through it. */

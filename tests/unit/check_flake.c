@@ -9,6 +9,22 @@
 #include "magnet.h"
 #include "unit.h"
 
+/* The thesis's measure of anisotropy (3.7.3): the lobe over azimuths of a light at
+ * 45 degrees elevation, seen from the normal; the ratio of its largest and smallest. */
+static double polar_ratio(const struct lobe *l)
+{
+	double lo = INFINITY, hi = 0;
+	int k;
+	for (k = 0; k < 360; k++) {
+		double a = k * M_PI / 180, e = M_PI / 4, h[3] = {cos(e) * cos(a), cos(e) * sin(a), sin(e) + 1}, n, v;
+		n = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+		h[0] /= n, h[1] /= n, h[2] /= n;
+		v = lobe_eval(l, h);
+		lo = fmin(lo, v), hi = fmax(hi, v);
+	}
+	return hi / lo;
+}
+
 START_TEST(target_round_trip)
 {
 	int it, iw, ia, kinds[5] = {0};
@@ -28,10 +44,11 @@ START_TEST(target_round_trip)
 				ck_assert_double_eq_tol(l.n[0] * t.n[0] + l.n[1] * t.n[1] + l.n[2] * t.n[2], 1, 1e-12);
 				ck_assert(p.tau >= 0 && p.tau <= 1 && p.intensity >= TARGET_MIN_INTENSITY - 1e-12 && p.intensity <= 1);
 				if (ia) {
-					/* after its spiral: stretched 2.5 : 1, the tangent in the print
-					 * plane at the azimuth asked */
+					/* after its spiral: a polar plot of 2.5 : 1 facing up (tilted
+					 * lobes only near it), the tangent in the print plane */
 					ck_assert(p.tau >= LINE_MIN_TAU);
-					ck_assert_double_eq_tol(l.ratio, 2.5, 0.02);
+					if (it == 0)
+						ck_assert_double_eq_tol(polar_ratio(&l), 2.5, 0.02);
 					ck_assert_double_eq_tol(p.a[0], cos(t.phi), 1e-12);
 					ck_assert_double_eq_tol(p.a[1], sin(t.phi), 1e-12);
 					ck_assert_double_eq(p.a[2], 0);
@@ -93,7 +110,7 @@ START_TEST(line_needs_spiral)
 	ck_assert_double_eq_tol(l.ratio, 1, 1e-3);
 	p.tau = 0.45;
 	lobe_from_pass(&p, LOBE_B_FULL_MT, &l);
-	ck_assert_double_eq_tol(l.ratio, 2.5, 0.02);
+	ck_assert_double_eq_tol(polar_ratio(&l), 2.5, 0.02);
 	ck_assert_int_eq(pass_for_target(&t, 1, LOBE_B_FULL_MT, &p), 0);
 	ck_assert_int_eq(p.kind, SCHED_LINE);
 	ck_assert(p.tau >= 0.45);
