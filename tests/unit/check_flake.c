@@ -1,6 +1,7 @@
 /* check_flake.c: the lobe model inverted (flake_target) gives back the wanted lobe;
  * the acknowledgement bookkeeping of send-field (field_acks); the current matrix. */
 #include <math.h>
+#include <stdio.h>
 
 #include "field_acks.h"
 #include "field_protocol.h"
@@ -111,6 +112,8 @@ START_TEST(line_needs_spiral)
 	p.tau = 0.45;
 	lobe_from_pass(&p, LOBE_B_FULL_MT, &l);
 	ck_assert_double_eq_tol(polar_ratio(&l), 2.5, 0.02);
+	fprintf(stderr, "# a line field after a spiral of tau 0.45, facing up in 9 mT: polar plot at 45 degrees %.2f : 1, "
+	        "lobe widths %.2f : 1 (%.2f degrees across)\n", polar_ratio(&l), l.ratio, l.width);
 	ck_assert_int_eq(pass_for_target(&t, 1, LOBE_B_FULL_MT, &p), 0);
 	ck_assert_int_eq(p.kind, SCHED_LINE);
 	ck_assert(p.tau >= 0.45);
