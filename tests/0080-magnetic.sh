@@ -276,14 +276,14 @@ is "$st:$(tail -n 2 "$T/sig.log" | cut -f3 | tr '\n' ' ')$(grep -c watchdog "$T/
 # The projector command runs without a shell, with the pass and its mask; the field
 # is held meanwhile (no watchdog trip) and the pass's clock starts after it.
 field-plan --height "$T/bump.pgm" --levels 2 --align 0.3 --cure 0.1 --final-cure 0.05 --masks "$T/pm;touch INJECTED" -o "$T/proj.afs"
-printf '#!/bin/sh\nprintf "%%s|%%s\\n" "$1" "$2" >> "%s/proj.args"\nsleep 0.5\n' "$T" > "$T/proj.sh"; chmod +x "$T/proj.sh"
+printf '#!/bin/sh\nprintf "%%s|%%s\\n" "$1" "$2" >> "%s/proj.args"\nsleep 0.3\n' "$T" > "$T/proj.sh"; chmod +x "$T/proj.sh"
 start_sim proj
 (cd "$T" && send-field --device "$T/proj.dev" --projector "$T/proj.sh" "$T/proj.afs")
 ok $? "send-field --projector runs"
 sleep 0.1; kill -TERM $sim; wait $sim
 [ ! -e "$T/INJECTED" ]; ok $? "a mask prefix with shell syntax reaches no shell"
 is "$(cat "$T/proj.args" | tr '\n' ' ')" "1|$T/pm;touch INJECTED-01.png 2|$T/pm;touch INJECTED-02.png 3|white " "the projector gets each pass and its mask file"
-is "$(grep -c watchdog "$T/proj.log")" 0 "the field is held while the projector command runs (1.5 s in all)"
+is "$(grep -c watchdog "$T/proj.log")" 0 "the field is held while the projector command runs (0.9 s in all, beyond the 200 ms watchdog each time)"
 close=$(awk -F '\t' '$3 == "set" { if (p != "" && $1 - p < 2) k++; p = $1 } END { print k + 0 }' "$T/proj.log")
 awk -v k="$close" 'BEGIN { exit !(k <= 5) }'
 ok $? "and the pacing restarts after it: $close of the set frames under 2 ms apart"
@@ -297,6 +297,14 @@ is "$st:$err" "1:send-field: pass 1: the projector command $T/hang.sh did not fi
 [ $((t1 - t0)) -le 4 ]; ok $? "within the timeout ($((t1 - t0)) s)"
 is "$(tail -n 2 "$T/hang.log" | cut -f3 | tr '\n' ' ')" "zero projector-off " "and the run ends zeroed"
 pgrep -f "$T/hang.sh" > /dev/null; ok $((! $?)) "the hung command is gone"
+# a controller that stops answering while the projector command runs: the run ends,
+# and the command with it
+start_sim pmute --mute-after 40
+err=$(send-field --device "$T/pmute.dev" --projector "$T/hang.sh" "$T/proj.afs" 2>&1); st=$?
+sleep 0.1; kill -TERM $sim; wait $sim
+like "$st:$err" "^1:send-field: $T/pmute.dev: frame [0-9]+ not acknowledged within 100 ms" "the controller hangs while the projector command runs"
+sleep 0.1
+pgrep -f "$T/hang.sh" > /dev/null; ok $((! $?)) "and the projector command is killed with the run"
 printf '#!/bin/sh\nexit 3\n' > "$T/fail.sh"; chmod +x "$T/fail.sh"
 err=$(send-field --dry-run --projector "$T/fail.sh" "$T/proj.afs" 2>&1 > /dev/null); st=$?
 is "$st:$err" "1:send-field: pass 1: the projector command $T/fail.sh 1 $T/pm;touch INJECTED-01.png failed (exit status 3)" "a projector command that fails"

@@ -90,6 +90,9 @@ static void forward(int sig) { pthread_kill(main_thread, sig); }
 
 static void at_exit(void)
 {
+	/* a projector command still running when the run fails goes with it */
+	if (child_pid > 0)
+		kill(-child_pid, SIGKILL);
 	if (the_link && link_safe_stop(the_link) < 0)
 		warn("%s: the zero frames were not confirmed (5 tries): the controller's watchdog is the last guard; "
 		     "check that the magnets and the UV are off", the_link->name);
