@@ -35,54 +35,6 @@ enum { O_CAL = 256, O_WCAL, O_HEIGHT, O_NORMALS, O_BUMP, O_LEVELS, O_INT, O_ALIG
 
 
 
-/* The angle errors of the solve: in sample, out of sample (a dense grid of the
- * simulated magnets, or leave-one-out for a measured calibration), the thesis's
- * protocol of 3.5.1 (5 targets at 4 positions of the 8 x 8 mm square), and in the
- * perceived normal of circular fields. */
-static void write_report(const char *path, const struct calibration *cal, int simulated, double imax, double max_tilt,
-                         const struct field_fit *fit)
-{
-	static const double targets[5][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {M_SQRT1_2, 0, M_SQRT1_2}, {0, M_SQRT1_2, M_SQRT1_2}};
-	FILE *fp = ofile_open(path);
-	struct field_error e, en;
-	fprintf(fp, "key\tvalue\n");
-	fprintf(fp, "solve_positions\t%d\nfull_field_mT\t%.3f\nimax_A\t%.3f\n", cal->np, fit->scale, imax);
-	field_angle_error(cal, cal, fit, 0, NULL, 0, &e);
-	field_angle_error(cal, cal, fit, 1, NULL, 0, &en);
-	fprintf(fp, "in_sample_angle_error_mean_deg\t%.2f\nin_sample_angle_error_max_deg\t%.2f\n"
-		    "in_sample_naive_angle_error_mean_deg\t%.2f\nin_sample_naive_angle_error_max_deg\t%.2f\n",
-		e.mean, e.max, en.mean, en.max);
-	if (simulated) {
-		static const struct { const char *name; double half, step; } areas[] = {{"dense", 4, 0.5}, {"centre", 1, 0.25}};
-		struct calibration g;
-		int a;
-		for (a = 0; a < 2; a++) {
-			calibration_simulate_grid(&g, areas[a].half, areas[a].step);
-			field_angle_error(cal, &g, fit, 0, NULL, 0, &e);
-			field_angle_error(cal, &g, fit, 1, NULL, 0, &en);
-			fprintf(fp, "%s_area_mm\t%g\n%s_positions\t%d\n%s_angle_error_mean_deg\t%.2f\n%s_angle_error_max_deg\t%.2f\n"
-				    "%s_naive_angle_error_mean_deg\t%.2f\n%s_naive_angle_error_max_deg\t%.2f\n",
-				areas[a].name, 2 * areas[a].half, areas[a].name, g.np, areas[a].name, e.mean, areas[a].name, e.max,
-				areas[a].name, en.mean, areas[a].name, en.max);
-			field_normal_error(&g, fit, max_tilt, &e);
-			fprintf(fp, "%s_normal_error_mean_deg\t%.2f\n%s_normal_error_max_deg\t%.2f\n", areas[a].name, e.mean,
-				areas[a].name, e.max);
-			calibration_free(&g);
-		}
-		/* the corners of the 8 x 8 mm square */
-		calibration_simulate_grid(&g, 4, 8);
-		field_angle_error(cal, &g, fit, 0, targets, 5, &e);
-		field_angle_error(cal, &g, fit, 1, targets, 5, &en);
-		fprintf(fp, "protocol_angle_error_mean_deg\t%.2f\nprotocol_angle_error_max_deg\t%.2f\n"
-			    "protocol_naive_angle_error_mean_deg\t%.2f\nprotocol_naive_angle_error_max_deg\t%.2f\n",
-			e.mean, e.max, en.mean, en.max);
-		calibration_free(&g);
-	} else if (field_error_leave_one_out(cal, imax, &e) == 0) {
-		fprintf(fp, "leave_one_out_angle_error_mean_deg\t%.2f\nleave_one_out_angle_error_max_deg\t%.2f\n", e.mean, e.max);
-	}
-	ofile_close(fp);
-}
-
 /* Warnings about the plan, said once it is written: an error after them would
  * leave two lines for one failure. */
 static char notes[4][512];
@@ -96,27 +48,6 @@ static void note(const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(notes[nnotes++], sizeof notes[0], fmt, ap);
 	va_end(ap);
-}
-
-/* For the person at the printer: passes by schedule, tilt range, printing time. */
-static void plan_summary(const double *plan, int np)
-{
-	int count[5] = {0}, p;
-	double lo = 90, hi = 0, t = 0;
-	char err[256];
-	for (p = 0; p < np; p++) {
-		struct pass ps;
-		pass_from_row(plan + (size_t)p * PLAN_CHANNELS, &ps, err, sizeof err);
-		count[ps.kind]++;
-		t += ps.align_s + ps.cure_s;
-		if (ps.kind == SCHED_CIRCULAR || ps.kind == SCHED_SPIRAL) {
-			double tilt = acos(fmin(1, ps.n[2])) * 180 / M_PI;
-			lo = fmin(lo, tilt), hi = fmax(hi, tilt);
-		}
-	}
-	warn("%d passes (%d reset, %d circular, %d spiral, %d line, %d final cure), tilt %.0f to %.0f degrees, "
-	     "%ld s of printing (%ld min %02ld s)", np, count[SCHED_RESET], count[SCHED_CIRCULAR], count[SCHED_SPIRAL],
-	     count[SCHED_LINE], count[SCHED_CURE], lo > hi ? 0 : lo, lo > hi ? 0 : hi, lround(t), lround(t) / 60, lround(t) % 60);
 }
 
 static void target_feature_at(const void *ctx, size_t i, double *f)
@@ -219,7 +150,7 @@ int main(int argc, char **argv)
 	if (field_fit(&cal, imax, &fit) < 0)
 		die("%s: the magnets' response is singular: no currents make every field", calpath ? calpath : "simulated calibration");
 	if (report)
-		write_report(report, &cal, !calpath, imax, max_tilt, &fit);
+		field_report_write(report, &cal, !calpath, imax, max_tilt, &fit);
 	if (header)
 		field_fit_write_header(header, &fit);
 	if (!!height + !!normals + !!labels != 1) {
@@ -333,7 +264,7 @@ int main(int argc, char **argv)
 	eafs_write_f64(&w, coef, NMAG * 3);
 	afs_close_output(&w);
 	if (!quiet)
-		plan_summary(plan, np);
+		schedule_summary(plan, np);
 	for (k = 0; k < nnotes; k++)
 		warn("%s", notes[k]);
 	return EXIT_OK;

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "field_schedule.h"
+#include "util.h"
 
 const char *const plan_channels[PLAN_CHANNELS] = {"schedule", "nx", "ny", "nz", "intensity", "tau", "ax",
 						  "ay", "az", "freq_hz", "align_s", "cure_s"};
@@ -90,4 +91,25 @@ int pass_from_row(const double *r, struct pass *p, char *err, unsigned long errl
 	CHK(p->kind == SCHED_CURE || (p->freq > 0 && p->freq <= 50), "frequency %g Hz is outside (0, 50]", p->freq);
 	CHK(p->align_s >= 0 && p->cure_s >= 0 && p->align_s + p->cure_s <= 3600, "times must be in [0, 3600] s");
 	return 0;
+}
+
+/* For the person at the printer: passes by schedule, tilt range, printing time. */
+void schedule_summary(const double *plan, int np)
+{
+	int count[5] = {0}, p;
+	double lo = 90, hi = 0, t = 0;
+	char err[256];
+	for (p = 0; p < np; p++) {
+		struct pass ps;
+		pass_from_row(plan + (size_t)p * PLAN_CHANNELS, &ps, err, sizeof err);
+		count[ps.kind]++;
+		t += ps.align_s + ps.cure_s;
+		if (ps.kind == SCHED_CIRCULAR || ps.kind == SCHED_SPIRAL) {
+			double tilt = acos(fmin(1, ps.n[2])) * 180 / M_PI;
+			lo = fmin(lo, tilt), hi = fmax(hi, tilt);
+		}
+	}
+	warn("%d passes (%d reset, %d circular, %d spiral, %d line, %d final cure), tilt %.0f to %.0f degrees, "
+	     "%ld s of printing (%ld min %02ld s)", np, count[SCHED_RESET], count[SCHED_CIRCULAR], count[SCHED_SPIRAL],
+	     count[SCHED_LINE], count[SCHED_CURE], lo > hi ? 0 : lo, lo > hi ? 0 : hi, lround(t), lround(t) / 60, lround(t) % 60);
 }

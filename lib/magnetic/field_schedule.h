@@ -24,4 +24,8 @@ void pass_to_row(const struct pass *p, double *row);
 /* Checks the ranges; 0 or -1 with a reason. */
 int pass_from_row(const double *row, struct pass *p, char *err, unsigned long errlen);
 
+/* On standard error, for the person at the printer: passes by schedule, tilt range,
+ * printing time of a plan of np rows. */
+void schedule_summary(const double *plan, int np);
+
 #endif

@@ -63,5 +63,11 @@ void field_normal_error(const struct calibration *eval, const struct field_fit *
 /* For a measured calibration: each position left out of the solve in turn and the
  * angle error measured there; -1 with fewer than 3 positions or a singular solve. */
 int field_error_leave_one_out(const struct calibration *cal, double imax, struct field_error *e);
+/* field-plan --report: the angle errors in sample, out of sample (a dense grid of the
+ * simulated magnets, or leave-one-out for a measured calibration), on the thesis's
+ * protocol of 3.5.1 (5 targets at 4 positions of the 8 x 8 mm square), and in the
+ * perceived normal of circular fields up to max_tilt; staged like every output. */
+void field_report_write(const char *path, const struct calibration *cal, int simulated, double imax, double max_tilt,
+                        const struct field_fit *fit);
 
 #endif
