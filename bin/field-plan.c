@@ -11,8 +11,6 @@
 #include "afs_io.h"
 #include "args.h"
 #include "image_io.h"
-#include "dither.h"
-#include "kmeans.h"
 #include "lobe_model.h"
 #include "plan_picture.h"
 #include "target_cells.h"
@@ -29,12 +27,6 @@ enum { O_CAL = 256, O_WCAL, O_HEIGHT, O_NORMALS, O_BUMP, O_LEVELS, O_INT, O_ALIG
 /* the tilt the lobe model's widths were fitted up to */
 #define FITTED_TILT_DEG 30
 
-
-
-
-
-
-
 /* Warnings about the plan, said once it is written: an error after them would
  * leave two lines for one failure. */
 static char notes[4][512];
@@ -49,12 +41,6 @@ static void note(const char *fmt, ...)
 	vsnprintf(notes[nnotes++], sizeof notes[0], fmt, ap);
 	va_end(ap);
 }
-
-static void target_feature_at(const void *ctx, size_t i, double *f)
-{
-	memcpy(f, ((const struct target_image *)ctx)->f + TARGET_FEATURES * i, TARGET_FEATURES * sizeof *f);
-}
-
 
 int main(int argc, char **argv)
 {
@@ -165,31 +151,14 @@ int main(int argc, char **argv)
 			note("%s: %ld pixels lie in regions narrower than the printable %g um (the first at pixel (%d, "
 			     "%d)): they blur (--resolution)", labels, cd.detailed, resolution, cd.x, cd.y);
 	} else {
-		struct target_image cells;
-		size_t n;
-		double *centre;
-		int *cell_label;
 		target_maps_read(height, normals, spread, tangent, bump, max_tilt, lobe_level(intensity, fit.scale), &im);
-		/* one pass per printable cell: clusters and dithering on the cells */
-		target_cells(&im, cell, &cells, &cd);
+		label = xmalloc((size_t)im.w * im.h * sizeof *label);
+		/* one pass per printable cell */
+		nt = target_cells_plan(&im, cell, levels, dither, lobe_level(intensity, fit.scale), label, tg, &cd);
 		if (cd.detailed)
 			note("%s: %ld of %ld cells of %g um hold detail below the printable pitch (normals %.1f degrees apart, "
 			     "the most at pixel (%d, %d)): each prints as its mean", height ? height : normals, cd.detailed,
 			     cd.cells, resolution, cd.worst_deg, cd.x, cd.y);
-		n = (size_t)cells.w * cells.h;
-		nt = levels < (int)n ? levels : (int)n;
-		cell_label = xmalloc(n * sizeof *cell_label);
-		label = xmalloc((size_t)im.w * im.h * sizeof *label);
-		centre = xmalloc((size_t)nt * TARGET_FEATURES * sizeof *centre);
-		kmeans(target_feature_at, &cells, n, TARGET_FEATURES, nt, 1, 50, 50000, cell_label, centre);
-		if (dither)
-			dither_nearest(cells.w, cells.h, TARGET_FEATURES, cells.f, centre, nt, cell_label);
-		cells_expand(cell_label, cell, im.w, im.h, label);
-		for (k = 0; k < nt; k++)
-			target_from_feature(centre + (size_t)k * TARGET_FEATURES, lobe_level(intensity, fit.scale), tg + k);
-		free(centre);
-		free(cell_label);
-		free(cells.f);
 	}
 	{
 		double worst = 0, span = 0;

@@ -33,7 +33,7 @@ done
 is "$(get dense_positions):$(get dense_area_mm):$(get centre_positions)" "289:8:81" "the dense grid: 17 x 17 over 8 x 8 mm; the centre 9 x 9 over 2 x 2 mm"
 like "$(get dense_normal_error_mean_deg):$(get dense_normal_error_max_deg)" "^[0-9]\.[0-9][0-9]:[0-9]\.[0-9][0-9]$" "the perceived normal's error is reported ($(get dense_normal_error_mean_deg)/$(get dense_normal_error_max_deg))"
 # the README's figures are the report's
-for k in protocol_angle_error_mean_deg protocol_angle_error_max_deg protocol_naive_angle_error_mean_deg protocol_naive_angle_error_max_deg dense_angle_error_max_deg dense_normal_error_max_deg full_field_mT; do
+for k in protocol_angle_error_mean_deg protocol_angle_error_max_deg protocol_naive_angle_error_mean_deg protocol_naive_angle_error_max_deg dense_angle_error_max_deg dense_normal_error_max_deg full_field_mT pair_field_mT full_field_loss_percent; do
 	grep -q "$k $(get $k)" "$TOP/README.md"; ok $? "README quotes $k $(get $k)"
 done
 

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "field_schedule.h"
+#include "magnet.h"
 #include "util.h"
 
 const char *const plan_channels[PLAN_CHANNELS] = {"schedule", "nx", "ny", "nz", "intensity", "tau", "ax",
@@ -11,17 +12,6 @@ const char *const plan_channels[PLAN_CHANNELS] = {"schedule", "nx", "ny", "nz", 
 static const char *names[] = {"reset", "circular", "spiral", "line", "cure"};
 
 const char *schedule_name(int kind) { return names[kind]; }
-
-static void basis(const double n[3], double u[3], double v[3])
-{
-	/* any unit u orthogonal to n, then v = n x u */
-	double t[3] = {fabs(n[0]) < 0.9 ? 1 : 0, fabs(n[0]) < 0.9 ? 0 : 1, 0}, d, l;
-	d = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
-	u[0] = t[0] - d * n[0], u[1] = t[1] - d * n[1], u[2] = t[2] - d * n[2];
-	l = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-	u[0] /= l, u[1] /= l, u[2] /= l;
-	v[0] = n[1] * u[2] - n[2] * u[1], v[1] = n[2] * u[0] - n[0] * u[2], v[2] = n[0] * u[1] - n[1] * u[0];
-}
 
 void schedule_field(const struct pass *p, double t, double B[3])
 {
@@ -33,7 +23,7 @@ void schedule_field(const struct pass *p, double t, double B[3])
 		B[0] = B[1] = B[2] = 0;
 		return;
 	}
-	basis(n, u, v);
+	perpendicular_basis(n, u, v);
 	for (k = 0; k < 3; k++)
 		c[k] = u[k] * sin(w * t) + v[k] * cos(w * t);
 	if (p->kind == SCHED_RESET || p->kind == SCHED_CIRCULAR) {

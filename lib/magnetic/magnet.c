@@ -31,23 +31,26 @@ static const struct magnet_shape magnets[NMAG] = {
 	{{0, 20, 0}, {0, -1, 0}, 25, 27}, {{0, -20, 0}, {0, 1, 0}, 25, 27},
 	{{0, 0, -16}, {0, 0, 1}, 20, 25}};
 
+void perpendicular_basis(const double n[3], double u[3], double v[3])
+{
+	/* a helper axis far from n, so the projection never comes out near zero */
+	double t[3] = {fabs(n[0]) < 0.9 ? 1 : 0, fabs(n[0]) < 0.9 ? 0 : 1, 0}, d, l;
+	d = t[0] * n[0] + t[1] * n[1] + t[2] * n[2];
+	u[0] = t[0] - d * n[0], u[1] = t[1] - d * n[1], u[2] = t[2] - d * n[2];
+	l = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+	u[0] /= l, u[1] /= l, u[2] /= l;
+	v[0] = n[1] * u[2] - n[2] * u[1], v[1] = n[2] * u[0] - n[0] * u[2], v[2] = n[0] * u[1] - n[1] * u[0];
+}
+
 /* B (T) at x (mm) of the cylinder magnetised at 1 A/m: two end discs of magnetic
  * surface charge +-1 (the face towards the print positive), by a midpoint rule over
  * equal-area rings, fine enough at the 16 mm and more the print lies from any face. */
 static void cylinder(const struct magnet_shape *g, const double x[3], double B[3])
 {
 	enum { NR = 32, NA = 64 };
-	double u[3], v[3], l;
+	double u[3], v[3];
 	int end, i, j, c;
-	if (fabs(g->axis[2]) < 0.9)
-		u[0] = -g->axis[1], u[1] = g->axis[0], u[2] = 0;
-	else
-		u[0] = 1, u[1] = 0, u[2] = 0;
-	l = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-	for (c = 0; c < 3; c++)
-		u[c] /= l;
-	v[0] = g->axis[1] * u[2] - g->axis[2] * u[1], v[1] = g->axis[2] * u[0] - g->axis[0] * u[2];
-	v[2] = g->axis[0] * u[1] - g->axis[1] * u[0];
+	perpendicular_basis(g->axis, u, v);
 	B[0] = B[1] = B[2] = 0;
 	for (end = 0; end < 2; end++) {
 		/* the back face lies a length behind the front, away from the centre */
@@ -225,8 +228,7 @@ void field_currents(const struct field_fit *fit, const double d[3], double cur[N
 		cur[m] = fit->M[m][0] * d[0] + fit->M[m][1] * d[1] + fit->M[m][2] * d[2];
 }
 
-/* The field magnet set m makes at position p for currents cur. */
-static void field_at(const struct calibration *cal, int p, const double cur[NMAG], double B[3])
+void field_at(const struct calibration *cal, int p, const double cur[NMAG], double B[3])
 {
 	int m, c;
 	B[0] = B[1] = B[2] = 0;
@@ -273,23 +275,16 @@ void field_normal_error(const struct calibration *eval, const struct field_fit *
                         struct field_error *e)
 {
 	static double grid[1024][3];
-	int n = hemisphere(grid, 1024), k, p, c;
+	int n = hemisphere(grid, 1024), k, p;
 	double sum = 0;
 	e->mean = e->max = 0, e->n = 0;
 	for (k = 0; k < n; k++) {
 		const double *nn = grid[k];
-		double u[3], v[3], cu[NMAG], cv[NMAG], l;
+		double u[3], v[3], cu[NMAG], cv[NMAG];
 		if (acos(nn[2]) * 180 / M_PI > max_tilt_deg + 1e-9)
 			continue;
-		/* u, v: an orthonormal basis of the plane the circular field turns in */
-		if (fabs(nn[2]) < 0.9)
-			u[0] = -nn[1], u[1] = nn[0], u[2] = 0;
-		else
-			u[0] = 0, u[1] = -nn[2], u[2] = nn[1];
-		l = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-		for (c = 0; c < 3; c++)
-			u[c] /= l;
-		v[0] = nn[1] * u[2] - nn[2] * u[1], v[1] = nn[2] * u[0] - nn[0] * u[2], v[2] = nn[0] * u[1] - nn[1] * u[0];
+		/* u, v span the plane the circular field turns in */
+		perpendicular_basis(nn, u, v);
 		field_currents(fit, u, cu);
 		field_currents(fit, v, cv);
 		for (p = 0; p < eval->np; p++) {

@@ -21,11 +21,15 @@ struct field_fit {
 	double imax;                /* A */
 };
 
-/* The thesis geometry as iron-core solenoids modelled by point dipoles: +x, -x, +y,
- * -y magnets 20 mm from the centre pointing at it, the z magnet 16 mm below pointing
- * up; moments chosen so 0.7 A gives about 9 mT at the centre from a pair. _grid
+/* The thesis geometry as finite cylinders magnetised along their axes (magnet.c):
+ * +x, -x, +y, -y magnets with faces 20 mm from the centre pointing at it, the z
+ * magnet's face 16 mm below pointing up; one strength per ampere, chosen so 0.7 A
+ * gives 9 mT at the centre from the x pair. _grid
  * samples a square of half-width half (mm) at step; the calibration of the plain
  * one is x, y = -4..4 mm, step 2 (an 8 x 8 mm square, 25 positions). */
+/* u, v: unit vectors with n, u, v right-handed and orthonormal (n unit). */
+void perpendicular_basis(const double n[3], double u[3], double v[3]);
+
 void calibration_simulate_grid(struct calibration *cal, double half, double step);
 void calibration_simulate(struct calibration *cal);
 void calibration_free(struct calibration *cal);
@@ -44,6 +48,8 @@ int field_fit(const struct calibration *cal, double imax, struct field_fit *fit)
  * staged like every output (ofile.h). */
 void field_fit_write_header(const char *path, const struct field_fit *fit);
 /* The currents for unit direction d at full intensity. */
+/* The field (mT) the magnets make at calibration position p for currents cur (A). */
+void field_at(const struct calibration *cal, int p, const double cur[NMAG], double B[3]);
 void field_currents(const struct field_fit *fit, const double d[3], double cur[NMAG]);
 struct field_error {
 	double mean, max;   /* degrees */

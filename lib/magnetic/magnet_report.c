@@ -15,6 +15,23 @@ void field_report_write(const char *path, const struct calibration *cal, int sim
 	struct field_error e, en;
 	fprintf(fp, "key\tvalue\n");
 	fprintf(fp, "solve_positions\t%d\nfull_field_mT\t%.3f\nimax_A\t%.3f\n", cal->np, fit->scale, imax);
+	{
+		/* what one pair alone makes at the position nearest the centre: the
+		 * scaling that lets every direction stay within imax loses the rest */
+		double pair = 0, best = 1e300, cur[NMAG] = {0}, B[3];
+		int p, q = 0, sg;
+		for (p = 0; p < cal->np; p++) {
+			double d = hypot(hypot(cal->pos[3 * p], cal->pos[3 * p + 1]), cal->pos[3 * p + 2]);
+			if (d < best)
+				best = d, q = p;
+		}
+		for (sg = -1; sg <= 1; sg += 2) {
+			cur[0] = imax, cur[1] = sg * imax;
+			field_at(cal, q, cur, B);
+			pair = fmax(pair, hypot(hypot(B[0], B[1]), B[2]));
+		}
+		fprintf(fp, "pair_field_mT\t%.3f\nfull_field_loss_percent\t%.1f\n", pair, 100 * (1 - fit->scale / pair));
+	}
 	field_angle_error(cal, cal, fit, 0, NULL, 0, &e);
 	field_angle_error(cal, cal, fit, 1, NULL, 0, &en);
 	fprintf(fp, "in_sample_angle_error_mean_deg\t%.2f\nin_sample_angle_error_max_deg\t%.2f\n"

@@ -1,7 +1,10 @@
 /* target_cells.c: see target_cells.h. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "dither.h"
+#include "kmeans.h"
 #include "lobe_inverse.h"
 #include "target_cells.h"
 #include "util.h"
@@ -76,4 +79,33 @@ void labels_detail(const int *label, int w, int h, int k, struct cell_detail *d)
 	d->cells = (long)w * h;
 	short_runs(label, w, h, k, 1, d);
 	short_runs(label, w, h, k, 0, d);
+}
+
+static void feature_at(const void *ctx, size_t i, double *f)
+{
+	memcpy(f, ((const struct target_image *)ctx)->f + TARGET_FEATURES * i, TARGET_FEATURES * sizeof *f);
+}
+
+int target_cells_plan(const struct target_image *im, int k, int levels, int dither, double level, int *label,
+                      struct flake_target *tg, struct cell_detail *d)
+{
+	struct target_image cells;
+	size_t n;
+	double *centre;
+	int *cell_label, nt, j;
+	target_cells(im, k, &cells, d);
+	n = (size_t)cells.w * cells.h;
+	nt = levels < (int)n ? levels : (int)n;
+	cell_label = xmalloc(n * sizeof *cell_label);
+	centre = xmalloc((size_t)nt * TARGET_FEATURES * sizeof *centre);
+	kmeans(feature_at, &cells, n, TARGET_FEATURES, nt, 1, 50, 50000, cell_label, centre);
+	if (dither)
+		dither_nearest(cells.w, cells.h, TARGET_FEATURES, cells.f, centre, nt, cell_label);
+	cells_expand(cell_label, k, im->w, im->h, label);
+	for (j = 0; j < nt; j++)
+		target_from_feature(centre + (size_t)j * TARGET_FEATURES, level, tg + j);
+	free(centre);
+	free(cell_label);
+	free(cells.f);
+	return nt;
 }

@@ -25,5 +25,11 @@ void cells_expand(const int *cell_label, int k, int w, int h, int *label);
  * across (runs along a row or a column between two other labels); cells counts the
  * pixels. */
 void labels_detail(const int *label, int w, int h, int k, struct cell_detail *d);
+/* Plans a map target: k-means of the cells into at most levels targets (seeded, so
+ * the same map gives the same plan), optionally dithered across the cells; each of
+ * the w x h pixels of label takes its cell's target; tg gets the targets at lobe
+ * level. Returns how many. */
+int target_cells_plan(const struct target_image *im, int k, int levels, int dither, double level, int *label,
+                      struct flake_target *tg, struct cell_detail *d);
 
 #endif
