@@ -48,6 +48,16 @@ c=$(afs-dump -f 1 "$T/A.afs" | awk 'NR == 2 { for (i = 2; i <= NF; i++) s += $i;
 near "$c" 1 1e-4 "a white Lambertian sphere renders to 1 at the centre ($c)"
 env-precompute --env point --theta-o 4 --theta-h 4 > "$T/P.afs"
 is "$(afs-dump "$T/P.afs" | awk 'NR == 3 { printf "%.6f %.6f", $2, $3 }')" "0.000000 2.612139" "point light: A = pi cos(theta_o) on the diagonal (theta_o = 3 pi / 16)"
+# every row holds pi cos(theta_o) once, in the cell that contains theta_o, whether
+# theta_o falls on cell boundaries (all rows of 18 and 540, 720, 180; some of 90 and
+# 1000, 45 and 90) or not (90 and 7, 33)
+for g in 18:540 18:720 18:180 90:7 90:33 90:1000 45:90 7:7; do
+	c=$(env-precompute -q --env point --theta-o ${g%:*} --theta-h ${g#*:} | afs-dump | awk -v no=${g%:*} 'NR > 1 {
+		s = 0; n = 0; for (i = 2; i <= NF; i++) if ($i != 0) { s += $i; n++ }
+		want = 3.141592653589793 * cos(($1 + 0.5) * 3.141592653589793 / 2 / no)
+		if (n != 1 || (s - want) ^ 2 > 1e-18 * want ^ 2) bad++ } END { print bad + 0 }')
+	is "$c" 0 "point light, theta_o $g theta_h: every row is pi cos(theta_o) in one cell"
+done
 printf 'theta_deg\tvalue\n0\t1\n180\t1\n' > "$T/const.tsv"
 env-precompute --profile "$T/const.tsv" --theta-o 90 > "$T/C.afs"
 # a constant environment lights a Lambertian sphere evenly: I = 1 everywhere

@@ -30,8 +30,10 @@ void theta_cell(const struct afs_axis *ax, int64_t h, double *lo, double *hi)
 	*hi = h == ax->count - 1 ? M_PI / 2 : 0.5 * (x + afs_axis_coord(ax, h + 1));
 	if (ax->sampling == AFS_MIDPOINT) {
 		double step = (ax->b - ax->a) / (double)ax->count;
+		/* each boundary computed one way for both its cells, so a theta_o on
+		 * it falls in exactly one of them */
 		*lo = ax->a + (double)h * step;
-		*hi = *lo + step;
+		*hi = h == ax->count - 1 ? ax->b : ax->a + (double)(h + 1) * step;
 	}
 }
 
@@ -121,8 +123,9 @@ void env_matrix(const struct env *e, const struct afs_axis *theta_o,
 		for (h = 0; h < nh; h++) {
 			theta_cell(theta_h, h, &lo, &hi);
 			if (e->kind == ENV_POINT) {
-				/* all light from the viewer: the mirror half vector is the view */
-				if (to >= lo && to < hi)
+				/* all light from the viewer: the mirror half vector is the view,
+				 * in the one cell [lo, hi) that holds theta_o (the last one closed) */
+				if (to >= lo && (to < hi || (h == nh - 1 && to <= hi)))
 					A[o * nh + h] = e->scale * cos(to);
 				continue;
 			}
