@@ -18,6 +18,7 @@ printf 'row\tcol.0\tcol.1\n0\t1\t2\n' | afs-pack -k table -a row:1 -a col > "$T/
 printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n0\t10\t0\t-\t-\n1\t0\t0\t15\t-\n' > "$T/good-targets.tsv"
 printf 'P2\n4 2\n255\n0 1 1 0 0 1 1 0\n' > "$T/good-labels.pgm"
 cp "$T/bump.pgm" "$T/good-image.pgm"
+$PY "$TOP/tests/mkmaps.py" pfm "$T/good-pbr.pfm" 4 2 $(yes 0.5 | head -n 24)
 field-plan --write-calibration "$T/good-cal.tsv"
 
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n1\t3\t4\n' > "$T/good.tsv"
@@ -70,6 +71,16 @@ devfull|write error: No space left on device|cannot create.*No space left on dev
 image_cases='empty|cannot read image
 not-an-image|cannot read image
 steep|pixel \(0, 0\): tilt 76.0 degrees is beyond --max-tilt 60
+unreadable|cannot read image: Could not open
+unwritable|cannot create
+devfull|write error: No space left on device|cannot create.*No space left on device'
+# pbr-svbrdf's maps (PFM: floats, so values outside [0, 1] can be written)
+pbr_cases='empty|cannot read image
+not-an-image|cannot read image
+out-of-range|value 1.5 at pixel \(1, 0\) is outside \[0, 1\]
+nan|value nan at pixel \(0, 1\) is outside \[0, 1\]
+other-size|1 x 1 pixels, but the other maps have 4 x 2
+coloured|pixel \(0, 0\) is coloured \(0.5, 0.25, 0.5\); a scalar map must be grey
 unreadable|cannot read image: Could not open
 unwritable|cannot create
 devfull|write error: No space left on device|cannot create.*No space left on device'
@@ -154,10 +165,10 @@ check_case() {  # program args kind case want
 	[ "$kind" = tsv ] && good=$T/good.tsv
 	[ "$kind" = merl ] && good=$T/good.merl
 	[ "$kind" = mesh ] && good=$T/good.obj
-	case $kind in targets|cal) good=$T/good-$kind.tsv ;; image) good=$T/good-image.pgm ;; esac
+	case $kind in targets|cal) good=$T/good-$kind.tsv ;; image) good=$T/good-image.pgm ;; pbr) good=$T/good-pbr.pfm ;; esac
 	in=$T/in-$c.afs out=$T/out/result.afs extra=
 	[ "$kind" = mesh ] && in=$T/in-$c.obj
-	case $kind in targets|cal) in=$T/in-$c.tsv ;; image) in=$T/in-$c.pgm ;; esac
+	case $kind in targets|cal) in=$T/in-$c.tsv ;; image) in=$T/in-$c.pgm ;; pbr) in=$T/in-$c.pfm ;; esac
 	rm -rf "$T/out"; mkdir -p "$T/out"
 	case $c in
 	empty) : > "$in" ;;
@@ -170,13 +181,18 @@ check_case() {  # program args kind case want
 	bad-label) sed '2s/^0/300/' "$good" > "$in" ;;
 	far-width) sed '3s/\t15\t/\t40\t/' "$good" > "$in" ;;
 	far-tilt) sed '2s/\t10\t/\t80\t/' "$good" > "$in" ;;
-	not-an-image) printf 'P2\n4 2\n255\n0 1\n' > "$in" ;;
+	not-an-image) case $kind in pbr) printf 'PF\n4 2\n-1.0\n0123' ;; *) printf 'P2\n4 2\n255\n0 1\n' ;; esac > "$in" ;;
+	out-of-range) $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 0.5 0.5 0.5 1.5 1.5 1.5 $(yes 0.5 | head -n 18) ;;
+	other-size) $PY "$TOP/tests/mkmaps.py" pfm "$in" 1 1 0.5 0.5 0.5 ;;
+	coloured) $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 0.5 0.25 0.5 $(yes 0.5 | head -n 21) ;;
 	steep) printf 'P2\n4 2\n255\n0 255 0 255 0 255 0 255\n' > "$in" ;;
 	one-position) head -n 2 "$good" > "$in" ;;
 	singular) awk -F '\t' -v OFS='\t' 'NR > 1 { for (i = 4; i <= 6; i++) $i = 0 } { print }' "$good" > "$in" ;;
 	short-row) sed '2s/\t2$//' "$good" > "$in" ;;
 	wrong-kind) [ "$kind" = any ] && return; cp "$T/good-table.afs" "$in" ;;
-	nan) [ "$kind" = angular ] && return; $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in" ;;
+	nan) [ "$kind" = angular ] && return
+		if [ "$kind" = pbr ]; then $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 $(yes 0.5 | head -n 12) nan nan nan $(yes 0.5 | head -n 9)
+		else $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in"; fi ;;
 	not-manifold) printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n' > "$in" ;;
 	not-disk) printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n' > "$in" ;;
 	degenerate) { cat "$good"; printf 'v 0 0 1\nv 1 0 1\nv 2 0 1\nvt 0 0\nvt 0 0\nvt 0 0\nf -3/-3 -2/-2 -1/-1\n'; } > "$in" ;;
@@ -187,12 +203,12 @@ check_case() {  # program args kind case want
 	infeasible) cp "$good" "$in"; extra="--relay 0.2,0.2,10,10,-2 --relay 0.8,0.8,10,10,-2" ;;
 	low-gap) cp "$good" "$in"; extra="--gap 0.01" ;;
 	bad-texture) cp "$good" "$in"; printf 'not an image' > "$T/bad-texture.png"; extra="--texture $T/bad-texture.png" ;;
-	unreadable) in=$T/no-such-file.afs; [ "$kind" = mesh ] && in=$T/no-such-file.obj; [ "$kind" = image ] && in=$T/no-such-file.pgm ;;
+	unreadable) in=$T/no-such-file.afs; [ "$kind" = mesh ] && in=$T/no-such-file.obj; [ "$kind" = image ] && in=$T/no-such-file.pgm; [ "$kind" = pbr ] && in=$T/no-such-file.pfm ;;
 	unwritable) case $args in *'{out}'*) out=$T/no-such-dir/result.afs; cp "$good" "$in" ;; *) return ;; esac ;;
 	devfull) cp "$good" "$in" ;;
 	*) $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in" ;;
 	esac
-	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-texture}#$T/good-texture.ppm#g; s#{good-labels}#$T/good-labels.pgm#g; s#{good-image}#$T/good-image.pgm#g")
+	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-texture}#$T/good-texture.ppm#g; s#{good-labels}#$T/good-labels.pgm#g; s#{good-image}#$T/good-image.pgm#g; s#{good-pbr}#$T/good-pbr.pfm#g")
 	a="$a $extra"
 	full=
 	if [ "$c" = devfull ] && [ -n "$fullfs" ]; then
@@ -204,7 +220,7 @@ check_case() {  # program args kind case want
 			;; esac
 	fi
 	if [ "$c" = devfull ] && [ -z "$full" ]; then
-		case $args in *'{out}'*) a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#/dev/full#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-labels}#$T/good-labels.pgm#g; s#{good-image}#$T/good-image.pgm#g") ;; esac
+		case $args in *'{out}'*) a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#/dev/full#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-labels}#$T/good-labels.pgm#g; s#{good-image}#$T/good-image.pgm#g; s#{good-pbr}#$T/good-pbr.pfm#g") ;; esac
 		a="$a $extra"
 		# shellcheck disable=SC2086
 		$prog $a > /dev/full 2> "$T/err"
@@ -242,6 +258,7 @@ grep -v '^#' "$TOP/tests/badinput.tsv" | while IFS='	' read -r prog kind args sk
 	[ "$kind" = targets ] && list=$targets_cases
 	[ "$kind" = image ] && list=$image_cases
 	[ "$kind" = cal ] && list=$cal_cases
+	[ "$kind" = pbr ] && list=$pbr_cases
 	[ "$kind" = route ] && list="$cases
 flat-fields|frame 4: no fibre reaches the surface
 low-gap|--gap 0.01 mm is below the printer's resolution"

@@ -122,4 +122,50 @@ like "$($PY "$TOP/tests/pngread.py" "$T/merl.png")" "^292 " "a grid of 8 columns
 render -o "$T/bad.xyz" "$T/lam.afs" 2>/dev/null
 is $? 1 "an unknown picture format is an error"
 [ -z "$(ls "$T" | grep tmp)" ]; ok $? "and leaves no temporary"
+
+# pbr-svbrdf: one pixel is rho-sample's GGX, in both conventions and with an sRGB map
+pack() { afs-pack -k rho -t f64 -a material:$1 -a theta_h:90:midpoint:0:1.5707963267948966 -a channel; }
+worst() {  # largest relative difference between an svBRDF's pixels and curves, per theta_h sample and channel
+	afs-dump "$1" > "$T/sv.tsv"; $PY "$TOP/tests/svcurves.py" "$T/sv.tsv" | pack "$3" > "$T/flat.afs"
+	afs-dump "$T/flat.afs" | tail -n +2 > "$T/a.tsv"; afs-dump "$2" | tail -n +2 > "$T/b.tsv"
+	paste "$T/a.tsv" "$T/b.tsv" | awk '{ for (c = 3; c <= 5; c++) { d = $c - $(c + 5); d = d < 0 ? -d : d; m = $(c + 5) > 1e-3 ? $(c + 5) : 1e-3; if (d / m > w) w = d / m } } END { printf "%.1e", w }'
+}
+pbr-svbrdf --base-color 0.8,0.4,0.2 --metallic 0.3 --roughness 0.5 > "$T/p1.afs"
+ok $? "pbr-svbrdf with constant maps"
+rho-sample --model ggx --kd 0.56,0.28,0.14 --f0 0.268,0.148,0.088 --alpha 0.25 > "$T/r1.afs"
+w=$(worst "$T/p1.afs" "$T/r1.afs" 1)
+awk -v w="$w" 'BEGIN { exit !(w < 1e-6) }'; ok $? "metallic/roughness: kd = b (1 - m), f0 = 0.04 (1 - m) + b m, alpha = r^2 (relative difference $w)"
+pbr-svbrdf --diffuse 0.2,0.3,0.4 --specular 0.5,0.6,0.7 --glossiness 0.3 > "$T/p2.afs"
+rho-sample --model ggx --kd 0.2,0.3,0.4 --f0 0.5,0.6,0.7 --alpha 0.49 > "$T/r2.afs"
+w=$(worst "$T/p2.afs" "$T/r2.afs" 1)
+awk -v w="$w" 'BEGIN { exit !(w < 1e-6) }'; ok $? "specular/glossiness: alpha = (1 - g)^2 (relative difference $w)"
+$PY -c "import sys; sys.path.insert(0, '$TOP/tests'); import mkmaps; mkmaps.write_png('$T/b128.png', 1, 1, 3, lambda x, y: (128 / 255.0,) * 3, 8)"
+pbr-svbrdf --base-color "$T/b128.png" --metallic 0 --roughness 0.5 > "$T/p3.afs"
+rho-sample --model ggx --kd 0.21586050011389926 --f0 0.04 --alpha 0.25 > "$T/r3.afs"
+w=$(worst "$T/p3.afs" "$T/r3.afs" 1)
+awk -v w="$w" 'BEGIN { exit !(w < 1e-6) }'; ok $? "an 8-bit base colour of 128 is sRGB-decoded to 0.2159 (relative difference $w)"
+pbr-svbrdf --base-color "$T/b128.png" --metallic 0 --roughness 0.5 --color-encoding linear > "$T/p4.afs"
+w=$(worst "$T/p4.afs" "$T/r3.afs" 1)
+awk -v w="$w" 'BEGIN { exit !(w > 0.1) }'; ok $? "and --color-encoding linear does not decode it ($w)"
+# equal roughness is reduced once: two values, two nodes, exact
+$PY "$TOP/tests/mkmaps.py" pfm "$T/r2v.pfm" 2 1 0.3 0.3 0.3 0.7 0.7 0.7
+pbr-svbrdf --base-color 0.5 --metallic 0 --roughness "$T/r2v.pfm" > "$T/p5.afs"
+is "$(afs-info "$T/p5.afs" | awk '/labels material/ { $1 = $2 = ""; print }' | sed 's/^ *//')" "diffuse-R diffuse-G diffuse-B specular-R-r0.3000 specular-G-r0.3000 specular-B-r0.3000 fresnel-r0.3000 specular-R-r0.7000 specular-G-r0.7000 specular-B-r0.7000 fresnel-r0.7000" "two roughness values: one node each, nothing else"
+printf 'name\tmodel\tkd\talpha\tf0\na\tggx\t0.5\t0.09\t0.04\nb\tggx\t0.5\t0.49\t0.04\n' > "$T/two.tsv"
+rho-sample --table "$T/two.tsv" > "$T/r5.afs"
+w=$(worst "$T/p5.afs" "$T/r5.afs" 2)
+awk -v w="$w" 'BEGIN { exit !(w < 1e-6) }'; ok $? "and both pixels exact ($w)"
+# 64 roughness values on 16 nodes: the interpolation error, dielectric and metal
+$PY "$TOP/tests/mkmaps.py" gradient "$T/ramp.png" 64 16
+for m in 0 1; do
+	if [ $m = 0 ]; then b=0.5 f0=0.04 kd=0.5 lim=0.11; else b=0.9,0.6,0.3 f0=0.9,0.6,0.3 kd=0 lim=0.6; fi
+	{ printf 'name\tmodel\tkd\talpha\tf0_r\tf0_g\tf0_b\n'; awk -v kd=$kd -v f0=$f0 'BEGIN { split(f0, f, ","); if (!(2 in f)) f[2] = f[3] = f[1]
+		for (x = 0; x < 64; x++) { r = x / 63; if (r < 0.045) r = 0.045; printf "p%d\tggx\t%s\t%.17g\t%s\t%s\t%s\n", x, kd, r * r, f[1], f[2], f[3] } }'; } > "$T/ramp.tsv"
+	rho-sample -q --table "$T/ramp.tsv" > "$T/exact.afs"
+	pbr-svbrdf -q --base-color $b --metallic $m --roughness "$T/ramp.png" 2> "$T/err" > "$T/ramp.afs"
+	afs-dump "$T/ramp.afs" > "$T/sv.tsv"; $PY "$TOP/tests/svcurves.py" "$T/sv.tsv" | pack 64 > "$T/flat.afs"
+	d=$(metric -q "$T/flat.afs" "$T/exact.afs" | afs-dump | awk 'NR > 1 { if ($(NR) > m) m = $(NR) } END { printf "%.2f", m }')
+	awk -v d="$d" -v l=$lim 'BEGIN { exit !(d <= l && d > 0) }'; ok $? "metallic $m: a 64-value roughness ramp on 16 nodes is at most $d Delta E from exact (formats/svbrdf.md: at most $lim)"
+done
+like "$(cat "$T/err")" "^pbr-svbrdf: 3 pixels had roughness below 0.045" "roughness below 0.045 is raised, and said"
 done_testing

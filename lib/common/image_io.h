@@ -21,6 +21,10 @@ int image_write(const char *path, int w, int h, int nch, const float *px, int bi
                 char *err, size_t errlen);
 /* Any image OpenImageIO reads, as floats (integer formats scaled to [0, 1]). */
 int image_read(const char *path, int *w, int *h, int *nch, float **px, char *err, size_t errlen);
+/* The same, and whether the file stores floats (EXR, float TIFF) rather than
+ * integers (8- or 16-bit PNG or TIFF, scaled to [0, 1]). */
+int image_read_typed(const char *path, int *w, int *h, int *nch, float **px, int *floating, char *err,
+                     size_t errlen);
 
 #ifdef __cplusplus
 }

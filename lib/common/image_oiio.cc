@@ -35,6 +35,12 @@ extern "C" int image_write(const char *path, int w, int h, int nch, const float 
 
 extern "C" int image_read(const char *path, int *w, int *h, int *nch, float **px, char *err, size_t errlen)
 {
+	return image_read_typed(path, w, h, nch, px, NULL, err, errlen);
+}
+
+extern "C" int image_read_typed(const char *path, int *w, int *h, int *nch, float **px, int *floating, char *err,
+                                size_t errlen)
+{
 	auto in = ImageInput::open(path);
 	if (!in) {
 		snprintf(err, errlen, "cannot read image: %s", geterror().c_str());
@@ -57,6 +63,8 @@ extern "C" int image_read(const char *path, int *w, int *h, int *nch, float **px
 	*w = spec.width;
 	*h = spec.height;
 	*nch = spec.nchannels;
+	if (floating)
+		*floating = spec.format.is_floating_point();
 	*px = p;
 	in->close();
 	return 0;

@@ -1,0 +1,52 @@
+"""mkmaps.py: small PBR texture maps for the tests and the demo, without libraries.
+
+write_png(path, w, h, nch, pixel, bits): pixel(x, y) gives nch values in [0, 1],
+stored as 8- or 16-bit integers; write_pfm(path, w, h, pixel): a 3-channel float
+map (OpenImageIO reads PFM as floats, so colour in it is taken as linear).
+"""
+import struct
+import sys
+import zlib
+
+
+def write_png(path, w, h, nch, pixel, bits=8):
+    colour = {1: 0, 2: 4, 3: 2, 4: 6}[nch]
+    top = (1 << bits) - 1
+    raw = bytearray()
+    for y in range(h):
+        raw.append(0)
+        for x in range(w):
+            for v in pixel(x, y):
+                q = int(round(min(1.0, max(0.0, v)) * top))
+                raw += struct.pack(">H", q) if bits == 16 else bytes([q])
+
+    def chunk(tag, data):
+        return struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF)
+
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n")
+        f.write(chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, bits, colour, 0, 0, 0)))
+        f.write(chunk(b"IDAT", zlib.compress(bytes(raw), 9)))
+        f.write(chunk(b"IEND", b""))
+
+
+def write_pfm(path, w, h, pixel):
+    with open(path, "wb") as f:
+        f.write(b"PF\n%d %d\n-1.0\n" % (w, h))
+        # PFM stores the bottom row first
+        for y in range(h - 1, -1, -1):
+            for x in range(w):
+                f.write(struct.pack("<3f", *pixel(x, y)))
+
+
+if __name__ == "__main__":
+    # mkmaps.py gradient PATH W BITS: a grey roughness ramp from 0 to 1 across W pixels
+    # mkmaps.py pfm PATH W H V...: a float map of 3 W H values (nan allowed), row by row
+    if sys.argv[1] == "pfm":
+        w, h = int(sys.argv[3]), int(sys.argv[4])
+        v = [float(x) for x in sys.argv[5:]]
+        assert len(v) == 3 * w * h
+        write_pfm(sys.argv[2], w, h, lambda x, y: v[3 * (y * w + x): 3 * (y * w + x) + 3])
+    elif sys.argv[1] == "gradient":
+        w, bits = int(sys.argv[3]), int(sys.argv[4])
+        write_png(sys.argv[2], w, 1, 1, lambda x, y: (x / (w - 1),), bits)
