@@ -135,21 +135,10 @@ int main(int argc, char **argv)
 		size_t n = (size_t)sv.rows * sv.cols;
 		float *X = xmalloc(n * inks.n * sizeof *X), *err = xmalloc(n * sizeof *err);
 		const char *names[] = {"ink-weights", "clip", "convex", "gradient", "cluster"};
-		struct afs_frame f;
-		char msg[64];
 		long its = svmap_run(&g, &sv, &o, X, err);
 		afs_open_output(&w, output);
 		svbrdf_write(&w, &inks, sv.rows, sv.cols, X, argc, argv, names[o.method + 1]);
-		afs_frame_init(&f, "image", AFS_F32);
-		afs_add_axis(&f, "row", sv.rows);
-		afs_add_axis(&f, "col", sv.cols);
-		afs_axis_labels(afs_add_axis(&f, "channel", 1), (char *[]){"delta_e"});
-		afs_meta_set(&f, "role", "error");
-		snprintf(msg, sizeof msg, "%ld", its);
-		afs_meta_set(&f, "iterations", msg);
-		afs_meta_provenance(&f, argc, argv);
-		eafs_write_header(&w, &f);
-		eafs_write_raw(&w, err, n);
+		svbrdf_write_error(&w, sv.rows, sv.cols, err, its, argc, argv);
 		if (exr) {
 			char e2[256];
 			if (exr_write_channels(ofile_path(exr), sv.cols, sv.rows, inks.n,

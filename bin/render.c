@@ -17,7 +17,7 @@
 #include "picture.h"
 #include "util.h"
 
-enum { O_ENV = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_COLUMNS, O_EXPOSURE, O_TONEMAP, O_NOLABELS, O_SHAPE };
+enum { O_ENV = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_COLUMNS, O_EXPOSURE, O_TONEMAP, O_NOLABELS, O_SHAPE, O_ERRMAP };
 
 /* An svBRDF as a flat print seen from the front, or wrapped on a cylinder whose axis
  * runs along the rows (thesis Figure 2.9): left to right is the print's columns,
@@ -61,10 +61,11 @@ int main(int argc, char **argv)
 		{"map", required_argument, 0, O_MAP}, {"view", required_argument, 0, O_VIEW},
 		{"size", required_argument, 0, O_SIZE}, {"columns", required_argument, 0, O_COLUMNS},
 		{"exposure", required_argument, 0, O_EXPOSURE}, {"tonemap", required_argument, 0, O_TONEMAP},
-		{"no-labels", no_argument, 0, O_NOLABELS}, {"shape", required_argument, 0, O_SHAPE}, {0}};
+		{"no-labels", no_argument, 0, O_NOLABELS}, {"shape", required_argument, 0, O_SHAPE},
+		{"error-map", no_argument, 0, O_ERRMAP}, {0}};
 	const char *output = NULL, *envname = NULL, *angular = NULL, *map = NULL;
 	double view[3] = {1, 0, 0}, exposure = 0, *rho, *I, frame[9];
-	int c, S = 128, cols = 0, labels = 1, tm = TONEMAP_CLAMP, i, s, n, npix, rows, W, H, pad, lab, cyl = 1;
+	int errmap = 0, c, S = 128, cols = 0, labels = 1, tm = TONEMAP_CLAMP, i, s, n, npix, rows, W, H, pad, lab, cyl = 1;
 	struct afs_reader r;
 	struct afs_frame f;
 	struct metric m = {0};
@@ -90,6 +91,7 @@ int main(int argc, char **argv)
 				usage_die("--tonemap: '%s' is not clamp, reinhard or filmic", optarg);
 			break;
 		case O_NOLABELS: labels = 0; break;
+		case O_ERRMAP: errmap = 1; break;
 		case O_SHAPE:
 			if (strcmp(optarg, "cylinder") && strcmp(optarg, "flat"))
 				usage_die("--shape: cylinder or flat, not '%s'", optarg);
@@ -110,30 +112,33 @@ int main(int argc, char **argv)
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
 	/* every input is read one way: curves, then weights when it is an svBRDF */
 	struct svbrdf sv = {0};
+	struct afs_reader r2s;
 	curves_read(&r, &sv.basis);
 	f = sv.basis.f, rho = sv.basis.rho, n = sv.basis.n;
 	{
 		/* svBRDFs (curves then weights): side by side, one panel per input */
 		if (svbrdf_read_weights(&r, &sv)) {
 			int ninp = argc - optind > 0 ? argc - optind : 1, pw, ph = S, k2, ypad = labels ? 14 : 0;
+			float **errs = xcalloc((size_t)ninp, sizeof *errs), emax = 0;
+			int *erows = xcalloc((size_t)ninp, sizeof *erows), *ecols = xcalloc((size_t)ninp, sizeof *ecols);
 			if (map)
 				usage_die("svBRDFs render under radially symmetric environments (--env, --angular)");
 			pw = (int)lround((double)S * sv.cols / sv.rows * (cyl ? 2 / M_PI : 1));
 			pad = 8;
 			W = ninp * (pw + pad) + pad;
-			H = ph + 2 * pad + ypad;
+			/* --error-map: a second row, each print's error under it */
+			H = (errmap ? 2 : 1) * (ph + pad + ypad) + pad;
 			img = xcalloc((size_t)W * H * 3, sizeof *img);
 			for (size_t q = 0; q < (size_t)W * H * 3; q++)
 				img[q] = 0.02f;
 			for (k2 = 0; k2 < ninp; k2++) {
 				const char *meth;
 				if (k2 > 0) {
-					struct afs_reader r2;
 					struct svbrdf s2 = {0};
-					afs_open_input(&r2, argv[optind + k2]);
-					curves_read(&r2, &s2.basis);
-					if (!svbrdf_read_weights(&r2, &s2))
-						die("%s: frame 2: missing (expected weights)", r2.name);
+					afs_open_input(&r2s, argv[optind + k2]);
+					curves_read(&r2s, &s2.basis);
+					if (!svbrdf_read_weights(&r2s, &s2))
+						die("%s: frame 2: missing (expected weights)", r2s.name);
 					sv = s2;
 				}
 				metric_setup(&m, envname_metric, 4, angular, &sv.basis.f.axis[1], "the svBRDF");
@@ -143,7 +148,25 @@ int main(int argc, char **argv)
 					font_draw(img, W, H, 3, pad + k2 * (pw + pad), pad + ph + 4, 2,
 						  meth ? meth : "target", white);
 				metric_free(&m);
+				if (errmap && meth) {
+					errs[k2] = svbrdf_read_error(k2 ? &r2s : &r, &sv);
+					erows[k2] = sv.rows, ecols[k2] = sv.cols;
+					for (size_t q = 0; q < (size_t)sv.rows * sv.cols; q++)
+						emax = fmaxf(emax, errs[k2][q]);
+				}
 			}
+			for (k2 = 0; k2 < ninp; k2++) {
+				char t[64];
+				int y0 = 2 * pad + ph + ypad;
+				if (!errs[k2])
+					continue;
+				heat_panel(img, W, pad + k2 * (pw + pad), y0, pw, ph, errs[k2], erows[k2], ecols[k2], emax);
+				snprintf(t, sizeof t, "dE 0-%.0f", emax);
+				if (labels)
+					font_draw(img, W, H, 3, pad + k2 * (pw + pad), y0 + ph + 4, 2, t, white);
+				free(errs[k2]);
+			}
+			free(errs), free(erows), free(ecols);
 			if (image_write_tonemapped(output, img, W, H, tm, err, sizeof err) < 0)
 				die("%s: %s", output, err);
 			return EXIT_OK;

@@ -30,19 +30,32 @@ echo "== the environment study (thesis 2.4.1): does 1/f agree with natural maps?
 sh "$top/pipelines/env-study.sh" "$out/study"
 
 echo
-echo "== gamut mapping: the 100 MERL materials onto the synthetic 12-ink set"
-rho-sample -q --kind inks --table "$top/examples/inks/inks-12.tsv" -o "$out/inks-12.afs"
-project -q --inks "$out/inks-12.afs" "$out/merl.afs" -o "$out/merl-on-inks.afs"
-afs-dump "$out/merl-on-inks.afs" | awk -F '\t' 'NR > 1 { d += $14; g += $15; n++ }
-	END { printf "   mean distance to the gamut %.2f Delta E; %d of %d materials in gamut\n", d / n, g, n }'
+echo "== gamut mapping: the 100 MERL materials onto the synthetic ink sets (the default 22,"
+echo "   the thesis-like 12 without a dark ink, the 57 stack combinations)"
+for k in 22 12 57; do
+	rho-sample -q --kind inks --table "$top/examples/inks/inks-$k.tsv" -o "$out/inks-$k.afs"
+	project -q --inks "$out/inks-$k.afs" "$out/merl.afs" -o "$out/merl-on-inks-$k.afs"
+	afs-dump "$out/merl-on-inks-$k.afs" | awk -F '\t' -v k=$k 'NR > 1 { d += $(k + 2); g += $(k + 3); n++; if ($(k + 2) > x) x = $(k + 2) }
+		END { printf "   inks-%d: mean distance to the gamut %.2f Delta E, max %.2f; %d of %d materials in gamut\n", k, d / n, x, g, n }'
+done
 
 echo
 echo "== thesis Figure 2.9: four svBRDF methods on three cases (pictures in $out/fig29)"
 sh "$top/pipelines/fig29.sh" "$out/fig29"
+echo "   the same three test svBRDFs clipped onto the default 22-ink set:"
+for c in gradient noisy edge; do
+	project -q --inks "$out/inks-22.afs" --method clip -o "$out/fig29/$c-on-inks-22.afs" "$out/fig29/$c.afs"
+	afs-dump -f 3 "$out/fig29/$c-on-inks-22.afs" | awk -F '\t' -v c=$c 'NR > 1 { s += $3; n++; if ($3 > x) x = $3 }
+		END { printf "   fig29 %s on inks-22: mean %.2f, max %.2f Delta E\n", c, s / n, x }'
+done
 
 echo
 echo "== a make-driven print build: svBRDF in, separations out, reproducible"
 make -s -C "$top/examples/print" OUT="$out/print" check | tail -1
+
+echo
+echo "== the print shop's job: PBR texture maps in, separations out (examples/pbr)"
+sh "$top/pipelines/pbr-print.sh" "$top/examples/pbr" "$out/pbr-print"
 
 echo
 echo "== magnetic-flake printing: a logo's bump, spread and tangent maps, and a label image, planned into passes (thesis 3.6-3.8)"

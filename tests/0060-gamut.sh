@@ -19,24 +19,22 @@ ok $? "project: single BRDFs"
 got=$(afs-dump "$T/proj.afs" | awk -F '\t' 'NR > 1 { s = 0; for (j = 2; j <= 13; j++) { if ($j < 0) neg++; s += $j } if (s < 0.999999 || s > 1.000001) off++; n++ } END { print n, neg + 0, off + 0 }')
 is "$got" "100 0 0" "100 rows of ink weights, all on the simplex"
 like "$(afs-dump "$T/proj.afs" | head -1)" "white-matte.*distance	in_gamut	iterations$" "columns: inks, distance, in gamut, iterations"
-# The README's figures for the MERL set against both ink sets (mean distance, how
-# many in gamut), recomputed and compared with the README's own text.
-rho-sample -q --kind inks --table "$EX/inks/inks-57.tsv" -o "$T/inks57.afs"
-project --inks "$T/inks57.afs" "$T/merl.afs" > "$T/proj57.afs"
-for k in 12 57; do
-	f=$T/proj.afs; [ $k = 57 ] && f=$T/proj57.afs
-	set -- $(afs-dump "$f" | awk -F '\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-		{ d += $c["distance"]; g += $c["in_gamut"]; n++ } END { printf "%.2f %d", d / n, g }')
-	echo "# MERL onto the $k-ink set: mean $1 Delta E, $2 of 100 in gamut"
-	eval "d$k=$1 g$k=$2"
+# The README's figures for the MERL set against the default, the 12- and the 57-ink
+# sets (the lines make demo prints), recomputed and compared with the README's text.
+for k in 22 12 57; do
+	f=$T/proj.afs
+	if [ $k != 12 ]; then
+		rho-sample -q --kind inks --table "$EX/inks/inks-$k.tsv" -o "$T/inks$k.afs"
+		project -q --inks "$T/inks$k.afs" "$T/merl.afs" -o "$T/proj$k.afs"
+		f=$T/proj$k.afs
+	fi
+	l=$(afs-dump "$f" | awk -F '\t' -v k=$k 'NR > 1 { d += $(k + 2); g += $(k + 3); n++; if ($(k + 2) > x) x = $(k + 2) }
+		END { printf "inks-%d: mean distance to the gamut %.2f Delta E, max %.2f; %d of %d materials in gamut", k, d / n, x, g, n }')
+	grep -qF "$l" "$TOP/README.md"; ok $? "README quotes '$l'"
+	eval "d$k=$(printf '%s' "$l" | awk '{ print $7 }')"
 done
-readme=$(tr '\n' ' ' < "$TOP/README.md")
-r12=$(printf '%s' "$readme" | sed -n 's/.*maps to it with a mean distance of \([0-9.]*\) Delta E.*/\1/p')
-r57=$(printf '%s' "$readme" | sed -n 's/.*(57 inks: \([0-9.]*\) Delta E, \([0-9]*\) of 100 in gamut).*/\1 \2/p')
-near "$d12" "$r12" 0.05 "README: the 12-ink set is $r12 Delta E from the MERL set on average ($d12)"
-is "$g12" 0 "README: no MERL material is inside the 12-ink gamut"
-near "$d57" "${r57% *}" 0.005 "README: the 57-ink set is ${r57% *} Delta E from the MERL set on average ($d57)"
-is "$g57" "${r57#* }" "README: ${r57#* } of 100 MERL materials are inside the 57-ink gamut"
+# the default set carries the dark and metallic inks the 12 lack
+awk -v a="$d22" -v b="$d12" 'BEGIN { exit !(a < 6 && b > 25) }'; ok $? "the default set is within 6 Delta E of the MERL set on average ($d22); the 12-ink set is not ($d12)"
 # an ink itself is in gamut, at distance 0
 rho-sample -q --model ggx --kd 0.7360,0.7360,0.7176 --ks 1 --alpha 0.06 --ior 1.5 --fresnel exact --name gloss > "$T/g.afs"
 is "$(project --inks "$T/inks.afs" "$T/g.afs" | afs-dump | awk -F '\t' 'NR == 2 { printf "%.3f %d %.3f", $3, $15, $14 }')" "1.000 1 0.000" "an ink projects onto itself, in gamut"

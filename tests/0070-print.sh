@@ -12,4 +12,14 @@ sh "$TOP/pipelines/gamut-map.sh" "$TOP/examples/inks/inks-12.tsv" "$P/target.afs
 ok $? "pipelines/gamut-map.sh runs"
 like "$(cat "$T/log")" "gamut-map: mean error [0-9.]+, max [0-9.]+ Delta E over 2048 pixels" "and reports the error"
 [ -s "$T/gm/side-by-side.png" ] && [ -s "$T/gm/print.exr" ]; ok $? "and draws target and print side by side"
+# The print shop's job on PBR maps: separations for all 22 inks, the picture, and
+# the figures the README quotes.
+sh "$TOP/pipelines/pbr-print.sh" "$TOP/examples/pbr" "$T/pbr" > "$T/pbr.log" 2>&1
+ok $? "pipelines/pbr-print.sh on examples/pbr"
+is "$(ls "$T/pbr" | grep -c '^sep-.*\.tif$')" 22 "a separation for each of the 22 inks"
+[ -s "$T/pbr/target-and-prints.png" ]; ok $? "and the picture of target, prints and error maps"
+for m in clip cluster; do
+	l=$(grep "^pbr-print: $m:" "$T/pbr.log")
+	grep -qF "$l" "$TOP/README.md"; ok $? "README quotes '$l'"
+done
 done_testing

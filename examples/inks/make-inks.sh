@@ -29,6 +29,12 @@ function foil(name, s, metal, coat, scale,   c, f0) {
 	for (c = 1; c <= 3; c++) f0 = f0 (c > 1 ? "," : "") sprintf("%.4f", scale * F[metal, c] * stack(s, c) * stack(s, c))
 	print name, "ggx", "0", f0, "0", coat ? 0.05 : 0.12, "1.5", "schlick" > f
 }
+# metallic ink: metal flakes in a binder, a rougher and dimmer metal than foil
+function metallic(name, metal, alpha, scale,   c, f0) {
+	f0 = ""
+	for (c = 1; c <= 3; c++) f0 = f0 (c > 1 ? "," : "") sprintf("%.4f", scale * F[metal, c])
+	print name, "ggx", "0", f0, "0", alpha, "1.5", "schlick" > f
+}
 BEGIN {
 	split("0.80 0.80 0.78", W, " ")
 	split("0.125 0.56 0.90", t, " "); for (c = 1; c <= 3; c++) T["C", c] = t[c]
@@ -48,6 +54,25 @@ BEGIN {
 	diffuse("yellow-matte", "Y", 0, 1);    diffuse("cyan-gloss", "C", 0.06, 1)
 	diffuse("magenta-gloss", "M", 0.06, 1); foil("cyan-on-silver", "C", "silver", 0, 1)
 	diffuse("yellow-gloss", "Y", 0.06, 1);  foil("gold-foil-gloss", "", "gold", 1, 1)
+	close(f)
+
+	# 22 inks a reflectance printer could lay down, the default set: white, CMY,
+	# their overprints (red MY, green CY, blue CM) and black in matte and gloss
+	# finishes, a black satin, silver and gold foil plain and under a gloss coat,
+	# and a silver metallic ink
+	f = "inks-22.tsv"; print hdr > f
+	diffuse("white-matte", "", 0, 1);       diffuse("white-gloss", "", 0.06, 1)
+	diffuse("cyan-matte", "C", 0, 1);       diffuse("cyan-gloss", "C", 0.06, 1)
+	diffuse("magenta-matte", "M", 0, 1);    diffuse("magenta-gloss", "M", 0.06, 1)
+	diffuse("yellow-matte", "Y", 0, 1);     diffuse("yellow-gloss", "Y", 0.06, 1)
+	diffuse("red-matte", "MY", 0, 1);       diffuse("red-gloss", "MY", 0.06, 1)
+	diffuse("green-matte", "CY", 0, 1);     diffuse("green-gloss", "CY", 0.06, 1)
+	diffuse("blue-matte", "CM", 0, 1);      diffuse("blue-gloss", "CM", 0.06, 1)
+	diffuse("black-matte", "K", 0, 1);      diffuse("black-gloss", "K", 0.06, 1)
+	diffuse("black-satin", "K", 0.2, 1)
+	foil("silver-foil", "", "silver", 0, 1); foil("silver-foil-gloss", "", "silver", 1, 1)
+	foil("gold-foil", "", "gold", 0, 1);     foil("gold-foil-gloss", "", "gold", 1, 1)
+	metallic("silver-metallic", "silver", 0.3, 0.7)
 	close(f)
 
 	# 57 stack combinations

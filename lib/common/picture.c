@@ -67,3 +67,18 @@ int image_write_tonemapped(const char *path, float *img, int w, int h, int tm, c
 			img[i] = (float)srgb(curve(img[i], tm));
 	return image_write_atomic(path, w, h, 3, img, linear ? 32 : bits, err, errlen);
 }
+
+void heat_panel(float *img, int W, int x0, int y0, int w, int h, const float *v, int rows, int cols, float vmax)
+{
+	int X, Y;
+	for (Y = 0; Y < h; Y++)
+		for (X = 0; X < w; X++) {
+			float t = v[(size_t)(Y * rows / h) * cols + X * cols / w] / (vmax > 0 ? vmax : 1), *o;
+			t = t < 0 ? 0 : t > 1 ? 1 : t;
+			o = img + 3 * ((size_t)(y0 + Y) * W + x0 + X);
+			/* black, red, yellow, white: brightness grows with the value */
+			o[0] = fminf(1, 3 * t);
+			o[1] = fminf(1, fmaxf(0, 3 * t - 1));
+			o[2] = fmaxf(0, 3 * t - 2);
+		}
+}

@@ -12,5 +12,8 @@ int tonemap_parse(const char *s);
 int image_write_atomic(const char *path, int w, int h, int nch, const float *img, int bits,
                        char *err, size_t errlen);
 int image_write_tonemapped(const char *path, float *img, int w, int h, int tm, char *err, size_t errlen);
+/* Values v (rows x cols) from 0 to vmax as a heat map (black, red, yellow, white)
+ * into the w x h panel at (x0, y0) of an RGB image W wide, nearest sample. */
+void heat_panel(float *img, int W, int x0, int y0, int w, int h, const float *v, int rows, int cols, float vmax);
 
 #endif

@@ -88,3 +88,41 @@ void svbrdf_write(struct afs_writer *w, const struct curves *basis, int rows, in
 	eafs_write_raw(w, weights, (size_t)rows * cols * basis->n);
 	afs_frame_free(&f);
 }
+
+void svbrdf_write_error(struct afs_writer *w, int rows, int cols, const float *err, long iterations, int argc,
+                        char **argv)
+{
+	struct afs_frame f;
+	afs_frame_init(&f, "image", AFS_F32);
+	afs_add_axis(&f, "row", rows);
+	afs_add_axis(&f, "col", cols);
+	afs_axis_labels(afs_add_axis(&f, "channel", 1), (char *[]){"delta_e"});
+	afs_meta_set(&f, "role", "error");
+	afs_meta_setf(&f, "iterations", "%ld", iterations);
+	afs_meta_provenance(&f, argc, argv);
+	eafs_write_header(w, &f);
+	eafs_write_raw(w, err, (size_t)rows * cols);
+	afs_frame_free(&f);
+}
+
+float *svbrdf_read_error(struct afs_reader *r, const struct svbrdf *s)
+{
+	struct afs_frame f;
+	const char *role;
+	double *d;
+	float *e;
+	size_t n, i;
+	if (!eafs_read_header(r, &f))
+		afs_die(r, "no error image after the weights (a print from project has one)");
+	role = afs_meta_get(&f, "role");
+	if (strcmp(f.kind, "image") || !role || strcmp(role, "error") || f.naxes != 3 || f.axis[0].count != s->rows ||
+	    f.axis[1].count != s->cols || f.axis[2].count != 1)
+		afs_die(r, "expected an error image (role=error) of %d x %d x 1", s->rows, s->cols);
+	d = eafs_read_all_f64(r, &f, &n);
+	e = xmalloc(n * sizeof *e);
+	for (i = 0; i < n; i++)
+		e[i] = (float)d[i];
+	free(d);
+	afs_frame_free(&f);
+	return e;
+}

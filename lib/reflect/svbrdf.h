@@ -27,5 +27,10 @@ int svbrdf_read_weights(struct afs_reader *r, struct svbrdf *s);
 /* Writes curves then a weights image (role=weights, f32) as an svBRDF. */
 void svbrdf_write(struct afs_writer *w, const struct curves *basis, int rows, int cols,
                   const float *weights, int argc, char **argv, const char *method);
+/* A print's third frame: the metric from each printed pixel to its target. */
+void svbrdf_write_error(struct afs_writer *w, int rows, int cols, const float *err, long iterations, int argc,
+                        char **argv);
+/* Reads it after s's weights (dies unless it is one, of s's size). */
+float *svbrdf_read_error(struct afs_reader *r, const struct svbrdf *s);
 
 #endif
