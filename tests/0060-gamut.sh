@@ -88,4 +88,18 @@ like "$(project --inks "$T/f29.afs" "$T/badname.afs" 2>&1)" "frame 2: weight cha
 like "$(project --inks "$T/f29.afs" --method cluster -k 99 "$T/edge.afs" 2>&1)" "k = 99 clusters is more than the 64 pixels" "k larger than the pixel count"
 rho-sample -q --samples 45 --kind inks --table "$EX/svbrdf/fig29-inks.tsv" -o "$T/f29-45.afs"
 like "$(project --inks "$T/f29-45.afs" "$T/edge.afs" 2>&1)" "theta_h axis \\(90 samples\\) does not match the inks'" "inks of mismatched sampling"
+# The cluster method keeps a uniform region uniform: Figure 2.9's edge, its right
+# half (one white, out of gamut) printed along column 36 and along row 12 stays
+# within 0.5 Delta E of itself (the clusters that split it by position used to print
+# a band across it).
+rho-sample -q --kind inks --table "$EX/svbrdf/fig29-inks.tsv" -o "$T/f29inks.afs"
+rho-sample -q --table "$EX/svbrdf/fig29-edge.tsv" | svbrdf-gen --case edge --size 48x24 > "$T/f29edge.afs"
+project -q --inks "$T/f29inks.afs" --method cluster -k 6 --alpha 1000 -o "$T/f29c.afs" "$T/f29edge.afs"
+afs-dump "$T/f29c.afs" | awk 'BEGIN { RS = ""; ORS = "\n\n" } NR <= 2' > "$T/f29c.tsv"
+$PY "$TOP/tests/svcurves.py" "$T/f29c.tsv" | awk -F '\t' -v OFS='\t' 'NR == 1 { print; next }
+	{ r = int($1 / 48); c = $1 % 48 } (c == 36 || (r == 12 && c >= 26)) { if (!($1 in id)) id[$1] = n++; $1 = id[$1]; print }
+	END { print n > "/dev/stderr" }' 2> "$T/n" > "$T/uni.tsv"
+afs-pack -k rho -t f64 -a material:$(cat "$T/n") -a theta_h:90:midpoint:0:1.5707963267948966 -a channel "$T/uni.tsv" > "$T/uni.afs"
+d=$(metric -q "$T/uni.afs" | afs-dump | awk -F '\t' 'NR > 1 { for (i = 2; i <= NF; i++) if ($i > m) m = $i } END { printf "%.4f", m }')
+awk -v d="$d" 'BEGIN { exit !(d <= 0.5) }'; ok $? "cluster: the uniform half of the edge prints within 0.5 Delta E of itself ($d, over $(cat "$T/n") pixels)"
 done_testing

@@ -73,7 +73,11 @@ static void displaced_feature(const struct ctx *c, size_t p, double *I, double *
 		bd[q] = INFINITY, best[q] = 0;
 	for (j = 0; j < c->k; j++) {
 		double d2 = 0;
-		for (s = 0; s < d; s++)
+		/* by appearance only: clusters that split a uniform region by position
+		 * have equal appearance, so every pixel of the region blends them alike
+		 * and the region prints uniform (with the position in, it printed bands
+		 * along the clusters' boundaries) */
+		for (s = 0; s < n; s++)
 			d2 += (f[s] - c->centre[(size_t)j * d + s]) * (f[s] - c->centre[(size_t)j * d + s]);
 		for (q = c->nn - 1; q >= 0 && d2 < bd[q]; q--)
 			if (q + 1 < c->nn)
