@@ -27,7 +27,10 @@ OPT = -O2
 # every folder is on the include path and in the library, by rule.
 LIBDIRS = $(sort $(patsubst %/,%,$(dir $(wildcard lib/*/*.c lib/*/*.cc lib/*/*.h))))
 CPPFLAGS = -D_GNU_SOURCE -DAPPFAB_VERSION=\"$(VERSION)\" $(LIBDIRS:%=-I%) -I/usr/include/coin -I/usr/include/eigen3 -I/usr/include/lib3mf
-CFLAGS = -std=c11 $(OPT) -g $(WARN) $(SAN) -fopenmp
+# -fno-trapping-math: nothing here traps on floating-point exceptions, and without it
+# GCC keeps every comparison-and-select a branch, so loops marked omp simd (the
+# colour conversion, the metric) stay scalar
+CFLAGS = -std=c11 $(OPT) -g $(WARN) $(SAN) -fopenmp -fno-trapping-math
 CXXFLAGS = -std=c++17 $(OPT) -g -Wall -Wextra -Wno-unused-parameter $(SAN) $(CXXPKG) -fopenmp
 PKGS = OpenEXR OpenImageIO lcms2 openblas ipopt
 CXXPKG = $$(pkg-config --cflags OpenEXR)

@@ -80,25 +80,42 @@ void xyz_from_rgb(const double rgb[3], double xyz[3])
 
 /* CIELAB's f(t) and f'(t) over a flat array, in the form compilers vectorise: the
  * cube root by a division-free Newton iteration on t^(-1/3) from a bit-level guess
- * (4 steps: 5 -> 80 bits), the linear toe selected afterwards. */
+ * (4 steps: 5 -> 80 bits), the linear toe selected afterwards. The guess is taken in
+ * single precision: a 32-bit division by 3 vectorises, a 64-bit one does not. */
+static inline double cbrt_inv(double tt)
+{
+	float g = (float)(tt < 1e30 ? tt : 1e30);
+	uint32_t u;
+	double r;
+	memcpy(&u, &g, 4);
+	u = UINT32_C(0x54A2FA8C) - u / 3;
+	memcpy(&g, &u, 4);
+	r = g;
+	r = r * (4 - tt * r * r * r) * (1.0 / 3);
+	r = r * (4 - tt * r * r * r) * (1.0 / 3);
+	r = r * (4 - tt * r * r * r) * (1.0 / 3);
+	r = r * (4 - tt * r * r * r) * (1.0 / 3);
+	return r;
+}
+
 __attribute__((target_clones("avx2", "default")))
 static void lab_f_n(const double *t, double *f, double *df, int n)
 {
 	const double e = 216.0 / 24389, k = 24389.0 / 27;
 	int i;
+	if (!df) {
+		#pragma omp simd
+		for (i = 0; i < n; i++) {
+			double tt = t[i] > e ? t[i] : e, r = cbrt_inv(tt), cube = tt * r * r, lin = (k * t[i] + 16) * (1.0 / 116);
+			f[i] = t[i] > e ? cube : lin;
+		}
+		return;
+	}
+	#pragma omp simd
 	for (i = 0; i < n; i++) {
-		double tt = t[i] > e ? t[i] : 1, r;
-		uint64_t u;
-		memcpy(&u, &tt, 8);
-		u = UINT64_C(0x553EF0FF289DD796) - u / 3;
-		memcpy(&r, &u, 8);
-		r = r * (4 - tt * r * r * r) * (1.0 / 3);
-		r = r * (4 - tt * r * r * r) * (1.0 / 3);
-		r = r * (4 - tt * r * r * r) * (1.0 / 3);
-		r = r * (4 - tt * r * r * r) * (1.0 / 3);
-		f[i] = t[i] > e ? tt * r * r : (k * t[i] + 16) / 116;
-		if (df)
-			df[i] = t[i] > e ? r * r * (1.0 / 3) : k / 116;
+		double tt = t[i] > e ? t[i] : e, r = cbrt_inv(tt), cube = tt * r * r, lin = (k * t[i] + 16) * (1.0 / 116);
+		f[i] = t[i] > e ? cube : lin;
+		df[i] = t[i] > e ? r * r * (1.0 / 3) : k * (1.0 / 116);
 	}
 }
 
@@ -106,11 +123,18 @@ static void lab_f_n(const double *t, double *f, double *df, int n)
 static void white_relative_n(const double *rgb, double *t, int n)
 {
 	const double *m = rgb_to_xyz_d50;
+	double w[9];
 	int i, c;
-	for (i = 0; i < n; i++)
-		for (c = 0; c < 3; c++)
-			t[3 * i + c] = (m[3 * c] * rgb[3 * i] + m[3 * c + 1] * rgb[3 * i + 1] + m[3 * c + 2] * rgb[3 * i + 2]) /
-				       d50_white[c];
+	/* the white folded into the matrix: no division per colour */
+	for (c = 0; c < 9; c++)
+		w[c] = m[c] / d50_white[c / 3];
+	#pragma omp simd
+	for (i = 0; i < n; i++) {
+		double r = rgb[3 * i], g = rgb[3 * i + 1], b = rgb[3 * i + 2];
+		t[3 * i] = w[0] * r + w[1] * g + w[2] * b;
+		t[3 * i + 1] = w[3] * r + w[4] * g + w[5] * b;
+		t[3 * i + 2] = w[6] * r + w[7] * g + w[8] * b;
+	}
 }
 
 /* L*, a*, b* of colour i from its f(X/Xn), f(Y/Yn), f(Z/Zn). */
@@ -127,6 +151,7 @@ void lab_from_rgb_n(const double *rgb, double *lab, int n)
 	int i;
 	white_relative_n(rgb, t, n);
 	lab_f_n(t, f, NULL, 3 * n);
+	#pragma omp simd
 	for (i = 0; i < n; i++)
 		lab_from_f(f, lab, i);
 	if (t != buf)

@@ -129,6 +129,24 @@ void metric_render(const struct metric *m, const double *rho, double *I)
 				a1 += r1[h] * p1[h];
 				a2 += r2[h] * p2[h];
 			}
+		} else if (s + 4 <= m->ns) {
+			/* four rows at once: twelve independent sums keep the FMA units
+			 * busy, where three would wait on each other's latency */
+			const double *r = m->R + (size_t)s * nh, *q = r + nh, *u = q + nh, *v = u + nh;
+			double b0 = 0, b1 = 0, b2 = 0, c0 = 0, c1 = 0, c2 = 0, d0 = 0, d1 = 0, d2 = 0;
+			#pragma omp simd reduction(+:a0, a1, a2, b0, b1, b2, c0, c1, c2, d0, d1, d2)
+			for (h = 0; h < nh; h++) {
+				a0 += r[h] * p0[h], a1 += r[h] * p1[h], a2 += r[h] * p2[h];
+				b0 += q[h] * p0[h], b1 += q[h] * p1[h], b2 += q[h] * p2[h];
+				c0 += u[h] * p0[h], c1 += u[h] * p1[h], c2 += u[h] * p2[h];
+				d0 += v[h] * p0[h], d1 += v[h] * p1[h], d2 += v[h] * p2[h];
+			}
+			I[3 * s] = a0, I[3 * s + 1] = a1, I[3 * s + 2] = a2;
+			I[3 * s + 3] = b0, I[3 * s + 4] = b1, I[3 * s + 5] = b2;
+			I[3 * s + 6] = c0, I[3 * s + 7] = c1, I[3 * s + 8] = c2;
+			I[3 * s + 9] = d0, I[3 * s + 10] = d1, I[3 * s + 11] = d2;
+			s += 3;
+			continue;
 		} else {
 			const double *r = m->R + (size_t)s * nh;
 			#pragma omp simd reduction(+:a0, a1, a2)
