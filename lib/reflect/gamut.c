@@ -24,10 +24,15 @@ void gamut_init(struct gamut *g, const struct metric *m, int K, const double *in
 	memcpy(g->W, inks, (size_t)K * nh * 3 * sizeof *g->W);
 	for (i = 0; i < K; i++)
 		metric_render(m, inks + (size_t)i * nh * 3, g->G + (size_t)i * ns * 3);
+	g->GT = xmalloc((size_t)K * ns * 3 * sizeof *g->GT);
+	for (i = 0; i < K; i++)
+		for (size_t q = 0; q < (size_t)ns * 3; q++)
+			g->GT[q * K + i] = g->G[(size_t)i * ns * 3 + q];
 }
 
 void gamut_free(struct gamut *g)
 {
+	free(g->GT);
 	free(g->G);
 	free(g->W);
 }
@@ -328,12 +333,14 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 		gamut_render(g, x, I);
 		feature_jac(g, I, fe, J);
 		for (s = 0; s < ns; s++)
-			for (a = 0; a < 3; a++)
-				for (i = 0; i < K; i++) {
-					const double *Gi = g->G + ((size_t)i * ns + s) * 3;
-					B[((size_t)s * 3 + a) * K + i] = J[9 * s + 3 * a] * Gi[0] + J[9 * s + 3 * a + 1] * Gi[1] +
-									 J[9 * s + 3 * a + 2] * Gi[2];
-				}
+			for (a = 0; a < 3; a++) {
+				const double *g0 = g->GT + (size_t)s * 3 * K, *g1 = g0 + K, *g2 = g1 + K;
+				double j0 = J[9 * s + 3 * a], j1 = J[9 * s + 3 * a + 1], j2 = J[9 * s + 3 * a + 2];
+				double *Bsa = B + ((size_t)s * 3 + a) * K;
+				#pragma omp simd
+				for (i = 0; i < K; i++)
+					Bsa[i] = j0 * g0[i] + j1 * g1[i] + j2 * g2[i];
+			}
 		/* He_s = w (c1 I + c2 e e^T) = L L^T with L = [sqrt(w c1) I, sqrt(w c2) e], so
 		 * H = sum_s B_s^T He_s B_s = C^T C for the 4 ns x K matrix C of rows
 		 * sqrt(w c1) B_s and sqrt(w c2) e^T B_s: one BLAS rank-k update */
@@ -344,6 +351,7 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 			double r2 = e2 > 0 && p > 2 ? sqrt(w[s] * p * (p - 2) * (p == 4 ? 1 : pow(e2, p / 2 - 2))) : 0;
 			double *Cs = C + (size_t)s * 4 * K;
 			const double *Bs = B + (size_t)s * 3 * K;
+			#pragma omp simd
 			for (i = 0; i < K; i++) {
 				Cs[i] = r1 * Bs[i];
 				Cs[K + i] = r1 * Bs[K + i];

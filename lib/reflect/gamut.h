@@ -9,6 +9,7 @@ struct gamut {
 	int K;              /* inks */
 	const struct metric *m;
 	double *G;          /* K x ns x 3: each ink's rendered image, I = sum_i x_i G_i */
+	double *GT;         /* ns x 3 x K: the same, ink index fastest (the Newton step's layout) */
 	double *W;          /* K x nh x 3: the inks' curves */
 };
 

@@ -8,7 +8,9 @@
 #include "simplex_qp.h"
 #include "util.h"
 
-int simplex_qp(int n, const double *H, const double *g, const double *x, double *d)
+/* The first form: the KKT system rebuilt and solved by elimination each iteration.
+ * Kept for the rare H whose free block the Cholesky form finds not positive definite. */
+static int simplex_qp_lu(int n, const double *H, const double *g, const double *x, double *d)
 {
 	unsigned char *act = xcalloc((size_t)n, 1);
 	int *fr = xmalloc((size_t)n * sizeof *fr), it, i, j, nf, ret = -1;
@@ -96,4 +98,159 @@ out:
 	free(rhs);
 	free(cand);
 	return ret;
+}
+
+/* The Cholesky form. L (nf x nf, lower, row stride n) factors H_FF for the free
+ * variables fr[0..nf) in the order they joined; a variable that becomes bound is
+ * deleted from L by Givens rotations and one released is appended, so an iteration
+ * costs O(nf^2) instead of the O(nf^3) of a new elimination. The KKT system
+ * H_FF d_F + mu 1 = r, 1.d_F = c is solved through y = H_FF^-1 r, z = H_FF^-1 1. */
+static int chol_append(double *L, int n, int nf, const double *H, const int *fr, int v)
+{
+	double *row = L + (size_t)nf * n, s;
+	int j, k;
+	for (j = 0; j < nf; j++) {
+		s = H[(size_t)v * n + fr[j]];
+		for (k = 0; k < j; k++)
+			s -= row[k] * L[(size_t)j * n + k];
+		row[j] = s / L[(size_t)j * n + j];
+	}
+	s = H[(size_t)v * n + v];
+	for (k = 0; k < nf; k++)
+		s -= row[k] * row[k];
+	/* a pivot lost to rounding against the diagonal means the block is not
+	 * numerically positive definite: let elimination with pivoting take over */
+	if (!(s > 1e-13 * H[(size_t)v * n + v]))
+		return -1;
+	row[nf] = sqrt(s);
+	return 0;
+}
+
+static void chol_delete(double *L, int n, int nf, int q)
+{
+	int i, j;
+	for (i = q; i + 1 < nf; i++)
+		memcpy(L + (size_t)i * n, L + (size_t)(i + 1) * n, (size_t)(i + 2) * sizeof *L);
+	/* rows q.. now carry one entry right of the diagonal: rotate it away */
+	for (j = q; j + 1 < nf; j++) {
+		double a = L[(size_t)j * n + j], b = L[(size_t)j * n + j + 1], r = hypot(a, b), c = a / r, sn = b / r;
+		for (i = j; i + 1 < nf; i++) {
+			double u = L[(size_t)i * n + j], w = L[(size_t)i * n + j + 1];
+			L[(size_t)i * n + j] = c * u + sn * w;
+			L[(size_t)i * n + j + 1] = -sn * u + c * w;
+		}
+	}
+}
+
+static void chol_solve(const double *L, int n, int nf, double *b)
+{
+	int i, k;
+	for (i = 0; i < nf; i++) {
+		double s = b[i];
+		for (k = 0; k < i; k++)
+			s -= L[(size_t)i * n + k] * b[k];
+		b[i] = s / L[(size_t)i * n + i];
+	}
+	for (i = nf - 1; i >= 0; i--) {
+		double s = b[i];
+		for (k = i + 1; k < nf; k++)
+			s -= L[(size_t)k * n + i] * b[k];
+		b[i] = s / L[(size_t)i * n + i];
+	}
+}
+
+int simplex_qp(int n, const double *H, const double *g, const double *x, double *d)
+{
+	unsigned char *act = xcalloc((size_t)n, 1);
+	int *fr = xmalloc((size_t)n * sizeof *fr), it, i, j, nf = 0, ret = -2;
+	double *L = xmalloc((size_t)n * (n + 1) * sizeof *L), *y = xmalloc((size_t)n * sizeof *y);
+	double *z = xmalloc((size_t)n * sizeof *z), *cand = xmalloc((size_t)n * sizeof *cand);
+	for (i = 0; i < n; i++) {
+		d[i] = 0;
+		act[i] = x[i] <= 0;
+		if (!act[i]) {
+			if (chol_append(L, n, nf, H, fr, i) < 0)
+				goto out;
+			fr[nf++] = i;
+		}
+	}
+	for (it = 0; it < 4 * n + 10; it++) {
+		double mu, c = 0, sy = 0, sz = 0, alpha = 1;
+		int block = -1;
+		if (!nf) {
+			ret = -1;
+			goto out;
+		}
+		for (j = 0; j < n; j++)
+			if (act[j])
+				c += x[j];   /* 1.d_F = -1.d_A = sum of the bound x */
+		for (i = 0; i < nf; i++) {
+			double r = -g[fr[i]];
+			for (j = 0; j < n; j++)
+				if (act[j])
+					r += H[(size_t)fr[i] * n + j] * x[j];
+			y[i] = r, z[i] = 1;
+		}
+		chol_solve(L, n, nf, y);
+		chol_solve(L, n, nf, z);
+		for (i = 0; i < nf; i++)
+			sy += y[i], sz += z[i];
+		mu = (sy - c) / sz;
+		for (i = 0; i < n; i++)
+			cand[i] = act[i] ? -x[i] : 0;
+		for (i = 0; i < nf; i++)
+			cand[fr[i]] = y[i] - mu * z[i];
+		for (i = 0; i < nf; i++) {
+			int v = fr[i];
+			if (x[v] + cand[v] < 0) {
+				double a = (x[v] + d[v]) / (d[v] - cand[v]);
+				if (a < alpha)
+					alpha = a, block = i;
+			}
+		}
+		for (i = 0; i < n; i++)
+			d[i] += alpha * (cand[i] - d[i]);
+		if (block >= 0) {
+			int v = fr[block];
+			act[v] = 1;
+			d[v] = -x[v];
+			chol_delete(L, n, nf, block);
+			memmove(fr + block, fr + block + 1, (size_t)(nf - block - 1) * sizeof *fr);
+			nf--;
+			continue;
+		}
+		{
+			int worst = -1;
+			double wl = -1e-14;
+			for (i = 0; i < n; i++) {
+				double l;
+				if (!act[i])
+					continue;
+				l = g[i] + mu;
+				for (j = 0; j < n; j++)
+					l += H[(size_t)i * n + j] * d[j];
+				if (l < wl)
+					wl = l, worst = i;
+			}
+			if (worst < 0) {
+				ret = it + 1;
+				goto out;
+			}
+			if (chol_append(L, n, nf, H, fr, worst) < 0) {
+				ret = -2;
+				goto out;
+			}
+			act[worst] = 0;
+			fr[nf++] = worst;
+		}
+	}
+	ret = it;
+out:
+	free(act);
+	free(fr);
+	free(L);
+	free(y);
+	free(z);
+	free(cand);
+	return ret == -2 ? simplex_qp_lu(n, H, g, x, d) : ret;
 }
