@@ -9,7 +9,7 @@
 #include "pbr.h"
 #include "util.h"
 
-enum { O_BASE = 256, O_METAL, O_ROUGH, O_DIFF, O_SPEC, O_GLOSS, O_ENC, O_LEVELS, O_SAMPLES, O_RED };
+enum { O_BASE = 256, O_METAL, O_ROUGH, O_DIFF, O_SPEC, O_GLOSS, O_ENC, O_LEVELS, O_SAMPLES, O_RED, O_MAXMEM };
 
 int main(int argc, char **argv)
 {
@@ -18,7 +18,8 @@ int main(int argc, char **argv)
 		{"roughness", required_argument, 0, O_ROUGH}, {"diffuse", required_argument, 0, O_DIFF},
 		{"specular", required_argument, 0, O_SPEC}, {"glossiness", required_argument, 0, O_GLOSS},
 		{"color-encoding", required_argument, 0, O_ENC}, {"roughness-levels", required_argument, 0, O_LEVELS},
-		{"samples", required_argument, 0, O_SAMPLES}, {"reduction", required_argument, 0, O_RED}, {0}};
+		{"samples", required_argument, 0, O_SAMPLES}, {"reduction", required_argument, 0, O_RED},
+		{"max-memory", required_argument, 0, O_MAXMEM}, {0}};
 	const char *output = NULL, *base = NULL, *metal = NULL, *rough = NULL, *diff = NULL, *spec = NULL, *gloss = NULL;
 	struct pbr_inputs in = {PBR_METALLIC, PBR_ENC_AUTO, 0, NULL, NULL, NULL};
 	struct reduction red = {REDUCE_MEAN, 45 * M_PI / 180};
@@ -26,6 +27,7 @@ int main(int argc, char **argv)
 	struct curves basis;
 	struct afs_writer w;
 	int c, levels = 16, samples = 90;
+	double max_bytes = 8.0 * (1 << 30);
 	float *weights;
 	char err[512];
 
@@ -54,6 +56,11 @@ int main(int argc, char **argv)
 			if (reduction_parse(optarg, &red) < 0)
 				usage_die("--reduction: '%s' is not mean:DEG or slice:DEG with DEG in [0, 90)", optarg);
 			break;
+		case O_MAXMEM:
+			max_bytes = parse_double(optarg, "--max-memory") * (1 << 30);
+			if (!(max_bytes > 0))
+				usage_die("--max-memory must be positive (GiB)");
+			break;
 		default: args_common(c, &output);
 		}
 	}
@@ -76,7 +83,7 @@ int main(int argc, char **argv)
 	}
 	if (pbr_params_read(&in, &p, err, sizeof err) < 0)
 		die("%s", err);
-	if (pbr_svbrdf(&p, levels, &red, samples, &basis, &weights, err, sizeof err) < 0)
+	if (pbr_svbrdf(&p, levels, &red, samples, max_bytes, in.colour, &basis, &weights, err, sizeof err) < 0)
 		die("%s", err);
 	afs_open_output(&w, output);
 	svbrdf_write(&w, &basis, p.h, p.w, weights, argc, argv, NULL);

@@ -14,7 +14,7 @@
 #include "util.h"
 
 enum { O_INKS = 256, O_METRIC, O_ANGULAR, O_METHOD, O_ALPHA, O_K, O_SPATIAL, O_NEIGH, O_QUANT, O_SEED,
-       O_EXR, O_TOL };
+       O_EXR, O_TOL, O_MAXMEM };
 
 static void same_theta(const struct curves *a, const struct curves *b, const char *an, const char *bn)
 {
@@ -72,10 +72,11 @@ int main(int argc, char **argv)
 		{"alpha", required_argument, 0, O_ALPHA}, {"k", required_argument, 0, O_K},
 		{"spatial", required_argument, 0, O_SPATIAL}, {"neighbours", required_argument, 0, O_NEIGH},
 		{"quantise", required_argument, 0, O_QUANT}, {"seed", required_argument, 0, O_SEED},
-		{"exr", required_argument, 0, O_EXR}, {"gamut-tol", required_argument, 0, O_TOL}, {0}};
+		{"exr", required_argument, 0, O_EXR}, {"gamut-tol", required_argument, 0, O_TOL},
+		{"max-memory", required_argument, 0, O_MAXMEM}, {0}};
 	const char *output = NULL, *inkpath = NULL, *mname = "thesis", *angular = NULL, *exr = NULL;
 	struct svmap_opts o = {SV_CLIP, 1, 25, 50, 4, 0, 1};
-	double tol = 0.5;
+	double tol = 0.5, max_bytes = 8.0 * (1 << 30);
 	int c;
 	struct afs_reader ri, r;
 	struct afs_writer w;
@@ -102,6 +103,11 @@ int main(int argc, char **argv)
 		case O_SEED: o.seed = (unsigned long long)parse_long(optarg, 1, 1L << 40, "--seed"); break;
 		case O_EXR: exr = optarg; break;
 		case O_TOL: tol = parse_double(optarg, "--gamut-tol"); break;
+		case O_MAXMEM:
+			max_bytes = parse_double(optarg, "--max-memory") * (1 << 30);
+			if (!(max_bytes > 0))
+				usage_die("--max-memory must be positive (GiB)");
+			break;
 		default: args_common(c, &output);
 		}
 	}
@@ -125,7 +131,9 @@ int main(int argc, char **argv)
 		usage_die("--metric %s: gamut mapping needs a rendered metric (thesis, point or rgb)", mname);
 	gamut_init(&g, &m, inks.n, inks.rho);
 
-	if (!svbrdf_read_weights(&r, &sv)) {
+	/* per pixel beside the weights: the ink weights, the error, and the methods'
+	 * labels and warm starts (the EXR holds the ink weights again) */
+	if (!svbrdf_read_weights_max(&r, &sv, 4.0 * inks.n * (exr ? 2 : 1) + 16, max_bytes)) {
 		afs_open_output(&w, output);
 		project_curves(&g, &inks, &sv.basis, tol, &w, argc, argv);
 		afs_close_output(&w);

@@ -168,4 +168,8 @@ for m in 0 1; do
 	awk -v d="$d" -v l=$lim 'BEGIN { exit !(d <= l && d > 0) }'; ok $? "metallic $m: a 64-value roughness ramp on 16 nodes is at most $d Delta E from exact (formats/svbrdf.md: at most $lim)"
 done
 like "$(cat "$T/err")" "^pbr-svbrdf: 3 pixels had roughness below 0.045" "roughness below 0.045 is raised, and said"
+# weights that would not fit are refused before they are allocated, and nothing is written
+err=$(pbr-svbrdf --base-color "$T/ramp.png" --metallic 0 --roughness 0.5 --max-memory 1e-6 -o "$T/big.afs" 2>&1)
+is "$?:$(ls "$T" | grep -c '^big.afs')" "1:0" "--max-memory: exit 1 and no output"
+like "$err" "^pbr-svbrdf: $T/ramp.png: 64 x 1 pixels over 8 basis materials need about [0-9.e-]+ GiB, above --max-memory 1e-06 GiB$" "and the message says how much"
 done_testing

@@ -102,4 +102,8 @@ $PY "$TOP/tests/svcurves.py" "$T/f29c.tsv" | awk -F '\t' -v OFS='\t' 'NR == 1 { 
 afs-pack -k rho -t f64 -a material:$(cat "$T/n") -a theta_h:90:midpoint:0:1.5707963267948966 -a channel "$T/uni.tsv" > "$T/uni.afs"
 d=$(metric -q "$T/uni.afs" | afs-dump | awk -F '\t' 'NR > 1 { for (i = 2; i <= NF; i++) if ($i > m) m = $i } END { printf "%.4f", m }')
 awk -v d="$d" 'BEGIN { exit !(d <= 0.5) }'; ok $? "cluster: the uniform half of the edge prints within 0.5 Delta E of itself ($d, over $(cat "$T/n") pixels)"
+# an svBRDF too large for --max-memory is refused before its pixels are read
+err=$(project --inks "$T/f29inks.afs" --max-memory 1e-6 -o "$T/big.afs" "$T/f29edge.afs" 2>&1)
+is "$?:$(ls "$T" | grep -c '^big.afs')" "1:0" "project --max-memory: exit 1 and no output"
+like "$err" "^project: $T/f29edge.afs: frame 2: 48 x 24 pixels over 2 basis materials need about [0-9.e-]+ GiB, above --max-memory 1e-06 GiB$" "and the message says how much"
 done_testing

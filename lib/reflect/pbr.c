@@ -221,13 +221,28 @@ static int curve(const struct brdf *b, const struct reduction *red, const struct
 	return 0;
 }
 
+/* A pixel's weights before scaling: M values, black last (left 0 here). */
+static void pixel_raw(const struct pbr_params *p, size_t i, const double *node, int K, int M, double *q)
+{
+	double t;
+	int lo = node_of(node, K, p->r[i], &t), hi = lo + (K > 1), c;
+	memset(q, 0, (size_t)M * sizeof *q);
+	for (c = 0; c < 3; c++) {
+		q[c] = p->kd[3 * i + c];
+		q[3 + 4 * lo + c] += p->f0[3 * i + c] * (1 - t);
+		q[3 + 4 * hi + c] += p->f0[3 * i + c] * t;
+	}
+	q[3 + 4 * lo + 3] += 1 - t;
+	q[3 + 4 * hi + 3] += t;
+}
+
 int pbr_svbrdf(const struct pbr_params *p, int levels, const struct reduction *red, int nsamples,
-               struct curves *basis, float **weights, char *err, size_t errlen)
+               double max_bytes, const char *name, struct curves *basis, float **weights, char *err, size_t errlen)
 {
 	static const char *rgb[3] = {"R", "G", "B"};
 	size_t n = (size_t)p->w * p->h, i;
 	int K, M, k, c, j, used = 0, *keep;
-	double *node = xmalloc((size_t)levels * sizeof *node), *raw, S = 0, *rho, *one, *zero;
+	double *node = xmalloc((size_t)levels * sizeof *node), S = 0, *rho, *one, *zero;
 	struct afs_frame f, axes;
 	struct brdf b;
 	char **label, redname[64];
@@ -266,58 +281,67 @@ int pbr_svbrdf(const struct pbr_params *p, int levels, const struct reduction *r
 		progress("reducing roughness nodes", k + 1, K);
 	}
 	progress_end();
-	raw = xcalloc(n * M, sizeof *raw);
-	for (i = 0; i < n; i++) {
-		double *q = raw + i * M, t, s = 0;
-		int lo = node_of(node, K, p->r[i], &t), hi = lo + (K > 1);
-		for (c = 0; c < 3; c++) {
-			q[c] = p->kd[3 * i + c];
-			q[3 + 4 * lo + c] += p->f0[3 * i + c] * (1 - t);
-			q[3 + 4 * hi + c] += p->f0[3 * i + c] * t;
-		}
-		q[3 + 4 * lo + 3] += 1 - t;
-		q[3 + 4 * hi + 3] += t;
-		for (j = 0; j < M - 1; j++)
-			s += q[j];
-		S = fmax(S, s);
-	}
-	/* materials no pixel uses are left out */
+	/* two passes over the pixels, so no n x M array of raw weights is held: the
+	 * first finds the scale and the materials used, the second writes weights */
 	keep = xcalloc((size_t)M, sizeof *keep);
-	for (i = 0; i < n; i++)
-		for (j = 0; j < M - 1; j++)
-			keep[j] |= raw[i * M + j] > 0;
 	for (i = 0; i < n; i++) {
-		double s = 0;
+		double q[3 + 4 * 64 + 1], sum = 0;
+		pixel_raw(p, i, node, K, M, q);
 		for (j = 0; j < M - 1; j++)
-			s += raw[i * M + j];
-		raw[i * M + M - 1] = S - s;
-		keep[M - 1] |= S - s > 0;
+			keep[j] |= q[j] > 0, sum += q[j];
+		S = fmax(S, sum);
+	}
+	for (i = 0; i < n; i++) {
+		double q[3 + 4 * 64 + 1], sum = 0;
+		pixel_raw(p, i, node, K, M, q);
+		for (j = 0; j < M - 1; j++)
+			sum += q[j];
+		keep[M - 1] |= S - sum > 0;
 	}
 	for (j = 0; j < M; j++)
 		used += keep[j];
+	{
+		/* the weights, the parameters already held and the image's own weights
+		 * once more where the stream is written */
+		double need = (double)n * used * 4 * 2 + (double)n * 7 * 4;
+		if (need > max_bytes) {
+			snprintf(err, errlen, "%s: %d x %d pixels over %d basis materials need about %.3g GiB, above "
+			         "--max-memory %.3g GiB", name, p->w, p->h, used, need / (1 << 30), max_bytes / (1 << 30));
+			free(keep);
+			goto fail;
+		}
+	}
 	label = xmalloc((size_t)used * sizeof *label);
 	basis->rho = xmalloc((size_t)used * nsamples * 3 * sizeof *basis->rho);
 	w = xmalloc(n * used * sizeof *w);
 	for (j = 0, k = 0; j < M; j++) {
-		char name[64];
+		char lname[64];
 		size_t e;
 		if (!keep[j])
 			continue;
 		if (j < 3)
-			snprintf(name, sizeof name, "diffuse-%s", rgb[j]);
+			snprintf(lname, sizeof lname, "diffuse-%s", rgb[j]);
 		else if (j == M - 1)
-			snprintf(name, sizeof name, "black");
+			snprintf(lname, sizeof lname, "black");
 		else if ((j - 3) % 4 < 3)
-			snprintf(name, sizeof name, "specular-%s-r%.4f", rgb[(j - 3) % 4], node[(j - 3) / 4]);
+			snprintf(lname, sizeof lname, "specular-%s-r%.4f", rgb[(j - 3) % 4], node[(j - 3) / 4]);
 		else
-			snprintf(name, sizeof name, "fresnel-r%.4f", node[(j - 3) / 4]);
-		label[k] = xstrdup(name);
+			snprintf(lname, sizeof lname, "fresnel-r%.4f", node[(j - 3) / 4]);
+		label[k] = xstrdup(lname);
 		/* the curves carry the scale, so that the weights sum to 1 */
 		for (e = 0; e < (size_t)nsamples * 3; e++)
 			basis->rho[(size_t)k * nsamples * 3 + e] = S * rho[(size_t)j * nsamples * 3 + e];
-		for (i = 0; i < n; i++)
-			w[i * used + k] = (float)(raw[i * M + j] / S);
 		k++;
+	}
+	for (i = 0; i < n; i++) {
+		double q[3 + 4 * 64 + 1], sum = 0;
+		pixel_raw(p, i, node, K, M, q);
+		for (j = 0; j < M - 1; j++)
+			sum += q[j];
+		q[M - 1] = S - sum;
+		for (j = 0, k = 0; j < M; j++)
+			if (keep[j])
+				w[i * used + k++] = (float)(q[j] / S);
 	}
 	afs_frame_init(&f, "rho", AFS_F64);
 	afs_axis_labels(afs_add_axis(&f, "material", used), label);
@@ -333,7 +357,6 @@ int pbr_svbrdf(const struct pbr_params *p, int levels, const struct reduction *r
 		free(label[k]);
 	free(label);
 	free(keep);
-	free(raw);
 	afs_frame_free(&axes);
 	free(rho), free(one), free(zero), free(node);
 	return used;

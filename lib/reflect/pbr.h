@@ -43,8 +43,10 @@ void pbr_params_free(struct pbr_params *p);
  * channel and one Fresnel curve; a pixel interpolates between its two nodes.
  * When the maps hold at most levels distinct roughness values, the nodes are
  * those values and every pixel is exact. The basis is scaled so that the weights
- * sum to 1 with a black material. Returns the basis size, or -1 with err. */
+ * sum to 1 with a black material. Refuses (naming name, the maps) before
+ * allocating the weights when they would need more than max_bytes. Returns the
+ * basis size, or -1 with err. */
 int pbr_svbrdf(const struct pbr_params *p, int levels, const struct reduction *red, int nsamples,
-               struct curves *basis, float **weights, char *err, size_t errlen);
+               double max_bytes, const char *name, struct curves *basis, float **weights, char *err, size_t errlen);
 
 #endif

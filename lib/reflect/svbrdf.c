@@ -17,7 +17,9 @@ void curves_read(struct afs_reader *r, struct curves *c)
 	c->nh = (int)c->f.axis[1].count;
 }
 
-int svbrdf_read_weights(struct afs_reader *r, struct svbrdf *s)
+int svbrdf_read_weights(struct afs_reader *r, struct svbrdf *s) { return svbrdf_read_weights_max(r, s, 0, INFINITY); }
+
+int svbrdf_read_weights_max(struct afs_reader *r, struct svbrdf *s, double extra, double max_bytes)
 {
 	const struct afs_axis *ch;
 	const char *role;
@@ -41,6 +43,12 @@ int svbrdf_read_weights(struct afs_reader *r, struct svbrdf *s)
 	s->rows = (int)s->wf.axis[0].count;
 	s->cols = (int)s->wf.axis[1].count;
 	s->M = s->basis.n;
+	{
+		double need = (double)s->rows * s->cols * (4.0 * s->M + extra);
+		if (need > max_bytes)
+			afs_die(r, "%d x %d pixels over %d basis materials need about %.3g GiB, above --max-memory %.3g GiB",
+			        s->cols, s->rows, s->M, need / (1 << 30), max_bytes / (1 << 30));
+	}
 	n = (size_t)s->cols * s->M;
 	s->w = xmalloc((size_t)s->rows * n * sizeof *s->w);
 	{

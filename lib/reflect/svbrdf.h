@@ -24,6 +24,9 @@ void curves_read(struct afs_reader *r, struct curves *c);
 /* The weights frame that follows basis curves; checks labels and that every pixel
  * is on the simplex (within 1e-4). Returns 0 when the stream has no further frame. */
 int svbrdf_read_weights(struct afs_reader *r, struct svbrdf *s);
+/* The same, refusing before it allocates when the weights and extra bytes per
+ * pixel (what the caller will hold) would need more than max_bytes. */
+int svbrdf_read_weights_max(struct afs_reader *r, struct svbrdf *s, double extra, double max_bytes);
 /* Writes curves then a weights image (role=weights, f32) as an svBRDF. */
 void svbrdf_write(struct afs_writer *w, const struct curves *basis, int rows, int cols,
                   const float *weights, int argc, char **argv, const char *method);
