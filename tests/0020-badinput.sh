@@ -18,7 +18,7 @@ printf 'row\tcol.0\tcol.1\n0\t1\t2\n' | afs-pack -k table -a row:1 -a col > "$T/
 printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n0\t10\t0\t-\t-\n1\t0\t0\t15\t-\n' > "$T/good-targets.tsv"
 printf 'P2\n4 2\n255\n0 1 1 0 0 1 1 0\n' > "$T/good-labels.pgm"
 cp "$T/bump.pgm" "$T/good-image.pgm"
-$PY "$TOP/tests/mkmaps.py" pfm "$T/good-pbr.pfm" 4 2 $(yes 0.5 | head -n 24)
+$PY "$TOP/tests/mkmaps.py" pfm "$T/good-pbr.pfm" 4 2 0.5,0.5,0.5
 field-plan --write-calibration "$T/good-cal.tsv"
 
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n1\t3\t4\n' > "$T/good.tsv"
@@ -182,16 +182,16 @@ check_case() {  # program args kind case want
 	far-width) sed '3s/\t15\t/\t40\t/' "$good" > "$in" ;;
 	far-tilt) sed '2s/\t10\t/\t80\t/' "$good" > "$in" ;;
 	not-an-image) case $kind in pbr) printf 'PF\n4 2\n-1.0\n0123' ;; *) printf 'P2\n4 2\n255\n0 1\n' ;; esac > "$in" ;;
-	out-of-range) $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 0.5 0.5 0.5 1.5 1.5 1.5 $(yes 0.5 | head -n 18) ;;
-	other-size) $PY "$TOP/tests/mkmaps.py" pfm "$in" 1 1 0.5 0.5 0.5 ;;
-	coloured) $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 0.5 0.25 0.5 $(yes 0.5 | head -n 21) ;;
+	out-of-range) $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 0.5,0.5,0.5 1,0=1.5,1.5,1.5 ;;
+	other-size) $PY "$TOP/tests/mkmaps.py" pfm "$in" 1 1 0.5,0.5,0.5 ;;
+	coloured) $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 0.5,0.5,0.5 0,0=0.5,0.25,0.5 ;;
 	steep) printf 'P2\n4 2\n255\n0 255 0 255 0 255 0 255\n' > "$in" ;;
 	one-position) head -n 2 "$good" > "$in" ;;
 	singular) awk -F '\t' -v OFS='\t' 'NR > 1 { for (i = 4; i <= 6; i++) $i = 0 } { print }' "$good" > "$in" ;;
 	short-row) sed '2s/\t2$//' "$good" > "$in" ;;
 	wrong-kind) [ "$kind" = any ] && return; cp "$T/good-table.afs" "$in" ;;
 	nan) [ "$kind" = angular ] && return
-		if [ "$kind" = pbr ]; then $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 $(yes 0.5 | head -n 12) nan nan nan $(yes 0.5 | head -n 9)
+		if [ "$kind" = pbr ]; then $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 0.5,0.5,0.5 0,1=nan,nan,nan
 		else $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in"; fi ;;
 	not-manifold) printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n' > "$in" ;;
 	not-disk) printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n' > "$in" ;;

@@ -148,7 +148,7 @@ pbr-svbrdf --base-color "$T/b128.png" --metallic 0 --roughness 0.5 --color-encod
 w=$(worst "$T/p4.afs" "$T/r3.afs" 1)
 awk -v w="$w" 'BEGIN { exit !(w > 0.1) }'; ok $? "and --color-encoding linear does not decode it ($w)"
 # equal roughness is reduced once: two values, two nodes, exact
-$PY "$TOP/tests/mkmaps.py" pfm "$T/r2v.pfm" 2 1 0.3 0.3 0.3 0.7 0.7 0.7
+$PY "$TOP/tests/mkmaps.py" pfm "$T/r2v.pfm" 2 1 0.3,0.3,0.3 1,0=0.7,0.7,0.7
 pbr-svbrdf --base-color 0.5 --metallic 0 --roughness "$T/r2v.pfm" > "$T/p5.afs"
 is "$(afs-info "$T/p5.afs" | awk '/labels material/ { $1 = $2 = ""; print }' | sed 's/^ *//')" "diffuse-R diffuse-G diffuse-B specular-R-r0.3000 specular-G-r0.3000 specular-B-r0.3000 fresnel-r0.3000 specular-R-r0.7000 specular-G-r0.7000 specular-B-r0.7000 fresnel-r0.7000" "two roughness values: one node each, nothing else"
 printf 'name\tmodel\tkd\talpha\tf0\na\tggx\t0.5\t0.09\t0.04\nb\tggx\t0.5\t0.49\t0.04\n' > "$T/two.tsv"

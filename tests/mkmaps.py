@@ -41,12 +41,16 @@ def write_pfm(path, w, h, pixel):
 
 if __name__ == "__main__":
     # mkmaps.py gradient PATH W BITS: a grey roughness ramp from 0 to 1 across W pixels
-    # mkmaps.py pfm PATH W H V...: a float map of 3 W H values (nan allowed), row by row
+    # mkmaps.py pfm PATH W H R,G,B [X,Y=R,G,B ...]: a float map of one colour, with
+    # single pixels set otherwise (nan allowed)
     if sys.argv[1] == "pfm":
         w, h = int(sys.argv[3]), int(sys.argv[4])
-        v = [float(x) for x in sys.argv[5:]]
-        assert len(v) == 3 * w * h
-        write_pfm(sys.argv[2], w, h, lambda x, y: v[3 * (y * w + x): 3 * (y * w + x) + 3])
+        base = [float(x) for x in sys.argv[5].split(",")]
+        px = {}
+        for a in sys.argv[6:]:
+            at, c = a.split("=")
+            px[tuple(int(v) for v in at.split(","))] = [float(v) for v in c.split(",")]
+        write_pfm(sys.argv[2], w, h, lambda x, y: px.get((x, y), base))
     elif sys.argv[1] == "gradient":
         w, bits = int(sys.argv[3]), int(sys.argv[4])
         write_png(sys.argv[2], w, 1, 1, lambda x, y: (x / (w - 1),), bits)
