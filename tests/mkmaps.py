@@ -51,6 +51,21 @@ if __name__ == "__main__":
             at, c = a.split("=")
             px[tuple(int(v) for v in at.split(","))] = [float(v) for v in c.split(",")]
         write_pfm(sys.argv[2], w, h, lambda x, y: px.get((x, y), base))
+    elif sys.argv[1] == "tiles":
+        # mkmaps.py tiles DIR W H: a larger metallic/roughness set for the bench: 8 x 8
+        # tiles of gold, copper, red and blue plastic, white paint, with roughness
+        # varying smoothly across the whole map (16-bit: many distinct values)
+        out, w, h = sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
+        mats = [((1.0, 0.766, 0.336), 1), ((0.955, 0.638, 0.538), 1), ((0.6, 0.05, 0.04), 0),
+                ((0.05, 0.12, 0.5), 0), ((0.8, 0.8, 0.78), 0)]
+
+        def mat(x, y):
+            return mats[(x * 8 // w + 3 * (y * 8 // h)) % len(mats)]
+
+        enc = lambda v: 12.92 * v if v <= 0.0031308 else 1.055 * v ** (1 / 2.4) - 0.055
+        write_png(out + "/base-color.png", w, h, 3, lambda x, y: [enc(c) for c in mat(x, y)[0]], 8)
+        write_png(out + "/metallic.png", w, h, 1, lambda x, y: (mat(x, y)[1],), 8)
+        write_png(out + "/roughness.png", w, h, 1, lambda x, y: (0.1 + 0.7 * (x + y) / (w + h),), 16)
     elif sys.argv[1] == "gradient":
         w, bits = int(sys.argv[3]), int(sys.argv[4])
         write_png(sys.argv[2], w, 1, 1, lambda x, y: (x / (w - 1),), bits)

@@ -31,7 +31,7 @@ int main(void)
 	struct gamut g;
 	static double A[8100];
 	double *inks, *merl, t_ours, t_nl, Y[270], I[270], x[57], F, worse = 0, better = 0;
-	int nk, nm, i, q;
+	int nk, nm, i, q, nworse = 0, nbetter = 0;
 	strcpy(to.name, "theta_o");
 	strcpy(th.name, "theta_h");
 	afs_axis_sampling(&to, AFS_MIDPOINT, 0, M_PI / 2);
@@ -71,11 +71,16 @@ int main(void)
 			worse = a - b;
 		if (b - a > better)
 			better = b - a;
+		nworse += a - b > 0.01;
+		nbetter += b - a > 0.01;
 	}
 	printf("project_57_inks %.3f ms\n", t_ours / nm * 1e3);
 	printf("nlopt_slsqp_57_inks %.3f ms\n", t_nl / nm * 1e3);
 	printf("project_speed_ratio_vs_slsqp %.1f x\n", t_nl / t_ours);
 	printf("project_worst_excess_over_slsqp %.2e delta_e\n", worse);
 	printf("project_best_gain_over_slsqp %.2e delta_e\n", better);
+	/* materials where one optimum is worse than the other by more than 0.01 Delta E */
+	printf("project_worse_than_slsqp_materials %d of_%d\n", nworse, nm);
+	printf("slsqp_worse_than_project_materials %d of_%d\n", nbetter, nm);
 	return 0;
 }

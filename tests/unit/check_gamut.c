@@ -64,7 +64,7 @@ START_TEST(projection_agrees_with_slsqp)
 	struct reduction red = {REDUCE_MEAN, 45 * M_PI / 180};
 	struct gamut g;
 	double *W, rho[270], I[270], Y[270], x[12], xs[12], F, Fs;
-	int i, q, bad, worse = 0;
+	int i, q, bad, worse = 0, peer_off = 0;
 	setup();
 	brdf_table_read("examples/inks/inks-12.tsv", -1, &inks);
 	brdf_table_read("examples/merl/merl-abc.tsv", BRDF_ABC, &merl);
@@ -83,6 +83,9 @@ START_TEST(projection_agrees_with_slsqp)
 		/* never worse than SLSQP by more than 1e-6 Delta E, and on the simplex */
 		if (pow(F, 0.25) > pow(fmax(Fs, 0), 0.25) + 1e-6)
 			worse++;
+		/* and the peer converged: the same optimum within 0.01 Delta E */
+		if (pow(fmax(Fs, 0), 0.25) > pow(F, 0.25) + 0.01)
+			peer_off++;
 		{
 			double s = 0;
 			for (q = 0; q < 12; q++) {
@@ -93,6 +96,7 @@ START_TEST(projection_agrees_with_slsqp)
 		}
 	}
 	ck_assert_int_eq(worse, 0);
+	ck_assert_int_eq(peer_off, 0);
 	/* a mixture of inks is in gamut: found again, at distance ~0 */
 	{
 		double y[270] = {0};
