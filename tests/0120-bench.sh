@@ -13,11 +13,12 @@ for b in "$TOP"/tests/bench/*.sh; do
 	is "$bad" "" "bench $name prints only NAME VALUE UNIT lines"
 	like "$(wc -l < "$T/out")" '^ *[1-9][0-9]*$' "bench $name prints figures ($(wc -l < "$T/out" | tr -d ' '))"
 done
-# the compiled benchmarks (the plain build's: make test builds them there)
+# the compiled benchmarks (the plain build's: make test builds them there), on their
+# tiny cases where they have one
 : "${APPFAB_BUILD:=$TOP/build}"
 for b in "$APPFAB_BUILD"/bench/*; do
 	[ -x "$b" ] || { skip "no compiled benchmarks in $APPFAB_BUILD"; break; }
-	(cd "$TOP" && "$b") > "$T/out" 2> "$T/err"
+	(cd "$TOP" && APPFAB_BENCH_TINY=1 "$b") > "$T/out" 2> "$T/err"
 	is "$?" 0 "bench $(basename "$b") runs"
 	bad=$(grep -v -E '^[a-z0-9_.+-]+ [-+]?[0-9.e+-]+ [A-Za-z/%0-9_]+$' "$T/out" | head -3)
 	is "$bad" "" "bench $(basename "$b") prints only NAME VALUE UNIT lines"

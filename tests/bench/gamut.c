@@ -41,6 +41,9 @@ int main(void)
 	metric_init_angular(&m, METRIC_THESIS, 4, &to, &th, A);
 	load("examples/inks/inks-57.tsv", -1, &th, &inks, &nk);
 	load("examples/merl/merl-abc.tsv", BRDF_ABC, &th, &merl, &nm);
+	/* tests/0120 runs every step on the first 10 materials */
+	if (getenv("APPFAB_BENCH_TINY") && nm > 10)
+		nm = 10;
 	gamut_init(&g, &m, nk, inks);
 	/* ours: every MERL material once per run, from the uniform start */
 	BENCH(5, t_ours, for (i = 0; i < nm; i++) {
