@@ -56,11 +56,7 @@ int main(int argc, char **argv)
 			if (reduction_parse(optarg, &red) < 0)
 				usage_die("--reduction: '%s' is not mean:DEG or slice:DEG with DEG in [0, 90)", optarg);
 			break;
-		case O_MAXMEM:
-			max_bytes = parse_double(optarg, "--max-memory") * (1 << 30);
-			if (!(max_bytes > 0))
-				usage_die("--max-memory must be positive (GiB)");
-			break;
+		case O_MAXMEM: max_bytes = parse_gib(optarg, "--max-memory"); break;
 		default: args_common(c, &output);
 		}
 	}

@@ -103,11 +103,7 @@ int main(int argc, char **argv)
 		case O_SEED: o.seed = (unsigned long long)parse_long(optarg, 1, 1L << 40, "--seed"); break;
 		case O_EXR: exr = optarg; break;
 		case O_TOL: tol = parse_double(optarg, "--gamut-tol"); break;
-		case O_MAXMEM:
-			max_bytes = parse_double(optarg, "--max-memory") * (1 << 30);
-			if (!(max_bytes > 0))
-				usage_die("--max-memory must be positive (GiB)");
-			break;
+		case O_MAXMEM: max_bytes = parse_gib(optarg, "--max-memory"); break;
 		default: args_common(c, &output);
 		}
 	}

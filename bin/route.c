@@ -110,7 +110,7 @@ int main(int argc, char **argv)
 				usage_die("--param is lscm, dcm, mvc or arap");
 			break;
 		case O_RELAY: case O_RELAYU: case O_RELAYV: case O_WALL: path_opt(&o, c, optarg); break;
-		case O_MAXMEM: o.max_bytes = parse_double(optarg, "--max-memory") * (1 << 30); if (!(o.max_bytes > 0)) usage_die("--max-memory must be positive"); break;
+		case O_MAXMEM: o.max_bytes = parse_gib(optarg, "--max-memory"); break;
 		case O_TIMING: timing = 1; break;
 		case O_SOLVER:
 			if (!strcmp(optarg, "ipopt")) use_ipopt = 1;

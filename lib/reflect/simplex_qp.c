@@ -1,5 +1,6 @@
 /* simplex_qp.c: the active-set method. Each iteration solves the equality-
- * constrained problem on the free variables through its KKT system. */
+ * constrained problem on the free variables through its KKT system, by a Cholesky
+ * factor of the free block kept up to date as variables are bound and released. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -7,98 +8,6 @@
 #include "linsolve.h"
 #include "simplex_qp.h"
 #include "util.h"
-
-/* The first form: the KKT system rebuilt and solved by elimination each iteration.
- * Kept for the rare H whose free block the Cholesky form finds not positive definite. */
-static int simplex_qp_lu(int n, const double *H, const double *g, const double *x, double *d)
-{
-	unsigned char *act = xcalloc((size_t)n, 1);
-	int *fr = xmalloc((size_t)n * sizeof *fr), it, i, j, nf, ret = -1;
-	double *K = xmalloc((size_t)(n + 1) * (n + 1) * sizeof *K), *rhs = xmalloc((size_t)(n + 1) * sizeof *rhs);
-	double *cand = xmalloc((size_t)n * sizeof *cand);
-	for (i = 0; i < n; i++) {
-		d[i] = 0;
-		act[i] = x[i] <= 0;
-	}
-	for (it = 0; it < 4 * n + 10; it++) {
-		double mu, fixsum = 0, alpha = 1;
-		int block = -1;
-		for (nf = 0, i = 0; i < n; i++)
-			if (!act[i])
-				fr[nf++] = i;
-		if (!nf)
-			goto out;
-		/* KKT on the free set: H_FF d_F + mu 1 = -(g_F + H_FA d_A), 1.d_F = -1.d_A */
-		for (i = 0; i < nf; i++) {
-			double r = -g[fr[i]];
-			for (j = 0; j < n; j++)
-				if (act[j])
-					r -= H[fr[i] * n + j] * (-x[j]);
-			rhs[i] = r;
-			for (j = 0; j < nf; j++)
-				K[i * (nf + 1) + j] = H[fr[i] * n + fr[j]];
-			K[i * (nf + 1) + nf] = 1;
-			K[nf * (nf + 1) + i] = 1;
-		}
-		K[nf * (nf + 1) + nf] = 0;
-		for (j = 0; j < n; j++)
-			if (act[j])
-				fixsum += -x[j];
-		rhs[nf] = -fixsum;
-		if (linsolve(K, rhs, nf + 1, 0) < 0)
-			goto out;
-		mu = rhs[nf];
-		for (i = 0; i < n; i++)
-			cand[i] = act[i] ? -x[i] : 0;
-		for (i = 0; i < nf; i++)
-			cand[fr[i]] = rhs[i];
-		/* the longest step towards the candidate that stays feasible */
-		for (i = 0; i < nf; i++) {
-			int v = fr[i];
-			if (x[v] + cand[v] < 0) {
-				double a = (x[v] + d[v]) / (d[v] - cand[v]);
-				if (a < alpha)
-					alpha = a, block = v;
-			}
-		}
-		for (i = 0; i < n; i++)
-			d[i] += alpha * (cand[i] - d[i]);
-		if (block >= 0) {
-			act[block] = 1;
-			d[block] = -x[block];
-			continue;
-		}
-		/* feasible optimum of this face: release the worst bound with a negative
-		 * multiplier, if any */
-		{
-			int worst = -1;
-			double wl = -1e-14;
-			for (i = 0; i < n; i++) {
-				double l;
-				if (!act[i])
-					continue;
-				l = g[i] + mu;
-				for (j = 0; j < n; j++)
-					l += H[i * n + j] * d[j];
-				if (l < wl)
-					wl = l, worst = i;
-			}
-			if (worst < 0) {
-				ret = it + 1;
-				goto out;
-			}
-			act[worst] = 0;
-		}
-	}
-	ret = it;
-out:
-	free(act);
-	free(fr);
-	free(K);
-	free(rhs);
-	free(cand);
-	return ret;
-}
 
 /* The Cholesky form. L (nf x nf, lower, row stride n) factors H_FF for the free
  * variables fr[0..nf) in the order they joined; a variable that becomes bound is
@@ -159,31 +68,51 @@ static void chol_solve(const double *L, int n, int nf, double *b)
 	}
 }
 
+/* The KKT system of the free set by elimination with pivoting: the fallback when
+ * the free block is not numerically positive definite. y gets d_F; returns mu. */
+static int kkt_lu(int n, const double *H, const int *fr, int nf, double c, double *K, double *y, double *mu)
+{
+	int i, j;
+	for (i = 0; i < nf; i++) {
+		for (j = 0; j < nf; j++)
+			K[i * (nf + 1) + j] = H[(size_t)fr[i] * n + fr[j]];
+		K[i * (nf + 1) + nf] = 1;
+		K[nf * (nf + 1) + i] = 1;
+	}
+	K[nf * (nf + 1) + nf] = 0;
+	y[nf] = c;
+	if (linsolve(K, y, nf + 1, 0) < 0)
+		return -1;
+	*mu = y[nf];
+	return 0;
+}
+
 int simplex_qp(int n, const double *H, const double *g, const double *x, double *d)
 {
 	unsigned char *act = xcalloc((size_t)n, 1);
-	int *fr = xmalloc((size_t)n * sizeof *fr), it, i, j, nf = 0, ret = -2;
-	double *L = xmalloc((size_t)n * (n + 1) * sizeof *L), *y = xmalloc((size_t)n * sizeof *y);
+	int *fr = xmalloc((size_t)n * sizeof *fr), it, i, j, nf = 0, ret = -1, chol = 1;
+	double *L = xmalloc((size_t)n * (n + 1) * sizeof *L), *y = xmalloc((size_t)(n + 1) * sizeof *y);
 	double *z = xmalloc((size_t)n * sizeof *z), *cand = xmalloc((size_t)n * sizeof *cand);
+	double *K = xmalloc((size_t)(n + 1) * (n + 1) * sizeof *K);
 	for (i = 0; i < n; i++) {
 		d[i] = 0;
 		act[i] = x[i] <= 0;
 		if (!act[i]) {
-			if (chol_append(L, n, nf, H, fr, i) < 0)
-				goto out;
+			if (chol && chol_append(L, n, nf, H, fr, i) < 0)
+				chol = 0;
 			fr[nf++] = i;
 		}
 	}
 	for (it = 0; it < 4 * n + 10; it++) {
-		double mu, c = 0, sy = 0, sz = 0, alpha = 1;
+		double mu, c = 0, alpha = 1;
 		int block = -1;
-		if (!nf) {
-			ret = -1;
+		if (!nf)
 			goto out;
-		}
+		/* KKT on the free set: H_FF d_F + mu 1 = -(g_F + H_FA d_A), 1.d_F = -1.d_A,
+		 * with d_A = -x_A */
 		for (j = 0; j < n; j++)
 			if (act[j])
-				c += x[j];   /* 1.d_F = -1.d_A = sum of the bound x */
+				c += x[j];
 		for (i = 0; i < nf; i++) {
 			double r = -g[fr[i]];
 			for (j = 0; j < n; j++)
@@ -191,15 +120,23 @@ int simplex_qp(int n, const double *H, const double *g, const double *x, double 
 					r += H[(size_t)fr[i] * n + j] * x[j];
 			y[i] = r, z[i] = 1;
 		}
-		chol_solve(L, n, nf, y);
-		chol_solve(L, n, nf, z);
-		for (i = 0; i < nf; i++)
-			sy += y[i], sz += z[i];
-		mu = (sy - c) / sz;
+		if (chol) {
+			double sy = 0, sz = 0;
+			chol_solve(L, n, nf, y);
+			chol_solve(L, n, nf, z);
+			for (i = 0; i < nf; i++)
+				sy += y[i], sz += z[i];
+			mu = (sy - c) / sz;
+			for (i = 0; i < nf; i++)
+				y[i] -= mu * z[i];
+		} else if (kkt_lu(n, H, fr, nf, c, K, y, &mu) < 0) {
+			goto out;
+		}
 		for (i = 0; i < n; i++)
 			cand[i] = act[i] ? -x[i] : 0;
 		for (i = 0; i < nf; i++)
-			cand[fr[i]] = y[i] - mu * z[i];
+			cand[fr[i]] = y[i];
+		/* the longest step towards the candidate that stays feasible */
 		for (i = 0; i < nf; i++) {
 			int v = fr[i];
 			if (x[v] + cand[v] < 0) {
@@ -214,11 +151,14 @@ int simplex_qp(int n, const double *H, const double *g, const double *x, double 
 			int v = fr[block];
 			act[v] = 1;
 			d[v] = -x[v];
-			chol_delete(L, n, nf, block);
+			if (chol)
+				chol_delete(L, n, nf, block);
 			memmove(fr + block, fr + block + 1, (size_t)(nf - block - 1) * sizeof *fr);
 			nf--;
 			continue;
 		}
+		/* feasible optimum of this face: release the worst bound with a negative
+		 * multiplier, if any */
 		{
 			int worst = -1;
 			double wl = -1e-14;
@@ -236,10 +176,8 @@ int simplex_qp(int n, const double *H, const double *g, const double *x, double 
 				ret = it + 1;
 				goto out;
 			}
-			if (chol_append(L, n, nf, H, fr, worst) < 0) {
-				ret = -2;
-				goto out;
-			}
+			if (chol && chol_append(L, n, nf, H, fr, worst) < 0)
+				chol = 0;
 			act[worst] = 0;
 			fr[nf++] = worst;
 		}
@@ -252,5 +190,6 @@ out:
 	free(y);
 	free(z);
 	free(cand);
-	return ret == -2 ? simplex_qp_lu(n, H, g, x, d) : ret;
+	free(K);
+	return ret;
 }

@@ -131,6 +131,14 @@ double parse_double(const char *s, const char *what)
 	return v;
 }
 
+double parse_gib(const char *s, const char *what)
+{
+	double v = parse_double(s, what);
+	if (!(v > 0))
+		usage_die("%s must be positive (GiB)", what);
+	return v * (1 << 30);
+}
+
 long parse_long(const char *s, long lo, long hi, const char *what)
 {
 	char *end;

@@ -30,6 +30,8 @@ void fshut(FILE *fp, const char *name);
 
 /* Numbers from arguments: die with a usage error naming the option. */
 double parse_double(const char *s, const char *what);
+/* A --max-memory: a positive number of GiB, returned in bytes. */
+double parse_gib(const char *s, const char *what);
 long parse_long(const char *s, long lo, long hi, const char *what);
 /* "a,b,c" -> n doubles; returns how many were given (1 or n allowed by caller). */
 int parse_doubles(const char *s, double *out, int max, const char *what);
