@@ -227,8 +227,10 @@ kill -TERM $sim; wait $sim
 is "$st:$(echo "$err" | head -n 1)" "1:send-field: $T/weak.dev: the controller's limit is 500 mA, the plan needs 700 mA (meta imax_a; --imax 0.5 scales the field down)" "a controller whose limit is below the plan's imax"
 is "$(awk -F '\t' '$3 == "set"' "$T/weak.log" | wc -l | tr -d ' ')" 0 "is sent no current"
 start_sim weak2 --limit 500
-send-field --device "$T/weak2.dev" --imax 0.5 "$T/short.afs" 2> /dev/null
-ok $? "with --imax 0.5 the plan runs on the 500 mA controller"
+# (a generous --ack-timeout: this run is about the limit, and a loaded machine with
+# sanitizers once took longer than the default 100 ms to answer)
+err=$(send-field --device "$T/weak2.dev" --imax 0.5 --ack-timeout 500 "$T/short.afs" 2>&1)
+ok $? "with --imax 0.5 the plan runs on the 500 mA controller" || printf '%s\n' "$err" | sed 's/^/#   /'
 kill -TERM $sim; wait $sim
 is "$(awk -F '\t' 'NR > 1 && $3 == "set" { for (i = 4; i <= 8; i++) if ($i > 500 || $i < -500) bad++ } END { print bad + 0 }' "$T/weak2.log")" 0 "and never above 500 mA"
 err=$(send-field --dry-run --imax 0.9 "$T/short.afs" 2>&1 > /dev/null); st=$?
