@@ -147,10 +147,10 @@ int main(int argc, char **argv)
 	}
 	progress_end();
 	clock_gettime(CLOCK_MONOTONIC, &t1);
-	int conn = 0, wrong = 0;
+	int conn = 0, wrong = 0, unstarted = 0;
 	size_t npts = 0;
 	for (int i = 0; i < nf; i++)
-		conn += fib[i].connected, wrong += fib[i].wrong_side, npts += fib[i].n;
+		conn += fib[i].connected, wrong += fib[i].wrong_side, unstarted += !fib[i].started, npts += fib[i].n;
 	if (timing)
 		fprintf(stderr, "%s: %d fibres grown in %.3f s\n", argv0, nf,
 		        t1.tv_sec - t0.tv_sec + 1e-9 * (t1.tv_nsec - t0.tv_nsec));
@@ -192,6 +192,7 @@ int main(int argc, char **argv)
 	afs_meta_setf(&f, "fibres", "%d", nf);
 	afs_meta_setf(&f, "connected", "%d", conn);
 	afs_meta_setf(&f, "wrong_side", "%d", wrong);
+	afs_meta_setf(&f, "unstarted", "%d", unstarted);
 	if (hex) {
 		afs_meta_setf(&f, "core.min_median_max", "%.6g,%.6g,%.6g", core_q[0], core_q[1], core_q[2]);
 		afs_meta_setf(&f, "gap", "%.17g", gap);

@@ -12,7 +12,7 @@
 #include "util.h"
 
 enum { O_SPACING = 256, O_VOXELS, O_MARGIN, O_GAP, O_AXIS, O_LAYOUT, O_AFFINE, O_ENERGY, O_WK, O_WS,
-       O_SMOOTH, O_PARAM, O_RELAY, O_RELAYU, O_RELAYV, O_WALL, O_MAXMEM, O_TIMING, O_SEP, O_SCALE, O_ROOM, O_BASEZ, O_SOLVER };
+       O_SMOOTH, O_PARAM, O_RELAY, O_RELAYU, O_RELAYV, O_WALL, O_MAXMEM, O_TIMING, O_SEP, O_SCALE, O_ROOM, O_BASEZ, O_SOLVER, O_UNITS, O_STRETCH };
 
 static void path_opt(struct route_opts *o, int c, const char *arg)
 {
@@ -64,12 +64,16 @@ int main(int argc, char **argv)
 		{"max-memory", required_argument, 0, O_MAXMEM}, {"timing", no_argument, 0, O_TIMING},
 		{"solver", required_argument, 0, O_SOLVER},
 		{"sample-spacing", required_argument, 0, O_SEP}, {"scale", required_argument, 0, O_SCALE},
-		{"room", required_argument, 0, O_ROOM}, {"base-z", required_argument, 0, O_BASEZ}, {0}};
+		{"room", required_argument, 0, O_ROOM}, {"base-z", required_argument, 0, O_BASEZ},
+		{"units", required_argument, 0, O_UNITS}, {"stretch-target", required_argument, 0, O_STRETCH}, {0}};
+	static const struct { const char *name; double mm; } units[] = {
+		{"um", 1e-3}, {"mm", 1}, {"cm", 10}, {"m", 1000}, {"in", 25.4}, {"ft", 304.8}};
 	static const char *axes[] = {"auto", "+x", "-x", "+y", "-y", "+z", "-z"};
 	struct route_opts o = {.voxels = 40000, .sample_sep = 1.5, .margin = 4, .energy = ENERGY_TRIHARMONIC, .max_bytes = 8.0 * (1 << 30)};
 	const char *output = NULL, *param = "lscm";
 	int c, timing = 0, ineq[2] = {0, 0}, use_ipopt = -1;
-	double scale = 1;
+	double scale = 1, unit = 1;
+	int scaled = 0;
 	char err[512];
 	struct mesh m;
 	struct route_problem p;
@@ -119,7 +123,21 @@ int main(int argc, char **argv)
 			break;
 		case O_BASEZ: o.base_z = parse_double(optarg, "--base-z"); o.has_base_z = 1; break;
 		case O_ROOM: o.room = parse_double(optarg, "--room"); if (!(o.room >= 0)) usage_die("--room must be >= 0"); break;
-		case O_SCALE: scale = parse_double(optarg, "--scale"); if (!(scale > 0)) usage_die("--scale must be positive"); break;
+		case O_SCALE: scale = parse_double(optarg, "--scale"); if (!(scale > 0)) usage_die("--scale must be positive"); scaled = 1; break;
+		case O_STRETCH:
+			if (!strcmp(optarg, "fit")) o.stretch_fit = 1;
+			else if (strcmp(optarg, "mean")) usage_die("--stretch-target is mean or fit");
+			else o.stretch_fit = 0;
+			break;
+		case O_UNITS: {
+			size_t u;
+			for (u = 0; u < sizeof units / sizeof *units && strcmp(optarg, units[u].name); u++)
+				;
+			if (u == sizeof units / sizeof *units)
+				usage_die("--units is um, mm, cm, m, in or ft, not '%s'", optarg);
+			unit = units[u].mm, scaled = 1;
+			break;
+		}
 		case O_SEP: o.sample_sep = parse_double(optarg, "--sample-spacing"); if (!(o.sample_sep >= 0.5)) usage_die("--sample-spacing must be at least 0.5 (voxels)"); break;
 		default: args_common(c, &output);
 		}
@@ -132,7 +150,15 @@ int main(int argc, char **argv)
 	    mesh_check_manifold(&m, !m.uv, err, sizeof err) < 0)
 		die("%s: %s", in, err);
 	for (int i = 0; i < 3 * m.nv; i++)
-		m.xyz[i] *= scale;
+		m.xyz[i] *= scale * unit;
+	if (!scaled) {
+		/* a mesh read as millimetres that no printer would make at that size was
+		 * most likely modelled in metres, inches or unit size */
+		double across = mesh_extent(&m);
+		if (across < 5 || across > 2000)
+			warn("%s: the mesh is %.3g mm across, read as millimetres: if it is in other units, give "
+			     "--units (um, mm, cm, m, in, ft) or --scale", in, across);
+	}
 	if (mesh_self_intersects(&m))
 		die("%s: the surface intersects itself (CGAL): fibres could not end on it", in);
 	if (!m.uv && mesh_parameterize(&m, param, err, sizeof err) < 0)

@@ -23,8 +23,8 @@ one() {  # NAME MESH FIBRES "MESH-FIBERS OPTIONS" ROUTE-OPTIONS...
 	# shellcheck disable=SC2086
 	mesh-fibers -q --fibres "$nf" --stats "$out/$name-stats.tsv" --picture "$out/$name.png" $mo \
 		-o "$out/$name-fibres.afs" "$out/$name-route.afs"
-	afs-info "$out/$name-fibres.afs" | sed -n '1,4s/^  meta \(fibres\|connected\)=//p' | tr '\n' ' ' |
-		awk -v n="$name" '{ printf "fibres: %-8s %d of %d fibres connect;", n, $2, $1 }'
+	afs-info "$out/$name-fibres.afs" | sed -n '1,6s/^  meta \(fibres\|connected\|unstarted\)=//p' | tr '\n' ' ' |
+		awk -v n="$name" '{ printf "fibres: %-8s %d of %d fibres connect (%d never start);", n, $2, $1, $3 }'
 	awk -F '\t' '$1 == "median" { printf " median mean curvature %.4f/mm, max curvature %.4f/mm, max compression %.2f, transmission %.3f\n", $2, $3, $4, $7 }' \
 		"$out/$name-stats.tsv"
 	# the print's figures the README quotes
@@ -37,7 +37,7 @@ one() {  # NAME MESH FIBRES "MESH-FIBERS OPTIONS" ROUTE-OPTIONS...
 }
 # the face: cores, cladding and 3MF (cores thinned where they cross), and voxel slices
 one face "$top/data/meshes/nefertiti.off" 5000 "--cores-stl $out/face-cores.stl --cladding-stl $out/face-cladding.stl --3mf $out/face.3mf --slices $out/face-slices --dpi 150,150 --layer 0.5" \
-	--scale 15 --voxels 30000 --base-layout --ws 0.0001
+	--scale 15 --voxels 30000 --base-layout --ws 0.001
 one dome "$out/dome.obj" 1500 "--cores-stl $out/dome-cores.stl --cladding-stl $out/dome-cladding.stl --3mf $out/dome.3mf" \
 	--voxels 30000 --base-layout
 one dome-in "$out/dome-in.obj" 2000 "" --voxels 30000 --room 15 --base-layout --ws 0.001

@@ -59,6 +59,36 @@ set -- $($F count "$T/in-f.afs")
 lt "$(($1 * 98 / 100))" "$2"; ok $? "inward hemisphere: over 98% connect ($2 of $1)"
 lt "$($F stat "$T/in-f.afs" arrival_deg median)" 5; ok $? "inward hemisphere: median arrival under 5 degrees"
 
+# Weights in units of the surface (formats/route.md, Weights): the inward dome 20
+# times larger, given in centimetres, with the same --ws, gives the same fibres
+# scaled; without the prior its base runs off the grid; at twice the voxels the
+# base and the curvature move by what the discretisation moves them.
+$S dome 600 12 in > "$T/dome-in-big.obj"
+route --voxels 12000 --room 300 --units cm --scale 0.1 --base-layout --ws 0.001 -o "$T/in20.afs" "$T/dome-in-big.obj" &&
+	mesh-fibers -q --fibres 600 -o "$T/in20-f.afs" "$T/in20.afs"
+set -- $($F scaled "$T/in-f.afs" "$T/in20-f.afs" 20)
+lt "$1" 1e-6; ok $? "20 times the size, same --ws: base and hit points the same up to the scale ($1 of the base)"
+near "$2" 1 1e-6 "20 times the size: median mean curvature 1/20 ($2)"
+route --voxels 12000 --room 15 --base-layout -o "$T/in0.afs" "$T/dome-in.obj" && mesh-fibers -q --fibres 600 -o "$T/in0-f.afs" "$T/in0.afs"
+set -- $($F count "$T/in0-f.afs")
+lt "$2" "$(($1 / 4))"; ok $? "inward hemisphere without the stretch prior: under a quarter connect ($2 of $1)"
+set -- $($F starts "$T/in0-f.afs") "$(meta "$T/in0-f.afs" unstarted)" "$(meta "$T/in0-f.afs" fibres)" "$(meta "$T/in0-f.afs" connected)"
+lt 100 "$1"; ok $? "without the prior: the fibres whose base is off the grid never start ($1)"
+is "$2 $4 $3" "-1 $1 $(($5 - $6 - $1))" "their transmission is -1, the meta counts them, and the lost ones apart ($3 start and are lost)"
+route --voxels 24000 --room 15 --base-layout --ws 0.001 -o "$T/in2.afs" "$T/dome-in.obj" && mesh-fibers -q --fibres 600 -o "$T/in2-f.afs" "$T/in2.afs"
+set -- $($F extent "$T/in-f.afs") $($F extent "$T/in2-f.afs")
+near "$3" "$1" "$(awk -v a="$1" 'BEGIN { print 0.10 * a }')" "twice the voxels: the base's width within 10% ($1 and $3 mm)"
+a=$($F stat "$T/in-f.afs" mean_curvature median) b=$($F stat "$T/in2-f.afs" mean_curvature median)
+near "$b" "$a" "$(awk -v a="$a" 'BEGIN { print 0.06 * a }')" "twice the voxels: median mean curvature within 6% ($a and $b /mm)"
+# the mesh's size: warned when read as millimetres and implausible, not when the units are given
+w=$(route --voxels 3000 -o "$T/tiny.afs" "$T/dome-in.obj" 2>&1 >/dev/null; route --voxels 3000 --scale 0.01 -o "$T/tiny.afs" "$T/dome-in.obj" 2>&1)
+is "$w" "" "a 60 mm mesh, or one scaled by --scale: no size warning"
+$S dome 0.3 12 > "$T/small.obj"
+w=$(route --voxels 3000 -o "$T/small.afs" "$T/small.obj" 2>&1)
+is "$w" "route: $T/small.obj: the mesh is 0.598 mm across, read as millimetres: if it is in other units, give --units (um, mm, cm, m, in, ft) or --scale" \
+	"a 0.598 mm mesh read as millimetres: warned with its size and the options"
+w=$(route --voxels 3000 --units m -o "$T/small.afs" "$T/small.obj" 2>&1); is "$?:$w" "0:" "--units m: no warning"
+
 # Triharmonic against thin-plate (Figure 4.10) on an S-bend: similar mean
 # curvature, but thin-plate concentrates it.
 for e in triharmonic thin-plate; do

@@ -7,6 +7,12 @@ read with formats/afs.py (a second reader, independent of the C one).
   stat F COL AGG      a column of the fibres table over connected fibres: AGG is
                       median, max, min or mean; COL may be ratio (max/mean curvature)
   count F             fibres and connected fibres
+  scaled F G K        G against F scaled by K: the largest difference of the base
+                      and hit points of connected fibres over K times F's base
+                      extent, and the ratio of median mean curvatures (G's times K)
+  extent F            the x and y span of the connected fibres' base points
+  starts F            fibres that never start, the distinct transmissions they are
+                      given, and fibres that start and are lost
   ends F              median z-component of the first segment's direction and
                       median x-component of the last one (connected fibres)
   slot F Z0 Z1        min and max x of the points of connected fibres in Z0 <= z <= Z1
@@ -107,6 +113,25 @@ def main(a):
         else:
             v = d[:, cols.index(a[3])]
         print("%.6g" % {"median": np.median, "max": np.max, "min": np.min, "mean": np.mean}[a[4]](v))
+    elif cmd == "scaled":
+        (d, cols), (e, _) = fibre_table(a[2]), fibre_table(a[3])
+        k = float(a[4])
+        if d.shape != e.shape:
+            sys.exit("fibres.py: %d and %d connected fibres" % (len(d), len(e)))
+        c = [cols.index(n) for n in ("base_x", "base_y", "hit_x", "hit_y", "hit_z")]
+        ext = np.ptp(d[:, c[:2]], axis=0).max()
+        m = cols.index("mean_curvature")
+        print("%.3g %.9f" % (np.abs(e[:, c] / k - d[:, c]).max() / ext, np.median(e[:, m]) * k / np.median(d[:, m])))
+    elif cmd == "starts":
+        t = table(frames(a[2]), "fibres")
+        cols = list(t.axis("col").labels)
+        d = t.data
+        st, co = d[:, cols.index("started")] > 0.5, d[:, cols.index("connected")] > 0.5
+        tr = sorted(set(d[~st, cols.index("transmission")]))
+        print(int((~st).sum()), ",".join("%g" % v for v in tr) or "none", int((st & ~co).sum()))
+    elif cmd == "extent":
+        d, cols = fibre_table(a[2])
+        print("%.4f %.4f" % tuple(np.ptp(d[:, [cols.index("base_x"), cols.index("base_y")]], axis=0)))
     elif cmd == "count":
         t = table(frames(a[2]), "fibres")
         c = t.data[:, list(t.axis("col").labels).index("connected")]

@@ -25,6 +25,7 @@ struct fibre {
 	double *p;              /* n x 3 */
 	double *curv, *comp;    /* per point: 1/mm, and density over the surface's */
 	int connected, wrong_side;      /* wrong_side: met the surface from its front */
+	int started;                    /* left its base point: found, in the grid, with a tangent there */
 	double base[2], uv[2], target[3], hit[3];
 	double length, mean_curv, max_curv, max_comp, arrival, transmission, drift;
 	double *sec;            /* n x 6 x 3: the hexagonal section's vertices at each point */
@@ -138,7 +139,7 @@ int fibre_picture(const char *path, const struct fibre *fib, int nf, const struc
                   char *err, size_t errlen);
 
 /* mesh-fibers' stream (lib/fibres/fibre_table.c; the columns in formats/route.md) */
-#define FIBRE_TABLE_NCOLS 31
+#define FIBRE_TABLE_NCOLS 32
 #define FIBRE_BUNDLE_NCOLS 7
 extern const char *const fibre_table_cols[FIBRE_TABLE_NCOLS + 1];
 extern const char *const fibre_bundle_cols[FIBRE_BUNDLE_NCOLS + 1];

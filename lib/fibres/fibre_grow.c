@@ -94,10 +94,12 @@ void fibre_grow(const struct fibre_field *F, const double base[2], double step, 
 	f->n = 0;
 	f->connected = 0;
 	f->wrong_side = 0;
+	f->started = 0;
 	f->base[0] = base[0], f->base[1] = base[1];
 	push(f, p);
 	if (tangent(F, p, 1, t) < 0)
 		return;
+	f->started = 1;
 	s = t[2] >= 0 ? 1 : -1;     /* away from the base, towards the surface */
 	while (len < max_len) {
 		double k1[3], k2[3], k3[3], k4[3], q[3], np[3], hit[3];
@@ -201,7 +203,10 @@ void fibre_measure(const struct fibre_field *F, struct fibre *f)
 	if (f->n > 0)
 		f->max_curv = fmax(f->max_curv, f->curv[f->n - 1]);
 	f->mean_curv = f->length > 0 ? f->mean_curv / f->length : 0;
-	f->transmission = exp(-A);
+	/* a fibre that never left its base carries no light and has no path to measure */
+	f->transmission = f->started ? exp(-A) : NAN;
+	if (!f->started)
+		f->max_comp = f->mean_curv = f->max_curv = NAN;
 	f->drift = f->connected ? sqrt((f->hit[0] - f->target[0]) * (f->hit[0] - f->target[0]) +
 	                               (f->hit[1] - f->target[1]) * (f->hit[1] - f->target[1]) +
 	                               (f->hit[2] - f->target[2]) * (f->hit[2] - f->target[2])) : NAN;

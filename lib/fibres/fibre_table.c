@@ -14,7 +14,7 @@ const char *const fibre_table_cols[FIBRE_TABLE_NCOLS + 1] = {
 	"base_x", "base_y", "u", "v", "target_x", "target_y", "target_z", "hit_x", "hit_y", "hit_z", "connected",
 	"length", "mean_curvature", "max_curvature", "max_compression", "arrival_deg", "transmission", "drift",
 	"min_core", "hex0_x", "hex0_y", "hex1_x", "hex1_y", "hex2_x", "hex2_y", "hex3_x", "hex3_y", "hex4_x",
-	"hex4_y", "hex5_x", "hex5_y", NULL};
+	"hex4_y", "hex5_x", "hex5_y", "started", NULL};
 const char *const fibre_bundle_cols[FIBRE_BUNDLE_NCOLS + 1] = {
 	"mean_curvature", "max_curvature", "max_compression", "length", "arrival_deg", "transmission", "drift", NULL};
 
@@ -60,6 +60,7 @@ void fibre_tables_write(struct afs_writer *w, const struct fibre *fib, int nf,
 		row[18] = q->connected && q->sec ? q->min_core : -1;
 		for (int k = 0; k < 12; k++)
 			row[19 + k] = q->connected && q->sec ? q->sec[3 * (k / 2) + k % 2] : -1;
+		row[31] = q->started;
 		for (int k = 0; k < FIBRE_TABLE_NCOLS; k++)
 			if (!isfinite(row[k]))
 				row[k] = -1;

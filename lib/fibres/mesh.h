@@ -32,6 +32,8 @@ int mesh_parameterize(struct mesh *m, const char *method, char *err, size_t errl
 void mesh_vertex_normals(const struct mesh *m, double *n, int smooth);
 void mesh_face_normal(const struct mesh *m, int f, double n[3]);
 double mesh_face_area(const struct mesh *m, int f);
+/* The largest side of the mesh's bounding box. */
+double mesh_extent(const struct mesh *m);
 
 /* An AABB tree over the faces. */
 struct mesh_tree;

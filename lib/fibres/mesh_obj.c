@@ -150,6 +150,17 @@ double mesh_face_area(const struct mesh *m, int f)
 	return 0.5 * sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
 }
 
+double mesh_extent(const struct mesh *m)
+{
+	double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, e = 0;
+	for (int i = 0; i < m->nv; i++)
+		for (int d = 0; d < 3; d++)
+			lo[d] = fmin(lo[d], m->xyz[3 * i + d]), hi[d] = fmax(hi[d], m->xyz[3 * i + d]);
+	for (int d = 0; d < 3; d++)
+		e = fmax(e, hi[d] - lo[d]);
+	return e;
+}
+
 void mesh_face_normal(const struct mesh *m, int f, double n[3])
 {
 	double c[3], l;

@@ -49,13 +49,19 @@ void tps_basis_grad(const struct tps *t, double x, double y, double *hx, double 
 int tps_invert(const struct tps *t, const double *au, const double *av, const double target[2],
                const double prefer[2], double xy[2]);
 
+/* The weights' unit of length is the surface's extent across the base over this
+ * (formats/route.md, Weights). */
+#define ROUTE_UNIT_DIVISOR 32
+
 struct route_problem {
 	struct route_grid g;
 	int energy;
-	double wk, ws;
+	double wk, ws;          /* as given, in units of length (formats/route.md) */
+	double length;          /* that unit: the surface's extent across the base / 32 */
 	double sample_sep;      /* surface samples at least this many voxels apart */
 	int layout;             /* 1: base layout (TPS), 0: fixed affine base */
-	double affine[2][3];    /* fixed base: u = a0 + a1 x + a2 y; also the stretch targets */
+	double affine[2][3];    /* fixed base: u = a0 + a1 x + a2 y */
+	double stretch[2][2];   /* the stretch prior's u_x u_y, v_x v_y: their means over the surface */
 	struct tps tps;
 	size_t nvar;            /* nodes + (layout ? TPS_COEF : 0) */
 	struct route_row *rows;
@@ -120,6 +126,7 @@ struct route_opts {
 	double base_z;                  /* the base plane, routing frame */
 	int axis;                       /* 0 auto (mean normal), else 1..6 = +x -x +y -y +z -z */
 	int layout, energy, smooth;
+	int stretch_fit;                /* the stretch prior pulls to the affine fit's slopes, not the means */
 	double wk, ws, sample_sep;
 	int has_affine;
 	double affine[2][3];

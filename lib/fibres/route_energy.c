@@ -147,7 +147,11 @@ void route_energy_build(struct route_energy *e, const struct route_problem *p)
 	struct stencil s[32];
 	size_t N = route_nodes(g);
 	double cells = (double)(g->nx - 1) * (g->ny - 1) * (g->nz - 1);
-	int ns = stencils(s, p->energy, g->h, p->wk);
+	/* lengths in units of the surface's extent L: curvature scales as L^-6 and
+	 * compression and stretch as L^-2, so the weights act as w / L^4 on the
+	 * millimetre energies, and a surface means the same at any scale */
+	double L4 = pow(p->length, 4), wk = p->wk / L4, ws = p->ws / L4;
+	int ns = stencils(s, p->energy, g->h, wk);
 	route_energy_offsets(e, g);
 	e->val = xcalloc(N * e->noff, sizeof *e->val);
 	e->f = xcalloc(p->nvar * 2, sizeof *e->f);
@@ -155,9 +159,9 @@ void route_energy_build(struct route_energy *e, const struct route_problem *p)
 	 * volume makes the energy a mean, independent of resolution */
 	for (int t = 0; t < ns; t++)
 		accumulate(e, g, &s[t], s[t].w / cells);
-	if (p->ws > 0) {
+	if (ws > 0) {
 		/* stretch: base slopes pulled towards those of the surface's (u, v) */
-		double w = p->ws / ((double)(g->nx - 1) * (g->ny - 1)) / (g->h * g->h);
+		double w = ws / ((double)(g->nx - 1) * (g->ny - 1)) / (g->h * g->h);
 		for (int ax = 0; ax < 2; ax++)
 			for (int j = 0; j + (ax == 1) < g->ny; j++)
 				for (int i = 0; i + (ax == 0) < g->nx; i++) {
@@ -169,7 +173,7 @@ void route_energy_build(struct route_energy *e, const struct route_problem *p)
 					e->val[b * e->noff + mo] -= 2 * w;
 					for (int fld = 0; fld < 2; fld++) {
 						/* (x_b - x_a)/h - t: the linear term is 2 w t h (x_b - x_a) */
-						double t = p->affine[fld][1 + ax] * g->h;
+						double t = p->stretch[fld][ax] * g->h;
 						e->f[fld * p->nvar + b] += 2 * w * t;
 						e->f[fld * p->nvar + a] -= 2 * w * t;
 					}

@@ -84,6 +84,36 @@ static int affine_fit(const struct mesh *m, double A[2][3])
 	return 0;
 }
 
+/* The stretch prior's targets (thesis 4.4.3): the mean of u_x, u_y, v_x, v_y
+ * over the surface seen from the base, each triangle's gradient of its linear
+ * (u, v) in the projection weighted by its signed projected area (so the mean is
+ * the boundary integral of (u, v) and folds cancel). */
+static int mean_slopes(const struct mesh *m, double S[2][2])
+{
+	double area = 0, acc[2][2] = {{0, 0}, {0, 0}};
+	for (int f = 0; f < m->nf; f++) {
+		const int *t = m->tri + 3 * f;
+		const double *a = m->xyz + 3 * t[0], *b = m->xyz + 3 * t[1], *c = m->xyz + 3 * t[2];
+		double e1[2] = {b[0] - a[0], b[1] - a[1]}, e2[2] = {c[0] - a[0], c[1] - a[1]};
+		double det = e1[0] * e2[1] - e1[1] * e2[0];   /* twice the signed projected area */
+		if (det == 0)
+			continue;
+		for (int fl = 0; fl < 2; fl++) {
+			double d1 = m->uv[2 * t[1] + fl] - m->uv[2 * t[0] + fl], d2 = m->uv[2 * t[2] + fl] - m->uv[2 * t[0] + fl];
+			/* grad . e1 = d1, grad . e2 = d2, times det: area-weighted already */
+			acc[fl][0] += 0.5 * (d1 * e2[1] - d2 * e1[1]);
+			acc[fl][1] += 0.5 * (d2 * e1[0] - d1 * e2[0]);
+		}
+		area += 0.5 * det;
+	}
+	if (!(fabs(area) > 0))
+		return -1;
+	for (int fl = 0; fl < 2; fl++)
+		for (int ax = 0; ax < 2; ax++)
+			S[fl][ax] = acc[fl][ax] / area;
+	return 0;
+}
+
 static void grid_for(struct route_grid *g, const double lo[3], const double hi[3], double zb, double h, int M)
 {
 	g->h = h;
@@ -317,6 +347,9 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 			lo[0] = fmin(lo[0], x), hi[0] = fmax(hi[0], x), lo[1] = fmin(lo[1], y), hi[1] = fmax(hi[1], y);
 		}
 	}
+	/* the unit of length the weights are for, before any room is added: a 32nd
+	 * of the surface's extent, about the voxel of the thesis's grids */
+	p->length = fmax(hi[0] - lo[0], hi[1] - lo[1]) / ROUTE_UNIT_DIVISOR;
 	for (int d = 0; d < 2; d++)
 		lo[d] -= o->room, hi[d] += o->room;
 	double ext = fmax(hi[0] - lo[0], hi[1] - lo[1]);
@@ -365,6 +398,9 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 		memcpy(p->affine, o->affine, sizeof p->affine);
 	else if (affine_fit(m, p->affine) < 0 && !o->layout)
 		RERR("the surface's (u, v) does not follow its position over the base: give --base-affine or --base-layout");
+	if (o->stretch_fit || mean_slopes(m, p->stretch) < 0)
+		for (int fl = 0; fl < 2; fl++)
+			p->stretch[fl][0] = p->affine[fl][1], p->stretch[fl][1] = p->affine[fl][2];
 	double blo[2] = {g->o[0], g->o[1]}, bhi[2] = {g->o[0] + (g->nx - 1) * h, g->o[1] + (g->ny - 1) * h};
 	tps_init(&p->tps, blo, bhi);
 	p->nvar = route_nodes(g) + (o->layout ? TPS_COEF : 0);

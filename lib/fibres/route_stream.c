@@ -175,6 +175,8 @@ void route_write(struct afs_writer *w, const struct route_problem *p, const stru
 	afs_meta_set(&f, "energy", o->energy == ENERGY_TRIHARMONIC ? "triharmonic" : "thin-plate");
 	afs_meta_setf(&f, "wk", "%.17g", o->wk);
 	afs_meta_setf(&f, "ws", "%.17g", o->ws);
+	afs_meta_setf(&f, "length", "%.17g", p->length);
+	afs_meta_set(&f, "stretch.target", o->stretch_fit ? "fit" : "mean");
 	afs_meta_set(&f, "base.kind", o->layout ? "layout" : "fixed");
 	afs_meta_setf(&f, "surface.density", "%.17g", route_surface_density(m));
 	afs_meta_setf(&f, "surface.samples", "%zu", p->nsurf / 2);

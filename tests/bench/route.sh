@@ -74,13 +74,28 @@ for f in u v; do
 	done
 done
 
-# the stretch prior trades the curvature gain against compression (thesis Fig. 4.12)
-route -q --scale 15 --voxels $V --base-layout --ws 0.0001 -o "$t/ws.afs" "$face"
+# the stretch prior trades the curvature gain against compression (thesis Fig. 4.12),
+# at the weight Table 4.1 gives the car and the brain
+route -q --scale 15 --voxels $V --base-layout --ws 0.001 -o "$t/ws.afs" "$face"
 mesh-fibers -q --fibres $NF --stats "$t/ws.tsv" -o "$t/f3.afs" "$t/ws.afs"
 for s in mean_curvature max_curvature max_compression; do
 	a=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/fixed.tsv")
 	b=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/ws.tsv")
-	awk -v a="$a" -v b="$b" -v s="$s" 'BEGIN { printf "face_layout_ws1e-4_change_median_%s %+.1f %%\n", s, 100 * (b - a) / a }'
+	awk -v a="$a" -v b="$b" -v s="$s" 'BEGIN { printf "face_layout_ws1e-3_change_median_%s %+.1f %%\n", s, 100 * (b - a) / a }'
+done
+# Figure 4.12 itself: the inward dome's base at --ws 0.0001 against 0.001, the
+# prior pulling to the surface's mean slopes (thesis) and to the affine fit's
+/usr/bin/python3 "$top/examples/fibres/shapes.py" dome 30 16 in > "$t/dome-in.obj"
+for target in mean fit; do
+	for ws in 0.0001 0.001; do
+		route -q --voxels $VD --room 15 --base-layout --ws $ws --stretch-target $target -o "$t/di.afs" "$t/dome-in.obj"
+		mesh-fibers -q --fibres $NB -o "$t/dif.afs" "$t/di.afs"
+		/usr/bin/python3 "$top/tests/fibres.py" extent "$t/dif.afs" | awk -v n="dome_in_base_width_ws$ws"_$target '{ print n, ($1 > $2 ? $1 : $2), "mm" }'
+	done
+done > "$t/fig412"
+cat "$t/fig412"
+for target in mean fit; do
+	awk -v t=$target '$1 ~ "_" t "$" { w[++n] = $2 } END { printf "dome_in_base_wider_at_ws1e-4_%s %+.1f %%\n", t, 100 * (w[1] - w[2]) / w[2] }' "$t/fig412"
 done
 
 # meshing (issue 6 target: 5,000 fibres with hexagons and the core mesh under 10 s;
