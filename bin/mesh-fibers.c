@@ -227,8 +227,8 @@ int main(int argc, char **argv)
 	if (clad)
 		stl_write(clad, &clm, "appfab mesh-fibers: cladding, mm");
 	if (tmf) {
-		struct threemf_object o[2] = {{"fibre cores", "VeroClear (core)", &cm, {225, 235, 255}},
-		                              {"cladding", "Support (cladding)", &clm, {110, 110, 110}}};
+		struct threemf_object o[2] = {{"fibre cores", "VeroClear (core)", &cm, {225, 235, 255}, 1},
+		                              {"cladding", "Support (cladding)", &clm, {110, 110, 110}, 2}};
 		if (threemf_write(tmf, o, 2, err, sizeof err) < 0)
 			die("%s: %s", tmf, err);
 	}

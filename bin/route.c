@@ -151,14 +151,7 @@ int main(int argc, char **argv)
 		die("%s: %s", in, err);
 	for (int i = 0; i < 3 * m.nv; i++)
 		m.xyz[i] *= scale * unit;
-	if (!scaled) {
-		/* a mesh read as millimetres that no printer would make at that size was
-		 * most likely modelled in metres, inches or unit size */
-		double across = mesh_extent(&m);
-		if (across < 5 || across > 2000)
-			warn("%s: the mesh is %.3g mm across, read as millimetres: if it is in other units, give "
-			     "--units (um, mm, cm, m, in, ft) or --scale", in, across);
-	}
+	double across = mesh_extent(&m);
 	if (mesh_self_intersects(&m))
 		die("%s: the surface intersects itself (CGAL): fibres could not end on it", in);
 	if (!m.uv && mesh_parameterize(&m, param, err, sizeof err) < 0)
@@ -192,6 +185,12 @@ int main(int argc, char **argv)
 	afs_open_output(&w, output);
 	route_write(&w, &p, &o, &rep, &m, nrm, x, (const double (*)[3])R, argc, argv);
 	afs_close_output(&w);
+	/* a mesh read as millimetres that no printer would make at that size was most
+	 * likely modelled in metres, inches or unit size (said after the output, so
+	 * that a refused mesh gets one line) */
+	if (!scaled && (across < 5 || across > 2000))
+		warn("%s: the mesh is %.3g mm across, read as millimetres: if it is in other units, give "
+		     "--units (um, mm, cm, m, in, ft) or --scale", in, across);
 	route_energy_free(&e);
 	free(p.rows), free(x), free(nrm), free(o.paths);
 	mesh_free(&m);

@@ -39,9 +39,28 @@ if command -v prusa-slicer > /dev/null; then
 		like "$(grep manifold "$T/ps")" 'manifold = yes' "PrusaSlicer: $f is manifold"
 	done
 	prusa-slicer --info "$T/plane.3mf" > "$T/ps" 2>&1
-	is "$(grep -c 'manifold = yes' "$T/ps")" 2 "PrusaSlicer loads the 3MF: two manifold objects"
+	is "$(grep -c 'manifold = yes' "$T/ps")" 1 "PrusaSlicer loads the 3MF: one manifold object (cores and cladding its parts)"
+	# sliced for a two-extruder printer: PrusaSlicer's model config in the 3MF
+	# sends the cores to extruder 1 and the cladding to 2 (it ignores 3MF
+	# materials); the same 3MF without that config prints on one extruder
+	nc=$(admesh "$T/cores.stl" | sed -n 's/^Number of facets *: *\([0-9]*\).*/\1/p')
+	like "$($F prusaconfig "$T/plane.3mf")" \
+		"firstid=\"0\" lastid=\"$((nc - 1))\">.*key=\"extruder\" value=\"1\".*firstid=\"$nc\".*key=\"extruder\" value=\"2\"" \
+		"the model config: the $nc core triangles on extruder 1, the cladding's after them on 2"
+	prusa-slicer --load "$TOP/examples/fibres/prusa-two-extruders.ini" --export-gcode -o "$T/plane.gcode" "$T/plane.3mf" > "$T/ps" 2>&1
+	used=$(sed -n 's/^; filament used \[mm\] = //p' "$T/plane.gcode")
+	set -- $(echo "$used" | tr ',' ' ') $(grep -c '^T0' "$T/plane.gcode") $(grep -c '^T1' "$T/plane.gcode")
+	awk -v a="$1" -v b="$2" -v t0="$3" -v t1="$4" 'BEGIN { exit !(a > 0 && b > 0 && t0 > 0 && t1 > 0 && a > b) }'
+	ok $? "prusa-slicer --export-gcode: both tools print (filament $used mm; $3 and $4 tool changes), the cores using more"
+	$F noconfig "$T/plane.3mf" "$T/noconf.3mf"
+	prusa-slicer --load "$TOP/examples/fibres/prusa-two-extruders.ini" --export-gcode -o "$T/noconf.gcode" "$T/noconf.3mf" > "$T/ps" 2>&1
+	is "$(grep -c '^T1' "$T/noconf.gcode") $(sed -n 's/^; filament used \[mm\] = //p' "$T/noconf.gcode" | tr -cd ',' | wc -c)" "0 0" \
+		"without the model config: one extruder only (the control)"
 else
 	skip "prusa-slicer is not installed (.ci/setup-debian installs it)"
+	skip "prusa-slicer is not installed"
+	skip "prusa-slicer is not installed"
+	skip "prusa-slicer is not installed"
 	skip "prusa-slicer is not installed"
 	skip "prusa-slicer is not installed"
 fi
@@ -68,7 +87,7 @@ admesh "$T/d20cl.stl" > "$T/admesh3" 2>&1
 like "$(grep 'Total disconnected facets' "$T/admesh3")" ': +0 +0$' "admesh: the dome's cladding has no open edges"
 if command -v prusa-slicer > /dev/null; then
 	prusa-slicer --info "$T/d20.3mf" > "$T/ps" 2>&1
-	is "$(grep -c 'manifold = yes' "$T/ps")" 2 "PrusaSlicer loads the dome's 3MF: two manifold objects"
+	is "$(grep -c 'manifold = yes' "$T/ps")" 1 "PrusaSlicer loads the dome's 3MF: one manifold object"
 else
 	skip "prusa-slicer is not installed"
 fi

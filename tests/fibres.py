@@ -10,6 +10,8 @@ read with formats/afs.py (a second reader, independent of the C one).
   scaled F G K        G against F scaled by K: the largest difference of the base
                       and hit points of connected fibres over K times F's base
                       extent, and the ratio of median mean curvatures (G's times K)
+  prusaconfig F       the 3MF F's PrusaSlicer model config, on one line
+  noconfig F G        writes G: the 3MF F without PrusaSlicer's config
   extent F            the x and y span of the connected fibres' base points
   starts F            fibres that never start, the distinct transmissions they are
                       given, and fibres that start and are lost
@@ -26,6 +28,7 @@ read with formats/afs.py (a second reader, independent of the C one).
 """
 import os
 import sys
+import zipfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "formats"))
 import afs  # noqa: E402
@@ -129,6 +132,14 @@ def main(a):
         st, co = d[:, cols.index("started")] > 0.5, d[:, cols.index("connected")] > 0.5
         tr = sorted(set(d[~st, cols.index("transmission")]))
         print(int((~st).sum()), ",".join("%g" % v for v in tr) or "none", int((st & ~co).sum()))
+    elif cmd == "prusaconfig":
+        print(zipfile.ZipFile(a[2]).read("Metadata/Slic3r_PE_model.config").decode().replace("\n", ""))
+    elif cmd == "noconfig":
+        z, o = zipfile.ZipFile(a[2]), zipfile.ZipFile(a[3], "w")
+        for n in z.namelist():
+            if "Slic3r" not in n:
+                o.writestr(n, z.read(n))
+        o.close()
     elif cmd == "extent":
         d, cols = fibre_table(a[2])
         print("%.4f %.4f" % tuple(np.ptp(d[:, [cols.index("base_x"), cols.index("base_y")]], axis=0)))

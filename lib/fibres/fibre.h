@@ -90,6 +90,7 @@ struct threemf_object {
 	const char *name, *material;
 	const struct trimesh *mesh;
 	unsigned char rgb[3];
+	int extruder;           /* PrusaSlicer's extruder for this body, from 1 */
 };
 /* One 3MF file through lib3mf (lib/fibres/threemf.cc), via a renamed temporary. */
 int threemf_write(const char *path, const struct threemf_object *obj, int n, char *err, size_t errlen);

@@ -1,6 +1,6 @@
-// threemf.cc: 3MF through lib3mf (its C-style interface, in namespace NMR):
-// one mesh object per body with an object-level base material, since slicers
-// honour those more reliably than per-triangle properties.
+// threemf.cc: 3MF through lib3mf (its C-style interface, in namespace NMR): one
+// mesh object holding every body, a base material per triangle (the first body's
+// also the object's), and PrusaSlicer's model config naming each body's extruder.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -29,6 +29,29 @@ static std::string content_uuid(const struct trimesh *m, int salt)
 	return s;
 }
 
+/* PrusaSlicer ignores 3MF base materials (its issue 4503) and takes extruders from
+ * its own Metadata/Slic3r_PE_model.config: one volume per body, a range of the
+ * object's triangles, each with its extruder. */
+static std::string prusa_config(DWORD objid, const struct threemf_object *obj, int n)
+{
+	std::string c = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<config>\n";
+	char line[512];
+	long first = 0;
+	snprintf(line, sizeof line, " <object id=\"%lu\" instances_count=\"1\">\n  <metadata type=\"object\" key=\"name\" "
+	         "value=\"fibre display\"/>\n  <metadata type=\"object\" key=\"extruder\" value=\"%d\"/>\n",
+	         (unsigned long)objid, obj[0].extruder);
+	c += line;
+	for (int i = 0; i < n; i++) {
+		long last = first + obj[i].mesh->nf - 1;
+		snprintf(line, sizeof line, "  <volume firstid=\"%ld\" lastid=\"%ld\">\n   <metadata type=\"volume\" key=\"name\" "
+		         "value=\"%s\"/>\n   <metadata type=\"volume\" key=\"volume_type\" value=\"ModelPart\"/>\n   <metadata "
+		         "type=\"volume\" key=\"extruder\" value=\"%d\"/>\n  </volume>\n", first, last, obj[i].name, obj[i].extruder);
+		c += line;
+		first = last + 1;
+	}
+	return c + " </object>\n</config>\n";
+}
+
 #define TRY(call, what) do { if ((call) != 0) { snprintf(err, errlen, "lib3mf: %s failed", what); goto out; } } while (0)
 
 extern "C" int threemf_write(const char *path, const struct threemf_object *obj, int n, char *err, size_t errlen)
@@ -36,42 +59,69 @@ extern "C" int threemf_write(const char *path, const struct threemf_object *obj,
 	PLib3MFModel *model = nullptr;
 	PLib3MFModelBaseMaterial *mat = nullptr;
 	PLib3MFModelWriter *writer = nullptr;
-	DWORD matid = 0;
+	PLib3MFModelMeshObject *mesh = nullptr;
+	PLib3MFModelAttachment *att = nullptr;
+	DWORD matid = 0, objid = 0;
 	int rc = -1;
 	const char *tmp = ofile_path(path);     /* staged with the program's other outputs */
-	std::vector<PLib3MFModelMeshObject *> meshes;
+	std::vector<MODELMESHVERTEX> v;
+	std::vector<MODELMESHTRIANGLE> t;
+	std::vector<DWORD> tmat, tgrp;
+	std::string config;
+	/* one object, the bodies' triangles one after the other, each triangle with its
+	 * body's material: a slicer keeps the bodies together and in register */
 	TRY(lib3mf_createmodel(&model), "creating a model");
 	TRY(lib3mf_model_addbasematerialgroup(model, &mat), "adding materials");
 	TRY(lib3mf_resource_getresourceid(mat, &matid), "reading the material group's id");
 	for (int i = 0; i < n; i++) {
-		DWORD mi = 0;
-		PLib3MFModelMeshObject *mesh = nullptr;
-		PLib3MFDefaultPropertyHandler *ph = nullptr;
-		PLib3MFModelBuildItem *item = nullptr;
+		DWORD mi = 0, base = (DWORD)v.size();
 		TRY(lib3mf_basematerial_addmaterialutf8(mat, obj[i].material, obj[i].rgb[0], obj[i].rgb[1], obj[i].rgb[2], &mi),
 		    "adding a material");
-		TRY(lib3mf_model_addmeshobject(model, &mesh), "adding a mesh");
-		meshes.push_back(mesh);
-		TRY(lib3mf_object_setnameutf8(mesh, obj[i].name), "naming a mesh");
-		TRY(lib3mf_object_setuuidutf8(mesh, content_uuid(obj[i].mesh, 2 * i).c_str()), "setting an object's UUID");
-		std::vector<MODELMESHVERTEX> v(obj[i].mesh->nv);
-		std::vector<MODELMESHTRIANGLE> t(obj[i].mesh->nf);
-		for (int k = 0; k < obj[i].mesh->nv; k++)
+		for (int k = 0; k < obj[i].mesh->nv; k++) {
+			MODELMESHVERTEX q;
 			for (int d = 0; d < 3; d++)
-				v[k].m_fPosition[d] = (float)obj[i].mesh->v[3 * k + d];
-		for (int k = 0; k < obj[i].mesh->nf; k++)
+				q.m_fPosition[d] = (float)obj[i].mesh->v[3 * k + d];
+			v.push_back(q);
+		}
+		for (int k = 0; k < obj[i].mesh->nf; k++) {
+			MODELMESHTRIANGLE q;
 			for (int d = 0; d < 3; d++)
-				t[k].m_nIndices[d] = (DWORD)obj[i].mesh->f[3 * k + d];
-		TRY(lib3mf_meshobject_setgeometry(mesh, v.data(), (DWORD)v.size(), t.data(), (DWORD)t.size()), "setting geometry");
-		TRY(lib3mf_object_createdefaultpropertyhandler(mesh, &ph), "creating a property handler");
-		TRY(lib3mf_defaultpropertyhandler_setbasematerial(ph, matid, mi), "setting the object's material");
+				q.m_nIndices[d] = base + (DWORD)obj[i].mesh->f[3 * k + d];
+			t.push_back(q);
+			tmat.push_back(mi);
+			tgrp.push_back(matid);
+		}
+	}
+	TRY(lib3mf_model_addmeshobject(model, &mesh), "adding a mesh");
+	TRY(lib3mf_object_setnameutf8(mesh, "fibre display"), "naming the mesh");
+	if (n > 0)
+		TRY(lib3mf_object_setuuidutf8(mesh, content_uuid(obj[0].mesh, 0).c_str()), "setting the object's UUID");
+	TRY(lib3mf_meshobject_setgeometry(mesh, v.data(), (DWORD)v.size(), t.data(), (DWORD)t.size()), "setting geometry");
+	{
+		PLib3MFDefaultPropertyHandler *dph = nullptr;
+		PLib3MFPropertyHandler *ph = nullptr;
+		TRY(lib3mf_object_createdefaultpropertyhandler(mesh, &dph), "creating a property handler");
+		TRY(lib3mf_defaultpropertyhandler_setbasematerial(dph, matid, tmat.empty() ? 0 : tmat[0]), "setting the object's material");
+		lib3mf_release(dph);
+		TRY(lib3mf_meshobject_createpropertyhandler(mesh, &ph), "creating a triangle property handler");
+		TRY(lib3mf_propertyhandler_setbasematerialarray(ph, tgrp.data(), tmat.data()), "setting the triangles' materials");
 		lib3mf_release(ph);
+	}
+	{
+		PLib3MFModelBuildItem *item = nullptr;
 		TRY(lib3mf_model_addbuilditem(model, mesh, nullptr, &item), "adding a build item");
-		TRY(lib3mf_builditem_setuuidutf8(item, content_uuid(obj[i].mesh, 2 * i + 1).c_str()), "setting a build item's UUID");
+		if (n > 0)
+			TRY(lib3mf_builditem_setuuidutf8(item, content_uuid(obj[0].mesh, 1).c_str()), "setting a build item's UUID");
 		lib3mf_release(item);
 	}
 	if (n > 0)
 		TRY(lib3mf_model_setbuilduuidutf8(model, content_uuid(obj[0].mesh, 1000).c_str()), "setting the build's UUID");
+	TRY(lib3mf_resource_getresourceid(mesh, &objid), "reading the object's id");
+	config = prusa_config(objid, obj, n);
+	TRY(lib3mf_model_addattachmentutf8(model, (LPSTR) "/Metadata/Slic3r_PE_model.config",
+	                                   (LPSTR) "http://schemas.slic3r.org/3mf/2017/06/model-config", &att),
+	    "adding PrusaSlicer's model config");
+	TRY(lib3mf_attachment_readfrombuffer(att, (BYTE *)config.data(), config.size()), "filling PrusaSlicer's model config");
 	TRY(lib3mf_model_querywriter(model, "3mf", &writer), "creating the writer");
 	if (lib3mf_writer_writetofileutf8(writer, tmp) != 0) {
 		snprintf(err, errlen, "cannot write (lib3mf)");
@@ -83,8 +133,10 @@ out:
 		ofile_drop(tmp);
 	if (writer)
 		lib3mf_release(writer);
-	for (auto m : meshes)
-		lib3mf_release(m);
+	if (att)
+		lib3mf_release(att);
+	if (mesh)
+		lib3mf_release(mesh);
 	if (mat)
 		lib3mf_release(mat);
 	if (model)
