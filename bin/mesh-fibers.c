@@ -16,7 +16,7 @@
 #include "correlation.h"
 #include "util.h"
 
-enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER, O_NOTHIN };
+enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER, O_NOTHIN, O_GCVF, O_MATERIALS };
 
 int main(int argc, char **argv)
 {
@@ -29,8 +29,10 @@ int main(int argc, char **argv)
 		{"max-segment", required_argument, 0, O_SEG},
 		{"cladding-stl", required_argument, 0, O_CLAD}, {"3mf", required_argument, 0, O_3MF},
 		{"slices", required_argument, 0, O_SLICES}, {"dpi", required_argument, 0, O_DPI}, {"layer", required_argument, 0, O_LAYER},
-		{"no-thin", no_argument, 0, O_NOTHIN}, {0}};
-	const char *output = NULL, *statsfile = NULL, *picture = NULL, *cores = NULL, *clad = NULL, *tmf = NULL, *slices = NULL;
+		{"no-thin", no_argument, 0, O_NOTHIN}, {"gcvf", required_argument, 0, O_GCVF},
+		{"materials", required_argument, 0, O_MATERIALS}, {0}};
+	const char *output = NULL, *statsfile = NULL, *picture = NULL, *cores = NULL, *clad = NULL, *tmf = NULL, *slices = NULL, *gcvf = NULL;
+	char *material[2] = {"VeroClear", "SUP706"};
 	double dpi[2] = {600, 300}, layer = 0.027;
 	int hex = 1, thin = 1;
 	long maxtri = 0;
@@ -75,6 +77,15 @@ int main(int argc, char **argv)
 			slices = optarg;
 		else if (c == O_NOTHIN)
 			thin = 0;
+		else if (c == O_GCVF)
+			gcvf = optarg;
+		else if (c == O_MATERIALS) {
+			char *comma = strchr(optarg, ',');
+			if (!comma || comma == optarg || !comma[1] || strchr(comma + 1, ',') || strpbrk(optarg, "<>&\"'"))
+				usage_die("--materials is CORE,CLADDING: two names, without XML's special characters");
+			material[0] = xstrdup(optarg), material[1] = strchr(material[0], ',') + 1;
+			material[1][-1] = 0;
+		}
 		else if (c == O_DPI) {
 			if (parse_doubles(optarg, dpi, 2, "--dpi") != 2 || !(dpi[0] > 0 && dpi[1] > 0))
 				usage_die("--dpi is X,Y (positive)");
@@ -100,7 +111,12 @@ int main(int argc, char **argv)
 	afs_check_output(output);
 	if (argc - optind > 1)
 		usage_die("one input at most");
-	if ((cores || clad || tmf || slices) && !hex)
+	if (gcvf) {
+		struct stat st;
+		if (stat(gcvf, &st) == 0 && S_ISDIR(st.st_mode))
+			die("%s: exists and is a directory; --gcvf writes one file (a zip)", gcvf);
+	}
+	if ((cores || clad || tmf || slices || gcvf) && !hex)
 		usage_die("core meshes need hexagonal sections: --lattice hex");
 	/* the printer cannot print a cladding wall thinner than its resolution */
 	if (!(gap >= res))
@@ -239,12 +255,21 @@ int main(int argc, char **argv)
 	if (picture && fibre_picture(picture, fib, nf, &F, err, sizeof err) < 0)
 		die("%s: %s", picture, err);
 	if (slices) {
-		if (fibre_slices(ofile_dir(slices, "manifest.tsv"), &F, fib, nf, ij, lat, gap, dpi[0], dpi[1], layer, err, sizeof err) < 0)
+		struct slice_opts so = {gap, dpi[0], dpi[1], layer, ofile_dir(slices, "manifest.tsv"), NULL, NULL,
+		                        {material[0], material[1]}};
+		if (fibre_slices(&F, fib, nf, ij, lat, &so, NULL, err, sizeof err) < 0)
 			die("%s: %s", slices, err);
 	}
+	if (gcvf) {
+		FILE *gf = ofile_open(gcvf);
+		struct slice_opts so = {gap, dpi[0], dpi[1], layer, NULL, gf, gcvf, {material[0], material[1]}};
+		if (fibre_slices(&F, fib, nf, ij, lat, &so, NULL, err, sizeof err) < 0)
+			die("%s: %s", gcvf, err);
+		ofile_close(gf);
+	}
 	if (!quiet) {
-		fprintf(stderr, "%s: %d of %d fibres reach the surface (%d do not, %d of them from its front)\n", argv0,
-		        conn, nf, nf - conn, wrong);
+		fprintf(stderr, "%s: %d of %d fibres reach the surface (%d do not: %d never start, %d from its front)\n",
+		        argv0, conn, nf, nf - conn, unstarted, wrong);
 		if (hex)
 			fprintf(stderr, "%s: core width (across flats) %.3f / %.3f / %.3f mm (min / median / max), gap %.3f mm, "
 			        "%d collapsed sections%s\n", argv0, core_q[0], core_q[1], core_q[2], gap, collapsed,

@@ -178,8 +178,8 @@ int main(int argc, char **argv)
 			die("%s: %s", in, err);
 	if (timing)
 		fprintf(stderr, "%s: %d x %d x %d = %zu voxels, %zu constraints: factor %.3f s, solve %.3f s, "
-		        "factor nonzeros %.0f\n", argv0, p.g.nx, p.g.ny, p.g.nz, route_nodes(&p.g), p.nrows,
-		        rep.t_factor, rep.t_solve, rep.lnz);
+		        "factor nonzeros %.0f, memory estimate %.0f MiB\n", argv0, p.g.nx, p.g.ny, p.g.nz, route_nodes(&p.g),
+		        p.nrows, rep.t_factor, rep.t_solve, rep.lnz, rep.mem_estimate / (1 << 20));
 
 	struct afs_writer w;
 	afs_open_output(&w, output);

@@ -80,6 +80,15 @@ set -- $($F extent "$T/in-f.afs") $($F extent "$T/in2-f.afs")
 near "$3" "$1" "$(awk -v a="$1" 'BEGIN { print 0.10 * a }')" "twice the voxels: the base's width within 10% ($1 and $3 mm)"
 a=$($F stat "$T/in-f.afs" mean_curvature median) b=$($F stat "$T/in2-f.afs" mean_curvature median)
 near "$b" "$a" "$(awk -v a="$a" 'BEGIN { print 0.06 * a }')" "twice the voxels: median mean curvature within 6% ($a and $b /mm)"
+# the memory estimate before factoring against the peak the kernel saw
+if [ -x /usr/bin/time ]; then
+	/usr/bin/time -f 'peak %M' route -q --timing --voxels 20000 --base-layout -o "$T/mem.afs" "$T/dome.obj" 2> "$T/mem.log"
+	set -- $(sed -n 's/.*memory estimate \([0-9]*\) MiB.*/\1/p; s/^peak //p' "$T/mem.log")
+	r=$(awk -v e="$1" -v p="$2" 'BEGIN { printf "%.3f", p / 1024 / e }')
+	lt "$r" 1.5 && lt 0.667 "$r"; ok $? "route's memory estimate is within 1.5x of the peak ($1 MiB against $(($2 / 1024)) MiB: $r)"
+else
+	skip "no /usr/bin/time (Debian's time package)"
+fi
 # the mesh's size: warned when read as millimetres and implausible, not when the units are given
 w=$(route --voxels 3000 -o "$T/tiny.afs" "$T/dome-in.obj" 2>&1 >/dev/null; route --voxels 3000 --scale 0.01 -o "$T/tiny.afs" "$T/dome-in.obj" 2>&1)
 is "$w" "" "a 60 mm mesh, or one scaled by --scale: no size warning"

@@ -108,6 +108,23 @@ is "$($PY "$TOP/tests/pngread.py" "$T/slices/slice-00000.png" $(px "$3" "$4") | 
 mesh-fibers -q --fibres 60 --gap 0.2 --slices "$T/slices2" --dpi 100,100 --layer 0.5 -o /dev/null "$T/plane.afs"
 is "$(cd "$T/slices" && for f in *; do cmp -s "$f" "../slices2/$f" || echo "$f"; done)" "" "slices: the same bytes on a rerun"
 
+# the same slices as a GrabCAD Voxel Print job at the printer's 600 x 300 dpi: a
+# zip of RGBA layers and ConfigFile.xml whose voxel counts are the layers', no core
+# open to the walls (a skin of cladding there), the materials as given
+mesh-fibers -q --fibres 60 --gap 0.2 --layer 0.5 --gcvf "$T/plane.gcvf" --materials VeroClear,Agilus30Clr -o /dev/null "$T/plane.afs"
+ok $? "mesh-fibers --gcvf: a voxel print job"
+set -- $($F gcvf "$T/plane.gcvf")
+is "$1 $2 $3 $7" "600 300 500000 $nl" "ConfigFile.xml: 600 x 300 dpi, 0.5 mm layers, one PNG per slice ($7)"
+is "$6 $8 $9" "$7 ${10} ${11}" "ConfigFile.xml counts what the layers hold ($8 core, $9 cladding voxels)"
+is "${12} ${13} ${14}" "VeroClear Agilus30Clr 0" "the materials as given; no core voxel touches the outside"
+mesh-fibers -q --fibres 60 --gap 0.2 --layer 0.5 --gcvf "$T/plane2.gcvf" --materials VeroClear,Agilus30Clr -o /dev/null "$T/plane.afs"
+cmp -s "$T/plane.gcvf" "$T/plane2.gcvf"; ok $? "--gcvf: the same bytes on a rerun"
+mkdir "$T/dir.gcvf"
+err=$(mesh-fibers -q --fibres 60 --gap 0.2 --layer 0.5 --gcvf "$T/dir.gcvf" -o "$T/dirf.afs" "$T/plane.afs" 2>&1)
+is "$?:$err:$(ls "$T/dir.gcvf" | wc -l):$(test -e "$T/dirf.afs" && echo written)" \
+	"1:mesh-fibers: $T/dir.gcvf: exists and is a directory; --gcvf writes one file (a zip):0:" \
+	"--gcvf onto a directory: refused, one line, nothing written"
+
 # a budget: fewer sections where the fibres are straight enough
 route -q --voxels 8000 -o "$T/dome.afs" "$T/dome.obj"
 mesh-fibers -q --fibres 300 --cores-stl "$T/d1.stl" -o "$T/df.afs" "$T/dome.afs"

@@ -12,6 +12,11 @@ read with formats/afs.py (a second reader, independent of the C one).
                       extent, and the ratio of median mean curvatures (G's times K)
   prusaconfig F       the 3MF F's PrusaSlicer model config, on one line
   noconfig F G        writes G: the 3MF F without PrusaSlicer's config
+  gcvf F              a GrabCAD voxel job: XDpi YDpi SliceThicknessNanoMeter width
+                      height slices, the PNG members, the core and cladding voxel
+                      counts ConfigFile.xml gives and those the PNGs hold, the
+                      material names, and the core voxels touching empty space or
+                      the image's edge (0 when the walls have their skin)
   extent F            the x and y span of the connected fibres' base points
   starts F            fibres that never start, the distinct transmissions they are
                       given, and fibres that start and are lost
@@ -86,6 +91,24 @@ def ppm(path):
     return np.frombuffer(b[pos + 1:pos + 1 + 3 * w * h], dtype=np.uint8).reshape(h, w, 3) / 255.0
 
 
+def png_rgba(b):
+    """An 8-bit RGBA PNG whose rows are all filter 0 (what png_encode writes)."""
+    import struct
+    import zlib
+    pos, idat = 8, b""
+    while pos < len(b):
+        n, kind = struct.unpack(">I4s", b[pos:pos + 8])
+        if kind == b"IHDR":
+            w, h, depth, ctype = struct.unpack(">IIBB", b[pos + 8:pos + 18])
+            assert depth == 8 and ctype == 6, "not 8-bit RGBA"
+        elif kind == b"IDAT":
+            idat += b[pos + 8:pos + 8 + n]
+        pos += 12 + n
+    raw = np.frombuffer(zlib.decompress(idat), dtype=np.uint8).reshape(h, 4 * w + 1)
+    assert (raw[:, 0] == 0).all(), "a row filter other than none"
+    return raw[:, 1:].reshape(h, w, 4)
+
+
 def segdist(p, a, b):
     t = np.clip(np.dot(p - a, b - a) / max(np.dot(b - a, b - a), 1e-300), 0, 1)
     return np.hypot(*(a + t * (b - a) - p))
@@ -140,6 +163,31 @@ def main(a):
             if "Slic3r" not in n:
                 o.writestr(n, z.read(n))
         o.close()
+    elif cmd == "gcvf":
+        import re
+        z = zipfile.ZipFile(a[2])
+        if z.testzip() is not None:
+            sys.exit("fibres.py: a bad member in %s" % a[2])
+        cfg = z.read("ConfigFile.xml").decode()
+        tag = lambda t: re.search("<%s>([^<]*)</%s>" % (t, t), cfg).group(1)
+        mats = re.findall(r"<Name>([^<]*)</Name>\s*<RGBA>([^<]*)</RGBA>\s*<VoxelCount>(\d+)</VoxelCount>", cfg)
+        colour = {tuple(int(v) for v in rgba.split()): (name, int(n)) for name, rgba, n in mats}
+        pngs = sorted((n for n in z.namelist() if n.startswith("layer_")), key=lambda n: int(n[6:-4]))
+        counted, exposed = {}, 0
+        for n in pngs:
+            img = png_rgba(z.read(n))
+            for c in colour:
+                counted[c] = counted.get(c, 0) + int((img == np.array(c, dtype=np.uint8)).all(axis=2).sum())
+            core = (img == np.array(mats[0][1].split(), dtype=np.uint8)).all(axis=2)
+            empty = (img == np.array(tag("BackGroundMaterialRGBA").split(), dtype=np.uint8)).all(axis=2)
+            pad = np.pad(empty, 1, constant_values=True)
+            near = pad[:-2, 1:-1] | pad[2:, 1:-1] | pad[1:-1, :-2] | pad[1:-1, 2:]
+            exposed += int((core & near).sum())
+        c0 = tuple(int(v) for v in mats[0][1].split())
+        c1 = tuple(int(v) for v in mats[1][1].split())
+        print(tag("XDpi"), tag("YDpi"), tag("SliceThicknessNanoMeter"), tag("SliceWidth"), tag("SliceHeight"),
+              tag("NumberOfSlices"), len(pngs), colour[c0][1], colour[c1][1], counted[c0], counted[c1],
+              mats[0][0], mats[1][0], exposed)
     elif cmd == "extent":
         d, cols = fibre_table(a[2])
         print("%.4f %.4f" % tuple(np.ptp(d[:, [cols.index("base_x"), cols.index("base_y")]], axis=0)))

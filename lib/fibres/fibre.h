@@ -100,6 +100,8 @@ int threemf_write(const char *path, const struct threemf_object *obj, int n, cha
 int display_solid(const struct mesh *q, double zb, struct trimesh *out, double **cap, int *ncap, char *err, size_t errlen);
 /* Is (x, y) inside the polygon (n points, x y pairs)? */
 int polygon_inside(const double *poly, int n, double x, double y);
+/* Distance from (x, y) to the polygon's boundary (lib/fibres/fibre_walls.c). */
+double polygon_edge_distance(const double *poly, int n, double x, double y);
 /* Pulls section vertices towards their fibre until they are inside the shadow
  * polygon and margin mm from its edges (the display solid's walls), for fibres
  * whose point is inside; returns how many sections changed (lib/fibres/fibre_walls.c). */
@@ -127,12 +129,24 @@ int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, do
 int trimesh_difference(const struct trimesh *a, const struct trimesh *b, int b_checked, struct trimesh *out, char *err,
                        size_t errlen);
 
-/* Voxel slices into dir (lib/fibres/fibre_slices.c): one 8-bit PNG per layer of
- * `layer` mm at dpi_x x dpi_y (255 core, 128 cladding, 0 empty) and manifest.tsv.
+/* Voxel slices (lib/fibres/fibre_slices.c): layers of `layer` mm at dpi_x x dpi_y,
+ * each voxel core, cladding or empty; cladding also wherever core would come
+ * closer than half the gap to the display's walls. With dir, one 8-bit PNG per
+ * layer (255 core, 128 cladding, 0 empty) and manifest.tsv there; with gcvf, a
+ * GrabCAD Voxel Print job written to that stream (named gcvf_name): the layers
+ * as RGBA PNGs and ConfigFile.xml naming the resolution, the layer thickness
+ * and material[0] (core) and material[1] (cladding) with their voxel counts.
  * lat: the hexagonal lattice's u0, v0, spacing and row spacing; ij from
- * fibre_targets. */
-int fibre_slices(const char *dir, const struct fibre_field *F, const struct fibre *fib, int nf, const int *ij,
-                 const double lat[4], double gap, double dpi_x, double dpi_y, double layer, char *err, size_t errlen);
+ * fibre_targets. counts (may be NULL) gets the empty, cladding and core voxels
+ * and the voxels turned to cladding at the walls. */
+struct slice_opts {
+	double gap, dpi_x, dpi_y, layer;
+	const char *dir;
+	FILE *gcvf;
+	const char *gcvf_name, *material[2];
+};
+int fibre_slices(const struct fibre_field *F, const struct fibre *fib, int nf, const int *ij, const double lat[4],
+                 const struct slice_opts *o, long counts[4], char *err, size_t errlen);
 
 /* A PNG (any OpenImageIO format) of a sample of fibres by curvature and of the
  * base parameterisation (lib/fibres/fibre_picture.c). */

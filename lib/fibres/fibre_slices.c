@@ -5,7 +5,8 @@
  * that turns (u, v) offsets into millimetres across the fibres. The point is core
  * when it is at least half the gap inside that cell and the fibre reaches the
  * surface, cladding when it is elsewhere inside the display solid (above the base
- * and below the surface). */
+ * and below the surface), and cladding too within half a gap of the solid's walls,
+ * so that no core is open to the outside. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -15,6 +16,7 @@
 #include "fibre.h"
 #include "image_io.h"
 #include "util.h"
+#include "zip_write.h"
 
 /* the lattice of fibre_targets: u = u0 + (i + (j odd) / 2) s, v = v0 + j rs */
 struct lattice {
@@ -62,12 +64,80 @@ static int classify(const struct fibre_field *F, const struct lattice *L, const 
 	return 2;
 }
 
-int fibre_slices(const char *dir, const struct fibre_field *F, const struct fibre *fib, int nf, const int *ij,
-                 const double lat[4], double gap, double dpi_x, double dpi_y, double layer, char *err, size_t errlen)
+/* One layer's classes to a directory (grey PNG, a manifest line) or to the job's zip
+ * (RGBA PNG); empty is the background colour in both. */
+struct sink {
+	const struct slice_opts *o;
+	FILE *man;
+	struct zip_writer z;
+	unsigned char *px;
+	char *path;
+	size_t pathlen;
+};
+
+static const unsigned char grey[3] = {0, 128, 255}, rgba[3][4] = {{0, 0, 0, 255}, {128, 128, 128, 255}, {255, 255, 255, 255}};
+
+static int emit(struct sink *k, int l, double z, int W, int H, const unsigned char *cls, char *err, size_t errlen)
+{
+	size_t n = (size_t)W * H;
+	if (k->o->dir) {
+		float *img = xmalloc(n * sizeof *img);
+		int rc;
+		for (size_t c = 0; c < n; c++)
+			img[c] = grey[cls[c]] / 255.0f;
+		snprintf(k->path, k->pathlen, "%s/slice-%05d.png", k->o->dir, l);
+		rc = image_write(k->path, W, H, 1, img, 8, err, errlen);
+		free(img);
+		fprintf(k->man, "%d\t%.6f\tslice-%05d.png\n", l, z, l);
+		return rc;
+	}
+	char name[64];
+	size_t len;
+	for (size_t c = 0; c < n; c++)
+		memcpy(k->px + 4 * c, rgba[cls[c]], 4);
+	unsigned char *png = png_encode(W, H, 4, k->px, &len);
+	snprintf(name, sizeof name, "layer_%d.png", l);
+	zip_add(&k->z, name, png, len);
+	free(png);
+	return 0;
+}
+
+/* GrabCAD Voxel Print's job description (the fields public .gcvf builders write):
+ * resolution, layer thickness in nm, slice size and count, the file prefix, and
+ * the material of each colour with its voxel count */
+static void gcvf_config(struct sink *k, int W, int H, int nl, const long *count)
+{
+	const struct slice_opts *o = k->o;
+	char *x = NULL;
+	size_t n = 0;
+	FILE *m = open_memstream(&x, &n);
+	fprintf(m, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- GCVF - GrabCAD Voxel Print File, by appfab mesh-fibers -->\n"
+	        "<GCVF>\n    <Version>2</Version>\n    <Resolution>\n        <XDpi>%g</XDpi>\n        <YDpi>%g</YDpi>\n"
+	        "        <SliceThicknessNanoMeter>%.0f</SliceThicknessNanoMeter>\n    </Resolution>\n    <SliceDimensions>\n"
+	        "        <SliceWidth>%d</SliceWidth>\n        <SliceHeight>%d</SliceHeight>\n    </SliceDimensions>\n"
+	        "    <SliceRange>\n        <StartIndex>0</StartIndex>\n        <NumberOfSlices>%d</NumberOfSlices>\n    </SliceRange>\n"
+	        "    <BitDepth>4</BitDepth>\n    <MaxNumberOfColors>6</MaxNumberOfColors>\n    <DataSemantics>Materials</DataSemantics>\n"
+	        "    <CreationMode>MODEL_ONLY</CreationMode>\n    <ImageFilePrefix>layer_</ImageFilePrefix>\n    <MaterialList>\n"
+	        "        <BackGroundMaterialRGBA>0 0 0 255</BackGroundMaterialRGBA>\n",
+	        o->dpi_x, o->dpi_y, o->layer * 1e6, W, H, nl);
+	for (int c = 2; c >= 1; c--)
+		if (count[c])
+			fprintf(m, "        <Material>\n            <Name>%s</Name>\n            <RGBA>%d %d %d %d</RGBA>\n"
+			        "            <VoxelCount>%ld</VoxelCount>\n        </Material>\n", o->material[2 - c], rgba[c][0],
+			        rgba[c][1], rgba[c][2], rgba[c][3], count[c]);
+	fprintf(m, "    </MaterialList>\n</GCVF>\n");
+	fclose(m);
+	zip_add(&k->z, "ConfigFile.xml", x, n);
+	free(x);
+}
+
+int fibre_slices(const struct fibre_field *F, const struct fibre *fib, int nf, const int *ij, const double lat[4],
+                 const struct slice_opts *o, long counts[4], char *err, size_t errlen)
 {
 	struct lattice L = {lat[0], lat[1], lat[2], lat[3], 0, 0, NULL};
-	double lo[3] = {INFINITY, INFINITY, F->zb}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-	char path[4096];
+	double lo[3] = {INFINITY, INFINITY, F->zb}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, gap = o->gap;
+	long count[4] = {0, 0, 0, 0};
+	struct sink k = {o, NULL, {0}, NULL, NULL, 0};
 	for (int a = 0; a < nf; a++)
 		L.mi = ij[2 * a] > L.mi ? ij[2 * a] : L.mi, L.mj = ij[2 * a + 1] > L.mj ? ij[2 * a + 1] : L.mj;
 	L.at = xmalloc((size_t)(L.mi + 1) * (L.mj + 1) * sizeof *L.at);
@@ -79,62 +149,91 @@ int fibre_slices(const char *dir, const struct fibre_field *F, const struct fibr
 	for (int i = 0; i < F->m.nv; i++)
 		for (int d = 0; d < 3; d++)
 			lo[d] = d < 2 ? fmin(lo[d], F->m.xyz[3 * i + d]) : lo[d], hi[d] = fmax(hi[d], F->m.xyz[3 * i + d]);
-	double px = 25.4 / dpi_x, py = 25.4 / dpi_y;
-	int W = (int)ceil((hi[0] - lo[0]) / px), H = (int)ceil((hi[1] - lo[1]) / py), nl = (int)ceil((hi[2] - lo[2]) / layer);
+	double px = 25.4 / o->dpi_x, py = 25.4 / o->dpi_y;
+	int W = (int)ceil((hi[0] - lo[0]) / px), H = (int)ceil((hi[1] - lo[1]) / py), nl = (int)ceil((hi[2] - lo[2]) / o->layer);
 	if ((double)W * H * nl > 2e10) {
 		snprintf(err, errlen, "%d x %d pixels x %d layers is too many voxels", W, H, nl);
 		free(L.at);
 		return -1;
 	}
 	/* every column's crossings of the surface, once: inside is below an odd
-	 * number of them */
+	 * number of them; and the columns within half a gap of the display's walls,
+	 * where core would stand in the wall's skin of cladding */
 	const int MAXH = 16;
-	double *zs = xmalloc((size_t)W * H * MAXH * sizeof *zs);
-	int *nz = xmalloc((size_t)W * H * sizeof *nz);
+	double *zs = xmalloc((size_t)W * H * MAXH * sizeof *zs), *poly = NULL;
+	int *nz = xmalloc((size_t)W * H * sizeof *nz), npoly = 0;
+	unsigned char *skin = xcalloc((size_t)W * H, 1), *cls = xmalloc((size_t)W * H);
+	struct trimesh solid = {0};
+	char e2[256];
+	if (display_solid(&F->m, F->zb, &solid, &poly, &npoly, e2, sizeof e2) < 0)
+		warn("voxel slices: no skin of cladding at the walls: the display solid: %s", e2);
+	trimesh_free(&solid);
 	#pragma omp parallel for schedule(dynamic, 4)
 	for (int y = 0; y < H; y++)
-		for (int x = 0; x < W; x++)
-			nz[(size_t)y * W + x] = mesh_tree_vertical_hits(F->tree, lo[0] + (x + 0.5) * px, hi[1] - (y + 0.5) * py, F->zb,
-			                                                 zs + ((size_t)y * W + x) * MAXH, MAXH);
-	float *img = xmalloc((size_t)W * H * sizeof *img);
-	char mpath[4200];
-	snprintf(mpath, sizeof mpath, "%s/manifest.tsv", dir);
-	/* DIR is staged whole by the caller (ofile_dir): its files are written directly */
-	FILE *man = fopen(mpath, "w");
-	if (!man) {
-		snprintf(err, errlen, "%s: cannot create: %s", mpath, strerror(errno));
-		free(img), free(zs), free(nz), free(L.at);
-		return -1;
-	}
-	fprintf(man, "# appfab voxel slices: grey 255 core (VeroClear), 128 cladding (Support), 0 empty\n");
-	fprintf(man, "# %d x %d pixels at %g x %g dpi, x from %.6f mm, y down from %.6f mm (routing frame)\n", W, H, dpi_x, dpi_y, lo[0], hi[1]);
-	fprintf(man, "layer\tz_mm\tfile\n");
+		for (int x = 0; x < W; x++) {
+			double cx = lo[0] + (x + 0.5) * px, cy = hi[1] - (y + 0.5) * py;
+			nz[(size_t)y * W + x] = mesh_tree_vertical_hits(F->tree, cx, cy, F->zb, zs + ((size_t)y * W + x) * MAXH, MAXH);
+			skin[(size_t)y * W + x] = npoly > 0 && polygon_edge_distance(poly, npoly, cx, cy) < 0.5 * gap;
+		}
+	free(poly);
 	int rc = 0;
+	if (o->dir) {
+		k.pathlen = strlen(o->dir) + 64;
+		k.path = xmalloc(k.pathlen);
+		snprintf(k.path, k.pathlen, "%s/manifest.tsv", o->dir);
+		/* DIR is staged whole by the caller (ofile_dir): its files are written directly */
+		k.man = fopen(k.path, "w");
+		if (!k.man) {
+			snprintf(err, errlen, "%s: cannot create: %s", k.path, strerror(errno));
+			rc = -1;
+		} else {
+			fprintf(k.man, "# appfab voxel slices: grey 255 core (%s), 128 cladding (%s), 0 empty\n", o->material[0],
+			        o->material[1]);
+			fprintf(k.man, "# %d x %d pixels at %g x %g dpi, x from %.6f mm, y down from %.6f mm (routing frame)\n", W, H,
+			        o->dpi_x, o->dpi_y, lo[0], hi[1]);
+			fprintf(k.man, "layer\tz_mm\tfile\n");
+		}
+	} else {
+		zip_begin(&k.z, o->gcvf, o->gcvf_name);
+		k.px = xmalloc((size_t)W * H * 4);
+	}
 	for (int l = 0; l < nl && rc == 0; l++) {
-		double z = lo[2] + (l + 0.5) * layer;
-		#pragma omp parallel for schedule(dynamic, 4)
+		double z = lo[2] + (l + 0.5) * o->layer;
+		long c0 = 0, c1 = 0, c2 = 0, c3 = 0;
+		#pragma omp parallel for schedule(dynamic, 4) reduction(+ : c0, c1, c2, c3)
 		for (int y = 0; y < H; y++)
 			for (int x = 0; x < W; x++) {
 				size_t c = (size_t)y * W + x;
-				int above = 0;
-				for (int k = 0; k < nz[c]; k++)
-					above += zs[c * MAXH + k] > z;
-				float v = 0;
+				int above = 0, m = 0;
+				for (int q = 0; q < nz[c]; q++)
+					above += zs[c * MAXH + q] > z;
 				if (above & 1) {
 					double p[3] = {lo[0] + (x + 0.5) * px, hi[1] - (y + 0.5) * py, z};
-					int m = classify(F, &L, p, gap);
-					v = m == 2 ? 1.0f : m == 1 ? 128 / 255.0f : 0;
+					m = classify(F, &L, p, gap);
+					if (m == 2 && skin[c])
+						m = 1, c3++;
 				}
-				img[c] = v;
+				cls[c] = (unsigned char)m;
+				c0 += m == 0, c1 += m == 1, c2 += m == 2;
 			}
-		snprintf(path, sizeof path, "%s/slice-%05d.png", dir, l);
-		if (image_write(path, W, H, 1, img, 8, err, errlen) < 0)
-			rc = -1;
-		fprintf(man, "%d\t%.6f\tslice-%05d.png\n", l, z, l);
+		count[0] += c0, count[1] += c1, count[2] += c2, count[3] += c3;
+		rc = emit(&k, l, z, W, H, cls, err, errlen);
 		progress("slicing", l + 1, nl);
 	}
 	progress_end();
-	fshut(man, mpath);
-	free(img), free(zs), free(nz), free(L.at);
+	if (k.man)
+		fshut(k.man, k.path);
+	if (!o->dir) {
+		if (rc == 0) {
+			gcvf_config(&k, W, H, nl, count);
+			rc = zip_end(&k.z, err, errlen);
+		} else {
+			char e3[64];
+			zip_end(&k.z, e3, sizeof e3);
+		}
+	}
+	if (counts)
+		memcpy(counts, count, sizeof count);
+	free(k.px), free(k.path), free(cls), free(skin), free(zs), free(nz), free(L.at);
 	return rc;
 }

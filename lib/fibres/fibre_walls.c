@@ -7,8 +7,7 @@
 
 #include "fibre.h"
 
-/* Distance from (x, y) to the polygon's boundary. */
-static double edge_distance(const double *poly, int n, double x, double y)
+double polygon_edge_distance(const double *poly, int n, double x, double y)
 {
 	double best = INFINITY;
 	for (int i = 0, j = n - 1; i < n; j = i++) {
@@ -23,7 +22,7 @@ static double edge_distance(const double *poly, int n, double x, double y)
 
 static int clear_of_wall(const double *poly, int n, double x, double y, double margin)
 {
-	return polygon_inside(poly, n, x, y) && edge_distance(poly, n, x, y) >= margin;
+	return polygon_inside(poly, n, x, y) && polygon_edge_distance(poly, n, x, y) >= margin;
 }
 
 long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n, double margin)
@@ -41,7 +40,7 @@ long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n,
 				continue;   /* a fibre outside the shadow: the cladding refuses those */
 			for (int k = 0; k < 6; k++)
 				R = fmax(R, hypot(sv[3 * k] - p[0], sv[3 * k + 1] - p[1]));
-			d = edge_distance(poly, n, p[0], p[1]);
+			d = polygon_edge_distance(poly, n, p[0], p[1]);
 			if (R + margin <= d)
 				continue;
 			for (int k = 0; k < 6; k++) {

@@ -52,6 +52,9 @@ int tps_invert(const struct tps *t, const double *au, const double *av, const do
 /* The weights' unit of length is the surface's extent across the base over this
  * (formats/route.md, Weights). */
 #define ROUTE_UNIT_DIVISOR 32
+/* What route holds before any grid: code, libraries, OpenBLAS's buffers (measured
+ * as the peak of a 1,000-voxel run, 20 MiB, with room). */
+#define ROUTE_BASE_BYTES (24.0 * (1 << 20))
 
 struct route_problem {
 	struct route_grid g;
@@ -94,6 +97,7 @@ struct route_report {
 	int iters[2];
 	double t_factor, t_solve;       /* seconds */
 	double lnz;                     /* nonzeros of the Cholesky factor */
+	double mem_estimate;            /* bytes route will hold at its peak, from the symbolic factor */
 	const char *solver[2];
 };
 /* The scale of the KKT residual both solvers report, so the two figures mean the

@@ -387,8 +387,11 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 	if (g->nx < 8 || g->ny < 8 || g->nz < 8)
 		RERR("grid %d x %d x %d is too coarse (8 nodes a side at least): lower --spacing", g->nx, g->ny, g->nz);
 	double N = (double)g->nx * g->ny * g->nz;
-	/* the energy rows, the matrix and a factor of at least a few times it */
-	double need = N * 93 * 8 * 4 + N * 120.0;
+	/* before the rows exist: the supernodal factor's fill grows about as 10 N^1.5
+	 * doubles on these grids (8 to 9.3 N^1.5 measured at 10k and 45k voxels, plus
+	 * CHOLMOD's update block), then the energy rows; route_solve checks the exact
+	 * figure from the symbolic factor */
+	double need = 8.0 * 10 * pow(N, 1.5) + 8.0 * 63 * N + ROUTE_BASE_BYTES;
 	if (N > 2e8 || need > o->max_bytes)
 		RERR("a grid of %d x %d x %d = %.0f voxels needs about %.1f GiB (limit %.1f GiB): use a "
 		     "coarser --spacing", g->nx, g->ny, g->nz, N, need / (1 << 30), o->max_bytes / (1 << 30));

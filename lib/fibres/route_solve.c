@@ -267,9 +267,15 @@ int route_solve(const struct route_problem *p, const struct route_energy *e, dou
 		return -1;
 	}
 	rep->lnz = cc.lnz;
-	if (cc.lnz * 8 * 1.2 > max_bytes) {
-		snprintf(err, errlen, "the factor would need %.1f GiB (limit %.1f GiB): use a coarser --spacing",
-		         cc.lnz * 8 * 1.2 / (1 << 30), max_bytes / (1 << 30));
+	/* the peak, measured on the face and the domes to within 5%: the supernodal
+	 * factor and CHOLMOD's largest update block, its integer pattern, the energy
+	 * rows, K, the solve's vectors and the program itself */
+	rep->mem_estimate = 8.0 * ((double)c.L->xsize + (double)c.L->maxcsize) + 4.0 * (double)c.L->ssize +
+	                    8.0 * (double)N * e->noff + 12.0 * (double)cholmod_nnz(K, &cc) + 8.0 * 16 * (double)nv +
+	                    ROUTE_BASE_BYTES;
+	if (rep->mem_estimate > max_bytes) {
+		snprintf(err, errlen, "the factor would need %.1f GiB in all (limit %.1f GiB): use a coarser --spacing",
+		         rep->mem_estimate / (1 << 30), max_bytes / (1 << 30));
 		cholmod_free_factor(&c.L, &cc), cholmod_free_sparse(&K, &cc), cholmod_finish(&cc);
 		return -1;
 	}

@@ -23,13 +23,16 @@ run() {
 	shift 2
 	for i in $runs; do
 		/usr/bin/time -f 'time %e %M' route -q --timing "$@" -o "$t/$name.afs" "$mesh" 2>&1 |
-			sed -n 's/.*factor \([0-9.]*\) s, solve \([0-9.]*\) s.*/\1 \2/p; s/^time //p' | tr '\n' ' '
+			sed -n 's/.*factor \([0-9.]*\) s, solve \([0-9.]*\) s.*memory estimate \([0-9]*\) MiB.*/\1 \2 \3/p; s/^time //p' | tr '\n' ' '
 		echo
 	done > "$t/$name.runs"
+	# columns: factor, solve, estimate (MiB), wall time, peak (KiB)
 	awk '{ print $1 }' "$t/$name.runs" | med | awk -v n="$name" '{ print n "_factor", $1, "s" }'
 	awk '{ print $2 }' "$t/$name.runs" | med | awk -v n="$name" '{ print n "_solve", $1, "s" }'
-	awk '{ print $3 }' "$t/$name.runs" | med | awk -v n="$name" '{ print n "_total", $1, "s" }'
-	awk '{ print $4 }' "$t/$name.runs" | med | awk -v n="$name" '{ printf "%s_peak_memory %.0f MiB\n", n, $1 / 1024 }'
+	awk '{ print $4 }' "$t/$name.runs" | med | awk -v n="$name" '{ print n "_total", $1, "s" }'
+	awk '{ print $5 }' "$t/$name.runs" | med | awk -v n="$name" '{ printf "%s_peak_memory %.0f MiB\n", n, $1 / 1024 }'
+	awk '{ print $3 }' "$t/$name.runs" | med | awk -v n="$name" '{ printf "%s_memory_estimate %.0f MiB\n", n, $1 }'
+	awk '{ print $5 / 1024 / $3 }' "$t/$name.runs" | med | awk -v n="$name" '{ printf "%s_peak_over_estimate %.3f ratio\n", n, $1 }'
 	afs-info "$t/$name.afs" | sed -n '1s/.* z=\([0-9]*\) .* y=\([0-9]*\) .* x=\([0-9]*\) .*/\1 \2 \3/p' |
 		awk -v n="$name" '{ print n "_voxels", $1 * $2 * $3, "count" }'
 }
@@ -59,7 +62,7 @@ done
 	-o "$t/peer.afs" "$face" 2> "$t/peer.time"
 p=$(sed -n 's/^time //p' "$t/peer.time")
 ps=$(sed -n 's/.*solve \([0-9.]*\) s.*/\1/p' "$t/peer.time")
-c=$(awk '{ print $3 }' "$t/route_face45k.runs" | med)
+c=$(awk '{ print $4 }' "$t/route_face45k.runs" | med)
 cs=$(awk '{ print $1 + $2 }' "$t/route_face45k.runs" | med)
 echo "route_face45k_ipopt_peer_total $p s"
 echo "route_face45k_ipopt_peer_solve $ps s"
