@@ -173,6 +173,20 @@ int main(int argc, char **argv)
 	if (conn == 0)
 		afs_die(&r, "no fibre reaches the surface (of %d grown): the fields do not connect the base to it", nf);
 
+	/* the base: folds and fibres too close to print, said before meshing fails on them */
+	struct base_check bc = {0};
+	if (hex) {
+		fibre_base_check(&F, fib, nf, ij, gap + res, &bc);
+		if (bc.fold_cells)
+			warn("%s: the base folds over itself over %.3g mm2 around (%.2f, %.2f) mm: the base layout is not "
+			     "one-to-one there and fibres from both sheets cross (a larger --ws in route keeps it flatter)",
+			     r.name, bc.folded_mm2, bc.fold_at[0], bc.fold_at[1]);
+		if (bc.crammed)
+			warn("%s: %d fibres start nearer a neighbour than the gap plus the printer's resolution (%.3g mm); "
+			     "the closest pair %.3g mm apart at (%.2f, %.2f) mm: fewer --fibres or a smaller --gap", r.name,
+			     bc.crammed, gap + res, bc.min_spacing, bc.min_at[0], bc.min_at[1]);
+	}
+
 	/* hexagonal sections, their width distribution, and the core meshes */
 	struct timespec m0, m1;
 	clock_gettime(CLOCK_MONOTONIC, &m0);
@@ -209,6 +223,21 @@ int main(int argc, char **argv)
 	afs_meta_setf(&f, "connected", "%d", conn);
 	afs_meta_setf(&f, "wrong_side", "%d", wrong);
 	afs_meta_setf(&f, "unstarted", "%d", unstarted);
+	if (hex) {
+		afs_meta_setf(&f, "base.folded_mm2", "%.6g", bc.folded_mm2);
+		afs_meta_setf(&f, "base.crammed", "%d", bc.crammed);
+		afs_meta_setf(&f, "base.min_spacing", "%.6g", isfinite(bc.min_spacing) ? bc.min_spacing : -1);
+	}
+	/* where along the connected fibres each compression peaks: base, middle or
+	 * surface third of the arc length */
+	int peak[2][3] = {{0, 0, 0}, {0, 0, 0}};
+	for (int i = 0; i < nf; i++)
+		if (fib[i].connected && isfinite(fib[i].max_comp_at) && isfinite(fib[i].max_comp_lin_at)) {
+			peak[0][fib[i].max_comp_at < 1.0 / 3 ? 0 : fib[i].max_comp_at < 2.0 / 3 ? 1 : 2]++;
+			peak[1][fib[i].max_comp_lin_at < 1.0 / 3 ? 0 : fib[i].max_comp_lin_at < 2.0 / 3 ? 1 : 2]++;
+		}
+	afs_meta_setf(&f, "compression.peaks_base_middle_surface", "%d,%d,%d", peak[0][0], peak[0][1], peak[0][2]);
+	afs_meta_setf(&f, "compression_linear.peaks_base_middle_surface", "%d,%d,%d", peak[1][0], peak[1][1], peak[1][2]);
 	if (hex) {
 		afs_meta_setf(&f, "core.min_median_max", "%.6g,%.6g,%.6g", core_q[0], core_q[1], core_q[2]);
 		afs_meta_setf(&f, "gap", "%.17g", gap);
@@ -278,11 +307,15 @@ int main(int argc, char **argv)
 			fprintf(stderr, "%s: core mesh %d triangles, %d vertices\n", argv0, cm.nf, cm.nv);
 		if (clad || tmf)
 			fprintf(stderr, "%s: cladding %d triangles (the boolean took %.2f s)\n", argv0, clm.nf, t_bool);
-		fprintf(stderr, "%-7s %14s %14s %15s %10s %11s %12s %9s\n", "", "mean curv/mm", "max curv/mm", "max compression",
-		        "length mm", "arrival deg", "transmission", "drift mm");
+		fprintf(stderr, "%-7s %14s %14s %15s %15s %10s %11s %12s %9s\n", "", "mean curv/mm", "max curv/mm",
+		        "max compression", "(per field)", "length mm", "arrival deg", "transmission", "drift mm");
 		for (int rr = 0; rr < 2; rr++)
-			fprintf(stderr, "%-7s %14.4f %14.4f %15.3f %10.2f %11.2f %12.4f %9.3f\n", rr ? "max" : "median", bundle[rr][0],
-			        bundle[rr][1], bundle[rr][2], bundle[rr][3], bundle[rr][4], bundle[rr][5], bundle[rr][6]);
+			fprintf(stderr, "%-7s %14.4f %14.4f %15.3f %15.3f %10.2f %11.2f %12.4f %9.3f\n", rr ? "max" : "median",
+			        bundle[rr][0], bundle[rr][1], bundle[rr][2], bundle[rr][7], bundle[rr][3], bundle[rr][4],
+			        bundle[rr][5], bundle[rr][6]);
+		fprintf(stderr, "%s: compression peaks at the base, middle, surface third of the fibres: %d, %d, %d "
+		        "(areal), %d, %d, %d (per field)\n", argv0, peak[0][0], peak[0][1], peak[0][2], peak[1][0], peak[1][1],
+		        peak[1][2]);
 	}
 	for (int i = 0; i < nf; i++)
 		fibre_free(&fib[i]);

@@ -30,6 +30,17 @@ gap=$(afs-info "$T/plane.afs" | sed -n 's/^  meta base.z=-//p')
 near "$($F stat "$T/plane-f.afs" transmission median)" "$(awk -v g="$gap" 'BEGIN { print exp(-0.37 * g / 10) }')" 1e-6 \
 	"plane: transmission of a straight fibre is exp(-0.37 L)"
 
+# Compression two ways: areal (fibres per unit area, over the surface's mean
+# parameter density) and the thesis's per field (|grad u|, |grad v|: fibres per
+# unit length, 4.4.2). The plane: both 1. Its (u, v) stretched to (x/W, 2y/W):
+# still 1 per area, but sqrt(2) along y.
+is "$($F stat "$T/plane-f.afs" max_compression min) $($F stat "$T/plane-f.afs" max_compression_linear max)" "1 1" \
+	"plane: compression 1 per area and per field"
+awk '/^vt / { $3 = 2 * $3 } { print }' "$T/plane.obj" > "$T/plane2.obj"
+route --voxels 8000 -o "$T/plane2.afs" "$T/plane2.obj" && mesh-fibers -q --fibres 200 -o "$T/plane2-f.afs" "$T/plane2.afs"
+near "$($F stat "$T/plane2-f.afs" max_compression median)" 1 1e-6 "stretched plane: areal compression 1"
+near "$($F stat "$T/plane2-f.afs" max_compression_linear median)" 1.41421356 1e-5 "stretched plane: per field, sqrt(2) (the v lines twice as dense)"
+
 # A 90-degree turn (Figure 4.9): fibres leave the base upwards and meet the
 # standing square along +x.
 route --voxels 10000 --axis +z --base-affine 0,0,0.05,0,-0.05,0 -o "$T/turn.afs" "$T/turn.obj"

@@ -28,6 +28,10 @@ struct fibre {
 	int started;                    /* left its base point: found, in the grid, with a tangent there */
 	double base[2], uv[2], target[3], hit[3];
 	double length, mean_curv, max_curv, max_comp, arrival, transmission, drift;
+	/* the thesis's compression (4.4.2): fibres per unit length, max(|grad u|,
+	 * |grad v|) over the surface's mean, sqrt(density); and where along the fibre
+	 * (arc length, 0 base to 1 surface) each compression peaks */
+	double max_comp_lin, max_comp_at, max_comp_lin_at;
 	double *sec;            /* n x 6 x 3: the hexagonal section's vertices at each point */
 	double *core;           /* n: the core's width across its narrowest pair of sides, mm */
 	double min_core;
@@ -58,6 +62,18 @@ void fibre_free(struct fibre *f);
  * gets the (u, v) of lattice point (0, 0), the spacing and the row spacing. Returns n. */
 int fibre_targets(const struct mesh *m, int count, int hex, double **uv, double **xyz, int **ij, double *lat);
 
+/* The base's printability (lib/fibres/fibre_base.c): where the base map folds
+ * (its Jacobian of the minority sign over the connected fibres' base rectangle:
+ * area and the point where it folds most, routing frame) and how many connected fibres start nearer a
+ * lattice neighbour than min_spacing (the closest pair's distance and midpoint). */
+struct base_check {
+	long fold_cells;
+	double folded_mm2, fold_at[2];
+	int crammed;
+	double min_spacing, min_at[2];
+};
+void fibre_base_check(const struct fibre_field *F, const struct fibre *fib, int nf, const int *ij, double min_spacing,
+                      struct base_check *b);
 /* The six lattice neighbours of each fibre (n x 6, -1 where none), counter-
  * clockwise in (u, v), from the hexagonal lattice indices of fibre_targets. */
 void fibre_neighbours(const int *ij, int n, int *nb);
@@ -154,8 +170,8 @@ int fibre_picture(const char *path, const struct fibre *fib, int nf, const struc
                   char *err, size_t errlen);
 
 /* mesh-fibers' stream (lib/fibres/fibre_table.c; the columns in formats/route.md) */
-#define FIBRE_TABLE_NCOLS 32
-#define FIBRE_BUNDLE_NCOLS 7
+#define FIBRE_TABLE_NCOLS 35
+#define FIBRE_BUNDLE_NCOLS 8
 extern const char *const fibre_table_cols[FIBRE_TABLE_NCOLS + 1];
 extern const char *const fibre_bundle_cols[FIBRE_BUNDLE_NCOLS + 1];
 struct afs_writer;

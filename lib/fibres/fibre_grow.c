@@ -157,16 +157,21 @@ void fibre_measure(const struct fibre_field *F, struct fibre *f)
 	double A = 0;
 	f->curv = xreallocarray(f->curv, f->n > 0 ? f->n : 1, sizeof *f->curv);
 	f->comp = xreallocarray(f->comp, f->n > 0 ? f->n : 1, sizeof *f->comp);
-	f->length = f->mean_curv = f->max_curv = f->max_comp = 0;
+	int at = 0, at_lin = 0;
+	f->length = f->mean_curv = f->max_curv = f->max_comp = f->max_comp_lin = 0;
 	for (int i = 0; i < f->n; i++) {
-		double uv[2], gu[3], gv[3], c[3], *p = f->p + 3 * i;
+		double uv[2], gu[3], gv[3], c[3], *p = f->p + 3 * i, lin = 0;
 		f->curv[i] = 0;
 		f->comp[i] = 0;
 		if (fibre_sample(F, p, uv, gu, gv) == 0) {
 			cross(gu, gv, c);
 			f->comp[i] = F->density > 0 ? norm(c) / F->density : 0;
+			lin = F->density > 0 ? fmax(norm(gu), norm(gv)) / sqrt(F->density) : 0;
 		}
-		f->max_comp = fmax(f->max_comp, f->comp[i]);
+		if (f->comp[i] > f->max_comp)
+			f->max_comp = f->comp[i], at = i;
+		if (lin > f->max_comp_lin)
+			f->max_comp_lin = lin, at_lin = i;
 	}
 	/* curvature |dT/ds| from the field's unit tangents at the points: points
 	 * on a chord (the last, where the fibre meets the surface) would bias an
@@ -189,6 +194,8 @@ void fibre_measure(const struct fibre_field *F, struct fibre *f)
 		double d[3] = {T[3 * b] - T[3 * a], T[3 * b + 1] - T[3 * a + 1], T[3 * b + 2] - T[3 * a + 2]};
 		f->curv[i] = sarc[b] > sarc[a] ? norm(d) / (sarc[b] - sarc[a]) : 0;
 	}
+	f->max_comp_at = f->n > 1 && sarc[f->n - 1] > 0 ? sarc[at] / sarc[f->n - 1] : NAN;
+	f->max_comp_lin_at = f->n > 1 && sarc[f->n - 1] > 0 ? sarc[at_lin] / sarc[f->n - 1] : NAN;
 	free(T);
 	free(sarc);
 	for (int i = 0; i + 1 < f->n; i++) {
@@ -206,7 +213,7 @@ void fibre_measure(const struct fibre_field *F, struct fibre *f)
 	/* a fibre that never left its base carries no light and has no path to measure */
 	f->transmission = f->started ? exp(-A) : NAN;
 	if (!f->started)
-		f->max_comp = f->mean_curv = f->max_curv = NAN;
+		f->max_comp = f->max_comp_lin = f->max_comp_at = f->max_comp_lin_at = f->mean_curv = f->max_curv = NAN;
 	f->drift = f->connected ? sqrt((f->hit[0] - f->target[0]) * (f->hit[0] - f->target[0]) +
 	                               (f->hit[1] - f->target[1]) * (f->hit[1] - f->target[1]) +
 	                               (f->hit[2] - f->target[2]) * (f->hit[2] - f->target[2])) : NAN;

@@ -14,9 +14,11 @@ const char *const fibre_table_cols[FIBRE_TABLE_NCOLS + 1] = {
 	"base_x", "base_y", "u", "v", "target_x", "target_y", "target_z", "hit_x", "hit_y", "hit_z", "connected",
 	"length", "mean_curvature", "max_curvature", "max_compression", "arrival_deg", "transmission", "drift",
 	"min_core", "hex0_x", "hex0_y", "hex1_x", "hex1_y", "hex2_x", "hex2_y", "hex3_x", "hex3_y", "hex4_x",
-	"hex4_y", "hex5_x", "hex5_y", "started", NULL};
+	"hex4_y", "hex5_x", "hex5_y", "started",
+	"max_compression_linear", "max_compression_at", "max_compression_linear_at", NULL};
 const char *const fibre_bundle_cols[FIBRE_BUNDLE_NCOLS + 1] = {
-	"mean_curvature", "max_curvature", "max_compression", "length", "arrival_deg", "transmission", "drift", NULL};
+	"mean_curvature", "max_curvature", "max_compression", "length", "arrival_deg", "transmission", "drift",
+	"max_compression_linear", NULL};
 
 void fibre_bundle(const struct fibre *fib, int nf, double bundle[2][FIBRE_BUNDLE_NCOLS])
 {
@@ -26,7 +28,7 @@ void fibre_bundle(const struct fibre *fib, int nf, double bundle[2][FIBRE_BUNDLE
 		for (int i = 0; i < nf; i++) {
 			const struct fibre *f = &fib[i];
 			double v[FIBRE_BUNDLE_NCOLS] = {f->mean_curv, f->max_curv, f->max_comp, f->length, f->arrival,
-			                                f->transmission, f->drift};
+			                                f->transmission, f->drift, f->max_comp_lin};
 			if (f->connected)
 				col[m++] = v[k];
 		}
@@ -61,6 +63,7 @@ void fibre_tables_write(struct afs_writer *w, const struct fibre *fib, int nf,
 		for (int k = 0; k < 12; k++)
 			row[19 + k] = q->connected && q->sec ? q->sec[3 * (k / 2) + k % 2] : -1;
 		row[31] = q->started;
+		row[32] = q->max_comp_lin, row[33] = q->max_comp_at, row[34] = q->max_comp_lin_at;
 		for (int k = 0; k < FIBRE_TABLE_NCOLS; k++)
 			if (!isfinite(row[k]))
 				row[k] = -1;

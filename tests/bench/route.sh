@@ -47,11 +47,11 @@ done | med | awk '{ print "mesh_fibers_grow_5000", $1, "s" }'
 # the thesis's comparison: base layout against the fixed base, 5,000 fibres
 mesh-fibers -q --fibres $NF --stats "$t/fixed.tsv" -o "$t/f1.afs" "$t/route_face45k.afs"
 mesh-fibers -q --fibres $NF --stats "$t/layout.tsv" -o "$t/f2.afs" "$t/route_face45k_layout.afs"
-for s in mean_curvature max_curvature max_compression; do
+for s in mean_curvature max_curvature max_compression max_compression_linear; do
 	a=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/fixed.tsv")
 	b=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/layout.tsv")
-	echo "face_median_${s}_fixed $a $( [ $s = max_compression ] && echo ratio || echo 1/mm)"
-	echo "face_median_${s}_layout $b $( [ $s = max_compression ] && echo ratio || echo 1/mm)"
+	echo "face_median_${s}_fixed $a $(case $s in *compression*) echo ratio ;; *) echo 1/mm ;; esac)"
+	echo "face_median_${s}_layout $b $(case $s in *compression*) echo ratio ;; *) echo 1/mm ;; esac)"
 	awk -v a="$a" -v b="$b" -v s="$s" 'BEGIN { printf "face_layout_change_median_%s %+.1f %%\n", s, 100 * (b - a) / a }'
 done
 
@@ -81,7 +81,7 @@ done
 # at the weight Table 4.1 gives the car and the brain
 route -q --scale 15 --voxels $V --base-layout --ws 0.001 -o "$t/ws.afs" "$face"
 mesh-fibers -q --fibres $NF --stats "$t/ws.tsv" -o "$t/f3.afs" "$t/ws.afs"
-for s in mean_curvature max_curvature max_compression; do
+for s in mean_curvature max_curvature max_compression max_compression_linear; do
 	a=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/fixed.tsv")
 	b=$(awk -F '\t' -v s="$s" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == s) c = i } $1 == "median" { print $c }' "$t/ws.tsv")
 	awk -v a="$a" -v b="$b" -v s="$s" 'BEGIN { printf "face_layout_ws1e-3_change_median_%s %+.1f %%\n", s, 100 * (b - a) / a }'

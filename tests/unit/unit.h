@@ -5,3 +5,4 @@ Suite *suite_afs(void);
 Suite *suite_reflect(void);
 Suite *suite_gamut(void);
 Suite *suite_flake(void);
+Suite *suite_fibres(void);

@@ -1,0 +1,79 @@
+/* check_fibres.c: the base's printability checks (lib/fibres/fibre_base.c). */
+#include <math.h>
+#include <string.h>
+
+#include "fibre.h"
+#include "unit.h"
+
+/* a 20 mm square base, u = x/20 and v = y/20, plus a bump of `a` on u's radial
+ * function k (whose centre is (cx, cy)); 10 x 10 connected fibres 2 mm apart */
+static void base(struct fibre_field *F, struct fibre *fib, int *ij, double a, int k, double *cx, double *cy)
+{
+	double lo[2] = {0, 0}, hi[2] = {20, 20};
+	memset(F, 0, sizeof *F);
+	tps_init(&F->tps, lo, hi);
+	F->alpha[0][TPS_N * TPS_N] = F->alpha[1][TPS_N * TPS_N] = 0.5;
+	F->alpha[0][TPS_N * TPS_N + 1] = F->alpha[1][TPS_N * TPS_N + 2] = F->tps.L / 20;
+	F->alpha[0][k] = a;
+	*cx = F->tps.c[k][0], *cy = F->tps.c[k][1];
+	for (int j = 0; j < 10; j++)
+		for (int i = 0; i < 10; i++) {
+			struct fibre *f = &fib[10 * j + i];
+			memset(f, 0, sizeof *f);
+			f->connected = f->started = 1;
+			f->base[0] = 1 + 2 * i, f->base[1] = 1 + 2 * j;
+			ij[2 * (10 * j + i)] = i, ij[2 * (10 * j + i) + 1] = j;
+		}
+}
+
+START_TEST(base_folds_found_where_they_are)
+{
+	struct fibre_field F;
+	struct fibre fib[100];
+	struct base_check b;
+	int ij[200], k = TPS_N + 1;   /* a control point inside the square */
+	double cx, cy;
+	base(&F, fib, ij, 0, k, &cx, &cy);
+	fibre_base_check(&F, fib, 100, ij, 1.5, &b);
+	ck_assert_int_eq(b.fold_cells, 0);
+	ck_assert_int_eq(b.crammed, 0);
+	ck_assert_double_eq_tol(b.min_spacing, 2, 1e-12);
+	/* u_x = 1/20 + a dh/dx, and dh/dx (the radial function) reaches -0.0158 at
+	 * most: a = 3 leaves the base one-to-one, a = 4 folds it, and where the fold
+	 * is worst the Jacobian, from u's own differences here, is negative */
+	base(&F, fib, ij, 3, k, &cx, &cy);
+	fibre_base_check(&F, fib, 100, ij, 1.5, &b);
+	ck_assert_int_eq(b.fold_cells, 0);
+	base(&F, fib, ij, 4, k, &cx, &cy);
+	fibre_base_check(&F, fib, 100, ij, 1.5, &b);
+	ck_assert(b.fold_cells > 0);
+	ck_assert(b.folded_mm2 > 1 && b.folded_mm2 < 100);
+	/* worst on the radial function's steepest descent, e^-1.5 L to the right */
+	ck_assert(fabs(b.fold_at[0] - cx - exp(-1.5) * F.tps.L) < 1);
+	ck_assert(fabs(b.fold_at[1] - cy) < 1);
+	{
+		double h[TPS_COEF], e = 1e-4, ux, x = b.fold_at[0], y = b.fold_at[1], u[2];
+		for (int s2 = 0; s2 < 2; s2++) {
+			tps_basis(&F.tps, x + (s2 ? e : -e), y, h);
+			u[s2] = 0;
+			for (int q = 0; q < TPS_COEF; q++)
+				u[s2] += F.alpha[0][q] * h[q];
+		}
+		ux = (u[1] - u[0]) / (2 * e);
+		ck_assert(ux < 0);          /* v_y = 1/20 and u_y v_x = 0 there: det < 0 */
+	}
+	/* fibres 2 mm apart are crammed for a gap plus core of 2.5 mm, every one */
+	base(&F, fib, ij, 0, k, &cx, &cy);
+	fibre_base_check(&F, fib, 100, ij, 2.5, &b);
+	ck_assert_int_eq(b.crammed, 100);
+}
+END_TEST
+
+Suite *suite_fibres(void)
+{
+	Suite *s = suite_create("fibres");
+	TCase *tc = tcase_create("core");
+	tcase_add_test(tc, base_folds_found_where_they_are);
+	suite_add_tcase(s, tc);
+	return s;
+}
