@@ -96,12 +96,13 @@ $(BUILD)/tests/unit: $(UNITSRC) $(BUILD)/libappfab.a
 # The sanitizer pass is for memory and undefined behaviour in the programs: it
 # leaves out the tests that check files and docs (0002, 0005), the install
 # (0030, which links the plain library), the firmware (0090: its controller is
-# compiled with cc and avr-gcc, not the sanitizer) and the bench scripts' smoke run
-# (0120).
+# compiled with cc and avr-gcc, not the sanitizer), the walk over the demo meshes
+# (0105: outcomes, of programs 0100 and 0110 run under the sanitizer) and the
+# bench scripts' smoke run (0120).
 # The longest tests start first, so neither of prove's two jobs idles at the end.
-SLOW = $(wildcard tests/0110-*.sh tests/0100-*.sh tests/0020-*.sh tests/0120-*.sh)
+SLOW = $(wildcard tests/0110-*.sh tests/0100-*.sh tests/0020-*.sh tests/0105-*.sh tests/0120-*.sh)
 TESTS = $(SLOW) $(filter-out $(SLOW),$(sort $(wildcard tests/[0-9]*.sh)))
-SANSKIP = tests/0002-% tests/0005-% tests/0030-% tests/0090-% tests/0120-%
+SANSKIP = tests/0002-% tests/0005-% tests/0030-% tests/0090-% tests/0105-% tests/0120-%
 SANTESTS = $(filter-out $(SANSKIP),$(TESTS))
 test: all $(BUILD)/tests/unit san data $(BENCHES)
 	APPFAB_BIN=$(CURDIR)/$(OUT) APPFAB_BUILD=$(CURDIR)/$(BUILD) prove -j2 $(TESTS)

@@ -146,7 +146,11 @@ int main(int argc, char **argv)
 	if (argc - optind != 1)
 		usage_die("one mesh file is needed (OFF, OBJ or PLY)");
 	const char *in = argv[optind];
-	if (mesh_read(in, &m, err, sizeof err) < 0 || mesh_check_geometry(&m, err, sizeof err) < 0 ||
+	if (mesh_read(in, &m, err, sizeof err) == 0)
+		mesh_drop_unused(&m);
+	else
+		die("%s: %s", in, err);
+	if (mesh_check_geometry(&m, err, sizeof err) < 0 ||
 	    mesh_check_manifold(&m, !m.uv, err, sizeof err) < 0)
 		die("%s: %s", in, err);
 	for (int i = 0; i < 3 * m.nv; i++)

@@ -324,13 +324,22 @@ long fibre_cores_untangled(struct fibre *fib, int nf, const int *nb, double tol,
 	return left;
 }
 
+/* which cores cross, and how: two, or one with itself (a tube folding on a sharp
+ * turn), still after thinning or refused by --no-thin */
+static void crossing_cores(char *who, size_t n, int fa, int fb, int thin)
+{
+	if (fa == fb)
+		snprintf(who, n, "the core of fibre %d %s", fa, thin ? "still crosses itself after thinning" : "crosses itself (--no-thin)");
+	else
+		snprintf(who, n, "the cores of fibres %d and %d %s", fa, fb, thin ? "still cross after thinning" : "cross (--no-thin)");
+}
+
 int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, int thin,
                         struct trimesh *cores, struct trimesh *pushed, long *shrunk, char *err, size_t errlen)
 {
 	int fa = 0, fb = 0, rounds = thin ? 12 : 0;
 	double at[3] = {0, 0, 0};
 	long left;
-	const char *how = thin ? "still cross after thinning" : "cross (--no-thin)";
 	for (int pass = 0;; pass++) {
 		long before;
 		if (ext >= 0) {
@@ -339,8 +348,10 @@ int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, do
 			left = fibre_cores_untangled(fib, nf, nb, tol, max_seg, ext, 0.8, pass < 3 ? rounds : 0, pushed, shrunk,
 			                             &fa, &fb, at);
 			if (left) {
-				snprintf(err, errlen, "the cladding: the cores of fibres %d and %d %s near (%.2f, %.2f, %.2f), %ld "
-				         "crossing faces: no boolean on them", fa, fb, how, at[0], at[1], at[2], left);
+				char who[128];
+				crossing_cores(who, sizeof who, fa, fb, thin);
+				snprintf(err, errlen, "the cladding: %s near (%.2f, %.2f, %.2f), %ld crossing faces: no boolean on them",
+				         who, at[0], at[1], at[2], left);
 				return -1;
 			}
 		}
@@ -348,8 +359,9 @@ int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, do
 		trimesh_free(cores);
 		left = fibre_cores_untangled(fib, nf, nb, tol, max_seg, 0, 0.8, rounds, cores, shrunk, &fa, &fb, at);
 		if (left) {
-			snprintf(err, errlen, "the cores of fibres %d and %d %s near (%.2f, %.2f, %.2f), %ld crossing faces", fa, fb,
-			         how, at[0], at[1], at[2], left);
+			char who[128];
+			crossing_cores(who, sizeof who, fa, fb, thin);
+			snprintf(err, errlen, "%s near (%.2f, %.2f, %.2f), %ld crossing faces", who, at[0], at[1], at[2], left);
 			return -1;
 		}
 		/* nothing thinned since the pushed-out copy was built: it is current */

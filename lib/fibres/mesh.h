@@ -32,6 +32,9 @@ int mesh_parameterize(struct mesh *m, const char *method, char *err, size_t errl
 void mesh_vertex_normals(const struct mesh *m, double *n, int smooth);
 void mesh_face_normal(const struct mesh *m, int f, double n[3]);
 double mesh_face_area(const struct mesh *m, int f);
+/* Removes vertices no face uses (exported meshes often carry some; CGAL's
+ * parameterisation refuses them); returns how many. */
+int mesh_drop_unused(struct mesh *m);
 /* The largest side of the mesh's bounding box. */
 double mesh_extent(const struct mesh *m);
 

@@ -158,17 +158,25 @@ extern "C" int mesh_parameterize(struct mesh *m, const char *method, char *err, 
 	auto uvmap = sm.add_property_map<SM::Vertex_index, K::Point_2>("v:uv").first;
 	SMP::Error_code e;
 	std::string mth(method);
-	if (mth == "lscm")
-		e = SMP::parameterize(sm, SMP::LSCM_parameterizer_3<SM>(), bhd, uvmap);
-	else if (mth == "dcm")
-		e = SMP::parameterize(sm, SMP::Discrete_conformal_map_parameterizer_3<SM,
-		    SMP::Square_border_arc_length_parameterizer_3<SM>>(), bhd, uvmap);
-	else if (mth == "mvc")
-		e = SMP::parameterize(sm, SMP::Mean_value_coordinates_parameterizer_3<SM>(), bhd, uvmap);
-	else if (mth == "arap")
-		e = SMP::parameterize(sm, SMP::ARAP_parameterizer_3<SM>(), bhd, uvmap);
-	else
-		return fail(err, errlen, "unknown parameterisation (lscm, dcm, mvc, arap)");
+	try {
+		if (mth == "lscm")
+			e = SMP::parameterize(sm, SMP::LSCM_parameterizer_3<SM>(), bhd, uvmap);
+		else if (mth == "dcm")
+			e = SMP::parameterize(sm, SMP::Discrete_conformal_map_parameterizer_3<SM,
+			    SMP::Square_border_arc_length_parameterizer_3<SM>>(), bhd, uvmap);
+		else if (mth == "mvc")
+			e = SMP::parameterize(sm, SMP::Mean_value_coordinates_parameterizer_3<SM>(), bhd, uvmap);
+		else if (mth == "arap")
+			e = SMP::parameterize(sm, SMP::ARAP_parameterizer_3<SM>(), bhd, uvmap);
+		else
+			return fail(err, errlen, "unknown parameterisation (lscm, dcm, mvc, arap)");
+	} catch (const std::exception &x) {
+		/* CGAL's preconditions throw: one line, not an abort */
+		std::string what(x.what());
+		std::replace(what.begin(), what.end(), '\n', ' ');
+		snprintf(err, errlen, "CGAL cannot parameterise this mesh: %.200s", what.c_str());
+		return -1;
+	}
 	if (e != SMP::OK) {
 		snprintf(err, errlen, "CGAL parameterisation failed: %s", SMP::get_error_message(e));
 		return -1;

@@ -150,6 +150,29 @@ double mesh_face_area(const struct mesh *m, int f)
 	return 0.5 * sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
 }
 
+int mesh_drop_unused(struct mesh *m)
+{
+	int *to = xmalloc((size_t)(m->nv > 0 ? m->nv : 1) * sizeof *to), n = 0;
+	for (int i = 0; i < m->nv; i++)
+		to[i] = -1;
+	for (int i = 0; i < 3 * m->nf; i++)
+		to[m->tri[i]] = 0;
+	for (int i = 0; i < m->nv; i++)
+		if (to[i] == 0) {
+			to[i] = n;
+			memmove(m->xyz + 3 * n, m->xyz + 3 * i, 3 * sizeof *m->xyz);
+			if (m->uv)
+				memmove(m->uv + 2 * n, m->uv + 2 * i, 2 * sizeof *m->uv);
+			n++;
+		}
+	for (int i = 0; i < 3 * m->nf; i++)
+		m->tri[i] = to[m->tri[i]];
+	free(to);
+	int dropped = m->nv - n;
+	m->nv = n;
+	return dropped;
+}
+
 double mesh_extent(const struct mesh *m)
 {
 	double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, e = 0;
