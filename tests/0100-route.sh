@@ -92,7 +92,10 @@ near "$3" "$1" "$(awk -v a="$1" 'BEGIN { print 0.10 * a }')" "twice the voxels: 
 a=$($F stat "$T/in-f.afs" mean_curvature median) b=$($F stat "$T/in2-f.afs" mean_curvature median)
 near "$b" "$a" "$(awk -v a="$a" 'BEGIN { print 0.06 * a }')" "twice the voxels: median mean curvature within 6% ($a and $b /mm)"
 # the memory estimate before factoring against the peak the kernel saw
-if [ -x /usr/bin/time ]; then
+# (not under the sanitizer, whose shadow memory doubles the peak)
+if [ "${APPFAB_BUILD%/san}" != "$APPFAB_BUILD" ]; then
+	skip "the sanitizer build: its shadow memory is not route's"
+elif [ -x /usr/bin/time ]; then
 	/usr/bin/time -f 'peak %M' route -q --timing --voxels 20000 --base-layout -o "$T/mem.afs" "$T/dome.obj" 2> "$T/mem.log"
 	set -- $(sed -n 's/.*memory estimate \([0-9]*\) MiB.*/\1/p; s/^peak //p' "$T/mem.log")
 	r=$(awk -v e="$1" -v p="$2" 'BEGIN { printf "%.3f", p / 1024 / e }')
