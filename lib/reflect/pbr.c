@@ -116,10 +116,10 @@ int pbr_params_read(const struct pbr_inputs *in, struct pbr_params *p, char *err
 	p->kd = xmalloc(3 * n * sizeof *p->kd);
 	p->f0 = xmalloc(3 * n * sizeof *p->f0);
 	p->r = xmalloc(n * sizeof *p->r);
+	/* colour maps stored as integers are sRGB-encoded unless said otherwise */
+	int srgb0 = in->encoding == PBR_ENC_SRGB || (in->encoding == PBR_ENC_AUTO && !fl[0]);
+	int srgb1 = in->encoding == PBR_ENC_SRGB || (in->encoding == PBR_ENC_AUTO && !fl[1]);
 	for (i = 0; i < n; i++) {
-		/* colour maps stored as integers are sRGB-encoded unless said otherwise */
-		int srgb0 = in->encoding == PBR_ENC_SRGB || (in->encoding == PBR_ENC_AUTO && !fl[0]);
-		int srgb1 = in->encoding == PBR_ENC_SRGB || (in->encoding == PBR_ENC_AUTO && !fl[1]);
 		float col[3], sec[3], r[3];
 		int c;
 		if (map_value(&m[0], i, w, 1, srgb0, col, err, errlen) < 0 ||
@@ -284,19 +284,18 @@ int pbr_svbrdf(const struct pbr_params *p, int levels, const struct reduction *r
 	/* two passes over the pixels, so no n x M array of raw weights is held: the
 	 * first finds the scale and the materials used, the second writes weights */
 	keep = xcalloc((size_t)M, sizeof *keep);
-	for (i = 0; i < n; i++) {
-		double q[3 + 4 * 64 + 1], sum = 0;
-		pixel_raw(p, i, node, K, M, q);
-		for (j = 0; j < M - 1; j++)
-			keep[j] |= q[j] > 0, sum += q[j];
-		S = fmax(S, sum);
-	}
-	for (i = 0; i < n; i++) {
-		double q[3 + 4 * 64 + 1], sum = 0;
-		pixel_raw(p, i, node, K, M, q);
-		for (j = 0; j < M - 1; j++)
-			sum += q[j];
-		keep[M - 1] |= S - sum > 0;
+	{
+		/* black is used where a pixel's raw sum is below the largest, S */
+		double least = INFINITY;
+		for (i = 0; i < n; i++) {
+			double q[3 + 4 * 64 + 1], sum = 0;
+			pixel_raw(p, i, node, K, M, q);
+			for (j = 0; j < M - 1; j++)
+				keep[j] |= q[j] > 0, sum += q[j];
+			S = fmax(S, sum);
+			least = fmin(least, sum);
+		}
+		keep[M - 1] = least < S;
 	}
 	for (j = 0; j < M; j++)
 		used += keep[j];
