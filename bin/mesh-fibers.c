@@ -247,8 +247,10 @@ int main(int argc, char **argv)
 			afs_meta_setf(&f, "sections.kept", "%ld", kept);
 		if (cm.nf)
 			afs_meta_setf(&f, "cores.triangles", "%d", cm.nf);
-		if (clm.nf)
+		if (clm.nf) {
 			afs_meta_setf(&f, "cladding.triangles", "%d", clm.nf);
+			afs_meta_setf(&f, "cladding.slivers_dropped", "%ld", pr.slivers);
+		}
 		afs_meta_setf(&f, "sections.inside_walls", "%ld", clipped);
 		afs_meta_setf(&f, "sections.below_resolution", "%ld", thin_cores);
 	}

@@ -98,6 +98,10 @@ void trimesh_free(struct trimesh *m);
 /* Sorts vertices by position and faces by index: the same triangles give the
  * same arrays whatever order a library produced them in. */
 void trimesh_canonical(struct trimesh *m);
+/* Removes the parts (vertex-connected components) that enclose less than
+ * min_volume: the zero-volume slivers a boolean can leave beside its result.
+ * Returns how many parts went (lib/fibres/fibre_mesh.c). */
+long trimesh_drop_slivers(struct trimesh *m, double min_volume);
 /* Binary STL through a temporary (lib/fibres/stl.c); `what` fills the 80-byte header. */
 void stl_write(const char *path, const struct trimesh *m, const char *what);
 
@@ -201,6 +205,7 @@ struct fibre_print_opts {
 struct fibre_print {
 	int collapsed;                  /* sections whose neighbours were nearer than the gap */
 	long inside_walls, thinned, kept, below_resolution;
+	long slivers;           /* parts of the cladding boolean smaller than a printer voxel, dropped */
 	double core_q[3];               /* core widths: min, median, max (mm) */
 	struct trimesh cores, cladding;
 	double t_cross, t_bool;         /* seconds: crossing checks and thinning, the boolean */

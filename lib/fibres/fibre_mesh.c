@@ -108,6 +108,67 @@ void trimesh_free(struct trimesh *m)
 	memset(m, 0, sizeof *m);
 }
 
+static int root(int *up, int x)
+{
+	while (up[x] != x)
+		x = up[x] = up[up[x]];
+	return x;
+}
+
+long trimesh_drop_slivers(struct trimesh *m, double min_volume)
+{
+	int *up = xmalloc((size_t)(m->nv > 0 ? m->nv : 1) * sizeof *up), *to;
+	double *vol = xcalloc((size_t)(m->nv > 0 ? m->nv : 1), sizeof *vol);
+	long dropped = 0;
+	int nf = 0, nv = 0;
+	for (int i = 0; i < m->nv; i++)
+		up[i] = i;
+	for (int f = 0; f < m->nf; f++) {
+		int a = root(up, m->f[3 * f]);
+		for (int k = 1; k < 3; k++) {
+			int b = root(up, m->f[3 * f + k]);
+			if (b != a)
+				up[b] = a;
+		}
+	}
+	/* each part's enclosed volume, by the divergence theorem (origin-based tetrahedra) */
+	for (int f = 0; f < m->nf; f++) {
+		const double *p = m->v + 3 * m->f[3 * f], *q = m->v + 3 * m->f[3 * f + 1], *r = m->v + 3 * m->f[3 * f + 2];
+		vol[root(up, m->f[3 * f])] += (p[0] * (q[1] * r[2] - q[2] * r[1]) - p[1] * (q[0] * r[2] - q[2] * r[0]) +
+		                              p[2] * (q[0] * r[1] - q[1] * r[0])) / 6;
+	}
+	for (int f = 0; f < m->nf; f++) {
+		if (fabs(vol[root(up, m->f[3 * f])]) < min_volume) {
+			dropped++;
+			continue;
+		}
+		memmove(m->f + 3 * nf++, m->f + 3 * f, 3 * sizeof *m->f);
+	}
+	if (dropped) {
+		/* count parts, not faces, and keep only the vertices the faces left use */
+		long parts = 0;
+		for (int i = 0; i < m->nv; i++)
+			parts += up[i] == i && fabs(vol[i]) < min_volume;
+		to = xmalloc((size_t)m->nv * sizeof *to);
+		for (int i = 0; i < m->nv; i++)
+			to[i] = -1;
+		for (int k = 0; k < 3 * nf; k++)
+			to[m->f[k]] = 0;
+		for (int i = 0; i < m->nv; i++)
+			if (to[i] == 0) {
+				to[i] = nv;
+				memmove(m->v + 3 * nv++, m->v + 3 * i, 3 * sizeof *m->v);
+			}
+		for (int k = 0; k < 3 * nf; k++)
+			m->f[k] = to[m->f[k]];
+		m->nf = nf, m->nv = nv;
+		free(to);
+		dropped = parts;
+	}
+	free(up), free(vol);
+	return dropped;
+}
+
 static const double *canon_v;
 
 static int by_position(const void *a, const void *b)

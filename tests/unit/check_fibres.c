@@ -1,5 +1,6 @@
 /* check_fibres.c: the base's printability checks (lib/fibres/fibre_base.c). */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "fibre.h"
@@ -69,11 +70,37 @@ START_TEST(base_folds_found_where_they_are)
 }
 END_TEST
 
+/* a unit cube (12 faces, outward) beside a zero-volume sliver: one triangle
+ * and the same triangle reversed, on vertices of its own */
+START_TEST(slivers_dropped_body_kept)
+{
+	static const double v[] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1,
+	                           5, 5, 5, 5.1, 5, 5, 5, 5.1, 5};
+	static const int f[] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5,
+	                        2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7, 8, 9, 10, 8, 10, 9};
+	struct trimesh m = {0};
+	m.nv = 11, m.nf = 14;
+	m.v = malloc(sizeof v), m.f = malloc(sizeof f);
+	memcpy(m.v, v, sizeof v), memcpy(m.f, f, sizeof f);
+	ck_assert_int_eq(trimesh_drop_slivers(&m, 1e-4), 1);
+	ck_assert_int_eq(m.nf, 12);
+	ck_assert_int_eq(m.nv, 8);
+	for (int k = 0; k < 36; k++)
+		ck_assert_int_eq(m.f[k], f[k]);
+	ck_assert_int_eq(trimesh_drop_slivers(&m, 1e-4), 0);
+	/* a threshold above the cube's volume takes the cube too */
+	ck_assert_int_eq(trimesh_drop_slivers(&m, 2), 1);
+	ck_assert_int_eq(m.nf, 0);
+	trimesh_free(&m);
+}
+END_TEST
+
 Suite *suite_fibres(void)
 {
 	Suite *s = suite_create("fibres");
 	TCase *tc = tcase_create("core");
 	tcase_add_test(tc, base_folds_found_where_they_are);
+	tcase_add_test(tc, slivers_dropped_body_kept);
 	suite_add_tcase(s, tc);
 	return s;
 }
