@@ -233,8 +233,8 @@ int main(int argc, char **argv)
 	int peak[2][3] = {{0, 0, 0}, {0, 0, 0}};
 	for (int i = 0; i < nf; i++)
 		if (fib[i].connected && isfinite(fib[i].max_comp_at) && isfinite(fib[i].max_comp_lin_at)) {
-			peak[0][fib[i].max_comp_at < 1.0 / 3 ? 0 : fib[i].max_comp_at < 2.0 / 3 ? 1 : 2]++;
-			peak[1][fib[i].max_comp_lin_at < 1.0 / 3 ? 0 : fib[i].max_comp_lin_at < 2.0 / 3 ? 1 : 2]++;
+			peak[0][(int)fmin(2, 3 * fib[i].max_comp_at)]++;
+			peak[1][(int)fmin(2, 3 * fib[i].max_comp_lin_at)]++;
 		}
 	afs_meta_setf(&f, "compression.peaks_base_middle_surface", "%d,%d,%d", peak[0][0], peak[0][1], peak[0][2]);
 	afs_meta_setf(&f, "compression_linear.peaks_base_middle_surface", "%d,%d,%d", peak[1][0], peak[1][1], peak[1][2]);

@@ -124,7 +124,7 @@ cmp -s "$T/plane.gcvf" "$T/plane2.gcvf"; ok $? "--gcvf: the same bytes on a reru
 w=$(mesh-fibers -q --fibres 400 --gap 1.1 -o "$T/cram.afs" "$T/plane.afs" 2>&1)
 like "$w" "^mesh-fibers: $T/plane.afs: 4[0-9][0-9] fibres start nearer a neighbour than the gap plus the printer's resolution \\(1.14 mm\\); the closest pair 1.0[0-9] mm apart at \\([0-9.]*, [0-9.]*\\) mm" \
 	"crammed fibres: one warning with the count, the spacing and the place"
-is "$(afs-info "$T/cram.afs" | sed -n 's/^  meta base\.\(crammed\|folded_mm2\)=//p' | tr '\n' ' ')" "0 $(afs-info "$T/cram.afs" | sed -n 's/^  meta base.crammed=//p') " \
+is "$(afs-info "$T/cram.afs" | sed -n 's/^  meta base\.\(crammed\|folded_mm2\)=//p' | tr '\n' ' ')" "0 $(echo "$w" | sed -n 's/^mesh-fibers: [^:]*: \([0-9]*\) fibres start nearer.*/\1/p') " \
 	"the meta counts them; the plane's base does not fold"
 mkdir "$T/dir.gcvf"
 err=$(mesh-fibers -q --fibres 60 --gap 0.2 --layer 0.5 --gcvf "$T/dir.gcvf" -o "$T/dirf.afs" "$T/plane.afs" 2>&1)
