@@ -112,11 +112,14 @@ ok $? "the scaled currents are parallel to the planned ones (worst cosine $(cat 
 # ignores them, and send-field keeps a signal ignored at start ignored); it execs, so
 # only in the background.
 # wait_for FILE BYTES: until FILE holds that much (at most 10 s, so slow builds pass)
-wait_for() { for i in $(seq 200); do [ "$(wc -c < "$1" 2>/dev/null || echo 0)" -ge "$2" ] && return; sleep 0.05; done; }
+wait_for() { for i in $(seq 200); do [ "$(wc -c 2>/dev/null < "$1" || echo 0)" -ge "$2" ] && return; sleep 0.05; done; }
 dfl() { exec $PY -c 'import os, signal, sys
 for s in (signal.SIGINT, signal.SIGQUIT): signal.signal(s, signal.SIG_DFL)
 os.execvp(sys.argv[1], sys.argv[1:])' "$@"; }
 for sig in INT QUIT TERM HUP USR1 USR2 ALRM XCPU PROF RTMIN SEGV TERM+USR1; do
+	# the background job truncates the file when it gets there: until then the last
+	# round's frames would pass for this one's and the signal would hit the shell
+	rm -f "$T/int.bin"
 	dfl send-field --dry-run --realtime "$T/plan.afs" > "$T/int.bin" 2> "$T/int.err" &
 	pid=$!
 	wait_for "$T/int.bin" 300
