@@ -7,9 +7,10 @@
 #include "afs_io.h"
 #include "args.h"
 #include "pbr.h"
+#include "svbrdf_tile.h"
 #include "util.h"
 
-enum { O_BASE = 256, O_METAL, O_ROUGH, O_DIFF, O_SPEC, O_GLOSS, O_ENC, O_LEVELS, O_SAMPLES, O_RED, O_MAXMEM };
+enum { O_BASE = 256, O_METAL, O_ROUGH, O_DIFF, O_SPEC, O_GLOSS, O_ENC, O_LEVELS, O_SAMPLES, O_RED, O_MAXMEM, O_REGION, O_HALO, O_BASIS, O_BASISONLY };
 
 int main(int argc, char **argv)
 {
@@ -19,16 +20,21 @@ int main(int argc, char **argv)
 		{"specular", required_argument, 0, O_SPEC}, {"glossiness", required_argument, 0, O_GLOSS},
 		{"color-encoding", required_argument, 0, O_ENC}, {"roughness-levels", required_argument, 0, O_LEVELS},
 		{"samples", required_argument, 0, O_SAMPLES}, {"reduction", required_argument, 0, O_RED},
-		{"max-memory", required_argument, 0, O_MAXMEM}, {0}};
-	const char *output = NULL, *base = NULL, *metal = NULL, *rough = NULL, *diff = NULL, *spec = NULL, *gloss = NULL;
+		{"max-memory", required_argument, 0, O_MAXMEM}, {"region", required_argument, 0, O_REGION},
+		{"halo", required_argument, 0, O_HALO}, {"basis", required_argument, 0, O_BASIS},
+		{"basis-only", no_argument, 0, O_BASISONLY}, {0}};
+	const char *output = NULL, *basisfile = NULL, *region = NULL, *base = NULL, *metal = NULL, *rough = NULL, *diff = NULL, *spec = NULL, *gloss = NULL;
 	struct pbr_inputs in = {PBR_METALLIC, PBR_ENC_AUTO, 0, NULL, NULL, NULL};
 	struct reduction red = {REDUCE_MEAN, 45 * M_PI / 180};
-	struct pbr_params p;
+	struct pbr_maps mp;
+	struct pbr_basis pb;
 	struct curves basis;
 	struct afs_writer w;
-	int c, levels = 16, samples = 90;
+	struct tile t;
+	struct afs_frame meta;
+	int c, levels = 16, samples = 90, halo = 0, basis_only = 0, y;
+	long clamped = 0;
 	double max_bytes = 8.0 * (1 << 30);
-	float *weights;
 	char err[512];
 
 	args_init(argc, argv);
@@ -57,6 +63,10 @@ int main(int argc, char **argv)
 				usage_die("--reduction: '%s' is not mean:DEG or slice:DEG with DEG in [0, 90)", optarg);
 			break;
 		case O_MAXMEM: max_bytes = parse_gib(optarg, "--max-memory"); break;
+		case O_REGION: region = optarg; break;
+		case O_HALO: halo = (int)parse_long(optarg, 0, 1 << 20, "--halo"); break;
+		case O_BASIS: basisfile = optarg; break;
+		case O_BASISONLY: basis_only = 1; break;
 		default: args_common(c, &output);
 		}
 	}
@@ -77,15 +87,81 @@ int main(int argc, char **argv)
 		in.convention = PBR_SPECULAR, in.gloss = !!gloss;
 		in.colour = diff, in.second = spec, in.rough = gloss ? gloss : rough;
 	}
-	if (pbr_params_read(&in, &p, err, sizeof err) < 0)
+	if (basis_only && (basisfile || region))
+		usage_die("--basis-only writes the basis of the whole maps: not with --basis or --region");
+	if (halo && !region)
+		usage_die("--halo needs --region");
+	if (pbr_maps_open(&in, &mp, err, sizeof err) < 0)
 		die("%s", err);
-	if (pbr_svbrdf(&p, levels, &red, samples, max_bytes, in.colour, &basis, &weights, err, sizeof err) < 0)
+	t.W = mp.w, t.H = mp.h;
+	t.own = (struct rect){0, 0, mp.w, mp.h};
+	if (region) {
+		char *end;
+		long v[4];
+		const char *q = region;
+		for (int i = 0; i < 4; i++, q = end + 1) {
+			v[i] = strtol(q, &end, 10);
+			if (end == q || v[i] < 0 || v[i] > 1 << 30 || *end != (i < 3 ? ',' : 0))
+				usage_die("--region X,Y,W,H: four whole numbers, not '%s'", region);
+		}
+		if (v[2] < 1 || v[3] < 1 || v[0] + v[2] > mp.w || v[1] + v[3] > mp.h)
+			die("--region %s: not inside the maps' %d x %d pixels", region, mp.w, mp.h);
+		t.own = (struct rect){(int)v[0], (int)v[1], (int)v[2], (int)v[3]};
+	}
+	t.win = tile_window(t.own, halo, mp.w, mp.h);
+	/* one basis for every tile of an image (from a file), or the whole maps' */
+	if (basisfile) {
+		struct afs_reader rb;
+		afs_open_input(&rb, basisfile);
+		curves_read(&rb, &basis);
+		if (pbr_basis_from_curves(&basis, &pb, err, sizeof err) < 0)
+			afs_die(&rb, "%s", err);
+		if (basis.nh != samples)
+			afs_die(&rb, "%d theta_h samples, but --samples is %d", basis.nh, samples);
+	} else if (pbr_basis_scan(&mp, levels, &red, samples, &pb, &basis, err, sizeof err) < 0) {
 		die("%s", err);
+	}
+	{
+		/* a band of rows of every map and its weights */
+		double need = 32.0 * mp.w * (3 * 3 + 7) * 4 + 32.0 * t.win.w * pb.used * 4;
+		if (need > max_bytes)
+			die("%s: rows of %d pixels over %d basis materials need about %.3g GiB, above --max-memory %.3g GiB",
+			    in.colour, mp.w, pb.used, need / (1 << 30), max_bytes / (1 << 30));
+	}
 	afs_open_output(&w, output);
-	svbrdf_write(&w, &basis, p.h, p.w, weights, argc, argv, NULL);
+	if (basis_only) {
+		struct afs_frame f;
+		afs_frame_copy(&f, &basis.f);
+		afs_meta_provenance(&f, argc, argv);
+		eafs_write_header(&w, &f);
+		eafs_write_f64(&w, basis.rho, (size_t)basis.n * basis.nh * 3);
+		afs_close_output(&w);
+		return EXIT_OK;
+	}
+	t.basis = tile_basis_crc(&basis);
+	afs_frame_init(&meta, "image", AFS_F32);
+	if (region)
+		tile_meta_set(&meta, &t);
+	svbrdf_write_head(&w, &basis, t.win.h, t.win.w, argc, argv, NULL, &meta);
+	/* a band at a time: the weights of a map of any size are never held */
+	for (y = t.win.y; y < t.win.y + t.win.h; y += 32) {
+		struct pbr_params p;
+		int h = y + 32 < t.win.y + t.win.h ? 32 : t.win.y + t.win.h - y;
+		float *wt = xmalloc((size_t)t.win.w * h * pb.used * sizeof *wt);
+		if (pbr_params_read(&mp, t.win.x, y, t.win.w, h, &p, err, sizeof err) < 0 ||
+		    pbr_weights(&pb, &p, t.win.x, y, wt, err, sizeof err) < 0)
+			die("%s", err);
+		eafs_write_raw(&w, wt, (size_t)t.win.w * h * pb.used);
+		clamped += p.clamped;
+		pbr_params_free(&p);
+		free(wt);
+		progress("writing weights", y + h - t.win.y, t.win.h);
+	}
+	progress_end();
+	pbr_maps_close(&mp);
 	afs_close_output(&w);
-	if (p.clamped)
-		warn("%ld pixels had roughness below %g, the least the theta_h cells resolve: raised to it", p.clamped,
+	if (clamped)
+		warn("%ld pixels had roughness below %g, the least the theta_h cells resolve: raised to it", clamped,
 		     PBR_MIN_ROUGHNESS);
 	return EXIT_OK;
 }

@@ -141,7 +141,9 @@ int main(int argc, char **argv)
 		const char *names[] = {"ink-weights", "clip", "convex", "gradient", "cluster"};
 		long its = svmap_run(&g, &sv, &o, X, err);
 		afs_open_output(&w, output);
-		svbrdf_write(&w, &inks, sv.rows, sv.cols, X, argc, argv, names[o.method + 1]);
+		/* a tile stays a tile: its place in the image goes with the print */
+		svbrdf_write_head(&w, &inks, sv.rows, sv.cols, argc, argv, names[o.method + 1], &sv.wf);
+		eafs_write_raw(&w, X, n * inks.n);
 		svbrdf_write_error(&w, sv.rows, sv.cols, err, its, argc, argv);
 		if (exr) {
 			char e2[256];

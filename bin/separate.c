@@ -1,31 +1,42 @@
 /* separate: ink separations of a printed svBRDF for a print workflow: one contone
  * image per ink (16-bit TIFF) and halftoned masks whose local ink fractions match the
- * weights (vector error diffusion: every dot gets exactly one ink stack). */
-#include <math.h>
+ * weights (vector error diffusion: every dot gets exactly one ink stack). The print
+ * may come as tiles (project's outputs for tiles of one image); either way it is read,
+ * diffused and written a row at a time, so a print of any size fits in memory. */
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "afs_io.h"
 #include "args.h"
 #include "image_io.h"
-#include "svbrdf.h"
-#include "picture.h"
+#include "ofile.h"
+#include "svbrdf_tile.h"
 #include "util.h"
 
-enum { O_PREFIX = 256, O_NOHALFTONE };
+enum { O_PREFIX = 256, O_NOHALFTONE, O_EXR, O_BASIS };
+
+static void out_row(struct image_out *o, const float *row, const char *path)
+{
+	char e[256];
+	if (image_out_row(o, row, e, sizeof e) < 0)
+		die("%s: %s", path, e);
+}
 
 int main(int argc, char **argv)
 {
 	static const struct option longopts[] = {
-		COMMON_LONGOPTS, {"prefix", required_argument, 0, O_PREFIX}, {"no-halftone", no_argument, 0, O_NOHALFTONE}, {0}};
-	const char *prefix = NULL;
+		COMMON_LONGOPTS, {"prefix", required_argument, 0, O_PREFIX}, {"no-halftone", no_argument, 0, O_NOHALFTONE},
+		{"exr", required_argument, 0, O_EXR}, {"basis", required_argument, 0, O_BASIS}, {0}};
+	const char *prefix = NULL, *exr = NULL, *basis = NULL;
+	char *stdin_only[] = {"-"};
 	int c, halftone = 1, i, y, K, W, H;
-	struct afs_reader r;
-	struct svbrdf sv = {0};
-	float *plane, *err0, *err1;
-	unsigned char *dot;
-	char path[4096], e[256];
+	uint32_t expect = 0;
+	struct curves inks;
+	struct stitch *st;
+	struct image_out **sep, **dots = NULL;
+	struct exr_out *ex = NULL;
+	float *w, *err0, *err1, *plane;
+	char **path, e[256];
 
 	args_init(argc, argv);
 	while ((c = getopt_long(argc, argv, COMMON_SHORTOPTS, longopts, NULL)) != -1) {
@@ -33,38 +44,62 @@ int main(int argc, char **argv)
 			prefix = optarg;
 		else if (c == O_NOHALFTONE)
 			halftone = 0;
+		else if (c == O_EXR)
+			exr = optarg;
+		else if (c == O_BASIS)
+			basis = optarg;
 		else
 			args_common(c, NULL);
 	}
 	if (!prefix)
 		usage_die("--prefix PATH is needed (files PATH-INK.tif, PATH-INK-dots.png)");
-	if (argc - optind > 1)
-		usage_die("one input at most");
-	afs_open_input(&r, optind < argc ? argv[optind] : "-");
-	curves_read(&r, &sv.basis);
-	if (!sv.basis.f.axis[0].labels)
-		afs_die(&r, "the inks need names");
-	if (!svbrdf_read_weights(&r, &sv))
-		die("%s: frame 2: missing (expected the ink weights)", r.name);
-	K = sv.M, W = sv.cols, H = sv.rows;
-	plane = xmalloc((size_t)W * H * 3 * sizeof *plane);
-	dot = xcalloc((size_t)W * H, 1);
-	if (halftone) {
-		/* Floyd-Steinberg on the weight vector: each pixel prints the ink with the
-		 * largest wanted-plus-carried amount, and the difference moves on */
-		err0 = xcalloc((size_t)(W + 2) * K, sizeof *err0);
-		err1 = xcalloc((size_t)(W + 2) * K, sizeof *err1);
+	if (basis) {
+		/* the basis the tiles must have been made over: an older tile is stale */
+		struct afs_reader rb;
+		struct curves b;
+		afs_open_input(&rb, basis);
+		curves_read(&rb, &b);
+		expect = tile_basis_crc(&b);
+	}
+	st = optind < argc ? stitch_open(argv + optind, argc - optind, expect, &W, &H, &inks)
+	                   : stitch_open(stdin_only, 1, expect, &W, &H, &inks);
+	K = inks.n;
+	sep = xcalloc((size_t)K, sizeof *sep);
+	path = xcalloc(2 * (size_t)K, sizeof *path);
+	if (halftone)
+		dots = xcalloc((size_t)K, sizeof *dots);
+	for (i = 0; i < 2 * K; i++) {
+		const char *ink = inks.f.axis[0].labels[i % K];
+		if (i >= K && !halftone)
+			break;
+		path[i] = xmalloc(strlen(prefix) + strlen(ink) + 16);
+		sprintf(path[i], i < K ? "%s-%s.tif" : "%s-%s-dots.png", prefix, ink);
+		/* contone: the ink amount, linear (no sRGB curve: this is data, not a picture) */
+		if (!((i < K ? sep : dots)[i % K] = image_out_open(ofile_path(path[i]), W, H, 3, i < K ? 16 : 8, e, sizeof e)))
+			die("%s: %s", path[i], e);
+	}
+	if (exr && !(ex = exr_out_open(ofile_path(exr), W, H, K, (const char *const *)inks.f.axis[0].labels, e, sizeof e)))
+		die("%s: %s", exr, e);
+	w = xmalloc((size_t)W * K * sizeof *w);
+	plane = xmalloc((size_t)W * 3 * sizeof *plane);
+	/* Floyd-Steinberg on the weight vector: each pixel prints the ink with the
+	 * largest wanted-plus-carried amount, and the difference moves on */
+	err0 = xcalloc((size_t)(W + 2) * K, sizeof *err0);
+	err1 = xcalloc((size_t)(W + 2) * K, sizeof *err1);
+	{
+		unsigned char *dot = xmalloc((size_t)W);
 		for (y = 0; y < H; y++) {
 			int serp = y & 1;
-			for (int xi = 0; xi < W; xi++) {
+			stitch_row(st, y, w);
+			for (int xi = 0; xi < W && halftone; xi++) {
 				int x0 = serp ? W - 1 - xi : xi, best = 0, dir = serp ? -1 : 1;
 				float *cur = err0 + (size_t)(x0 + 1) * K, v[256];
 				for (i = 0; i < K; i++) {
-					v[i] = sv.w[((size_t)y * W + x0) * K + i] + cur[i];
+					v[i] = w[(size_t)x0 * K + i] + cur[i];
 					if (v[i] > v[best])
 						best = i;
 				}
-				dot[(size_t)y * W + x0] = (unsigned char)best;
+				dot[x0] = (unsigned char)best;
 				for (i = 0; i < K; i++) {
 					float q = v[i] - (i == best);
 					err0[(size_t)(x0 + 1 + dir) * K + i] += q * 7 / 16;
@@ -75,25 +110,32 @@ int main(int argc, char **argv)
 			}
 			memcpy(err0, err1, (size_t)(W + 2) * K * sizeof *err0);
 			memset(err1, 0, (size_t)(W + 2) * K * sizeof *err1);
+			for (i = 0; i < K; i++) {
+				for (int x = 0; x < W; x++)
+					plane[3 * x] = plane[3 * x + 1] = plane[3 * x + 2] = w[(size_t)x * K + i];
+				out_row(sep[i], plane, path[i]);
+				if (!halftone)
+					continue;
+				for (int x = 0; x < W; x++)
+					plane[3 * x] = plane[3 * x + 1] = plane[3 * x + 2] = dot[x] == i;
+				out_row(dots[i], plane, path[K + i]);
+			}
+			if (ex && exr_out_row(ex, w, e, sizeof e) < 0)
+				die("%s: %s", exr, e);
+			progress("separating rows", y + 1, H);
 		}
-		free(err0);
-		free(err1);
+		progress_end();
+		free(dot);
 	}
+	stitch_close(st);
 	for (i = 0; i < K; i++) {
-		const char *ink = sv.basis.f.axis[0].labels[i];
-		for (size_t p = 0; p < (size_t)W * H; p++)
-			plane[3 * p] = plane[3 * p + 1] = plane[3 * p + 2] = sv.w[p * K + i];
-		snprintf(path, sizeof path, "%s-%s.tif", prefix, ink);
-		/* contone: the ink amount, linear (no sRGB curve: this is data, not a picture) */
-		if (image_write_atomic(path, W, H, 3, plane, 16, e, sizeof e) < 0)
-			die("%s: %s", path, e);
-		if (!halftone)
-			continue;
-		for (size_t p = 0; p < (size_t)W * H; p++)
-			plane[3 * p] = plane[3 * p + 1] = plane[3 * p + 2] = dot[p] == i;
-		snprintf(path, sizeof path, "%s-%s-dots.png", prefix, ink);
-		if (image_write_atomic(path, W, H, 3, plane, 8, e, sizeof e) < 0)
-			die("%s: %s", path, e);
+		if (image_out_close(sep[i], e, sizeof e) < 0)
+			die("%s: %s", path[i], e);
+		if (halftone && image_out_close(dots[i], e, sizeof e) < 0)
+			die("%s: %s", path[K + i], e);
 	}
+	if (ex && exr_out_close(ex, e, sizeof e) < 0)
+		die("%s: %s", exr, e);
+	/* every image is staged: all appear together at exit, or none */
 	return EXIT_OK;
 }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "image_io.h"
@@ -64,4 +65,61 @@ extern "C" int exr_write_channels(const char *path, int w, int h, int nch, const
 		snprintf(err, errlen, "cannot write EXR: %s", e.what());
 		return -1;
 	}
+}
+
+struct exr_out {
+	Imf::OutputFile *file;
+	int w, nch;
+	std::vector<std::string> names;
+};
+
+extern "C" struct exr_out *exr_out_open(const char *path, int w, int h, int nch, const char *const *names,
+                                        char *err, size_t errlen)
+{
+	try {
+		Imf::Header hdr(w, h);
+		for (int c = 0; c < nch; c++)
+			hdr.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
+		exr_out *o = new exr_out;
+		o->file = new Imf::OutputFile(path, hdr);
+		o->w = w, o->nch = nch;
+		for (int c = 0; c < nch; c++)
+			o->names.push_back(names[c]);
+		return o;
+	} catch (const std::exception &e) {
+		snprintf(err, errlen, "cannot write EXR: %s", e.what());
+		return NULL;
+	}
+}
+
+extern "C" int exr_out_row(struct exr_out *o, const float *row, char *err, size_t errlen)
+{
+	try {
+		// the slice's base is placed so that the current scanline's pixels land on row
+		int y = o->file->currentScanLine();
+		char *base = (char *)row - (size_t)y * o->nch * sizeof(float) * (size_t)o->w;
+		Imf::FrameBuffer fb;
+		for (int c = 0; c < o->nch; c++)
+			fb.insert(o->names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), o->nch * sizeof(float),
+			                                  o->nch * sizeof(float) * (size_t)o->w));
+		o->file->setFrameBuffer(fb);
+		o->file->writePixels(1);
+		return 0;
+	} catch (const std::exception &e) {
+		snprintf(err, errlen, "cannot write EXR: %s", e.what());
+		return -1;
+	}
+}
+
+extern "C" int exr_out_close(struct exr_out *o, char *err, size_t errlen)
+{
+	int rc = 0;
+	try {
+		delete o->file;
+	} catch (const std::exception &e) {
+		snprintf(err, errlen, "cannot write EXR: %s", e.what());
+		rc = -1;
+	}
+	delete o;
+	return rc;
 }

@@ -29,6 +29,26 @@ int image_read(const char *path, int *w, int *h, int *nch, float **px, char *err
 int image_read_typed(const char *path, int *w, int *h, int *nch, float **px, int *floating, char *err,
                      size_t errlen);
 
+/* Row by row, so that an image of any size passes through a few rows of memory:
+ * a reader returns rows [y0, y1) in order (all columns, nch floats a pixel); a
+ * writer takes one row at a time, top first (TIFF in strips, PNG by rows, EXR by
+ * scanlines). Open returns NULL with err; the others 0, or -1 with err. */
+struct image_in;
+struct image_in *image_in_open(const char *path, int *w, int *h, int *nch, int *floating, char *err,
+                               size_t errlen);
+int image_in_rows(struct image_in *im, int y0, int y1, float *px, char *err, size_t errlen);
+void image_in_close(struct image_in *im);
+struct image_out;
+struct image_out *image_out_open(const char *path, int w, int h, int nch, int bits, char *err, size_t errlen);
+int image_out_row(struct image_out *o, const float *row, char *err, size_t errlen);
+int image_out_close(struct image_out *o, char *err, size_t errlen);
+/* An EXR of named float channels (as exr_write_channels), a scanline at a time. */
+struct exr_out;
+struct exr_out *exr_out_open(const char *path, int w, int h, int nch, const char *const *names, char *err,
+                             size_t errlen);
+int exr_out_row(struct exr_out *o, const float *row, char *err, size_t errlen);
+int exr_out_close(struct exr_out *o, char *err, size_t errlen);
+
 #ifdef __cplusplus
 }
 #endif

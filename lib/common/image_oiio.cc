@@ -69,3 +69,92 @@ extern "C" int image_read_typed(const char *path, int *w, int *h, int *nch, floa
 	in->close();
 	return 0;
 }
+
+struct image_in {
+	std::unique_ptr<ImageInput> in;
+	int nch;
+};
+
+extern "C" struct image_in *image_in_open(const char *path, int *w, int *h, int *nch, int *floating, char *err,
+                                          size_t errlen)
+{
+	auto in = ImageInput::open(path);
+	if (!in) {
+		snprintf(err, errlen, "cannot read image: %s", geterror().c_str());
+		return NULL;
+	}
+	const ImageSpec &spec = in->spec();
+	*w = spec.width, *h = spec.height, *nch = spec.nchannels;
+	if (floating)
+		*floating = spec.format.is_floating_point();
+	image_in *im = new image_in;
+	im->nch = spec.nchannels;
+	im->in = std::move(in);
+	return im;
+}
+
+extern "C" int image_in_rows(struct image_in *im, int y0, int y1, float *px, char *err, size_t errlen)
+{
+	if (!im->in->read_scanlines(0, 0, y0, y1, 0, 0, im->nch, TypeDesc::FLOAT, px)) {
+		std::string why = im->in->geterror();
+		snprintf(err, errlen, "cannot read rows %d to %d: %s", y0, y1 - 1,
+		         why.empty() ? "its pixels are truncated or corrupt" : why.c_str());
+		return -1;
+	}
+	return 0;
+}
+
+extern "C" void image_in_close(struct image_in *im)
+{
+	if (im)
+		im->in->close();
+	delete im;
+}
+
+struct image_out {
+	std::unique_ptr<ImageOutput> out;
+	int y;
+};
+
+extern "C" struct image_out *image_out_open(const char *path, int w, int h, int nch, int bits, char *err,
+                                            size_t errlen)
+{
+	auto out = ImageOutput::create(path);
+	if (!out) {
+		snprintf(err, errlen, "no image format for this file name: %s", geterror().c_str());
+		return NULL;
+	}
+	TypeDesc t = bits == 8 ? TypeDesc::UINT8 : bits == 16 ? TypeDesc::UINT16 : TypeDesc::FLOAT;
+	ImageSpec spec(w, h, nch, t);
+	spec.attribute("DateTime", "1970:01:01 00:00:00");
+	// strips of a few rows, so a reader never needs the whole image either
+	spec.attribute("tiff:RowsPerStrip", 16);
+	if (!out->open(path, spec)) {
+		snprintf(err, errlen, "cannot create: %s", out->geterror().c_str());
+		return NULL;
+	}
+	image_out *o = new image_out;
+	o->out = std::move(out);
+	o->y = 0;
+	return o;
+}
+
+extern "C" int image_out_row(struct image_out *o, const float *row, char *err, size_t errlen)
+{
+	if (!o->out->write_scanline(o->y++, 0, TypeDesc::FLOAT, row)) {
+		snprintf(err, errlen, "%s", o->out->geterror().c_str());
+		return -1;
+	}
+	return 0;
+}
+
+extern "C" int image_out_close(struct image_out *o, char *err, size_t errlen)
+{
+	int rc = 0;
+	if (!o->out->close()) {
+		snprintf(err, errlen, "%s", o->out->geterror().c_str());
+		rc = -1;
+	}
+	delete o;
+	return rc;
+}

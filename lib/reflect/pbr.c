@@ -8,12 +8,17 @@
 #include "pbr.h"
 #include "util.h"
 
-/* One input: a map's pixels, or a constant broadcast to the maps' size. */
-struct map {
+/* One input: a map read a band of rows at a time, or a constant broadcast to the
+ * maps' size. */
+struct pbr_map {
 	const char *name;
-	int w, h, nch, constant;
-	float *px, k[3];
+	int w, h, nch, constant, floating;
+	struct image_in *im;
+	float k[3];
 };
+
+/* Rows read from a map at once: a band of the widest maps in a few MiB. */
+#define BAND 32
 
 static double srgb_decode(double v) { return v <= 0.04045 ? v / 12.92 : pow((v + 0.055) / 1.055, 2.4); }
 
@@ -40,47 +45,49 @@ static int parse_constant(const char *s, float k[3], int *n)
 	return 0;
 }
 
-static int map_open(struct map *m, const char *arg, int *floating, char *err, size_t errlen)
+static struct pbr_map *map_open(const char *arg, char *err, size_t errlen)
 {
+	struct pbr_map *m = xcalloc(1, sizeof *m);
 	int n;
-	memset(m, 0, sizeof *m);
 	m->name = arg;
 	if (parse_constant(arg, m->k, &n) == 0) {
-		m->constant = 1, m->nch = n, m->w = m->h = 1;
-		*floating = 1;
-		return 0;
+		m->constant = 1, m->nch = n, m->w = m->h = 1, m->floating = 1;
+		return m;
 	}
-	if (image_read_typed(arg, &m->w, &m->h, &m->nch, &m->px, floating, err, errlen) < 0) {
+	if (!(m->im = image_in_open(arg, &m->w, &m->h, &m->nch, &m->floating, err, errlen))) {
 		char why[384];
 		snprintf(why, sizeof why, "%s", err);
 		snprintf(err, errlen, "%s: %s", arg, why);
-		return -1;
+		free(m);
+		return NULL;
 	}
-	return 0;
+	return m;
 }
 
-static float map_at(const struct map *m, size_t i, int c)
+static void map_close(struct pbr_map *m)
 {
-	return m->constant ? m->k[c] : m->px[i * m->nch + (m->nch >= 3 ? c : 0)];
+	if (m)
+		image_in_close(m->im);
+	free(m);
 }
 
-/* A colour map's value, decoded; or a scalar map's, which must be grey. */
-static int map_value(const struct map *m, size_t i, int w, int colour, int srgb, float v[3], char *err,
-                     size_t errlen)
+/* A colour map's value, decoded; or a scalar map's, which must be grey. px is the
+ * pixel's channels (NULL for a constant); (x, y) its place for messages. */
+static int map_value(const struct pbr_map *m, const float *px, int x, int y, int colour, int srgb, float v[3],
+                     char *err, size_t errlen)
 {
 	int c, n = colour ? 3 : 1;
 	for (c = 0; c < 3; c++) {
-		float x = map_at(m, i, c);
-		if (!isfinite(x) || x < 0 || x > 1) {
-			snprintf(err, errlen, "%s: value %g at pixel (%zu, %zu) is outside [0, 1]", m->name, x, i % (size_t)w,
-			         i / (size_t)w);
+		float q = px ? px[m->nch >= 3 ? c : 0] : m->k[c];
+		if (!isfinite(q) || q < 0 || q > 1) {
+			snprintf(err, errlen, "%s: value %g at pixel (%d, %d) is outside [0, 1]", m->name, q, x, y);
 			return -1;
 		}
-		v[c] = x;
+		v[c] = q;
 	}
 	if (!colour && (v[1] != v[0] || v[2] != v[0])) {
-		snprintf(err, errlen, "%s: pixel (%zu, %zu) is coloured (%g, %g, %g); a scalar map must be grey", m->name,
-		         i % (size_t)w, i / (size_t)w, v[0], v[1], v[2]);
+		snprintf(err, errlen, "%s: pixel (%d, %d) is coloured (%g, %g, %g); a scalar map must be grey", m->name, x, y,
+		         v[0], v[1], v[2]);
 		return -1;
 	}
 	for (c = 0; c < n && srgb; c++)
@@ -88,63 +95,95 @@ static int map_value(const struct map *m, size_t i, int w, int colour, int srgb,
 	return 0;
 }
 
-int pbr_params_read(const struct pbr_inputs *in, struct pbr_params *p, char *err, size_t errlen)
+int pbr_maps_open(const struct pbr_inputs *in, struct pbr_maps *mp, char *err, size_t errlen)
 {
-	struct map m[3];
 	const char *arg[3] = {in->colour, in->second, in->rough};
-	int fl[3], k, w = 1, h = 1, rc = -1;
-	size_t i, n;
-	memset(p, 0, sizeof *p);
-	memset(m, 0, sizeof m);
+	int k, w = 1, h = 1;
+	memset(mp, 0, sizeof *mp);
+	mp->in = in;
 	for (k = 0; k < 3; k++)
-		if (map_open(&m[k], arg[k], &fl[k], err, errlen) < 0) {
-			while (k-- > 0)
-				free(m[k].px);
-			return -1;
+		if (!(mp->m[k] = map_open(arg[k], err, errlen)))
+			goto fail;
+	for (k = 0; k < 3; k++)
+		if (!mp->m[k]->constant) {
+			if (w * h > 1 && (mp->m[k]->w != w || mp->m[k]->h != h)) {
+				snprintf(err, errlen, "%s: %d x %d pixels, but the other maps have %d x %d", arg[k], mp->m[k]->w,
+				         mp->m[k]->h, w, h);
+				goto fail;
+			}
+			w = mp->m[k]->w, h = mp->m[k]->h;
 		}
+	mp->w = w, mp->h = h;
+	/* colour maps stored as integers are sRGB-encoded unless said otherwise */
+	for (k = 0; k < 2; k++)
+		mp->srgb[k] = in->encoding == PBR_ENC_SRGB || (in->encoding == PBR_ENC_AUTO && !mp->m[k]->floating);
+	return 0;
+fail:
+	pbr_maps_close(mp);
+	return -1;
+}
+
+void pbr_maps_close(struct pbr_maps *mp)
+{
+	for (int k = 0; k < 3; k++)
+		map_close(mp->m[k]), mp->m[k] = NULL;
+}
+
+int pbr_params_read(struct pbr_maps *mp, int x0, int y0, int w, int h, struct pbr_params *p, char *err,
+                    size_t errlen)
+{
+	const struct pbr_inputs *in = mp->in;
+	float *band[3] = {NULL, NULL, NULL};
+	int k, y, b, rc = -1;
+	memset(p, 0, sizeof *p);
+	p->w = w, p->h = h;
+	p->kd = xmalloc(3 * (size_t)w * h * sizeof *p->kd);
+	p->f0 = xmalloc(3 * (size_t)w * h * sizeof *p->f0);
+	p->r = xmalloc((size_t)w * h * sizeof *p->r);
 	for (k = 0; k < 3; k++)
-		if (!m[k].constant) {
-			if (w * h > 1 && (m[k].w != w || m[k].h != h)) {
-				snprintf(err, errlen, "%s: %d x %d pixels, but the other maps have %d x %d", m[k].name, m[k].w,
-				         m[k].h, w, h);
+		if (!mp->m[k]->constant)
+			band[k] = xmalloc((size_t)BAND * mp->w * mp->m[k]->nch * sizeof **band);
+	for (b = y0; b < y0 + h; b += BAND) {
+		int e = b + BAND < y0 + h ? b + BAND : y0 + h;
+		for (k = 0; k < 3; k++)
+			if (band[k] && image_in_rows(mp->m[k]->im, b, e, band[k], err, errlen) < 0) {
+				char why[384];
+				snprintf(why, sizeof why, "%s", err);
+				snprintf(err, errlen, "%s: %s", mp->m[k]->name, why);
 				goto out;
 			}
-			w = m[k].w, h = m[k].h;
-		}
-	n = (size_t)w * h;
-	p->w = w, p->h = h;
-	p->kd = xmalloc(3 * n * sizeof *p->kd);
-	p->f0 = xmalloc(3 * n * sizeof *p->f0);
-	p->r = xmalloc(n * sizeof *p->r);
-	/* colour maps stored as integers are sRGB-encoded unless said otherwise */
-	int srgb0 = in->encoding == PBR_ENC_SRGB || (in->encoding == PBR_ENC_AUTO && !fl[0]);
-	int srgb1 = in->encoding == PBR_ENC_SRGB || (in->encoding == PBR_ENC_AUTO && !fl[1]);
-	for (i = 0; i < n; i++) {
-		float col[3], sec[3], r[3];
-		int c;
-		if (map_value(&m[0], i, w, 1, srgb0, col, err, errlen) < 0 ||
-		    map_value(&m[1], i, w, in->convention == PBR_SPECULAR, in->convention == PBR_SPECULAR && srgb1, sec,
-		              err, errlen) < 0 ||
-		    map_value(&m[2], i, w, 0, 0, r, err, errlen) < 0)
-			goto out;
-		for (c = 0; c < 3; c++) {
-			if (in->convention == PBR_METALLIC) {
-				/* dielectrics reflect 4% at normal incidence; metals their colour */
-				p->kd[3 * i + c] = col[c] * (1 - sec[0]);
-				p->f0[3 * i + c] = 0.04f * (1 - sec[0]) + col[c] * sec[0];
-			} else {
-				p->kd[3 * i + c] = col[c];
-				p->f0[3 * i + c] = sec[c];
+		for (y = b; y < e; y++)
+			for (int x = x0; x < x0 + w; x++) {
+				size_t i = (size_t)(y - y0) * w + (x - x0);
+				float v[3][3];
+				const float *px[3];
+				int c;
+				for (k = 0; k < 3; k++)
+					px[k] = band[k] ? band[k] + ((size_t)(y - b) * mp->w + x) * mp->m[k]->nch : NULL;
+				if (map_value(mp->m[0], px[0], x, y, 1, mp->srgb[0], v[0], err, errlen) < 0 ||
+				    map_value(mp->m[1], px[1], x, y, in->convention == PBR_SPECULAR,
+				              in->convention == PBR_SPECULAR && mp->srgb[1], v[1], err, errlen) < 0 ||
+				    map_value(mp->m[2], px[2], x, y, 0, 0, v[2], err, errlen) < 0)
+					goto out;
+				for (c = 0; c < 3; c++) {
+					if (in->convention == PBR_METALLIC) {
+						/* dielectrics reflect 4% at normal incidence; metals their colour */
+						p->kd[3 * i + c] = v[0][c] * (1 - v[1][0]);
+						p->f0[3 * i + c] = 0.04f * (1 - v[1][0]) + v[0][c] * v[1][0];
+					} else {
+						p->kd[3 * i + c] = v[0][c];
+						p->f0[3 * i + c] = v[1][c];
+					}
+				}
+				p->r[i] = in->gloss ? 1 - v[2][0] : v[2][0];
+				if (p->r[i] < PBR_MIN_ROUGHNESS)
+					p->r[i] = (float)PBR_MIN_ROUGHNESS, p->clamped++;
 			}
-		}
-		p->r[i] = in->gloss ? 1 - r[0] : r[0];
-		if (p->r[i] < PBR_MIN_ROUGHNESS)
-			p->r[i] = (float)PBR_MIN_ROUGHNESS, p->clamped++;
 	}
 	rc = 0;
 out:
 	for (k = 0; k < 3; k++)
-		free(m[k].px);
+		free(band[k]);
 	if (rc < 0)
 		pbr_params_free(p);
 	return rc;
@@ -158,36 +197,56 @@ void pbr_params_free(struct pbr_params *p)
 	p->kd = p->f0 = p->r = NULL;
 }
 
-static int cmp_float(const void *a, const void *b)
+/* Adds r to the sorted set s of at most cap distinct values; 1 when it is full and
+ * r is new (there are more than cap). */
+static int distinct_add(double *s, int *n, int cap, double r)
 {
-	float x = *(const float *)a, y = *(const float *)b;
-	return x < y ? -1 : x > y;
+	int lo = 0, hi = *n;
+	while (lo < hi) {
+		int mid = (lo + hi) / 2;
+		if (s[mid] < r)
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	if (lo < *n && s[lo] == r)
+		return 0;
+	if (*n == cap)
+		return 1;
+	memmove(s + lo + 1, s + lo, (size_t)(*n - lo) * sizeof *s);
+	s[lo] = r;
+	(*n)++;
+	return 0;
 }
 
 /* The roughness nodes: the distinct values when there are few enough, else levels
- * nodes over the range, r0 + (r1 - r0) (j / (levels - 1))^2.5. */
-static int roughness_nodes(const struct pbr_params *p, int levels, double *node)
+ * nodes over the range, r0 + (r1 - r0) (j / (levels - 1))^2.5. One pass over the
+ * maps, a band at a time. */
+static int roughness_nodes(struct pbr_maps *mp, int levels, double *node, char *err, size_t errlen)
 {
-	size_t n = (size_t)p->w * p->h, i;
-	float *s = xmalloc(n * sizeof *s);
-	int k = 0, j;
-	memcpy(s, p->r, n * sizeof *s);
-	qsort(s, n, sizeof *s, cmp_float);
-	for (i = 0; i < n; i++)
-		if (i == 0 || s[i] != s[i - 1]) {
-			if (k == levels)
-				break;
-			node[k++] = s[i];
+	double lo = INFINITY, hi = -INFINITY;
+	int k = 0, more = 0, j, y;
+	for (y = 0; y < mp->h; y += BAND) {
+		struct pbr_params p;
+		size_t i;
+		if (pbr_params_read(mp, 0, y, mp->w, y + BAND < mp->h ? BAND : mp->h - y, &p, err, errlen) < 0)
+			return -1;
+		for (i = 0; i < (size_t)p.w * p.h; i++) {
+			lo = fmin(lo, p.r[i]), hi = fmax(hi, p.r[i]);
+			if (!more)
+				more = distinct_add(node, &k, levels, p.r[i]);
 		}
-	if (i < n) {
+		pbr_params_free(&p);
+		progress("reading the maps", y + BAND < mp->h ? y + BAND : mp->h, 2.0 * mp->h);
+	}
+	if (more) {
 		k = levels;
 		/* denser at low roughness, where the lobe changes fastest: the power
 		 * 2.5 gave the smallest largest error over dielectric and metal ramps */
 		for (j = 0; j < k; j++)
-			node[j] = s[0] + (s[n - 1] - s[0]) * pow((double)j / (k - 1), 2.5);
-		node[k - 1] = s[n - 1];
+			node[j] = lo + (hi - lo) * pow((double)j / (k - 1), 2.5);
+		node[k - 1] = hi;
 	}
-	free(s);
 	return k;
 }
 
@@ -236,41 +295,78 @@ static void pixel_raw(const struct pbr_params *p, size_t i, const double *node, 
 	q[3 + 4 * hi + 3] += t;
 }
 
-int pbr_svbrdf(const struct pbr_params *p, int levels, const struct reduction *red, int nsamples,
-               double max_bytes, const char *name, struct curves *basis, float **weights, char *err, size_t errlen)
+/* The basis's labels, the order of pixel_raw's materials. */
+static void material_label(const struct pbr_basis *b, int j, char *s, size_t n)
 {
 	static const char *rgb[3] = {"R", "G", "B"};
-	size_t n = (size_t)p->w * p->h, i;
-	int K, M, k, c, j, used = 0, *keep;
-	double *node = xmalloc((size_t)levels * sizeof *node), S = 0, *rho, *one, *zero;
+	if (j < 3)
+		snprintf(s, n, "diffuse-%s", rgb[j]);
+	else if (j == b->M - 1)
+		snprintf(s, n, "black");
+	else if ((j - 3) % 4 < 3)
+		snprintf(s, n, "specular-%s-r%.4f", rgb[(j - 3) % 4], b->node[(j - 3) / 4]);
+	else
+		snprintf(s, n, "fresnel-r%.4f", b->node[(j - 3) / 4]);
+}
+
+int pbr_basis_scan(struct pbr_maps *mp, int levels, const struct reduction *red, int nsamples, struct pbr_basis *b,
+                   struct curves *basis, char *err, size_t errlen)
+{
+	static const char *rgb[3] = {"R", "G", "B"};
+	int K, M, k, c, j, y;
+	double *rho, *one, *zero, least = INFINITY;
 	struct afs_frame f, axes;
-	struct brdf b;
-	char **label, redname[64];
-	float *w;
-	K = roughness_nodes(p, levels, node);
+	struct brdf br;
+	char **label, redname[64], *nodes;
+	memset(b, 0, sizeof *b);
+	if ((K = roughness_nodes(mp, levels, b->node, err, errlen)) < 0)
+		return -1;
 	/* diffuse R G B, then per node specular R G B and Fresnel, then black */
 	M = 3 + 4 * K + 1;
-	/* the theta_h axis the curves are sampled on, until the basis size is known */
+	b->K = K, b->M = M;
+	/* the second pass finds the scale and the materials used; black is used where
+	 * a pixel's raw sum is below the largest, S */
+	for (y = 0; y < mp->h; y += BAND) {
+		struct pbr_params p;
+		size_t i;
+		if (pbr_params_read(mp, 0, y, mp->w, y + BAND < mp->h ? BAND : mp->h - y, &p, err, errlen) < 0)
+			return -1;
+		for (i = 0; i < (size_t)p.w * p.h; i++) {
+			double q[3 + 4 * PBR_MAX_LEVELS + 1], sum = 0;
+			pixel_raw(&p, i, b->node, K, M, q);
+			for (j = 0; j < M - 1; j++)
+				b->keep[j] |= q[j] > 0, sum += q[j];
+			b->S = fmax(b->S, sum);
+			least = fmin(least, sum);
+		}
+		pbr_params_free(&p);
+		progress("reading the maps", mp->h + (y + BAND < mp->h ? y + BAND : mp->h), 2.0 * mp->h);
+	}
+	progress_end();
+	b->keep[M - 1] = least < b->S;
+	for (j = 0; j < M; j++)
+		b->used += b->keep[j];
+	/* the theta_h axis the curves are sampled on */
 	afs_frame_init(&axes, "rho", AFS_F64);
 	afs_axis_sampling(afs_add_axis(&axes, "theta_h", nsamples), AFS_MIDPOINT, 0, M_PI / 2);
 	rho = xcalloc((size_t)M * nsamples * 3, sizeof *rho);
 	one = xmalloc((size_t)nsamples * 3 * sizeof *one);
 	zero = xmalloc((size_t)nsamples * 3 * sizeof *zero);
-	memset(&b, 0, sizeof b);
-	b.model = BRDF_LAMBERT, b.kd[0] = b.kd[1] = b.kd[2] = 1;
-	if (curve(&b, red, &axes.axis[0], one, err, errlen) < 0)
+	memset(&br, 0, sizeof br);
+	br.model = BRDF_LAMBERT, br.kd[0] = br.kd[1] = br.kd[2] = 1;
+	if (curve(&br, red, &axes.axis[0], one, err, errlen) < 0)
 		goto fail;
 	for (c = 0; c < 3; c++)
 		for (j = 0; j < nsamples; j++)
 			rho[((size_t)c * nsamples + j) * 3 + c] = one[3 * j + c];
 	for (k = 0; k < K; k++) {
 		/* rho = kd / pi + f0 (C1 - C0) + C0, C1 and C0 the specular curves at f0 = 1, 0 */
-		memset(&b, 0, sizeof b);
-		b.model = BRDF_GGX, b.fresnel = FRESNEL_SCHLICK, b.alpha = node[k] * node[k];
-		if (curve(&b, red, &axes.axis[0], zero, err, errlen) < 0)
+		memset(&br, 0, sizeof br);
+		br.model = BRDF_GGX, br.fresnel = FRESNEL_SCHLICK, br.alpha = b->node[k] * b->node[k];
+		if (curve(&br, red, &axes.axis[0], zero, err, errlen) < 0)
 			goto fail;
-		b.f0[0] = b.f0[1] = b.f0[2] = 1;
-		if (curve(&b, red, &axes.axis[0], one, err, errlen) < 0)
+		br.f0[0] = br.f0[1] = br.f0[2] = 1;
+		if (curve(&br, red, &axes.axis[0], one, err, errlen) < 0)
 			goto fail;
 		for (j = 0; j < nsamples; j++) {
 			for (c = 0; c < 3; c++)
@@ -281,86 +377,133 @@ int pbr_svbrdf(const struct pbr_params *p, int levels, const struct reduction *r
 		progress("reducing roughness nodes", k + 1, K);
 	}
 	progress_end();
-	/* two passes over the pixels, so no n x M array of raw weights is held: the
-	 * first finds the scale and the materials used, the second writes weights */
-	keep = xcalloc((size_t)M, sizeof *keep);
-	{
-		/* black is used where a pixel's raw sum is below the largest, S */
-		double least = INFINITY;
-		for (i = 0; i < n; i++) {
-			double q[3 + 4 * 64 + 1], sum = 0;
-			pixel_raw(p, i, node, K, M, q);
-			for (j = 0; j < M - 1; j++)
-				keep[j] |= q[j] > 0, sum += q[j];
-			S = fmax(S, sum);
-			least = fmin(least, sum);
-		}
-		keep[M - 1] = least < S;
-	}
-	for (j = 0; j < M; j++)
-		used += keep[j];
-	{
-		/* the weights, the parameters already held and the image's own weights
-		 * once more where the stream is written */
-		double need = (double)n * used * 4 * 2 + (double)n * 7 * 4;
-		if (need > max_bytes) {
-			snprintf(err, errlen, "%s: %d x %d pixels over %d basis materials need about %.3g GiB, above "
-			         "--max-memory %.3g GiB", name, p->w, p->h, used, need / (1 << 30), max_bytes / (1 << 30));
-			free(keep);
-			goto fail;
-		}
-	}
-	label = xmalloc((size_t)used * sizeof *label);
-	basis->rho = xmalloc((size_t)used * nsamples * 3 * sizeof *basis->rho);
-	w = xmalloc(n * used * sizeof *w);
+	label = xmalloc((size_t)b->used * sizeof *label);
+	basis->rho = xmalloc((size_t)b->used * nsamples * 3 * sizeof *basis->rho);
 	for (j = 0, k = 0; j < M; j++) {
 		char lname[64];
 		size_t e;
-		if (!keep[j])
+		if (!b->keep[j])
 			continue;
-		if (j < 3)
-			snprintf(lname, sizeof lname, "diffuse-%s", rgb[j]);
-		else if (j == M - 1)
-			snprintf(lname, sizeof lname, "black");
-		else if ((j - 3) % 4 < 3)
-			snprintf(lname, sizeof lname, "specular-%s-r%.4f", rgb[(j - 3) % 4], node[(j - 3) / 4]);
-		else
-			snprintf(lname, sizeof lname, "fresnel-r%.4f", node[(j - 3) / 4]);
+		material_label(b, j, lname, sizeof lname);
 		label[k] = xstrdup(lname);
 		/* the curves carry the scale, so that the weights sum to 1 */
 		for (e = 0; e < (size_t)nsamples * 3; e++)
-			basis->rho[(size_t)k * nsamples * 3 + e] = S * rho[(size_t)j * nsamples * 3 + e];
+			basis->rho[(size_t)k * nsamples * 3 + e] = b->S * rho[(size_t)j * nsamples * 3 + e];
 		k++;
 	}
-	for (i = 0; i < n; i++) {
-		double q[3 + 4 * 64 + 1], sum = 0;
-		pixel_raw(p, i, node, K, M, q);
-		for (j = 0; j < M - 1; j++)
-			sum += q[j];
-		q[M - 1] = S - sum;
-		for (j = 0, k = 0; j < M; j++)
-			if (keep[j])
-				w[i * used + k++] = (float)(q[j] / S);
-	}
 	afs_frame_init(&f, "rho", AFS_F64);
-	afs_axis_labels(afs_add_axis(&f, "material", used), label);
+	afs_axis_labels(afs_add_axis(&f, "material", b->used), label);
 	afs_axis_sampling(afs_add_axis(&f, "theta_h", nsamples), AFS_MIDPOINT, 0, M_PI / 2);
 	afs_axis_labels(afs_add_axis(&f, "channel", 3), (char **)rgb);
-	afs_meta_setf(&f, "scale", "%.17g", S);
+	afs_meta_setf(&f, "scale", "%.17g", b->S);
+	/* the nodes exactly (the labels round them), for tiles that reuse the basis */
+	nodes = xmalloc((size_t)K * 32 + 1);
+	for (k = 0, *nodes = 0; k < K; k++)
+		sprintf(nodes + strlen(nodes), "%s%.17g", k ? "," : "", b->node[k]);
+	afs_meta_set(&f, "nodes", nodes);
+	free(nodes);
 	reduction_format(red, redname, sizeof redname);
 	afs_meta_set(&f, "reduction", redname);
 	basis->f = f;
-	basis->n = used, basis->nh = nsamples;
-	*weights = w;
-	for (k = 0; k < used; k++)
+	basis->n = b->used, basis->nh = nsamples;
+	for (k = 0; k < b->used; k++)
 		free(label[k]);
 	free(label);
-	free(keep);
 	afs_frame_free(&axes);
-	free(rho), free(one), free(zero), free(node);
-	return used;
+	free(rho), free(one), free(zero);
+	return 0;
 fail:
 	afs_frame_free(&axes);
-	free(rho), free(one), free(zero), free(node);
+	free(rho), free(one), free(zero);
 	return -1;
+}
+
+int pbr_basis_from_curves(const struct curves *basis, struct pbr_basis *b, char *err, size_t errlen)
+{
+	const char *sc = afs_meta_get(&basis->f, "scale"), *nd = afs_meta_get(&basis->f, "nodes");
+	char *end;
+	int j, k;
+	memset(b, 0, sizeof *b);
+	if (!sc || !nd || !basis->f.axis[0].labels) {
+		snprintf(err, errlen, "not a basis pbr-svbrdf wrote: no meta scale and nodes, or no material names");
+		return -1;
+	}
+	b->S = strtod(sc, &end);
+	if (*end || !(b->S > 0)) {
+		snprintf(err, errlen, "meta scale '%s' is not a positive number", sc);
+		return -1;
+	}
+	for (;;) {
+		if (b->K == PBR_MAX_LEVELS) {
+			snprintf(err, errlen, "meta nodes holds more than %d roughness nodes", PBR_MAX_LEVELS);
+			return -1;
+		}
+		b->node[b->K] = strtod(nd, &end);
+		if (end == nd || (b->K && !(b->node[b->K] > b->node[b->K - 1]))) {
+			snprintf(err, errlen, "meta nodes is not increasing numbers separated by commas");
+			return -1;
+		}
+		b->K++;
+		if (!*end)
+			break;
+		if (*end != ',') {
+			snprintf(err, errlen, "meta nodes is not increasing numbers separated by commas");
+			return -1;
+		}
+		nd = end + 1;
+	}
+	b->M = 3 + 4 * b->K + 1;
+	/* the labels name the materials kept, in pixel_raw's order */
+	for (j = 0, k = 0; j < b->M && k < basis->n; j++) {
+		char lname[64];
+		material_label(b, j, lname, sizeof lname);
+		if (!strcmp(lname, basis->f.axis[0].labels[k]))
+			b->keep[j] = 1, k++;
+	}
+	if (k < basis->n) {
+		snprintf(err, errlen, "material '%s' is not one of the basis the nodes give", basis->f.axis[0].labels[k]);
+		return -1;
+	}
+	b->used = basis->n;
+	return 0;
+}
+
+int pbr_weights(const struct pbr_basis *b, const struct pbr_params *p, int x0, int y0, float *w, char *err,
+                size_t errlen)
+{
+	size_t n = (size_t)p->w * p->h, i;
+	int j, k, M = b->M;
+	for (i = 0; i < n; i++) {
+		double q[3 + 4 * PBR_MAX_LEVELS + 1], sum = 0;
+		if (p->r[i] < b->node[0] || p->r[i] > b->node[b->K - 1]) {
+			snprintf(err, errlen, "pixel (%d, %d) has roughness %.9g, outside the basis's nodes %.9g to %.9g: the "
+			         "basis was made from other maps", x0 + (int)(i % (size_t)p->w), y0 + (int)(i / (size_t)p->w),
+			         p->r[i], b->node[0], b->node[b->K - 1]);
+			return -1;
+		}
+		pixel_raw(p, i, b->node, b->K, M, q);
+		for (j = 0; j < M - 1; j++)
+			sum += q[j];
+		q[M - 1] = b->S - sum;
+		if (q[M - 1] < -1e-6 * b->S) {
+			snprintf(err, errlen, "pixel (%d, %d) reflects more than the basis's scale allows (raw sum %.9g above "
+			         "%.9g): the basis was made from other maps", x0 + (int)(i % (size_t)p->w),
+			         y0 + (int)(i / (size_t)p->w), sum, b->S);
+			return -1;
+		}
+		q[M - 1] = fmax(0, q[M - 1]);
+		for (j = 0, k = 0; j < M; j++) {
+			if (!b->keep[j] && q[j] != 0) {
+				char lname[64];
+				material_label(b, j, lname, sizeof lname);
+				snprintf(err, errlen, "pixel (%d, %d) needs material %s (weight %g), which the basis lacks: it "
+				         "was made from other maps", x0 + (int)(i % (size_t)p->w), y0 + (int)(i / (size_t)p->w),
+				         lname, q[j] / b->S);
+				return -1;
+			}
+			if (b->keep[j])
+				w[i * b->used + k++] = (float)(q[j] / b->S);
+		}
+	}
+	return 0;
 }

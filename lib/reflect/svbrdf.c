@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "svbrdf.h"
+#include "svbrdf_tile.h"
 #include "util.h"
 
 void curves_read(struct afs_reader *r, struct curves *c)
@@ -73,8 +74,8 @@ int svbrdf_read_weights_max(struct afs_reader *r, struct svbrdf *s, double extra
 	return 1;
 }
 
-void svbrdf_write(struct afs_writer *w, const struct curves *basis, int rows, int cols,
-                  const float *weights, int argc, char **argv, const char *method)
+void svbrdf_write_head(struct afs_writer *w, const struct curves *basis, int rows, int cols, int argc, char **argv,
+                       const char *method, const struct afs_frame *meta)
 {
 	struct afs_frame f;
 	afs_frame_copy(&f, &basis->f);
@@ -91,10 +92,18 @@ void svbrdf_write(struct afs_writer *w, const struct curves *basis, int rows, in
 	afs_meta_set(&f, "role", "weights");
 	if (method)
 		afs_meta_set(&f, "method", method);
+	if (meta)
+		tile_meta_copy(&f, meta);
 	afs_meta_provenance(&f, argc, argv);
 	eafs_write_header(w, &f);
-	eafs_write_raw(w, weights, (size_t)rows * cols * basis->n);
 	afs_frame_free(&f);
+}
+
+void svbrdf_write(struct afs_writer *w, const struct curves *basis, int rows, int cols,
+                  const float *weights, int argc, char **argv, const char *method)
+{
+	svbrdf_write_head(w, basis, rows, cols, argc, argv, method, NULL);
+	eafs_write_raw(w, weights, (size_t)rows * cols * basis->n);
 }
 
 void svbrdf_write_error(struct afs_writer *w, int rows, int cols, const float *err, long iterations, int argc,

@@ -30,6 +30,10 @@ int svbrdf_read_weights_max(struct afs_reader *r, struct svbrdf *s, double extra
 /* Writes curves then a weights image (role=weights, f32) as an svBRDF. */
 void svbrdf_write(struct afs_writer *w, const struct curves *basis, int rows, int cols,
                   const float *weights, int argc, char **argv, const char *method);
+/* The same, without the weights (the caller writes rows x cols x basis->n floats
+ * next); the weights frame takes the tile meta of meta (svbrdf_tile.h) if given. */
+void svbrdf_write_head(struct afs_writer *w, const struct curves *basis, int rows, int cols, int argc, char **argv,
+                       const char *method, const struct afs_frame *meta);
 /* A print's third frame: the metric from each printed pixel to its target. */
 void svbrdf_write_error(struct afs_writer *w, int rows, int cols, const float *err, long iterations, int argc,
                         char **argv);

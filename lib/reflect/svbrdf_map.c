@@ -171,20 +171,22 @@ static long clip_unique(const struct ctx *c, float *X)
 		}
 		of[i] = table[b];
 	}
-	/* chunks of 64 unique pixels, each chunk warm-started in order */
+	/* every unique pixel starts from equal amounts of every ink, so its result is a
+	 * function of its own weights alone: a tile of the image gets the same bytes as
+	 * the whole (a warm start from the previous pixel saved 20% of the iterations
+	 * and made each result depend on its neighbours in the table) */
 	nch = (long)((nu + 63) / 64);
 	{
 		double *Xu = xmalloc(nu * K * sizeof *Xu);
 		#pragma omp parallel for schedule(dynamic) reduction(+:total)
 		for (ch = 0; ch < nch; ch++) {
-			double *I = xmalloc((size_t)ns3 * sizeof *I), *Y = xmalloc((size_t)ns3 * sizeof *Y), x[256], F;
+			double *I = xmalloc((size_t)ns3 * sizeof *I), *Y = xmalloc((size_t)ns3 * sizeof *Y), F;
 			size_t u;
-			uniform(x, K);
 			for (u = (size_t)ch * 64; u < nu && u < (size_t)(ch + 1) * 64; u++) {
 				pixel_image(c, first[u], I);
 				gamut_target(c->g, I, Y);
-				total += gamut_project(c->g, Y, x, NULL, &F);
-				memcpy(Xu + u * K, x, (size_t)K * sizeof *x);
+				uniform(Xu + u * K, K);
+				total += gamut_project(c->g, Y, Xu + u * K, NULL, &F);
 			}
 			free(I);
 			free(Y);

@@ -1,0 +1,360 @@
+/* svbrdf_tile.c: see svbrdf_tile.h. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "crc32.h"
+#include "svbrdf_tile.h"
+#include "util.h"
+
+struct rect tile_window(struct rect own, int halo, int W, int H)
+{
+	int x0 = own.x - halo < 0 ? 0 : own.x - halo, y0 = own.y - halo < 0 ? 0 : own.y - halo;
+	int x1 = own.x + own.w + halo > W ? W : own.x + own.w + halo, y1 = own.y + own.h + halo > H ? H : own.y + own.h + halo;
+	return (struct rect){x0, y0, x1 - x0, y1 - y0};
+}
+
+uint32_t tile_basis_crc(const struct curves *basis)
+{
+	const char *keys[] = {"scale", "nodes"};
+	uint32_t c = crc32_update(0, basis->rho, (size_t)basis->n * basis->nh * 3 * sizeof *basis->rho);
+	for (int i = 0; i < 2; i++) {
+		const char *v = afs_meta_get(&basis->f, keys[i]);
+		if (v)
+			c = crc32_update(c, v, strlen(v) + 1);
+	}
+	return c;
+}
+
+void tile_meta_set(struct afs_frame *f, const struct tile *t)
+{
+	afs_meta_setf(f, "tile", "%d,%d,%d,%d", t->own.x, t->own.y, t->own.w, t->own.h);
+	afs_meta_setf(f, "tile.window", "%d,%d,%d,%d", t->win.x, t->win.y, t->win.w, t->win.h);
+	afs_meta_setf(f, "tile.image", "%d,%d", t->W, t->H);
+	afs_meta_setf(f, "tile.basis", "%08x", (unsigned)t->basis);
+}
+
+void tile_meta_copy(struct afs_frame *dst, const struct afs_frame *src)
+{
+	const char *keys[] = {"tile", "tile.window", "tile.image", "tile.basis"};
+	for (int i = 0; i < 4; i++) {
+		const char *v = afs_meta_get(src, keys[i]);
+		if (v)
+			afs_meta_set(dst, keys[i], v);
+	}
+}
+
+static int ints(const char *s, int *v, int n)
+{
+	char *end;
+	for (int i = 0; i < n; i++) {
+		long x = strtol(s, &end, 10);
+		if (end == s || x < 0 || x > 1 << 30 || (i < n - 1 ? *end != ',' : *end != 0))
+			return -1;
+		v[i] = (int)x;
+		s = end + 1;
+	}
+	return 0;
+}
+
+int tile_meta_get(const struct afs_frame *f, struct tile *t, char *err, size_t errlen)
+{
+	const char *own = afs_meta_get(f, "tile"), *win = afs_meta_get(f, "tile.window");
+	const char *img = afs_meta_get(f, "tile.image"), *bas = afs_meta_get(f, "tile.basis");
+	char *end;
+	if (!own && !win && !img && !bas)
+		return 0;
+	if (!own || !win || !img || !bas || ints(own, &t->own.x, 4) < 0 || ints(win, &t->win.x, 4) < 0 ||
+	    ints(img, &t->W, 2) < 0) {
+		snprintf(err, errlen, "meta tile, tile.window, tile.image or tile.basis is missing or not X,Y,W,H");
+		return -1;
+	}
+	t->basis = (uint32_t)strtoul(bas, &end, 16);
+	if (*end || end == bas) {
+		snprintf(err, errlen, "meta tile.basis '%s' is not a hexadecimal CRC", bas);
+		return -1;
+	}
+	if (t->win.w != f->axis[1].count || t->win.h != f->axis[0].count || t->own.w < 1 || t->own.h < 1 ||
+	    t->own.x < t->win.x || t->own.y < t->win.y || t->own.x + t->own.w > t->win.x + t->win.w ||
+	    t->own.y + t->own.h > t->win.y + t->win.h || t->win.x + t->win.w > t->W || t->win.y + t->win.h > t->H) {
+		snprintf(err, errlen, "tile %s, window %s, image %d x %d and %lld x %lld pixels do not fit together", own, win,
+		         t->W, t->H, (long long)f->axis[1].count, (long long)f->axis[0].count);
+		return -1;
+	}
+	return 1;
+}
+
+const char *rect_name(struct rect r, char *s, size_t n)
+{
+	snprintf(s, n, "columns %d..%d, rows %d..%d", r.x, r.x + r.w - 1, r.y, r.y + r.h - 1);
+	return s;
+}
+
+struct piece {
+	const char *path;
+	struct tile t;
+	struct afs_reader r;
+	struct afs_frame wf;   /* the reader reads its payload by it */
+	int open;
+	double *buf;
+};
+
+struct stitch {
+	struct piece *p;
+	int n, K, W, H, next;   /* next: the first piece (in row order) not yet opened */
+};
+
+/* Reads a print's inks and the head of its weights; the reader is left at the
+ * first weight. */
+static void piece_head(struct piece *pc, struct curves *inks, int *is_tile)
+{
+	struct afs_frame *f = &pc->wf;
+	const char *role;
+	char err[256];
+	int k;
+	curves_read(&pc->r, inks);
+	if (!inks->f.axis[0].labels)
+		afs_die(&pc->r, "the inks need names");
+	if (!eafs_read_header(&pc->r, f))
+		die("%s: frame 2: missing (expected the ink weights)", pc->r.name);
+	role = afs_meta_get(f, "role");
+	if (strcmp(f->kind, "image") || !role || strcmp(role, "weights") || f->naxes != 3 || f->axis[2].count != inks->n)
+		afs_die(&pc->r, "expected ink weights (an image, role=weights, one channel per ink)");
+	for (k = 0; k < inks->n; k++)
+		if (f->axis[2].labels && strcmp(f->axis[2].labels[k], inks->f.axis[0].labels[k]))
+			afs_die(&pc->r, "weight channel %d is '%s' but ink %d is '%s'", k + 1, f->axis[2].labels[k], k + 1,
+			        inks->f.axis[0].labels[k]);
+	*is_tile = tile_meta_get(f, &pc->t, err, sizeof err);
+	if (*is_tile < 0)
+		afs_die(&pc->r, "%s", err);
+	if (!*is_tile) {
+		pc->t.own = pc->t.win = (struct rect){0, 0, (int)f->axis[1].count, (int)f->axis[0].count};
+		pc->t.W = pc->t.own.w, pc->t.H = pc->t.own.h;
+	}
+}
+
+static int same_inks(const struct curves *a, const struct curves *b)
+{
+	if (a->n != b->n || a->nh != b->nh)
+		return 0;
+	for (int k = 0; k < a->n; k++)
+		if (strcmp(a->f.axis[0].labels[k], b->f.axis[0].labels[k]))
+			return 0;
+	return !memcmp(a->rho, b->rho, (size_t)a->n * a->nh * 3 * sizeof *a->rho);
+}
+
+static void curves_free(struct curves *c)
+{
+	afs_frame_free(&c->f);
+	free(c->rho);
+}
+
+static int by_row(const void *a, const void *b)
+{
+	const struct piece *p = a, *q = b;
+	return p->t.own.y != q->t.own.y ? (p->t.own.y > q->t.own.y) - (p->t.own.y < q->t.own.y)
+	                                : (p->t.own.x > q->t.own.x) - (p->t.own.x < q->t.own.x);
+}
+
+static int cmp_int(const void *a, const void *b) { return (*(const int *)a > *(const int *)b) - (*(const int *)a < *(const int *)b); }
+
+static int edge_index(const int *e, int n, int v)
+{
+	int lo = 0, hi = n - 1;
+	while (lo < hi) {
+		int mid = (lo + hi) / 2;
+		if (e[mid] < v)
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	return lo;
+}
+
+/* Every pixel owned once: no two tiles overlap, and the cells between the tiles'
+ * edges that no tile owns are named. */
+static void check_cover(const struct stitch *s)
+{
+	int i, j, nx = 0, ny = 0, *ex = xmalloc((2 * (size_t)s->n + 2) * sizeof *ex), *ey = xmalloc((2 * (size_t)s->n + 2) * sizeof *ey);
+	unsigned char *cell;
+	char a[96], b[96];
+	for (i = 0; i < s->n; i++)
+		for (j = i + 1; j < s->n; j++) {
+			struct rect p = s->p[i].t.own, q = s->p[j].t.own;
+			int x0 = p.x > q.x ? p.x : q.x, y0 = p.y > q.y ? p.y : q.y;
+			int x1 = p.x + p.w < q.x + q.w ? p.x + p.w : q.x + q.w, y1 = p.y + p.h < q.y + q.h ? p.y + p.h : q.y + q.h;
+			if (x0 < x1 && y0 < y1)
+				die("%s and %s: both own %s: tiles must not overlap (their halos may)", s->p[i].path, s->p[j].path,
+				    rect_name((struct rect){x0, y0, x1 - x0, y1 - y0}, a, sizeof a));
+		}
+	ex[nx++] = 0, ex[nx++] = s->W, ey[ny++] = 0, ey[ny++] = s->H;
+	for (i = 0; i < s->n; i++) {
+		ex[nx++] = s->p[i].t.own.x, ex[nx++] = s->p[i].t.own.x + s->p[i].t.own.w;
+		ey[ny++] = s->p[i].t.own.y, ey[ny++] = s->p[i].t.own.y + s->p[i].t.own.h;
+	}
+	qsort(ex, (size_t)nx, sizeof *ex, cmp_int);
+	qsort(ey, (size_t)ny, sizeof *ey, cmp_int);
+	for (i = 1, j = 1; i < nx; i++)
+		if (ex[i] != ex[j - 1])
+			ex[j++] = ex[i];
+	nx = j;
+	for (i = 1, j = 1; i < ny; i++)
+		if (ey[i] != ey[j - 1])
+			ey[j++] = ey[i];
+	ny = j;
+	cell = xcalloc((size_t)(nx - 1) * (ny - 1), 1);
+	for (i = 0; i < s->n; i++) {
+		struct rect p = s->p[i].t.own;
+		int cx0 = edge_index(ex, nx, p.x), cx1 = edge_index(ex, nx, p.x + p.w);
+		int cy0 = edge_index(ey, ny, p.y), cy1 = edge_index(ey, ny, p.y + p.h);
+		for (int y = cy0; y < cy1; y++)
+			for (int x = cx0; x < cx1; x++)
+				cell[(size_t)y * (nx - 1) + x] = 1;
+	}
+	{
+		/* the first place no tile owns, as one rectangle: the run of missing cells
+		 * along its row, grown down while the whole run stays missing */
+		long area = 0;
+		int fx = -1, fy = -1, lx, ly;
+#define MISSING(x, y) (!cell[(size_t)(y) * (nx - 1) + (x)])
+		for (int y = 0; y < ny - 1; y++)
+			for (int x = 0; x < nx - 1; x++)
+				if (MISSING(x, y)) {
+					area += (long)(ex[x + 1] - ex[x]) * (ey[y + 1] - ey[y]);
+					if (fx < 0)
+						fx = x, fy = y;
+				}
+		if (fx >= 0) {
+			long in_rect;
+			for (lx = fx; lx + 1 < nx - 1 && MISSING(lx + 1, fy); lx++)
+				;
+			for (ly = fy; ly + 1 < ny - 1; ly++) {
+				int all = 1;
+				for (int x = fx; x <= lx; x++)
+					all &= MISSING(x, ly + 1);
+				if (!all)
+					break;
+			}
+			in_rect = (long)(ex[lx + 1] - ex[fx]) * (ey[ly + 1] - ey[fy]);
+			die("the %d tiles do not cover the %d x %d image: no tile owns %s%s (%ld pixels in all): a tile is "
+			    "missing or failed", s->n, s->W, s->H,
+			    rect_name((struct rect){ex[fx], ey[fy], ex[lx + 1] - ex[fx], ey[ly + 1] - ey[fy]}, b, sizeof b),
+			    in_rect < area ? " and other places" : "", area);
+		}
+#undef MISSING
+	}
+	free(cell);
+	free(ex);
+	free(ey);
+}
+
+struct stitch *stitch_open(char **paths, int n, uint32_t expect, int *W, int *H, struct curves *inks)
+{
+	struct stitch *s = xcalloc(1, sizeof *s);
+	int i, is_tile;
+	s->n = n;
+	s->p = xcalloc((size_t)n, sizeof *s->p);
+	for (i = 0; i < n; i++) {
+		struct piece *pc = &s->p[i];
+		struct curves c;
+		pc->path = paths[i];
+		afs_open_input(&pc->r, paths[i]);
+		piece_head(pc, i ? &c : inks, &is_tile);
+		if (i && !same_inks(inks, &c))
+			die("%s: a print over other inks than %s", paths[i], paths[0]);
+		if (i)
+			curves_free(&c);
+		if (n > 1 && !is_tile)
+			die("%s: not a tile (no meta tile): give one whole print, or tiles of one image", paths[i]);
+		if (i && (pc->t.W != s->p[0].t.W || pc->t.H != s->p[0].t.H))
+			die("%s: a tile of a %d x %d image, but %s is of %d x %d", paths[i], pc->t.W, pc->t.H, paths[0],
+			    s->p[0].t.W, s->p[0].t.H);
+		if (is_tile && expect && pc->t.basis != expect)
+			die("%s: made over basis %08x, not this job's %08x: a stale tile (from other maps or an earlier run); "
+			    "make it again", paths[i], (unsigned)pc->t.basis, (unsigned)expect);
+		if (i && pc->t.basis != s->p[0].t.basis)
+			die("%s and %s: tiles over different bases (%08x, %08x): one of them is stale; make it again", paths[0],
+			    paths[i], (unsigned)s->p[0].t.basis, (unsigned)pc->t.basis);
+		if (n > 1) {
+			afs_frame_free(&pc->wf);
+			if (pc->r.fp != stdin)
+				fclose(pc->r.fp);
+			else
+				die("<stdin>: tiles are files, read twice");
+		} else {
+			pc->open = 1;
+		}
+	}
+	s->W = *W = s->p[0].t.W, s->H = *H = s->p[0].t.H, s->K = inks->n;
+	check_cover(s);
+	if (n > 1)
+		qsort(s->p, (size_t)n, sizeof *s->p, by_row);
+	return s;
+}
+
+static void piece_start(struct stitch *s, struct piece *pc)
+{
+	struct curves c;
+	int is_tile;
+	size_t skip = (size_t)(pc->t.own.y - pc->t.win.y) * pc->t.win.w * s->K, k;
+	if (!pc->open) {
+		afs_open_input(&pc->r, pc->path);
+		piece_head(pc, &c, &is_tile);
+		curves_free(&c);
+		pc->open = 1;
+	}
+	pc->buf = xmalloc((size_t)pc->t.win.w * s->K * sizeof *pc->buf);
+	/* the halo above the tile */
+	for (k = 0; k < skip; k += (size_t)pc->t.win.w * s->K)
+		eafs_read_f64(&pc->r, pc->buf, (size_t)pc->t.win.w * s->K);
+}
+
+static void piece_end(struct piece *pc)
+{
+	/* the halo below is read too: the frame's checksum covers it */
+	if (afs_skip_payload(&pc->r) < 0)
+		die("%s: %s", pc->r.name, pc->r.err);
+	if (pc->r.fp != stdin)
+		fclose(pc->r.fp);
+	afs_frame_free(&pc->wf);
+	free(pc->buf);
+	pc->open = 0;
+}
+
+void stitch_row(struct stitch *s, int y, float *row)
+{
+	int i, K = s->K;
+	while (s->next < s->n && s->p[s->next].t.own.y == y)
+		piece_start(s, &s->p[s->next++]);
+	for (i = 0; i < s->next; i++) {
+		struct piece *pc = &s->p[i];
+		if (!pc->buf || y < pc->t.own.y || y >= pc->t.own.y + pc->t.own.h)
+			continue;
+		eafs_read_f64(&pc->r, pc->buf, (size_t)pc->t.win.w * K);
+		for (int x = 0; x < pc->t.own.w; x++) {
+			const double *v = pc->buf + (size_t)(pc->t.own.x - pc->t.win.x + x) * K;
+			double sum = 0;
+			for (int k = 0; k < K; k++) {
+				if (v[k] < -1e-6)
+					afs_die(&pc->r, "pixel (%d, %d): weight %d is negative (%g)", pc->t.own.x + x, y, k + 1, v[k]);
+				sum += v[k];
+				row[(size_t)(pc->t.own.x + x) * K + k] = (float)fmax(0, v[k]);
+			}
+			if (fabs(sum - 1) > 1e-4)
+				afs_die(&pc->r, "pixel (%d, %d): weights sum to %.6g, not 1", pc->t.own.x + x, y, sum);
+		}
+		if (y == pc->t.own.y + pc->t.own.h - 1)
+			piece_end(pc);
+	}
+}
+
+void stitch_close(struct stitch *s)
+{
+	for (int i = 0; i < s->n; i++)
+		if (s->p[i].open && s->p[i].buf)
+			piece_end(&s->p[i]);
+	free(s->p);
+	free(s);
+}
