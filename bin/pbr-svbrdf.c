@@ -125,7 +125,7 @@ int main(int argc, char **argv)
 		/* a band of rows of every map and its weights */
 		double need = 32.0 * mp.w * (3 * 3 + 7) * 4 + 32.0 * t.win.w * pb.used * 4;
 		if (need > max_bytes)
-			die("%s: rows of %d pixels over %d basis materials need about %.3g GiB, above --max-memory %.3g GiB",
+			die("%s: bands of 32 rows of %d pixels over %d basis materials need about %.3g GiB, above --max-memory %.3g GiB",
 			    in.colour, mp.w, pb.used, need / (1 << 30), max_bytes / (1 << 30));
 	}
 	afs_open_output(&w, output);

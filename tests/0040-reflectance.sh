@@ -171,5 +171,5 @@ like "$(cat "$T/err")" "^pbr-svbrdf: 3 pixels had roughness below 0.045" "roughn
 # weights that would not fit are refused before they are allocated, and nothing is written
 err=$(pbr-svbrdf --base-color "$T/ramp.png" --metallic 0 --roughness 0.5 --max-memory 1e-6 -o "$T/big.afs" 2>&1)
 is "$?:$(ls "$T" | grep -c '^big.afs')" "1:0" "--max-memory: exit 1 and no output"
-like "$err" "^pbr-svbrdf: $T/ramp.png: 64 x 1 pixels over 8 basis materials need about [0-9.e-]+ GiB, above --max-memory 1e-06 GiB$" "and the message says how much"
+like "$err" "^pbr-svbrdf: $T/ramp.png: bands of 32 rows of 64 pixels over 8 basis materials need about [0-9.e-]+ GiB, above --max-memory 1e-06 GiB$" "and the message says how much"
 done_testing

@@ -404,6 +404,8 @@ int pbr_basis_scan(struct pbr_maps *mp, int levels, const struct reduction *red,
 	free(nodes);
 	reduction_format(red, redname, sizeof redname);
 	afs_meta_set(&f, "reduction", redname);
+	/* the size of the maps, for a tile job to cut them */
+	afs_meta_setf(&f, "size", "%d,%d", mp->w, mp->h);
 	basis->f = f;
 	basis->n = b->used, basis->nh = nsamples;
 	for (k = 0; k < b->used; k++)
