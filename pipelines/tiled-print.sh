@@ -22,11 +22,12 @@
 # 2 usage.
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
-PATH=$top/bin:$PATH
+# the programs: APPFAB_BIN when set (a test's build), else this tree's bin
+PATH=${APPFAB_BIN:-$top/bin}:$PATH
 export PATH
 me=tiled-print
 usage() { echo "$me: $*" >&2; echo "usage: $me [--tile N] [--halo N] [--method M] [--run local|slurm] MAPS-DIR OUTDIR" >&2; exit 2; }
-num() { case $2 in '' | *[!0-9]*) usage "$1 needs a whole number, not '$2'" ;; esac; }
+num() { case $2 in '' | *[!0-9]*) usage "$1 needs a whole number, not $2" ;; esac; }
 tile=512 halo=0 method=clip popts= inks=$top/examples/inks/inks-22.tsv jobs=$(nproc 2>/dev/null || echo 2)
 run=local partition= account= per=4 sbopts=
 while [ $# -gt 0 ]; do
@@ -49,10 +50,10 @@ while [ $# -gt 0 ]; do
 done
 [ $# -eq 2 ] || usage "give MAPS-DIR and OUTDIR"
 [ "$tile" -ge 1 ] && [ "$per" -ge 1 ] || usage "--tile and --tiles-per-task must be at least 1"
-case $run in local | slurm) ;; *) usage "--run local or slurm, not '$run'" ;; esac
+case $run in local|slurm) ;; *) usage "--run local or slurm, not $run" ;; esac
 maps=$1 out=$2
-# make cannot name files with spaces or colons
-case $out$maps in *[\ :\$\#\'\"\\]*) usage "OUTDIR and MAPS-DIR must not hold spaces, colons, quotes, \$, # or \\" ;; esac
+# make cannot name files with spaces or colons: plain names only
+case $out$maps in *[!A-Za-z0-9._/+-]*) usage "OUTDIR and MAPS-DIR may hold letters, digits and . _ / + - only" ;; esac
 map() {
 	for e in png tif tiff exr; do [ -f "$maps/$1.$e" ] && { echo "$maps/$1.$e"; return; }; done
 	echo "$me: $maps: no $1.png, .tif, .tiff or .exr" >&2; exit 1
@@ -76,13 +77,12 @@ awk -v W="$W" -v H="$H" -v T="$tile" 'BEGIN { n = 0
 		printf "%d\t%d,%d,%d,%d\n", n++, x, y, (x + T < W ? T : W - x), (y + T < H ? T : H - y) }' > "$out/tiles.tsv"
 ntiles=$(wc -l < "$out/tiles.tsv" | tr -d ' ')
 {
-	echo "# made by pipelines/tiled-print.sh: one rule per tile"
 	echo "OUT = $out"
 	echo "MAPS = $mopts"
 	echo "all:"
 	while IFS='	' read -r i region; do
-		echo "all: \$(OUT)/tiles/t-$i.afs"
-		echo "\$(OUT)/tiles/t-$i.afs: \$(OUT)/basis.afs \$(OUT)/inks.afs"
+		printf 'all: $(OUT)/tiles/t-%s.afs\n' "$i"
+		printf '$(OUT)/tiles/t-%s.afs: $(OUT)/basis.afs $(OUT)/inks.afs\n' "$i"
 		printf '\tpbr-svbrdf -q --basis $(OUT)/basis.afs $(MAPS) --region %s --halo %s -o $(OUT)/tiles/t-%s.svbrdf.afs\n' "$region" "$halo" "$i"
 		printf '\tproject -q --inks $(OUT)/inks.afs --method %s %s -o $@ $(OUT)/tiles/t-%s.svbrdf.afs\n' "$method" "$popts" "$i"
 		printf '\trm -f $(OUT)/tiles/t-%s.svbrdf.afs\n' "$i"
@@ -120,7 +120,7 @@ EOF
 	sbatch "$@" $sbopts "$out/task.sh" > "$out/slurm-job" || status=$?
 fi
 # a failed or cancelled tile leaves no file (every program writes atomically)
-missing=$(while IFS='	' read -r i region; do [ -s "$out/tiles/t-$i.afs" ] || printf ' %s (%s)' "$i" "$region"; done < "$out/tiles.tsv")
+missing=$(while IFS='	' read -r i region; do { [ -f "$out/tiles/t-$i.afs" ] && [ -s "$out/tiles/t-$i.afs" ]; } || printf ' %s (%s)' "$i" "$region"; done < "$out/tiles.tsv")
 if [ -n "$missing" ]; then
 	echo "$me: tiles not made:$missing: nothing stitched" >&2
 	exit 1

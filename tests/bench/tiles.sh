@@ -1,0 +1,26 @@
+#!/bin/sh
+# tiles.sh: the print-shop job in tiles (pipelines/tiled-print.sh, clip onto the 22
+# inks, tiles of 512 under make -j): PBR maps of 1024 x 1024 in, separations and the
+# ink EXR out. Throughput (median of 3 runs) and the largest resident memory of any
+# one process, at 1024 x 1024 and at 2048 x 2048 (one run): tiles keep it from
+# growing with the image.
+set -eu
+top=$(cd "$(dirname "$0")/../.." && pwd)
+t=$(mktemp -d)
+trap 'rm -rf "$t"' EXIT
+S=1024 S2=2048 T=512 runs="1 2 3"
+[ -n "${APPFAB_BENCH_TINY:-}" ] && S=48 S2=96 T=32 runs=1
+med() { sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
+job() {  # job SIZE RUN: seconds and peak KiB of one run
+	[ -d "$t/m$1" ] || { mkdir "$t/m$1"; /usr/bin/python3 "$top/tests/mkmaps.py" tiles "$t/m$1" "$1" "$1"; }
+	rm -rf "$t/o"
+	/usr/bin/time -f '%e %M' -o "$t/time" sh "$top/pipelines/tiled-print.sh" --tile $T "$t/m$1" "$t/o" > /dev/null
+	cat "$t/time"
+}
+for i in $runs; do job $S; done > "$t/a"
+s=$(cut -d' ' -f1 "$t/a" | med) kb=$(cut -d' ' -f2 "$t/a" | med)
+echo "tiled_print_${S}x${S}_clip_22inks $s s"
+awk -v s="$s" -v S=$S 'BEGIN { printf "tiled_print_throughput %.2f MP/min\n", S * S / 1e6 / s * 60 }'
+echo "tiled_print_${S}x${S}_peak_memory $((kb / 1024)) MiB"
+job $S2 > "$t/b"
+echo "tiled_print_${S2}x${S2}_peak_memory $(( $(cut -d' ' -f2 "$t/b") / 1024 )) MiB"
