@@ -56,6 +56,8 @@ make -s -C "$top/examples/print" OUT="$out/print" check | tail -1
 echo
 echo "== the print shop's job: PBR texture maps in, separations out (examples/pbr)"
 sh "$top/pipelines/pbr-print.sh" "$top/examples/pbr" "$out/pbr-print"
+echo "== the same maps clipped in tiles of 16 (make -j; --run slurm for a cluster)"
+sh "$top/pipelines/tiled-print.sh" --tile 16 "$top/examples/pbr" "$out/tiled-print"
 
 echo
 echo "== magnetic-flake printing: a logo's bump, spread and tangent maps, and a label image, planned into passes (thesis 3.6-3.8)"
