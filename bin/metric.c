@@ -9,10 +9,11 @@
 #include "metric.h"
 #include "metric_setup.h"
 #include "sphere.h"
+#include "svbrdf.h"
 #include "correlation.h"
 #include "util.h"
 
-enum { O_METRIC = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_P, O_CORRELATE };
+enum { O_METRIC = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_P, O_CORRELATE, O_PIXELS };
 
 struct set {
 	struct afs_frame f;
@@ -63,16 +64,69 @@ static void correlate(const char *p1, const char *p2)
 	fshut(stdout, "<stdout>");
 }
 
+/* One pixel's curve: its weights times its basis. */
+static void pixel_curve(const struct svbrdf *s, size_t p, double *rho)
+{
+	size_t e, n = (size_t)s->basis.nh * 3;
+	memset(rho, 0, n * sizeof *rho);
+	for (int j = 0; j < s->M; j++) {
+		float wj = s->w[p * s->M + j];
+		if (wj != 0)
+			for (e = 0; e < n; e++)
+				rho[e] += wj * s->basis.rho[(size_t)j * n + e];
+	}
+}
+
+/* The distance between the pixels of two svBRDFs of one size (a print against
+ * another, or against its target): an error image, and its mean and max. */
+static void pixels(const struct metric *m, struct svbrdf *a, struct svbrdf *b, const char *pa, const char *pb,
+                   const char *output, int argc, char **argv)
+{
+	size_t n = (size_t)a->rows * a->cols, p;
+	float *e = xmalloc(n * sizeof *e);
+	double sum = 0, mx = 0;
+	struct afs_frame f;
+	struct afs_writer w;
+	if (a->rows != b->rows || a->cols != b->cols)
+		die("%s: %d x %d pixels, but %s has %d x %d", pb, b->cols, b->rows, pa, a->cols, a->rows);
+	#pragma omp parallel for schedule(dynamic, 64) reduction(+:sum) reduction(max:mx)
+	for (p = 0; p < n; p++) {
+		double *ra = xmalloc((size_t)m->nh * 3 * sizeof *ra), *rb = xmalloc((size_t)m->nh * 3 * sizeof *rb);
+		double *fa = xmalloc((size_t)m->ns * 3 * sizeof *fa), *fb = xmalloc((size_t)m->ns * 3 * sizeof *fb);
+		pixel_curve(a, p, ra);
+		pixel_curve(b, p, rb);
+		metric_feature(m, ra, fa);
+		metric_feature(m, rb, fb);
+		e[p] = (float)metric_distance(m, fa, fb);
+		sum += e[p];
+		mx = fmax(mx, e[p]);
+		free(ra), free(rb), free(fa), free(fb);
+	}
+	afs_frame_init(&f, "image", AFS_F32);
+	afs_add_axis(&f, "row", a->rows);
+	afs_add_axis(&f, "col", a->cols);
+	afs_axis_labels(afs_add_axis(&f, "channel", 1), (char *[]){"delta_e"});
+	afs_meta_set(&f, "role", "error");
+	afs_meta_provenance(&f, argc, argv);
+	afs_open_output(&w, output);
+	eafs_write_header(&w, &f);
+	eafs_write_raw(&w, e, n);
+	afs_close_output(&w);
+	if (!quiet)
+		fprintf(stderr, "metric: %zu pixels: mean %.4f, max %.4f Delta E\n", n, sum / n, mx);
+	free(e);
+}
+
 int main(int argc, char **argv)
 {
 	static const struct option longopts[] = {
 		COMMON_LONGOPTS, {"metric", required_argument, 0, O_METRIC}, {"angular", required_argument, 0, O_ANGULAR},
 		{"map", required_argument, 0, O_MAP}, {"view", required_argument, 0, O_VIEW},
 		{"size", required_argument, 0, O_SIZE}, {"p", required_argument, 0, O_P},
-		{"correlate", no_argument, 0, O_CORRELATE}, {0}};
+		{"correlate", no_argument, 0, O_CORRELATE}, {"pixels", no_argument, 0, O_PIXELS}, {0}};
 	const char *output = NULL, *mname = "thesis", *angular = NULL, *map = NULL;
 	double view[3] = {1, 0, 0}, p = 4, *fa, *fb, *D;
-	int c, kind, size = 48, corr = 0, i, j, point;
+	int c, kind, size = 48, corr = 0, i, j, point, px = 0;
 	struct set sa = {0}, sb = {0}, *b = &sa;
 	struct metric m;
 	struct afs_frame out;
@@ -91,6 +145,7 @@ int main(int argc, char **argv)
 		case O_SIZE: size = (int)parse_long(optarg, 4, 1024, "--size"); break;
 		case 'p': case O_P: p = parse_double(optarg, "-p"); break;
 		case O_CORRELATE: corr = 1; break;
+		case O_PIXELS: px = 1; break;
 		default: args_common(c, &output);
 		}
 	}
@@ -112,6 +167,25 @@ int main(int argc, char **argv)
 		usage_die("--metric %s compares curves directly: no environment", mname);
 	if (angular && map)
 		usage_die("--angular and --map exclude each other");
+	if (px) {
+		struct afs_reader ra, rb;
+		struct svbrdf a = {0}, bb = {0};
+		if (argc - optind != 2 || map || kind >= METRIC_L2TH)
+			usage_die("--pixels needs two svBRDFs and a rendered metric (thesis, point or rgb), no --map");
+		afs_open_input(&ra, argv[optind]);
+		curves_read(&ra, &a.basis);
+		if (!svbrdf_read_weights(&ra, &a))
+			die("%s: frame 2: missing (expected the weights of an svBRDF)", ra.name);
+		afs_open_input(&rb, argv[optind + 1]);
+		curves_read(&rb, &bb.basis);
+		if (!svbrdf_read_weights(&rb, &bb))
+			die("%s: frame 2: missing (expected the weights of an svBRDF)", rb.name);
+		if (!afs_axis_same(&a.basis.f.axis[1], &bb.basis.f.axis[1]))
+			die("%s: frame 1: theta_h axis does not match %s's", rb.name, ra.name);
+		metric_setup(&m, mname, p, angular, &a.basis.f.axis[1], argv[optind]);
+		pixels(&m, &a, &bb, argv[optind], argv[optind + 1], output, argc, argv);
+		return EXIT_OK;
+	}
 	read_set(argv[optind], &sa);
 	if (argc - optind == 2) {
 		read_set(argv[optind + 1], &sb);

@@ -13,7 +13,7 @@
 #include "svbrdf_tile.h"
 #include "util.h"
 
-enum { O_PREFIX = 256, O_NOHALFTONE, O_EXR, O_BASIS };
+enum { O_PREFIX = 256, O_NOHALFTONE, O_EXR, O_BASIS, O_PRINT };
 
 static void out_row(struct image_out *o, const float *row, const char *path)
 {
@@ -26,8 +26,9 @@ int main(int argc, char **argv)
 {
 	static const struct option longopts[] = {
 		COMMON_LONGOPTS, {"prefix", required_argument, 0, O_PREFIX}, {"no-halftone", no_argument, 0, O_NOHALFTONE},
-		{"exr", required_argument, 0, O_EXR}, {"basis", required_argument, 0, O_BASIS}, {0}};
-	const char *prefix = NULL, *exr = NULL, *basis = NULL;
+		{"exr", required_argument, 0, O_EXR}, {"basis", required_argument, 0, O_BASIS},
+		{"print", required_argument, 0, O_PRINT}, {0}};
+	const char *prefix = NULL, *exr = NULL, *basis = NULL, *print = NULL;
 	char *stdin_only[] = {"-"};
 	int c, halftone = 1, i, y, K, W, H;
 	uint32_t expect = 0;
@@ -35,6 +36,7 @@ int main(int argc, char **argv)
 	struct stitch *st;
 	struct image_out **sep, **dots = NULL;
 	struct exr_out *ex = NULL;
+	struct afs_writer pw;
 	float *w, *err0, *err1, *plane;
 	char **path, e[256];
 
@@ -48,6 +50,8 @@ int main(int argc, char **argv)
 			exr = optarg;
 		else if (c == O_BASIS)
 			basis = optarg;
+		else if (c == O_PRINT)
+			print = optarg;
 		else
 			args_common(c, NULL);
 	}
@@ -80,6 +84,11 @@ int main(int argc, char **argv)
 	}
 	if (exr && !(ex = exr_out_open(ofile_path(exr), W, H, K, (const char *const *)inks.f.axis[0].labels, e, sizeof e)))
 		die("%s: %s", exr, e);
+	if (print) {
+		/* the stitched print as a stream: the inks, then the weights, row by row */
+		afs_open_output(&pw, print);
+		svbrdf_write_head(&pw, &inks, H, W, argc, argv, "stitched", NULL);
+	}
 	w = xmalloc((size_t)W * K * sizeof *w);
 	plane = xmalloc((size_t)W * 3 * sizeof *plane);
 	/* Floyd-Steinberg on the weight vector: each pixel prints the ink with the
@@ -120,6 +129,8 @@ int main(int argc, char **argv)
 					plane[3 * x] = plane[3 * x + 1] = plane[3 * x + 2] = dot[x] == i;
 				out_row(dots[i], plane, path[K + i]);
 			}
+			if (print)
+				eafs_write_raw(&pw, w, (size_t)W * K);
 			if (ex && exr_out_row(ex, w, e, sizeof e) < 0)
 				die("%s: %s", exr, e);
 			progress("separating rows", y + 1, H);
@@ -136,6 +147,8 @@ int main(int argc, char **argv)
 	}
 	if (ex && exr_out_close(ex, e, sizeof e) < 0)
 		die("%s: %s", exr, e);
+	if (print)
+		afs_close_output(&pw);
 	/* every image is staged: all appear together at exit, or none */
 	return EXIT_OK;
 }

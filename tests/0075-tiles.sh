@@ -46,6 +46,20 @@ is "$(same "$T/A" "$T/B")" "45 identical" "the clipped print in tiles is the who
 sh "$TOP/pipelines/tiled-print.sh" --tile 24 --halo 3 "$M" "$T/B" > /dev/null 2>&1
 is "$(same "$T/A" "$T/B")" "45 identical" "and a rerun over its own tiles gives the same bytes"
 
+# cluster in tiles sees only its window: with a halo of 8 the stitched print stays
+# within the stated tolerance of the whole (mean 1.0, max 3.5 Delta E on this set;
+# tests/bench/tile_halo.sh prints 0.94 and 3.15) and no further from the target
+project -q --inks "$T/inks.afs" --method cluster -k 8 -o "$T/whole-cluster.afs" "$T/whole.afs"
+sh "$TOP/pipelines/tiled-print.sh" --tile 32 --halo 8 --method cluster --project-opts "-k 8" "$M" "$T/K" > /dev/null 2>&1
+separate -q --print "$T/K/stitched.afs" --prefix "$T/K/again" "$T"/K/tiles/t-*.afs
+vs=$(metric --pixels "$T/K/stitched.afs" "$T/whole-cluster.afs" -o "$T/K/d.afs" 2>&1)
+like "$vs" "^metric: 3551 pixels: mean 0\.[0-9]+, max [0-3]\.[0-9]+ Delta E$" "cluster in tiles of 32, halo 8: within 1 Delta E of the whole on average, 3.5 at most ($vs)"
+mx=$(echo "$vs" | sed 's/.*max \([0-9.]*\).*/\1/')
+awk -v m="$mx" 'BEGIN { exit !(m < 3.5) }'; ok $? "and the largest difference is below 3.5 Delta E ($mx)"
+tw=$(metric --pixels "$T/whole-cluster.afs" "$T/whole.afs" -o /dev/null 2>&1 | sed 's/.*mean \([0-9.]*\),.*/\1/')
+tt=$(metric --pixels "$T/K/stitched.afs" "$T/whole.afs" -o /dev/null 2>&1 | sed 's/.*mean \([0-9.]*\),.*/\1/')
+awk -v a="$tt" -v b="$tw" 'BEGIN { exit !(a <= b + 0.1) }'; ok $? "and it is as close to the target as the whole print (mean $tt against $tw Delta E)"
+
 # bad tiles: refused before anything is written
 mkdir "$T/C"
 tl=$T/B/tiles

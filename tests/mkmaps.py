@@ -66,6 +66,42 @@ if __name__ == "__main__":
         write_png(out + "/base-color.png", w, h, 3, lambda x, y: [enc(c) for c in mat(x, y)[0]], 8)
         write_png(out + "/metallic.png", w, h, 1, lambda x, y: (mat(x, y)[1],), 8)
         write_png(out + "/roughness.png", w, h, 1, lambda x, y: (0.1 + 0.7 * (x + y) / (w + h),), 16)
+    elif sys.argv[1] == "tiles-np":
+        # mkmaps.py tiles-np DIR W H: the same pixels as tiles, made with numpy a band
+        # of rows at a time and compressed fast, for maps of 100 megapixels
+        import numpy as np
+        out, w, h = sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
+        mats = [((1.0, 0.766, 0.336), 1), ((0.955, 0.638, 0.538), 1), ((0.6, 0.05, 0.04), 0),
+                ((0.05, 0.12, 0.5), 0), ((0.8, 0.8, 0.78), 0)]
+        enc = lambda v: 12.92 * v if v <= 0.0031308 else 1.055 * v ** (1 / 2.4) - 0.055
+        col = np.array([[int(round(min(1.0, max(0.0, enc(c))) * 255)) for c in m[0]] for m in mats], dtype=np.uint8)
+        met = np.array([int(round(m[1] * 255)) for m in mats], dtype=np.uint8)
+        x = np.arange(w)
+
+        def write(path, nch, bits, rows):
+            colour = {1: 0, 3: 2}[nch]
+            z = zlib.compressobj(1)
+            with open(path, "wb") as f:
+                f.write(b"\x89PNG\r\n\x1a\n")
+                hdr = struct.pack(">IIBBBBB", w, h, bits, colour, 0, 0, 0)
+                f.write(struct.pack(">I", 13) + b"IHDR" + hdr + struct.pack(">I", zlib.crc32(b"IHDR" + hdr) & 0xFFFFFFFF))
+                data = bytearray()
+                for y0 in range(0, h, 256):
+                    for y in range(y0, min(h, y0 + 256)):
+                        data += b"\x00" + rows(y)
+                    comp = z.compress(bytes(data))
+                    data = bytearray()
+                    if comp:
+                        f.write(struct.pack(">I", len(comp)) + b"IDAT" + comp + struct.pack(">I", zlib.crc32(b"IDAT" + comp) & 0xFFFFFFFF))
+                comp = z.flush()
+                f.write(struct.pack(">I", len(comp)) + b"IDAT" + comp + struct.pack(">I", zlib.crc32(b"IDAT" + comp) & 0xFFFFFFFF))
+                f.write(struct.pack(">I", 0) + b"IEND" + struct.pack(">I", zlib.crc32(b"IEND") & 0xFFFFFFFF))
+
+        idx = lambda y: (x * 8 // w + 3 * (y * 8 // h)) % len(mats)
+        write(out + "/base-color.png", 3, 8, lambda y: col[idx(y)].tobytes())
+        write(out + "/metallic.png", 1, 8, lambda y: met[idx(y)].tobytes())
+        rough = lambda y: np.round(np.clip(0.1 + 0.7 * (x + y) / (w + h), 0, 1) * 65535).astype(">u2").tobytes()
+        write(out + "/roughness.png", 1, 16, rough)
     elif sys.argv[1] == "gradient":
         w, bits = int(sys.argv[3]), int(sys.argv[4])
         write_png(sys.argv[2], w, 1, 1, lambda x, y: (x / (w - 1),), bits)
