@@ -101,14 +101,16 @@ else
 	. "$TOP/tests/slurm-local.sh"
 	if slurm_start "$T/slurm"; then
 		sh "$TOP/pipelines/tiled-print.sh" --run slurm --tiles-per-task 4 --partition tiles --tile 24 --halo 3 "$M" "$T/E" > "$T/E.log" 2>&1
-		is "$?:$(tail -n 1 "$T/E.log"):$(same "$T/B" "$T/E")" \
-			"0:tiled-print: 67 x 53 pixels in 9 tiles of 24 (slurm); $T/E/print.exr and 22 separations:45 identical" \
-			"Slurm: 9 tiles as an array of 3 tasks, stitched: the local run's bytes"
+		got="$?:$(tail -n 1 "$T/E.log"):$(same "$T/B" "$T/E")"
+		want="0:tiled-print: 67 x 53 pixels in 9 tiles of 24 (slurm); $T/E/print.exr and 22 separations:45 identical"
+		is "$got" "$want" "Slurm: 9 tiles as an array of 3 tasks, stitched: the local run's bytes"
+		[ "$got" = "$want" ] || tail -n 5 "$T/E.log" "$T/slurm/slurmctld.log" "$T/slurm/slurmd.log" | sed 's/^/# /'
 		# a job cancelled while it waits: nothing stitched, the tiles named
 		rm -rf "$T/E/tiles" "$T/E"/sep-* "$T/E/print.exr"
 		sh "$TOP/pipelines/tiled-print.sh" --run slurm --sbatch-opts --begin=now+600 --tile 24 --halo 3 "$M" "$T/E" > "$T/F.log" 2>&1 &
 		tp=$!
-		for i in $(seq 100); do squeue -h -n appfab-tiles -o %i 2>/dev/null | grep -q . && break; sleep 0.1; done
+		# the job appears once the basis is made (at most 120 s, for a loaded machine)
+		for i in $(seq 1200); do squeue -h -n appfab-tiles -o %i 2>/dev/null | grep -q . && break; sleep 0.1; done
 		scancel -n appfab-tiles
 		wait $tp
 		is "$?:$(ls "$T/E" | grep -c '^sep-\|^print'):$(tail -n 1 "$T/F.log")" \

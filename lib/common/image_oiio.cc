@@ -97,8 +97,8 @@ extern "C" int image_in_rows(struct image_in *im, int y0, int y1, float *px, cha
 {
 	if (!im->in->read_scanlines(0, 0, y0, y1, 0, 0, im->nch, TypeDesc::FLOAT, px)) {
 		std::string why = im->in->geterror();
-		snprintf(err, errlen, "cannot read rows %d to %d: %s", y0, y1 - 1,
-		         why.empty() ? "its pixels are truncated or corrupt" : why.c_str());
+		snprintf(err, errlen, "cannot read image: %s (rows %d to %d)",
+		         why.empty() ? "its pixels are truncated or corrupt" : why.c_str(), y0, y1 - 1);
 		return -1;
 	}
 	return 0;
