@@ -24,3 +24,14 @@ awk -v s="$s" -v S=$S 'BEGIN { printf "tiled_print_throughput %.2f MP/min\n", S 
 echo "tiled_print_${S}x${S}_peak_memory $((kb / 1024)) MiB"
 job $S2 > "$t/b"
 echo "tiled_print_${S2}x${S2}_peak_memory $(( $(cut -d' ' -f2 "$t/b") / 1024 )) MiB"
+# the print-shop size, on request (about an hour on 2 cores; 35 GB of outputs):
+# APPFAB_BENCH_100MP=1 sh tests/bench/tiles.sh
+if [ -n "${APPFAB_BENCH_100MP:-}" ]; then
+	mkdir "$t/big"
+	/usr/bin/python3 "$top/tests/mkmaps.py" tiles-np "$t/big" 10000 10000
+	/usr/bin/time -f '%e %M' -o "$t/time" sh "$top/pipelines/tiled-print.sh" --tile 1024 "$t/big" "$t/o100" > /dev/null
+	read -r s kb < "$t/time"
+	echo "tiled_print_10000x10000_clip_22inks $s s"
+	awk -v s="$s" 'BEGIN { printf "tiled_print_10000x10000_throughput %.2f MP/min\n", 100 / s * 60 }'
+	echo "tiled_print_10000x10000_peak_memory $((kb / 1024)) MiB"
+fi
