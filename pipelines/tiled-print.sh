@@ -80,12 +80,14 @@ ntiles=$(wc -l < "$out/tiles.tsv" | tr -d ' ')
 	echo "OUT = $out"
 	echo "MAPS = $mopts"
 	echo "all:"
+	echo "PROGRESS = :"
 	while IFS='	' read -r i region; do
 		printf 'all: $(OUT)/tiles/t-%s.afs\n' "$i"
 		printf '$(OUT)/tiles/t-%s.afs: $(OUT)/basis.afs $(OUT)/inks.afs\n' "$i"
 		printf '\tpbr-svbrdf -q --basis $(OUT)/basis.afs $(MAPS) --region %s --halo %s -o $(OUT)/tiles/t-%s.svbrdf.afs\n' "$region" "$halo" "$i"
 		printf '\tproject -q --inks $(OUT)/inks.afs --method %s %s -o $@ $(OUT)/tiles/t-%s.svbrdf.afs\n' "$method" "$popts" "$i"
 		printf '\trm -f $(OUT)/tiles/t-%s.svbrdf.afs\n' "$i"
+		printf '\t@$(PROGRESS) "tiled-print: tile t-%s (%s) made, of %s" >&2\n' "$i" "$region" "$ntiles"
 	done < "$out/tiles.tsv"
 } > "$out/tiles.mk"
 # tiles of an earlier, larger cut are not this job's
@@ -98,7 +100,10 @@ done
 
 status=0
 if [ "$run" = local ]; then
-	make -s -f "$out/tiles.mk" -j"$jobs" all || status=$?
+	# progress on a terminal: a line a tile
+	prog=:
+	[ -t 2 ] && prog=echo
+	make -s -f "$out/tiles.mk" -j"$jobs" PROGRESS=$prog all || status=$?
 else
 	ntasks=$(( (ntiles + per - 1) / per ))
 	# each task makes its range of tiles by the same rules
