@@ -133,5 +133,5 @@ fi
 [ "$status" -eq 0 ] || { echo "$me: the tile run failed (exit $status): nothing stitched" >&2; exit 1; }
 files=$(awk -F '\t' -v d="$out/tiles" '{ printf "%s/t-%s.afs ", d, $1 }' "$out/tiles.tsv")
 # shellcheck disable=SC2086
-separate -q --basis "$out/basis.afs" --exr "$out/print.exr" --prefix "$out/sep" $files || exit 1
+separate --basis "$out/basis.afs" --exr "$out/print.exr" --prefix "$out/sep" $files || exit 1
 echo "$me: $W x $H pixels in $ntiles tiles of $tile ($run); $out/print.exr and $(ls "$out" | grep -c '^sep-.*\.tif$') separations"
