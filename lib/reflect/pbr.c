@@ -219,35 +219,55 @@ static int distinct_add(double *s, int *n, int cap, double r)
 	return 0;
 }
 
+/* Every band of the whole maps in turn, handed to fn; pass (0 or 1) of two
+ * places the progress. */
+static int each_band(struct pbr_maps *mp, int pass, void (*fn)(const struct pbr_params *, void *), void *ctx,
+                     char *err, size_t errlen)
+{
+	for (int y = 0; y < mp->h; y += BAND) {
+		struct pbr_params p;
+		int e = y + BAND < mp->h ? y + BAND : mp->h;
+		if (pbr_params_read(mp, 0, y, mp->w, e - y, &p, err, errlen) < 0)
+			return -1;
+		fn(&p, ctx);
+		pbr_params_free(&p);
+		progress("reading the maps", pass * mp->h + e, 2.0 * mp->h);
+	}
+	return 0;
+}
+
+struct nodes_scan {
+	double lo, hi, *node;
+	int k, levels, more;
+};
+
+static void nodes_band(const struct pbr_params *p, void *v)
+{
+	struct nodes_scan *s = v;
+	for (size_t i = 0; i < (size_t)p->w * p->h; i++) {
+		s->lo = fmin(s->lo, p->r[i]), s->hi = fmax(s->hi, p->r[i]);
+		if (!s->more)
+			s->more = distinct_add(s->node, &s->k, s->levels, p->r[i]);
+	}
+}
+
 /* The roughness nodes: the distinct values when there are few enough, else levels
  * nodes over the range, r0 + (r1 - r0) (j / (levels - 1))^2.5. One pass over the
- * maps, a band at a time. */
+ * maps. */
 static int roughness_nodes(struct pbr_maps *mp, int levels, double *node, char *err, size_t errlen)
 {
-	double lo = INFINITY, hi = -INFINITY;
-	int k = 0, more = 0, j, y;
-	for (y = 0; y < mp->h; y += BAND) {
-		struct pbr_params p;
-		size_t i;
-		if (pbr_params_read(mp, 0, y, mp->w, y + BAND < mp->h ? BAND : mp->h - y, &p, err, errlen) < 0)
-			return -1;
-		for (i = 0; i < (size_t)p.w * p.h; i++) {
-			lo = fmin(lo, p.r[i]), hi = fmax(hi, p.r[i]);
-			if (!more)
-				more = distinct_add(node, &k, levels, p.r[i]);
-		}
-		pbr_params_free(&p);
-		progress("reading the maps", y + BAND < mp->h ? y + BAND : mp->h, 2.0 * mp->h);
-	}
-	if (more) {
-		k = levels;
+	struct nodes_scan s = {INFINITY, -INFINITY, node, 0, levels, 0};
+	if (each_band(mp, 0, nodes_band, &s, err, errlen) < 0)
+		return -1;
+	if (s.more) {
+		s.k = levels;
 		/* denser at low roughness, where the lobe changes fastest: the power
 		 * 2.5 gave the smallest largest error over dielectric and metal ramps */
-		for (j = 0; j < k; j++)
-			node[j] = lo + (hi - lo) * pow((double)j / (k - 1), 2.5);
-		node[k - 1] = hi;
+		for (int j = 0; j < s.k; j++)
+			node[j] = s.lo + (s.hi - s.lo) * pow((double)j / (s.k - 1), 2.5);
+		node[s.k - 1] = s.hi;
 	}
-	return k;
+	return s.k;
 }
 
 /* The node interval holding r and the share of the upper node. */
@@ -309,11 +329,30 @@ static void material_label(const struct pbr_basis *b, int j, char *s, size_t n)
 		snprintf(s, n, "fresnel-r%.4f", b->node[(j - 3) / 4]);
 }
 
+struct scale_scan {
+	struct pbr_basis *b;
+	double least;
+};
+
+static void scale_band(const struct pbr_params *p, void *v)
+{
+	struct scale_scan *s = v;
+	struct pbr_basis *b = s->b;
+	for (size_t i = 0; i < (size_t)p->w * p->h; i++) {
+		double q[3 + 4 * PBR_MAX_LEVELS + 1], sum = 0;
+		pixel_raw(p, i, b->node, b->K, b->M, q);
+		for (int j = 0; j < b->M - 1; j++)
+			b->keep[j] |= q[j] > 0, sum += q[j];
+		b->S = fmax(b->S, sum);
+		s->least = fmin(s->least, sum);
+	}
+}
+
 int pbr_basis_scan(struct pbr_maps *mp, int levels, const struct reduction *red, int nsamples, struct pbr_basis *b,
                    struct curves *basis, char *err, size_t errlen)
 {
 	static const char *rgb[3] = {"R", "G", "B"};
-	int K, M, k, c, j, y;
+	int K, M, k, c, j;
 	double *rho, *one, *zero, least = INFINITY;
 	struct afs_frame f, axes;
 	struct brdf br;
@@ -326,21 +365,11 @@ int pbr_basis_scan(struct pbr_maps *mp, int levels, const struct reduction *red,
 	b->K = K, b->M = M;
 	/* the second pass finds the scale and the materials used; black is used where
 	 * a pixel's raw sum is below the largest, S */
-	for (y = 0; y < mp->h; y += BAND) {
-		struct pbr_params p;
-		size_t i;
-		if (pbr_params_read(mp, 0, y, mp->w, y + BAND < mp->h ? BAND : mp->h - y, &p, err, errlen) < 0)
+	{
+		struct scale_scan sc = {b, INFINITY};
+		if (each_band(mp, 1, scale_band, &sc, err, errlen) < 0)
 			return -1;
-		for (i = 0; i < (size_t)p.w * p.h; i++) {
-			double q[3 + 4 * PBR_MAX_LEVELS + 1], sum = 0;
-			pixel_raw(&p, i, b->node, K, M, q);
-			for (j = 0; j < M - 1; j++)
-				b->keep[j] |= q[j] > 0, sum += q[j];
-			b->S = fmax(b->S, sum);
-			least = fmin(least, sum);
-		}
-		pbr_params_free(&p);
-		progress("reading the maps", mp->h + (y + BAND < mp->h ? y + BAND : mp->h), 2.0 * mp->h);
+		least = sc.least;
 	}
 	progress_end();
 	b->keep[M - 1] = least < b->S;
