@@ -19,14 +19,14 @@ pbr-svbrdf -q --base-color "$t/m/base-color.png" --metallic "$t/m/metallic.png" 
 rho-sample -q --kind inks --table "$top/examples/inks/inks-22.tsv" -o "$t/inks.afs"
 # shellcheck disable=SC2086
 project -q --inks "$t/inks.afs" --method cluster $opts -o "$t/whole.afs" "$t/sv.afs"
-stat() { metric --pixels "$1" "$2" -o /dev/null 2>&1 | sed 's/^.*mean \([0-9.]*\), max \([0-9.]*\) .*$/\1 \2/'; }
-echo "tiled_cluster_whole_to_target_mean $(stat "$t/whole.afs" "$t/sv.afs" | cut -d' ' -f1) delta_e"
+dist() { metric --pixels "$1" "$2" -o /dev/null 2>&1 | sed 's/^.*mean \([0-9.]*\), max \([0-9.]*\) .*$/\1 \2/'; }
+echo "tiled_cluster_whole_to_target_mean $(dist "$t/whole.afs" "$t/sv.afs" | cut -d' ' -f1) delta_e"
 for h in $halos; do
 	rm -rf "$t/o"
 	sh "$top/pipelines/tiled-print.sh" --tile $T --halo "$h" --method cluster --project-opts "$opts" "$t/m" "$t/o" > /dev/null
 	separate -q --print "$t/st.afs" --prefix "$t/o/again" "$t"/o/tiles/t-*.afs
-	set -- $(stat "$t/st.afs" "$t/whole.afs")
+	set -- $(dist "$t/st.afs" "$t/whole.afs")
 	echo "tiled_cluster_halo${h}_vs_whole_mean $1 delta_e"
 	echo "tiled_cluster_halo${h}_vs_whole_max $2 delta_e"
-	echo "tiled_cluster_halo${h}_to_target_mean $(stat "$t/st.afs" "$t/sv.afs" | cut -d' ' -f1) delta_e"
+	echo "tiled_cluster_halo${h}_to_target_mean $(dist "$t/st.afs" "$t/sv.afs" | cut -d' ' -f1) delta_e"
 done
