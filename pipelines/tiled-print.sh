@@ -98,6 +98,8 @@ for f in "$out"/tiles/t-*.afs; do
 	[ "$i" -lt "$ntiles" ] || rm -f "$f"
 done
 
+# the tiles are a make of their own, not a part of one this script runs under
+unset MAKEFLAGS MFLAGS MAKELEVEL
 status=0
 if [ "$run" = local ]; then
 	# progress on a terminal: a line a tile

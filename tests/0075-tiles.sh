@@ -97,6 +97,10 @@ rmdir "$T/D/tiles/t-4.afs"
 if [ "$(id -u)" != 0 ] || ! command -v slurmctld > /dev/null || ! command -v munged > /dev/null; then
 	skip "Slurm: needs root and Debian's slurm-wlm and munge (.ci/setup-debian installs them)"
 	skip "Slurm: a cancelled job"
+elif ! grep -q ' /sys/fs/cgroup ' /proc/mounts; then
+	# slurmd 22.05 starts its cgroup plugin whatever the configuration says
+	skip "Slurm: slurmd needs /sys/fs/cgroup, which is not mounted here (a chroot without /sys)"
+	skip "Slurm: a cancelled job"
 else
 	. "$TOP/tests/slurm-local.sh"
 	if slurm_start "$T/slurm"; then
