@@ -100,7 +100,7 @@ $(BUILD)/tests/unit: $(UNITSRC) $(BUILD)/libappfab.a
 # (0105: outcomes, of programs 0100 and 0110 run under the sanitizer) and the
 # bench scripts' smoke run (0120).
 # The longest tests start first, so neither of prove's two jobs idles at the end.
-SLOW = $(wildcard tests/0110-*.sh tests/0100-*.sh tests/0020-*.sh tests/0105-*.sh tests/0120-*.sh)
+SLOW = $(wildcard tests/0110-*.sh tests/0100-*.sh tests/0020-*.sh tests/0105-*.sh tests/0120-*.sh tests/0075-*.sh)
 TESTS = $(SLOW) $(filter-out $(SLOW),$(sort $(wildcard tests/[0-9]*.sh)))
 SANSKIP = tests/0002-% tests/0005-% tests/0030-% tests/0090-% tests/0105-% tests/0120-%
 SANTESTS = $(filter-out $(SANSKIP),$(TESTS))
