@@ -123,18 +123,14 @@ int main(int argc, char **argv)
 	}
 	{
 		/* a band of rows of every map and its weights */
-		double need = 32.0 * mp.w * (3 * 3 + 7) * 4 + 32.0 * t.win.w * pb.used * 4;
+		double need = (double)PBR_BAND * mp.w * (3 * 3 + 7) * 4 + (double)PBR_BAND * t.win.w * pb.used * 4;
 		if (need > max_bytes)
-			die("%s: bands of 32 rows of %d pixels over %d basis materials need about %.3g GiB, above --max-memory %.3g GiB",
-			    in.colour, mp.w, pb.used, need / (1 << 30), max_bytes / (1 << 30));
+			die("%s: bands of %d rows of %d pixels over %d basis materials need about %.3g GiB, above --max-memory %.3g GiB",
+			    in.colour, PBR_BAND, mp.w, pb.used, need / (1 << 30), max_bytes / (1 << 30));
 	}
 	afs_open_output(&w, output);
 	if (basis_only) {
-		struct afs_frame f;
-		afs_frame_copy(&f, &basis.f);
-		afs_meta_provenance(&f, argc, argv);
-		eafs_write_header(&w, &f);
-		eafs_write_f64(&w, basis.rho, (size_t)basis.n * basis.nh * 3);
+		curves_write(&w, &basis, argc, argv);
 		afs_close_output(&w);
 		return EXIT_OK;
 	}
@@ -144,9 +140,9 @@ int main(int argc, char **argv)
 		tile_meta_set(&meta, &t);
 	svbrdf_write_head(&w, &basis, t.win.h, t.win.w, argc, argv, NULL, &meta);
 	/* a band at a time: the weights of a map of any size are never held */
-	for (y = t.win.y; y < t.win.y + t.win.h; y += 32) {
+	for (y = t.win.y; y < t.win.y + t.win.h; y += PBR_BAND) {
 		struct pbr_params p;
-		int h = y + 32 < t.win.y + t.win.h ? 32 : t.win.y + t.win.h - y;
+		int h = y + PBR_BAND < t.win.y + t.win.h ? PBR_BAND : t.win.y + t.win.h - y;
 		float *wt = xmalloc((size_t)t.win.w * h * pb.used * sizeof *wt);
 		if (pbr_params_read(&mp, t.win.x, y, t.win.w, h, &p, err, sizeof err) < 0 ||
 		    pbr_weights(&pb, &p, t.win.x, y, wt, err, sizeof err) < 0)

@@ -17,8 +17,6 @@ struct pbr_map {
 	float k[3];
 };
 
-/* Rows read from a map at once: a band of the widest maps in a few MiB. */
-#define BAND 32
 
 static double srgb_decode(double v) { return v <= 0.04045 ? v / 12.92 : pow((v + 0.055) / 1.055, 2.4); }
 
@@ -142,9 +140,9 @@ int pbr_params_read(struct pbr_maps *mp, int x0, int y0, int w, int h, struct pb
 	p->r = xmalloc((size_t)w * h * sizeof *p->r);
 	for (k = 0; k < 3; k++)
 		if (!mp->m[k]->constant)
-			band[k] = xmalloc((size_t)BAND * mp->w * mp->m[k]->nch * sizeof **band);
-	for (b = y0; b < y0 + h; b += BAND) {
-		int e = b + BAND < y0 + h ? b + BAND : y0 + h;
+			band[k] = xmalloc((size_t)PBR_BAND * mp->w * mp->m[k]->nch * sizeof **band);
+	for (b = y0; b < y0 + h; b += PBR_BAND) {
+		int e = b + PBR_BAND < y0 + h ? b + PBR_BAND : y0 + h;
 		for (k = 0; k < 3; k++)
 			if (band[k] && image_in_rows(mp->m[k]->im, b, e, band[k], err, errlen) < 0) {
 				char why[384];
@@ -224,9 +222,9 @@ static int distinct_add(double *s, int *n, int cap, double r)
 static int each_band(struct pbr_maps *mp, int pass, void (*fn)(const struct pbr_params *, void *), void *ctx,
                      char *err, size_t errlen)
 {
-	for (int y = 0; y < mp->h; y += BAND) {
+	for (int y = 0; y < mp->h; y += PBR_BAND) {
 		struct pbr_params p;
-		int e = y + BAND < mp->h ? y + BAND : mp->h;
+		int e = y + PBR_BAND < mp->h ? y + PBR_BAND : mp->h;
 		if (pbr_params_read(mp, 0, y, mp->w, e - y, &p, err, errlen) < 0)
 			return -1;
 		fn(&p, ctx);

@@ -33,6 +33,9 @@ struct pbr_inputs {
 	const char *colour, *second, *rough;
 };
 
+/* Rows read from a map at once: a band of the widest maps in a few MiB. */
+#define PBR_BAND 32
+
 /* The maps, open: pixels are read a band of rows at a time, so a map of any size
  * passes through a few rows of memory. */
 struct pbr_map;

@@ -20,27 +20,47 @@ void curves_read(struct afs_reader *r, struct curves *c)
 
 int svbrdf_read_weights(struct afs_reader *r, struct svbrdf *s) { return svbrdf_read_weights_max(r, s, 0, INFINITY); }
 
-int svbrdf_read_weights_max(struct afs_reader *r, struct svbrdf *s, double extra, double max_bytes)
+void svbrdf_check_head(const struct afs_reader *r, const struct afs_frame *f, const struct curves *basis)
 {
 	const struct afs_axis *ch;
-	const char *role;
-	size_t row, n, k;
+	const char *role = afs_meta_get(f, "role");
 	int j;
-	if (!eafs_read_header(r, &s->wf))
-		return 0;
-	if (strcmp(s->wf.kind, "image"))
-		afs_die(r, "kind %s, expected an image of weights", s->wf.kind);
-	role = afs_meta_get(&s->wf, "role");
+	if (strcmp(f->kind, "image"))
+		afs_die(r, "kind %s, expected an image of weights", f->kind);
 	if (!role || strcmp(role, "weights"))
 		afs_die(r, "image role is '%s', expected weights", role ? role : "(none)");
-	ch = &s->wf.axis[2];
-	if (ch->count != s->basis.n)
-		afs_die(r, "%lld weight channels for %d basis materials", (long long)ch->count, s->basis.n);
-	if (ch->labels && s->basis.f.axis[0].labels)
-		for (j = 0; j < s->basis.n; j++)
-			if (strcmp(ch->labels[j], s->basis.f.axis[0].labels[j]))
-				afs_die(r, "weight channel %d is '%s' but basis material %d is '%s'", j + 1,
-					ch->labels[j], j + 1, s->basis.f.axis[0].labels[j]);
+	ch = &f->axis[2];
+	if (ch->count != basis->n)
+		afs_die(r, "%lld weight channels for %d basis materials", (long long)ch->count, basis->n);
+	if (ch->labels && basis->f.axis[0].labels)
+		for (j = 0; j < basis->n; j++)
+			if (strcmp(ch->labels[j], basis->f.axis[0].labels[j]))
+				afs_die(r, "weight channel %d is '%s' but basis material %d is '%s'", j + 1, ch->labels[j], j + 1,
+				        basis->f.axis[0].labels[j]);
+}
+
+void svbrdf_check_row(const struct afs_reader *r, const double *in, int cols, int M, long row, long col0, float *out)
+{
+	for (int k = 0; k < cols; k++) {
+		double sum = 0;
+		for (int j = 0; j < M; j++) {
+			double v = in[(size_t)k * M + j];
+			if (v < -1e-6)
+				afs_die(r, "pixel (%ld, %ld): weight %d is negative (%g)", row, col0 + k, j + 1, v);
+			sum += v;
+			out[(size_t)k * M + j] = (float)fmax(0, v);
+		}
+		if (fabs(sum - 1) > 1e-4)
+			afs_die(r, "pixel (%ld, %ld): weights sum to %.6g, not 1", row, col0 + k, sum);
+	}
+}
+
+int svbrdf_read_weights_max(struct afs_reader *r, struct svbrdf *s, double extra, double max_bytes)
+{
+	size_t row, n;
+	if (!eafs_read_header(r, &s->wf))
+		return 0;
+	svbrdf_check_head(r, &s->wf, &s->basis);
 	s->rows = (int)s->wf.axis[0].count;
 	s->cols = (int)s->wf.axis[1].count;
 	s->M = s->basis.n;
@@ -56,33 +76,28 @@ int svbrdf_read_weights_max(struct afs_reader *r, struct svbrdf *s, double extra
 		double *buf = xmalloc(n * sizeof *buf);
 		for (row = 0; row < (size_t)s->rows; row++) {
 			eafs_read_f64(r, buf, n);
-			for (k = 0; k < (size_t)s->cols; k++) {
-				double sum = 0;
-				for (j = 0; j < s->M; j++) {
-					double v = buf[k * s->M + j];
-					if (v < -1e-6)
-						afs_die(r, "pixel (%zu, %zu): weight %d is negative (%g)", row, k, j + 1, v);
-					sum += v;
-					s->w[(row * s->cols + k) * s->M + j] = (float)fmax(0, v);
-				}
-				if (fabs(sum - 1) > 1e-4)
-					afs_die(r, "pixel (%zu, %zu): weights sum to %.6g, not 1", row, k, sum);
-			}
+			svbrdf_check_row(r, buf, s->cols, s->M, (long)row, 0, s->w + row * n);
 		}
 		free(buf);
 	}
 	return 1;
 }
 
+void curves_write(struct afs_writer *w, const struct curves *c, int argc, char **argv)
+{
+	struct afs_frame f;
+	afs_frame_copy(&f, &c->f);
+	afs_meta_provenance(&f, argc, argv);
+	eafs_write_header(w, &f);
+	eafs_write_f64(w, c->rho, (size_t)c->n * c->nh * 3);
+	afs_frame_free(&f);
+}
+
 void svbrdf_write_head(struct afs_writer *w, const struct curves *basis, int rows, int cols, int argc, char **argv,
                        const char *method, const struct afs_frame *meta)
 {
 	struct afs_frame f;
-	afs_frame_copy(&f, &basis->f);
-	afs_meta_provenance(&f, argc, argv);
-	eafs_write_header(w, &f);
-	eafs_write_f64(w, basis->rho, (size_t)basis->n * basis->nh * 3);
-	afs_frame_free(&f);
+	curves_write(w, basis, argc, argv);
 	afs_frame_init(&f, "image", AFS_F32);
 	afs_add_axis(&f, "row", rows);
 	afs_add_axis(&f, "col", cols);

@@ -27,6 +27,13 @@ int svbrdf_read_weights(struct afs_reader *r, struct svbrdf *s);
 /* The same, refusing before it allocates when the weights and extra bytes per
  * pixel (what the caller will hold) would need more than max_bytes. */
 int svbrdf_read_weights_max(struct afs_reader *r, struct svbrdf *s, double extra, double max_bytes);
+/* The checks of a weights frame's head against its basis (kind, role, channels and
+ * their labels), and of one row of cols pixels read as doubles (each on the simplex
+ * within 1e-4), copied into out as floats; both die naming the pixel (row, col). */
+void svbrdf_check_head(const struct afs_reader *r, const struct afs_frame *f, const struct curves *basis);
+void svbrdf_check_row(const struct afs_reader *r, const double *in, int cols, int M, long row, long col0, float *out);
+/* Writes curves as a frame, with this program's provenance. */
+void curves_write(struct afs_writer *w, const struct curves *c, int argc, char **argv);
 /* Writes curves then a weights image (role=weights, f32) as an svBRDF. */
 void svbrdf_write(struct afs_writer *w, const struct curves *basis, int rows, int cols,
                   const float *weights, int argc, char **argv, const char *method);

@@ -1,6 +1,4 @@
 /* svbrdf_tile.c: see svbrdf_tile.h. */
-#include <errno.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -111,21 +109,13 @@ struct stitch {
 static void piece_head(struct piece *pc, struct curves *inks, int *is_tile)
 {
 	struct afs_frame *f = &pc->wf;
-	const char *role;
 	char err[256];
-	int k;
 	curves_read(&pc->r, inks);
 	if (!inks->f.axis[0].labels)
 		afs_die(&pc->r, "the inks need names");
 	if (!eafs_read_header(&pc->r, f))
 		die("%s: frame 2: missing (expected the ink weights)", pc->r.name);
-	role = afs_meta_get(f, "role");
-	if (strcmp(f->kind, "image") || !role || strcmp(role, "weights") || f->naxes != 3 || f->axis[2].count != inks->n)
-		afs_die(&pc->r, "expected ink weights (an image, role=weights, one channel per ink)");
-	for (k = 0; k < inks->n; k++)
-		if (f->axis[2].labels && strcmp(f->axis[2].labels[k], inks->f.axis[0].labels[k]))
-			afs_die(&pc->r, "weight channel %d is '%s' but ink %d is '%s'", k + 1, f->axis[2].labels[k], k + 1,
-			        inks->f.axis[0].labels[k]);
+	svbrdf_check_head(&pc->r, f, inks);
 	*is_tile = tile_meta_get(f, &pc->t, err, sizeof err);
 	if (*is_tile < 0)
 		afs_die(&pc->r, "%s", err);
@@ -159,6 +149,17 @@ static int by_row(const void *a, const void *b)
 }
 
 static int cmp_int(const void *a, const void *b) { return (*(const int *)a > *(const int *)b) - (*(const int *)a < *(const int *)b); }
+
+/* Sorts e and drops repeats; returns the count left. */
+static int sort_unique(int *e, int n)
+{
+	int i, j;
+	qsort(e, (size_t)n, sizeof *e, cmp_int);
+	for (i = 1, j = 1; i < n; i++)
+		if (e[i] != e[j - 1])
+			e[j++] = e[i];
+	return j;
+}
 
 static int edge_index(const int *e, int n, int v)
 {
@@ -194,16 +195,8 @@ static void check_cover(const struct stitch *s)
 		ex[nx++] = s->p[i].t.own.x, ex[nx++] = s->p[i].t.own.x + s->p[i].t.own.w;
 		ey[ny++] = s->p[i].t.own.y, ey[ny++] = s->p[i].t.own.y + s->p[i].t.own.h;
 	}
-	qsort(ex, (size_t)nx, sizeof *ex, cmp_int);
-	qsort(ey, (size_t)ny, sizeof *ey, cmp_int);
-	for (i = 1, j = 1; i < nx; i++)
-		if (ex[i] != ex[j - 1])
-			ex[j++] = ex[i];
-	nx = j;
-	for (i = 1, j = 1; i < ny; i++)
-		if (ey[i] != ey[j - 1])
-			ey[j++] = ey[i];
-	ny = j;
+	nx = sort_unique(ex, nx);
+	ny = sort_unique(ey, ny);
 	cell = xcalloc((size_t)(nx - 1) * (ny - 1), 1);
 	for (i = 0; i < s->n; i++) {
 		struct rect p = s->p[i].t.own;
@@ -333,18 +326,9 @@ void stitch_row(struct stitch *s, int y, float *row)
 		if (!pc->buf || y < pc->t.own.y || y >= pc->t.own.y + pc->t.own.h)
 			continue;
 		eafs_read_f64(&pc->r, pc->buf, (size_t)pc->t.win.w * K);
-		for (int x = 0; x < pc->t.own.w; x++) {
-			const double *v = pc->buf + (size_t)(pc->t.own.x - pc->t.win.x + x) * K;
-			double sum = 0;
-			for (int k = 0; k < K; k++) {
-				if (v[k] < -1e-6)
-					afs_die(&pc->r, "pixel (%d, %d): weight %d is negative (%g)", pc->t.own.x + x, y, k + 1, v[k]);
-				sum += v[k];
-				row[(size_t)(pc->t.own.x + x) * K + k] = (float)fmax(0, v[k]);
-			}
-			if (fabs(sum - 1) > 1e-4)
-				afs_die(&pc->r, "pixel (%d, %d): weights sum to %.6g, not 1", pc->t.own.x + x, y, sum);
-		}
+		/* the tile's own columns; pixels named in the image's coordinates */
+		svbrdf_check_row(&pc->r, pc->buf + (size_t)(pc->t.own.x - pc->t.win.x) * K, pc->t.own.w, K, y,
+		                 pc->t.own.x, row + (size_t)pc->t.own.x * K);
 		if (y == pc->t.own.y + pc->t.own.h - 1)
 			piece_end(pc);
 	}
