@@ -98,17 +98,76 @@ static double powp(double e2, double p, double *dp)
 	return pow(e2, p / 2);
 }
 
+/* out_k = sum_q GT[q K + k] z_q: the transposed images times z, summed in q order (as
+ * a dot product per ink would be), 16 inks at a time in vector registers */
+typedef double v4 __attribute__((vector_size(32)));
+
+#define V4_FMA(acc, p, zq) do { v4 r_; memcpy(&r_, (p), sizeof r_); acc += r_ * zq; } while (0)
+
+/* a . b over m entries, in four vector sums: one would wait on its own latency */
+static inline double dot_v4(const double *a, const double *b, int m)
+{
+	v4 s0 = {0}, s1 = {0}, s2 = {0}, s3 = {0}, u, w;
+	double acc;
+	int q = 0;
+	for (; q + 16 <= m; q += 16) {
+		memcpy(&u, a + q, sizeof u), memcpy(&w, b + q, sizeof w), s0 += u * w;
+		memcpy(&u, a + q + 4, sizeof u), memcpy(&w, b + q + 4, sizeof w), s1 += u * w;
+		memcpy(&u, a + q + 8, sizeof u), memcpy(&w, b + q + 8, sizeof w), s2 += u * w;
+		memcpy(&u, a + q + 12, sizeof u), memcpy(&w, b + q + 12, sizeof w), s3 += u * w;
+	}
+	s0 += s1 + s2 + s3;
+	acc = s0[0] + s0[1] + s0[2] + s0[3];
+	for (; q < m; q++)
+		acc += a[q] * b[q];
+	return acc;
+}
+
+__attribute__((target_clones("avx2", "default")))
+static void gt_times(const double *GT, int K, int nq, const double *z, double *out)
+{
+	int k0 = 0, k, q;
+	for (; k0 + 16 <= K; k0 += 16) {
+		v4 a0 = {0}, a1 = {0}, a2 = {0}, a3 = {0};
+		for (q = 0; q < nq; q++) {
+			const double *r = GT + (size_t)q * K + k0;
+			v4 zq = {z[q], z[q], z[q], z[q]};
+			V4_FMA(a0, r, zq);
+			V4_FMA(a1, r + 4, zq);
+			V4_FMA(a2, r + 8, zq);
+			V4_FMA(a3, r + 12, zq);
+		}
+		memcpy(out + k0, &a0, sizeof a0);
+		memcpy(out + k0 + 4, &a1, sizeof a1);
+		memcpy(out + k0 + 8, &a2, sizeof a2);
+		memcpy(out + k0 + 12, &a3, sizeof a3);
+	}
+	for (; k0 + 4 <= K; k0 += 4) {
+		v4 a0 = {0};
+		for (q = 0; q < nq; q++) {
+			v4 zq = {z[q], z[q], z[q], z[q]};
+			V4_FMA(a0, GT + (size_t)q * K + k0, zq);
+		}
+		memcpy(out + k0, &a0, sizeof a0);
+	}
+	for (k = k0; k < K; k++) {
+		double acc = 0;
+		for (q = 0; q < nq; q++)
+			acc += GT[(size_t)q * K + k] * z[q];
+		out[k] = acc;
+	}
+}
+
 /* grad_i += sum_s gs_s . G_i,s */
 static void backproject(const struct gamut *g, const double *gs, double *grad)
 {
-	int i, s, n = 3 * g->m->ns;
-	for (i = 0; i < g->K; i++) {
-		const double *Gi = g->G + (size_t)i * n;
-		double acc = 0;
-		for (s = 0; s < n; s++)
-			acc += gs[s] * Gi[s];
-		grad[i] += acc;
-	}
+	int i, K = g->K;
+	double buf[256], *acc = K <= 256 ? buf : xmalloc((size_t)K * sizeof *acc);
+	gt_times(g->GT, K, 3 * g->m->ns, gs, acc);
+	for (i = 0; i < K; i++)
+		grad[i] += acc[i];
+	if (acc != buf)
+		free(acc);
 }
 
 struct work {
@@ -133,14 +192,14 @@ static void work_free(struct work *w)
 	free(w->F);
 }
 
-/* The pointwise term of one node, leaving its feature, Jacobian and d term / d I. */
-static double node_term(const struct gamut *g, const double *x, const double *Y, double *I,
-                        double *f, double *J, double *gs)
+/* The pointwise term of the image I, leaving its feature and, when gs is given, its
+ * Jacobian and d term / d I. */
+static double image_term(const struct gamut *g, const double *I, const double *Y, double *f, double *J,
+                         double *gs)
 {
 	const double *w = g->m->w, p = g->m->p;
 	double F = 0, dp;
 	int s, a, b, ns = g->m->ns;
-	gamut_render(g, x, I);
 	feature_jac(g, I, f, gs ? J : NULL);
 	for (s = 0; s < ns; s++) {
 		double e[3] = {f[3 * s] - Y[3 * s], f[3 * s + 1] - Y[3 * s + 1], f[3 * s + 2] - Y[3 * s + 2]};
@@ -155,6 +214,14 @@ static double node_term(const struct gamut *g, const double *x, const double *Y,
 		}
 	}
 	return F;
+}
+
+/* The pointwise term of one node, leaving its image as well. */
+static double node_term(const struct gamut *g, const double *x, const double *Y, double *I,
+                        double *f, double *J, double *gs)
+{
+	gamut_render(g, x, I);
+	return image_term(g, I, Y, f, J, gs);
 }
 
 double gamut_objective(const struct gamut *g, const double *x, const double *Y, double *grad)
@@ -313,61 +380,202 @@ static int spg(objective_fn obj, const void *ctx, int n, int K, double *x, const
 	return it;
 }
 
+/* The Newton system. Per sample the Hessian of |e|^p in the feature is
+ * He_s = w (c1 I + c2 e e^T) = L L^T with L = [r1 I, r2 e]; B_s = J_s G_s (3 x K) says
+ * how sample s's feature moves with each ink, and H = sum_s B_s^T He_s B_s. */
+struct newton {
+	double *r1, *r2, *e;      /* ns, ns, 3 ns */
+	int *S, n;                /* the inks the step may move, n of them */
+	unsigned char *inS;
+	double *GS, *B, *C, *H;   /* ns x 3 x n, ns x 3 x n, ns x 4 x n, n x n */
+	double *xS, *gS, *dS, *z, *Hd;
+};
+
+static void newton_init(struct newton *nw, int K, int ns)
+{
+	nw->r1 = xmalloc((size_t)ns * sizeof *nw->r1);
+	nw->r2 = xmalloc((size_t)ns * sizeof *nw->r2);
+	nw->e = xmalloc((size_t)ns * 3 * sizeof *nw->e);
+	nw->S = xmalloc((size_t)K * sizeof *nw->S);
+	nw->inS = xmalloc((size_t)K);
+	nw->GS = xmalloc((size_t)ns * 3 * K * sizeof *nw->GS);
+	nw->B = xmalloc((size_t)ns * 3 * K * sizeof *nw->B);
+	nw->C = xmalloc((size_t)ns * 4 * K * sizeof *nw->C);
+	nw->H = xmalloc((size_t)K * K * sizeof *nw->H);
+	nw->xS = xmalloc((size_t)K * sizeof *nw->xS);
+	nw->gS = xmalloc((size_t)K * sizeof *nw->gS);
+	nw->dS = xmalloc((size_t)K * sizeof *nw->dS);
+	nw->z = xmalloc((size_t)ns * 3 * sizeof *nw->z);
+	nw->Hd = xmalloc((size_t)K * sizeof *nw->Hd);
+}
+
+static void newton_free(struct newton *nw)
+{
+	free(nw->r1), free(nw->r2), free(nw->e), free(nw->S), free(nw->inS), free(nw->GS);
+	free(nw->B), free(nw->C), free(nw->H), free(nw->xS), free(nw->gS), free(nw->dS);
+	free(nw->z), free(nw->Hd);
+}
+
+static void newton_weights(const struct gamut *g, struct newton *nw, const double *fe, const double *Y)
+{
+	const double *w = g->m->w, p = g->m->p;
+	int s, a;
+	for (s = 0; s < g->m->ns; s++) {
+		double *e = nw->e + 3 * s, e2 = 0;
+		for (a = 0; a < 3; a++) {
+			e[a] = fe[3 * s + a] - Y[3 * s + a];
+			e2 += e[a] * e[a];
+		}
+		nw->r1[s] = sqrt(w[s] * p * (p == 4 ? e2 : pow(e2, p / 2 - 1)));
+		nw->r2[s] = e2 > 0 && p > 2 ? sqrt(w[s] * p * (p - 2) * (p == 4 ? 1 : pow(e2, p / 2 - 2))) : 0;
+	}
+}
+
+/* H_SS = C^T C for the 4 ns x n matrix C of rows r1 B_s and r2 e^T B_s, restricted to
+ * the inks of S: a rank-k update whose size is the inks in play, not all K */
+__attribute__((target_clones("avx2", "default")))
+static void newton_hessian(const struct gamut *g, struct newton *nw, const double *J)
+{
+	int K = g->K, ns = g->m->ns, n = nw->n, s, a, k, q;
+	for (q = 0; q < 3 * ns; q++)
+		for (k = 0; k < n; k++)
+			nw->GS[(size_t)q * n + k] = g->GT[(size_t)q * K + nw->S[k]];
+	for (s = 0; s < ns; s++) {
+		const double *g0 = nw->GS + (size_t)s * 3 * n, *g1 = g0 + n, *g2 = g1 + n, *e = nw->e + 3 * s;
+		double *Bs = nw->B + (size_t)s * 3 * n, r1 = nw->r1[s], r2 = nw->r2[s];
+		for (a = 0; a < 3; a++) {
+			double j0 = J[9 * s + 3 * a], j1 = J[9 * s + 3 * a + 1], j2 = J[9 * s + 3 * a + 2];
+			double *Bsa = Bs + (size_t)a * n;
+			#pragma omp simd
+			for (k = 0; k < n; k++)
+				Bsa[k] = j0 * g0[k] + j1 * g1[k] + j2 * g2[k];
+		}
+		/* C stored by ink (n x 4 ns), so that each entry of H is a dot product of
+		 * two contiguous rows */
+		for (k = 0; k < n; k++) {
+			double *Ck = nw->C + (size_t)k * 4 * ns + 4 * s;
+			Ck[0] = r1 * Bs[k];
+			Ck[1] = r1 * Bs[n + k];
+			Ck[2] = r1 * Bs[2 * n + k];
+			Ck[3] = r2 * (e[0] * Bs[k] + e[1] * Bs[n + k] + e[2] * Bs[2 * n + k]);
+		}
+	}
+	/* For the few inks of most steps BLAS spends longer packing than multiplying */
+	if (n > 16)
+		cblas_dsyrk(CblasRowMajor, CblasUpper, CblasNoTrans, n, 4 * ns, 1.0, nw->C, 4 * ns, 0.0, nw->H, n);
+	else
+		for (a = 0; a < n; a++) {
+			const double *Ca = nw->C + (size_t)a * 4 * ns;
+			for (k = a; k < n; k++)
+				nw->H[a * n + k] = dot_v4(Ca, nw->C + (size_t)k * 4 * ns, 4 * ns);
+		}
+	for (a = 0; a < n; a++)
+		for (k = 0; k < a; k++)
+			nw->H[a * n + k] = nw->H[k * n + a];
+}
+
+/* (H d)_i for every ink, d living on S: sum_s G_s^T J_s^T L_s L_s^T B_s d, so the
+ * inks outside S cost one pass over GT rather than their rows of H */
+static void newton_hessian_times(const struct gamut *g, struct newton *nw, const double *J)
+{
+	int K = g->K, ns = g->m->ns, n = nw->n, s, a, c, k;
+	for (s = 0; s < ns; s++) {
+		const double *e = nw->e + 3 * s;
+		double u[3], ew, t[3];
+		for (a = 0; a < 3; a++) {
+			const double *Bsa = nw->B + ((size_t)s * 3 + a) * n;
+			u[a] = 0;
+			for (k = 0; k < n; k++)
+				u[a] += Bsa[k] * nw->dS[k];
+		}
+		ew = e[0] * u[0] + e[1] * u[1] + e[2] * u[2];
+		for (a = 0; a < 3; a++)
+			t[a] = nw->r1[s] * nw->r1[s] * u[a] + nw->r2[s] * nw->r2[s] * ew * e[a];
+		for (c = 0; c < 3; c++)
+			nw->z[3 * s + c] = J[9 * s + c] * t[0] + J[9 * s + 3 + c] * t[1] + J[9 * s + 6 + c] * t[2];
+	}
+	gt_times(g->GT, K, 3 * ns, nw->z, nw->Hd);
+}
+
+/* The Newton step d (K) at x: the QP on the simplex. Inks at zero whose multiplier
+ * stays nonnegative do not move, so the QP is solved over S, the inks in use, and
+ * checked against the others' multipliers g_i + mu + (H d)_i; an ink that would move
+ * joins S and the QP is solved again. The step is the QP's over all K inks, at the
+ * cost of the few in use. Returns -1 when the QP was singular. */
+static int newton_step(const struct gamut *g, struct newton *nw, const double *J, const double *x,
+                       const double *grad, double damp, double *d)
+{
+	int K = g->K, i, k, more;
+	double mu = 0;
+	for (i = 0; i < K; i++)
+		nw->inS[i] = x[i] > 0;
+	do {
+		double tr = 0;
+		nw->n = 0;
+		for (i = 0; i < K; i++)
+			if (nw->inS[i])
+				nw->S[nw->n++] = i;
+		newton_hessian(g, nw, J);
+		for (k = 0; k < nw->n; k++)
+			tr += nw->H[k * nw->n + k];
+		for (k = 0; k < nw->n; k++) {
+			nw->H[k * nw->n + k] += damp * (tr / nw->n + 1e-30);
+			nw->xS[k] = x[nw->S[k]];
+			nw->gS[k] = grad[nw->S[k]];
+		}
+		if (simplex_qp(nw->n, nw->H, nw->gS, nw->xS, nw->dS, &mu) < 0)
+			return -1;
+		more = 0;
+		if (nw->n < K) {
+			newton_hessian_times(g, nw, J);
+			/* the QP's own tolerance for releasing a bound */
+			for (i = 0; i < K; i++)
+				if (!nw->inS[i] && grad[i] + mu + nw->Hd[i] < -1e-14)
+					nw->inS[i] = 1, more = 1;
+		}
+	} while (more);
+	memset(d, 0, (size_t)K * sizeof *d);
+	for (k = 0; k < nw->n; k++)
+		d[nw->S[k]] = nw->dS[k];
+	return 0;
+}
+
+/* F, feature, Jacobian and gradient at the point whose image is I */
+static double image_eval(const struct gamut *g, const double *I, const double *Y, double *f, double *J,
+                         double *gs, double *grad)
+{
+	double F = image_term(g, I, Y, f, J, gs);
+	memset(grad, 0, (size_t)g->K * sizeof *grad);
+	backproject(g, gs, grad);
+	return F;
+}
+
+#define SWAP(a, b) do { double *t_ = a; a = b; b = t_; } while (0)
+
 /* One projection: Newton steps whose Hessian is exact in the feature errors and
  * linearised through the colour conversion (Gauss-Newton for the L^p form), each
  * solved on the simplex by the active-set QP, with backtracking. Far fewer
- * iterations than first-order methods when inks are nearly collinear. */
+ * iterations than first-order methods when inks are nearly collinear. Each point's
+ * image is rendered once: the line search's image of the accepted point is the next
+ * step's. */
 int gamut_project(const struct gamut *g, const double *Y, double *x, const struct proj_opts *o, double *f)
 {
-	int K = g->K, ns = g->m->ns, it, i, j, s, a, max_iter = o && o->max_iter ? o->max_iter : 200;
-	const double *w = g->m->w, p = g->m->p;
-	double *I = xmalloc((size_t)ns * 3 * sizeof *I), *fe = xmalloc((size_t)ns * 3 * sizeof *fe);
-	double *J = xmalloc((size_t)ns * 9 * sizeof *J), *B = xmalloc((size_t)ns * 3 * K * sizeof *B);
-	double *H = xmalloc((size_t)K * K * sizeof *H), *grad = xmalloc((size_t)K * sizeof *grad);
-	double *C = xmalloc((size_t)ns * 4 * K * sizeof *C);
-	double *d = xmalloc((size_t)K * sizeof *d), *xn = xmalloc((size_t)K * sizeof *xn), F, Fn = 0, damp = 1e-9;
-	F = gamut_objective(g, x, Y, grad);
+	int K = g->K, ns = g->m->ns, it, i, max_iter = o && o->max_iter ? o->max_iter : 200;
+	const double p = g->m->p;
+	double *I = xmalloc((size_t)ns * 3 * sizeof *I), *In = xmalloc((size_t)ns * 3 * sizeof *In);
+	double *Ie = xmalloc((size_t)ns * 3 * sizeof *Ie), *fe = xmalloc((size_t)ns * 3 * sizeof *fe);
+	double *fs = xmalloc((size_t)ns * 3 * sizeof *fs), *gs = xmalloc((size_t)ns * 3 * sizeof *gs);
+	double *J = xmalloc((size_t)ns * 9 * sizeof *J), *grad = xmalloc((size_t)K * sizeof *grad);
+	double *d = xmalloc((size_t)K * sizeof *d), *xn = xmalloc((size_t)K * sizeof *xn);
+	double *xe = xmalloc((size_t)K * sizeof *xe), F, Fn = 0, damp = 1e-9;
+	struct newton nw;
+	newton_init(&nw, K, ns);
+	gamut_render(g, x, I);
+	F = image_eval(g, I, Y, fe, J, gs, grad);
 	for (it = 0; it < max_iter; it++) {
-		double t = 1, gd = 0, tr = 0;
-		/* B_s = J_s G_s (3 x K): how sample s's feature moves with each ink */
-		gamut_render(g, x, I);
-		feature_jac(g, I, fe, J);
-		for (s = 0; s < ns; s++)
-			for (a = 0; a < 3; a++) {
-				const double *g0 = g->GT + (size_t)s * 3 * K, *g1 = g0 + K, *g2 = g1 + K;
-				double j0 = J[9 * s + 3 * a], j1 = J[9 * s + 3 * a + 1], j2 = J[9 * s + 3 * a + 2];
-				double *Bsa = B + ((size_t)s * 3 + a) * K;
-				#pragma omp simd
-				for (i = 0; i < K; i++)
-					Bsa[i] = j0 * g0[i] + j1 * g1[i] + j2 * g2[i];
-			}
-		/* He_s = w (c1 I + c2 e e^T) = L L^T with L = [sqrt(w c1) I, sqrt(w c2) e], so
-		 * H = sum_s B_s^T He_s B_s = C^T C for the 4 ns x K matrix C of rows
-		 * sqrt(w c1) B_s and sqrt(w c2) e^T B_s: one BLAS rank-k update */
-		for (s = 0; s < ns; s++) {
-			double e[3] = {fe[3 * s] - Y[3 * s], fe[3 * s + 1] - Y[3 * s + 1], fe[3 * s + 2] - Y[3 * s + 2]};
-			double e2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
-			double r1 = sqrt(w[s] * p * (p == 4 ? e2 : pow(e2, p / 2 - 1)));
-			double r2 = e2 > 0 && p > 2 ? sqrt(w[s] * p * (p - 2) * (p == 4 ? 1 : pow(e2, p / 2 - 2))) : 0;
-			double *Cs = C + (size_t)s * 4 * K;
-			const double *Bs = B + (size_t)s * 3 * K;
-			#pragma omp simd
-			for (i = 0; i < K; i++) {
-				Cs[i] = r1 * Bs[i];
-				Cs[K + i] = r1 * Bs[K + i];
-				Cs[2 * K + i] = r1 * Bs[2 * K + i];
-				Cs[3 * K + i] = r2 * (e[0] * Bs[i] + e[1] * Bs[K + i] + e[2] * Bs[2 * K + i]);
-			}
-		}
-		cblas_dsyrk(CblasRowMajor, CblasUpper, CblasTrans, K, 4 * ns, 1.0, C, K, 0.0, H, K);
-		for (i = 0; i < K; i++)
-			for (j = 0; j < i; j++)
-				H[i * K + j] = H[j * K + i];
-		for (i = 0; i < K; i++)
-			tr += H[i * K + i];
-		for (i = 0; i < K; i++)
-			H[i * K + i] += damp * (tr / K + 1e-30);
-		if (simplex_qp(K, H, grad, x, d) < 0)
+		double t = 1, gd = 0;
+		newton_weights(g, &nw, fe, Y);
+		if (newton_step(g, &nw, J, x, grad, damp, d) < 0)
 			break;
 		for (i = 0; i < K; i++)
 			gd += grad[i] * d[i];
@@ -376,7 +584,8 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 		for (;;) {
 			for (i = 0; i < K; i++)
 				xn[i] = fmax(0, x[i] + t * d[i]);
-			Fn = gamut_objective(g, xn, Y, NULL);
+			gamut_render(g, xn, In);
+			Fn = image_term(g, In, Y, fs, NULL, NULL);
 			if (Fn <= F + 1e-4 * t * gd || t < 1e-10)
 				break;
 			t *= 0.5;
@@ -393,14 +602,15 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 		 * by (p-2)/(p-1) per step): try the step stretched by that factor, projected
 		 * back onto the simplex. */
 		if (t == 1 && p > 2) {
-			double *xe = C;   /* free until the next iteration */
 			double Fe;
 			for (i = 0; i < K; i++)
 				xe[i] = x[i] + (p - 1) * d[i];
 			simplex_project(xe, K);
-			Fe = gamut_objective(g, xe, Y, NULL);
+			gamut_render(g, xe, Ie);
+			Fe = image_term(g, Ie, Y, fs, NULL, NULL);
 			if (Fe < Fn) {
 				memcpy(xn, xe, (size_t)K * sizeof *xn);
+				SWAP(In, Ie);
 				Fn = Fe;
 			}
 		}
@@ -416,7 +626,8 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 				break;
 			}
 		}
-		F = gamut_objective(g, x, Y, grad);
+		SWAP(I, In);
+		F = image_eval(g, I, Y, fe, J, gs, grad);
 	}
 	{
 		/* the clamp above keeps x >= 0; renormalise away rounding */
@@ -427,15 +638,9 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 			x[i] /= sum;
 	}
 	*f = gamut_objective(g, x, Y, NULL);
-	free(I);
-	free(fe);
-	free(J);
-	free(B);
-	free(H);
-	free(C);
-	free(grad);
-	free(d);
-	free(xn);
+	newton_free(&nw);
+	free(I), free(In), free(Ie), free(fe), free(fs), free(gs), free(J);
+	free(grad), free(d), free(xn), free(xe);
 	return it + 1;
 }
 

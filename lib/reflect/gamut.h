@@ -14,7 +14,7 @@ struct gamut {
 };
 
 struct proj_opts {
-	int max_iter;       /* default 3000 */
+	int max_iter;       /* default 200 Newton steps, 3000 for the joint problem */
 	double tol;         /* stop when the projected gradient step moves x less (1e-10) */
 };
 
@@ -26,8 +26,8 @@ void gamut_target(const struct gamut *g, const double *I, double *Y);
 /* F(x) = sum_s w_s |f(W x)_s - Y_s|^p (the metric to the p-th power, no root), and
  * its gradient in x when grad is not NULL. */
 double gamut_objective(const struct gamut *g, const double *x, const double *Y, double *grad);
-/* Spectral projected gradient (Birgin, Martinez, Raydan) from the feasible x given,
- * overwritten with the optimum. Returns iterations used; *f gets F(x). */
+/* Newton steps on the simplex (gamut.c) from the feasible x given, overwritten with
+ * the optimum. Returns iterations used; *f gets F(x). */
 int gamut_project(const struct gamut *g, const double *Y, double *x, const struct proj_opts *o, double *f);
 /* Euclidean projection of v (n) onto the probability simplex, in place. */
 void simplex_project(double *v, int n);

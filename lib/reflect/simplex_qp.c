@@ -68,6 +68,17 @@ static void chol_solve(const double *L, int n, int nf, double *b)
 	}
 }
 
+__attribute__((target_clones("avx2", "default")))
+static double dot(const double *a, const double *b, int n)
+{
+	double s = 0;
+	int i;
+	#pragma omp simd reduction(+:s)
+	for (i = 0; i < n; i++)
+		s += a[i] * b[i];
+	return s;
+}
+
 /* The KKT system of the free set by elimination with pivoting: the fallback when
  * the free block is not numerically positive definite. y gets d_F; returns mu. */
 static int kkt_lu(int n, const double *H, const int *fr, int nf, double c, double *K, double *y, double *mu)
@@ -87,13 +98,13 @@ static int kkt_lu(int n, const double *H, const int *fr, int nf, double c, doubl
 	return 0;
 }
 
-int simplex_qp(int n, const double *H, const double *g, const double *x, double *d)
+int simplex_qp(int n, const double *H, const double *g, const double *x, double *d, double *mu_out)
 {
 	unsigned char *act = xcalloc((size_t)n, 1);
 	int *fr = xmalloc((size_t)n * sizeof *fr), it, i, j, nf = 0, ret = -1, chol = 1;
 	double *L = xmalloc((size_t)n * (n + 1) * sizeof *L), *y = xmalloc((size_t)(n + 1) * sizeof *y);
 	double *z = xmalloc((size_t)n * sizeof *z), *cand = xmalloc((size_t)n * sizeof *cand);
-	double *K = xmalloc((size_t)(n + 1) * (n + 1) * sizeof *K);
+	double *K = xmalloc((size_t)(n + 1) * (n + 1) * sizeof *K), *xa = xmalloc((size_t)n * sizeof *xa);
 	for (i = 0; i < n; i++) {
 		d[i] = 0;
 		act[i] = x[i] <= 0;
@@ -110,16 +121,12 @@ int simplex_qp(int n, const double *H, const double *g, const double *x, double 
 			goto out;
 		/* KKT on the free set: H_FF d_F + mu 1 = -(g_F + H_FA d_A), 1.d_F = -1.d_A,
 		 * with d_A = -x_A */
-		for (j = 0; j < n; j++)
-			if (act[j])
-				c += x[j];
-		for (i = 0; i < nf; i++) {
-			double r = -g[fr[i]];
-			for (j = 0; j < n; j++)
-				if (act[j])
-					r += H[(size_t)fr[i] * n + j] * x[j];
-			y[i] = r, z[i] = 1;
+		for (j = 0; j < n; j++) {
+			xa[j] = act[j] ? x[j] : 0;
+			c += xa[j];
 		}
+		for (i = 0; i < nf; i++)
+			y[i] = dot(H + (size_t)fr[i] * n, xa, n) - g[fr[i]], z[i] = 1;
 		if (chol) {
 			double sy = 0, sz = 0;
 			chol_solve(L, n, nf, y);
@@ -136,6 +143,28 @@ int simplex_qp(int n, const double *H, const double *g, const double *x, double 
 			cand[i] = act[i] ? -x[i] : 0;
 		for (i = 0; i < nf; i++)
 			cand[fr[i]] = y[i];
+		/* From a start inside the simplex (every variable free), the first candidate
+		 * names most of the variables the face will bind; binding them one blocking
+		 * step at a time costs a solve each. Bind them all at once, still at d = 0 (a
+		 * feasible point for any working set), and let the method go on from there. */
+		if (it == 0 && nf > 8) {
+			int nb = 0, k = 0;
+			for (i = 0; i < nf; i++)
+				nb += x[fr[i]] + cand[fr[i]] < 0;
+			if (nb > 1 && nb < nf) {
+				for (i = 0; i < nf; i++)
+					if (x[fr[i]] + cand[fr[i]] < 0)
+						act[fr[i]] = 1;
+					else
+						fr[k++] = fr[i];
+				nf = k;
+				chol = 1;
+				for (i = 0; i < nf && chol; i++)
+					if (chol_append(L, n, i, H, fr, fr[i]) < 0)
+						chol = 0;
+				continue;
+			}
+		}
 		/* the longest step towards the candidate that stays feasible */
 		for (i = 0; i < nf; i++) {
 			int v = fr[i];
@@ -166,14 +195,14 @@ int simplex_qp(int n, const double *H, const double *g, const double *x, double 
 				double l;
 				if (!act[i])
 					continue;
-				l = g[i] + mu;
-				for (j = 0; j < n; j++)
-					l += H[(size_t)i * n + j] * d[j];
+				l = g[i] + mu + dot(H + (size_t)i * n, d, n);
 				if (l < wl)
 					wl = l, worst = i;
 			}
 			if (worst < 0) {
 				ret = it + 1;
+				if (mu_out)
+					*mu_out = mu;
 				goto out;
 			}
 			if (chol && chol_append(L, n, nf, H, fr, worst) < 0)
@@ -191,5 +220,6 @@ out:
 	free(z);
 	free(cand);
 	free(K);
+	free(xa);
 	return ret;
 }

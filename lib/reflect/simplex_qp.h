@@ -4,8 +4,9 @@
 #define APPFAB_SIMPLEX_QP_H
 
 /* H is n x n symmetric positive definite (row-major), x feasible (on the simplex).
- * Writes the step into d; returns the active-set iterations, or -1 when the
- * equality systems were singular. */
-int simplex_qp(int n, const double *H, const double *g, const double *x, double *d);
+ * Writes the step into d and, when mu is not NULL, the multiplier of sum d = 0 (the
+ * bound multipliers are then g + mu + H d, zero on the free variables); returns the
+ * active-set iterations, or -1 when the equality systems were singular. */
+int simplex_qp(int n, const double *H, const double *g, const double *x, double *d, double *mu);
 
 #endif
