@@ -71,5 +71,6 @@ echo
 echo "== not done: the firmware has been compiled for an Arduino Uno but not run on a board;"
 echo "   a fixed-base hemisphere's rim fibres start outside its shadow, so it gets no cladding"
 echo "   (the demo uses the base layout); fibre sections below the printer's resolution are"
-echo "   counted, not fixed; the .gcvf job has not been opened in GrabCAD Print; reflectance"
-echo "   prints are not tiled nor run on Slurm yet; see the README."
+echo "   counted, not fixed; the .gcvf job has not been opened in GrabCAD Print; cluster"
+echo "   prints in tiles differ from the whole print (within a stated tolerance); the"
+echo "   projection, metric and cluster speed targets are not met; see the README."
