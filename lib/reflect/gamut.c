@@ -98,11 +98,10 @@ static double powp(double e2, double p, double *dp)
 	return pow(e2, p / 2);
 }
 
-/* out_k = sum_q GT[q K + k] z_q: the transposed images times z, summed in q order (as
- * a dot product per ink would be), 16 inks at a time in vector registers */
+/* four doubles as one vector, loaded from any address */
 typedef double v4 __attribute__((vector_size(32)));
 
-#define V4_FMA(acc, p, zq) do { v4 r_; memcpy(&r_, (p), sizeof r_); acc += r_ * zq; } while (0)
+#define V4_MULADD(acc, p, zq) do { v4 r_; memcpy(&r_, (p), sizeof r_); acc += r_ * zq; } while (0)
 
 /* a . b over m entries, in four vector sums: one would wait on its own latency */
 static inline double dot_v4(const double *a, const double *b, int m)
@@ -123,6 +122,8 @@ static inline double dot_v4(const double *a, const double *b, int m)
 	return acc;
 }
 
+/* out_k = sum_q GT[q K + k] z_q: the transposed images times z, summed in q order (as
+ * a dot product per ink would be), 16 inks at a time in vector registers */
 __attribute__((target_clones("avx2", "default")))
 static void gt_times(const double *GT, int K, int nq, const double *z, double *out)
 {
@@ -132,10 +133,10 @@ static void gt_times(const double *GT, int K, int nq, const double *z, double *o
 		for (q = 0; q < nq; q++) {
 			const double *r = GT + (size_t)q * K + k0;
 			v4 zq = {z[q], z[q], z[q], z[q]};
-			V4_FMA(a0, r, zq);
-			V4_FMA(a1, r + 4, zq);
-			V4_FMA(a2, r + 8, zq);
-			V4_FMA(a3, r + 12, zq);
+			V4_MULADD(a0, r, zq);
+			V4_MULADD(a1, r + 4, zq);
+			V4_MULADD(a2, r + 8, zq);
+			V4_MULADD(a3, r + 12, zq);
 		}
 		memcpy(out + k0, &a0, sizeof a0);
 		memcpy(out + k0 + 4, &a1, sizeof a1);
@@ -146,7 +147,7 @@ static void gt_times(const double *GT, int K, int nq, const double *z, double *o
 		v4 a0 = {0};
 		for (q = 0; q < nq; q++) {
 			v4 zq = {z[q], z[q], z[q], z[q]};
-			V4_FMA(a0, GT + (size_t)q * K + k0, zq);
+			V4_MULADD(a0, GT + (size_t)q * K + k0, zq);
 		}
 		memcpy(out + k0, &a0, sizeof a0);
 	}
