@@ -8,6 +8,7 @@
 #include "color.h"
 #include "gamut.h"
 #include "simplex_qp.h"
+#include "vec4.h"
 #include "util.h"
 
 /* cblas.h pulls in complex.h, whose I would shadow our images */
@@ -96,30 +97,6 @@ static double powp(double e2, double p, double *dp)
 	}
 	*dp = e2 > 0 ? p * pow(e2, p / 2 - 1) : 0;
 	return pow(e2, p / 2);
-}
-
-/* four doubles as one vector, loaded from any address */
-typedef double v4 __attribute__((vector_size(32)));
-
-#define V4_MULADD(acc, p, zq) do { v4 r_; memcpy(&r_, (p), sizeof r_); acc += r_ * zq; } while (0)
-
-/* a . b over m entries, in four vector sums: one would wait on its own latency */
-static inline double dot_v4(const double *a, const double *b, int m)
-{
-	v4 s0 = {0}, s1 = {0}, s2 = {0}, s3 = {0}, u, w;
-	double acc;
-	int q = 0;
-	for (; q + 16 <= m; q += 16) {
-		memcpy(&u, a + q, sizeof u), memcpy(&w, b + q, sizeof w), s0 += u * w;
-		memcpy(&u, a + q + 4, sizeof u), memcpy(&w, b + q + 4, sizeof w), s1 += u * w;
-		memcpy(&u, a + q + 8, sizeof u), memcpy(&w, b + q + 8, sizeof w), s2 += u * w;
-		memcpy(&u, a + q + 12, sizeof u), memcpy(&w, b + q + 12, sizeof w), s3 += u * w;
-	}
-	s0 += s1 + s2 + s3;
-	acc = s0[0] + s0[1] + s0[2] + s0[3];
-	for (; q < m; q++)
-		acc += a[q] * b[q];
-	return acc;
 }
 
 /* out_k = sum_q GT[q K + k] z_q: the transposed images times z, summed in q order (as
@@ -392,29 +369,29 @@ struct newton {
 	double *xS, *gS, *dS, *z, *Hd;
 };
 
+/* one block for all the arrays: a projection runs per pixel */
 static void newton_init(struct newton *nw, int K, int ns)
 {
-	nw->r1 = xmalloc((size_t)ns * sizeof *nw->r1);
-	nw->r2 = xmalloc((size_t)ns * sizeof *nw->r2);
-	nw->e = xmalloc((size_t)ns * 3 * sizeof *nw->e);
+	double *p = xmalloc(((size_t)ns * (8 + 10 * K) + (size_t)K * (K + 4)) * sizeof *p);
+	nw->r1 = p, p += ns;
+	nw->r2 = p, p += ns;
+	nw->e = p, p += 3 * ns;
+	nw->GS = p, p += (size_t)3 * ns * K;
+	nw->B = p, p += (size_t)3 * ns * K;
+	nw->C = p, p += (size_t)4 * ns * K;
+	nw->H = p, p += (size_t)K * K;
+	nw->xS = p, p += K;
+	nw->gS = p, p += K;
+	nw->dS = p, p += K;
+	nw->Hd = p, p += K;
+	nw->z = p;
 	nw->S = xmalloc((size_t)K * sizeof *nw->S);
 	nw->inS = xmalloc((size_t)K);
-	nw->GS = xmalloc((size_t)ns * 3 * K * sizeof *nw->GS);
-	nw->B = xmalloc((size_t)ns * 3 * K * sizeof *nw->B);
-	nw->C = xmalloc((size_t)ns * 4 * K * sizeof *nw->C);
-	nw->H = xmalloc((size_t)K * K * sizeof *nw->H);
-	nw->xS = xmalloc((size_t)K * sizeof *nw->xS);
-	nw->gS = xmalloc((size_t)K * sizeof *nw->gS);
-	nw->dS = xmalloc((size_t)K * sizeof *nw->dS);
-	nw->z = xmalloc((size_t)ns * 3 * sizeof *nw->z);
-	nw->Hd = xmalloc((size_t)K * sizeof *nw->Hd);
 }
 
 static void newton_free(struct newton *nw)
 {
-	free(nw->r1), free(nw->r2), free(nw->e), free(nw->S), free(nw->inS), free(nw->GS);
-	free(nw->B), free(nw->C), free(nw->H), free(nw->xS), free(nw->gS), free(nw->dS);
-	free(nw->z), free(nw->Hd);
+	free(nw->r1), free(nw->S), free(nw->inS);
 }
 
 static void newton_weights(const struct gamut *g, struct newton *nw, const double *fe, const double *Y)

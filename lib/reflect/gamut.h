@@ -15,7 +15,7 @@ struct gamut {
 
 struct proj_opts {
 	int max_iter;       /* default 200 Newton steps, 3000 for the joint problem */
-	double tol;         /* stop when the projected gradient step moves x less (1e-10) */
+	double tol;         /* the joint problem: stop when its projected gradient step moves x less (1e-10) */
 };
 
 /* For METRIC_THESIS and METRIC_RGB (the rendered metrics). */

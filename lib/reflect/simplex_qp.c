@@ -7,6 +7,7 @@
 
 #include "linsolve.h"
 #include "simplex_qp.h"
+#include "vec4.h"
 #include "util.h"
 
 /* The Cholesky form. L (nf x nf, lower, row stride n) factors H_FF for the free
@@ -69,15 +70,7 @@ static void chol_solve(const double *L, int n, int nf, double *b)
 }
 
 __attribute__((target_clones("avx2", "default")))
-static double dot(const double *a, const double *b, int n)
-{
-	double s = 0;
-	int i;
-	#pragma omp simd reduction(+:s)
-	for (i = 0; i < n; i++)
-		s += a[i] * b[i];
-	return s;
-}
+static double dot(const double *a, const double *b, int n) { return dot_v4(a, b, n); }
 
 /* The KKT system of the free set by elimination with pivoting: the fallback when
  * the free block is not numerically positive definite. y gets d_F; returns mu. */

@@ -1,0 +1,37 @@
+/* vec4.h: four doubles as one vector (GCC's vector extension: SSE2 pairs by default,
+ * one AVX2 register in an avx2 clone), for the gamut projection's inner products.
+ * Used inside functions built with target_clones, so each clone gets its width. */
+#ifndef APPFAB_VEC4_H
+#define APPFAB_VEC4_H
+
+#include <string.h>
+
+typedef double v4 __attribute__((vector_size(32)));
+
+/* acc += the four doubles at p (any alignment) times zq */
+#define V4_MULADD(acc, p, zq) do { v4 r_; memcpy(&r_, (p), sizeof r_); acc += r_ * zq; } while (0)
+
+/* a . b over m entries, in four vector sums: one would wait on its own latency */
+static inline double dot_v4(const double *a, const double *b, int m)
+{
+	v4 s0 = {0}, s1 = {0}, s2 = {0}, s3 = {0}, u;
+	double acc;
+	int q = 0;
+	for (; q + 16 <= m; q += 16) {
+		memcpy(&u, b + q, sizeof u);
+		V4_MULADD(s0, a + q, u);
+		memcpy(&u, b + q + 4, sizeof u);
+		V4_MULADD(s1, a + q + 4, u);
+		memcpy(&u, b + q + 8, sizeof u);
+		V4_MULADD(s2, a + q + 8, u);
+		memcpy(&u, b + q + 12, sizeof u);
+		V4_MULADD(s3, a + q + 12, u);
+	}
+	s0 += s1 + s2 + s3;
+	acc = s0[0] + s0[1] + s0[2] + s0[3];
+	for (; q < m; q++)
+		acc += a[q] * b[q];
+	return acc;
+}
+
+#endif
