@@ -85,7 +85,7 @@ san: $(SETUP) $(LIBCXX:lib/%.cc=build/lib/%.o)
 UNITSRC = $(sort $(wildcard tests/unit/*.c))
 # Check forks a process per test: OpenImageIO's logging library (log4cplus) hangs
 # at exit in a forked child, so the unit tests link only what they use.
-UNITLIBS = -Wl,--as-needed $$(pkg-config --libs check lcms2 openblas) -lnlopt -lz -lm
+UNITLIBS = -Wl,--as-needed $$(pkg-config --libs check lcms2 openblas) -lnlopt -lgmp -lmpfr -lz -lm -lstdc++
 $(BUILD)/tests/unit: $(UNITSRC) $(BUILD)/libappfab.a
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -o $@ $(UNITSRC) $(LDFLAGS) $(BUILD)/libappfab.a \

@@ -208,7 +208,8 @@ int main(int argc, char **argv)
 	clock_gettime(CLOCK_MONOTONIC, &m1);
 	if (timing)
 		fprintf(stderr, "%s: sections and core mesh in %.3f s (crossing checks and thinning %.3f s), the cladding "
-		        "boolean %.3f s\n", argv0, m1.tv_sec - m0.tv_sec + 1e-9 * (m1.tv_nsec - m0.tv_nsec) - t_bool, t_cross, t_bool);
+		        "boolean %.3f s (%d of %d cores' middles joined after it)\n", argv0,
+		        m1.tv_sec - m0.tv_sec + 1e-9 * (m1.tv_nsec - m0.tv_nsec) - t_bool, t_cross, t_bool, pr.joined, pr.tubes);
 
 	/* the bundle: medians and maxima over the connected fibres */
 	double bundle[2][FIBRE_BUNDLE_NCOLS];

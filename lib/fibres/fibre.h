@@ -87,6 +87,9 @@ struct trimesh {
 	int nv, nf, capv, capf;
 	double *v;
 	int *f;
+	/* when the mesh is fibre_core_mesh tubes one after another: each tube's
+	 * section count nk (6 nk + 2 vertices, 12 nk faces), or ntubes 0 */
+	int ntubes, *tube_nk;
 };
 /* The sections a core mesh keeps (into keep, at most f->n): both ends, and where
  * the direction or width changed by tol or max_seg mm passed. Returns how many. */
@@ -126,6 +129,8 @@ double polygon_edge_distance(const double *poly, int n, double x, double y);
  * polygon and margin mm from its edges (the display solid's walls), for fibres
  * whose point is inside; returns how many sections changed (lib/fibres/fibre_walls.c). */
 long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n, double margin);
+/* Squared distance between segments p0 p1 and q0 q1 (lib/fibres/fibre_untangle.c). */
+double segment_distance2(const double *p0, const double *p1, const double *q0, const double *q1);
 /* Do triangles a and b (9 coordinates each) meet? Exact predicates; degenerate
  * triangles meet nothing (lib/fibres/crossing_cgal.cc). */
 int triangles_intersect(const double *a, const double *b);
@@ -145,7 +150,10 @@ long fibre_cores_untangled(struct fibre *fib, int nf, const int *nb, double tol,
 int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, int thin,
                         struct trimesh *cores, struct trimesh *pushed, long *shrunk, char *err, size_t errlen);
 /* out = a minus b by CGAL's corefinement; a, b and out checked closed and free of
- * self-intersections, except b when b_checked says the caller has (lib/fibres/mesh_cgal.cc). */
+ * self-intersections, except b when b_checked says the caller has (lib/fibres/mesh_cgal.cc).
+ * When b is tubes (b->ntubes), the stretch of each tube that no face of a comes
+ * near stays out of the corefinement and is joined to its result afterwards,
+ * checked against every other tube. Returns how many tubes were, or -1. */
 int trimesh_difference(const struct trimesh *a, const struct trimesh *b, int b_checked, struct trimesh *out, char *err,
                        size_t errlen);
 
@@ -209,6 +217,7 @@ struct fibre_print {
 	double core_q[3];               /* core widths: min, median, max (mm) */
 	struct trimesh cores, cladding;
 	double t_cross, t_bool;         /* seconds: crossing checks and thinning, the boolean */
+	int tubes, joined;      /* cores in the boolean, and those whose middles it left out */
 };
 /* Sections for every connected fibre (ij: lattice indices of fibre_targets), and
  * with o->meshes the cores and with o->cladding the cladding. -1 and err on failure. */

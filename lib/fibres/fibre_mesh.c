@@ -105,7 +105,15 @@ void trimesh_free(struct trimesh *m)
 {
 	free(m->v);
 	free(m->f);
+	free(m->tube_nk);
 	memset(m, 0, sizeof *m);
+}
+
+/* reordered or trimmed: no longer tubes in fibre_core_mesh's layout */
+static void forget_tubes(struct trimesh *m)
+{
+	free(m->tube_nk);
+	m->tube_nk = NULL, m->ntubes = 0;
 }
 
 static int root(int *up, int x)
@@ -145,6 +153,7 @@ long trimesh_drop_slivers(struct trimesh *m, double min_volume)
 		memmove(m->f + 3 * nf++, m->f + 3 * f, 3 * sizeof *m->f);
 	}
 	if (dropped) {
+		forget_tubes(m);
 		/* count parts, not faces, and keep only the vertices the faces left use */
 		long parts = 0;
 		for (int i = 0; i < m->nv; i++)
@@ -194,6 +203,7 @@ void trimesh_canonical(struct trimesh *m)
 	/* vertices sorted by position, each face rotated to start at its smallest
 	 * index (orientation kept), faces sorted: a library's internal order, which
 	 * may follow memory addresses, no longer reaches the file */
+	forget_tubes(m);
 	int *ord = xmalloc((size_t)(m->nv > 0 ? m->nv : 1) * sizeof *ord), *inv = xmalloc((size_t)(m->nv > 0 ? m->nv : 1) * sizeof *inv);
 	double *v = xmalloc((size_t)(m->nv > 0 ? m->nv : 1) * 3 * sizeof *v);
 	for (int i = 0; i < m->nv; i++)

@@ -57,9 +57,8 @@ static void centroid6(const struct trimesh *m, long v0, double *c)
 
 static double dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-/* Squared distance between segments p0 p1 and q0 q1 (Ericson, Real-Time Collision
- * Detection, 5.1.9). */
-static double seg_seg2(const double *p0, const double *p1, const double *q0, const double *q1)
+/* Ericson, Real-Time Collision Detection, 5.1.9 */
+double segment_distance2(const double *p0, const double *p1, const double *q0, const double *q1)
 {
 	double d1[3], d2[3], r[3], a, e, f, s, t, c, b, den, x[3];
 	for (int k = 0; k < 3; k++)
@@ -95,7 +94,7 @@ static void chunk_capsule(const struct trimesh *m, struct chunk *k)
 		const int *t = m->f + 3 * (k->f0 + (long)q * k->stride);
 		for (int e = 0; e < 3; e++) {
 			const double *v = m->v + 3 * (size_t)t[e];
-			k->r = fmax(k->r, sqrt(seg_seg2(k->a, k->b, v, v)));
+			k->r = fmax(k->r, sqrt(segment_distance2(k->a, k->b, v, v)));
 		}
 	}
 }
@@ -103,7 +102,7 @@ static void chunk_capsule(const struct trimesh *m, struct chunk *k)
 static int capsules_meet(const struct chunk *a, const struct chunk *b)
 {
 	double R = a->r + b->r;
-	return seg_seg2(a->a, a->b, b->a, b->b) <= R * R * (1 + 1e-9) + 1e-18;
+	return segment_distance2(a->a, a->b, b->a, b->b) <= R * R * (1 + 1e-9) + 1e-18;
 }
 
 static int share_vertex(const struct trimesh *m, long f, long g)
@@ -320,7 +319,8 @@ long fibre_cores_untangled(struct fibre *fib, int nf, const int *nb, double tol,
 	}
 	for (int c = 0; c < nc; c++)
 		free(keep[c]), free(mark[c]);
-	free(keep), free(mark), free(nk), free(fo), free(vo), free(idx), free(pairs), free(cand);
+	m->ntubes = nc, m->tube_nk = nk;
+	free(keep), free(mark), free(fo), free(vo), free(idx), free(pairs), free(cand);
 	return left;
 }
 

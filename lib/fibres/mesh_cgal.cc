@@ -270,68 +270,6 @@ extern "C" double mesh_tree_closest(const struct mesh_tree *t, const double p[3]
 	return CGAL::squared_distance(P, r.first);
 }
 
-extern "C" {
-#include "fibre.h"
-}
-#include <CGAL/Polygon_mesh_processing/corefinement.h>
-
-typedef CGAL::Surface_mesh<EK::Point_3> ESM;
-
-static void to_sm(const struct trimesh *m, ESM &sm)
-{
-	std::vector<ESM::Vertex_index> v(m->nv);
-	for (int i = 0; i < m->nv; i++)
-		v[i] = sm.add_vertex(EK::Point_3(m->v[3 * i], m->v[3 * i + 1], m->v[3 * i + 2]));
-	for (int f = 0; f < m->nf; f++)
-		sm.add_face(v[m->f[3 * f]], v[m->f[3 * f + 1]], v[m->f[3 * f + 2]]);
-}
-
-extern "C" int trimesh_difference(const struct trimesh *a, const struct trimesh *b, int b_checked, struct trimesh *out,
-                                  char *err, size_t errlen)
-{
-	ESM A, B, R;
-	to_sm(a, A);
-	to_sm(b, B);
-	if (!CGAL::is_closed(A) || !CGAL::is_closed(B))
-		return fail(err, errlen, "a body for the boolean is not closed");
-	if (PMP::does_self_intersect(A))
-		return fail(err, errlen, "the display solid intersects itself");
-	if (!b_checked && PMP::does_self_intersect(B))
-		return fail(err, errlen, "the fibre cores intersect each other or themselves (sharp bends or "
-		                         "sections computed apart): no boolean on them");
-	bool ok;
-	try {
-		ok = PMP::corefine_and_compute_difference(A, B, R);
-	} catch (...) {
-		ok = false;
-	}
-	if (!ok)
-		return fail(err, errlen, "CGAL's corefinement could not subtract the cores from the display solid");
-	if (!CGAL::is_closed(R) || PMP::does_self_intersect(R))
-		return fail(err, errlen, "the cladding came out open or self-intersecting");
-	memset(out, 0, sizeof *out);
-	std::vector<int> id(R.number_of_vertices() + R.number_of_removed_vertices(), -1);
-	out->v = (double *)malloc(sizeof(double) * 3 * (R.number_of_vertices() + 1));
-	out->f = (int *)malloc(sizeof(int) * 3 * (R.number_of_faces() + 1));
-	if (!out->v || !out->f)
-		return fail(err, errlen, "out of memory");
-	for (auto v : R.vertices()) {
-		id[v] = out->nv;
-		for (int d = 0; d < 3; d++)
-			out->v[3 * out->nv + d] = CGAL::to_double(R.point(v)[d]);
-		out->nv++;
-	}
-	for (auto f : R.faces()) {
-		int k = 0;
-		for (auto h : CGAL::halfedges_around_face(R.halfedge(f), R))
-			if (k < 3)
-				out->f[3 * out->nf + k++] = id[R.target(h)];
-		out->nf++;
-	}
-	out->capv = out->nv, out->capf = out->nf;
-	return 0;
-}
-
 extern "C" int mesh_tree_vertical_hits(const struct mesh_tree *t, double x, double y, double z0, double *zs, int max)
 {
 	/* every crossing of the vertical line through (x, y) above z0, ascending */

@@ -95,12 +95,79 @@ START_TEST(slivers_dropped_body_kept)
 }
 END_TEST
 
+/* a cube [0, 10]^3, outward */
+static void cube(struct trimesh *m)
+{
+	static const double v[] = {0, 0, 0, 10, 0, 0, 10, 10, 0, 0, 10, 0, 0, 0, 10, 10, 0, 10, 10, 10, 10, 0, 10, 10};
+	static const int f[] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5,
+	                        2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+	memset(m, 0, sizeof *m);
+	m->nv = 8, m->nf = 12;
+	m->v = malloc(sizeof v), m->f = malloc(sizeof f);
+	memcpy(m->v, v, sizeof v), memcpy(m->f, f, sizeof f);
+}
+
+/* a straight fibre from (x0, y0, -0.5) to (x1, y1, 10.5) through eight points, with
+ * hexagonal sections of radius 0.3 in horizontal planes, appended to m as a tube */
+static void tube(struct trimesh *m, double x0, double y0, double x1, double y1)
+{
+	static const double z[8] = {-0.5, 0.5, 2, 4, 6, 8, 9.5, 10.5};
+	double p[24], sec[8 * 18];
+	int keep[8];
+	struct fibre f = {.n = 8, .p = p, .sec = sec};
+	for (int j = 0; j < 8; j++) {
+		double t = (z[j] + 0.5) / 11;
+		keep[j] = j;
+		p[3 * j] = x0 + t * (x1 - x0), p[3 * j + 1] = y0 + t * (y1 - y0), p[3 * j + 2] = z[j];
+		for (int k = 0; k < 6; k++) {
+			sec[18 * j + 3 * k] = p[3 * j] + 0.3 * cos(k * M_PI / 3);
+			sec[18 * j + 3 * k + 1] = p[3 * j + 1] + 0.3 * sin(k * M_PI / 3);
+			sec[18 * j + 3 * k + 2] = z[j];
+		}
+	}
+	fibre_core_mesh(&f, keep, 8, 0.2, m);
+	m->tube_nk = realloc(m->tube_nk, (m->ntubes + 1) * sizeof *m->tube_nk);
+	m->tube_nk[m->ntubes++] = 8;
+}
+
+/* The cladding boolean's short cut (the tubes' middles kept out of the
+ * corefinement) gives the same mesh as the whole boolean, and still finds cores
+ * that cross where it does not cut. */
+START_TEST(cladding_middles_joined_as_whole)
+{
+	struct trimesh a, b = {0}, whole, fast, out;
+	char err[256];
+	cube(&a);
+	tube(&b, 2, 2, 2.5, 2), tube(&b, 5, 5, 5, 6), tube(&b, 8, 3, 7, 4);
+	ck_assert_int_eq(trimesh_difference(&a, &b, 1, &fast, err, sizeof err), 3);
+	int nt = b.ntubes, *nk = b.tube_nk;
+	b.ntubes = 0, b.tube_nk = NULL;
+	ck_assert_int_eq(trimesh_difference(&a, &b, 1, &whole, err, sizeof err), 0);
+	b.ntubes = nt, b.tube_nk = nk;
+	trimesh_canonical(&fast), trimesh_canonical(&whole);
+	/* 12 cube faces cut into openings, and 3 tubes' walls inside */
+	ck_assert_int_gt(whole.nf, 3 * 12 * 5);
+	ck_assert_int_eq(fast.nv, whole.nv);
+	ck_assert_int_eq(fast.nf, whole.nf);
+	ck_assert(!memcmp(fast.v, whole.v, 3 * sizeof *fast.v * fast.nv));
+	ck_assert(!memcmp(fast.f, whole.f, 3 * sizeof *fast.f * fast.nf));
+	/* a fourth tube through the second one's middle, inside the cube */
+	tube(&b, 4, 5.5, 6, 5.5);
+	ck_assert_int_eq(trimesh_difference(&a, &b, 1, &out, err, sizeof err), -1);
+	double x, y, zz;
+	ck_assert_msg(sscanf(err, "the fibre cores cross near (%lf, %lf, %lf)", &x, &y, &zz) == 3, "%s", err);
+	ck_assert_msg(fabs(x - 5) < 1 && fabs(y - 5.5) < 1 && zz > 0.5 && zz < 9.5, "%s", err);
+	trimesh_free(&a), trimesh_free(&b), trimesh_free(&fast), trimesh_free(&whole);
+}
+END_TEST
+
 Suite *suite_fibres(void)
 {
 	Suite *s = suite_create("fibres");
 	TCase *tc = tcase_create("core");
 	tcase_add_test(tc, base_folds_found_where_they_are);
 	tcase_add_test(tc, slivers_dropped_body_kept);
+	tcase_add_test(tc, cladding_middles_joined_as_whole);
 	suite_add_tcase(s, tc);
 	return s;
 }
