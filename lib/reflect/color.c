@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "color.h"
+#include "vec4.h"
 #include "util.h"
 
 const double d50_white[3] = {0.9642, 1.0, 0.8249};   /* the ICC PCS white */
@@ -79,27 +80,28 @@ void xyz_from_rgb(const double rgb[3], double xyz[3])
 }
 
 /* CIELAB's f(t) and f'(t) over a flat array, in the form compilers vectorise: the
- * cube root by a division-free Newton iteration on t^(-1/3) from a bit-level guess
- * (4 steps: 5 -> 80 bits), the linear toe selected afterwards. The guess is taken in
- * single precision: a 32-bit division by 3 vectorises, a 64-bit one does not. */
-static inline double cbrt_inv(double tt)
+ * cube root by a division-free iteration on r = t^(-1/3) from a bit-level guess
+ * (under 4% off), each step the series of (1 - e)^(-1/3) to e^3 with e = 1 - t r^3,
+ * so the error goes as e^4: two steps reach 7e-16. The guess is taken in single
+ * precision: a 32-bit division by 3 vectorises, a 64-bit one does not. The linear
+ * toe is selected afterwards. */
+static inline __attribute__((always_inline)) double cbrt_inv(double tt)
 {
 	float g = (float)(tt < 1e30 ? tt : 1e30);
 	uint32_t u;
-	double r;
+	double r, e;
 	memcpy(&u, &g, 4);
 	u = UINT32_C(0x54A2FA8C) - u / 3;
 	memcpy(&g, &u, 4);
 	r = g;
-	r = r * (4 - tt * r * r * r) * (1.0 / 3);
-	r = r * (4 - tt * r * r * r) * (1.0 / 3);
-	r = r * (4 - tt * r * r * r) * (1.0 / 3);
-	r = r * (4 - tt * r * r * r) * (1.0 / 3);
+	e = 1 - tt * r * r * r;
+	r += r * e * (1.0 / 3 + e * (2.0 / 9 + e * (14.0 / 81)));
+	e = 1 - tt * r * r * r;
+	r += r * e * (1.0 / 3 + e * (2.0 / 9 + e * (14.0 / 81)));
 	return r;
 }
 
-__attribute__((target_clones("avx2", "default")))
-static void lab_f_n(const double *t, double *f, double *df, int n)
+static inline __attribute__((always_inline)) void lab_f_body(const double *t, double *f, double *df, int n)
 {
 	const double e = 216.0 / 24389, k = 24389.0 / 27;
 	int i;
@@ -118,6 +120,10 @@ static void lab_f_n(const double *t, double *f, double *df, int n)
 		df[i] = t[i] > e ? r * r * (1.0 / 3) : k * (1.0 / 116);
 	}
 }
+
+FMA_VARIANTS(lab_f, (const double *t, double *f, double *df, int n), (t, f, df, n))
+
+static void lab_f_n(const double *t, double *f, double *df, int n) { FMA_PICK(lab_f)(t, f, df, n); }
 
 /* t = XYZ / white for n colours, as a flat 3n array. */
 static void white_relative_n(const double *rgb, double *t, int n)

@@ -7,6 +7,7 @@
 #include "color.h"
 #include "metric.h"
 #include "util.h"
+#include "vec4.h"
 
 static const char *names[] = {"thesis", "rgb", "l2", "cosine"};
 
@@ -45,6 +46,26 @@ static void normalise(double *w, int n)
 		w[i] /= s;
 }
 
+/* rows per block of the render: three vectors of four doubles, times three channels,
+ * is nine accumulators, which with three weights fit AVX2's sixteen registers */
+#define BLOCK 12
+
+static int blocks(const struct metric *m) { return (m->ns + BLOCK - 1) / BLOCK; }
+
+static void transpose(struct metric *m)
+{
+	int nb = blocks(m), w = BLOCK * nb;
+	m->RT = xcalloc((size_t)w * m->nh, sizeof *m->RT);
+	m->hend = xcalloc((size_t)nb, sizeof *m->hend);
+	for (int s = 0; s < m->ns; s++)
+		for (int h = 0; h < m->nh; h++) {
+			double r = m->R[(size_t)s * m->nh + h];
+			m->RT[(size_t)h * w + s] = r;
+			if (r != 0 && h + 1 > m->hend[s / BLOCK])
+				m->hend[s / BLOCK] = h + 1;
+		}
+}
+
 void metric_init_angular(struct metric *m, int kind, double p, const struct afs_axis *theta_o,
                          const struct afs_axis *theta_h, const double *A)
 {
@@ -58,6 +79,7 @@ void metric_init_angular(struct metric *m, int kind, double p, const struct afs_
 	m->w = xmalloc((size_t)m->ns * sizeof *m->w);
 	m->R = xmalloc((size_t)m->ns * m->nh * sizeof *m->R);
 	memcpy(m->R, A, (size_t)m->ns * m->nh * sizeof *m->R);
+	transpose(m);
 	/* the projected sphere's area element: sin cos dtheta_o (thesis eq. 2.1) */
 	for (o = 0; o < m->ns; o++) {
 		double t = afs_axis_coord(theta_o, o);
@@ -104,14 +126,46 @@ void metric_free(struct metric *m)
 	free(m->R);
 	free(m->theta_h);
 	free(m->cellw);
+	free(m->RT);
+	free(m->hend);
 	memset(m, 0, sizeof *m);
 }
 
-/* The hot loop of every metric and of gamut mapping: one row of R against the three
- * channels of rho, laid out planar so the dot products run over contiguous memory
- * and vectorise (omp simd allows the reordered sums; the build is OpenMP anyway). */
+/* The hot loop of every metric and of gamut mapping. Uncoloured: each lane of a
+ * vector is one row s, summed over h in order, so every instruction set gives the
+ * same sums but for the multiply-add's rounding; rows run in blocks, each to its
+ * last nonzero column (the 1/f render is zero past theta_h = 45 + theta_o / 2). */
+static inline __attribute__((always_inline)) void render_blocks_body(const struct metric *m, const double *rho, double *I)
+{
+	int nb = blocks(m), w = BLOCK * nb;
+	for (int b = 0; b < nb; b++) {
+		v4 a0 = {0}, a1 = {0}, a2 = {0}, b0 = {0}, b1 = {0}, b2 = {0}, c0 = {0}, c1 = {0}, c2 = {0};
+		const double *col = m->RT + BLOCK * b, *x = rho;
+		double out[3 * BLOCK];
+		int n = m->ns - BLOCK * b < BLOCK ? m->ns - BLOCK * b : BLOCK;
+		for (int h = 0; h < m->hend[b]; h++, col += w, x += 3) {
+			v4 w0, w1, w2;
+			memcpy(&w0, col, sizeof w0), memcpy(&w1, col + 4, sizeof w1), memcpy(&w2, col + 8, sizeof w2);
+			a0 += w0 * x[0], a1 += w1 * x[0], a2 += w2 * x[0];
+			b0 += w0 * x[1], b1 += w1 * x[1], b2 += w2 * x[1];
+			c0 += w0 * x[2], c1 += w1 * x[2], c2 += w2 * x[2];
+		}
+		for (int j = 0; j < 4; j++) {
+			out[3 * j] = a0[j], out[3 * j + 1] = b0[j], out[3 * j + 2] = c0[j];
+			out[12 + 3 * j] = a1[j], out[13 + 3 * j] = b1[j], out[14 + 3 * j] = c1[j];
+			out[24 + 3 * j] = a2[j], out[25 + 3 * j] = b2[j], out[26 + 3 * j] = c2[j];
+		}
+		memcpy(I + 3 * BLOCK * b, out, 3 * (size_t)n * sizeof *out);
+	}
+}
+
+FMA_VARIANTS(render_blocks, (const struct metric *m, const double *rho, double *I), (m, rho, I))
+
+/* A map's sphere: a row of R per channel against that channel of rho, planar so
+ * the dot products run over contiguous memory (omp simd allows the reordered
+ * sums; the build is OpenMP anyway). */
 __attribute__((target_clones("avx2", "default")))
-void metric_render(const struct metric *m, const double *rho, double *I)
+static void render_coloured(const struct metric *m, const double *rho, double *I)
 {
 	int s, h, c, nh = m->nh;
 	double stackbuf[3 * 256], *planar = nh <= 256 ? stackbuf : xmalloc(3 * (size_t)nh * sizeof *planar);
@@ -121,45 +175,25 @@ void metric_render(const struct metric *m, const double *rho, double *I)
 			planar[c * nh + h] = rho[3 * h + c];
 	for (s = 0; s < m->ns; s++) {
 		double a0 = 0, a1 = 0, a2 = 0;
-		if (m->coloured) {
-			const double *r0 = m->R + (size_t)s * 3 * nh, *r1 = r0 + nh, *r2 = r1 + nh;
-			#pragma omp simd reduction(+:a0, a1, a2)
-			for (h = 0; h < nh; h++) {
-				a0 += r0[h] * p0[h];
-				a1 += r1[h] * p1[h];
-				a2 += r2[h] * p2[h];
-			}
-		} else if (s + 4 <= m->ns) {
-			/* four rows at once: twelve independent sums keep the FMA units
-			 * busy, where three would wait on each other's latency */
-			const double *r = m->R + (size_t)s * nh, *q = r + nh, *u = q + nh, *v = u + nh;
-			double b0 = 0, b1 = 0, b2 = 0, c0 = 0, c1 = 0, c2 = 0, d0 = 0, d1 = 0, d2 = 0;
-			#pragma omp simd reduction(+:a0, a1, a2, b0, b1, b2, c0, c1, c2, d0, d1, d2)
-			for (h = 0; h < nh; h++) {
-				a0 += r[h] * p0[h], a1 += r[h] * p1[h], a2 += r[h] * p2[h];
-				b0 += q[h] * p0[h], b1 += q[h] * p1[h], b2 += q[h] * p2[h];
-				c0 += u[h] * p0[h], c1 += u[h] * p1[h], c2 += u[h] * p2[h];
-				d0 += v[h] * p0[h], d1 += v[h] * p1[h], d2 += v[h] * p2[h];
-			}
-			I[3 * s] = a0, I[3 * s + 1] = a1, I[3 * s + 2] = a2;
-			I[3 * s + 3] = b0, I[3 * s + 4] = b1, I[3 * s + 5] = b2;
-			I[3 * s + 6] = c0, I[3 * s + 7] = c1, I[3 * s + 8] = c2;
-			I[3 * s + 9] = d0, I[3 * s + 10] = d1, I[3 * s + 11] = d2;
-			s += 3;
-			continue;
-		} else {
-			const double *r = m->R + (size_t)s * nh;
-			#pragma omp simd reduction(+:a0, a1, a2)
-			for (h = 0; h < nh; h++) {
-				a0 += r[h] * p0[h];
-				a1 += r[h] * p1[h];
-				a2 += r[h] * p2[h];
-			}
+		const double *r0 = m->R + (size_t)s * 3 * nh, *r1 = r0 + nh, *r2 = r1 + nh;
+		#pragma omp simd reduction(+:a0, a1, a2)
+		for (h = 0; h < nh; h++) {
+			a0 += r0[h] * p0[h];
+			a1 += r1[h] * p1[h];
+			a2 += r2[h] * p2[h];
 		}
 		I[3 * s] = a0, I[3 * s + 1] = a1, I[3 * s + 2] = a2;
 	}
 	if (planar != stackbuf)
 		free(planar);
+}
+
+void metric_render(const struct metric *m, const double *rho, double *I)
+{
+	if (m->coloured)
+		render_coloured(m, rho, I);
+	else
+		FMA_PICK(render_blocks)(m, rho, I);
 }
 
 void metric_feature(const struct metric *m, const double *rho, double *f)

@@ -18,6 +18,11 @@ struct metric {
 	 * (radially symmetric environment), or ns x 3 x nh when coloured (a map) */
 	double *R;
 	int coloured;
+	/* the uncoloured R transposed, for metric_render: RT[h][s], rows padded to
+	 * a multiple of METRIC_BLOCK; each block of rows ends at its hend, past which
+	 * the block's rows are zero */
+	double *RT;
+	int *hend;
 	double *theta_h;   /* nh sample positions */
 	double *cellw;     /* nh cell widths */
 };

@@ -1,6 +1,6 @@
 /* vec4.h: four doubles as one vector (GCC's vector extension: SSE2 pairs by default,
- * one AVX2 register in an avx2 clone), for the gamut projection's inner products.
- * Used inside functions built with target_clones, so each clone gets its width. */
+ * one AVX2 register in an AVX2 variant), for the render's and the gamut
+ * projection's inner products, and the variants that give each machine its width. */
 #ifndef APPFAB_VEC4_H
 #define APPFAB_VEC4_H
 
@@ -33,5 +33,21 @@ static inline double dot_v4(const double *a, const double *b, int m)
 		acc += a[q] * b[q];
 	return acc;
 }
+
+/* AVX2 with fused multiply-add, which GCC's avx2 clones do not assume */
+static inline int cpu_has_fma(void)
+{
+	return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+}
+
+/* name##_fma and name##_any from the always-inline void name##_body: one for AVX2
+ * with fused multiply-adds (contracted here only, since the build's C11 mode
+ * contracts none), one for any x86-64; FMA_PICK(name) chooses at run time. The
+ * sums keep their order: the two differ by the multiply-adds' rounding alone. */
+#define FMA_VARIANTS(name, params, args) \
+	__attribute__((target("avx2,fma"), optimize("fp-contract=fast"))) \
+	static void name##_fma params { name##_body args; } \
+	static void name##_any params { name##_body args; }
+#define FMA_PICK(name) (cpu_has_fma() ? name##_fma : name##_any)
 
 #endif
