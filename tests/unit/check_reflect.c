@@ -232,6 +232,20 @@ START_TEST(cielab_against_lcms)
 }
 END_TEST
 
+START_TEST(cielab_cube_root_to_rounding)
+{
+	/* a grey's Y over the white's is its value, so L* = 116 cbrt(g) - 16 above the
+	 * toe: the iterated cube root against the library's, over seven decades */
+	double worst = 0;
+	for (int i = 0; i <= 4000; i++) {
+		double g = pow(10, -2 + 7.0 * i / 4000), rgb[3] = {g, g, g}, lab[3];
+		lab_from_rgb_n(rgb, lab, 1);
+		worst = fmax(worst, fabs(lab[0] - (116 * cbrt(g) - 16)) / (116 * cbrt(g)));
+	}
+	ck_assert_msg(worst < 4e-15, "largest relative error of L*: %g", worst);
+}
+END_TEST
+
 START_TEST(lab_jacobian_matches_differences)
 {
 	double rgb[3] = {0.3, 0.05, 0.7}, lab[3], jac[9], e = 1e-7;
@@ -357,6 +371,7 @@ Suite *suite_reflect(void)
 	tcase_add_test(tc, reduction_of_models_and_tables_agrees);
 	tcase_add_test(tc, angular_matrix_against_monte_carlo);
 	tcase_add_test(tc, cielab_against_lcms);
+	tcase_add_test(tc, cielab_cube_root_to_rounding);
 	tcase_add_test(tc, lab_jacobian_matches_differences);
 	tcase_add_test(tc, metric_axioms);
 	tcase_add_test(tc, correlations_by_hand);
