@@ -153,8 +153,11 @@ static std::vector<tube> split_tubes(const ESM &A, const struct trimesh *b)
 	}
 	std::vector<char> near(segf.size(), 0), ringbad(nring, 0);
 	CGAL::box_intersection_d(abox.begin(), abox.end(), sbox.begin(), sbox.end(), [&](const IBox &a, const IBox &s) {
-		for (long g = segf[s.info()]; !near[s.info()] && g < segf[s.info()] + 12; g++)
-			near[s.info()] = CGAL::do_intersect(at[a.info()], triangle(b, g));
+		for (long g = segf[s.info()]; !near[s.info()] && g < segf[s.info()] + 12; g++) {
+			EK::Triangle_3 w = triangle(b, g);
+			/* a collapsed section's face is left to the corefinement */
+			near[s.info()] = w.is_degenerate() || CGAL::do_intersect(at[a.info()], w);
+		}
 	});
 	CGAL::box_intersection_d(abox.begin(), abox.end(), rbox.begin(), rbox.end(), [&](const IBox &a, const IBox &r) {
 		ringbad[r.info()] |= CGAL::do_intersect(at[a.info()], r.bbox());
@@ -294,46 +297,36 @@ static int join_stretches(const struct trimesh *b, const std::vector<tube> &tu, 
 	return 0;
 }
 
-/* A tube's faces in one box: a segment's 12 walls, or its 12 cap faces; a segment
- * also as a capsule about the line between its rings' centres. */
-struct chunk {
-	long f;
-	bool wall;
-	double a[3], b[3], r;
-};
-
-static void ring_centre(const struct trimesh *b, long v, double *c)
+static void face_coords(const struct trimesh *m, long f, double *x)
 {
-	c[0] = c[1] = c[2] = 0;
-	for (int k = 0; k < 6; k++)
-		for (int d = 0; d < 3; d++)
-			c[d] += b->v[3 * (v + k) + d] / 6;
+	for (int e = 0; e < 3; e++)
+		memcpy(x + 3 * e, m->v + 3 * (size_t)m->f[3 * f + e], 3 * sizeof *x);
 }
 
 /* Do the kept-out stretches meet another tube? The corefinement's checks never see
  * them, and the tubes' own test (fibre_cores_untangled) covers only their lattice
- * neighbours and theirs: here every tube whose box comes near. */
+ * neighbours and theirs: here every tube whose box comes near, through the same
+ * groups and capsules. */
 static int stretches_meet(const struct trimesh *b, const std::vector<tube> &tu, double at[3])
 {
-	std::vector<chunk> ch;
+	std::vector<tube_chunk> ch;
 	std::vector<IBox> mid, all;
 	std::vector<int> owner;
 	for (int c = 0; c < (int)tu.size(); c++) {
 		const tube &t = tu[c];
-		for (int s = 0; s + 1 < t.nk; s++) {
-			chunk k = {t.f0 + 12L * s, true, {0}, {0}, 0};
-			ring_centre(b, t.v0 + 6L * s, k.a), ring_centre(b, t.v0 + 6L * (s + 1), k.b);
-			for (long i = t.v0 + 6L * s; i < t.v0 + 6L * (s + 2); i++)
-				k.r = std::max(k.r, std::sqrt(segment_distance2(k.a, k.b, b->v + 3 * i, b->v + 3 * i)));
-			IBox box(rings_box(b, t, s, 2), (long)ch.size());
-			ch.push_back(k), owner.push_back(c), all.push_back(box);
+		size_t k0 = ch.size();
+		ch.resize(k0 + t.nk + 1), owner.resize(k0 + t.nk + 1, c);
+		tube_chunks(b, t.v0, t.f0, t.nk, &ch[k0]);
+		for (int s = 0; s <= t.nk; s++) {
+			/* a segment's box holds its rings; a cap's, its end ring and centre */
+			int ring = s + 1 < t.nk ? s : s == t.nk - 1 ? 0 : t.nk - 1;
+			long centre = t.v0 + 6L * t.nk + (s == t.nk);
+			IBox box(s + 1 < t.nk ? rings_box(b, t, s, 2) : rings_box(b, t, ring, 1) + point_box(b->v + 3 * centre),
+			         (long)(k0 + s));
+			all.push_back(box);
 			if (t.s2 && s >= t.s1 && s < t.s2)
 				mid.push_back(box);
 		}
-		long c0 = t.v0 + 6L * t.nk;
-		all.push_back(IBox(rings_box(b, t, 0, 1) + rings_box(b, t, t.nk - 1, 1) + point_box(b->v + 3 * c0) +
-		                   point_box(b->v + 3 * (c0 + 1)), (long)ch.size()));
-		ch.push_back({t.f0 + 12L * (t.nk - 1), false, {0}, {0}, 0}), owner.push_back(c);
 	}
 	std::vector<CGAL::Bbox_3> fbox(b->nf);
 	#pragma omp parallel for
@@ -347,16 +340,24 @@ static int stretches_meet(const struct trimesh *b, const std::vector<tube> &tu, 
 	long hit = -1;
 	#pragma omp parallel for schedule(dynamic, 4096)
 	for (size_t i = 0; i < pairs.size(); i++) {
-		const chunk &p = ch[pairs[i].first], &q = ch[pairs[i].second];
-		double R = p.r + q.r;
-		if (q.wall && segment_distance2(p.a, p.b, q.a, q.b) > R * R * (1 + 1e-9) + 1e-18)
+		const tube_chunk &p = ch[pairs[i].first], &q = ch[pairs[i].second];
+		if (!tube_chunks_meet(&p, &q))
 			continue;
-		for (long f = p.f; f < p.f + 12; f++)
-			for (long g = q.f; g < q.f + 12; g++)
-				if (CGAL::do_overlap(fbox[f], fbox[g]) && CGAL::do_intersect(triangle(b, f), triangle(b, g))) {
+		double x[9], y[9];
+		for (int u = 0; u < p.n; u++) {
+			long f = p.f0 + (long)u * p.stride;
+			face_coords(b, f, x);
+			for (int v = 0; v < q.n; v++) {
+				long g = q.f0 + (long)v * q.stride;
+				if (!CGAL::do_overlap(fbox[f], fbox[g]))
+					continue;
+				face_coords(b, g, y);
+				if (triangles_intersect(x, y)) {
 					#pragma omp critical
 					hit = hit < 0 || f < hit ? f : hit;
 				}
+			}
+		}
 	}
 	if (hit >= 0)
 		for (int d = 0; d < 3; d++)

@@ -129,11 +129,24 @@ double polygon_edge_distance(const double *poly, int n, double x, double y);
  * polygon and margin mm from its edges (the display solid's walls), for fibres
  * whose point is inside; returns how many sections changed (lib/fibres/fibre_walls.c). */
 long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n, double margin);
-/* Squared distance between segments p0 p1 and q0 q1 (lib/fibres/fibre_untangle.c). */
-double segment_distance2(const double *p0, const double *p1, const double *q0, const double *q1);
 /* Do triangles a and b (9 coordinates each) meet? Exact predicates; degenerate
  * triangles meet nothing (lib/fibres/crossing_cgal.cc). */
 int triangles_intersect(const double *a, const double *b);
+/* A tube's faces in groups, each inside a capsule (an axis segment and a radius):
+ * its segments (12 faces from one kept section to the next) and its two caps (6
+ * faces each, interleaved). Neighbouring tubes' capsules stay apart by about the
+ * cladding gap, so few pairs of groups need their triangles tested; boxes of long
+ * slanted faces would overlap all the time (lib/fibres/fibre_untangle.c). */
+struct tube_chunk {
+	double a[3], b[3], r;
+	long f0;
+	int n, stride;
+};
+/* The nk + 1 groups of the tube at vertex vo and face fo of m: segments 0 .. nk - 2,
+ * then the two caps. */
+void tube_chunks(const struct trimesh *m, long vo, long fo, int nk, struct tube_chunk *k);
+/* May two groups' faces meet (their capsules do)? */
+int tube_chunks_meet(const struct tube_chunk *a, const struct tube_chunk *b);
 /* The cores of the connected fibres as one mesh (ends pushed ext mm out), with the
  * sections shrunk about the fibre where tubes cross, by `shrink` a round, until no
  * tubes cross or `rounds` pass (lib/fibres/fibre_untangle.c). Tubes are tested against

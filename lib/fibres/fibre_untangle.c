@@ -36,17 +36,6 @@ static int face_owner(const long *fo, int nc, long face, const int *const *keep,
 	return lo;
 }
 
-/* A tube's faces in groups, each inside a capsule (an axis segment and a radius):
- * its segments (12 faces from one kept section to the next) and its two caps (6
- * faces each, interleaved). Neighbouring tubes' capsules stay apart by about the
- * cladding gap, so few pairs of groups need their triangles tested; boxes of long
- * slanted faces would overlap all the time. */
-struct chunk {
-	double a[3], b[3], r;
-	long f0;
-	int n, stride;
-};
-
 static void centroid6(const struct trimesh *m, long v0, double *c)
 {
 	c[0] = c[1] = c[2] = 0;
@@ -57,8 +46,9 @@ static void centroid6(const struct trimesh *m, long v0, double *c)
 
 static double dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-/* Ericson, Real-Time Collision Detection, 5.1.9 */
-double segment_distance2(const double *p0, const double *p1, const double *q0, const double *q1)
+/* Squared distance between segments p0 p1 and q0 q1 (Ericson, Real-Time Collision
+ * Detection, 5.1.9). */
+static double seg_seg2(const double *p0, const double *p1, const double *q0, const double *q1)
 {
 	double d1[3], d2[3], r[3], a, e, f, s, t, c, b, den, x[3];
 	for (int k = 0; k < 3; k++)
@@ -87,22 +77,40 @@ double segment_distance2(const double *p0, const double *p1, const double *q0, c
 	return dot(x, x);
 }
 
-static void chunk_capsule(const struct trimesh *m, struct chunk *k)
+static void chunk_capsule(const struct trimesh *m, struct tube_chunk *k)
 {
 	k->r = 0;
 	for (int q = 0; q < k->n; q++) {
 		const int *t = m->f + 3 * (k->f0 + (long)q * k->stride);
 		for (int e = 0; e < 3; e++) {
 			const double *v = m->v + 3 * (size_t)t[e];
-			k->r = fmax(k->r, sqrt(segment_distance2(k->a, k->b, v, v)));
+			k->r = fmax(k->r, sqrt(seg_seg2(k->a, k->b, v, v)));
 		}
 	}
 }
 
-static int capsules_meet(const struct chunk *a, const struct chunk *b)
+void tube_chunks(const struct trimesh *m, long vo, long fo, int nk, struct tube_chunk *k)
+{
+	long caps = fo + 12L * (nk - 1), ends = vo + 6L * nk;
+	for (int s = 0; s + 1 < nk; s++) {
+		k[s] = (struct tube_chunk){{0}, {0}, 0, fo + 12L * s, 12, 1};
+		centroid6(m, vo + 6L * s, k[s].a), centroid6(m, vo + 6L * (s + 1), k[s].b);
+	}
+	/* the caps: from the end ring's centre to the cap's centre vertex */
+	k[nk - 1] = (struct tube_chunk){{0}, {0}, 0, caps, 6, 2};
+	centroid6(m, vo, k[nk - 1].a);
+	memcpy(k[nk - 1].b, m->v + 3 * ends, sizeof k->b);
+	k[nk] = (struct tube_chunk){{0}, {0}, 0, caps + 1, 6, 2};
+	centroid6(m, vo + 6L * (nk - 1), k[nk].a);
+	memcpy(k[nk].b, m->v + 3 * (ends + 1), sizeof k->b);
+	for (int s = 0; s <= nk; s++)
+		chunk_capsule(m, &k[s]);
+}
+
+int tube_chunks_meet(const struct tube_chunk *a, const struct tube_chunk *b)
 {
 	double R = a->r + b->r;
-	return segment_distance2(a->a, a->b, b->a, b->b) <= R * R * (1 + 1e-9) + 1e-18;
+	return seg_seg2(a->a, a->b, b->a, b->b) <= R * R * (1 + 1e-9) + 1e-18;
 }
 
 static int share_vertex(const struct trimesh *m, long f, long g)
@@ -133,7 +141,7 @@ static int face_boxes_meet(const float *box, long f, long g)
 	return !(a[0] > b[3] || b[0] > a[3] || a[1] > b[4] || b[1] > a[4] || a[2] > b[5] || b[2] > a[5]);
 }
 
-static void chunk_pair(const struct trimesh *m, const float *box, const struct chunk *a, const struct chunk *b,
+static void chunk_pair(const struct trimesh *m, const float *box, const struct tube_chunk *a, const struct tube_chunk *b,
                        int same_tube, int same_chunk, struct hits *h)
 {
 	double x[9], y[9];
@@ -162,7 +170,7 @@ static long crossings(const struct trimesh *m, const long *fo, const long *vo, c
                       long ncand, int *pairs, long maxpairs)
 {
 	long *co = xmalloc((size_t)(nc + 1) * sizeof *co), n = 0;
-	struct chunk *ch;
+	struct tube_chunk *ch;
 	struct hits *h = xcalloc((size_t)(ncand > 0 ? ncand : 1), sizeof *h);
 	co[0] = 0;
 	for (int c = 0; c < nc; c++)
@@ -181,29 +189,14 @@ static long crossings(const struct trimesh *m, const long *fo, const long *vo, c
 		}
 	}
 	#pragma omp parallel for schedule(dynamic, 32)
-	for (int c = 0; c < nc; c++) {
-		struct chunk *k = ch + co[c];
-		long caps = fo[c] + 12L * (nk[c] - 1), ends = vo[c] + 6L * nk[c];
-		for (int s = 0; s + 1 < nk[c]; s++) {
-			k[s] = (struct chunk){{0}, {0}, 0, fo[c] + 12L * s, 12, 1};
-			centroid6(m, vo[c] + 6L * s, k[s].a), centroid6(m, vo[c] + 6L * (s + 1), k[s].b);
-		}
-		/* the caps: from the end ring's centre to the cap's centre vertex */
-		k[nk[c] - 1] = (struct chunk){{0}, {0}, 0, caps, 6, 2};
-		centroid6(m, vo[c], k[nk[c] - 1].a);
-		memcpy(k[nk[c] - 1].b, m->v + 3 * ends, sizeof k->b);
-		k[nk[c]] = (struct chunk){{0}, {0}, 0, caps + 1, 6, 2};
-		centroid6(m, vo[c] + 6L * (nk[c] - 1), k[nk[c]].a);
-		memcpy(k[nk[c]].b, m->v + 3 * (ends + 1), sizeof k->b);
-		for (int s = 0; s <= nk[c]; s++)
-			chunk_capsule(m, &k[s]);
-	}
+	for (int c = 0; c < nc; c++)
+		tube_chunks(m, vo[c], fo[c], nk[c], ch + co[c]);
 	#pragma omp parallel for schedule(dynamic, 64)
 	for (long q = 0; q < ncand; q++) {
 		int a = cand[2 * q], b = cand[2 * q + 1];
 		for (long i = co[a]; i < co[a + 1]; i++)
 			for (long j = a == b ? i : co[b]; j < co[b + 1]; j++)
-				if (capsules_meet(&ch[i], &ch[j]))
+				if (tube_chunks_meet(&ch[i], &ch[j]))
 					chunk_pair(m, box, &ch[i], &ch[j], a == b, i == j, &h[q]);
 	}
 	for (long q = 0; q < ncand; q++) {

@@ -52,14 +52,15 @@ static void normalise(double *w, int n)
 
 static int blocks(const struct metric *m) { return (m->ns + BLOCK - 1) / BLOCK; }
 
-static void transpose(struct metric *m)
+/* RT from the ns x nh matrix A, which the render needs only transposed */
+static void transpose(struct metric *m, const double *A)
 {
 	int nb = blocks(m), w = BLOCK * nb;
 	m->RT = xcalloc((size_t)w * m->nh, sizeof *m->RT);
 	m->hend = xcalloc((size_t)nb, sizeof *m->hend);
 	for (int s = 0; s < m->ns; s++)
 		for (int h = 0; h < m->nh; h++) {
-			double r = m->R[(size_t)s * m->nh + h];
+			double r = A[(size_t)s * m->nh + h];
 			m->RT[(size_t)h * w + s] = r;
 			if (r != 0 && h + 1 > m->hend[s / BLOCK])
 				m->hend[s / BLOCK] = h + 1;
@@ -77,9 +78,7 @@ void metric_init_angular(struct metric *m, int kind, double p, const struct afs_
 	curve_axis(m, theta_h);
 	m->ns = (int)theta_o->count;
 	m->w = xmalloc((size_t)m->ns * sizeof *m->w);
-	m->R = xmalloc((size_t)m->ns * m->nh * sizeof *m->R);
-	memcpy(m->R, A, (size_t)m->ns * m->nh * sizeof *m->R);
-	transpose(m);
+	transpose(m, A);
 	/* the projected sphere's area element: sin cos dtheta_o (thesis eq. 2.1) */
 	for (o = 0; o < m->ns; o++) {
 		double t = afs_axis_coord(theta_o, o);

@@ -14,13 +14,12 @@ struct metric {
 	int nh;            /* theta_h samples of the curves */
 	int ns;            /* feature samples */
 	double *w;         /* ns weights, summing to 1 */
-	/* the render matrix for THESIS and RGB: ns x nh, one for all channels
-	 * (radially symmetric environment), or ns x 3 x nh when coloured (a map) */
+	/* the render matrix for THESIS and RGB: ns x 3 x nh when coloured (a map), in R;
+	 * otherwise one ns x nh for all channels (radially symmetric environment),
+	 * kept transposed in RT (RT[h][s], rows padded to blocks of 12, each block
+	 * zero past its hend) */
 	double *R;
 	int coloured;
-	/* the uncoloured R transposed, for metric_render: RT[h][s], rows padded to
-	 * a multiple of METRIC_BLOCK; each block of rows ends at its hend, past which
-	 * the block's rows are zero */
 	double *RT;
 	int *hend;
 	double *theta_h;   /* nh sample positions */
