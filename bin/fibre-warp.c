@@ -69,7 +69,7 @@ int main(int argc, char **argv)
 	eafs_next(&r, &f, "table");
 	if (!afs_meta_get(&f, "table") || strcmp(afs_meta_get(&f, "table"), "fibres"))
 		afs_die(&r, "expected mesh-fibers' fibres table");
-	int cc = fibre_table_column(&r, &f, "connected"), cb = fibre_table_column(&r, &f, "base_x"), cu = fibre_table_column(&r, &f, "u"), ct = fibre_table_column(&r, &f, "transmission"),
+	int cc = fibre_table_column(&r, &f, "printed"), cb = fibre_table_column(&r, &f, "base_x"), cu = fibre_table_column(&r, &f, "u"), ct = fibre_table_column(&r, &f, "transmission"),
 	    ch = fibre_table_column(&r, &f, "hex0_x"), nc = (int)f.axis[1].count;
 	size_t nall;
 	double *t = eafs_read_all_f64(&r, &f, &nall);

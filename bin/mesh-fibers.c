@@ -16,7 +16,7 @@
 #include "correlation.h"
 #include "util.h"
 
-enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER, O_NOTHIN, O_GCVF, O_MATERIALS };
+enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER, O_NOTHIN, O_GCVF, O_MATERIALS, O_ALLOWNARROW };
 
 int main(int argc, char **argv)
 {
@@ -30,11 +30,11 @@ int main(int argc, char **argv)
 		{"cladding-stl", required_argument, 0, O_CLAD}, {"3mf", required_argument, 0, O_3MF},
 		{"slices", required_argument, 0, O_SLICES}, {"dpi", required_argument, 0, O_DPI}, {"layer", required_argument, 0, O_LAYER},
 		{"no-thin", no_argument, 0, O_NOTHIN}, {"gcvf", required_argument, 0, O_GCVF},
-		{"materials", required_argument, 0, O_MATERIALS}, {0}};
+		{"materials", required_argument, 0, O_MATERIALS}, {"allow-narrow", no_argument, 0, O_ALLOWNARROW}, {0}};
 	const char *output = NULL, *statsfile = NULL, *picture = NULL, *cores = NULL, *clad = NULL, *tmf = NULL, *slices = NULL, *gcvf = NULL;
 	char *material[2] = {"VeroClear", "SUP706"};
 	double dpi[2] = {600, 300}, layer = 0.027;
-	int hex = 1, thin = 1;
+	int hex = 1, thin = 1, allow_narrow = 0;
 	long maxtri = 0;
 	double gap = 0.15, res = 0.042, tol = 3, maxseg = 2;
 	int c, count = 1000, timing = 0;
@@ -77,6 +77,8 @@ int main(int argc, char **argv)
 			slices = optarg;
 		else if (c == O_NOTHIN)
 			thin = 0;
+		else if (c == O_ALLOWNARROW)
+			allow_narrow = 1;
 		else if (c == O_GCVF)
 			gcvf = optarg;
 		else if (c == O_MATERIALS) {
@@ -134,27 +136,23 @@ int main(int argc, char **argv)
 
 	struct timespec t0, t1;
 	clock_gettime(CLOCK_MONOTONIC, &t0);
-	double *tuv, *txyz, prefer[2] = {0, 0}, zmax = -INFINITY;
+	double *tuv, *txyz, zmax = -INFINITY;
 	double lat[4];
+	struct fibre_growth gr = {stepf * F.g.h, 0, {0, 0}};
 	int *ij, nf = fibre_targets(&F.m, count, hex, &tuv, &txyz, &ij, lat);
 	for (int i = 0; i < F.m.nv; i++)
-		prefer[0] += F.m.xyz[3 * i] / F.m.nv, prefer[1] += F.m.xyz[3 * i + 1] / F.m.nv,
+		gr.prefer[0] += F.m.xyz[3 * i] / F.m.nv, gr.prefer[1] += F.m.xyz[3 * i + 1] / F.m.nv,
 		zmax = fmax(zmax, F.m.xyz[3 * i + 2]);
 	struct fibre *fib = xcalloc(nf > 0 ? nf : 1, sizeof *fib);
 	/* a fibre longer than this many times the base-to-top height loops */
-	double max_len = 4 * ((zmax - F.zb) + (F.g.nx + F.g.ny) * F.g.h);
+	gr.max_len = 4 * ((zmax - F.zb) + (F.g.nx + F.g.ny) * F.g.h);
 	int done = 0;
 	#pragma omp parallel for schedule(dynamic, 16)
 	for (int i = 0; i < nf; i++) {
-		double xy[2];
 		struct fibre *f = &fib[i];
 		f->uv[0] = tuv[2 * i], f->uv[1] = tuv[2 * i + 1];
 		memcpy(f->target, txyz + 3 * i, sizeof f->target);
-		if (tps_invert(&F.tps, F.alpha[0], F.alpha[1], f->uv, prefer, xy) == 0)
-			fibre_grow(&F, xy, stepf * F.g.h, max_len, f);
-		else
-			f->base[0] = f->base[1] = NAN;
-		fibre_measure(&F, f);
+		fibre_grow_at(&F, &gr, f);
 		#pragma omp atomic
 		done++;
 		if ((i & 63) == 0)
@@ -164,9 +162,8 @@ int main(int argc, char **argv)
 	progress_end();
 	clock_gettime(CLOCK_MONOTONIC, &t1);
 	int conn = 0, wrong = 0, unstarted = 0;
-	size_t npts = 0;
 	for (int i = 0; i < nf; i++)
-		conn += fib[i].connected, wrong += fib[i].wrong_side, unstarted += !fib[i].started, npts += fib[i].n;
+		conn += fib[i].connected, wrong += fib[i].wrong_side, unstarted += !fib[i].started;
 	if (timing)
 		fprintf(stderr, "%s: %d fibres grown in %.3f s\n", argv0, nf,
 		        t1.tv_sec - t0.tv_sec + 1e-9 * (t1.tv_nsec - t0.tv_nsec));
@@ -191,14 +188,22 @@ int main(int argc, char **argv)
 	struct timespec m0, m1;
 	clock_gettime(CLOCK_MONOTONIC, &m0);
 	struct fibre_print pr = {0};
-	struct fibre_print_opts po = {gap, res, tol, maxseg, maxtri, thin, cores || clad || tmf, clad || tmf};
+	struct uv_index uvix;
+	uv_index_build(&F.m, &uvix);
+	struct fibre_print_opts po = {gap, res, tol, maxseg, maxtri, thin, cores || clad || tmf, clad || tmf, &gr, &uvix, lat[2], allow_narrow};
 	if (hex) {
-		if (fibre_print_build(&F, fib, nf, ij, &po, &pr, err, sizeof err) < 0)
+		int built = fibre_print_build(&F, fib, nf, ij, &po, &pr, err, sizeof err);
+		if (pr.walls.left_out)
+			warn("%s: %d rim fibres are left out of the print: they end too near the display's side for a core of the "
+			     "printer's resolution even moved half a fibre spacing in (the first at (%.2f, %.2f, %.2f) mm); their "
+			     "pixels stay dark", r.name, pr.walls.left_out, pr.walls.left_at[0],
+			     pr.walls.left_at[1], pr.walls.left_at[2]);
+		if (built < 0)
 			afs_die(&r, "%s", err);
 		if (pr.below_resolution && (cores || clad || tmf))
-			warn("%s: %ld sections are narrower than the printer's resolution of %g mm (the thinnest %.3g mm): "
-			     "edge fibres near the walls or thinned where tubes crossed", r.name, pr.below_resolution, res,
-			     pr.core_q[0]);
+			warn("%s: %ld sections are narrower than the printer's resolution of %g mm (the thinnest %.3g mm, at "
+			     "(%.2f, %.2f, %.2f) mm): they will not print as cores", r.name, pr.below_resolution, res,
+			     pr.core_q[0], pr.narrow_at[0], pr.narrow_at[1], pr.narrow_at[2]);
 	}
 	int collapsed = pr.collapsed;
 	double *core_q = pr.core_q, t_bool = pr.t_bool, t_cross = pr.t_cross;
@@ -218,6 +223,9 @@ int main(int argc, char **argv)
 	struct afs_frame f;
 	struct afs_writer w;
 	afs_frame_init(&f, "polylines", AFS_F64);
+	size_t npts = 0;        /* after any fibre moved off the walls grew again */
+	for (int i = 0; i < nf; i++)
+		npts += fib[i].n;
 	afs_add_axis(&f, "point", (int64_t)npts);
 	afs_axis_labels(afs_add_axis(&f, "channel", 6), (char **)pcols);
 	afs_meta_setf(&f, "fibres", "%d", nf);
@@ -253,6 +261,9 @@ int main(int argc, char **argv)
 			afs_meta_setf(&f, "cladding.slivers_dropped", "%ld", pr.slivers);
 		}
 		afs_meta_setf(&f, "sections.inside_walls", "%ld", clipped);
+		afs_meta_setf(&f, "fibres.moved_off_walls", "%d", pr.walls.moved);
+		afs_meta_setf(&f, "fibres.moved_max_mm", "%.6g", pr.walls.moved_max);
+		afs_meta_setf(&f, "fibres.left_out", "%d", pr.walls.left_out);
 		afs_meta_setf(&f, "sections.below_resolution", "%ld", thin_cores);
 	}
 	afs_meta_setf(&f, "step", "%.17g", stepf * F.g.h);
@@ -307,7 +318,8 @@ int main(int argc, char **argv)
 			        "%d collapsed sections%s\n", argv0, core_q[0], core_q[1], core_q[2], gap, collapsed,
 			        cores ? "" : "");
 		if (cores || clad || tmf)
-			fprintf(stderr, "%s: core mesh %d triangles, %d vertices\n", argv0, cm.nf, cm.nv);
+			fprintf(stderr, "%s: core mesh %d triangles, %d vertices; %d rim fibres moved off the walls (at most "
+			        "%.3f mm) to keep their cores printable\n", argv0, cm.nf, cm.nv, pr.walls.moved, pr.walls.moved_max);
 		if (clad || tmf)
 			fprintf(stderr, "%s: cladding %d triangles (the boolean took %.2f s)\n", argv0, clm.nf, t_bool);
 		fprintf(stderr, "%-7s %14s %14s %15s %15s %10s %11s %12s %9s\n", "", "mean curv/mm", "max curv/mm",
@@ -323,6 +335,7 @@ int main(int argc, char **argv)
 	for (int i = 0; i < nf; i++)
 		fibre_free(&fib[i]);
 	free(fib), free(tuv), free(txyz), free(ij);
+	uv_index_free(&uvix);
 	trimesh_free(&cm);
 	trimesh_free(&clm);
 	return 0;

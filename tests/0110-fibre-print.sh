@@ -167,4 +167,35 @@ is "$(awk '$1 < 0.999' "$T/px2" | wc -l | tr -d ' ')" 0 "without compensation ev
 # the make-driven display build (examples/display): the same bytes twice
 r=$(make -s -C "$TOP/examples/display" BIN="$APPFAB_BIN" OUT="$T/display" check 2>&1 | tail -n 1)
 like "$r" "^display build: reproducible \(10 files identical\)" "examples/display: a rebuild gives the same 10 files"
+# The face's rim, where the surface meets the walls steeply: rim fibres would
+# end too near the display's side for a core (8 sections under the printer's
+# 0.042 mm before they moved); they move in, or are left out and their pixels
+# stay dark, and what is left too narrow anywhere is refused with the place.
+face=$TOP/data/meshes/nefertiti.off
+if [ -f "$face" ]; then
+	route -q --scale 15 --voxels 8000 --base-layout --ws 0.001 -o "$T/fs.afs" "$face"
+	mesh-fibers -q --fibres 3000 --cores-stl "$T/fs3.stl" -o "$T/fs3.afs" "$T/fs.afs"
+	ok $? "the face at 3,000 fibres: cores"
+	m=$(afs-info "$T/fs3.afs" | sed -n 's/^  meta \(fibres.moved_off_walls\|fibres.left_out\|sections.below_resolution\)=//p' | tr '\n' ' ')
+	is "$m" "8 0 0 " "8 rim fibres moved off the walls, none left out, no section under the resolution"
+	set -- $($F printed "$T/fs3.afs") $(afs-info "$T/fs3.afs" | sed -n 's/^  meta core.min_median_max=//p' | tr ',' ' ')
+	lt 0.042 "$2" && [ "$2" = "$3" ]; ok $? "every printed core at least the printer's 0.042 mm ($2 mm, as the meta says)"
+	mv=$(afs-info "$T/fs3.afs" | sed -n 's/^  meta fibres.moved_max_mm=//p')
+	lt "$mv" "$(awk -v c="$4" 'BEGIN { print (c + 0.15) / 2 }')"
+	ok $? "moved $mv mm at most on the surface: under half the median spacing (core $4 + gap 0.15 mm)"
+	err=$(mesh-fibers -q --fibres 5000 --cores-stl "$T/fs5.stl" -o "$T/fs5.afs" "$T/fs.afs" 2>&1); st=$?
+	is "$st" 1 "the face at 5,000 fibres on this coarse grid: refused"
+	like "$(echo "$err" | tail -n 1)" "^mesh-fibers: $T/fs.afs: frame 4: 2 sections are narrower than the printer's resolution of 0.042 mm where cores crossed and were thinned \\(the thinnest 0.0393 mm, at \\([-0-9.]+, [-0-9.]+, [-0-9.]+\\) mm\\)" \
+		"naming the thinnest section and its place"
+	like "$(echo "$err" | head -n 1)" "^mesh-fibers: $T/fs.afs: 15 rim fibres are left out of the print" "after warning of the 15 rim fibres left out"
+	[ ! -e "$T/fs5.afs" ] && [ ! -e "$T/fs5.stl" ]; ok $? "and nothing written"
+	mesh-fibers -q --allow-narrow --fibres 5000 --cores-stl "$T/fs5.stl" -o "$T/fs5.afs" "$T/fs.afs" 2> /dev/null
+	ok $? "--allow-narrow prints them anyway"
+	set -- $($F printed "$T/fs5.afs")
+	is "$(( $(afs-info "$T/fs5.afs" | sed -n 's/^  meta connected=//p') - $1 ))" 15 "the 15 left out are not printed"
+	admesh "$T/fs5.stl" > "$T/admesh5" 2>&1
+	like "$(grep 'Number of parts' "$T/admesh5")" ": +$1 " "admesh: one core per printed fibre ($1)"
+else
+	for i in 1 2 3 4 5 6 7 8 9 10 11; do skip "no data/meshes/nefertiti.off (make data)"; done
+fi
 done_testing

@@ -7,6 +7,7 @@ read with formats/afs.py (a second reader, independent of the C one).
   stat F COL AGG      a column of the fibres table over connected fibres: AGG is
                       median, max, min or mean; COL may be ratio (max/mean curvature)
   count F             fibres and connected fibres
+  printed F           fibres with a core in the print, and their narrowest core
   scaled F G K        G against F scaled by K: the largest difference of the base
                       and hit points of connected fibres over K times F's base
                       extent, and the ratio of median mean curvatures (G's times K)
@@ -148,6 +149,11 @@ def main(a):
         ext = np.ptp(d[:, c[:2]], axis=0).max()
         m = cols.index("mean_curvature")
         print("%.3g %.9f" % (np.abs(e[:, c] / k - d[:, c]).max() / ext, np.median(e[:, m]) * k / np.median(d[:, m])))
+    elif cmd == "printed":
+        t = table(frames(a[2]), "fibres")
+        cols = list(t.axis("col").labels)
+        d = t.data[t.data[:, cols.index("printed")] > 0.5]
+        print(len(d), "%.6g" % d[:, cols.index("min_core")].min())
     elif cmd == "starts":
         t = table(frames(a[2]), "fibres")
         cols = list(t.axis("col").labels)

@@ -26,6 +26,7 @@ struct fibre {
 	double *curv, *comp;    /* per point: 1/mm, and density over the surface's */
 	int connected, wrong_side;      /* wrong_side: met the surface from its front */
 	int started;                    /* left its base point: found, in the grid, with a tangent there */
+	int left_out;                   /* connected, but no printable core fits: not in the print */
 	double base[2], uv[2], target[3], hit[3];
 	double length, mean_curv, max_curv, max_comp, arrival, transmission, drift;
 	/* the thesis's compression (4.4.2): fibres per unit length, max(|grad u|,
@@ -36,6 +37,12 @@ struct fibre {
 	double *core;           /* n: the core's width across its narrowest pair of sides, mm */
 	double min_core;
 };
+
+/* Has the fibre a core in the print files? */
+static inline int fibre_printed(const struct fibre *f)
+{
+	return f->connected && !f->left_out;
+}
 
 /* Reads route's frames (lib/fibres/route_stream.c), dying with the stream's message on a
  * defect. */
@@ -55,6 +62,25 @@ void fibre_grow(const struct fibre_field *F, const double base[2], double step, 
 /* Per-point curvature and compression, and the fibre's statistics. */
 void fibre_measure(const struct fibre_field *F, struct fibre *f);
 void fibre_free(struct fibre *f);
+
+/* Where a (u, v) lies on the surface: a bucket grid over the (u, v) triangles. */
+struct uv_index {
+	const struct mesh *m;
+	int B, *start, *lst;
+	double lo[2], hi[2], bw, bh;
+};
+void uv_index_build(const struct mesh *m, struct uv_index *ix);
+/* The surface point of (u, v) q into xyz: 0, or -1 outside the (u, v) domain. */
+int uv_index_locate(const struct uv_index *ix, const double q[2], double xyz[3]);
+void uv_index_free(struct uv_index *ix);
+/* How fibres grow: RK4 step (mm), the length past which a fibre loops, and the
+ * base point preferred where the base layout has several for one (u, v). */
+struct fibre_growth {
+	double step, max_len, prefer[2];
+};
+/* Grows fibre f from the base point of its f->uv (fibre_grow) and measures it;
+ * a (u, v) with no base point leaves it unstarted, base NaN. */
+void fibre_grow_at(const struct fibre_field *F, const struct fibre_growth *g, struct fibre *f);
 
 /* Uniform samples of the surface's (u, v) domain, about `count` of them, on a
  * hexagonal (hex) or square lattice: uv (n x 2), the surface points they name
@@ -78,9 +104,10 @@ void fibre_base_check(const struct fibre_field *F, const struct fibre *fib, int 
  * clockwise in (u, v), from the hexagonal lattice indices of fibre_targets. */
 void fibre_neighbours(const int *ij, int n, int *nb);
 /* Hexagonal sections at every point of every connected fibre with cladding gap
- * `gap` mm (lib/fibres/fibre_section.c). Returns how many sections collapsed (neighbours
- * nearer than the gap). */
-int fibre_sections(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, double gap);
+ * `gap` mm (lib/fibres/fibre_section.c), only for the fibres which flags when not
+ * NULL. Returns how many of their sections collapsed (neighbours nearer than the gap). */
+int fibre_sections(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, double gap,
+                   const unsigned char *which);
 
 /* Triangle meshes built here (vertices n x 3, faces n x 3). */
 struct trimesh {
@@ -127,8 +154,25 @@ int polygon_inside(const double *poly, int n, double x, double y);
 double polygon_edge_distance(const double *poly, int n, double x, double y);
 /* Pulls section vertices towards their fibre until they are inside the shadow
  * polygon and margin mm from its edges (the display solid's walls), for fibres
- * whose point is inside; returns how many sections changed (lib/fibres/fibre_walls.c). */
-long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n, double margin);
+ * whose point is inside; returns how many sections changed (lib/fibres/fibre_walls.c).
+ * Only the fibres which flags (all when NULL); narrow (nf flags, may be NULL)
+ * marks those a pull left narrower than res, pulled_of (may be NULL) counts
+ * each one's sections pulled. */
+long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n, double margin, double res,
+                           const unsigned char *which, unsigned char *narrow, int *pulled_of);
+/* The walls' pull with rim fibres moved: a fibre the pull leaves narrower than
+ * res moves inwards on the lattice (its (u, v) towards its neighbours', at most
+ * half the spacing) and grows again, sections recomputed, until none is; one
+ * that cannot move far enough is left out of the print (f->left_out). */
+struct wall_moves {
+	long pulled;            /* sections pulled in, as fibre_sections_inside counts */
+	int moved, left_out;
+	double moved_max;       /* the largest move, mm on the surface */
+	double left_at[3];      /* where the first fibre left out meets the surface */
+};
+void fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, const double *poly,
+                            int n, double gap, double res, const struct fibre_growth *g, const struct uv_index *ix,
+                            double spacing, struct wall_moves *wm);
 /* Do triangles a and b (9 coordinates each) meet? Exact predicates; degenerate
  * triangles meet nothing (lib/fibres/crossing_cgal.cc). */
 int triangles_intersect(const double *a, const double *b);
@@ -195,7 +239,7 @@ int fibre_picture(const char *path, const struct fibre *fib, int nf, const struc
                   char *err, size_t errlen);
 
 /* mesh-fibers' stream (lib/fibres/fibre_table.c; the columns in formats/route.md) */
-#define FIBRE_TABLE_NCOLS 35
+#define FIBRE_TABLE_NCOLS 36
 #define FIBRE_BUNDLE_NCOLS 8
 extern const char *const fibre_table_cols[FIBRE_TABLE_NCOLS + 1];
 extern const char *const fibre_bundle_cols[FIBRE_BUNDLE_NCOLS + 1];
@@ -222,10 +266,17 @@ struct fibre_print_opts {
 	int thin;               /* thin crossing cores (else refuse) */
 	int meshes;             /* build the core meshes */
 	int cladding;           /* and the cladding */
+	/* with growth and uvix: rim fibres the walls would pull too narrow move in */
+	const struct fibre_growth *growth;
+	const struct uv_index *uvix;
+	double spacing;         /* the lattice's, in (u, v) */
+	int allow_narrow;       /* print sections narrower than the resolution (else refuse them) */
 };
 struct fibre_print {
 	int collapsed;                  /* sections whose neighbours were nearer than the gap */
 	long inside_walls, thinned, kept, below_resolution;
+	struct wall_moves walls;        /* rim fibres moved off the walls or left out */
+	double narrow_at[3];            /* the thinnest section below the resolution */
 	long slivers;           /* parts of the cladding boolean smaller than a printer voxel, dropped */
 	double core_q[3];               /* core widths: min, median, max (mm) */
 	struct trimesh cores, cladding;

@@ -225,26 +225,16 @@ void fibre_free(struct fibre *f)
 	memset(f, 0, sizeof *f);
 }
 
-int fibre_targets(const struct mesh *m, int count, int hex, double **uvo, double **xyzo, int **ijo, double *lat)
+void uv_index_build(const struct mesh *m, struct uv_index *ix)
 {
-	double dummy[4], *last_lattice = lat ? lat : dummy;
-	double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY}, area = 0;
+	ix->m = m;
+	ix->lo[0] = ix->lo[1] = INFINITY, ix->hi[0] = ix->hi[1] = -INFINITY;
 	for (int i = 0; i < m->nv; i++)
 		for (int d = 0; d < 2; d++)
-			lo[d] = fmin(lo[d], m->uv[2 * i + d]), hi[d] = fmax(hi[d], m->uv[2 * i + d]);
-	for (int f = 0; f < m->nf; f++) {
-		const double *a = m->uv + 2 * m->tri[3 * f], *b = m->uv + 2 * m->tri[3 * f + 1], *c = m->uv + 2 * m->tri[3 * f + 2];
-		area += 0.5 * fabs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
-	}
-	/* a square lattice in (u, v) with one point per area/count: the display's
-	 * pixels. A bucket grid over the uv triangles finds the face of each */
-	/* square: one point per s^2; hexagonal: rows s sqrt(3)/2 apart, every other
-	 * one shifted by s/2, one point per s^2 sqrt(3)/2, six neighbours each */
-	double s = sqrt(area / count / (hex ? sqrt(3) / 2 : 1)), rs = hex ? s * sqrt(3) / 2 : s;
-	int nu = (int)floor((hi[0] - lo[0]) / s) + 1, nv = (int)floor((hi[1] - lo[1]) / rs) + 1;
-	int B = (int)ceil(sqrt((double)m->nf)) + 1;
+			ix->lo[d] = fmin(ix->lo[d], m->uv[2 * i + d]), ix->hi[d] = fmax(ix->hi[d], m->uv[2 * i + d]);
+	int B = ix->B = (int)ceil(sqrt((double)m->nf)) + 1;
 	int *start = xcalloc((size_t)B * B + 1, sizeof *start), *pos = xmalloc(((size_t)B * B + 1) * sizeof *pos), *lst = NULL;
-	double bw = (hi[0] - lo[0]) / B + 1e-300, bh = (hi[1] - lo[1]) / B + 1e-300;
+	ix->bw = (ix->hi[0] - ix->lo[0]) / B + 1e-300, ix->bh = (ix->hi[1] - ix->lo[1]) / B + 1e-300;
 	for (int pass = 0; pass < 2; pass++) {
 		if (pass == 1) {
 			for (int i = 1; i <= B * B; i++)
@@ -258,7 +248,8 @@ int fibre_targets(const struct mesh *m, int count, int hex, double **uvo, double
 				const double *a = m->uv + 2 * m->tri[3 * f + k];
 				l0 = fmin(l0, a[0]), h0 = fmax(h0, a[0]), l1 = fmin(l1, a[1]), h1 = fmax(h1, a[1]);
 			}
-			int i0 = (int)((l0 - lo[0]) / bw), i1 = (int)((h0 - lo[0]) / bw), j0 = (int)((l1 - lo[1]) / bh), j1 = (int)((h1 - lo[1]) / bh);
+			int i0 = (int)((l0 - ix->lo[0]) / ix->bw), i1 = (int)((h0 - ix->lo[0]) / ix->bw);
+			int j0 = (int)((l1 - ix->lo[1]) / ix->bh), j1 = (int)((h1 - ix->lo[1]) / ix->bh);
 			for (int j = j0; j <= j1 && j < B; j++)
 				for (int i = i0; i <= i1 && i < B; i++) {
 					if (pass == 0)
@@ -268,6 +259,59 @@ int fibre_targets(const struct mesh *m, int count, int hex, double **uvo, double
 				}
 		}
 	}
+	free(pos);
+	ix->start = start, ix->lst = lst;
+}
+
+int uv_index_locate(const struct uv_index *ix, const double q[2], double xyz[3])
+{
+	const struct mesh *m = ix->m;
+	if (!(isfinite(q[0]) && isfinite(q[1])) || q[0] < ix->lo[0] - ix->bw || q[1] < ix->lo[1] - ix->bh ||
+	    q[0] > ix->hi[0] + ix->bw || q[1] > ix->hi[1] + ix->bh)
+		return -1;
+	int bi = (int)((q[0] - ix->lo[0]) / ix->bw), bj = (int)((q[1] - ix->lo[1]) / ix->bh);
+	if (bi < 0 || bj < 0 || bi >= ix->B || bj >= ix->B)
+		return -1;
+	int b = bj * ix->B + bi;
+	for (int k = ix->start[b]; k < ix->start[b + 1]; k++) {
+		int f = ix->lst[k];
+		const double *a = m->uv + 2 * m->tri[3 * f], *bb = m->uv + 2 * m->tri[3 * f + 1], *c = m->uv + 2 * m->tri[3 * f + 2];
+		double det = (bb[0] - a[0]) * (c[1] - a[1]) - (bb[1] - a[1]) * (c[0] - a[0]);
+		if (det == 0)
+			continue;
+		double l1 = ((q[0] - a[0]) * (c[1] - a[1]) - (q[1] - a[1]) * (c[0] - a[0])) / det;
+		double l2 = ((bb[0] - a[0]) * (q[1] - a[1]) - (bb[1] - a[1]) * (q[0] - a[0])) / det, l0 = 1 - l1 - l2;
+		if (l0 < -1e-12 || l1 < -1e-12 || l2 < -1e-12)
+			continue;
+		for (int d = 0; d < 3; d++)
+			xyz[d] = l0 * m->xyz[3 * m->tri[3 * f] + d] + l1 * m->xyz[3 * m->tri[3 * f + 1] + d] +
+			         l2 * m->xyz[3 * m->tri[3 * f + 2] + d];
+		return 0;
+	}
+	return -1;
+}
+
+void uv_index_free(struct uv_index *ix)
+{
+	free(ix->start), free(ix->lst);
+	ix->start = ix->lst = NULL;
+}
+
+int fibre_targets(const struct mesh *m, int count, int hex, double **uvo, double **xyzo, int **ijo, double *lat)
+{
+	double dummy[4], *last_lattice = lat ? lat : dummy, area = 0;
+	struct uv_index ix;
+	uv_index_build(m, &ix);
+	const double *lo = ix.lo, *hi = ix.hi;
+	for (int f = 0; f < m->nf; f++) {
+		const double *a = m->uv + 2 * m->tri[3 * f], *b = m->uv + 2 * m->tri[3 * f + 1], *c = m->uv + 2 * m->tri[3 * f + 2];
+		area += 0.5 * fabs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+	}
+	/* a lattice in (u, v) with one point per area/count: the display's pixels.
+	 * Square: one point per s^2; hexagonal: rows s sqrt(3)/2 apart, every other
+	 * one shifted by s/2, one point per s^2 sqrt(3)/2, six neighbours each */
+	double s = sqrt(area / count / (hex ? sqrt(3) / 2 : 1)), rs = hex ? s * sqrt(3) / 2 : s;
+	int nu = (int)floor((hi[0] - lo[0]) / s) + 1, nv = (int)floor((hi[1] - lo[1]) / rs) + 1;
 	last_lattice[0] = lo[0] + 0.5 * s + 0.5 * ((hi[0] - lo[0]) - nu * s);
 	last_lattice[1] = lo[1] + 0.5 * rs + 0.5 * ((hi[1] - lo[1]) - nv * rs);
 	last_lattice[2] = s, last_lattice[3] = rs;
@@ -278,36 +322,27 @@ int fibre_targets(const struct mesh *m, int count, int hex, double **uvo, double
 		for (int i = 0; i < nu; i++) {
 			double q[2] = {lo[0] + (i + 0.5 + (hex && (j & 1) ? 0.5 : 0)) * s + 0.5 * ((hi[0] - lo[0]) - nu * s),
 			               lo[1] + (j + 0.5) * rs + 0.5 * ((hi[1] - lo[1]) - nv * rs)};
-			int bi = (int)((q[0] - lo[0]) / bw), bj = (int)((q[1] - lo[1]) / bh);
-			if (bi < 0 || bj < 0 || bi >= B || bj >= B)
+			if (uv_index_locate(&ix, q, xyz + 3 * n) < 0)
 				continue;
-			int b = bj * B + bi;
-			for (int k = start[b]; k < start[b + 1]; k++) {
-				int f = lst[k];
-				const double *a = m->uv + 2 * m->tri[3 * f], *bb = m->uv + 2 * m->tri[3 * f + 1], *c = m->uv + 2 * m->tri[3 * f + 2];
-				double det = (bb[0] - a[0]) * (c[1] - a[1]) - (bb[1] - a[1]) * (c[0] - a[0]);
-				if (det == 0)
-					continue;
-				double l1 = ((q[0] - a[0]) * (c[1] - a[1]) - (q[1] - a[1]) * (c[0] - a[0])) / det;
-				double l2 = ((bb[0] - a[0]) * (q[1] - a[1]) - (bb[1] - a[1]) * (q[0] - a[0])) / det, l0 = 1 - l1 - l2;
-				if (l0 < -1e-12 || l1 < -1e-12 || l2 < -1e-12)
-					continue;
-				uv[2 * n] = q[0], uv[2 * n + 1] = q[1];
-				ij[2 * n] = i, ij[2 * n + 1] = j;
-				for (int d = 0; d < 3; d++)
-					xyz[3 * n + d] = l0 * m->xyz[3 * m->tri[3 * f] + d] + l1 * m->xyz[3 * m->tri[3 * f + 1] + d] +
-					                 l2 * m->xyz[3 * m->tri[3 * f + 2] + d];
-				n++;
-				break;
-			}
+			uv[2 * n] = q[0], uv[2 * n + 1] = q[1];
+			ij[2 * n] = i, ij[2 * n + 1] = j;
+			n++;
 		}
-	free(start);
-	free(pos);
-	free(lst);
+	uv_index_free(&ix);
 	*uvo = uv, *xyzo = xyz;
 	if (ijo)
 		*ijo = ij;
 	else
 		free(ij);
 	return n;
+}
+
+void fibre_grow_at(const struct fibre_field *F, const struct fibre_growth *g, struct fibre *f)
+{
+	double xy[2];
+	if (tps_invert(&F->tps, F->alpha[0], F->alpha[1], f->uv, g->prefer, xy) == 0)
+		fibre_grow(F, xy, g->step, g->max_len, f);
+	else
+		f->n = 0, f->connected = f->started = f->wrong_side = 0, f->base[0] = f->base[1] = NAN;
+	fibre_measure(F, f);
 }

@@ -3,6 +3,7 @@
  * solid's walls, the closed core tubes (thinned where they cross) under a triangle
  * budget, and the cladding as the solid minus the cores. */
 #include <math.h>
+#include <string.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -18,6 +19,30 @@ static double since(const struct timespec *t0)
 	return t1.tv_sec - t0->tv_sec + 1e-9 * (t1.tv_nsec - t0->tv_nsec);
 }
 
+/* The printed sections narrower than res: how many, the thinnest and where. */
+static long narrow_sections(const struct fibre *fib, int nf, double res, double *thinnest, double at[3])
+{
+	long n = 0;
+	*thinnest = INFINITY;
+	for (int i = 0; i < nf; i++)
+		for (int k = 0; fibre_printed(&fib[i]) && k < fib[i].n; k++)
+			if (fib[i].core[k] > 0 && fib[i].core[k] < res) {
+				n++;
+				if (fib[i].core[k] < *thinnest)
+					*thinnest = fib[i].core[k], memcpy(at, fib[i].p + 3 * k, 3 * sizeof *at);
+			}
+	return n;
+}
+
+static int narrow_refused(long n, double res, double thinnest, const double at[3], const char *where, char *err,
+                          size_t errlen)
+{
+	snprintf(err, errlen, "%ld sections are narrower than the printer's resolution of %g mm %s (the thinnest %.3g mm, at "
+	         "(%.2f, %.2f, %.2f) mm): fewer --fibres, a smaller --gap, or --allow-narrow to print them anyway", n, res,
+	         where, thinnest, at[0], at[1], at[2]);
+	return -1;
+}
+
 int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, const int *ij,
                       const struct fibre_print_opts *o, struct fibre_print *pr, char *err, size_t errlen)
 {
@@ -27,7 +52,7 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 	int *nb = xmalloc((size_t)(nf > 0 ? nf : 1) * 6 * sizeof *nb);
 	size_t np = 0, q = 0;
 	fibre_neighbours(ij, nf, nb);
-	pr->collapsed = fibre_sections(F, fib, nf, nb, o->gap);
+	fibre_sections(F, fib, nf, nb, o->gap, NULL);
 	if (o->meshes) {
 		int *keep = NULL, cap = 0, ncap = 0, have_solid;
 		double ext = fmax(o->gap, 0.05), *capp = NULL;
@@ -36,12 +61,15 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 		have_solid = display_solid(&F->m, F->zb, &solid, &capp, &ncap, e2, sizeof e2) == 0;
 		if (!have_solid && (o->cladding))
 			return snprintf(err, errlen, "the display solid: %s", e2), -1;
-		if (have_solid)
-			pr->inside_walls = fibre_sections_inside(fib, nf, capp, ncap, o->gap / 2);
+		if (have_solid && o->growth && o->uvix)
+			fibre_moved_from_walls(F, fib, nf, nb, capp, ncap, o->gap, o->resolution, o->growth, o->uvix, o->spacing,
+			                       &pr->walls), pr->inside_walls = pr->walls.pulled;
+		else if (have_solid)
+			pr->inside_walls = fibre_sections_inside(fib, nf, capp, ncap, o->gap / 2, o->resolution, NULL, NULL, NULL);
 		for (int round = 0; round < 12; round++) {
 			long ntri = 0;
 			for (int i = 0; i < nf; i++) {
-				if (!fib[i].connected)
+				if (!fibre_printed(&fib[i]))
 					continue;
 				if (fib[i].n > cap)
 					cap = fib[i].n, keep = xreallocarray(keep, cap, sizeof *keep);
@@ -54,6 +82,11 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 			tol *= 2, seg *= 2;
 		}
 		free(keep);
+		/* crammed fibres' sections: said before the thinning fails on them */
+		double thinnest;
+		long nn = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at);
+		if (nn && !o->allow_narrow)
+			return narrow_refused(nn, o->resolution, thinnest, pr->narrow_at, "where fibres are crammed", err, errlen);
 		/* thinned where tubes cross: the cores as printed, and (for the boolean)
 		 * pushed out through the base and the surface; thinning one may make
 		 * the other cross again, so until both are clean */
@@ -63,6 +96,9 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 		                        &pr->thinned, e2, sizeof e2) < 0)
 			return snprintf(err, errlen, "%s", e2), -1;
 		pr->t_cross = since(&c0);
+		if (!o->allow_narrow && (nn = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at)))
+			return narrow_refused(nn, o->resolution, thinnest, pr->narrow_at, "where cores crossed and were thinned",
+			                      err, errlen);
 		if (o->max_triangles && pr->cores.nf > o->max_triangles)
 			return snprintf(err, errlen, "the cores need %d triangles even at %.0f degrees tolerance: over --max-triangles %ld", pr->cores.nf, tol, o->max_triangles), -1;
 		if (o->cladding) {
@@ -70,7 +106,7 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 			 * its faces so the cut leaves clean openings */
 			int outside = 0;
 			for (int i = 0; i < nf; i++)
-				outside += fib[i].connected && !polygon_inside(capp, ncap, fib[i].base[0], fib[i].base[1]);
+				outside += fibre_printed(&fib[i]) && !polygon_inside(capp, ncap, fib[i].base[0], fib[i].base[1]);
 			if (outside)
 				return snprintf(err, errlen, "%d fibres start outside the display solid's base (the surface's shadow): no cladding "
 				        "can hold them", outside), -1;
@@ -90,16 +126,23 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 		free(capp);
 	}
 	free(nb);
+	/* sections whose neighbours were nearer than the gap, after any move */
+	for (int i = 0; i < nf; i++)
+		for (int k = 0; fib[i].core && k < fib[i].n; k++)
+			pr->collapsed += fib[i].core[k] == 0;
 	/* the width distribution, after any thinning */
 	for (int i = 0; i < nf; i++)
-		np += fib[i].connected ? fib[i].n : 0;
+		np += fibre_printed(&fib[i]) ? fib[i].n : 0;
 	double *cw = xmalloc((np + 1) * sizeof *cw);
-	for (int i = 0; i < nf; i++)
-		for (int k = 0; fib[i].connected && k < fib[i].n; k++)
-			cw[q++] = fib[i].core[k];
+	for (int i = 0; i < nf; i++) {
+		if (fib[i].core)
+			fib[i].min_core = INFINITY;
+		for (int k = 0; fibre_printed(&fib[i]) && k < fib[i].n; k++)
+			cw[q++] = fib[i].core[k], fib[i].min_core = fmin(fib[i].min_core, fib[i].core[k]);
+	}
 	pr->core_q[0] = stats_quantile(cw, q, 0), pr->core_q[1] = stats_quantile(cw, q, 0.5), pr->core_q[2] = stats_quantile(cw, q, 1);
-	for (size_t k = 0; k < q; k++)
-		pr->below_resolution += cw[k] > 0 && cw[k] < o->resolution;
+	double thinnest;
+	pr->below_resolution = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at);
 	free(cw);
 	return 0;
 }

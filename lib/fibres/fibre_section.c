@@ -44,12 +44,15 @@ static int crossing(const struct fibre *g, const double p[3], const double t[3],
 	return found;
 }
 
-int fibre_sections(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, double gap)
+int fibre_sections(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, double gap,
+                   const unsigned char *which)
 {
 	int bad = 0;
 	#pragma omp parallel for schedule(dynamic, 8) reduction(+ : bad)
 	for (int i = 0; i < nf; i++) {
 		struct fibre *f = &fib[i];
+		if (which && !which[i])
+			continue;
 		int hint[6] = {0, 0, 0, 0, 0, 0};
 		f->sec = xreallocarray(f->sec, f->n > 0 ? f->n : 1, 18 * sizeof *f->sec);
 		f->core = xreallocarray(f->core, f->n > 0 ? f->n : 1, sizeof *f->core);
@@ -84,7 +87,7 @@ int fibre_sections(const struct fibre_field *F, struct fibre *fib, int nf, const
 				int m = nb[6 * i + k];
 				double q[3];
 				ok[k] = 0;
-				if (m >= 0 && fib[m].connected && crossing(&fib[m], p, t, &hint[k], q)) {
+				if (m >= 0 && fibre_printed(&fib[m]) && crossing(&fib[m], p, t, &hint[k], q)) {
 					double r[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
 					d[k][0] = dot3(r, e1), d[k][1] = dot3(r, e2);
 					ok[k] = 1, nok++;

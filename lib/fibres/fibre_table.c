@@ -15,7 +15,7 @@ const char *const fibre_table_cols[FIBRE_TABLE_NCOLS + 1] = {
 	"length", "mean_curvature", "max_curvature", "max_compression", "arrival_deg", "transmission", "drift",
 	"min_core", "hex0_x", "hex0_y", "hex1_x", "hex1_y", "hex2_x", "hex2_y", "hex3_x", "hex3_y", "hex4_x",
 	"hex4_y", "hex5_x", "hex5_y", "started",
-	"max_compression_linear", "max_compression_at", "max_compression_linear_at", NULL};
+	"max_compression_linear", "max_compression_at", "max_compression_linear_at", "printed", NULL};
 const char *const fibre_bundle_cols[FIBRE_BUNDLE_NCOLS + 1] = {
 	"mean_curvature", "max_curvature", "max_compression", "length", "arrival_deg", "transmission", "drift",
 	"max_compression_linear", NULL};
@@ -59,11 +59,12 @@ void fibre_tables_write(struct afs_writer *w, const struct fibre *fib, int nf,
 		                                 q->connected ? q->hit[2] : -1, q->connected, q->length, q->mean_curv,
 		                                 q->max_curv, q->max_comp, q->connected ? q->arrival : -1, q->transmission,
 		                                 q->connected ? q->drift : -1};
-		row[18] = q->connected && q->sec ? q->min_core : -1;
+		row[18] = fibre_printed(q) && q->sec ? q->min_core : -1;
 		for (int k = 0; k < 12; k++)
-			row[19 + k] = q->connected && q->sec ? q->sec[3 * (k / 2) + k % 2] : -1;
+			row[19 + k] = fibre_printed(q) && q->sec ? q->sec[3 * (k / 2) + k % 2] : -1;
 		row[31] = q->started;
 		row[32] = q->max_comp_lin, row[33] = q->max_comp_at, row[34] = q->max_comp_lin_at;
+		row[35] = fibre_printed(q);
 		for (int k = 0; k < FIBRE_TABLE_NCOLS; k++)
 			if (!isfinite(row[k]))
 				row[k] = -1;

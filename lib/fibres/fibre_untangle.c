@@ -263,7 +263,7 @@ long fibre_cores_untangled(struct fibre *fib, int nf, const int *nb, double tol,
 	int *pairs = xmalloc(2 * (size_t)MAXPAIRS * sizeof *pairs);
 	unsigned char **mark;
 	for (int i = 0; i < nf; i++)
-		if (fib[i].connected && fib[i].n >= 2)
+		if (fibre_printed(&fib[i]) && fib[i].n >= 2)
 			idx[nc++] = i;
 	nk = xmalloc((size_t)(nc > 0 ? nc : 1) * sizeof *nk);
 	keep = xmalloc((size_t)(nc > 0 ? nc : 1) * sizeof *keep);

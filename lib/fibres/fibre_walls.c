@@ -4,8 +4,11 @@
  * from: the core would stand proud of the print. The walls are vertical, so the
  * test is on the shadow polygon in (x, y). */
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "fibre.h"
+#include "util.h"
 
 double polygon_edge_distance(const double *poly, int n, double x, double y)
 {
@@ -25,13 +28,20 @@ static int clear_of_wall(const double *poly, int n, double x, double y, double m
 	return polygon_inside(poly, n, x, y) && polygon_edge_distance(poly, n, x, y) >= margin;
 }
 
-long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n, double margin)
+long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n, double margin, double res,
+                           const unsigned char *which, unsigned char *narrow, int *pulled_of)
 {
 	long pulled = 0;
 	#pragma omp parallel for schedule(dynamic, 16) reduction(+ : pulled)
 	for (int i = 0; i < nf; i++) {
 		struct fibre *f = &fib[i];
-		if (!f->connected || !f->sec)
+		if (which && !which[i])
+			continue;
+		if (narrow)
+			narrow[i] = 0;
+		if (pulled_of)
+			pulled_of[i] = 0;
+		if (!fibre_printed(f) || !f->sec)
 			continue;
 		for (int j = 0; j < f->n; j++) {
 			const double *p = f->p + 3 * j;
@@ -57,8 +67,106 @@ long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n,
 			if (fmin_k < 1) {
 				f->core[j] *= fmin_k;
 				pulled++;
+				if (pulled_of)
+					pulled_of[i]++;
+				if (narrow && f->core[j] < res)
+					narrow[i] = 1;
 			}
 		}
 	}
 	return pulled;
+}
+
+/* A rim fibre that ends too near a wall keeps a printable core only if it moves
+ * away from it: its (u, v) steps a tenth of the lattice spacing at a time
+ * towards its neighbours' mean (inwards, as it has none outwards), at most half
+ * the spacing, and it grows again through the same fields. A step that would
+ * lose the fibre is not taken. Where the surface meets the wall steeply, half a
+ * spacing is not enough: that fibre is left out and its neighbours' sections
+ * take its room. */
+void fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, const double *poly,
+                            int n, double gap, double res, const struct fibre_growth *g, const struct uv_index *ix,
+                            double spacing, struct wall_moves *wm)
+{
+	size_t nn = nf > 0 ? (size_t)nf : 1;
+	unsigned char *narrow = xcalloc(nn, 1), *moves = xcalloc(nn, 1), *which = NULL;
+	int *pulled_of = xcalloc(nn, sizeof *pulled_of);
+	double *t0 = xmalloc(nn * 3 * sizeof *t0);
+	int *todo = xmalloc(nn * sizeof *todo);
+	double *to = xmalloc(nn * 2 * sizeof *to);
+	memset(wm, 0, sizeof *wm);
+	for (int i = 0; i < nf; i++)
+		memcpy(t0 + 3 * i, fib[i].target, sizeof fib[i].target);
+	/* each round moves or leaves out every narrow fibre, and a fibre moves at
+	 * most 5 times: a neighbour left out can make another narrow, so a bound */
+	for (int round = 0; round < 24; round++) {
+		int nt = 0, changed = 0;
+		fibre_sections_inside(fib, nf, poly, n, gap / 2, res, which, narrow, pulled_of);
+		for (int i = 0; i < nf; i++)
+			if (narrow[i])
+				todo[nt++] = i;
+		if (nt == 0)
+			break;
+		/* where each goes, from where all are now; then each grows alone */
+		for (int a = 0; a < nt; a++) {
+			const struct fibre *f = &fib[todo[a]];
+			const int *nbi = nb + 6 * todo[a];
+			double m[2] = {0, 0}, l;
+			int k = 0;
+			for (int q = 0; q < 6; q++)
+				if (nbi[q] >= 0 && fibre_printed(&fib[nbi[q]]))
+					m[0] += fib[nbi[q]].uv[0], m[1] += fib[nbi[q]].uv[1], k++;
+			m[0] = k ? m[0] / k - f->uv[0] : 0, m[1] = k ? m[1] / k - f->uv[1] : 0;
+			l = hypot(m[0], m[1]);
+			to[2 * a] = f->uv[0] + 0.1 * spacing * m[0] / l, to[2 * a + 1] = f->uv[1] + 0.1 * spacing * m[1] / l;
+			if (moves[todo[a]] >= 5 || !(l > 0))
+				to[2 * a] = NAN;
+		}
+		changed = nt;
+		#pragma omp parallel for schedule(dynamic, 1)
+		for (int a = 0; a < nt; a++) {
+			struct fibre *f = &fib[todo[a]];
+			double uv0[2] = {f->uv[0], f->uv[1]}, tg0[3], tg[3];
+			if (uv_index_locate(ix, to + 2 * a, tg) < 0) {
+				f->left_out = 1;
+				continue;
+			}
+			memcpy(tg0, f->target, sizeof tg0);
+			f->uv[0] = to[2 * a], f->uv[1] = to[2 * a + 1];
+			memcpy(f->target, tg, sizeof tg);
+			fibre_grow_at(F, g, f);
+			moves[todo[a]]++;
+			if (!f->connected) {
+				/* lost: back where it was, and out of the print */
+				f->uv[0] = uv0[0], f->uv[1] = uv0[1];
+				memcpy(f->target, tg0, sizeof tg0);
+				fibre_grow_at(F, g, f);
+				f->left_out = 1;
+			}
+		}
+		if (!changed)
+			break;
+		/* again: the fibres that changed and those whose sections they bound */
+		if (!which)
+			which = xmalloc(nn);
+		memset(which, 0, nn);
+		for (int a = 0; a < nt; a++) {
+			which[todo[a]] = 1, narrow[todo[a]] = 0;
+			for (int q = 0; q < 6; q++)
+				if (nb[6 * todo[a] + q] >= 0)
+					which[nb[6 * todo[a] + q]] = 1;
+		}
+		fibre_sections(F, fib, nf, nb, gap, which);
+	}
+	for (int i = 0; i < nf; i++)
+		wm->pulled += pulled_of[i];
+	for (int i = 0; i < nf; i++) {
+		const double *a = t0 + 3 * i, *b = fib[i].target;
+		double d = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+		if (fib[i].left_out && wm->left_out++ == 0)
+			memcpy(wm->left_at, fib[i].hit, sizeof wm->left_at);
+		else if (!fib[i].left_out && d > 0)
+			wm->moved++, wm->moved_max = fmax(wm->moved_max, d);
+	}
+	free(narrow), free(moves), free(t0), free(todo), free(which), free(pulled_of), free(to);
 }
