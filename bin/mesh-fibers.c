@@ -198,6 +198,10 @@ int main(int argc, char **argv)
 			     "printer's resolution even moved half a fibre spacing in (the first at (%.2f, %.2f, %.2f) mm); their "
 			     "pixels stay dark", r.name, pr.walls.left_out, pr.walls.left_at[0],
 			     pr.walls.left_at[1], pr.walls.left_at[2]);
+		if (pr.thinned_out)
+			warn("%s: %d fibres are left out of the print where their cores crossed and thinning left them narrower "
+			     "than the printer's resolution (the first at (%.2f, %.2f, %.2f) mm); their pixels stay dark", r.name,
+			     pr.thinned_out, pr.thinned_out_at[0], pr.thinned_out_at[1], pr.thinned_out_at[2]);
 		if (built < 0)
 			afs_die(&r, "%s", err);
 		if (pr.below_resolution && (cores || clad || tmf))
@@ -264,6 +268,7 @@ int main(int argc, char **argv)
 		afs_meta_setf(&f, "fibres.moved_off_walls", "%d", pr.walls.moved);
 		afs_meta_setf(&f, "fibres.moved_max_mm", "%.6g", pr.walls.moved_max);
 		afs_meta_setf(&f, "fibres.left_out", "%d", pr.walls.left_out);
+		afs_meta_setf(&f, "fibres.left_out_thinned", "%d", pr.thinned_out);
 		afs_meta_setf(&f, "sections.below_resolution", "%ld", thin_cores);
 	}
 	afs_meta_setf(&f, "step", "%.17g", stepf * F.g.h);

@@ -33,6 +33,9 @@ one() {  # NAME MESH FIBRES "MESH-FIBERS OPTIONS" ROUTE-OPTIONS...
 		parts=$(admesh "$out/$name-cladding.stl" 2> /dev/null | sed -n 's/^Number of parts *: *\([0-9]*\).*/\1/p')
 		printf 'fibres: %-8s %s of %s core sections thinned where tubes cross; cores %s triangles; cladding %s triangles in %s part(s)\n' \
 			"$name" "$(meta sections.thinned)" "$(meta sections.kept)" "$(meta cores.triangles)" "$(meta cladding.triangles)" "$parts"
+		printf 'fibres: %-8s %s rim fibres moved off the walls (at most %s mm), %s left out there and %s where thinning made them too narrow; thinnest core %s mm\n' \
+			"$name" "$(meta fibres.moved_off_walls)" "$(meta fibres.moved_max_mm)" "$(meta fibres.left_out)" "$(meta fibres.left_out_thinned)" \
+			"$(meta core.min_median_max | cut -d, -f1)"
 	fi
 }
 # the face: cores, cladding and 3MF (cores thinned where they cross), and voxel slices

@@ -170,7 +170,8 @@ like "$r" "^display build: reproducible \(10 files identical\)" "examples/displa
 # The face's rim, where the surface meets the walls steeply: rim fibres would
 # end too near the display's side for a core (8 sections under the printer's
 # 0.042 mm before they moved); they move in, or are left out and their pixels
-# stay dark, and what is left too narrow anywhere is refused with the place.
+# stay dark; a fibre that thinning where cores cross leaves too narrow is left
+# out too, and what is left too narrow anywhere is refused with the place.
 face=$TOP/data/meshes/nefertiti.off
 if [ -f "$face" ]; then
 	route -q --scale 15 --voxels 8000 --base-layout --ws 0.001 -o "$T/fs.afs" "$face"
@@ -183,19 +184,21 @@ if [ -f "$face" ]; then
 	mv=$(afs-info "$T/fs3.afs" | sed -n 's/^  meta fibres.moved_max_mm=//p')
 	lt "$mv" "$(awk -v c="$4" 'BEGIN { print (c + 0.15) / 2 }')"
 	ok $? "moved $mv mm at most on the surface: under half the median spacing (core $4 + gap 0.15 mm)"
-	err=$(mesh-fibers -q --fibres 5000 --cores-stl "$T/fs5.stl" -o "$T/fs5.afs" "$T/fs.afs" 2>&1); st=$?
-	is "$st" 1 "the face at 5,000 fibres on this coarse grid: refused"
-	like "$(echo "$err" | tail -n 1)" "^mesh-fibers: $T/fs.afs: frame 4: 2 sections are narrower than the printer's resolution of 0.042 mm where cores crossed and were thinned \\(the thinnest 0.0393 mm, at \\([-0-9.]+, [-0-9.]+, [-0-9.]+\\) mm\\)" \
-		"naming the thinnest section and its place"
-	like "$(echo "$err" | head -n 1)" "^mesh-fibers: $T/fs.afs: 15 rim fibres are left out of the print" "after warning of the 15 rim fibres left out"
-	[ ! -e "$T/fs5.afs" ] && [ ! -e "$T/fs5.stl" ]; ok $? "and nothing written"
-	mesh-fibers -q --allow-narrow --fibres 5000 --cores-stl "$T/fs5.stl" -o "$T/fs5.afs" "$T/fs.afs" 2> /dev/null
-	ok $? "--allow-narrow prints them anyway"
-	set -- $($F printed "$T/fs5.afs")
-	is "$(( $(afs-info "$T/fs5.afs" | sed -n 's/^  meta connected=//p') - $1 ))" 15 "the 15 left out are not printed"
+	err=$(mesh-fibers -q --fibres 5000 --cores-stl "$T/fs5.stl" -o "$T/fs5.afs" "$T/fs.afs" 2>&1)
+	ok $? "the face at 5,000 fibres on this coarse grid: cores"
+	like "$(echo "$err" | head -n 1)" "^mesh-fibers: $T/fs.afs: 15 rim fibres are left out of the print" "warning of the 15 rim fibres left out"
+	like "$(echo "$err" | tail -n 1)" "^mesh-fibers: $T/fs.afs: 2 fibres are left out of the print where their cores crossed and thinning left them narrower than the printer's resolution \\(the first at \\([-0-9.]+, [-0-9.]+, [-0-9.]+\\) mm\\)" \
+		"and of the 2 that thinning left too narrow, with the place"
+	set -- $($F printed "$T/fs5.afs") $(afs-info "$T/fs5.afs" | sed -n 's/^  meta \(connected\|fibres.left_out\|fibres.left_out_thinned\|sections.below_resolution\|core.min_median_max\)=//p' | tr ',' ' ')
+	is "$3 $(( $3 - $1 )) $4 $7 $8" "4926 17 0.0420792 15 2" "4926 connected, 17 not printed (15 at the walls, 2 thinned), the thinnest core 0.0421 mm"
+	is "$9" 0 "no section under the resolution left"
 	admesh "$T/fs5.stl" > "$T/admesh5" 2>&1
 	like "$(grep 'Number of parts' "$T/admesh5")" ": +$1 " "admesh: one core per printed fibre ($1)"
+	# sections still too narrow (crammed: the plane's 50 fibres, a 0.8 mm printer) are refused (tests/0020), or with --allow-narrow printed and counted
+	err=$(mesh-fibers -q --allow-narrow --fibres 50 --gap 0.8 --resolution 0.8 --cores-stl "$T/g.stl" -o "$T/g.afs" "$T/plane.afs" 2>&1)
+	ok $? "--allow-narrow: printed anyway"
+	like "$err" "sections are narrower than the printer's resolution of 0.8 mm \\(the thinnest [0-9.]+ mm, at \\([-0-9.]+, [-0-9.]+, [-0-9.]+\\) mm\\): they will not print as cores$" "with a warning"
 else
-	for i in 1 2 3 4 5 6 7 8 9 10 11; do skip "no data/meshes/nefertiti.off (make data)"; done
+	for i in 1 2 3 4 5 6 7 8 9 10 11 12; do skip "no data/meshes/nefertiti.off (make data)"; done
 fi
 done_testing

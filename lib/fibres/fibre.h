@@ -26,7 +26,9 @@ struct fibre {
 	double *curv, *comp;    /* per point: 1/mm, and density over the surface's */
 	int connected, wrong_side;      /* wrong_side: met the surface from its front */
 	int started;                    /* left its base point: found, in the grid, with a tangent there */
-	int left_out;                   /* connected, but no printable core fits: not in the print */
+	int left_out;                   /* connected, but no printable core fits: not in the print (1 at the
+	                                 * walls, 2 where cores crossed and were thinned) */
+	int moves;                      /* steps moved in off the walls */
 	double base[2], uv[2], target[3], hit[3];
 	double length, mean_curv, max_curv, max_comp, arrival, transmission, drift;
 	/* the thesis's compression (4.4.2): fibres per unit length, max(|grad u|,
@@ -163,7 +165,8 @@ long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n,
 /* The walls' pull with rim fibres moved: a fibre the pull leaves narrower than
  * res moves inwards on the lattice (its (u, v) towards its neighbours', at most
  * half the spacing) and grows again, sections recomputed, until none is; one
- * that cannot move far enough is left out of the print (f->left_out). */
+ * that cannot move far enough is left out of the print (f->left_out 1). Moves
+ * are counted from t0, the fibres' first targets (nf x 3). */
 struct wall_moves {
 	long pulled;            /* sections pulled in, as fibre_sections_inside counts */
 	int moved, left_out;
@@ -172,7 +175,7 @@ struct wall_moves {
 };
 void fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, const double *poly,
                             int n, double gap, double res, const struct fibre_growth *g, const struct uv_index *ix,
-                            double spacing, struct wall_moves *wm);
+                            double spacing, const double *t0, struct wall_moves *wm);
 /* Do triangles a and b (9 coordinates each) meet? Exact predicates; degenerate
  * triangles meet nothing (lib/fibres/crossing_cgal.cc). */
 int triangles_intersect(const double *a, const double *b);
@@ -277,6 +280,8 @@ struct fibre_print {
 	long inside_walls, thinned, kept, below_resolution;
 	struct wall_moves walls;        /* rim fibres moved off the walls or left out */
 	double narrow_at[3];            /* the thinnest section below the resolution */
+	int thinned_out;                /* fibres left out where thinning made them too narrow */
+	double thinned_out_at[3];       /* the first of them, where it meets the surface */
 	long slivers;           /* parts of the cladding boolean smaller than a printer voxel, dropped */
 	double core_q[3];               /* core widths: min, median, max (mm) */
 	struct trimesh cores, cladding;

@@ -61,44 +61,68 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 		have_solid = display_solid(&F->m, F->zb, &solid, &capp, &ncap, e2, sizeof e2) == 0;
 		if (!have_solid && (o->cladding))
 			return snprintf(err, errlen, "the display solid: %s", e2), -1;
-		if (have_solid && o->growth && o->uvix)
-			fibre_moved_from_walls(F, fib, nf, nb, capp, ncap, o->gap, o->resolution, o->growth, o->uvix, o->spacing,
-			                       &pr->walls), pr->inside_walls = pr->walls.pulled;
-		else if (have_solid)
-			pr->inside_walls = fibre_sections_inside(fib, nf, capp, ncap, o->gap / 2, o->resolution, NULL, NULL, NULL);
-		for (int round = 0; round < 12; round++) {
-			long ntri = 0;
-			for (int i = 0; i < nf; i++) {
-				if (!fibre_printed(&fib[i]))
-					continue;
-				if (fib[i].n > cap)
-					cap = fib[i].n, keep = xreallocarray(keep, cap, sizeof *keep);
-				ntri += 12L * fibre_core_sections(&fib[i], tol * M_PI / 180, seg, keep);
+		double *t0 = xmalloc((size_t)(nf > 0 ? nf : 1) * 3 * sizeof *t0);
+		for (int i = 0; i < nf; i++)
+			memcpy(t0 + 3 * i, fib[i].target, sizeof fib[i].target);
+		/* a fibre that thinning leaves too narrow is left out and the rest
+		 * meshed again, its neighbours taking its room: a few passes */
+		for (int pass = 0;; pass++) {
+			if (pass > 0) {
+				fibre_sections(F, fib, nf, nb, o->gap, NULL);
+				trimesh_free(&pr->cores), trimesh_free(&ext_m);
+				pr->thinned = 0;
 			}
-			/* over the budget: coarser sections, twice as tolerant */
-			pr->kept = ntri / 12;
-			if (!o->max_triangles || ntri <= o->max_triangles)
+			if (have_solid && o->growth && o->uvix)
+				fibre_moved_from_walls(F, fib, nf, nb, capp, ncap, o->gap, o->resolution, o->growth, o->uvix,
+				                       o->spacing, t0, &pr->walls), pr->inside_walls = pr->walls.pulled;
+			else if (have_solid)
+				pr->inside_walls = fibre_sections_inside(fib, nf, capp, ncap, o->gap / 2, o->resolution, NULL, NULL,
+				                                         NULL);
+			for (int round = 0; round < 12; round++) {
+				long ntri = 0;
+				for (int i = 0; i < nf; i++) {
+					if (!fibre_printed(&fib[i]))
+						continue;
+					if (fib[i].n > cap)
+						cap = fib[i].n, keep = xreallocarray(keep, cap, sizeof *keep);
+					ntri += 12L * fibre_core_sections(&fib[i], tol * M_PI / 180, seg, keep);
+				}
+				/* over the budget: coarser sections, twice as tolerant */
+				pr->kept = ntri / 12;
+				if (!o->max_triangles || ntri <= o->max_triangles)
+					break;
+				tol *= 2, seg *= 2;
+			}
+			/* crammed fibres' sections: said before the thinning fails on them */
+			double thinnest;
+			long nn = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at);
+			if (nn && !o->allow_narrow)
+				return free(t0), narrow_refused(nn, o->resolution, thinnest, pr->narrow_at, "where fibres are crammed",
+				                                err, errlen);
+			/* thinned where tubes cross: the cores as printed, and (for the
+			 * boolean) pushed out through the base and the surface; thinning
+			 * one may make the other cross again, so until both are clean */
+			struct timespec c0;
+			clock_gettime(CLOCK_MONOTONIC, &c0);
+			if (fibre_cores_thinned(fib, nf, nb, tol * M_PI / 180, seg, o->cladding ? ext : -1, o->thin, &pr->cores,
+			                        &ext_m, &pr->thinned, e2, sizeof e2) < 0)
+				return free(t0), snprintf(err, errlen, "%s", e2), -1;
+			pr->t_cross += since(&c0);
+			if (o->allow_narrow || !(nn = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at)))
 				break;
-			tol *= 2, seg *= 2;
+			if (pass == 2)
+				return free(t0), narrow_refused(nn, o->resolution, thinnest, pr->narrow_at,
+				                                "where cores crossed and were thinned", err, errlen);
+			for (int i = 0; i < nf; i++)
+				for (int k = 0; fibre_printed(&fib[i]) && k < fib[i].n; k++)
+					if (fib[i].core[k] > 0 && fib[i].core[k] < o->resolution) {
+						if (pr->thinned_out++ == 0)
+							memcpy(pr->thinned_out_at, fib[i].hit, sizeof pr->thinned_out_at);
+						fib[i].left_out = 2;
+					}
 		}
+		free(t0);
 		free(keep);
-		/* crammed fibres' sections: said before the thinning fails on them */
-		double thinnest;
-		long nn = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at);
-		if (nn && !o->allow_narrow)
-			return narrow_refused(nn, o->resolution, thinnest, pr->narrow_at, "where fibres are crammed", err, errlen);
-		/* thinned where tubes cross: the cores as printed, and (for the boolean)
-		 * pushed out through the base and the surface; thinning one may make
-		 * the other cross again, so until both are clean */
-		struct timespec c0;
-		clock_gettime(CLOCK_MONOTONIC, &c0);
-		if (fibre_cores_thinned(fib, nf, nb, tol * M_PI / 180, seg, o->cladding ? ext : -1, o->thin, &pr->cores, &ext_m,
-		                        &pr->thinned, e2, sizeof e2) < 0)
-			return snprintf(err, errlen, "%s", e2), -1;
-		pr->t_cross = since(&c0);
-		if (!o->allow_narrow && (nn = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at)))
-			return narrow_refused(nn, o->resolution, thinnest, pr->narrow_at, "where cores crossed and were thinned",
-			                      err, errlen);
 		if (o->max_triangles && pr->cores.nf > o->max_triangles)
 			return snprintf(err, errlen, "the cores need %d triangles even at %.0f degrees tolerance: over --max-triangles %ld", pr->cores.nf, tol, o->max_triangles), -1;
 		if (o->cladding) {

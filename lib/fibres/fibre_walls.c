@@ -86,26 +86,23 @@ long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n,
  * take its room. */
 void fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, const double *poly,
                             int n, double gap, double res, const struct fibre_growth *g, const struct uv_index *ix,
-                            double spacing, struct wall_moves *wm)
+                            double spacing, const double *t0, struct wall_moves *wm)
 {
 	size_t nn = nf > 0 ? (size_t)nf : 1;
-	unsigned char *narrow = xcalloc(nn, 1), *moves = xcalloc(nn, 1), *which = NULL;
+	unsigned char *narrow = xcalloc(nn, 1), *which = NULL;
 	int *pulled_of = xcalloc(nn, sizeof *pulled_of);
-	double *t0 = xmalloc(nn * 3 * sizeof *t0);
 	int *todo = xmalloc(nn * sizeof *todo);
 	double *to = xmalloc(nn * 2 * sizeof *to);
 	memset(wm, 0, sizeof *wm);
-	for (int i = 0; i < nf; i++)
-		memcpy(t0 + 3 * i, fib[i].target, sizeof fib[i].target);
 	/* each round moves or leaves out every narrow fibre, and a fibre moves at
 	 * most 5 times: a neighbour left out can make another narrow, so a bound */
-	for (int round = 0; round < 24; round++) {
-		int nt = 0, changed = 0;
+	for (int round = 0;; round++) {
+		int nt = 0;
 		fibre_sections_inside(fib, nf, poly, n, gap / 2, res, which, narrow, pulled_of);
 		for (int i = 0; i < nf; i++)
 			if (narrow[i])
 				todo[nt++] = i;
-		if (nt == 0)
+		if (nt == 0 || round == 24)
 			break;
 		/* where each goes, from where all are now; then each grows alone */
 		for (int a = 0; a < nt; a++) {
@@ -119,10 +116,9 @@ void fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 			m[0] = k ? m[0] / k - f->uv[0] : 0, m[1] = k ? m[1] / k - f->uv[1] : 0;
 			l = hypot(m[0], m[1]);
 			to[2 * a] = f->uv[0] + 0.1 * spacing * m[0] / l, to[2 * a + 1] = f->uv[1] + 0.1 * spacing * m[1] / l;
-			if (moves[todo[a]] >= 5 || !(l > 0))
+			if (f->moves >= 5 || !(l > 0))
 				to[2 * a] = NAN;
 		}
-		changed = nt;
 		#pragma omp parallel for schedule(dynamic, 1)
 		for (int a = 0; a < nt; a++) {
 			struct fibre *f = &fib[todo[a]];
@@ -135,7 +131,7 @@ void fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 			f->uv[0] = to[2 * a], f->uv[1] = to[2 * a + 1];
 			memcpy(f->target, tg, sizeof tg);
 			fibre_grow_at(F, g, f);
-			moves[todo[a]]++;
+			f->moves++;
 			if (!f->connected) {
 				/* lost: back where it was, and out of the print */
 				f->uv[0] = uv0[0], f->uv[1] = uv0[1];
@@ -144,8 +140,6 @@ void fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 				f->left_out = 1;
 			}
 		}
-		if (!changed)
-			break;
 		/* again: the fibres that changed and those whose sections they bound */
 		if (!which)
 			which = xmalloc(nn);
@@ -163,10 +157,10 @@ void fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 	for (int i = 0; i < nf; i++) {
 		const double *a = t0 + 3 * i, *b = fib[i].target;
 		double d = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
-		if (fib[i].left_out && wm->left_out++ == 0)
+		if (fib[i].left_out == 1 && wm->left_out++ == 0)
 			memcpy(wm->left_at, fib[i].hit, sizeof wm->left_at);
 		else if (!fib[i].left_out && d > 0)
 			wm->moved++, wm->moved_max = fmax(wm->moved_max, d);
 	}
-	free(narrow), free(moves), free(t0), free(todo), free(which), free(pulled_of), free(to);
+	free(narrow), free(todo), free(which), free(pulled_of), free(to);
 }
