@@ -365,6 +365,149 @@ static int stretches_meet(const struct trimesh *b, const std::vector<tube> &tu, 
 	return hit >= 0;
 }
 
+/* A face by its corners' exact coordinates, from its least corner on: the same
+ * face in two meshes, whatever their vertex numbers. */
+struct fkey {
+	double c[9];
+	bool operator==(const fkey &o) const { return memcmp(c, o.c, sizeof c) == 0; }
+};
+struct fkey_hash {
+	size_t operator()(const fkey &k) const
+	{
+		uint64_t h[9], x = 0;
+		memcpy(h, k.c, sizeof h);
+		for (int i = 0; i < 9; i++)
+			x = (x ^ h[i]) * 0x9E3779B97F4A7C15ULL;
+		return (size_t)(x ^ (x >> 29));
+	}
+};
+
+static fkey face_key(const EK::Point_3 &p, const EK::Point_3 &q, const EK::Point_3 &r)
+{
+	const EK::Point_3 *c[3] = {&p, &q, &r};
+	int s = 0;
+	for (int i = 1; i < 3; i++)
+		if (*c[i] < *c[s])
+			s = i;
+	fkey k;
+	for (int i = 0; i < 3; i++)
+		for (int d = 0; d < 3; d++)
+			k.c[3 * i + d] = CGAL::to_double((*c[(s + i) % 3])[d]);
+	return k;
+}
+
+template <class F> static void each_face(const ESM &m, F fn)
+{
+	for (auto f : m.faces()) {
+		auto h = m.halfedge(f);
+		fn(face_key(m.point(m.source(h)), m.point(m.target(h)), m.point(m.target(m.next(h)))));
+	}
+}
+
+/* The stubs' faces, the base ends' (first ring, first cap, the fan at s1) apart
+ * from the surface ends'; false when a tube goes in whole. */
+static bool stub_ends(const struct trimesh *b, const std::vector<tube> &tu, std::vector<long> end[2])
+{
+	for (const auto &t : tu) {
+		if (t.s2 == 0)
+			return false;
+		for (int s = 0; s + 1 < t.nk; s++)
+			if (s < t.s1 || s >= t.s2)
+				for (int j = 0; j < 12; j++)
+					for (int k = 0; k < 3; k++)
+						end[s >= t.s2].push_back(b->f[3 * (t.f0 + 12L * s + j) + k]);
+		for (int j = 0; j < 12; j++) {
+			const int *g = b->f + 3 * (t.f0 + 12L * (t.nk - 1) + j);
+			bool base = false;
+			for (int k = 0; k < 3; k++)
+				base |= g[k] >= t.v0 && g[k] < t.v0 + 6;
+			end[!base].insert(end[!base].end(), g, g + 3);
+		}
+		long r1 = t.v0 + 6L * t.s1, r2 = t.v0 + 6L * t.s2;
+		for (int k = 1; k < 5; k++) {
+			long c1[3] = {r1, r1 + k, r1 + k + 1}, c2[3] = {r2, r2 + k + 1, r2 + k};
+			end[0].insert(end[0].end(), c1, c1 + 3), end[1].insert(end[1].end(), c2, c2 + 3);
+		}
+	}
+	return true;
+}
+
+static void faces_sm(const struct trimesh *b, const std::vector<long> &faces, ESM &B)
+{
+	std::vector<ESM::Vertex_index> v(b->nv);
+	std::vector<char> made(b->nv, 0);
+	for (size_t i = 0; i < faces.size(); i++)
+		if (!made[faces[i]]) {
+			const double *p = b->v + 3 * faces[i];
+			v[faces[i]] = B.add_vertex(EK::Point_3(p[0], p[1], p[2])), made[faces[i]] = 1;
+		}
+	for (size_t i = 0; i < faces.size(); i += 3)
+		B.add_face(v[faces[i]], v[faces[i + 1]], v[faces[i + 2]]);
+}
+
+/* The base ends only cut faces of a near the base and the surface ends only
+ * faces near the surface: two corefinements, one a thread, each with its own
+ * checks, and their results put together: the faces of a that the first left
+ * alone and the second cut come from the second. That is a minus all the stubs
+ * when no face of a was cut by both (else -1: the caller does it in one). */
+static int two_ends(const ESM &A, const struct trimesh *b, const std::vector<tube> &tu, struct trimesh *out)
+{
+	std::vector<long> end[2];
+	if (!stub_ends(b, tu, end))
+		return -1;
+	ESM B[2], R[2], Ac[2] = {A, A};
+	bool good[2] = {false, false};
+	faces_sm(b, end[0], B[0]), faces_sm(b, end[1], B[1]);
+	#pragma omp parallel for num_threads(2) schedule(static, 1)
+	for (int e = 0; e < 2; e++) {
+		try {
+			good[e] = CGAL::is_closed(B[e]) && PMP::corefine_and_compute_difference(Ac[e], B[e], R[e]) &&
+			          CGAL::is_closed(R[e]) && !PMP::does_self_intersect(R[e]);
+		} catch (...) {
+			good[e] = false;
+		}
+	}
+	if (!good[0] || !good[1])
+		return -1;
+	std::unordered_map<fkey, int, fkey_hash> inA;      // 1, 2: cut by that end's corefinement
+	each_face(A, [&](const fkey &k) { inA.emplace(k, 3); });
+	for (int e = 0; e < 2; e++)
+		each_face(R[e], [&](const fkey &k) {
+			auto it = inA.find(k);
+			if (it != inA.end())
+				it->second &= ~(1 << e);    // still there: not cut by e
+		});
+	for (auto &kv : inA)
+		if ((kv.second & 3) == 3)
+			return -1;
+	std::unordered_map<key, int, key_hash> vid;
+	std::vector<double> v;
+	std::vector<int> f;
+	for (int e = 0; e < 2; e++)
+		each_face(R[e], [&](const fkey &k) {
+			auto it = inA.find(k);
+			/* the first end's mesh gives a's faces that neither cut or that it cut;
+			 * the second gives only what its cut made */
+			if (it != inA.end() && (e == 1 || it->second == 2))
+				return;
+			for (int i = 0; i < 3; i++) {
+				auto ins = vid.emplace(key{k.c[3 * i], k.c[3 * i + 1], k.c[3 * i + 2]}, (int)(v.size() / 3));
+				if (ins.second)
+					v.insert(v.end(), k.c + 3 * i, k.c + 3 * i + 3);
+				f.push_back(ins.first->second);
+			}
+		});
+	memset(out, 0, sizeof *out);
+	out->v = (double *)malloc(sizeof(double) * (v.size() + 3));
+	out->f = (int *)malloc(sizeof(int) * (f.size() + 3));
+	if (!out->v || !out->f)
+		return free(out->v), free(out->f), memset(out, 0, sizeof *out), -1;
+	memcpy(out->v, v.data(), sizeof(double) * v.size());
+	memcpy(out->f, f.data(), sizeof(int) * f.size());
+	out->nv = out->capv = (int)(v.size() / 3), out->nf = out->capf = (int)(f.size() / 3);
+	return 0;
+}
+
 /* every edge once each way: the result is closed and consistently oriented */
 static int closed(const struct trimesh *m)
 {
@@ -399,6 +542,11 @@ extern "C" int trimesh_difference(const struct trimesh *a, const struct trimesh 
 		if (stretches_meet(b, tu, at)) {
 			snprintf(err, errlen, "the fibre cores cross near (%.2f, %.2f, %.2f): no boolean on them", at[0], at[1], at[2]);
 			return -1;
+		}
+		if (two_ends(A, b, tu, out) == 0) {
+			if (join_stretches(b, tu, out) == 0 && closed(out))
+				return (int)tu.size();
+			trimesh_free(out);
 		}
 		std::vector<long> faces;
 		stubs(b, tu, faces);

@@ -107,22 +107,22 @@ static void cube(struct trimesh *m)
 	memcpy(m->v, v, sizeof v), memcpy(m->f, f, sizeof f);
 }
 
-/* a straight fibre from (x0, y0, -0.5) to (x1, y1, 10.5) through eight points, with
- * hexagonal sections of radius 0.3 in horizontal planes, appended to m as a tube */
-static void tube(struct trimesh *m, double x0, double y0, double x1, double y1)
+/* a fibre through (x[j], y[j], z[j]) for the eight z from -0.5 to 10.5 (from 10.5
+ * down when down), with hexagonal sections of radius 0.3 in horizontal planes,
+ * appended to m as a tube */
+static const double tube_z[8] = {-0.5, 0.5, 2, 4, 6, 8, 9.5, 10.5};
+static void tube_through(struct trimesh *m, const double *x, const double *y, int down)
 {
-	static const double z[8] = {-0.5, 0.5, 2, 4, 6, 8, 9.5, 10.5};
-	double p[24], sec[8 * 18];
+	double p[24], sec[8 * 18], turn = down ? -1 : 1;
 	int keep[8];
 	struct fibre f = {.n = 8, .p = p, .sec = sec};
 	for (int j = 0; j < 8; j++) {
-		double t = (z[j] + 0.5) / 11;
 		keep[j] = j;
-		p[3 * j] = x0 + t * (x1 - x0), p[3 * j + 1] = y0 + t * (y1 - y0), p[3 * j + 2] = z[j];
+		p[3 * j] = x[j], p[3 * j + 1] = y[j], p[3 * j + 2] = down ? 10 - tube_z[j] : tube_z[j];
 		for (int k = 0; k < 6; k++) {
 			sec[18 * j + 3 * k] = p[3 * j] + 0.3 * cos(k * M_PI / 3);
-			sec[18 * j + 3 * k + 1] = p[3 * j + 1] + 0.3 * sin(k * M_PI / 3);
-			sec[18 * j + 3 * k + 2] = z[j];
+			sec[18 * j + 3 * k + 1] = p[3 * j + 1] + 0.3 * turn * sin(k * M_PI / 3);
+			sec[18 * j + 3 * k + 2] = p[3 * j + 2];
 		}
 	}
 	fibre_core_mesh(&f, keep, 8, 0.2, m);
@@ -130,34 +130,62 @@ static void tube(struct trimesh *m, double x0, double y0, double x1, double y1)
 	m->tube_nk[m->ntubes++] = 8;
 }
 
+/* a straight one from (x0, y0, -0.5) to (x1, y1, 10.5) */
+static void tube(struct trimesh *m, double x0, double y0, double x1, double y1)
+{
+	double x[8], y[8];
+	for (int j = 0; j < 8; j++) {
+		double t = (tube_z[j] + 0.5) / 11;
+		x[j] = x0 + t * (x1 - x0), y[j] = y0 + t * (y1 - y0);
+	}
+	tube_through(m, x, y, 0);
+}
+
+/* out is exactly what the whole boolean of a minus b's tubes gives */
+static void same_as_whole(const struct trimesh *a, struct trimesh *b, int split)
+{
+	struct trimesh whole, fast;
+	char err[256];
+	ck_assert_int_eq(trimesh_difference(a, b, 1, &fast, err, sizeof err), split);
+	int nt = b->ntubes, *nk = b->tube_nk;
+	b->ntubes = 0, b->tube_nk = NULL;
+	ck_assert_int_eq(trimesh_difference(a, b, 1, &whole, err, sizeof err), 0);
+	b->ntubes = nt, b->tube_nk = nk;
+	trimesh_canonical(&fast), trimesh_canonical(&whole);
+	/* 12 cube faces cut into openings, and the tubes' walls inside */
+	ck_assert_int_gt(whole.nf, nt * 12 * 5);
+	ck_assert_int_eq(fast.nv, whole.nv);
+	ck_assert_int_eq(fast.nf, whole.nf);
+	ck_assert(!memcmp(fast.v, whole.v, 3 * sizeof *fast.v * fast.nv));
+	ck_assert(!memcmp(fast.f, whole.f, 3 * sizeof *fast.f * fast.nf));
+	trimesh_free(&fast), trimesh_free(&whole);
+}
+
 /* The cladding boolean's short cut (the tubes' middles kept out of the
  * corefinement) gives the same mesh as the whole boolean, and still finds cores
  * that cross where it does not cut. */
 START_TEST(cladding_middles_joined_as_whole)
 {
-	struct trimesh a, b = {0}, whole, fast, out;
+	struct trimesh a, b = {0}, out;
 	char err[256];
 	cube(&a);
+	/* the base ends cut the bottom, the surface ends the top: two corefinements */
 	tube(&b, 2, 2, 2.5, 2), tube(&b, 5, 5, 5, 6), tube(&b, 8, 3, 7, 4);
-	ck_assert_int_eq(trimesh_difference(&a, &b, 1, &fast, err, sizeof err), 3);
-	int nt = b.ntubes, *nk = b.tube_nk;
-	b.ntubes = 0, b.tube_nk = NULL;
-	ck_assert_int_eq(trimesh_difference(&a, &b, 1, &whole, err, sizeof err), 0);
-	b.ntubes = nt, b.tube_nk = nk;
-	trimesh_canonical(&fast), trimesh_canonical(&whole);
-	/* 12 cube faces cut into openings, and 3 tubes' walls inside */
-	ck_assert_int_gt(whole.nf, 3 * 12 * 5);
-	ck_assert_int_eq(fast.nv, whole.nv);
-	ck_assert_int_eq(fast.nf, whole.nf);
-	ck_assert(!memcmp(fast.v, whole.v, 3 * sizeof *fast.v * fast.nv));
-	ck_assert(!memcmp(fast.f, whole.f, 3 * sizeof *fast.f * fast.nf));
+	same_as_whole(&a, &b, 3);
+	/* a tube laid from the top down: its base end cuts the top face's triangle
+	 * that another tube's surface end cuts; one corefinement */
+	struct trimesh c = {0};
+	tube(&c, 6, 3, 6, 3);
+	tube_through(&c, (double[8]){8, 8, 8, 8, 8, 8, 8, 8}, (double[8]){2, 2, 2, 2, 2, 2, 2, 2}, 1);
+	same_as_whole(&a, &c, 2);
+	trimesh_free(&c);
 	/* a fourth tube through the second one's middle, inside the cube */
 	tube(&b, 4, 5.5, 6, 5.5);
 	ck_assert_int_eq(trimesh_difference(&a, &b, 1, &out, err, sizeof err), -1);
 	double x, y, zz;
 	ck_assert_msg(sscanf(err, "the fibre cores cross near (%lf, %lf, %lf)", &x, &y, &zz) == 3, "%s", err);
 	ck_assert_msg(fabs(x - 5) < 1 && fabs(y - 5.5) < 1 && zz > 0.5 && zz < 9.5, "%s", err);
-	trimesh_free(&a), trimesh_free(&b), trimesh_free(&fast), trimesh_free(&whole);
+	trimesh_free(&a), trimesh_free(&b);
 }
 END_TEST
 
