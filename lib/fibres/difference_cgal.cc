@@ -550,15 +550,7 @@ extern "C" int trimesh_difference(const struct trimesh *a, const struct trimesh 
 		}
 		std::vector<long> faces;
 		stubs(b, tu, faces);
-		std::vector<ESM::Vertex_index> v(b->nv);
-		std::vector<char> made(b->nv, 0);
-		for (size_t i = 0; i < faces.size(); i++)
-			if (!made[faces[i]]) {
-				const double *p = b->v + 3 * faces[i];
-				v[faces[i]] = B.add_vertex(EK::Point_3(p[0], p[1], p[2])), made[faces[i]] = 1;
-			}
-		for (size_t i = 0; i < faces.size(); i += 3)
-			B.add_face(v[faces[i]], v[faces[i + 1]], v[faces[i + 2]]);
+		faces_sm(b, faces, B);
 	} else
 		to_sm(b, B);
 	if (!CGAL::is_closed(B))
