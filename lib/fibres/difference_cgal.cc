@@ -185,26 +185,35 @@ static std::vector<tube> split_tubes(const ESM &A, const struct trimesh *b)
 }
 
 /* b without the kept-out stretches, each stub closed by a fan across its inner ring
- * (oriented as the tube's own end caps), as faces on b's vertex numbers */
-static void stubs(const struct trimesh *b, const std::vector<tube> &tu, std::vector<long> &faces)
+ * (oriented as the tube's own end caps), as faces on b's vertex numbers: the base
+ * ends' (first segments, first cap, the fan at s1) in end[0], the surface ends' in
+ * end[1]; a tube that goes in whole goes to end[0]. False when one does. */
+static bool stubs(const struct trimesh *b, const std::vector<tube> &tu, std::vector<long> end[2])
 {
+	bool all_split = true;
 	for (const auto &t : tu) {
+		all_split &= t.s2 != 0;
 		for (int s = 0; s + 1 < t.nk; s++)
 			if (t.s2 == 0 || s < t.s1 || s >= t.s2)
 				for (int j = 0; j < 12; j++)
 					for (int k = 0; k < 3; k++)
-						faces.push_back(b->f[3 * (t.f0 + 12L * s + j) + k]);
-		for (int j = 0; j < 12; j++)
+						end[t.s2 && s >= t.s2].push_back(b->f[3 * (t.f0 + 12L * s + j) + k]);
+		for (int j = 0; j < 12; j++) {
+			const int *g = b->f + 3 * (t.f0 + 12L * (t.nk - 1) + j);
+			bool base = !t.s2;
 			for (int k = 0; k < 3; k++)
-				faces.push_back(b->f[3 * (t.f0 + 12L * (t.nk - 1) + j) + k]);
+				base |= g[k] >= t.v0 && g[k] < t.v0 + 6;
+			end[!base].insert(end[!base].end(), g, g + 3);
+		}
 		if (t.s2 == 0)
 			continue;
 		long r1 = t.v0 + 6L * t.s1, r2 = t.v0 + 6L * t.s2;
 		for (int k = 1; k < 5; k++) {
-			long cap[6] = {r1, r1 + k, r1 + k + 1, r2, r2 + k + 1, r2 + k};
-			faces.insert(faces.end(), cap, cap + 6);
+			long c1[3] = {r1, r1 + k, r1 + k + 1}, c2[3] = {r2, r2 + k + 1, r2 + k};
+			end[0].insert(end[0].end(), c1, c1 + 3), end[1].insert(end[1].end(), c2, c2 + 3);
 		}
 	}
+	return all_split;
 }
 
 struct key {
@@ -404,34 +413,6 @@ template <class F> static void each_face(const ESM &m, F fn)
 	}
 }
 
-/* The stubs' faces, the base ends' (first ring, first cap, the fan at s1) apart
- * from the surface ends'; false when a tube goes in whole. */
-static bool stub_ends(const struct trimesh *b, const std::vector<tube> &tu, std::vector<long> end[2])
-{
-	for (const auto &t : tu) {
-		if (t.s2 == 0)
-			return false;
-		for (int s = 0; s + 1 < t.nk; s++)
-			if (s < t.s1 || s >= t.s2)
-				for (int j = 0; j < 12; j++)
-					for (int k = 0; k < 3; k++)
-						end[s >= t.s2].push_back(b->f[3 * (t.f0 + 12L * s + j) + k]);
-		for (int j = 0; j < 12; j++) {
-			const int *g = b->f + 3 * (t.f0 + 12L * (t.nk - 1) + j);
-			bool base = false;
-			for (int k = 0; k < 3; k++)
-				base |= g[k] >= t.v0 && g[k] < t.v0 + 6;
-			end[!base].insert(end[!base].end(), g, g + 3);
-		}
-		long r1 = t.v0 + 6L * t.s1, r2 = t.v0 + 6L * t.s2;
-		for (int k = 1; k < 5; k++) {
-			long c1[3] = {r1, r1 + k, r1 + k + 1}, c2[3] = {r2, r2 + k + 1, r2 + k};
-			end[0].insert(end[0].end(), c1, c1 + 3), end[1].insert(end[1].end(), c2, c2 + 3);
-		}
-	}
-	return true;
-}
-
 static void faces_sm(const struct trimesh *b, const std::vector<long> &faces, ESM &B)
 {
 	std::vector<ESM::Vertex_index> v(b->nv);
@@ -453,7 +434,7 @@ static void faces_sm(const struct trimesh *b, const std::vector<long> &faces, ES
 static int two_ends(const ESM &A, const struct trimesh *b, const std::vector<tube> &tu, struct trimesh *out)
 {
 	std::vector<long> end[2];
-	if (!stub_ends(b, tu, end))
+	if (!stubs(b, tu, end))
 		return -1;
 	ESM B[2], R[2], Ac[2] = {A, A};
 	bool good[2] = {false, false};
@@ -548,9 +529,10 @@ extern "C" int trimesh_difference(const struct trimesh *a, const struct trimesh 
 				return (int)tu.size();
 			trimesh_free(out);
 		}
-		std::vector<long> faces;
-		stubs(b, tu, faces);
-		faces_sm(b, faces, B);
+		std::vector<long> end[2];
+		stubs(b, tu, end);
+		end[0].insert(end[0].end(), end[1].begin(), end[1].end());
+		faces_sm(b, end[0], B);
 	} else
 		to_sm(b, B);
 	if (!CGAL::is_closed(B))

@@ -166,14 +166,14 @@ long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n,
  * res moves inwards on the lattice (its (u, v) towards its neighbours', at most
  * half the spacing) and grows again, sections recomputed, until none is; one
  * that cannot move far enough is left out of the print (f->left_out 1). Moves
- * are counted from t0, the fibres' first targets (nf x 3). */
+ * are counted from t0, the fibres' first targets (nf x 3). Returns the sections
+ * pulled in, as fibre_sections_inside counts them. */
 struct wall_moves {
-	long pulled;            /* sections pulled in, as fibre_sections_inside counts */
 	int moved, left_out;
 	double moved_max;       /* the largest move, mm on the surface */
 	double left_at[3];      /* where the first fibre left out meets the surface */
 };
-void fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, const double *poly,
+long fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, const double *poly,
                             int n, double gap, double res, const struct fibre_growth *g, const struct uv_index *ix,
                             double spacing, const double *t0, struct wall_moves *wm);
 /* Do triangles a and b (9 coordinates each) meet? Exact predicates; degenerate

@@ -73,8 +73,8 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 				pr->thinned = 0;
 			}
 			if (have_solid && o->growth && o->uvix)
-				fibre_moved_from_walls(F, fib, nf, nb, capp, ncap, o->gap, o->resolution, o->growth, o->uvix,
-				                       o->spacing, t0, &pr->walls), pr->inside_walls = pr->walls.pulled;
+				pr->inside_walls = fibre_moved_from_walls(F, fib, nf, nb, capp, ncap, o->gap, o->resolution, o->growth,
+				                                          o->uvix, o->spacing, t0, &pr->walls);
 			else if (have_solid)
 				pr->inside_walls = fibre_sections_inside(fib, nf, capp, ncap, o->gap / 2, o->resolution, NULL, NULL,
 				                                         NULL);

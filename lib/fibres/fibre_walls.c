@@ -84,7 +84,7 @@ long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n,
  * lose the fibre is not taken. Where the surface meets the wall steeply, half a
  * spacing is not enough: that fibre is left out and its neighbours' sections
  * take its room. */
-void fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, const double *poly,
+long fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, const double *poly,
                             int n, double gap, double res, const struct fibre_growth *g, const struct uv_index *ix,
                             double spacing, const double *t0, struct wall_moves *wm)
 {
@@ -117,7 +117,7 @@ void fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 			l = hypot(m[0], m[1]);
 			to[2 * a] = f->uv[0] + 0.1 * spacing * m[0] / l, to[2 * a + 1] = f->uv[1] + 0.1 * spacing * m[1] / l;
 			if (f->moves >= 5 || !(l > 0))
-				to[2 * a] = NAN;
+				to[2 * a] = NAN;        /* nowhere to go: located nowhere, left out */
 		}
 		#pragma omp parallel for schedule(dynamic, 1)
 		for (int a = 0; a < nt; a++) {
@@ -152,8 +152,9 @@ void fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 		}
 		fibre_sections(F, fib, nf, nb, gap, which);
 	}
+	long pulled = 0;
 	for (int i = 0; i < nf; i++)
-		wm->pulled += pulled_of[i];
+		pulled += pulled_of[i];
 	for (int i = 0; i < nf; i++) {
 		const double *a = t0 + 3 * i, *b = fib[i].target;
 		double d = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
@@ -163,4 +164,5 @@ void fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 			wm->moved++, wm->moved_max = fmax(wm->moved_max, d);
 	}
 	free(narrow), free(todo), free(which), free(pulled_of), free(to);
+	return pulled;
 }
