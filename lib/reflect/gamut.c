@@ -29,11 +29,18 @@ void gamut_init(struct gamut *g, const struct metric *m, int K, const double *in
 	for (i = 0; i < K; i++)
 		for (size_t q = 0; q < (size_t)ns * 3; q++)
 			g->GT[q * K + i] = g->G[(size_t)i * ns * 3 + q];
+	g->nsp = (ns + 3) & ~3;
+	g->GP = xcalloc((size_t)K * 3 * g->nsp, sizeof *g->GP);
+	for (i = 0; i < K; i++)
+		for (int s = 0; s < ns; s++)
+			for (int c = 0; c < 3; c++)
+				g->GP[((size_t)i * 3 + c) * g->nsp + s] = g->G[((size_t)i * ns + s) * 3 + c];
 }
 
 void gamut_free(struct gamut *g)
 {
 	free(g->GT);
+	free(g->GP);
 	free(g->G);
 	free(g->W);
 }
@@ -49,18 +56,31 @@ void gamut_target(const struct gamut *g, const double *I, double *Y)
 		Y[s] = 100 * I[s];
 }
 
-void gamut_render(const struct gamut *g, const double *x, double *I)
+/* I = sum_i x_i G_i, summed over the inks in order */
+static inline __attribute__((always_inline)) void render_body(const struct gamut *g, const double *x, double *I)
 {
 	int i, s, n = 3 * g->m->ns;
 	memset(I, 0, (size_t)n * sizeof *I);
 	for (i = 0; i < g->K; i++) {
 		const double *Gi = g->G + (size_t)i * n;
 		double xi = x[i];
+		v4 xv = {xi, xi, xi, xi}, a;
 		if (xi == 0)
 			continue;
-		for (s = 0; s < n; s++)
+		for (s = 0; s + 4 <= n; s += 4) {
+			memcpy(&a, I + s, sizeof a);
+			V4_MULADD(a, Gi + s, xv);
+			memcpy(I + s, &a, sizeof a);
+		}
+		for (; s < n; s++)
 			I[s] += xi * Gi[s];
 	}
+}
+FMA_VARIANTS(render, (const struct gamut *g, const double *x, double *I), (g, x, I))
+
+void gamut_render(const struct gamut *g, const double *x, double *I)
+{
+	FMA_PICK(render)(g, x, I);
 }
 
 /* The feature of an image and, per sample, the 3x3 Jacobian of feature by image. */
@@ -359,31 +379,36 @@ static int spg(objective_fn obj, const void *ctx, int n, int K, double *x, const
 }
 
 /* The Newton system. Per sample the Hessian of |e|^p in the feature is
- * He_s = w (c1 I + c2 e e^T) = L L^T with L = [r1 I, r2 e]; B_s = J_s G_s (3 x K) says
- * how sample s's feature moves with each ink, and H = sum_s B_s^T He_s B_s. */
+ * He_s = w (c1 I + c2 e e^T); through the colour conversion's Jacobian J_s it is
+ * D_s = J_s^T He_s J_s on the image, and H = sum_s G_s^T D_s G_s over the inks'
+ * images G_s (3 x K). D is kept by entry across samples, like gamut's GP, so that
+ * every product runs along the samples in vector registers. */
 struct newton {
-	double *r1, *r2, *e;      /* ns, ns, 3 ns */
+	double *c1, *c2, *e;      /* ns, ns, 3 ns */
+	double *D;                /* 6 x nsp: D00 D01 D02 D11 D12 D22 */
 	int *S, n;                /* the inks the step may move, n of them */
 	unsigned char *inS;
-	double *GS, *B, *C, *H;   /* ns x 3 x n, ns x 3 x n, ns x 4 x n, n x n */
-	double *xS, *gS, *dS, *z, *Hd;
+	double *T, *H;            /* n x 3 x nsp: D G_i for the inks of S; n x n */
+	double *A;                /* n x 3 x nsp: G_i for the inks of S, for BLAS */
+	double *xS, *gS, *dS, *Hd, *v, *z;
 };
 
 /* one block for all the arrays: a projection runs per pixel */
-static void newton_init(struct newton *nw, int K, int ns)
+static void newton_init(struct newton *nw, int K, int ns, int nsp)
 {
-	double *p = xmalloc(((size_t)ns * (8 + 10 * K) + (size_t)K * (K + 4)) * sizeof *p);
-	nw->r1 = p, p += ns;
-	nw->r2 = p, p += ns;
+	double *p = xcalloc((size_t)ns * 5 + (size_t)nsp * (12 + 6 * K) + (size_t)K * (K + 4), sizeof *p);
+	nw->c1 = p, p += ns;
+	nw->c2 = p, p += ns;
 	nw->e = p, p += 3 * ns;
-	nw->GS = p, p += (size_t)3 * ns * K;
-	nw->B = p, p += (size_t)3 * ns * K;
-	nw->C = p, p += (size_t)4 * ns * K;
+	nw->D = p, p += (size_t)6 * nsp;
+	nw->T = p, p += (size_t)3 * nsp * K;
+	nw->A = p, p += (size_t)3 * nsp * K;
 	nw->H = p, p += (size_t)K * K;
 	nw->xS = p, p += K;
 	nw->gS = p, p += K;
 	nw->dS = p, p += K;
 	nw->Hd = p, p += K;
+	nw->v = p, p += (size_t)3 * nsp;
 	nw->z = p;
 	nw->S = xmalloc((size_t)K * sizeof *nw->S);
 	nw->inS = xmalloc((size_t)K);
@@ -391,98 +416,103 @@ static void newton_init(struct newton *nw, int K, int ns)
 
 static void newton_free(struct newton *nw)
 {
-	free(nw->r1), free(nw->S), free(nw->inS);
+	free(nw->c1), free(nw->S), free(nw->inS);
 }
 
-static void newton_weights(const struct gamut *g, struct newton *nw, const double *fe, const double *Y)
+/* e, the weights of He and D at the current point (J: its Jacobian) */
+static void newton_weights(const struct gamut *g, struct newton *nw, const double *fe, const double *Y,
+                           const double *J)
 {
 	const double *w = g->m->w, p = g->m->p;
-	int s, a;
+	int s, a, b, c, nsp = g->nsp;
 	for (s = 0; s < g->m->ns; s++) {
-		double *e = nw->e + 3 * s, e2 = 0;
+		double *e = nw->e + 3 * s, e2 = 0, je[3], c1, c2;
+		const double *Js = J + 9 * s;
 		for (a = 0; a < 3; a++) {
 			e[a] = fe[3 * s + a] - Y[3 * s + a];
 			e2 += e[a] * e[a];
 		}
-		nw->r1[s] = sqrt(w[s] * p * (p == 4 ? e2 : pow(e2, p / 2 - 1)));
-		nw->r2[s] = e2 > 0 && p > 2 ? sqrt(w[s] * p * (p - 2) * (p == 4 ? 1 : pow(e2, p / 2 - 2))) : 0;
+		c1 = nw->c1[s] = w[s] * p * (p == 4 ? e2 : pow(e2, p / 2 - 1));
+		c2 = nw->c2[s] = e2 > 0 && p > 2 ? w[s] * p * (p - 2) * (p == 4 ? 1 : pow(e2, p / 2 - 2)) : 0;
+		for (b = 0; b < 3; b++)
+			je[b] = e[0] * Js[b] + e[1] * Js[3 + b] + e[2] * Js[6 + b];
+		for (b = 0, c = 0; b < 3; b++)
+			for (a = b; a < 3; a++, c++)
+				nw->D[(size_t)c * nsp + s] = c1 * (Js[b] * Js[a] + Js[3 + b] * Js[3 + a] + Js[6 + b] * Js[6 + a]) +
+				                             c2 * je[b] * je[a];
 	}
 }
 
-/* H_SS = C^T C for the 4 ns x n matrix C of rows r1 B_s and r2 e^T B_s, restricted to
- * the inks of S: a rank-k update whose size is the inks in play, not all K */
-__attribute__((target_clones("avx2", "default")))
-static void newton_hessian(const struct gamut *g, struct newton *nw, const double *J)
+/* t = D g for one ink's planar image g, sample by sample */
+static inline __attribute__((always_inline)) void d_times(const double *D, int nsp, const double *g, double *t)
 {
-	int K = g->K, ns = g->m->ns, n = nw->n, s, a, k, q;
-	for (q = 0; q < 3 * ns; q++)
-		for (k = 0; k < n; k++)
-			nw->GS[(size_t)q * n + k] = g->GT[(size_t)q * K + nw->S[k]];
-	for (s = 0; s < ns; s++) {
-		const double *g0 = nw->GS + (size_t)s * 3 * n, *g1 = g0 + n, *g2 = g1 + n, *e = nw->e + 3 * s;
-		double *Bs = nw->B + (size_t)s * 3 * n, r1 = nw->r1[s], r2 = nw->r2[s];
-		for (a = 0; a < 3; a++) {
-			double j0 = J[9 * s + 3 * a], j1 = J[9 * s + 3 * a + 1], j2 = J[9 * s + 3 * a + 2];
-			double *Bsa = Bs + (size_t)a * n;
-			#pragma omp simd
-			for (k = 0; k < n; k++)
-				Bsa[k] = j0 * g0[k] + j1 * g1[k] + j2 * g2[k];
-		}
-		/* C stored by ink (n x 4 ns), so that each entry of H is a dot product of
-		 * two contiguous rows */
-		for (k = 0; k < n; k++) {
-			double *Ck = nw->C + (size_t)k * 4 * ns + 4 * s;
-			Ck[0] = r1 * Bs[k];
-			Ck[1] = r1 * Bs[n + k];
-			Ck[2] = r1 * Bs[2 * n + k];
-			Ck[3] = r2 * (e[0] * Bs[k] + e[1] * Bs[n + k] + e[2] * Bs[2 * n + k]);
-		}
+	const double *g0 = g, *g1 = g + nsp, *g2 = g + 2 * nsp;
+	const double *d00 = D, *d01 = D + nsp, *d02 = D + 2 * nsp, *d11 = D + 3 * nsp, *d12 = D + 4 * nsp,
+	             *d22 = D + 5 * nsp;
+	int s;
+	for (s = 0; s < nsp; s += 4) {
+		v4 a0, a1, a2, u00, u01, u02, u11, u12, u22;
+		memcpy(&a0, g0 + s, sizeof a0), memcpy(&a1, g1 + s, sizeof a1), memcpy(&a2, g2 + s, sizeof a2);
+		memcpy(&u00, d00 + s, sizeof u00), memcpy(&u01, d01 + s, sizeof u01), memcpy(&u02, d02 + s, sizeof u02);
+		memcpy(&u11, d11 + s, sizeof u11), memcpy(&u12, d12 + s, sizeof u12), memcpy(&u22, d22 + s, sizeof u22);
+		u00 = u00 * a0 + u01 * a1 + u02 * a2;
+		u01 = u01 * a0 + u11 * a1 + u12 * a2;
+		u02 = u02 * a0 + u12 * a1 + u22 * a2;
+		memcpy(t + s, &u00, sizeof u00), memcpy(t + nsp + s, &u01, sizeof u01), memcpy(t + 2 * nsp + s, &u02, sizeof u02);
 	}
-	/* For the few inks of most steps BLAS spends longer packing than multiplying */
-	if (n > 16)
-		cblas_dsyrk(CblasRowMajor, CblasUpper, CblasNoTrans, n, 4 * ns, 1.0, nw->C, 4 * ns, 0.0, nw->H, n);
-	else
-		for (a = 0; a < n; a++) {
-			const double *Ca = nw->C + (size_t)a * 4 * ns;
+}
+
+/* H_SS, restricted to the inks of S: the system's size is the inks in play, not
+ * all K */
+static inline __attribute__((always_inline)) void newton_hessian_body(const struct gamut *g, struct newton *nw)
+{
+	int n = nw->n, m = 3 * g->nsp, a, k;
+	for (k = 0; k < n; k++)
+		d_times(nw->D, g->nsp, g->GP + (size_t)nw->S[k] * m, nw->T + (size_t)k * m);
+	/* for the few inks of most steps BLAS spends longer packing than multiplying */
+	if (n <= 16) {
+		for (a = 0; a < n; a++)
 			for (k = a; k < n; k++)
-				nw->H[a * n + k] = dot_v4(Ca, nw->C + (size_t)k * 4 * ns, 4 * ns);
-		}
+				nw->H[a * n + k] = nw->H[k * n + a] = dot_v4(g->GP + (size_t)nw->S[a] * m, nw->T + (size_t)k * m, m);
+		return;
+	}
+	for (k = 0; k < n; k++)
+		memcpy(nw->A + (size_t)k * m, g->GP + (size_t)nw->S[k] * m, (size_t)m * sizeof *nw->A);
+	cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, n, n, m, 1.0, nw->A, m, nw->T, m, 0.0, nw->H, n);
 	for (a = 0; a < n; a++)
 		for (k = 0; k < a; k++)
 			nw->H[a * n + k] = nw->H[k * n + a];
 }
+FMA_VARIANTS(newton_hessian, (const struct gamut *g, struct newton *nw), (g, nw))
 
-/* (H d)_i for every ink, d living on S: sum_s G_s^T J_s^T L_s L_s^T B_s d, so the
- * inks outside S cost one pass over GT rather than their rows of H */
-static void newton_hessian_times(const struct gamut *g, struct newton *nw, const double *J)
+/* (H d)_i for every ink, d living on S: sum_s G_i,s^T D_s G_S,s d, so the inks outside
+ * S cost one product each rather than their rows of H */
+static inline __attribute__((always_inline)) void newton_hessian_times_body(const struct gamut *g, struct newton *nw)
 {
-	int K = g->K, ns = g->m->ns, n = nw->n, s, a, c, k;
-	for (s = 0; s < ns; s++) {
-		const double *e = nw->e + 3 * s;
-		double u[3], ew, t[3];
-		for (a = 0; a < 3; a++) {
-			const double *Bsa = nw->B + ((size_t)s * 3 + a) * n;
-			u[a] = 0;
-			for (k = 0; k < n; k++)
-				u[a] += Bsa[k] * nw->dS[k];
-		}
-		ew = e[0] * u[0] + e[1] * u[1] + e[2] * u[2];
-		for (a = 0; a < 3; a++)
-			t[a] = nw->r1[s] * nw->r1[s] * u[a] + nw->r2[s] * nw->r2[s] * ew * e[a];
-		for (c = 0; c < 3; c++)
-			nw->z[3 * s + c] = J[9 * s + c] * t[0] + J[9 * s + 3 + c] * t[1] + J[9 * s + 6 + c] * t[2];
+	int K = g->K, nsp = g->nsp, m = 3 * nsp, i, k, q;
+	memset(nw->v, 0, (size_t)m * sizeof *nw->v);
+	for (k = 0; k < nw->n; k++) {
+		const double *gk = g->GP + (size_t)nw->S[k] * m;
+		double dk = nw->dS[k];
+		for (q = 0; q < m; q++)
+			nw->v[q] += dk * gk[q];
 	}
-	gt_times(g->GT, K, 3 * ns, nw->z, nw->Hd);
+	d_times(nw->D, nsp, nw->v, nw->z);
+	for (i = 0; i < K; i++)
+		nw->Hd[i] = dot_v4(g->GP + (size_t)i * m, nw->z, m);
 }
+FMA_VARIANTS(newton_hessian_times, (const struct gamut *g, struct newton *nw), (g, nw))
 
 /* The Newton step d (K) at x: the QP on the simplex. Inks at zero whose multiplier
  * stays nonnegative do not move, so the QP is solved over S, the inks in use, and
  * checked against the others' multipliers g_i + mu + (H d)_i; an ink that would move
  * joins S and the QP is solved again. The step is the QP's over all K inks, at the
  * cost of the few in use. Returns -1 when the QP was singular. */
-static int newton_step(const struct gamut *g, struct newton *nw, const double *J, const double *x,
-                       const double *grad, double damp, double *d)
+static int newton_step(const struct gamut *g, struct newton *nw, const double *x, const double *grad,
+                       double damp, double *d)
 {
+	void (*hessian)(const struct gamut *, struct newton *) = FMA_PICK(newton_hessian);
+	void (*hessian_times)(const struct gamut *, struct newton *) = FMA_PICK(newton_hessian_times);
 	int K = g->K, i, k, more;
 	double mu = 0;
 	for (i = 0; i < K; i++)
@@ -493,7 +523,7 @@ static int newton_step(const struct gamut *g, struct newton *nw, const double *J
 		for (i = 0; i < K; i++)
 			if (nw->inS[i])
 				nw->S[nw->n++] = i;
-		newton_hessian(g, nw, J);
+		hessian(g, nw);
 		for (k = 0; k < nw->n; k++)
 			tr += nw->H[k * nw->n + k];
 		for (k = 0; k < nw->n; k++) {
@@ -505,7 +535,7 @@ static int newton_step(const struct gamut *g, struct newton *nw, const double *J
 			return -1;
 		more = 0;
 		if (nw->n < K) {
-			newton_hessian_times(g, nw, J);
+			hessian_times(g, nw);
 			/* the QP's own tolerance for releasing a bound */
 			for (i = 0; i < K; i++)
 				if (!nw->inS[i] && grad[i] + mu + nw->Hd[i] < -1e-14)
@@ -547,13 +577,13 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 	double *d = xmalloc((size_t)K * sizeof *d), *xn = xmalloc((size_t)K * sizeof *xn);
 	double *xe = xmalloc((size_t)K * sizeof *xe), F, Fn = 0, damp = 1e-9;
 	struct newton nw;
-	newton_init(&nw, K, ns);
+	newton_init(&nw, K, ns, g->nsp);
 	gamut_render(g, x, I);
 	F = image_eval(g, I, Y, fe, J, gs, grad);
 	for (it = 0; it < max_iter; it++) {
 		double t = 1, gd = 0;
-		newton_weights(g, &nw, fe, Y);
-		if (newton_step(g, &nw, J, x, grad, damp, d) < 0)
+		newton_weights(g, &nw, fe, Y, J);
+		if (newton_step(g, &nw, x, grad, damp, d) < 0)
 			break;
 		for (i = 0; i < K; i++)
 			gd += grad[i] * d[i];
@@ -594,12 +624,14 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 		}
 		memcpy(x, xn, (size_t)K * sizeof *x);
 		/* converged when the objective stops moving (a relative 1e-9 in F is
-		 * 2.5e-10 in the distance) or the step is below any printable amount */
+		 * 2.5e-10 in the distance), the step is below any printable amount, or
+		 * the distance gained is below the caller's Delta E */
 		{
 			double step = 0;
 			for (i = 0; i < K; i++)
 				step = fmax(step, fabs(t * d[i]));
-			if (F - Fn <= 1e-9 * F + 1e-300 || step < 1e-9) {
+			if (F - Fn <= 1e-9 * F + 1e-300 || step < 1e-9 ||
+			    (o && o->de_tol > 0 && pow(F, 1 / p) - pow(Fn, 1 / p) < o->de_tol)) {
 				F = Fn;
 				break;
 			}

@@ -9,13 +9,17 @@ struct gamut {
 	int K;              /* inks */
 	const struct metric *m;
 	double *G;          /* K x ns x 3: each ink's rendered image, I = sum_i x_i G_i */
-	double *GT;         /* ns x 3 x K: the same, ink index fastest (the Newton step's layout) */
+	double *GT;         /* ns x 3 x K: the same, ink index fastest (the gradient's layout) */
+	double *GP;         /* K x 3 x nsp: the same by channel, samples padded with zeros to
+	                     * nsp, a multiple of 4 (the Newton system's layout) */
+	int nsp;
 	double *W;          /* K x nh x 3: the inks' curves */
 };
 
 struct proj_opts {
 	int max_iter;       /* default 200 Newton steps, 3000 for the joint problem */
 	double tol;         /* the joint problem: stop when its projected gradient step moves x less (1e-10) */
+	double de_tol;      /* one projection: also stop when a step gains less distance (Delta E; 0: off) */
 };
 
 /* For METRIC_THESIS and METRIC_RGB (the rendered metrics). */

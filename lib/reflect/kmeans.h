@@ -14,5 +14,9 @@ void kmeans(kmeans_feature_fn fn, const void *ctx, size_t n, int d, int k, unsig
             int iters, size_t max_sample, int *label, double *centre);
 /* The nearest centre to f, and the squared distance in *d2. */
 int kmeans_nearest(const double *centre, int k, int d, const double *f, double *d2);
+/* The nn nearest of k centres (rows stride apart) to f over its first d entries,
+ * nearest first: their indices and squared distances. */
+void kmeans_nearest_n(const double *centre, int k, int stride, int d, const double *f, int nn, int *best,
+                      double *d2);
 
 #endif

@@ -23,12 +23,26 @@ struct ctx {
 	const struct gamut *g;
 	const struct svbrdf *sv;
 	double *BI;          /* M x ns x 3: the basis materials rendered */
+	double sw[512];      /* sqrt of the metric's sample weights */
 	int ns;
 	double spatial;
 	/* cluster: per-cluster displacement images and pixel-to-cluster interpolation */
-	int k, nn;
-	double *centre, *disp;
+	int k, nn, K;
+	double *centre, *disp, *Xk;
 };
+
+static void ctx_init(struct ctx *c, const struct gamut *g, const struct svbrdf *sv)
+{
+	int j, n3 = 3 * g->m->ns;
+	if (g->m->ns > 512)
+		die("the metric has %d samples; svBRDF mapping takes at most 512", g->m->ns);
+	c->g = g, c->sv = sv, c->ns = g->m->ns;
+	for (j = 0; j < c->ns; j++)
+		c->sw[j] = sqrt(g->m->w[j]);
+	c->BI = xmalloc((size_t)sv->M * n3 * sizeof *c->BI);
+	for (j = 0; j < sv->M; j++)
+		metric_render(g->m, sv->basis.rho + (size_t)j * sv->basis.nh * 3, c->BI + (size_t)j * n3);
+}
 
 static void pixel_image(const struct ctx *c, size_t p, double *I)
 {
@@ -53,7 +67,7 @@ static void pixel_feature(const void *vc, size_t p, double *f)
 	pixel_image(c, p, I);
 	gamut_target(c->g, I, f);
 	for (s = 0; s < n; s++)
-		f[s] *= sqrt(c->g->m->w[s / 3]);
+		f[s] *= c->sw[s / 3];
 	f[n] = c->spatial * (double)(p % cols) / L;
 	f[n + 1] = c->spatial * (double)(p / cols) / L;
 }
@@ -63,41 +77,35 @@ static void pixel_feature(const void *vc, size_t p, double *f)
  * feature distance to the nn nearest cluster centres (after Lau et al.). The
  * displacements are taken in the metric's feature space (CIELAB images), where
  * adding them is perceptually even; I returns the feature itself. */
-static void displaced_feature(const struct ctx *c, size_t p, double *I, double *f)
+static void displaced_feature(const struct ctx *c, size_t p, double *I, double *f, double *x0)
 {
-	int n = 3 * c->ns, d = n + 2, q, j, s, best[16];
-	double bd[16], wsum = 0;
-	pixel_image(c, p, I);
-	pixel_feature(c, p, f);
-	for (q = 0; q < c->nn; q++)
-		bd[q] = INFINITY, best[q] = 0;
-	for (j = 0; j < c->k; j++) {
-		double d2 = 0;
-		/* by appearance only: clusters that split a uniform region by position
-		 * have equal appearance, so every pixel of the region blends them alike
-		 * and the region prints uniform (with the position in, it printed bands
-		 * along the clusters' boundaries) */
-		for (s = 0; s < n; s++)
-			d2 += (f[s] - c->centre[(size_t)j * d + s]) * (f[s] - c->centre[(size_t)j * d + s]);
-		for (q = c->nn - 1; q >= 0 && d2 < bd[q]; q--)
-			if (q + 1 < c->nn)
-				bd[q + 1] = bd[q], best[q + 1] = best[q];
-		if (q + 1 < c->nn)
-			bd[q + 1] = d2, best[q + 1] = j;
-	}
+	int n = 3 * c->ns, q, s, best[16];
+	double bd[16], wsum = 0, Y[3 * 512];
+	pixel_image(c, p, Y);
+	gamut_target(c->g, Y, I);
+	for (s = 0; s < n; s++)
+		f[s] = I[s] * c->sw[s / 3];
+	/* by appearance only: clusters that split a uniform region by position have
+	 * equal appearance, so every pixel of the region blends them alike and the
+	 * region prints uniform (with the position in, it printed bands along the
+	 * clusters' boundaries) */
+	kmeans_nearest_n(c->centre, c->k, n + 2, n, f, c->nn, best, bd);
 	for (q = 0; q < c->nn; q++) {
 		bd[q] = 1 / (bd[q] + 1e-9);
 		wsum += bd[q];
 	}
-	{
-		double Y[3 * 512];
-		gamut_target(c->g, I, Y);
-		for (s = 0; s < n; s++)
-			I[s] = Y[s];
-	}
 	for (q = 0; q < c->nn; q++)
 		for (s = 0; s < n; s++)
 			I[s] += bd[q] / wsum * c->disp[(size_t)best[q] * n + s];
+	if (x0) {
+		/* the same blend of the clusters' own inks starts the pixel's projection */
+		int i;
+		for (i = 0; i < c->K; i++)
+			x0[i] = 0;
+		for (q = 0; q < c->nn; q++)
+			for (i = 0; i < c->K; i++)
+				x0[i] += bd[q] / wsum * c->Xk[(size_t)best[q] * c->K + i];
+	}
 }
 
 static void uniform(double *x, int K)
@@ -107,42 +115,14 @@ static void uniform(double *x, int K)
 		x[i] = 1.0 / K;
 }
 
-/* Per-pixel projection, rows in parallel, each pixel starting from its left
- * neighbour's solution; deterministic whatever the thread count. */
-static long clip_rows(const struct ctx *c, int displaced, float *X)
-{
-	const struct gamut *g = c->g;
-	int rows = c->sv->rows, cols = c->sv->cols, K = g->K, n = 3 * c->ns, r;
-	long total = 0;
-	#pragma omp parallel for schedule(dynamic) reduction(+:total)
-	for (r = 0; r < rows; r++) {
-		double *I = xmalloc((size_t)n * sizeof *I), *Y = xmalloc((size_t)n * sizeof *Y);
-		double *f = xmalloc((size_t)(n + 2) * sizeof *f), x[256], F;
-		int col, i;
-		uniform(x, K);
-		for (col = 0; col < cols; col++) {
-			size_t p = (size_t)r * cols + col;
-			if (displaced) {
-				displaced_feature(c, p, Y, f);
-			} else {
-				pixel_image(c, p, I);
-				gamut_target(g, I, Y);
-			}
-			total += gamut_project(g, Y, x, NULL, &F);
-			for (i = 0; i < K; i++)
-				X[p * K + i] = (float)x[i];
-		}
-		free(I);
-		free(Y);
-		free(f);
-		progress("projecting rows", r + 1, rows);
-	}
-	progress_end();
-	return total;
-}
+/* Every pixel's own projection (the final clip), pixels with identical weights
+ * sharing one. Each stops once a step gains less than SV_DE_TOL in distance: the
+ * pixel's ink amounts are then within a fraction of that of their optimum's
+ * appearance, three orders below a visible difference, in two thirds of the
+ * steps. */
+#define SV_DE_TOL 1e-3
 
-/* Plain clip: pixels with identical weights share one projection. */
-static long clip_unique(const struct ctx *c, float *X)
+static long clip_unique(const struct ctx *c, int displaced, float *X)
 {
 	const struct svbrdf *sv = c->sv;
 	size_t n = (size_t)sv->rows * sv->cols, cap = 1, i, nu = 0;
@@ -150,6 +130,7 @@ static long clip_unique(const struct ctx *c, float *X)
 	int K = c->g->K, M = sv->M, ns3 = 3 * c->ns;
 	long total = 0;
 	long ch, nch;
+	struct proj_opts po = {.de_tol = SV_DE_TOL};
 	while (cap < 2 * n)
 		cap *= 2;
 	table = xmalloc(cap * sizeof *table);
@@ -171,25 +152,32 @@ static long clip_unique(const struct ctx *c, float *X)
 		}
 		of[i] = table[b];
 	}
-	/* every unique pixel starts from equal amounts of every ink, so its result is a
-	 * function of its own weights alone: a tile of the image gets the same bytes as
-	 * the whole (a warm start from the previous pixel saved 20% of the iterations
-	 * and made each result depend on its neighbours in the table) */
+	/* every unique pixel starts from equal amounts of every ink, or after the
+	 * cluster method from its clusters' inks blended as their displacements are,
+	 * so its result is a function of its own weights (and the clustering) alone: a
+	 * tile of the image gets the same bytes as the whole (a warm start from the
+	 * previous pixel made each result depend on its neighbours in the table) */
 	nch = (long)((nu + 63) / 64);
 	{
 		double *Xu = xmalloc(nu * K * sizeof *Xu);
 		#pragma omp parallel for schedule(dynamic) reduction(+:total)
 		for (ch = 0; ch < nch; ch++) {
 			double *I = xmalloc((size_t)ns3 * sizeof *I), *Y = xmalloc((size_t)ns3 * sizeof *Y), F;
+			double *f = xmalloc((size_t)(ns3 + 2) * sizeof *f);
 			size_t u;
 			for (u = (size_t)ch * 64; u < nu && u < (size_t)(ch + 1) * 64; u++) {
-				pixel_image(c, first[u], I);
-				gamut_target(c->g, I, Y);
-				uniform(Xu + u * K, K);
-				total += gamut_project(c->g, Y, Xu + u * K, NULL, &F);
+				if (displaced) {
+					displaced_feature(c, first[u], Y, f, Xu + u * K);
+				} else {
+					pixel_image(c, first[u], I);
+					gamut_target(c->g, I, Y);
+					uniform(Xu + u * K, K);
+				}
+				total += gamut_project(c->g, Y, Xu + u * K, &po, &F);
 			}
 			free(I);
 			free(Y);
+			free(f);
 			progress("projecting", (double)ch + 1, (double)nch);
 		}
 		progress_end();
@@ -219,13 +207,13 @@ static void target_feature(const void *vq, size_t p, double *f)
 	int n = 3 * q->c->ns, s;
 	double I[3 * 512], tmp[3 * 512 + 2];
 	if (q->displaced) {
-		displaced_feature(q->c, p, f, tmp);
+		displaced_feature(q->c, p, f, tmp, NULL);
 	} else {
 		pixel_image(q->c, p, I);
 		gamut_target(q->c->g, I, f);
 	}
 	for (s = 0; s < n; s++)
-		f[s] *= sqrt(q->c->g->m->w[s / 3]);
+		f[s] *= q->c->sw[s / 3];
 }
 
 static long clip_quantised(const struct ctx *c, int displaced, int N, unsigned long long seed, float *X)
@@ -241,7 +229,7 @@ static long clip_quantised(const struct ctx *c, int displaced, int N, unsigned l
 	for (j = 0; j < N; j++) {
 		double Y[3 * 512], F;
 		for (s = 0; s < d; s++)
-			Y[s] = centre[(size_t)j * d + s] / sqrt(c->g->m->w[s / 3]);
+			Y[s] = centre[(size_t)j * d + s] / c->sw[s / 3];
 		uniform(Xc + (size_t)j * K, K);
 		total += gamut_project(c->g, Y, Xc + (size_t)j * K, NULL, &F);
 	}
@@ -300,7 +288,7 @@ static long gradient(const struct ctx *c, double alpha, float *X)
 		}
 	/* start from the clipped solution: the difference terms then only pull away
 	 * from it where contrast was lost */
-	total = clip_unique(c, X);
+	total = clip_unique(c, 0, X);
 	Xd = xmalloc(n * K * sizeof *Xd);
 	for (i = 0; i < n * K; i++)
 		Xd[i] = X[i];
@@ -361,14 +349,12 @@ void svbrdf_cluster(const struct metric *m, const struct svbrdf *sv, int k, doub
 {
 	struct gamut g = {0};
 	struct ctx c = {0};
-	int j, n3 = 3 * m->ns;
+	int n3 = 3 * m->ns;
 	g.m = m;
-	c.g = &g, c.sv = sv, c.ns = m->ns, c.spatial = spatial;
 	if ((size_t)k > (size_t)sv->rows * sv->cols)
 		die("k = %d clusters is more than the %zu pixels", k, (size_t)sv->rows * sv->cols);
-	c.BI = xmalloc((size_t)sv->M * n3 * sizeof *c.BI);
-	for (j = 0; j < sv->M; j++)
-		metric_render(m, sv->basis.rho + (size_t)j * sv->basis.nh * 3, c.BI + (size_t)j * n3);
+	ctx_init(&c, &g, sv);
+	c.spatial = spatial;
 	{
 		double *centre = xmalloc((size_t)k * (n3 + 2) * sizeof *centre);
 		cluster_regions(&c, k, seed, label, centre, meanw, count, edges, border, nedges);
@@ -408,6 +394,7 @@ static long cluster(struct ctx *c, const struct svmap_opts *o, float *X)
 	c->k = k;
 	c->nn = o->neighbours < k ? o->neighbours : k;
 	c->centre = centre;
+	c->K = K, c->Xk = Xk;
 	c->disp = xmalloc((size_t)k * n3 * sizeof *c->disp);
 	for (j = 0; j < k; j++) {
 		double Ip[3 * 512];
@@ -416,7 +403,7 @@ static long cluster(struct ctx *c, const struct svmap_opts *o, float *X)
 		for (s = 0; s < n3; s++)
 			c->disp[(size_t)j * n3 + s] -= Y[(size_t)j * n3 + s];
 	}
-	total += o->quantise ? clip_quantised(c, 1, o->quantise, o->seed, X) : clip_rows(c, 1, X);
+	total += o->quantise ? clip_quantised(c, 1, o->quantise, o->seed, X) : clip_unique(c, 1, X);
 	free(label);
 	free(wm);
 	free(cnt);
@@ -434,17 +421,11 @@ long svmap_run(const struct gamut *g, const struct svbrdf *sv, const struct svma
                float *X, float *err)
 {
 	struct ctx c = {0};
-	int j, n3 = 3 * g->m->ns;
 	size_t p, n = (size_t)sv->rows * sv->cols;
 	long total = 0;
-	if (g->m->ns > 512)
-		die("the metric has %d samples; svBRDF mapping takes at most 512", g->m->ns);
-	c.g = g, c.sv = sv, c.ns = g->m->ns;
-	c.BI = xmalloc((size_t)sv->M * n3 * sizeof *c.BI);
-	for (j = 0; j < sv->M; j++)
-		metric_render(g->m, sv->basis.rho + (size_t)j * sv->basis.nh * 3, c.BI + (size_t)j * n3);
+	ctx_init(&c, g, sv);
 	switch (o->method) {
-	case SV_CLIP: total = o->quantise ? clip_quantised(&c, 0, o->quantise, o->seed, X) : clip_unique(&c, X); break;
+	case SV_CLIP: total = o->quantise ? clip_quantised(&c, 0, o->quantise, o->seed, X) : clip_unique(&c, 0, X); break;
 	case SV_CONVEX: total = convex(&c, X); break;
 	case SV_GRADIENT: total = gradient(&c, o->alpha, X); break;
 	case SV_CLUSTER: total = cluster(&c, o, X); break;
