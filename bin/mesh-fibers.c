@@ -190,7 +190,9 @@ int main(int argc, char **argv)
 	struct fibre_print pr = {0};
 	struct uv_index uvix;
 	uv_index_build(&F.m, &uvix);
-	struct fibre_print_opts po = {gap, res, tol, maxseg, maxtri, thin, cores || clad || tmf, clad || tmf, &gr, &uvix, lat[2], allow_narrow};
+	/* slices print the fibres the meshes would: moved off the walls, or left out */
+	int meshes = cores || clad || tmf || slices || gcvf;
+	struct fibre_print_opts po = {gap, res, tol, maxseg, maxtri, thin, meshes, clad || tmf, &gr, &uvix, lat[2], allow_narrow};
 	if (hex) {
 		int built = fibre_print_build(&F, fib, nf, ij, &po, &pr, err, sizeof err);
 		if (pr.walls.left_out)
@@ -204,7 +206,7 @@ int main(int argc, char **argv)
 			     pr.thinned_out, pr.thinned_out_at[0], pr.thinned_out_at[1], pr.thinned_out_at[2]);
 		if (built < 0)
 			afs_die(&r, "%s", err);
-		if (pr.below_resolution && (cores || clad || tmf))
+		if (pr.below_resolution && meshes)
 			warn("%s: %ld sections are narrower than the printer's resolution of %g mm (the thinnest %.3g mm, at "
 			     "(%.2f, %.2f, %.2f) mm): they will not print as cores", r.name, pr.below_resolution, res,
 			     pr.core_q[0], pr.narrow_at[0], pr.narrow_at[1], pr.narrow_at[2]);
@@ -322,7 +324,7 @@ int main(int argc, char **argv)
 			fprintf(stderr, "%s: core width (across flats) %.3f / %.3f / %.3f mm (min / median / max), gap %.3f mm, "
 			        "%d collapsed sections%s\n", argv0, core_q[0], core_q[1], core_q[2], gap, collapsed,
 			        cores ? "" : "");
-		if (cores || clad || tmf)
+		if (meshes)
 			fprintf(stderr, "%s: core mesh %d triangles, %d vertices; %d rim fibres moved off the walls (at most "
 			        "%.3f mm) to keep their cores printable\n", argv0, cm.nf, cm.nv, pr.walls.moved, pr.walls.moved_max);
 		if (clad || tmf)

@@ -184,7 +184,7 @@ if [ -f "$face" ]; then
 	mv=$(afs-info "$T/fs3.afs" | sed -n 's/^  meta fibres.moved_max_mm=//p')
 	lt "$mv" "$(awk -v c="$4" 'BEGIN { print (c + 0.15) / 2 }')"
 	ok $? "moved $mv mm at most on the surface: under half the median spacing (core $4 + gap 0.15 mm)"
-	err=$(mesh-fibers -q --fibres 5000 --cores-stl "$T/fs5.stl" -o "$T/fs5.afs" "$T/fs.afs" 2>&1)
+	err=$(mesh-fibers -q --fibres 5000 --cores-stl "$T/fs5.stl" --slices "$T/fs5sl" --dpi 300,300 --layer 4 -o "$T/fs5.afs" "$T/fs.afs" 2>&1)
 	ok $? "the face at 5,000 fibres on this coarse grid: cores"
 	like "$(echo "$err" | head -n 1)" "^mesh-fibers: $T/fs.afs: 15 rim fibres are left out of the print" "warning of the 15 rim fibres left out"
 	like "$(echo "$err" | tail -n 1)" "^mesh-fibers: $T/fs.afs: 2 fibres are left out of the print where their cores crossed and thinning left them narrower than the printer's resolution \\(the first at \\([-0-9.]+, [-0-9.]+, [-0-9.]+\\) mm\\)" \
@@ -192,6 +192,15 @@ if [ -f "$face" ]; then
 	set -- $($F printed "$T/fs5.afs") $(afs-info "$T/fs5.afs" | sed -n 's/^  meta \(connected\|fibres.left_out\|fibres.left_out_thinned\|sections.below_resolution\|core.min_median_max\)=//p' | tr ',' ' ')
 	is "$3 $(( $3 - $1 )) $4 $7 $8" "4926 17 0.0420792 15 2" "4926 connected, 17 not printed (15 at the walls, 2 thinned), the thinnest core 0.0421 mm"
 	is "$9" 0 "no section under the resolution left"
+	# the slices print what the meshes print: at each fibre's base (moved ones where
+	# they moved to), core in the first layer when it is printed, cladding when not
+	x0=$(sed -n 's/^# .* x from \([-0-9.]*\) mm, y down from .*/\1/p' "$T/fs5sl/manifest.tsv")
+	y0=$(sed -n 's/^# .* y down from \([-0-9.]*\) mm.*/\1/p' "$T/fs5sl/manifest.tsv")
+	afs-dump -f 2 "$T/fs5.afs" | awk -F '\t' -v x0="$x0" -v y0="$y0" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i }
+		NR > 1 && $c["connected"] == 1 { printf "%d %d %d\n", $c["printed"], ($c["base_x"] - x0) / (25.4 / 300), (y0 - $c["base_y"]) / (25.4 / 300) }' > "$T/fs5pts"
+	cut -d ' ' -f 2,3 "$T/fs5pts" | $PY "$TOP/tests/pngread.py" "$T/fs5sl/slice-00000.png" --points | tail -n +2 |
+		paste -d ' ' "$T/fs5pts" - | awk '{ n[$1 ":" $4]++ } END { printf "%d %d %d %d", n["1:255"], n["1:128"] + n["1:0"], n["0:128"], n["0:255"] + n["0:0"] }' > "$T/fs5v"
+	is "$(cat "$T/fs5v")" "4909 0 17 0" "slices: all 4909 printed fibres are core at their bases, the 17 left out cladding"
 	admesh "$T/fs5.stl" > "$T/admesh5" 2>&1
 	like "$(grep 'Number of parts' "$T/admesh5")" ": +$1 " "admesh: one core per printed fibre ($1)"
 	# sections still too narrow (crammed: the plane's 50 fibres, a 0.8 mm printer) are refused (tests/0020), or with --allow-narrow printed and counted
@@ -199,6 +208,6 @@ if [ -f "$face" ]; then
 	ok $? "--allow-narrow: printed anyway"
 	like "$err" "sections are narrower than the printer's resolution of 0.8 mm \\(the thinnest [0-9.]+ mm, at \\([-0-9.]+, [-0-9.]+, [-0-9.]+\\) mm\\): they will not print as cores$" "with a warning"
 else
-	for i in 1 2 3 4 5 6 7 8 9 10 11 12; do skip "no data/meshes/nefertiti.off (make data)"; done
+	for i in 1 2 3 4 5 6 7 8 9 10 11 12 13; do skip "no data/meshes/nefertiti.off (make data)"; done
 fi
 done_testing

@@ -1,6 +1,7 @@
-"""pngread.py FILE [X Y | --block-means]: prints a PNG's width, height and channels,
-and the pixel at (X, Y), or the mean of channel 0 over each 8 x 8 block (0..1, one
-block a line). Only what the tests need: 8-bit, non-interlaced, any filter."""
+"""pngread.py FILE [X Y | --block-means | --points]: prints a PNG's width, height and
+channels, and the pixel at (X, Y), or the mean of channel 0 over each 8 x 8 block
+(0..1, one block a line), or channel 0 at each "X Y" line of standard input (one
+value a line). Only what the tests need: 8-bit, non-interlaced, any filter."""
 import struct
 import sys
 import zlib
@@ -48,3 +49,8 @@ elif len(sys.argv) == 3 and sys.argv[2] == "--block-means":
         for bx in range(0, w - 7, 8):
             s = sum(r[by + j][(bx + i) * ch] for j in range(8) for i in range(8))
             print("%d %d %.4f" % (bx // 8, by // 8, s / 64 / 255))
+elif len(sys.argv) == 3 and sys.argv[2] == "--points":
+    r = rows()
+    for line in sys.stdin:
+        x, y = map(int, line.split())
+        print(r[y][x * ch])

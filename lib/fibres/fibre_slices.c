@@ -18,11 +18,22 @@
 #include "util.h"
 #include "zip_write.h"
 
-/* the lattice of fibre_targets: u = u0 + (i + (j odd) / 2) s, v = v0 + j rs */
+/* the lattice of fibre_targets: u = u0 + (i + (j odd) / 2) s, v = v0 + j rs, but
+ * for fibres moved off the walls, which sit where they moved (uv) */
 struct lattice {
 	double u0, v0, s, rs;
-	int mi, mj, *at;        /* (i, j) -> connected fibre, or -1 */
+	int mi, mj, *at;        /* (i, j) -> printed fibre, or -1 */
+	double *uv;             /* (i, j) -> the cell's centre */
 };
+
+static void cell_centre(const struct lattice *L, int i, int j, double c[2])
+{
+	if (i >= 0 && j >= 0 && i <= L->mi && j <= L->mj) {
+		memcpy(c, L->uv + 2 * ((size_t)j * (L->mi + 1) + i), 2 * sizeof *c);
+		return;
+	}
+	c[0] = L->u0 + (i + ((j & 1) ? 0.5 : 0)) * L->s, c[1] = L->v0 + j * L->rs;
+}
 
 static int classify(const struct fibre_field *F, const struct lattice *L, const double p[3], double gap)
 {
@@ -37,25 +48,29 @@ static int classify(const struct fibre_field *F, const struct lattice *L, const 
 	double M[2][2] = {{c / det, -b / det}, {-b / det, a / det}};
 #define MD(x, y) (M[0][0] * (x) * (x) + 2 * M[0][1] * (x) * (y) + M[1][1] * (y) * (y))
 	int jc = (int)floor((uv[1] - L->v0) / L->rs + 0.5), bi = -1, bj = -1;
-	double best = INFINITY;
+	double best = INFINITY, ce[2], cn[2];
+	/* a moved fibre is at most half a spacing from its lattice point, so the
+	 * nearest centre is still among the 3 x 3 around the point's */
 	for (int j = jc - 1; j <= jc + 1; j++) {
 		double off = (j & 1) ? 0.5 : 0;
 		int ic = (int)floor((uv[0] - L->u0) / L->s - off + 0.5);
 		for (int i = ic - 1; i <= ic + 1; i++) {
-			double du = uv[0] - (L->u0 + (i + off) * L->s), dv = uv[1] - (L->v0 + j * L->rs), d = MD(du, dv);
+			cell_centre(L, i, j, ce);
+			double du = uv[0] - ce[0], dv = uv[1] - ce[1], d = MD(du, dv);
 			if (d < best)
 				best = d, bi = i, bj = j;
 		}
 	}
 	if (bi < 0 || bj < 0 || bi > L->mi || bj > L->mj || L->at[(size_t)bj * (L->mi + 1) + bi] < 0)
 		return 1;               /* between fibres or beyond the bundle: cladding */
-	double off = (bj & 1) ? 0.5 : 0, du = uv[0] - (L->u0 + (bi + off) * L->s), dv = uv[1] - (L->v0 + bj * L->rs);
+	cell_centre(L, bi, bj, ce);
+	double du = uv[0] - ce[0], dv = uv[1] - ce[1];
 	static const int even[6][2] = {{1, 0}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}};
 	static const int odd[6][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 0}, {0, -1}, {1, -1}};
 	for (int k = 0; k < 6; k++) {
 		const int *o = (bj & 1) ? odd[k] : even[k];
-		int j = bj + o[1];
-		double eu = (bi + o[0] + ((j & 1) ? 0.5 : 0)) * L->s - (bi + off) * L->s, ev = o[1] * L->rs;
+		cell_centre(L, bi + o[0], bj + o[1], cn);
+		double eu = cn[0] - ce[0], ev = cn[1] - ce[1];
 		/* distance from the point to the bisector with this neighbour, in mm */
 		double num = (0.5 * eu - du) * (M[0][0] * eu + M[0][1] * ev) + (0.5 * ev - dv) * (M[1][0] * eu + M[1][1] * ev);
 		if (num / sqrt(MD(eu, ev)) < 0.5 * gap)
@@ -134,18 +149,27 @@ static void gcvf_config(struct sink *k, int W, int H, int nl, const long *count)
 int fibre_slices(const struct fibre_field *F, const struct fibre *fib, int nf, const int *ij, const double lat[4],
                  const struct slice_opts *o, long counts[4], char *err, size_t errlen)
 {
-	struct lattice L = {lat[0], lat[1], lat[2], lat[3], 0, 0, NULL};
+	struct lattice L = {lat[0], lat[1], lat[2], lat[3], 0, 0, NULL, NULL};
 	double lo[3] = {INFINITY, INFINITY, F->zb}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, gap = o->gap;
 	long count[4] = {0, 0, 0, 0};
 	struct sink k = {o, NULL, {0}, NULL, NULL, 0};
 	for (int a = 0; a < nf; a++)
 		L.mi = ij[2 * a] > L.mi ? ij[2 * a] : L.mi, L.mj = ij[2 * a + 1] > L.mj ? ij[2 * a + 1] : L.mj;
 	L.at = xmalloc((size_t)(L.mi + 1) * (L.mj + 1) * sizeof *L.at);
-	for (size_t a = 0; a < (size_t)(L.mi + 1) * (L.mj + 1); a++)
-		L.at[a] = -1;
+	L.uv = xmalloc((size_t)(L.mi + 1) * (L.mj + 1) * 2 * sizeof *L.uv);
+	for (int j = 0; j <= L.mj; j++)
+		for (int i = 0; i <= L.mi; i++) {
+			L.at[(size_t)j * (L.mi + 1) + i] = -1;
+			L.uv[2 * ((size_t)j * (L.mi + 1) + i)] = L.u0 + (i + ((j & 1) ? 0.5 : 0)) * L.s;
+			L.uv[2 * ((size_t)j * (L.mi + 1) + i) + 1] = L.v0 + j * L.rs;
+		}
+	/* the fibres the mesh prints, where they are: one left out is cladding here too */
 	for (int a = 0; a < nf; a++)
-		if (fib[a].connected)
-			L.at[(size_t)ij[2 * a + 1] * (L.mi + 1) + ij[2 * a]] = a;
+		if (fibre_printed(&fib[a])) {
+			size_t c = (size_t)ij[2 * a + 1] * (L.mi + 1) + ij[2 * a];
+			L.at[c] = a;
+			L.uv[2 * c] = fib[a].uv[0], L.uv[2 * c + 1] = fib[a].uv[1];
+		}
 	for (int i = 0; i < F->m.nv; i++)
 		for (int d = 0; d < 3; d++)
 			lo[d] = d < 2 ? fmin(lo[d], F->m.xyz[3 * i + d]) : lo[d], hi[d] = fmax(hi[d], F->m.xyz[3 * i + d]);
@@ -153,7 +177,7 @@ int fibre_slices(const struct fibre_field *F, const struct fibre *fib, int nf, c
 	int W = (int)ceil((hi[0] - lo[0]) / px), H = (int)ceil((hi[1] - lo[1]) / py), nl = (int)ceil((hi[2] - lo[2]) / o->layer);
 	if ((double)W * H * nl > 2e10) {
 		snprintf(err, errlen, "%d x %d pixels x %d layers is too many voxels", W, H, nl);
-		free(L.at);
+		free(L.at), free(L.uv);
 		return -1;
 	}
 	/* every column's crossings of the surface, once: inside is below an odd
@@ -234,6 +258,6 @@ int fibre_slices(const struct fibre_field *F, const struct fibre *fib, int nf, c
 	}
 	if (counts)
 		memcpy(counts, count, sizeof count);
-	free(k.px), free(k.path), free(cls), free(skin), free(zs), free(nz), free(L.at);
+	free(k.px), free(k.path), free(cls), free(skin), free(zs), free(nz), free(L.at), free(L.uv);
 	return rc;
 }
