@@ -179,9 +179,9 @@ int main(int argc, char **argv)
 			     "one-to-one there and fibres from both sheets cross (a larger --ws in route keeps it flatter)",
 			     r.name, bc.folded_mm2, bc.fold_at[0], bc.fold_at[1]);
 		if (bc.crammed)
-			warn("%s: %d fibres start nearer a neighbour than the gap plus the printer's resolution (%.3g mm); "
+			warn("%s: %d %s nearer a neighbour than the gap plus the printer's resolution (%.3g mm); "
 			     "the closest pair %.3g mm apart at (%.2f, %.2f) mm: fewer --fibres or a smaller --gap", r.name,
-			     bc.crammed, gap + res, bc.min_spacing, bc.min_at[0], bc.min_at[1]);
+			     bc.crammed, bc.crammed == 1 ? "fibre starts" : "fibres start", gap + res, bc.min_spacing, bc.min_at[0], bc.min_at[1]);
 	}
 
 	/* hexagonal sections, their width distribution, and the core meshes */
@@ -196,20 +196,25 @@ int main(int argc, char **argv)
 	if (hex) {
 		int built = fibre_print_build(&F, fib, nf, ij, &po, &pr, err, sizeof err);
 		if (pr.walls.left_out)
-			warn("%s: %d rim fibres are left out of the print: they end too near the display's side for a core of the "
-			     "printer's resolution even moved half a fibre spacing in (the first at (%.2f, %.2f, %.2f) mm); their "
-			     "pixels stay dark", r.name, pr.walls.left_out, pr.walls.left_at[0],
-			     pr.walls.left_at[1], pr.walls.left_at[2]);
+			warn("%s: %d %s left out of the print: %s too near the display's side for a core of the "
+			     "printer's resolution even moved half a fibre spacing in (the first at (%.2f, %.2f, %.2f) mm); %s "
+			     "stay dark", r.name, pr.walls.left_out, pr.walls.left_out == 1 ? "rim fibre is" : "rim fibres are",
+			     pr.walls.left_out == 1 ? "it ends" : "they end", pr.walls.left_at[0], pr.walls.left_at[1],
+			     pr.walls.left_at[2], pr.walls.left_out == 1 ? "its pixels" : "their pixels");
 		if (pr.thinned_out)
-			warn("%s: %d fibres are left out of the print where their cores crossed and thinning left them narrower "
-			     "than the printer's resolution (the first at (%.2f, %.2f, %.2f) mm); their pixels stay dark", r.name,
-			     pr.thinned_out, pr.thinned_out_at[0], pr.thinned_out_at[1], pr.thinned_out_at[2]);
+			warn("%s: %d %s left out of the print where %s crossed and thinning left %s narrower "
+			     "than the printer's resolution (the first at (%.2f, %.2f, %.2f) mm); %s stay dark", r.name,
+			     pr.thinned_out, pr.thinned_out == 1 ? "fibre is" : "fibres are",
+			     pr.thinned_out == 1 ? "its core" : "their cores", pr.thinned_out == 1 ? "it" : "them",
+			     pr.thinned_out_at[0], pr.thinned_out_at[1], pr.thinned_out_at[2],
+			     pr.thinned_out == 1 ? "its pixels" : "their pixels");
 		if (built < 0)
 			afs_die(&r, "%s", err);
 		if (pr.below_resolution && meshes)
-			warn("%s: %ld sections are narrower than the printer's resolution of %g mm (the thinnest %.3g mm, at "
-			     "(%.2f, %.2f, %.2f) mm): they will not print as cores", r.name, pr.below_resolution, res,
-			     pr.core_q[0], pr.narrow_at[0], pr.narrow_at[1], pr.narrow_at[2]);
+			warn("%s: %ld %s narrower than the printer's resolution of %g mm (the thinnest %.3g mm, at "
+			     "(%.2f, %.2f, %.2f) mm): %s not print as cores", r.name, pr.below_resolution,
+			     pr.below_resolution == 1 ? "section is" : "sections are", res,
+			     pr.core_q[0], pr.narrow_at[0], pr.narrow_at[1], pr.narrow_at[2], pr.below_resolution == 1 ? "it will" : "they will");
 	}
 	int collapsed = pr.collapsed;
 	double *core_q = pr.core_q, t_bool = pr.t_bool, t_cross = pr.t_cross;

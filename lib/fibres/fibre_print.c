@@ -37,9 +37,9 @@ static long narrow_sections(const struct fibre *fib, int nf, double res, double 
 static int narrow_refused(long n, double res, double thinnest, const double at[3], const char *where, char *err,
                           size_t errlen)
 {
-	snprintf(err, errlen, "%ld sections are narrower than the printer's resolution of %g mm %s (the thinnest %.3g mm, at "
-	         "(%.2f, %.2f, %.2f) mm): fewer --fibres, a smaller --gap, or --allow-narrow to print them anyway", n, res,
-	         where, thinnest, at[0], at[1], at[2]);
+	snprintf(err, errlen, "%ld %s narrower than the printer's resolution of %g mm %s (the thinnest %.3g mm, at "
+	         "(%.2f, %.2f, %.2f) mm): fewer --fibres, a smaller --gap, or --allow-narrow to print %s anyway", n,
+	         n == 1 ? "section is" : "sections are", res, where, thinnest, at[0], at[1], at[2], n == 1 ? "it" : "them");
 	return -1;
 }
 
@@ -132,8 +132,8 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 			for (int i = 0; i < nf; i++)
 				outside += fibre_printed(&fib[i]) && !polygon_inside(capp, ncap, fib[i].base[0], fib[i].base[1]);
 			if (outside)
-				return snprintf(err, errlen, "%d fibres start outside the display solid's base (the surface's shadow): no cladding "
-				        "can hold them", outside), -1;
+				return snprintf(err, errlen, "%d %s outside the display solid's base (the surface's shadow): no cladding "
+				        "can hold %s", outside, outside == 1 ? "fibre starts" : "fibres start", outside == 1 ? "it" : "them"), -1;
 			struct timespec b0;
 			clock_gettime(CLOCK_MONOTONIC, &b0);
 			/* ext_m was checked tube by tube against its neighbours above */
