@@ -52,20 +52,24 @@ static void chol_delete(double *L, int n, int nf, int q)
 	}
 }
 
-static void chol_solve(const double *L, int n, int nf, double *b)
+/* L L^T y = y and L L^T z = z together; both sweeps read L by rows (the backward
+ * one subtracts each solved entry from those above it), so the factor streams
+ * through once per sweep */
+static void chol_solve2(const double *L, int n, int nf, double *y, double *z)
 {
 	int i, k;
 	for (i = 0; i < nf; i++) {
-		double s = b[i];
+		const double *r = L + (size_t)i * n;
+		double sy = y[i], sz = z[i];
 		for (k = 0; k < i; k++)
-			s -= L[(size_t)i * n + k] * b[k];
-		b[i] = s / L[(size_t)i * n + i];
+			sy -= r[k] * y[k], sz -= r[k] * z[k];
+		y[i] = sy / r[i], z[i] = sz / r[i];
 	}
 	for (i = nf - 1; i >= 0; i--) {
-		double s = b[i];
-		for (k = i + 1; k < nf; k++)
-			s -= L[(size_t)k * n + i] * b[k];
-		b[i] = s / L[(size_t)i * n + i];
+		const double *r = L + (size_t)i * n;
+		double yi = y[i] /= r[i], zi = z[i] /= r[i];
+		for (k = 0; k < i; k++)
+			y[k] -= r[k] * yi, z[k] -= r[k] * zi;
 	}
 }
 
@@ -122,8 +126,7 @@ int simplex_qp(int n, const double *H, const double *g, const double *x, double 
 			y[i] = dot(H + (size_t)fr[i] * n, xa, n) - g[fr[i]], z[i] = 1;
 		if (chol) {
 			double sy = 0, sz = 0;
-			chol_solve(L, n, nf, y);
-			chol_solve(L, n, nf, z);
+			chol_solve2(L, n, nf, y, z);
 			for (i = 0; i < nf; i++)
 				sy += y[i], sz += z[i];
 			mu = (sy - c) / sz;
