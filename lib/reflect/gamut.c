@@ -378,13 +378,12 @@ static int spg(objective_fn obj, const void *ctx, int n, int K, double *x, const
 	return it;
 }
 
-/* The Newton system. Per sample the Hessian of |e|^p in the feature is
- * He_s = w (c1 I + c2 e e^T); through the colour conversion's Jacobian J_s it is
+/* The Newton system. Per sample the Hessian of w |e|^p in the feature is
+ * He_s = c1 I + c2 e e^T; through the colour conversion's Jacobian J_s it is
  * D_s = J_s^T He_s J_s on the image, and H = sum_s G_s^T D_s G_s over the inks'
  * images G_s (3 x K). D is kept by entry across samples, like gamut's GP, so that
  * every product runs along the samples in vector registers. */
 struct newton {
-	double *c1, *c2, *e;      /* ns, ns, 3 ns */
 	double *D;                /* 6 x nsp: D00 D01 D02 D11 D12 D22 */
 	int *S, n;                /* the inks the step may move, n of them */
 	unsigned char *inS;
@@ -394,12 +393,9 @@ struct newton {
 };
 
 /* one block for all the arrays: a projection runs per pixel */
-static void newton_init(struct newton *nw, int K, int ns, int nsp)
+static void newton_init(struct newton *nw, int K, int nsp)
 {
-	double *p = xcalloc((size_t)ns * 5 + (size_t)nsp * (12 + 6 * K) + (size_t)K * (K + 4), sizeof *p);
-	nw->c1 = p, p += ns;
-	nw->c2 = p, p += ns;
-	nw->e = p, p += 3 * ns;
+	double *p = xcalloc((size_t)nsp * (12 + 6 * K) + (size_t)K * (K + 4), sizeof *p);
 	nw->D = p, p += (size_t)6 * nsp;
 	nw->T = p, p += (size_t)3 * nsp * K;
 	nw->A = p, p += (size_t)3 * nsp * K;
@@ -416,24 +412,24 @@ static void newton_init(struct newton *nw, int K, int ns, int nsp)
 
 static void newton_free(struct newton *nw)
 {
-	free(nw->c1), free(nw->S), free(nw->inS);
+	free(nw->D), free(nw->S), free(nw->inS);
 }
 
-/* e, the weights of He and D at the current point (J: its Jacobian) */
+/* D at the current point, whose feature is fe and Jacobian J */
 static void newton_weights(const struct gamut *g, struct newton *nw, const double *fe, const double *Y,
                            const double *J)
 {
 	const double *w = g->m->w, p = g->m->p;
 	int s, a, b, c, nsp = g->nsp;
 	for (s = 0; s < g->m->ns; s++) {
-		double *e = nw->e + 3 * s, e2 = 0, je[3], c1, c2;
+		double e[3], e2 = 0, je[3], c1, c2;
 		const double *Js = J + 9 * s;
 		for (a = 0; a < 3; a++) {
 			e[a] = fe[3 * s + a] - Y[3 * s + a];
 			e2 += e[a] * e[a];
 		}
-		c1 = nw->c1[s] = w[s] * p * (p == 4 ? e2 : pow(e2, p / 2 - 1));
-		c2 = nw->c2[s] = e2 > 0 && p > 2 ? w[s] * p * (p - 2) * (p == 4 ? 1 : pow(e2, p / 2 - 2)) : 0;
+		c1 = w[s] * p * (p == 4 ? e2 : pow(e2, p / 2 - 1));
+		c2 = e2 > 0 && p > 2 ? w[s] * p * (p - 2) * (p == 4 ? 1 : pow(e2, p / 2 - 2)) : 0;
 		for (b = 0; b < 3; b++)
 			je[b] = e[0] * Js[b] + e[1] * Js[3 + b] + e[2] * Js[6 + b];
 		for (b = 0, c = 0; b < 3; b++)
@@ -577,7 +573,7 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 	double *d = xmalloc((size_t)K * sizeof *d), *xn = xmalloc((size_t)K * sizeof *xn);
 	double *xe = xmalloc((size_t)K * sizeof *xe), F, Fn = 0, damp = 1e-9;
 	struct newton nw;
-	newton_init(&nw, K, ns, g->nsp);
+	newton_init(&nw, K, g->nsp);
 	gamut_render(g, x, I);
 	F = image_eval(g, I, Y, fe, J, gs, grad);
 	for (it = 0; it < max_iter; it++) {

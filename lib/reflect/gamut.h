@@ -19,7 +19,7 @@ struct gamut {
 struct proj_opts {
 	int max_iter;       /* default 200 Newton steps, 3000 for the joint problem */
 	double tol;         /* the joint problem: stop when its projected gradient step moves x less (1e-10) */
-	double de_tol;      /* one projection: also stop when a step gains less distance (Delta E; 0: off) */
+	double de_tol;      /* one projection: also stop when a step gains less distance (the metric's, Delta E for the thesis's; 0: off) */
 };
 
 /* For METRIC_THESIS and METRIC_RGB (the rendered metrics). */

@@ -76,7 +76,8 @@ static void pixel_feature(const void *vc, size_t p, double *f)
  * clusters' displacements f(W x_k) - f(y_k), interpolated by inverse squared
  * feature distance to the nn nearest cluster centres (after Lau et al.). The
  * displacements are taken in the metric's feature space (CIELAB images), where
- * adding them is perceptually even; I returns the feature itself. */
+ * adding them is perceptually even. I gets that target, f the pixel's clustering
+ * feature without its position, and x0 (when given) the start. */
 static void displaced_feature(const struct ctx *c, size_t p, double *I, double *f, double *x0)
 {
 	int n = 3 * c->ns, q, s, best[16];
@@ -116,10 +117,10 @@ static void uniform(double *x, int K)
 }
 
 /* Every pixel's own projection (the final clip), pixels with identical weights
- * sharing one. Each stops once a step gains less than SV_DE_TOL in distance: the
- * pixel's ink amounts are then within a fraction of that of their optimum's
- * appearance, three orders below a visible difference, in two thirds of the
- * steps. */
+ * sharing one. Each stops once a step gains less than SV_DE_TOL in distance, three
+ * orders below a visible difference: run to the projection's own limit, the bench's
+ * 1024 x 1024 cluster print takes 48 s instead of 29 and moves by 0.0009 Delta E
+ * on average (formats/svbrdf.md). */
 #define SV_DE_TOL 1e-3
 
 static long clip_unique(const struct ctx *c, int displaced, float *X)
