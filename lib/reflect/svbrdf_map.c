@@ -160,21 +160,25 @@ static long clip_unique(const struct ctx *c, int displaced, float *X)
 	 * previous pixel made each result depend on its neighbours in the table) */
 	nch = (long)((nu + 63) / 64);
 	{
-		double *Xu = xmalloc(nu * K * sizeof *Xu);
+		/* as the print holds them: a megapixel of distinct pixels is 50 MB less */
+		float *Xu = xmalloc(nu * K * sizeof *Xu);
 		#pragma omp parallel for schedule(dynamic) reduction(+:total)
 		for (ch = 0; ch < nch; ch++) {
 			double *I = xmalloc((size_t)ns3 * sizeof *I), *Y = xmalloc((size_t)ns3 * sizeof *Y), F;
-			double *f = xmalloc((size_t)(ns3 + 2) * sizeof *f);
+			double *f = xmalloc((size_t)(ns3 + 2) * sizeof *f), x[256];
 			size_t u;
+			int q;
 			for (u = (size_t)ch * 64; u < nu && u < (size_t)(ch + 1) * 64; u++) {
 				if (displaced) {
-					displaced_feature(c, first[u], Y, f, Xu + u * K);
+					displaced_feature(c, first[u], Y, f, x);
 				} else {
 					pixel_image(c, first[u], I);
 					gamut_target(c->g, I, Y);
-					uniform(Xu + u * K, K);
+					uniform(x, K);
 				}
-				total += gamut_project(c->g, Y, Xu + u * K, &po, &F);
+				total += gamut_project(c->g, Y, x, &po, &F);
+				for (q = 0; q < K; q++)
+					Xu[u * K + q] = (float)x[q];
 			}
 			free(I);
 			free(Y);
@@ -184,7 +188,7 @@ static long clip_unique(const struct ctx *c, int displaced, float *X)
 		progress_end();
 		for (i = 0; i < n; i++)
 			for (int q = 0; q < K; q++)
-				X[i * K + q] = (float)Xu[of[i] * K + q];
+				X[i * K + q] = Xu[of[i] * K + q];
 		free(Xu);
 	}
 	free(table);
