@@ -26,13 +26,17 @@ struct lattice {
 	double *uv;             /* (i, j) -> the cell's centre */
 };
 
+static void lattice_point(const struct lattice *L, int i, int j, double c[2])
+{
+	c[0] = L->u0 + (i + ((j & 1) ? 0.5 : 0)) * L->s, c[1] = L->v0 + j * L->rs;
+}
+
 static void cell_centre(const struct lattice *L, int i, int j, double c[2])
 {
-	if (i >= 0 && j >= 0 && i <= L->mi && j <= L->mj) {
+	if (i >= 0 && j >= 0 && i <= L->mi && j <= L->mj)
 		memcpy(c, L->uv + 2 * ((size_t)j * (L->mi + 1) + i), 2 * sizeof *c);
-		return;
-	}
-	c[0] = L->u0 + (i + ((j & 1) ? 0.5 : 0)) * L->s, c[1] = L->v0 + j * L->rs;
+	else
+		lattice_point(L, i, j, c);
 }
 
 static int classify(const struct fibre_field *F, const struct lattice *L, const double p[3], double gap)
@@ -160,8 +164,7 @@ int fibre_slices(const struct fibre_field *F, const struct fibre *fib, int nf, c
 	for (int j = 0; j <= L.mj; j++)
 		for (int i = 0; i <= L.mi; i++) {
 			L.at[(size_t)j * (L.mi + 1) + i] = -1;
-			L.uv[2 * ((size_t)j * (L.mi + 1) + i)] = L.u0 + (i + ((j & 1) ? 0.5 : 0)) * L.s;
-			L.uv[2 * ((size_t)j * (L.mi + 1) + i) + 1] = L.v0 + j * L.rs;
+			lattice_point(&L, i, j, L.uv + 2 * ((size_t)j * (L.mi + 1) + i));
 		}
 	/* the fibres the mesh prints, where they are: one left out is cladding here too */
 	for (int a = 0; a < nf; a++)

@@ -88,6 +88,15 @@ static void centres_from_sums(size_t nchunks, int d, int k, const double *sum, c
 	}
 }
 
+/* f into its cluster's sum in chunk ch */
+static void add_member(double *sum, double *cnt, size_t ch, int k, int d, int l, const double *f)
+{
+	int j;
+	cnt[ch * k + l] += 1;
+	for (j = 0; j < d; j++)
+		sum[(ch * k + l) * d + j] += f[j];
+}
+
 /* Means of the sample's members (features cached), summed per fixed chunk. */
 static void update(size_t n, const double *cache, int d, int k, const int *label, double *centre)
 {
@@ -96,12 +105,8 @@ static void update(size_t n, const double *cache, int d, int k, const int *label
 	#pragma omp parallel for schedule(dynamic)
 	for (ch = 0; ch < nchunks; ch++) {
 		size_t i;
-		int j;
-		for (i = ch * CHUNK; i < n && i < (ch + 1) * CHUNK; i++) {
-			cnt[ch * k + label[i]] += 1;
-			for (j = 0; j < d; j++)
-				sum[(ch * k + label[i]) * d + j] += cache[i * d + j];
-		}
+		for (i = ch * CHUNK; i < n && i < (ch + 1) * CHUNK; i++)
+			add_member(sum, cnt, ch, k, d, label[i], cache + i * d);
 	}
 	centres_from_sums(nchunks, d, k, sum, cnt, centre);
 	free(sum);
@@ -121,15 +126,11 @@ static void assign_all(kmeans_feature_fn fn, const void *ctx, size_t n, int d, i
 	for (ch = 0; ch < nchunks; ch++) {
 		double *f = xmalloc((size_t)d * sizeof *f);
 		size_t i;
-		int j;
 		for (i = ch * CHUNK; i < n && i < (ch + 1) * CHUNK; i++) {
 			fn(ctx, i, f);
 			label[i] = kmeans_nearest(centre, k, d, f, NULL);
-			if (!recentre)
-				continue;
-			cnt[ch * k + label[i]] += 1;
-			for (j = 0; j < d; j++)
-				sum[(ch * k + label[i]) * d + j] += f[j];
+			if (recentre)
+				add_member(sum, cnt, ch, k, d, label[i], f);
 		}
 		free(f);
 	}
