@@ -121,12 +121,8 @@ static inline __attribute__((always_inline)) void lab_f_body(const double *t, do
 	}
 }
 
-FMA_VARIANTS(lab_f, (const double *t, double *f, double *df, int n), (t, f, df, n))
-
-static void lab_f_n(const double *t, double *f, double *df, int n) { FMA_PICK(lab_f)(t, f, df, n); }
-
 /* t = XYZ / white for n colours, as a flat 3n array. */
-static void white_relative_n(const double *rgb, double *t, int n)
+static inline __attribute__((always_inline)) void white_relative_body(const double *rgb, double *t, int n)
 {
 	const double *m = rgb_to_xyz_d50;
 	double w[9];
@@ -144,35 +140,29 @@ static void white_relative_n(const double *rgb, double *t, int n)
 }
 
 /* L*, a*, b* of colour i from its f(X/Xn), f(Y/Yn), f(Z/Zn). */
-static void lab_from_f(const double *f, double *lab, int i)
+static inline __attribute__((always_inline)) void lab_from_f(const double *f, double *lab, int i)
 {
 	lab[3 * i] = 116 * f[3 * i + 1] - 16;
 	lab[3 * i + 1] = 500 * (f[3 * i] - f[3 * i + 1]);
 	lab[3 * i + 2] = 200 * (f[3 * i + 1] - f[3 * i + 2]);
 }
 
-void lab_from_rgb_n(const double *rgb, double *lab, int n)
+/* n colours from RGB to Lab through the scratch t and f (3n each), with the
+ * Jacobians in jac through the scratch df (3n) unless jac is null: one variant for
+ * the whole chain, so all of it runs at the machine's width. */
+static inline __attribute__((always_inline)) void lab_body(const double *rgb, double *t, double *f, double *df,
+							   double *lab, double *jac, int n)
 {
-	double buf[2 * 3 * 256], *t = n <= 256 ? buf : xmalloc(6 * (size_t)n * sizeof *t), *f = t + 3 * n;
-	int i;
-	white_relative_n(rgb, t, n);
-	lab_f_n(t, f, NULL, 3 * n);
+	const double *m = rgb_to_xyz_d50;
+	int i, j;
+	white_relative_body(rgb, t, n);
+	lab_f_body(t, f, jac ? df : NULL, 3 * n);
 	#pragma omp simd
 	for (i = 0; i < n; i++)
 		lab_from_f(f, lab, i);
-	if (t != buf)
-		free(t);
-}
-
-void lab_from_rgb_jac_n(const double *rgb, double *lab, double *jac, int n)
-{
-	const double *m = rgb_to_xyz_d50;
-	double buf[3 * 3 * 256], *t = n <= 256 ? buf : xmalloc(9 * (size_t)n * sizeof *t), *f = t + 3 * n, *df = f + 3 * n;
-	int i, j;
-	white_relative_n(rgb, t, n);
-	lab_f_n(t, f, df, 3 * n);
-	for (i = 0; i < n; i++) {
-		lab_from_f(f, lab, i);
+	if (!jac)
+		return;
+	for (i = 0; i < n; i++)
 		for (j = 0; j < 3; j++) {
 			double dx = df[3 * i] / d50_white[0] * m[j], dy = df[3 * i + 1] / d50_white[1] * m[3 + j];
 			double dz = df[3 * i + 2] / d50_white[2] * m[6 + j];
@@ -180,20 +170,29 @@ void lab_from_rgb_jac_n(const double *rgb, double *lab, double *jac, int n)
 			jac[9 * i + 3 + j] = 500 * (dx - dy);
 			jac[9 * i + 6 + j] = 200 * (dy - dz);
 		}
-	}
+}
+
+FMA_VARIANTS(lab, (const double *rgb, double *t, double *f, double *df, double *lab, double *jac, int n),
+	     (rgb, t, f, df, lab, jac, n))
+
+void lab_from_rgb_n(const double *rgb, double *lab, int n)
+{
+	double buf[2 * 3 * 256], *t = n <= 256 ? buf : xmalloc(6 * (size_t)n * sizeof *t);
+	FMA_PICK(lab)(rgb, t, t + 3 * n, NULL, lab, NULL, n);
+	if (t != buf)
+		free(t);
+}
+
+void lab_from_rgb_jac_n(const double *rgb, double *lab, double *jac, int n)
+{
+	double buf[3 * 3 * 256], *t = n <= 256 ? buf : xmalloc(9 * (size_t)n * sizeof *t);
+	FMA_PICK(lab)(rgb, t, t + 3 * n, t + 6 * n, lab, jac, n);
 	if (t != buf)
 		free(t);
 }
 
 /* The single-colour forms are the n = 1 case, so there is one cube root and one
  * formula to trust. */
-void lab_from_xyz(const double xyz[3], double lab[3])
-{
-	double t[3] = {xyz[0] / d50_white[0], xyz[1] / d50_white[1], xyz[2] / d50_white[2]}, f[3];
-	lab_f_n(t, f, NULL, 3);
-	lab_from_f(f, lab, 0);
-}
-
 void lab_from_rgb(const double rgb[3], double lab[3])
 {
 	lab_from_rgb_n(rgb, lab, 1);

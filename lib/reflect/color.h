@@ -10,7 +10,6 @@ extern const double d50_white[3];
 extern double rgb_to_xyz_d50[9];
 void color_init(void);
 void xyz_from_rgb(const double rgb[3], double xyz[3]);
-void lab_from_xyz(const double xyz[3], double lab[3]);
 void lab_from_rgb(const double rgb[3], double lab[3]);
 /* n interleaved colours at once (the metric's inner loop); lab may not alias rgb. */
 void lab_from_rgb_n(const double *rgb, double *lab, int n);

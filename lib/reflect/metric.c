@@ -47,17 +47,23 @@ static void normalise(double *w, int n)
 }
 
 /* rows per block of the render: three vectors of four doubles, times three channels,
- * is nine accumulators, which with three weights fit AVX2's sixteen registers */
+ * is nine accumulators, which with three weights fit AVX2's sixteen registers; with
+ * AVX-512, three vectors of eight, so the rows are padded to pairs of blocks */
 #define BLOCK 12
 
 static int blocks(const struct metric *m) { return (m->ns + BLOCK - 1) / BLOCK; }
+static int row_width(const struct metric *m) { return 2 * BLOCK * ((m->ns + 2 * BLOCK - 1) / (2 * BLOCK)); }
 
 /* RT from the ns x nh matrix A, which the render needs only transposed */
 static void transpose(struct metric *m, const double *A)
 {
-	int nb = blocks(m), w = BLOCK * nb;
-	m->RT = xcalloc((size_t)w * m->nh, sizeof *m->RT);
-	m->hend = xcalloc((size_t)nb, sizeof *m->hend);
+	int w = row_width(m);
+	/* on a cache line, so that no vector of eight straddles two */
+	m->RT = aligned_alloc(64, (size_t)w * m->nh * sizeof *m->RT);
+	if (!m->RT)
+		die("out of memory (%zu bytes)", (size_t)w * m->nh * sizeof *m->RT);
+	memset(m->RT, 0, (size_t)w * m->nh * sizeof *m->RT);
+	m->hend = xcalloc((size_t)w / BLOCK, sizeof *m->hend);
 	for (int s = 0; s < m->ns; s++)
 		for (int h = 0; h < m->nh; h++) {
 			double r = A[(size_t)s * m->nh + h];
@@ -132,33 +138,53 @@ void metric_free(struct metric *m)
 
 /* The hot loop of every metric and of gamut mapping. Uncoloured: each lane of a
  * vector is one row s, summed over h in order, so every instruction set gives the
- * same sums but for the multiply-add's rounding; rows run in blocks, each to its
- * last nonzero column (the 1/f render is zero past theta_h = 45 + theta_o / 2). */
-static inline __attribute__((always_inline)) void render_blocks_body(const struct metric *m, const double *rho, double *I)
+ * same sums but for the multiply-add's rounding, and either width the same sums;
+ * rows run in blocks, each to its last nonzero column (the 1/f render is zero past
+ * theta_h = 45 + theta_o / 2). Past a row's own last nonzero column it adds zeros. */
+#define RENDER_BLOCK(V, L, nrow, first, hend) do { \
+		V a0 = {0}, a1 = {0}, a2 = {0}, b0 = {0}, b1 = {0}, b2 = {0}, c0 = {0}, c1 = {0}, c2 = {0}; \
+		const double *col = m->RT + (first), *x = rho; \
+		double out[9 * L]; \
+		for (int h = 0; h < (hend); h++, col += w, x += 3) { \
+			V w0, w1, w2; \
+			memcpy(&w0, col, sizeof w0), memcpy(&w1, col + L, sizeof w1), memcpy(&w2, col + 2 * L, sizeof w2); \
+			KEEP(w0, w1, w2); \
+			a0 += w0 * x[0], a1 += w1 * x[0], a2 += w2 * x[0]; \
+			b0 += w0 * x[1], b1 += w1 * x[1], b2 += w2 * x[1]; \
+			c0 += w0 * x[2], c1 += w1 * x[2], c2 += w2 * x[2]; \
+		} \
+		for (int j = 0; j < L; j++) { \
+			out[3 * j] = a0[j], out[3 * j + 1] = b0[j], out[3 * j + 2] = c0[j]; \
+			out[3 * L + 3 * j] = a1[j], out[3 * L + 3 * j + 1] = b1[j], out[3 * L + 3 * j + 2] = c1[j]; \
+			out[6 * L + 3 * j] = a2[j], out[6 * L + 3 * j + 1] = b2[j], out[6 * L + 3 * j + 2] = c2[j]; \
+		} \
+		memcpy(I + 3 * (size_t)(first), out, 3 * (size_t)(nrow) * sizeof *out); \
+	} while (0)
+
+#define KEEP(a, b, c) do { } while (0)
+static inline __attribute__((always_inline)) void render_blocks4(const struct metric *m, const double *rho, double *I)
 {
-	int nb = blocks(m), w = BLOCK * nb;
-	for (int b = 0; b < nb; b++) {
-		v4 a0 = {0}, a1 = {0}, a2 = {0}, b0 = {0}, b1 = {0}, b2 = {0}, c0 = {0}, c1 = {0}, c2 = {0};
-		const double *col = m->RT + BLOCK * b, *x = rho;
-		double out[3 * BLOCK];
+	int w = row_width(m);
+	for (int b = 0; b < blocks(m); b++) {
 		int n = m->ns - BLOCK * b < BLOCK ? m->ns - BLOCK * b : BLOCK;
-		for (int h = 0; h < m->hend[b]; h++, col += w, x += 3) {
-			v4 w0, w1, w2;
-			memcpy(&w0, col, sizeof w0), memcpy(&w1, col + 4, sizeof w1), memcpy(&w2, col + 8, sizeof w2);
-			a0 += w0 * x[0], a1 += w1 * x[0], a2 += w2 * x[0];
-			b0 += w0 * x[1], b1 += w1 * x[1], b2 += w2 * x[1];
-			c0 += w0 * x[2], c1 += w1 * x[2], c2 += w2 * x[2];
-		}
-		for (int j = 0; j < 4; j++) {
-			out[3 * j] = a0[j], out[3 * j + 1] = b0[j], out[3 * j + 2] = c0[j];
-			out[12 + 3 * j] = a1[j], out[13 + 3 * j] = b1[j], out[14 + 3 * j] = c1[j];
-			out[24 + 3 * j] = a2[j], out[25 + 3 * j] = b2[j], out[26 + 3 * j] = c2[j];
-		}
-		memcpy(I + 3 * BLOCK * b, out, 3 * (size_t)n * sizeof *out);
+		RENDER_BLOCK(v4, 4, n, BLOCK * b, m->hend[b]);
 	}
 }
 
-FMA_VARIANTS(render_blocks, (const struct metric *m, const double *rho, double *I), (m, rho, I))
+static void render_blocks_any(const struct metric *m, const double *rho, double *I) { render_blocks4(m, rho, I); }
+TARGET_FMA static void render_blocks_fma(const struct metric *m, const double *rho, double *I) { render_blocks4(m, rho, I); }
+
+#undef KEEP
+#define KEEP(a, b, c) __asm__("" : "+v"(a), "+v"(b), "+v"(c))
+TARGET_AVX512 static void render_blocks_avx512(const struct metric *m, const double *rho, double *I)
+{
+	int w = row_width(m);
+	for (int b = 0; b < w / (2 * BLOCK); b++) {
+		int n = m->ns - 2 * BLOCK * b < 2 * BLOCK ? m->ns - 2 * BLOCK * b : 2 * BLOCK;
+		int hend = m->hend[2 * b] > m->hend[2 * b + 1] ? m->hend[2 * b] : m->hend[2 * b + 1];
+		RENDER_BLOCK(v8, 8, n, 2 * BLOCK * b, hend);
+	}
+}
 
 /* A map's sphere: a row of R per channel against that channel of rho, planar so
  * the dot products run over contiguous memory (omp simd allows the reordered

@@ -16,7 +16,7 @@ struct metric {
 	double *w;         /* ns weights, summing to 1 */
 	/* the render matrix for THESIS and RGB: ns x 3 x nh when coloured (a map), in R;
 	 * otherwise one ns x nh for all channels (radially symmetric environment),
-	 * kept transposed in RT (RT[h][s], rows padded to blocks of 12, each block
+	 * kept transposed in RT (RT[h][s], rows padded to pairs of blocks of 12, each block
 	 * zero past its hend) */
 	double *R;
 	int coloured;

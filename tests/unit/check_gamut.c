@@ -12,6 +12,7 @@
 #include "rho.h"
 #include "svbrdf_map.h"
 #include "unit.h"
+#include "vec4.h"
 #include "../nlopt_gamut.h"
 
 static struct afs_axis th, to;
@@ -112,6 +113,43 @@ START_TEST(projection_agrees_with_slsqp)
 	}
 	gamut_free(&g);
 	free(W);
+}
+END_TEST
+
+/* The variants FMA_PICK chooses (vec4.h): AVX-512 and AVX2 with FMA give the same
+ * bytes, the plain x86-64 one the same values within rounding. */
+START_TEST(instruction_set_variants_agree)
+{
+	struct brdf_set inks = {0}, merl = {0};
+	struct reduction red = {REDUCE_MEAN, 45 * M_PI / 180};
+	struct gamut g;
+	double W[12 * 270], rho[270], I[270], Y[270], f[3][270], x[3][12], F[3];
+	int i, q, c, bad, cap = simd_cap;
+	setup();
+	brdf_table_read("examples/inks/inks-12.tsv", -1, &inks);
+	brdf_table_read("examples/merl/merl-abc.tsv", BRDF_ABC, &merl);
+	for (i = 0; i < 12; i++)
+		rho_from_brdf(&inks.b[i], &red, &th, W + i * 270, &bad);
+	gamut_init(&g, &m, 12, W);
+	for (i = 0; i < 100; i += 7) {
+		rho_from_brdf(&merl.b[i], &red, &th, rho, &bad);
+		for (c = SIMD_ANY; c <= SIMD_AVX512; c++) {
+			simd_cap = c;
+			metric_feature(&m, rho, f[c]);
+			metric_render(&m, rho, I);
+			gamut_target(&g, I, Y);
+			for (q = 0; q < 12; q++)
+				x[c][q] = 1.0 / 12;
+			gamut_project(&g, Y, x[c], NULL, &F[c]);
+		}
+		simd_cap = cap;
+		ck_assert_mem_eq(f[SIMD_FMA], f[SIMD_AVX512], sizeof f[0]);
+		ck_assert_mem_eq(x[SIMD_FMA], x[SIMD_AVX512], sizeof x[0]);
+		ck_assert(F[SIMD_FMA] == F[SIMD_AVX512]);
+		ck_assert_double_le(metric_distance(&m, f[SIMD_ANY], f[SIMD_AVX512]), 1e-12);
+		ck_assert_double_le(fabs(pow(F[SIMD_ANY], 0.25) - pow(F[SIMD_AVX512], 0.25)), 1e-9);
+	}
+	gamut_free(&g);
 }
 END_TEST
 
@@ -250,6 +288,7 @@ Suite *suite_gamut(void)
 	TCase *tc = tcase_create("gamut");
 	tcase_set_timeout(tc, 300);
 	tcase_add_test(tc, projection_agrees_with_slsqp);
+	tcase_add_test(tc, instruction_set_variants_agree);
 	tcase_add_test(tc, edge_contrast_and_halo);
 	tcase_add_test(tc, gradient_variation_survives_clustering);
 	tcase_add_test(tc, in_gamut_svbrdf_comes_back_unchanged);
