@@ -248,14 +248,48 @@ void metric_feature(const struct metric *m, const double *rho, double *f)
 	}
 }
 
+/* The L4 sum, four samples to a vector: lane j sums the samples j mod 4 in order. */
+static inline __attribute__((always_inline)) double l4_body(const double *w, int ns, const double *f1,
+							     const double *f2)
+{
+	v4 acc = {0};
+	double sum;
+	int s = 0;
+	for (; s + 4 <= ns; s += 4) {
+		const double *p = f1 + 3 * s, *q = f2 + 3 * s;
+		v4 a = {p[0] - q[0], p[3] - q[3], p[6] - q[6], p[9] - q[9]};
+		v4 b = {p[1] - q[1], p[4] - q[4], p[7] - q[7], p[10] - q[10]};
+		v4 c = {p[2] - q[2], p[5] - q[5], p[8] - q[8], p[11] - q[11]}, ws, d2;
+		memcpy(&ws, w + s, sizeof ws);
+		d2 = a * a + b * b + c * c;
+		acc += ws * (d2 * d2);
+	}
+	sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+	for (; s < ns; s++) {
+		double a = f1[3 * s] - f2[3 * s], b = f1[3 * s + 1] - f2[3 * s + 1], c = f1[3 * s + 2] - f2[3 * s + 2];
+		double d2 = a * a + b * b + c * c;
+		sum += w[s] * (d2 * d2);
+	}
+	return sum;
+}
+
+TARGET_AVX512 static double l4_avx512(const double *w, int ns, const double *f1, const double *f2)
+{
+	return l4_body(w, ns, f1, f2);
+}
+TARGET_FMA static double l4_fma(const double *w, int ns, const double *f1, const double *f2) { return l4_body(w, ns, f1, f2); }
+static double l4_any(const double *w, int ns, const double *f1, const double *f2) { return l4_body(w, ns, f1, f2); }
+
 double metric_distance(const struct metric *m, const double *f1, const double *f2)
 {
 	double acc = 0;
 	int s;
+	if (m->p == 4)
+		return sqrt(sqrt(FMA_PICK(l4)(m->w, m->ns, f1, f2)));
 	for (s = 0; s < m->ns; s++) {
 		double a = f1[3 * s] - f2[3 * s], b = f1[3 * s + 1] - f2[3 * s + 1], c = f1[3 * s + 2] - f2[3 * s + 2];
 		double d2 = a * a + b * b + c * c;
-		acc += m->w[s] * (m->p == 4 ? d2 * d2 : m->p == 2 ? d2 : pow(d2, m->p / 2));
+		acc += m->w[s] * (m->p == 2 ? d2 : pow(d2, m->p / 2));
 	}
-	return m->p == 4 ? sqrt(sqrt(acc)) : m->p == 2 ? sqrt(acc) : pow(acc, 1 / m->p);
+	return m->p == 2 ? sqrt(acc) : pow(acc, 1 / m->p);
 }
