@@ -11,10 +11,6 @@
 #include "vec4.h"
 #include "util.h"
 
-/* cblas.h pulls in complex.h, whose I would shadow our images */
-#include <cblas.h>
-#undef I
-
 void gamut_init(struct gamut *g, const struct metric *m, int K, const double *inks)
 {
 	int i, ns = m->ns, nh = m->nh;
@@ -387,19 +383,19 @@ struct newton {
 	double *D;                /* 6 x nsp: D00 D01 D02 D11 D12 D22 */
 	int *S, n;                /* the inks the step may move, n of them */
 	unsigned char *inS;
-	double *T, *H;            /* n x 3 x nsp: D G_i for the inks of S; n x n */
-	double *A;                /* n x 3 x nsp: G_i for the inks of S, for BLAS */
+	double *T;                /* n x 3 x nsp: D G_i for the inks of S */
+	double *H0, *H;           /* G^T D G over S, upper triangle at row stride K; damped, n x n */
 	double *xS, *gS, *dS, *Hd, *v, *z;
 };
 
 /* one block for all the arrays: a projection runs per pixel */
 static void newton_init(struct newton *nw, int K, int nsp)
 {
-	double *p = xcalloc((size_t)nsp * (12 + 6 * K) + (size_t)K * (K + 4), sizeof *p);
+	double *p = xcalloc((size_t)nsp * (12 + 3 * K) + (size_t)K * (2 * K + 4), sizeof *p);
 	nw->D = p, p += (size_t)6 * nsp;
 	nw->T = p, p += (size_t)3 * nsp * K;
-	nw->A = p, p += (size_t)3 * nsp * K;
 	nw->H = p, p += (size_t)K * K;
+	nw->H0 = p, p += (size_t)K * K;
 	nw->xS = p, p += K;
 	nw->gS = p, p += K;
 	nw->dS = p, p += K;
@@ -458,28 +454,82 @@ static inline __attribute__((always_inline)) void d_times(const double *D, int n
 	}
 }
 
+/* H[a][k] = G_a . T_k over m entries, each pair summed in four lanes (lane j takes
+ * the entries j mod 4, in order) and the lanes as (0 + 1) + (2 + 3), so a pair's sum
+ * does not depend on the tile it falls in. A 4 x 2 tile loads six vectors for eight
+ * multiply-adds, where one dot product at a time loads two for one. */
+static inline double lanes_sum(v4 a) { return (a[0] + a[1]) + (a[2] + a[3]); }
+
+#define TILE_ROW(r) const double *g##r = g->GP + (size_t)nw->S[a0 + r] * m
+#define TILE_LOAD(v, p) v4 v; memcpy(&v, (p) + q, sizeof v)
+
+static inline __attribute__((always_inline)) void tile42(const struct gamut *g, struct newton *nw, int m, int a0, int k0)
+{
+	TILE_ROW(0); TILE_ROW(1); TILE_ROW(2); TILE_ROW(3);
+	const double *t0 = nw->T + (size_t)k0 * m, *t1 = t0 + m;
+	v4 s00 = {0}, s01 = {0}, s10 = {0}, s11 = {0}, s20 = {0}, s21 = {0}, s30 = {0}, s31 = {0};
+	double *H = nw->H0 + (size_t)a0 * g->K + k0;
+	int q, n = g->K;
+	for (q = 0; q < m; q += 4) {
+		TILE_LOAD(u, t0); TILE_LOAD(v, t1);
+		TILE_LOAD(x0, g0); TILE_LOAD(x1, g1); TILE_LOAD(x2, g2); TILE_LOAD(x3, g3);
+		s00 += x0 * u, s01 += x0 * v, s10 += x1 * u, s11 += x1 * v;
+		s20 += x2 * u, s21 += x2 * v, s30 += x3 * u, s31 += x3 * v;
+	}
+	H[0] = lanes_sum(s00), H[1] = lanes_sum(s01), H[n] = lanes_sum(s10), H[n + 1] = lanes_sum(s11);
+	H[2 * n] = lanes_sum(s20), H[2 * n + 1] = lanes_sum(s21), H[3 * n] = lanes_sum(s30), H[3 * n + 1] = lanes_sum(s31);
+}
+
+static inline __attribute__((always_inline)) void tile22(const struct gamut *g, struct newton *nw, int m, int a0, int k0)
+{
+	TILE_ROW(0); TILE_ROW(1);
+	const double *t0 = nw->T + (size_t)k0 * m, *t1 = t0 + m;
+	v4 s00 = {0}, s01 = {0}, s10 = {0}, s11 = {0};
+	double *H = nw->H0 + (size_t)a0 * g->K + k0;
+	int q, n = g->K;
+	for (q = 0; q < m; q += 4) {
+		TILE_LOAD(u, t0); TILE_LOAD(v, t1); TILE_LOAD(x0, g0); TILE_LOAD(x1, g1);
+		s00 += x0 * u, s01 += x0 * v, s10 += x1 * u, s11 += x1 * v;
+	}
+	H[0] = lanes_sum(s00), H[1] = lanes_sum(s01), H[n] = lanes_sum(s10), H[n + 1] = lanes_sum(s11);
+}
+
+static inline __attribute__((always_inline)) void tile11(const struct gamut *g, struct newton *nw, int m, int a0, int k0)
+{
+	TILE_ROW(0);
+	const double *t0 = nw->T + (size_t)k0 * m;
+	v4 s00 = {0};
+	int q;
+	for (q = 0; q < m; q += 4) {
+		TILE_LOAD(u, t0); TILE_LOAD(x0, g0);
+		s00 += x0 * u;
+	}
+	nw->H0[(size_t)a0 * g->K + k0] = lanes_sum(s00);
+}
+
 /* H_SS, restricted to the inks of S: the system's size is the inks in play, not
- * all K */
-static inline __attribute__((always_inline)) void newton_hessian_body(const struct gamut *g, struct newton *nw)
+ * all K. Columns from `from` on, by tiles down to the diagonal: inks that join S
+ * join at its end, and only their columns are new. */
+static inline __attribute__((always_inline)) void newton_hessian_body(const struct gamut *g, struct newton *nw,
+								      int from)
 {
 	int n = nw->n, m = 3 * g->nsp, a, k;
-	for (k = 0; k < n; k++)
+	for (k = from; k < n; k++)
 		d_times(nw->D, g->nsp, g->GP + (size_t)nw->S[k] * m, nw->T + (size_t)k * m);
-	/* for the few inks of most steps BLAS spends longer packing than multiplying */
-	if (n <= 16) {
-		for (a = 0; a < n; a++)
-			for (k = a; k < n; k++)
-				nw->H[a * n + k] = nw->H[k * n + a] = dot_v4(g->GP + (size_t)nw->S[a] * m, nw->T + (size_t)k * m, m);
-		return;
+	/* column pairs k, k + 1: rows 0 .. k + 1 (row k + 1 of column k is below the
+	 * diagonal and not read) */
+	for (k = from; k + 2 <= n; k += 2) {
+		for (a = 0; a + 4 <= k + 2; a += 4)
+			tile42(g, nw, m, a, k);
+		for (; a + 2 <= k + 2; a += 2)
+			tile22(g, nw, m, a, k);
+		if (a < k + 2)
+			tile11(g, nw, m, a, k), tile11(g, nw, m, a, k + 1);
 	}
-	for (k = 0; k < n; k++)
-		memcpy(nw->A + (size_t)k * m, g->GP + (size_t)nw->S[k] * m, (size_t)m * sizeof *nw->A);
-	cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, n, n, m, 1.0, nw->A, m, nw->T, m, 0.0, nw->H, n);
-	for (a = 0; a < n; a++)
-		for (k = 0; k < a; k++)
-			nw->H[a * n + k] = nw->H[k * n + a];
+	for (a = 0; k < n && a <= k; a++)
+		tile11(g, nw, m, a, k);
 }
-FMA_VARIANTS(newton_hessian, (const struct gamut *g, struct newton *nw), (g, nw))
+FMA_VARIANTS(newton_hessian, (const struct gamut *g, struct newton *nw, int from), (g, nw, from))
 
 /* (H d)_i for every ink, d living on S: sum_s G_i,s^T D_s G_S,s d, so the inks outside
  * S cost one product each rather than their rows of H */
@@ -507,23 +557,25 @@ FMA_VARIANTS(newton_hessian_times, (const struct gamut *g, struct newton *nw), (
 static int newton_step(const struct gamut *g, struct newton *nw, const double *x, const double *grad,
                        double damp, double *d)
 {
-	void (*hessian)(const struct gamut *, struct newton *) = FMA_PICK(newton_hessian);
+	void (*hessian)(const struct gamut *, struct newton *, int) = FMA_PICK(newton_hessian);
 	void (*hessian_times)(const struct gamut *, struct newton *) = FMA_PICK(newton_hessian_times);
 	int K = g->K, i, k, more;
 	double mu = 0;
+	nw->n = 0;
 	for (i = 0; i < K; i++)
-		nw->inS[i] = x[i] > 0;
+		if ((nw->inS[i] = x[i] > 0))
+			nw->S[nw->n++] = i;
+	hessian(g, nw, 0);
 	do {
 		double tr = 0;
-		nw->n = 0;
-		for (i = 0; i < K; i++)
-			if (nw->inS[i])
-				nw->S[nw->n++] = i;
-		hessian(g, nw);
-		for (k = 0; k < nw->n; k++)
-			tr += nw->H[k * nw->n + k];
-		for (k = 0; k < nw->n; k++) {
-			nw->H[k * nw->n + k] += damp * (tr / nw->n + 1e-30);
+		int n = nw->n, a;
+		for (k = 0; k < n; k++)
+			tr += nw->H0[(size_t)k * K + k];
+		for (a = 0; a < n; a++)
+			for (k = 0; k < n; k++)
+				nw->H[a * n + k] = a <= k ? nw->H0[(size_t)a * K + k] : nw->H0[(size_t)k * K + a];
+		for (k = 0; k < n; k++) {
+			nw->H[k * n + k] += damp * (tr / n + 1e-30);
 			nw->xS[k] = x[nw->S[k]];
 			nw->gS[k] = grad[nw->S[k]];
 		}
@@ -535,7 +587,9 @@ static int newton_step(const struct gamut *g, struct newton *nw, const double *x
 			/* the QP's own tolerance for releasing a bound */
 			for (i = 0; i < K; i++)
 				if (!nw->inS[i] && grad[i] + mu + nw->Hd[i] < -1e-14)
-					nw->inS[i] = 1, more = 1;
+					nw->inS[i] = 1, nw->S[nw->n++] = i, more = 1;
+			if (more)
+				hessian(g, nw, n);
 		}
 	} while (more);
 	memset(d, 0, (size_t)K * sizeof *d);
