@@ -15,19 +15,18 @@
  * deleted from L by Givens rotations and one released is appended, so an iteration
  * costs O(nf^2) instead of the O(nf^3) of a new elimination. The KKT system
  * H_FF d_F + mu 1 = r, 1.d_F = c is solved through y = H_FF^-1 r, z = H_FF^-1 1. */
+__attribute__((target_clones("avx2", "default")))
+static double dot(const double *a, const double *b, int n) { return dot_v4(a, b, n); }
+
 static int chol_append(double *L, int n, int nf, const double *H, const int *fr, int v)
 {
 	double *row = L + (size_t)nf * n, s;
-	int j, k;
+	int j;
 	for (j = 0; j < nf; j++) {
-		s = H[(size_t)v * n + fr[j]];
-		for (k = 0; k < j; k++)
-			s -= row[k] * L[(size_t)j * n + k];
+		s = H[(size_t)v * n + fr[j]] - dot(row, L + (size_t)j * n, j);
 		row[j] = s / L[(size_t)j * n + j];
 	}
-	s = H[(size_t)v * n + v];
-	for (k = 0; k < nf; k++)
-		s -= row[k] * row[k];
+	s = H[(size_t)v * n + v] - dot(row, row, nf);
 	/* a pivot lost to rounding against the diagonal means the block is not
 	 * numerically positive definite: let elimination with pivoting take over */
 	if (!(s > 1e-13 * H[(size_t)v * n + v]))
@@ -60,10 +59,7 @@ static void chol_solve2(const double *L, int n, int nf, double *y, double *z)
 	int i, k;
 	for (i = 0; i < nf; i++) {
 		const double *r = L + (size_t)i * n;
-		double sy = y[i], sz = z[i];
-		for (k = 0; k < i; k++)
-			sy -= r[k] * y[k], sz -= r[k] * z[k];
-		y[i] = sy / r[i], z[i] = sz / r[i];
+		y[i] = (y[i] - dot(r, y, i)) / r[i], z[i] = (z[i] - dot(r, z, i)) / r[i];
 	}
 	for (i = nf - 1; i >= 0; i--) {
 		const double *r = L + (size_t)i * n;
@@ -72,9 +68,6 @@ static void chol_solve2(const double *L, int n, int nf, double *y, double *z)
 			y[k] -= r[k] * yi, z[k] -= r[k] * zi;
 	}
 }
-
-__attribute__((target_clones("avx2", "default")))
-static double dot(const double *a, const double *b, int n) { return dot_v4(a, b, n); }
 
 /* The KKT system of the free set by elimination with pivoting: the fallback when
  * the free block is not numerically positive definite. y gets d_F; returns mu. */
