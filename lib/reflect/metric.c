@@ -171,7 +171,19 @@ static inline __attribute__((always_inline)) void render_blocks4(const struct me
 	}
 }
 
-static void render_blocks_any(const struct metric *m, const double *rho, double *I) { render_blocks4(m, rho, I); }
+/* SSE2 holds two doubles a register: nine accumulators of four would spill, so
+ * each block of 12 rows runs as two of 6 (the same sums) */
+typedef double v2 __attribute__((vector_size(16)));
+static void render_blocks_any(const struct metric *m, const double *rho, double *I)
+{
+	int w = row_width(m);
+	for (int b = 0; b < blocks(m); b++)
+		for (int half = 0; half < 2; half++) {
+			int first = BLOCK * b + 6 * half, n = m->ns - first < 6 ? m->ns - first : 6;
+			if (n > 0)
+				RENDER_BLOCK(v2, 2, n, first, m->hend[b]);
+		}
+}
 TARGET_FMA static void render_blocks_fma(const struct metric *m, const double *rho, double *I) { render_blocks4(m, rho, I); }
 
 #undef KEEP
