@@ -523,8 +523,8 @@ static inline __attribute__((always_inline)) void newton_hessian_body(const stru
 			tile42(g, nw, m, a, k);
 		for (; a + 2 <= k + 2; a += 2)
 			tile22(g, nw, m, a, k);
-		if (a < k + 2)
-			tile11(g, nw, m, a, k), tile11(g, nw, m, a, k + 1);
+		if (a < k + 2)      /* a = k + 1: the diagonal only */
+			tile11(g, nw, m, a, k + 1);
 	}
 	for (a = 0; k < n && a <= k; a++)
 		tile11(g, nw, m, a, k);

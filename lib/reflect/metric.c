@@ -161,6 +161,9 @@ void metric_free(struct metric *m)
 		memcpy(I + 3 * (size_t)(first), out, 3 * (size_t)(nrow) * sizeof *out); \
 	} while (0)
 
+/* KEEP(weights) holds them in registers where there are enough (AVX-512's 32):
+ * left alone, GCC reads each from memory again for every channel, three times the
+ * loads, and the render waits on them */
 #define KEEP(a, b, c) do { } while (0)
 static inline __attribute__((always_inline)) void render_blocks4(const struct metric *m, const double *rho, double *I)
 {

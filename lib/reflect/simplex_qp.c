@@ -10,14 +10,14 @@
 #include "vec4.h"
 #include "util.h"
 
+__attribute__((target_clones("avx2", "default")))
+static double dot(const double *a, const double *b, int n) { return dot_v4(a, b, n); }
+
 /* The Cholesky form. L (nf x nf, lower, row stride n) factors H_FF for the free
  * variables fr[0..nf) in the order they joined; a variable that becomes bound is
  * deleted from L by Givens rotations and one released is appended, so an iteration
  * costs O(nf^2) instead of the O(nf^3) of a new elimination. The KKT system
  * H_FF d_F + mu 1 = r, 1.d_F = c is solved through y = H_FF^-1 r, z = H_FF^-1 1. */
-__attribute__((target_clones("avx2", "default")))
-static double dot(const double *a, const double *b, int n) { return dot_v4(a, b, n); }
-
 static int chol_append(double *L, int n, int nf, const double *H, const int *fr, int v)
 {
 	double *row = L + (size_t)nf * n, s;
