@@ -288,12 +288,7 @@ static inline __attribute__((always_inline)) double l4_body(const double *w, int
 	return sum;
 }
 
-TARGET_AVX512 static double l4_avx512(const double *w, int ns, const double *f1, const double *f2)
-{
-	return l4_body(w, ns, f1, f2);
-}
-TARGET_FMA static double l4_fma(const double *w, int ns, const double *f1, const double *f2) { return l4_body(w, ns, f1, f2); }
-static double l4_any(const double *w, int ns, const double *f1, const double *f2) { return l4_body(w, ns, f1, f2); }
+FMA_VARIANTS_RET(double, l4, (const double *w, int ns, const double *f1, const double *f2), (w, ns, f1, f2))
 
 double metric_distance(const struct metric *m, const double *f1, const double *f2)
 {

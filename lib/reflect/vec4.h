@@ -60,11 +60,16 @@ static inline int cpu_has_avx512(void)
 #define TARGET_AVX512 __attribute__((target("avx512f,avx512vl,avx512dq,avx2,fma,prefer-vector-width=512"), \
 					optimize("fp-contract=fast")))
 
-/* name##_avx512, name##_fma and name##_any from the always-inline void name##_body:
+/* name##_avx512, name##_fma and name##_any from the always-inline name##_body (void;
+ * FMA_VARIANTS_RET for a body that returns type):
  * for AVX-512, for AVX2 with fused multiply-adds, and for any x86-64; FMA_PICK(name)
  * chooses at run time. Bodies keep the order of their sums (elementwise loops, or
  * sums written out in v4 lanes), so a wider vector changes no result: the variants
  * differ by the multiply-adds' rounding alone, and the first two not at all. */
+#define FMA_VARIANTS_RET(type, name, params, args) \
+	TARGET_AVX512 static type name##_avx512 params { return name##_body args; } \
+	TARGET_FMA static type name##_fma params { return name##_body args; } \
+	static type name##_any params { return name##_body args; }
 #define FMA_VARIANTS(name, params, args) \
 	TARGET_AVX512 static void name##_avx512 params { name##_body args; } \
 	TARGET_FMA static void name##_fma params { name##_body args; } \
