@@ -16,7 +16,7 @@
 #include "correlation.h"
 #include "util.h"
 
-enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER, O_NOTHIN, O_GCVF, O_MATERIALS, O_ALLOWNARROW };
+enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER, O_NOTHIN, O_GCVF, O_MATERIALS, O_ALLOWNARROW, O_COREFINE };
 
 int main(int argc, char **argv)
 {
@@ -30,11 +30,12 @@ int main(int argc, char **argv)
 		{"cladding-stl", required_argument, 0, O_CLAD}, {"3mf", required_argument, 0, O_3MF},
 		{"slices", required_argument, 0, O_SLICES}, {"dpi", required_argument, 0, O_DPI}, {"layer", required_argument, 0, O_LAYER},
 		{"no-thin", no_argument, 0, O_NOTHIN}, {"gcvf", required_argument, 0, O_GCVF},
-		{"materials", required_argument, 0, O_MATERIALS}, {"allow-narrow", no_argument, 0, O_ALLOWNARROW}, {0}};
+		{"materials", required_argument, 0, O_MATERIALS}, {"allow-narrow", no_argument, 0, O_ALLOWNARROW},
+		{"corefine", no_argument, 0, O_COREFINE}, {0}};
 	const char *output = NULL, *statsfile = NULL, *picture = NULL, *cores = NULL, *clad = NULL, *tmf = NULL, *slices = NULL, *gcvf = NULL;
 	char *material[2] = {"VeroClear", "SUP706"};
 	double dpi[2] = {600, 300}, layer = 0.027;
-	int hex = 1, thin = 1, allow_narrow = 0;
+	int hex = 1, thin = 1, allow_narrow = 0, corefine = 0;
 	long maxtri = 0;
 	double gap = 0.15, res = 0.042, tol = 3, maxseg = 2;
 	int c, count = 1000, timing = 0;
@@ -79,6 +80,8 @@ int main(int argc, char **argv)
 			thin = 0;
 		else if (c == O_ALLOWNARROW)
 			allow_narrow = 1;
+		else if (c == O_COREFINE)
+			corefine = 1;
 		else if (c == O_GCVF)
 			gcvf = optarg;
 		else if (c == O_MATERIALS) {
@@ -192,7 +195,7 @@ int main(int argc, char **argv)
 	uv_index_build(&F.m, &uvix);
 	/* slices print the fibres the meshes would: moved off the walls, or left out */
 	int meshes = cores || clad || tmf || slices || gcvf;
-	struct fibre_print_opts po = {gap, res, tol, maxseg, maxtri, thin, meshes, clad || tmf, &gr, &uvix, lat[2], allow_narrow};
+	struct fibre_print_opts po = {gap, res, tol, maxseg, maxtri, thin, meshes, clad || tmf, &gr, &uvix, lat[2], allow_narrow, corefine};
 	if (hex) {
 		int built = fibre_print_build(&F, fib, nf, ij, &po, &pr, err, sizeof err);
 		if (pr.walls.left_out)
@@ -224,8 +227,9 @@ int main(int argc, char **argv)
 	clock_gettime(CLOCK_MONOTONIC, &m1);
 	if (timing)
 		fprintf(stderr, "%s: sections and core mesh in %.3f s (crossing checks and thinning %.3f s), the cladding "
-		        "boolean %.3f s (%d of %d cores' middles joined after it)\n", argv0,
-		        m1.tv_sec - m0.tv_sec + 1e-9 * (m1.tv_nsec - m0.tv_nsec) - t_bool, t_cross, t_bool, pr.joined, pr.tubes);
+		        "boolean %.3f s (%d of %d core ends cut directly, %d of %d cores' middles kept out of the "
+		        "corefinement)\n", argv0, m1.tv_sec - m0.tv_sec + 1e-9 * (m1.tv_nsec - m0.tv_nsec) - t_bool, t_cross,
+		        t_bool, pr.ends_cut, 2 * pr.tubes, pr.joined, pr.tubes);
 
 	/* the bundle: medians and maxima over the connected fibres */
 	double bundle[2][FIBRE_BUNDLE_NCOLS];
@@ -270,6 +274,8 @@ int main(int argc, char **argv)
 		if (clm.nf) {
 			afs_meta_setf(&f, "cladding.triangles", "%d", clm.nf);
 			afs_meta_setf(&f, "cladding.slivers_dropped", "%ld", pr.slivers);
+			afs_meta_setf(&f, "cladding.ends_cut", "%d", pr.ends_cut);
+			afs_meta_setf(&f, "cladding.volume_mm3", "%.17g", trimesh_volume(&clm));
 		}
 		afs_meta_setf(&f, "sections.inside_walls", "%ld", clipped);
 		afs_meta_setf(&f, "fibres.moved_off_walls", "%d", pr.walls.moved);

@@ -33,6 +33,14 @@ vs=$(awk -v z="$zb" 'BEGIN { print -400 * z }')
 near "$(awk -v l="$vl" -v c="$vc" 'BEGIN { print l + c }')" "$vs" "$(awk -v s="$vs" 'BEGIN { print 0.00025 * s }')" "cladding $vl + cores $vc mm^3 fill the solid's $vs to 0.025%, cores inside its walls"
 lt 0 "$(afs-info "$T/pf.afs" | sed -n 's/^  meta sections.inside_walls=//p')"; ok $? "the edge fibres' sections were pulled inside the walls"
 lt 0 "$vl"; ok $? "the cladding is a body"
+# the openings cut directly, and the same cladding by CGAL's corefinement alone
+ends=$(afs-info "$T/pf.afs" | sed -n 's/^  meta cladding.ends_cut=//p')
+lt 0 "$ends"; ok $? "core ends cut directly, without the corefinement ($ends of $((2 * conn)))"
+mesh-fibers -q --corefine --fibres 60 --gap 0.2 --cladding-stl "$T/cladc.stl" -o "$T/pfc.afs" "$T/plane.afs"
+is "$(afs-info "$T/pfc.afs" | sed -n 's/^  meta cladding.ends_cut=//p')" 0 "--corefine: no end cut directly"
+set -- $(for s in pf pfc; do afs-info "$T/$s.afs" | sed -n 's/^  meta cladding.volume_mm3=//p'; done)
+lt "$(awk -v a="$1" -v b="$2" 'BEGIN { d = a - b; print (d < 0 ? -d : d) / b }')" 1e-12
+ok $? "the cut openings and the corefinement give the same cladding volume to 1e-12 ($1, $2 mm^3)"
 if command -v prusa-slicer > /dev/null; then
 	for f in cores.stl clad.stl; do
 		prusa-slicer --info "$T/$f" > "$T/ps" 2>&1

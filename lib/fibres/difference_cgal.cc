@@ -1,8 +1,9 @@
-// difference_cgal.cc: the cladding boolean of lib/fibres/fibre.h, solid minus cores by
-// CGAL's corefinement. Most of each core tube runs inside the solid far from its
-// faces, where the boolean has nothing to cut: that stretch is kept out of the
-// corefinement and its checks, which cost by the face, and joined to the result
-// afterwards: the same mesh, byte for byte, as the whole boolean gives.
+// difference_cgal.cc: the cladding boolean of lib/fibres/fibre.h, solid minus cores:
+// first by cutting the openings where the tubes leave the solid (openings_cgal.cc),
+// else by CGAL's corefinement. Most of each core tube runs inside the solid far
+// from its faces, where the boolean has nothing to cut: that stretch is kept out
+// of the corefinement and its checks, which cost by the face, and joined to the
+// result afterwards: the same mesh, byte for byte, as the whole boolean gives.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/box_intersection_d.h>
@@ -19,13 +20,9 @@
 #include <unordered_map>
 #include <vector>
 
-extern "C" {
-#include "fibre.h"
-}
+#include "tube_cgal.h"
 
 namespace PMP = CGAL::Polygon_mesh_processing;
-typedef CGAL::Exact_predicates_inexact_constructions_kernel EK;
-typedef CGAL::Surface_mesh<EK::Point_3> ESM;
 typedef CGAL::Box_intersection_d::Box_with_info_d<double, 3, long> IBox;
 
 static int fail(char *err, size_t n, const char *msg)
@@ -68,15 +65,6 @@ static int from_sm(const ESM &R, struct trimesh *out, char *err, size_t errlen)
 	return 0;
 }
 
-/* A tube as fibre_core_mesh lays it out: ring s is vertices v0 + 6 s .. + 5, the two
- * end centres follow the rings, segment s's walls are faces f0 + 12 s .. + 11 and the
- * caps the 12 after the walls. Rings s1 < s2 bound the stretch kept out of the
- * boolean (segments s1 .. s2 - 1); s2 = 0 when the whole tube goes in. */
-struct tube {
-	long v0, f0;
-	int nk, s1, s2;
-};
-
 static CGAL::Bbox_3 point_box(const double *p) { return CGAL::Bbox_3(p[0], p[1], p[2], p[0], p[1], p[2]); }
 
 /* the box of rings s .. s + n - 1: it holds every face between them */
@@ -102,9 +90,7 @@ static EK::Triangle_3 triangle(const struct trimesh *m, long f)
 	return EK::Triangle_3(EK::Point_3(p[0], p[1], p[2]), EK::Point_3(q[0], q[1], q[2]), EK::Point_3(r[0], r[1], r[2]));
 }
 
-/* Does the ring at v turn the same way, clearly, at each of its six corners (about
- * the normal of its fan)? */
-static bool convex_ring(const struct trimesh *b, long v)
+bool convex_ring(const struct trimesh *b, long v)
 {
 	double e[6][3], n[3] = {0, 0, 0}, c[6][3], len = 0;
 	for (int k = 0; k < 6; k++)
@@ -127,7 +113,7 @@ static bool convex_ring(const struct trimesh *b, long v)
 /* The stretch of each tube that no face of a meets (exact tests of its walls, and
  * of the boxes of the rings where fans will close the stubs), from the first such
  * segment; the stretch must leave a stub at both ends to be worth its fans. */
-static std::vector<tube> split_tubes(const ESM &A, const struct trimesh *b)
+static std::vector<tube> split_tubes(const ESM &A, const struct trimesh *b, std::vector<char> &near)
 {
 	std::vector<tube> tu(b->ntubes);
 	std::vector<IBox> abox, sbox, rbox;
@@ -151,7 +137,8 @@ static std::vector<tube> split_tubes(const ESM &A, const struct trimesh *b)
 		abox.push_back(IBox(PMP::face_bbox(g, A), (long)at.size()));
 		at.push_back(EK::Triangle_3(A.point(A.source(h)), A.point(A.target(h)), A.point(A.target(A.next(h)))));
 	}
-	std::vector<char> near(segf.size(), 0), ringbad(nring, 0);
+	std::vector<char> ringbad(nring, 0);
+	near.assign(segf.size(), 0);
 	CGAL::box_intersection_d(abox.begin(), abox.end(), sbox.begin(), sbox.end(), [&](const IBox &a, const IBox &s) {
 		for (long g = segf[s.info()]; !near[s.info()] && g < segf[s.info()] + 12; g++) {
 			EK::Triangle_3 w = triangle(b, g);
@@ -374,46 +361,7 @@ static int stretches_meet(const struct trimesh *b, const std::vector<tube> &tu, 
 	return hit >= 0;
 }
 
-/* A face by its corners' exact coordinates, from its least corner on: the same
- * face in two meshes, whatever their vertex numbers. */
-struct fkey {
-	double c[9];
-	bool operator==(const fkey &o) const { return memcmp(c, o.c, sizeof c) == 0; }
-};
-struct fkey_hash {
-	size_t operator()(const fkey &k) const
-	{
-		uint64_t h[9], x = 0;
-		memcpy(h, k.c, sizeof h);
-		for (int i = 0; i < 9; i++)
-			x = (x ^ h[i]) * 0x9E3779B97F4A7C15ULL;
-		return (size_t)(x ^ (x >> 29));
-	}
-};
-
-static fkey face_key(const EK::Point_3 &p, const EK::Point_3 &q, const EK::Point_3 &r)
-{
-	const EK::Point_3 *c[3] = {&p, &q, &r};
-	int s = 0;
-	for (int i = 1; i < 3; i++)
-		if (*c[i] < *c[s])
-			s = i;
-	fkey k;
-	for (int i = 0; i < 3; i++)
-		for (int d = 0; d < 3; d++)
-			k.c[3 * i + d] = CGAL::to_double((*c[(s + i) % 3])[d]);
-	return k;
-}
-
-template <class F> static void each_face(const ESM &m, F fn)
-{
-	for (auto f : m.faces()) {
-		auto h = m.halfedge(f);
-		fn(face_key(m.point(m.source(h)), m.point(m.target(h)), m.point(m.target(m.next(h)))));
-	}
-}
-
-static void faces_sm(const struct trimesh *b, const std::vector<long> &faces, ESM &B)
+void faces_sm(const struct trimesh *b, const std::vector<long> &faces, ESM &B)
 {
 	std::vector<ESM::Vertex_index> v(b->nv);
 	std::vector<char> made(b->nv, 0);
@@ -489,8 +437,7 @@ static int two_ends(const ESM &A, const struct trimesh *b, const std::vector<tub
 	return 0;
 }
 
-/* every edge once each way: the result is closed and consistently oriented */
-static int closed(const struct trimesh *m)
+int trimesh_closed(const struct trimesh *m)
 {
 	std::vector<uint64_t> e;
 	e.reserve(3 * (size_t)m->nf);
@@ -507,25 +454,36 @@ static int closed(const struct trimesh *m)
 	return 1;
 }
 
-extern "C" int trimesh_difference(const struct trimesh *a, const struct trimesh *b, int b_checked, struct trimesh *out,
-                                  char *err, size_t errlen)
+extern "C" int trimesh_difference(const struct trimesh *a, const struct trimesh *b, int flags, struct trimesh *out,
+                                  int *cut_ends, char *err, size_t errlen)
 {
+	*cut_ends = 0;
 	ESM A, B, R;
 	to_sm(a, A);
 	if (!CGAL::is_closed(A))
 		return fail(err, errlen, "a body for the boolean is not closed");
 	if (PMP::does_self_intersect(A))
 		return fail(err, errlen, "the display solid intersects itself");
-	std::vector<tube> tu = b->ntubes ? split_tubes(A, b) : std::vector<tube>();
+	std::vector<char> near;
+	std::vector<tube> tu = b->ntubes ? split_tubes(A, b, near) : std::vector<tube>();
 	bool split = std::any_of(tu.begin(), tu.end(), [](const tube &t) { return t.s2 > 0; });
-	if (split) {
-		double at[3];
-		if (stretches_meet(b, tu, at)) {
+	double at[3];
+	if (!tu.empty()) {
+		/* every tube between its end segments checked against every other */
+		std::vector<tube> mid(tu);
+		for (auto &t : mid)
+			t.s1 = 1, t.s2 = t.nk - 2;
+		if (stretches_meet(b, mid, at)) {
 			snprintf(err, errlen, "the fibre cores cross near (%.2f, %.2f, %.2f): no boolean on them", at[0], at[1], at[2]);
 			return -1;
 		}
+		int corefined;
+		if (!(flags & TRIMESH_COREFINE) && cut_openings(a, b, tu, near, out, &corefined) == 0)
+			return *cut_ends = 2 * (int)tu.size() - corefined, (int)tu.size();
+	}
+	if (split) {
 		if (two_ends(A, b, tu, out) == 0) {
-			if (join_stretches(b, tu, out) == 0 && closed(out))
+			if (join_stretches(b, tu, out) == 0 && trimesh_closed(out))
 				return (int)tu.size();
 			trimesh_free(out);
 		}
@@ -537,7 +495,7 @@ extern "C" int trimesh_difference(const struct trimesh *a, const struct trimesh 
 		to_sm(b, B);
 	if (!CGAL::is_closed(B))
 		return fail(err, errlen, "a body for the boolean is not closed");
-	if (!b_checked && PMP::does_self_intersect(B))
+	if (!(flags & TRIMESH_B_CHECKED) && PMP::does_self_intersect(B))
 		return fail(err, errlen, "the fibre cores intersect each other or themselves (sharp bends or "
 		                         "sections computed apart): no boolean on them");
 	bool ok;
@@ -553,13 +511,13 @@ extern "C" int trimesh_difference(const struct trimesh *a, const struct trimesh 
 		return fail(err, errlen, "the cladding came out open or self-intersecting");
 	if (valid && from_sm(R, out, err, errlen) < 0)
 		return -1;
-	if (split && (!valid || join_stretches(b, tu, out) < 0 || !closed(out))) {
+	if (split && (!valid || join_stretches(b, tu, out) < 0 || !trimesh_closed(out))) {
 		// not as the split assumed: the whole boolean decides
 		struct trimesh whole = *b;
 		if (valid)
 			trimesh_free(out);
 		whole.ntubes = 0, whole.tube_nk = NULL;
-		return trimesh_difference(a, &whole, b_checked, out, err, errlen);
+		return trimesh_difference(a, &whole, flags, out, cut_ends, err, errlen);
 	}
 	return (int)std::count_if(tu.begin(), tu.end(), [](const tube &t) { return t.s2 > 0; });
 }

@@ -134,6 +134,8 @@ void trimesh_canonical(struct trimesh *m);
  * min_volume: the zero-volume slivers a boolean can leave beside its result.
  * Returns how many parts went (lib/fibres/fibre_mesh.c). */
 long trimesh_drop_slivers(struct trimesh *m, double min_volume);
+/* The volume a closed, outward-facing mesh encloses. */
+double trimesh_volume(const struct trimesh *m);
 /* Binary STL through a temporary (lib/fibres/stl.c); `what` fills the 80-byte header. */
 void stl_write(const char *path, const struct trimesh *m, const char *what);
 
@@ -209,13 +211,16 @@ long fibre_cores_untangled(struct fibre *fib, int nf, const int *nb, double tol,
  * the fibres and place in err. */
 int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, int thin,
                         struct trimesh *cores, struct trimesh *pushed, long *shrunk, char *err, size_t errlen);
-/* out = a minus b by CGAL's corefinement; a, b and out checked closed and free of
- * self-intersections, except b when b_checked says the caller has (lib/fibres/mesh_cgal.cc).
- * When b is tubes (b->ntubes), the stretch of each tube that no face of a comes
- * near stays out of the corefinement and is joined to its result afterwards,
- * checked against every other tube. Returns how many tubes were, or -1. */
-int trimesh_difference(const struct trimesh *a, const struct trimesh *b, int b_checked, struct trimesh *out, char *err,
-                       size_t errlen);
+/* out = a minus b; a, b and out checked closed and free of self-intersections,
+ * except b when flags has TRIMESH_B_CHECKED: the caller has (lib/fibres/difference_cgal.cc).
+ * When b is tubes (b->ntubes), the openings their ends make are cut directly
+ * where they cross a's faces cleanly (into cut_ends, how many ends were; none
+ * with TRIMESH_COREFINE), the rest by CGAL's corefinement; the stretch of each tube that no face of a comes
+ * near stays out of it and is joined to its result afterwards, checked against
+ * every other tube. Returns how many tubes were, or -1. */
+enum { TRIMESH_B_CHECKED = 1, TRIMESH_COREFINE = 2 };
+int trimesh_difference(const struct trimesh *a, const struct trimesh *b, int flags, struct trimesh *out,
+                       int *cut_ends, char *err, size_t errlen);
 
 /* Voxel slices (lib/fibres/fibre_slices.c): layers of `layer` mm at dpi_x x dpi_y,
  * each voxel core, cladding or empty; cladding also wherever core would come
@@ -274,6 +279,7 @@ struct fibre_print_opts {
 	const struct uv_index *uvix;
 	double spacing;         /* the lattice's, in (u, v) */
 	int allow_narrow;       /* print sections narrower than the resolution (else refuse them) */
+	int corefine;           /* the cladding by CGAL's corefinement alone, no openings cut directly */
 };
 struct fibre_print {
 	int collapsed;                  /* sections whose neighbours were nearer than the gap */
@@ -287,6 +293,7 @@ struct fibre_print {
 	struct trimesh cores, cladding;
 	double t_cross, t_bool;         /* seconds: crossing checks and thinning, the boolean */
 	int tubes, joined;      /* cores in the boolean, and those whose middles it left out */
+	int ends_cut;           /* tube ends whose openings were cut without the corefinement */
 };
 /* Sections for every connected fibre (ij: lattice indices of fibre_targets), and
  * with o->meshes the cores and with o->cladding the cladding. -1 and err on failure. */

@@ -123,6 +123,22 @@ static int root(int *up, int x)
 	return x;
 }
 
+/* face f's share of the enclosed volume, by the divergence theorem (the
+ * tetrahedron on the origin) */
+static double face_volume(const struct trimesh *m, int f)
+{
+	const double *p = m->v + 3 * m->f[3 * f], *q = m->v + 3 * m->f[3 * f + 1], *r = m->v + 3 * m->f[3 * f + 2];
+	return (p[0] * (q[1] * r[2] - q[2] * r[1]) - p[1] * (q[0] * r[2] - q[2] * r[0]) + p[2] * (q[0] * r[1] - q[1] * r[0])) / 6;
+}
+
+double trimesh_volume(const struct trimesh *m)
+{
+	double v = 0;
+	for (int f = 0; f < m->nf; f++)
+		v += face_volume(m, f);
+	return v;
+}
+
 long trimesh_drop_slivers(struct trimesh *m, double min_volume)
 {
 	int *up = xmalloc((size_t)(m->nv > 0 ? m->nv : 1) * sizeof *up), *to;
@@ -139,12 +155,8 @@ long trimesh_drop_slivers(struct trimesh *m, double min_volume)
 				up[b] = a;
 		}
 	}
-	/* each part's enclosed volume, by the divergence theorem (origin-based tetrahedra) */
-	for (int f = 0; f < m->nf; f++) {
-		const double *p = m->v + 3 * m->f[3 * f], *q = m->v + 3 * m->f[3 * f + 1], *r = m->v + 3 * m->f[3 * f + 2];
-		vol[root(up, m->f[3 * f])] += (p[0] * (q[1] * r[2] - q[2] * r[1]) - p[1] * (q[0] * r[2] - q[2] * r[0]) +
-		                              p[2] * (q[0] * r[1] - q[1] * r[0])) / 6;
-	}
+	for (int f = 0; f < m->nf; f++)
+		vol[root(up, m->f[3 * f])] += face_volume(m, f);
 	for (int f = 0; f < m->nf; f++) {
 		if (fabs(vol[root(up, m->f[3 * f])]) < min_volume) {
 			dropped++;

@@ -138,7 +138,7 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 			clock_gettime(CLOCK_MONOTONIC, &b0);
 			/* ext_m was checked tube by tube against its neighbours above */
 			pr->tubes = ext_m.ntubes;
-			if ((pr->joined = trimesh_difference(&solid, &ext_m, 1, &pr->cladding, e2, sizeof e2)) < 0)
+			if ((pr->joined = trimesh_difference(&solid, &ext_m, TRIMESH_B_CHECKED | (o->corefine ? TRIMESH_COREFINE : 0), &pr->cladding, &pr->ends_cut, e2, sizeof e2)) < 0)
 				return snprintf(err, errlen, "the cladding: %s", e2), -1;
 			/* a part smaller than one printer voxel is a sliver of the cut, not cladding */
 			pr->slivers = trimesh_drop_slivers(&pr->cladding, o->resolution * o->resolution * o->resolution);

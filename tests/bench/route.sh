@@ -118,4 +118,13 @@ sed -n 's/^peak \([0-9]*\)/\1/p' "$t/bool.log" | awk '{ printf "cladding_boolean
 sed -n 's/.*crossing checks and thinning \([0-9.]*\) s.*/mesh_fibers_face_5000_crossings_and_thinning \1 s/p' "$t/fbool.log"
 sed -n 's/.*cladding boolean \([0-9.]*\) s.*/cladding_boolean_face_5000 \1 s/p' "$t/fbool.log"
 sed -n 's/^peak \([0-9]*\)/\1/p' "$t/fbool.log" | awk '{ printf "cladding_boolean_face_5000_peak_memory %.0f MiB\n", $1 / 1024 }'
+sed -n 's/.*(\([0-9]*\) of \([0-9]*\) core ends cut directly.*/cladding_face_5000_ends_cut_directly \1 count\ncladding_face_5000_ends \2 count/p' "$t/fbool.log"
+# beside it, the same cladding by CGAL's corefinement alone (the boolean before the
+# openings were cut directly), its result checked to be the same solid
+/usr/bin/time -f 'peak %M' mesh-fibers -q --timing --corefine --fibres $NF --cladding-stl "$t/fcl_corefine.stl" \
+	-o "$t/mf3c.afs" "$t/route_face45k_layout.afs" 2> "$t/fboolc.log"
+sed -n 's/.*cladding boolean \([0-9.]*\) s.*/cladding_boolean_face_5000_corefine_only \1 s/p' "$t/fboolc.log"
+sed -n 's/^peak \([0-9]*\)/\1/p' "$t/fboolc.log" | awk '{ printf "cladding_boolean_face_5000_corefine_only_peak_memory %.0f MiB\n", $1 / 1024 }'
+for s in mf3 mf3c; do afs-info "$t/$s.afs" | sed -n 's/^  meta cladding.volume_mm3=//p'; done | tr '\n' ' ' |
+	awk '{ d = $1 - $2; if (d < 0) d = -d; printf "cladding_face_5000_volume_relative_difference %.2g ratio\n", d / $2 }'
 afs-info "$t/mf3.afs" | sed -n 's/^  meta sections.thinned=\(.*\)/face_5000_sections_thinned \1 count/p'

@@ -141,22 +141,43 @@ static void tube(struct trimesh *m, double x0, double y0, double x1, double y1)
 	tube_through(m, x, y, 0);
 }
 
-/* out is exactly what the whole boolean of a minus b's tubes gives */
-static void same_as_whole(const struct trimesh *a, struct trimesh *b, int split)
+/* out is what the whole boolean of a minus b's tubes gives: the same triangles,
+ * their corners the same points up to the last bits (the cut constructs them in
+ * doubles, CGAL exactly and then rounds) */
+static void same_as_whole(const struct trimesh *a, struct trimesh *b, int split, int cut_ends)
 {
 	struct trimesh whole, fast;
 	char err[256];
-	ck_assert_int_eq(trimesh_difference(a, b, 1, &fast, err, sizeof err), split);
+	int cut;
+	ck_assert_int_eq(trimesh_difference(a, b, 1, &fast, &cut, err, sizeof err), split);
+	ck_assert_int_eq(cut, cut_ends);
 	int nt = b->ntubes, *nk = b->tube_nk;
 	b->ntubes = 0, b->tube_nk = NULL;
-	ck_assert_int_eq(trimesh_difference(a, b, 1, &whole, err, sizeof err), 0);
+	ck_assert_int_eq(trimesh_difference(a, b, 1, &whole, &cut, err, sizeof err), 0);
+	ck_assert_int_eq(cut, 0);
 	b->ntubes = nt, b->tube_nk = nk;
 	trimesh_canonical(&fast), trimesh_canonical(&whole);
 	/* 12 cube faces cut into openings, and the tubes' walls inside */
 	ck_assert_int_gt(whole.nf, nt * 12 * 5);
 	ck_assert_int_eq(fast.nv, whole.nv);
 	ck_assert_int_eq(fast.nf, whole.nf);
-	ck_assert(!memcmp(fast.v, whole.v, 3 * sizeof *fast.v * fast.nv));
+	int *to = malloc(sizeof *to * fast.nv);
+	for (int i = 0; i < fast.nv; i++) {
+		double best = INFINITY;
+		for (int j = 0; j < whole.nv; j++) {
+			double d = 0;
+			for (int c = 0; c < 3; c++)
+				d = fmax(d, fabs(fast.v[3 * i + c] - whole.v[3 * j + c]));
+			if (d < best)
+				best = d, to[i] = j;
+		}
+		ck_assert_msg(best < 1e-13, "corner %d is %g from the nearest", i, best);
+	}
+	for (int i = 0; i < 3 * fast.nf; i++)
+		fast.f[i] = to[fast.f[i]];
+	free(to);
+	memcpy(fast.v, whole.v, 3 * sizeof *fast.v * fast.nv);
+	trimesh_canonical(&fast);
 	ck_assert(!memcmp(fast.f, whole.f, 3 * sizeof *fast.f * fast.nf));
 	trimesh_free(&fast), trimesh_free(&whole);
 }
@@ -168,20 +189,21 @@ START_TEST(cladding_middles_joined_as_whole)
 {
 	struct trimesh a, b = {0}, out;
 	char err[256];
+	int cut;
 	cube(&a);
 	/* the base ends cut the bottom, the surface ends the top: two corefinements */
 	tube(&b, 2, 2, 2.5, 2), tube(&b, 5, 5, 5, 6), tube(&b, 8, 3, 7, 4);
-	same_as_whole(&a, &b, 3);
+	same_as_whole(&a, &b, 3, 6);
 	/* a tube laid from the top down: its base end cuts the top face's triangle
 	 * that another tube's surface end cuts; one corefinement */
 	struct trimesh c = {0};
 	tube(&c, 6, 3, 6, 3);
 	tube_through(&c, (double[8]){8, 8, 8, 8, 8, 8, 8, 8}, (double[8]){2, 2, 2, 2, 2, 2, 2, 2}, 1);
-	same_as_whole(&a, &c, 2);
+	same_as_whole(&a, &c, 2, 4);
 	trimesh_free(&c);
 	/* a fourth tube through the second one's middle, inside the cube */
 	tube(&b, 4, 5.5, 6, 5.5);
-	ck_assert_int_eq(trimesh_difference(&a, &b, 1, &out, err, sizeof err), -1);
+	ck_assert_int_eq(trimesh_difference(&a, &b, 1, &out, &cut, err, sizeof err), -1);
 	double x, y, zz;
 	ck_assert_msg(sscanf(err, "the fibre cores cross near (%lf, %lf, %lf)", &x, &y, &zz) == 3, "%s", err);
 	ck_assert_msg(fabs(x - 5) < 1 && fabs(y - 5.5) < 1 && zz > 0.5 && zz < 9.5, "%s", err);

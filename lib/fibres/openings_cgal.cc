@@ -1,0 +1,607 @@
+// openings_cgal.cc: the cladding's openings where the core tubes leave the display
+// solid, cut without a general boolean. A tube meets the solid's faces only in a
+// zone of segments at each end; where every edge there that joins a corner inside
+// the solid to one outside crosses its surface once, and no other edge does, each
+// wall triangle meets the surface in one polyline, found by walking a's faces with
+// exact tests, its points constructed in doubles. a's cut faces and the kept part
+// of each wall are triangulated again (constrained Delaunay in their own planes,
+// exact predicates, no new points). The few ends this does not take go to CGAL's
+// corefinement against the result so far. The result is checked closed and free
+// of self-intersections, as the corefinement's is: CGAL's exact constructions are
+// what made the whole boolean slow, the checks afterwards are what make this safe.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Constrained_triangulation_face_base_2.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/box_intersection_d.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "tube_cgal.h"
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+typedef CGAL::Triangulation_vertex_base_with_info_2<long, EK> Vb;
+typedef CGAL::Triangulation_face_base_with_info_2<int, EK> Fbi;
+typedef CGAL::Constrained_triangulation_face_base_2<EK, Fbi> Fb;
+typedef CGAL::Triangulation_data_structure_2<Vb, Fb> Tds;
+typedef CGAL::Constrained_Delaunay_triangulation_2<EK, Tds, CGAL::No_constraint_intersection_tag> CDT;
+typedef CGAL::Box_intersection_d::Box_with_info_d<double, 3, long> IBox;
+typedef std::pair<long, long> edge;
+
+namespace {
+
+struct soup {
+	std::vector<double> v;      // a's vertices, then b's (from nb0), then the cut's points
+	long nb0;
+	EK::Point_3 p(long i) const { return EK::Point_3(v[3 * i], v[3 * i + 1], v[3 * i + 2]); }
+	long add(const EK::Point_3 &q)
+	{
+		v.push_back(q.x()), v.push_back(q.y()), v.push_back(q.z());
+		return (long)(v.size() / 3) - 1;
+	}
+	/* a point on the face or edge through the n points c: in a coordinate they all
+	 * share (a flat base, a wall), exactly theirs */
+	long add_on(const EK::Point_3 &q, const long *c, int n)
+	{
+		long i = add(q);
+		for (int d = 0; d < 3; d++) {
+			bool same = true;
+			for (int k = 1; k < n; k++)
+				same &= v[3 * c[k] + d] == v[3 * c[0] + d];
+			if (same)
+				v[3 * i + d] = v[3 * c[0] + d];
+		}
+		return i;
+	}
+};
+
+/* A directed edge is a boundary of the region to keep when known says so: the
+ * region lies on its left (1) or on neither side (0, an edge inside an opening);
+ * -1: a constraint only. */
+struct cedge {
+	long a, b;
+	int known;
+};
+
+/* The region the edges bound, in the plane of normal n, as triangles turning as n
+ * does; false where the edges cross, meet a point they do not end at, or label a
+ * face both ways. */
+bool triangulate(const soup &S, const double *n, const std::vector<cedge> &e, std::vector<long> &tri)
+{
+	int d = std::fabs(n[0]) > std::fabs(n[1]) ? (std::fabs(n[0]) > std::fabs(n[2]) ? 0 : 2)
+	                                          : (std::fabs(n[1]) > std::fabs(n[2]) ? 1 : 2);
+	int i = (d + 1) % 3, j = (d + 2) % 3;
+	if (n[d] < 0)
+		std::swap(i, j);
+	CDT cdt;
+	std::unordered_map<long, CDT::Vertex_handle> vh;
+	try {
+		for (const auto &c : e)
+			for (long id : {c.a, c.b})
+				if (!vh.count(id)) {
+					auto h = cdt.insert(EK::Point_2(S.v[3 * id + i], S.v[3 * id + j]));
+					if (vh.size() + 1 != cdt.number_of_vertices())
+						return false;      // two points project to one
+					h->info() = id, vh[id] = h;
+				}
+		for (const auto &c : e)
+			cdt.insert_constraint(vh[c.a], vh[c.b]);
+	} catch (...) {
+		return false;
+	}
+	for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f)
+		f->info() = cdt.is_infinite(f) ? 0 : -1;
+	std::vector<CDT::Face_handle> todo;
+	auto label = [&](CDT::Face_handle f, int l) {
+		if (f->info() >= 0 && f->info() != l)
+			return false;
+		if (f->info() < 0)
+			f->info() = l, todo.push_back(f);
+		return true;
+	};
+	for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f)
+		if (cdt.is_infinite(f))
+			todo.push_back(f);
+	for (const auto &c : e) {
+		CDT::Face_handle f;
+		int k;
+		if (!cdt.is_edge(vh[c.a], vh[c.b], f, k))
+			return false;
+		if (c.known < 0)
+			continue;
+		CDT::Face_handle l = f->vertex(cdt.ccw(k)) == vh[c.a] ? f : f->neighbor(k), r = l == f ? f->neighbor(k) : f;
+		if (!label(l, c.known) || !label(r, 0))
+			return false;
+	}
+	while (!todo.empty()) {
+		CDT::Face_handle f = todo.back();
+		todo.pop_back();
+		for (int k = 0; k < 3; k++)
+			if (!cdt.is_constrained(CDT::Edge(f, k)) && !label(f->neighbor(k), f->info()))
+				return false;
+	}
+	for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+		if (f->info() < 0)
+			return false;
+		if (f->info() == 1)
+			for (int k = 0; k < 3; k++)
+				tri.push_back(f->vertex(k)->info());
+	}
+	return true;
+}
+
+void normal(const soup &S, long a, long b, long c, double *n)
+{
+	double u[3], w[3];
+	for (int d = 0; d < 3; d++)
+		u[d] = S.v[3 * b + d] - S.v[3 * a + d], w[d] = S.v[3 * c + d] - S.v[3 * a + d];
+	n[0] = u[1] * w[2] - u[2] * w[1], n[1] = u[2] * w[0] - u[0] * w[2], n[2] = u[0] * w[1] - u[1] * w[0];
+}
+
+uint64_t ekey(long u, long v) { return (uint64_t)std::min(u, v) << 32 | (uint64_t)std::max(u, v); }
+
+/* where a polyline crosses an edge of a: the point, and the face it leaves */
+struct crossing {
+	double t;
+	long id, from;
+};
+
+/* The ends the cut cannot take (a wall edge that leaves a and comes back, a corner
+ * on its surface), and whole tubes whose middle comes near a, by CGAL's
+ * corefinement: F (the cut so far) closed by a fan across each cut end's inner
+ * ring, minus those ends closed the same way, into F without the fans. False
+ * where either body or the result is not closed and clean. */
+bool cut_bad(const struct trimesh *b, const std::vector<tube> &tu, const std::vector<int> &z0,
+             const std::vector<int> &z1, const std::vector<char> &whole, const std::vector<char> &bad, soup &S,
+             std::vector<long> &F)
+{
+	std::vector<long> faces, closed(F);
+	std::unordered_map<long, long> fan;      // a point on a closing fan -> that fan
+	for (size_t c = 0; c < tu.size(); c++) {
+		const tube &t = tu[c];
+		for (long f = t.f0; whole[c] && f < t.f0 + 12L * t.nk; f++)
+			faces.insert(faces.end(), b->f + 3 * f, b->f + 3 * f + 3);
+		for (int e = 0; !whole[c] && e < 2; e++) {
+			long r = t.v0 + 6L * (e ? z1[c] + 1 : z0[c]);
+			for (int k = 0; k < 6; k++)
+				fan[r + k + S.nb0] = (long)(2 * c + e);
+			if (!bad[2 * c + e]) {
+				/* a cut end: the cut so far closed across its zone's inner ring, facing in */
+				for (int k = 1; k < 5; k++)
+					closed.insert(closed.end(), {S.nb0 + r, S.nb0 + r + k + 1 - e, S.nb0 + r + k + e});
+				continue;
+			}
+			/* an end left to the corefinement: its zone and cap, and that fan facing out */
+			for (long f = t.f0 + 12L * (e ? z1[c] + 1 : 0); f < t.f0 + 12L * (e ? t.nk - 1 : z0[c]); f++)
+				faces.insert(faces.end(), b->f + 3 * f, b->f + 3 * f + 3);
+			for (int j = 0; j < 6; j++) {
+				const int *g = b->f + 3 * (t.f0 + 12L * (t.nk - 1) + 2 * j + e);
+				faces.insert(faces.end(), g, g + 3);
+			}
+			for (int k = 1; k < 5; k++)
+				faces.insert(faces.end(), {r, r + k + e, r + k + 1 - e});
+		}
+	}
+	ESM A, B, R;
+	{
+		std::unordered_map<long, ESM::Vertex_index> vi;
+		for (size_t i = 0; i < closed.size(); i++)
+			if (!vi.count(closed[i]))
+				vi[closed[i]] = A.add_vertex(S.p(closed[i]));
+		for (size_t i = 0; i < closed.size(); i += 3)
+			if (A.add_face(vi[closed[i]], vi[closed[i + 1]], vi[closed[i + 2]]) == ESM::null_face())
+				return false;
+	}
+	faces_sm(b, faces, B);
+	/* the cut so far checked beside the corefinement (which changes its input:
+	 * a copy), then R where it differs: its new faces and those they come near */
+	ESM A2(A);
+	bool clean = false, cut = false;
+	std::unordered_map<fkey, char, fkey_hash> old;
+	#pragma omp parallel sections num_threads(2)
+	{
+		#pragma omp section
+		{
+			try {
+				clean = CGAL::is_closed(A) && !PMP::does_self_intersect(A);
+			} catch (...) {
+			}
+			each_face(A, [&](const fkey &k) { old.emplace(k, 0); });
+		}
+		#pragma omp section
+		{
+			try {
+				cut = CGAL::is_closed(B) && PMP::corefine_and_compute_difference(A2, B, R) && CGAL::is_closed(R);
+			} catch (...) {
+			}
+		}
+	}
+	if (!clean || !cut)
+		return false;
+	std::vector<IBox> fresh, all;
+	for (auto f : R.faces()) {
+		auto h = R.halfedge(f);
+		const EK::Point_3 &p = R.point(R.source(h)), &q = R.point(R.target(h)), &r = R.point(R.target(R.next(h)));
+		IBox box(p.bbox() + q.bbox() + r.bbox(), (long)f);
+		all.push_back(box);
+		if (!old.count(face_key(p, q, r)))
+			fresh.push_back(box);
+	}
+	std::vector<ESM::Face_index> range;
+	std::vector<char> in(R.number_of_faces() + R.number_of_removed_faces(), 0);
+	CGAL::box_intersection_d(fresh.begin(), fresh.end(), all.begin(), all.end(), [&](const IBox &, const IBox &o) {
+		if (!in[o.info()])
+			in[o.info()] = 1, range.push_back(ESM::Face_index((ESM::size_type)o.info()));
+	});
+	try {
+		if (PMP::does_self_intersect(range, R))
+			return false;
+	} catch (...) {
+		return false;
+	}
+	/* the points R shares with the cut so far or the tubes are theirs, the rest new */
+	std::unordered_map<fkey, long, fkey_hash> at;      // a point in a key's first three
+	auto pkey = [](const double *p) {
+		fkey k = {};
+		memcpy(k.c, p, 3 * sizeof *p);
+		return k;
+	};
+	for (long i : closed)
+		at.emplace(pkey(&S.v[3 * i]), i);
+	for (long i : faces)
+		at.emplace(pkey(b->v + 3 * i), S.nb0 + i);
+	F.clear();
+	for (auto f : R.faces()) {
+		auto h = R.halfedge(f);
+		ESM::Vertex_index c[3] = {R.source(h), R.target(h), R.target(R.next(h))};
+		long id[3], on[3];
+		for (int k = 0; k < 3; k++) {
+			double p[3] = {R.point(c[k]).x(), R.point(c[k]).y(), R.point(c[k]).z()};
+			auto it = at.find(pkey(p));
+			id[k] = it != at.end() ? it->second : (at[pkey(p)] = S.add(R.point(c[k])));
+			auto fi = fan.find(id[k]);
+			on[k] = fi != fan.end() ? fi->second : -1 - k;
+		}
+		/* the fans go: the tubes' middles join there */
+		if (on[0] == on[1] && on[1] == on[2])
+			continue;
+		F.insert(F.end(), id, id + 3);
+	}
+	return true;
+}
+
+} // namespace
+
+int cut_openings(const struct trimesh *a, const struct trimesh *b, const std::vector<tube> &tu,
+                 const std::vector<char> &near, struct trimesh *out, int *corefined)
+{
+	/* each end's zone: the segments from that end on whose walls meet a; between
+	 * the zones no segment may */
+	std::vector<int> z0(tu.size()), z1(tu.size());
+	/* left to the corefinement: an end (2 c + e) or the whole tube */
+	std::vector<char> bad(2 * tu.size(), 0), whole(tu.size(), 0);
+	long seg = 0;
+	for (size_t c = 0; c < tu.size(); c++) {
+		const tube &t = tu[c];
+		int s0 = 0, s1 = t.nk - 2;
+		while (s0 < s1 && near[seg + s0])
+			s0++;
+		while (s1 >= s0 && near[seg + s1])
+			s1--;
+		/* segments 0 .. s0 - 1 and s1 + 1 .. nk - 2 are the zones */
+		/* a fan must close each zone at its inner ring */
+		while (s0 <= s1 && !convex_ring(b, t.v0 + 6L * s0))
+			s0++;
+		while (s1 >= s0 && !convex_ring(b, t.v0 + 6L * (s1 + 1)))
+			s1--;
+		whole[c] = bad[2 * c] = bad[2 * c + 1] = s0 == 0 || s1 == t.nk - 2 || s0 > s1;
+		z0[c] = s0, z1[c] = s1;
+		seg += t.nk - 1;
+	}
+	soup S;
+	S.v.assign(a->v, a->v + 3L * a->nv);
+	S.v.insert(S.v.end(), b->v, b->v + 3L * b->nv);
+	const long ob = a->nv;      // b's vertex i is ob + i
+	S.nb0 = ob;
+	std::unordered_map<uint64_t, long> across;      // directed edge of a -> its face
+	for (long f = 0; f < a->nf; f++)
+		for (int k = 0; k < 3; k++) {
+			uint64_t u = (uint32_t)a->f[3 * f + k], v = (uint32_t)a->f[3 * f + (k + 1) % 3];
+			if (!across.emplace(u << 32 | v, f).second)
+				return -1;
+		}
+	auto atri = [&](long f) { return EK::Triangle_3(S.p(a->f[3 * f]), S.p(a->f[3 * f + 1]), S.p(a->f[3 * f + 2])); };
+	/* the zones' wall triangles and caps, and the faces of a each meets */
+	std::vector<long> wf, wc(2 * tu.size() + 1, 0), wt;      // walls by end, and their end
+	std::vector<IBox> wbox, abox;
+	for (size_t c = 0; c < tu.size(); c++) {
+		const tube &t = tu[c];
+		for (int e = 0; e < 2; wt.resize(wf.size(), (long)(2 * c + e)), wc[2 * c + e + 1] = (long)wf.size(), e++) {
+			if (bad[2 * c + e])
+				continue;
+			for (long f = t.f0 + 12L * (e ? z1[c] + 1 : 0); f < t.f0 + 12L * (e ? t.nk - 1 : z0[c]); f++)
+				wf.push_back(f);
+			for (int j = 0; j < 6; j++)
+				wf.push_back(t.f0 + 12L * (t.nk - 1) + 2 * j + e);
+		}
+	}
+	for (size_t w = 0; w < wf.size(); w++) {
+		CGAL::Bbox_3 box;
+		for (int k = 0; k < 3; k++)
+			box += S.p(ob + b->f[3 * wf[w] + k]).bbox();
+		wbox.push_back(IBox(box, (long)w));
+	}
+	for (long f = 0; f < a->nf; f++)
+		abox.push_back(IBox(atri(f).bbox(), f));
+	auto wtri = [&](long w) {
+		const int *g = b->f + 3 * wf[w];
+		return EK::Triangle_3(S.p(ob + g[0]), S.p(ob + g[1]), S.p(ob + g[2]));
+	};
+	std::vector<std::pair<long, long>> meet;      // (w, face of a)
+	CGAL::box_intersection_d(wbox.begin(), wbox.end(), abox.begin(), abox.end(), [&](const IBox &w, const IBox &f) {
+		if (CGAL::do_intersect(wtri(w.info()), atri(f.info())))
+			meet.push_back({w.info(), f.info()});
+	});
+	std::sort(meet.begin(), meet.end());
+	std::vector<size_t> m0(wf.size() + 1, 0);
+	for (const auto &m : meet)
+		m0[m.first + 1]++;
+	for (size_t w = 0; w < wf.size(); w++)
+		m0[w + 1] += m0[w];
+	/* which of the zones' corners lie inside a: exact ray casts */
+	ESM am;
+	{
+		std::vector<ESM::Vertex_index> v(a->nv);
+		for (long i = 0; i < a->nv; i++)
+			v[i] = am.add_vertex(S.p(i));
+		for (long f = 0; f < a->nf; f++)
+			if (am.add_face(v[a->f[3 * f]], v[a->f[3 * f + 1]], v[a->f[3 * f + 2]]) == ESM::null_face())
+				return -1;
+	}
+	CGAL::Side_of_triangle_mesh<ESM, EK> inside(am);
+	std::vector<signed char> side(b->nv, -1);
+	for (size_t w = 0; w < wf.size(); w++)
+		for (int k = 0; k < 3; k++) {
+			long i = b->f[3 * wf[w] + k];
+			if (side[i] < 0) {
+				CGAL::Bounded_side bs = inside(S.p(ob + i));
+				bad[wt[w]] |= bs == CGAL::ON_BOUNDARY;
+				side[i] = bs == CGAL::ON_BOUNDED_SIDE;
+			}
+		}
+
+	std::unordered_map<uint64_t, std::pair<long, long>> cut;      // edge of b -> point, face of a
+	std::unordered_map<uint64_t, std::vector<crossing>> onedge;    // edge of a -> its crossings
+	std::vector<std::vector<cedge>> fc(a->nf);                     // each cut face's constraints
+	std::vector<long> kept;                                       // the end walls' kept parts
+	/* a tube's cut, into its own buffers: kept only when all its walls cut */
+	struct tube_cut {
+		std::vector<std::pair<long, cedge>> fc;
+		std::vector<std::pair<uint64_t, crossing>> onedge;
+		std::vector<long> kept;
+	};
+	auto wall = [&](size_t w, tube_cut &L) {
+		const int *g = b->f + 3 * wf[w];
+		bool in[3];
+		for (int k = 0; k < 3; k++)
+			in[k] = side[g[k]];
+		int io = -1, oi = -1;
+		for (int k = 0; k < 3; k++) {
+			long p = g[k], q = g[(k + 1) % 3];
+			EK::Segment_3 s(S.p(ob + p), S.p(ob + q));
+			if (in[k] == in[(k + 1) % 3]) {
+				/* an edge with both ends on one side stays clear of a */
+				for (size_t m = m0[w]; m < m0[w + 1]; m++)
+					if (CGAL::do_intersect(s, atri(meet[m].second)))
+						return false;
+				continue;
+			}
+			(in[k] ? io : oi) = k;
+			uint64_t key = ekey(p, q);
+			if (cut.count(key))
+				continue;
+			long hit = -1;
+			for (size_t m = m0[w]; m < m0[w + 1]; m++)
+				if (CGAL::do_intersect(s, atri(meet[m].second))) {
+					if (hit >= 0)
+						return false;
+					hit = meet[m].second;
+				}
+			if (hit < 0)
+				return false;
+			auto x = CGAL::intersection(s, atri(hit));
+			const EK::Point_3 *pt = x ? boost::get<EK::Point_3>(&*x) : NULL;
+			if (!pt)
+				return false;
+			long fv[3] = {a->f[3 * hit], a->f[3 * hit + 1], a->f[3 * hit + 2]};
+			cut[key] = {S.add_on(*pt, fv, 3), hit};
+		}
+		if (io < 0 && oi < 0) {
+			/* wholly inside, kept as it is, or outside; either way clear of a */
+			if (m0[w + 1] > m0[w])
+				return false;
+			if (in[0])
+				L.kept.insert(L.kept.end(), {ob + g[0], ob + g[1], ob + g[2]});
+			return true;
+		}
+		if (io < 0 || oi < 0)
+			return false;
+		/* the polyline from where the wall goes out (E1) to where it comes back (E2) */
+		auto E1 = cut[ekey(g[io], g[(io + 1) % 3])], E2 = cut[ekey(g[oi], g[(oi + 1) % 3])];
+		std::vector<long> pl = {E1.first}, faces = {E1.second};
+		EK::Triangle_3 W = wtri(w);
+		uint64_t came = UINT64_MAX;
+		for (long cur = E1.second; cur != E2.second;) {
+			if (faces.size() > 64)
+				return false;
+			int ex = -1;
+			for (int k = 0; k < 3; k++) {
+				long u = a->f[3 * cur + k], v = a->f[3 * cur + (k + 1) % 3];
+				if (ekey(u, v) != came && CGAL::do_intersect(EK::Segment_3(S.p(u), S.p(v)), W)) {
+					if (ex >= 0)
+						return false;
+					ex = k;
+				}
+			}
+			if (ex < 0)
+				return false;
+			long u = a->f[3 * cur + ex], v = a->f[3 * cur + (ex + 1) % 3];
+			auto nx = across.find((uint64_t)v << 32 | (uint64_t)u);
+			EK::Segment_3 s(S.p(u), S.p(v));
+			auto x = CGAL::intersection(s, W);
+			const EK::Point_3 *pt = x ? boost::get<EK::Point_3>(&*x) : NULL;
+			if (!pt || nx == across.end())
+				return false;
+			long ev[2] = {u, v}, id = S.add_on(*pt, ev, 2), lo = std::min(u, v), hi = std::max(u, v);
+			double t2 = 0, num = 0;
+			for (int d = 0; d < 3; d++) {
+				double dd = S.v[3 * hi + d] - S.v[3 * lo + d];
+				num += (S.v[3 * id + d] - S.v[3 * lo + d]) * dd, t2 += dd * dd;
+			}
+			came = ekey(u, v);
+			L.onedge.push_back({came, {num / t2, id, cur}});
+			pl.push_back(id);
+			cur = nx->second;
+			faces.push_back(cur);
+		}
+		pl.push_back(E2.first);
+		/* the wall meets a only along its polyline */
+		std::vector<long> fs(faces);
+		std::sort(fs.begin(), fs.end());
+		if (std::unique(fs.begin(), fs.end()) != fs.end() || fs.size() != m0[w + 1] - m0[w])
+			return false;
+		for (size_t k = 0; k < fs.size(); k++)
+			if (fs[k] != meet[m0[w] + k].second)
+				return false;
+		/* the opening keeps the cladding on its left, seen from outside a */
+		for (size_t k = 0; k + 1 < pl.size(); k++)
+			L.fc.push_back({faces[k], {pl[k], pl[k + 1], 1}});
+		/* the wall's kept part: its ring corners from E2 round to E1, then the polyline */
+		std::vector<cedge> ce;
+		std::vector<long> cyc;
+		for (int k = (oi + 1) % 3;; k = (k + 1) % 3) {
+			cyc.push_back(ob + g[k]);
+			if (k == io)
+				break;
+		}
+		cyc.insert(cyc.end(), pl.begin(), pl.end());
+		for (size_t k = 0; k < cyc.size(); k++)
+			ce.push_back({cyc[k], cyc[(k + 1) % cyc.size()], 1});
+		double n[3];
+		normal(S, ob + g[0], ob + g[1], ob + g[2], n);
+		return triangulate(S, n, ce, L.kept);
+	};
+	std::vector<tube_cut> cuts(bad.size());
+	for (size_t q = 0; q < bad.size(); q++)
+		for (long w = wc[q]; !bad[q] && w < wc[q + 1]; w++)
+			bad[q] = !wall((size_t)w, cuts[q]);
+	std::vector<long> atris, F;
+	std::vector<char> cutf(a->nf, 0);
+	for (size_t q = 0; q < bad.size(); q++) {
+		if (bad[q])
+			continue;
+		for (auto &x : cuts[q].fc)
+			fc[x.first].push_back(x.second);
+		for (auto &x : cuts[q].onedge)
+			onedge[x.first].push_back(x.second);
+		kept.insert(kept.end(), cuts[q].kept.begin(), cuts[q].kept.end());
+	}
+	/* a's cut faces: their edges split where openings cross them; a stretch of edge
+	 * between a crossing that leaves the face and one that enters lies in an opening */
+	for (long f = 0; f < a->nf; f++) {
+		if (fc[f].empty())
+			continue;
+		cutf[f] = 1;
+		for (int k = 0; k < 3; k++) {
+			long u = a->f[3 * f + k], v = a->f[3 * f + (k + 1) % 3];
+			auto it = onedge.find(ekey(u, v));
+			if (it == onedge.end()) {
+				fc[f].push_back({u, v, -1});
+				continue;
+			}
+			std::vector<crossing> x = it->second;
+			std::sort(x.begin(), x.end(), [](const crossing &p, const crossing &q) { return p.t < q.t; });
+			if (u > v)
+				std::reverse(x.begin(), x.end());
+			long prev = u;
+			/* before the first crossing: in an opening when that crossing leaves f */
+			int open = x[0].from == f;
+			for (size_t i = 0; i <= x.size(); i++) {
+				long next = i < x.size() ? x[i].id : v;
+				fc[f].push_back({prev, next, open ? 0 : 1});
+				if (i < x.size()) {
+					if ((x[i].from == f) != (bool)open || (i && x[i].t == x[i - 1].t))
+						return -1;
+					open = !open;
+				}
+				prev = next;
+			}
+		}
+		double n[3];
+		normal(S, a->f[3 * f], a->f[3 * f + 1], a->f[3 * f + 2], n);
+		if (!triangulate(S, n, fc[f], atris))
+			return -1;
+	}
+	/* the cladding: a's uncut faces and its cut ones, the end walls' kept parts
+	 * reversed to face into the openings, checked for self-intersections before
+	 * the tubes' middles join them (those meet no face of a and were checked
+	 * against every tube) */
+	for (long f = 0; f < a->nf; f++)
+		if (!cutf[f])
+			F.insert(F.end(), a->f + 3 * f, a->f + 3 * f + 3);
+	F.insert(F.end(), atris.begin(), atris.end());
+	for (size_t i = 0; i < kept.size(); i += 3)
+		F.push_back(kept[i]), F.push_back(kept[i + 2]), F.push_back(kept[i + 1]);
+	if (std::count(bad.begin(), bad.end(), 1)) {
+		if (!cut_bad(b, tu, z0, z1, whole, bad, S, F))
+			return -1;
+	} else {
+		ESM cut_m;
+		std::unordered_map<long, ESM::Vertex_index> vi;
+		auto vx = [&](long i) {
+			auto it = vi.find(i);
+			return it != vi.end() ? it->second : (vi[i] = cut_m.add_vertex(S.p(i)));
+		};
+		for (size_t i = 0; i < F.size(); i += 3)
+			if (cut_m.add_face(vx(F[i]), vx(F[i + 1]), vx(F[i + 2])) == ESM::null_face())
+				return -1;
+		if (PMP::does_self_intersect(cut_m))
+			return -1;
+	}
+	for (size_t c = 0; c < tu.size(); c++)
+		for (long f = tu[c].f0 + 12L * z0[c]; !whole[c] && f < tu[c].f0 + 12L * (z1[c] + 1); f++)
+			F.push_back(ob + b->f[3 * f]), F.push_back(ob + b->f[3 * f + 2]), F.push_back(ob + b->f[3 * f + 1]);
+	std::vector<long> id(S.v.size() / 3, -1);
+	long nv = 0;
+	for (long i : F)
+		if (id[i] < 0)
+			id[i] = nv++;
+	if (nv > INT32_MAX || (long)(F.size() / 3) > INT32_MAX)
+		return -1;
+	memset(out, 0, sizeof *out);
+	out->v = (double *)malloc(sizeof(double) * 3 * (nv + 1));
+	out->f = (int *)malloc(sizeof(int) * (F.size() + 3));
+	if (!out->v || !out->f)
+		return free(out->v), free(out->f), memset(out, 0, sizeof *out), -1;
+	for (size_t i = 0; i < id.size(); i++)
+		if (id[i] >= 0)
+			memcpy(out->v + 3 * id[i], &S.v[3 * i], 3 * sizeof(double));
+	for (size_t i = 0; i < F.size(); i++)
+		out->f[i] = (int)id[F[i]];
+	out->nv = out->capv = (int)nv, out->nf = out->capf = (int)(F.size() / 3);
+	if (!trimesh_closed(out))
+		return trimesh_free(out), -1;
+	*corefined = (int)std::count(bad.begin(), bad.end(), 1);
+	return 0;
+}
