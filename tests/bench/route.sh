@@ -112,6 +112,8 @@ route -q --voxels $VD --base-layout -o "$t/dl.afs" "$t/dome.obj"
 /usr/bin/time -f 'peak %M' mesh-fibers -q --timing --fibres $NB --cladding-stl "$t/clad.stl" -o "$t/mf2.afs" "$t/dl.afs" 2> "$t/bool.log"
 sed -n 's/.*cladding boolean \([0-9.]*\) s.*/cladding_boolean_hemisphere_1500 \1 s/p' "$t/bool.log"
 sed -n 's/^peak \([0-9]*\)/\1/p' "$t/bool.log" | awk '{ printf "cladding_boolean_hemisphere_1500_peak_memory %.0f MiB\n", $1 / 1024 }'
+mesh-fibers -q --timing --corefine --fibres $NB --cladding-stl "$t/clad_corefine.stl" -o "$t/mf2c.afs" "$t/dl.afs" 2> "$t/boolc.log"
+sed -n 's/.*cladding boolean \([0-9.]*\) s.*/cladding_boolean_hemisphere_1500_corefine_only \1 s/p' "$t/boolc.log"
 # the face's whole print: cores thinned where they cross, cladding, 3MF (one run: a minute)
 /usr/bin/time -f 'peak %M' mesh-fibers -q --timing --fibres $NF --cores-stl "$t/fc.stl" --cladding-stl "$t/fcl.stl" \
 	--3mf "$t/face.3mf" -o "$t/mf3.afs" "$t/route_face45k_layout.afs" 2> "$t/fbool.log"

@@ -141,24 +141,33 @@ static void tube(struct trimesh *m, double x0, double y0, double x1, double y1)
 	tube_through(m, x, y, 0);
 }
 
-/* out is what the whole boolean of a minus b's tubes gives: the same triangles,
- * their corners the same points up to the last bits (the cut constructs them in
- * doubles, CGAL exactly and then rounds) */
+/* What the whole boolean of a minus b's tubes gives: the corefinement with the
+ * middles kept out (--corefine) exactly; the openings cut directly the same
+ * triangles, their corners the same points up to the last bits (the cut constructs
+ * them in doubles, CGAL exactly and then rounds). */
 static void same_as_whole(const struct trimesh *a, struct trimesh *b, int split, int cut_ends)
 {
-	struct trimesh whole, fast;
+	struct trimesh whole, core, fast;
 	char err[256];
-	int cut;
-	ck_assert_int_eq(trimesh_difference(a, b, 1, &fast, &cut, err, sizeof err), split);
-	ck_assert_int_eq(cut, cut_ends);
-	int nt = b->ntubes, *nk = b->tube_nk;
+	int cut, nt = b->ntubes, *nk = b->tube_nk;
 	b->ntubes = 0, b->tube_nk = NULL;
-	ck_assert_int_eq(trimesh_difference(a, b, 1, &whole, &cut, err, sizeof err), 0);
+	ck_assert_int_eq(trimesh_difference(a, b, TRIMESH_B_CHECKED, &whole, &cut, err, sizeof err), 0);
 	ck_assert_int_eq(cut, 0);
 	b->ntubes = nt, b->tube_nk = nk;
-	trimesh_canonical(&fast), trimesh_canonical(&whole);
+	trimesh_canonical(&whole);
 	/* 12 cube faces cut into openings, and the tubes' walls inside */
 	ck_assert_int_gt(whole.nf, nt * 12 * 5);
+	ck_assert_int_eq(trimesh_difference(a, b, TRIMESH_B_CHECKED | TRIMESH_COREFINE, &core, &cut, err, sizeof err), split);
+	ck_assert_int_eq(cut, 0);
+	trimesh_canonical(&core);
+	ck_assert_int_eq(core.nv, whole.nv);
+	ck_assert_int_eq(core.nf, whole.nf);
+	ck_assert(!memcmp(core.v, whole.v, 3 * sizeof *core.v * core.nv));
+	ck_assert(!memcmp(core.f, whole.f, 3 * sizeof *core.f * core.nf));
+	trimesh_free(&core);
+	ck_assert_int_eq(trimesh_difference(a, b, TRIMESH_B_CHECKED, &fast, &cut, err, sizeof err), nt);
+	ck_assert_int_eq(cut, cut_ends);
+	trimesh_canonical(&fast);
 	ck_assert_int_eq(fast.nv, whole.nv);
 	ck_assert_int_eq(fast.nf, whole.nf);
 	int *to = malloc(sizeof *to * fast.nv);
@@ -182,9 +191,9 @@ static void same_as_whole(const struct trimesh *a, struct trimesh *b, int split,
 	trimesh_free(&fast), trimesh_free(&whole);
 }
 
-/* The cladding boolean's short cut (the tubes' middles kept out of the
- * corefinement) gives the same mesh as the whole boolean, and still finds cores
- * that cross where it does not cut. */
+/* The cladding boolean's short cuts (the tubes' middles kept out of the
+ * corefinement, the openings cut directly) give the mesh the whole boolean gives,
+ * and still find cores that cross where they do not cut. */
 START_TEST(cladding_middles_joined_as_whole)
 {
 	struct trimesh a, b = {0}, out;
@@ -203,7 +212,7 @@ START_TEST(cladding_middles_joined_as_whole)
 	trimesh_free(&c);
 	/* a fourth tube through the second one's middle, inside the cube */
 	tube(&b, 4, 5.5, 6, 5.5);
-	ck_assert_int_eq(trimesh_difference(&a, &b, 1, &out, &cut, err, sizeof err), -1);
+	ck_assert_int_eq(trimesh_difference(&a, &b, TRIMESH_B_CHECKED, &out, &cut, err, sizeof err), -1);
 	double x, y, zz;
 	ck_assert_msg(sscanf(err, "the fibre cores cross near (%lf, %lf, %lf)", &x, &y, &zz) == 3, "%s", err);
 	ck_assert_msg(fabs(x - 5) < 1 && fabs(y - 5.5) < 1 && zz > 0.5 && zz < 9.5, "%s", err);
