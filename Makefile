@@ -34,7 +34,10 @@ CFLAGS = -std=c11 $(OPT) -g $(WARN) $(SAN) -fopenmp -fno-trapping-math
 CXXFLAGS = -std=c++17 $(OPT) -g -Wall -Wextra -Wno-unused-parameter $(SAN) $(CXXPKG) -fopenmp
 PKGS = OpenEXR OpenImageIO lcms2 openblas ipopt
 CXXPKG = $$(pkg-config --cflags OpenEXR)
-LDFLAGS = $(SAN) -fopenmp
+# --as-needed after the sanitizer flags: GCC links libasan with --no-as-needed, which
+# otherwise holds for every library after it (Debian's default is --as-needed), and
+# each sanitizer program loaded some 280 libraries, 0.3 s a start
+LDFLAGS = $(SAN) -fopenmp -Wl,--as-needed
 LDLIBS = $$(pkg-config --libs $(PKGS)) -l3MF -lcholmod -lgmp -lmpfr -lz -lm -lstdc++
 FUZZ_SECONDS = 20
 
