@@ -37,7 +37,6 @@ typedef CGAL::Constrained_triangulation_face_base_2<EK, Fbi> Fb;
 typedef CGAL::Triangulation_data_structure_2<Vb, Fb> Tds;
 typedef CGAL::Constrained_Delaunay_triangulation_2<EK, Tds, CGAL::No_constraint_intersection_tag> CDT;
 typedef CGAL::Box_intersection_d::Box_with_info_d<double, 3, long> IBox;
-typedef std::pair<long, long> edge;
 
 namespace {
 
@@ -299,8 +298,8 @@ int cut_openings(const struct trimesh *a, const struct trimesh *b, const std::ve
 			s0++;
 		while (s1 >= s0 && near[seg + s1])
 			s1--;
-		/* segments 0 .. s0 - 1 and s1 + 1 .. nk - 2 are the zones */
-		/* a fan must close each zone at its inner ring */
+		/* segments 0 .. s0 - 1 and s1 + 1 .. nk - 2 are the zones; a fan must be
+		 * able to close each at its inner ring */
 		while (s0 <= s1 && !convex_ring(b, t.v0 + 6L * s0))
 			s0++;
 		while (s1 >= s0 && !convex_ring(b, t.v0 + 6L * (s1 + 1)))
@@ -385,7 +384,7 @@ int cut_openings(const struct trimesh *a, const struct trimesh *b, const std::ve
 	std::unordered_map<uint64_t, std::vector<crossing>> onedge;    // edge of a -> its crossings
 	std::vector<std::vector<cedge>> fc(a->nf);                     // each cut face's constraints
 	std::vector<long> kept;                                       // the end walls' kept parts
-	/* a tube's cut, into its own buffers: kept only when all its walls cut */
+	/* an end's cut, into its own buffers: kept only when all its walls cut */
 	struct tube_cut {
 		std::vector<std::pair<long, cedge>> fc;
 		std::vector<std::pair<uint64_t, crossing>> onedge;
