@@ -3,7 +3,8 @@
 # the defaults plus --base-layout at a small voxel count, then mesh-fibers with
 # cores, cladding and a 3MF. Each mesh either gives the three print files with at
 # least 95% of its fibres connected, or is refused by one of the two programs with
-# a message that says why (exit 1, nothing written). A mesh route warns is not in
+# a message that says why (exit 1, nothing written); a printed cladding has most of
+# its openings cut directly. A mesh route warns is not in
 # millimetres (most of these are about 1 unit across) is tried again as the
 # warning advises, scaled to 60 mm across. One line per mesh and size.
 . "$(dirname "$0")/lib.sh"
@@ -41,8 +42,11 @@ walk() {  # MESH LABEL ROUTE-OPTIONS...
 		return
 	fi
 	f=$(afs-info "$T/o/f.afs" | sed -n 's/^  meta fibres=//p') c=$(afs-info "$T/o/f.afs" | sed -n 's/^  meta connected=//p')
-	[ -s "$T/o/c.stl" ] && [ -s "$T/o/cl.stl" ] && [ -s "$T/o/d.3mf" ] && [ $((c * 100)) -ge $((f * 95)) ]
-	ok $? "$label: printed: $c of $f fibres connected; cores, cladding and 3MF written"
+	e=$(afs-info "$T/o/f.afs" | sed -n 's/^  meta cladding.ends_cut=//p')
+	# the cladding's openings cut directly at most ends (tests/0110 compares the result with the corefinement's)
+	[ -s "$T/o/c.stl" ] && [ -s "$T/o/cl.stl" ] && [ -s "$T/o/d.3mf" ] && [ $((c * 100)) -ge $((f * 95)) ] &&
+		[ $((e * 2)) -gt $((c * 2)) ]
+	ok $? "$label: printed: $c of $f fibres connected; cores, cladding ($e of $((2 * c)) core ends cut directly) and 3MF written"
 	made=$((made + 1))
 }
 

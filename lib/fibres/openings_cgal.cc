@@ -74,9 +74,11 @@ struct cedge {
 };
 
 /* The region the edges bound, in the plane of normal n, as triangles turning as n
- * does; false where the edges cross, meet a point they do not end at, or label a
- * face both ways. */
-bool triangulate(const soup &S, const double *n, const std::vector<cedge> &e, std::vector<long> &tri)
+ * does, and into side (when given) for each edge that is only a constraint whether
+ * the region lies on its left; false where the edges cross, meet a point they do
+ * not end at, or label a face both ways. */
+bool triangulate(const soup &S, const double *n, const std::vector<cedge> &e, std::vector<long> &tri,
+                 std::vector<int> *side = NULL)
 {
 	int d = std::fabs(n[0]) > std::fabs(n[1]) ? (std::fabs(n[0]) > std::fabs(n[2]) ? 0 : 2)
 	                                          : (std::fabs(n[1]) > std::fabs(n[2]) ? 1 : 2);
@@ -136,6 +138,12 @@ bool triangulate(const soup &S, const double *n, const std::vector<cedge> &e, st
 		if (f->info() == 1)
 			for (int k = 0; k < 3; k++)
 				tri.push_back(f->vertex(k)->info());
+	}
+	for (const auto &c : e) {
+		CDT::Face_handle f;
+		int k;
+		if (side && c.known < 0 && cdt.is_edge(vh[c.a], vh[c.b], f, k))
+			side->push_back((f->vertex(cdt.ccw(k)) == vh[c.a] ? f : f->neighbor(k))->info());
 	}
 	return true;
 }
@@ -506,7 +514,8 @@ int cut_openings(const struct trimesh *a, const struct trimesh *b, const std::ve
 		for (long w = wc[q]; !bad[q] && w < wc[q + 1]; w++)
 			bad[q] = !wall((size_t)w, cuts[q]);
 	std::vector<long> atris, F;
-	std::vector<char> cutf(a->nf, 0);
+	std::vector<char> cutf(a->nf, 0), gone(a->nf, 0);
+	std::unordered_map<uint64_t, int> inner;      // an uncrossed edge of a cut face: is the cladding on its inner side?
 	for (size_t q = 0; q < bad.size(); q++) {
 		if (bad[q])
 			continue;
@@ -548,16 +557,50 @@ int cut_openings(const struct trimesh *a, const struct trimesh *b, const std::ve
 			}
 		}
 		double n[3];
+		std::vector<int> side;
 		normal(S, a->f[3 * f], a->f[3 * f + 1], a->f[3 * f + 2], n);
-		if (!triangulate(S, n, fc[f], atris))
+		if (!triangulate(S, n, fc[f], atris, &side))
 			return -1;
+		for (size_t i = 0, j = 0; i < fc[f].size(); i++)
+			if (fc[f][i].known < 0)
+				inner[(uint64_t)fc[f][i].a << 32 | (uint64_t)fc[f][i].b] = side[j++];
+	}
+	/* faces of a that an opening swallows whole: from each edge of a cut face that
+	 * lies in an opening, the uncut faces beyond, up to cut faces that agree */
+	std::vector<long> todo;
+	auto beyond = [&](long u, long v) {      // the face across the directed edge u, v
+		auto it = across.find((uint64_t)v << 32 | (uint64_t)u);
+		return it == across.end() ? -1L : it->second;
+	};
+	for (const auto &x : inner)
+		if (x.second == 0) {
+			long g = beyond((long)(x.first >> 32), (long)(x.first & 0xffffffffu));
+			if (g < 0)
+				return -1;
+			if (!cutf[g] && !gone[g])
+				gone[g] = 1, todo.push_back(g);
+		}
+	while (!todo.empty()) {
+		long g = todo.back();
+		todo.pop_back();
+		for (int k = 0; k < 3; k++) {
+			long u = a->f[3 * g + k], v = a->f[3 * g + (k + 1) % 3], h = beyond(u, v);
+			if (h < 0)
+				return -1;
+			if (cutf[h]) {
+				auto it = inner.find((uint64_t)v << 32 | (uint64_t)u);
+				if (it == inner.end() || it->second != 0)
+					return -1;
+			} else if (!gone[h])
+				gone[h] = 1, todo.push_back(h);
+		}
 	}
 	/* the cladding: a's uncut faces and its cut ones, the end walls' kept parts
 	 * reversed to face into the openings, checked for self-intersections before
 	 * the tubes' middles join them (those meet no face of a and were checked
 	 * against every tube) */
 	for (long f = 0; f < a->nf; f++)
-		if (!cutf[f])
+		if (!cutf[f] && !gone[f])
 			F.insert(F.end(), a->f + 3 * f, a->f + 3 * f + 3);
 	F.insert(F.end(), atris.begin(), atris.end());
 	for (size_t i = 0; i < kept.size(); i += 3)
