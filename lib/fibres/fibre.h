@@ -188,6 +188,7 @@ int triangles_intersect(const double *a, const double *b);
  * slanted faces would overlap all the time (lib/fibres/fibre_untangle.c). */
 struct tube_chunk {
 	double a[3], b[3], r;
+	double lo[3], hi[3];    /* a box round the capsule, a little wider than meeting allows */
 	long f0;
 	int n, stride;
 };
@@ -196,19 +197,12 @@ struct tube_chunk {
 void tube_chunks(const struct trimesh *m, long vo, long fo, int nk, struct tube_chunk *k);
 /* May two groups' faces meet (their capsules do)? */
 int tube_chunks_meet(const struct tube_chunk *a, const struct tube_chunk *b);
-/* The cores of the connected fibres as one mesh (ends pushed ext mm out), with the
- * sections shrunk about the fibre where tubes cross, by `shrink` a round, until no
- * tubes cross or `rounds` pass (lib/fibres/fibre_untangle.c). Tubes are tested against
- * themselves and their lattice neighbours nb (6 per fibre, from fibre_neighbours)
- * and the neighbours' neighbours. Sections to keep come from
- * fibre_core_sections once. Returns the crossings left; *shrunk adds the sections
- * shrunk (each once); where a crossing is left, *fa, *fb name two fibres and at[3] a point. */
-long fibre_cores_untangled(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext,
-                           double shrink, int rounds, struct trimesh *m, long *shrunk, int *fa, int *fb, double at[3]);
 /* The cores (into cores) and, when ext >= 0, the copy pushed ext mm out for the
- * cladding boolean (into pushed), both free of crossings: thinned by
- * fibre_cores_untangled, or with thin 0 refused where they cross. 0, or -1 with
- * the fibres and place in err. */
+ * cladding boolean (into pushed), both free of crossings: the sections shrunk
+ * about the fibre where tubes cross, a round at a time, or with thin 0 refused
+ * where they cross. Tubes are tested against themselves and their lattice
+ * neighbours nb (6 per fibre, from fibre_neighbours) and the neighbours'
+ * neighbours. 0, or -1 with the fibres and place in err. */
 int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, int thin,
                         struct trimesh *cores, struct trimesh *pushed, long *shrunk, char *err, size_t errlen);
 /* out = a minus b; a, b and out checked closed and free of self-intersections,

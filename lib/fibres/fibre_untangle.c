@@ -4,6 +4,7 @@
  * fibre's plane does not hold between the tubes drawn through both; and a sharp
  * bend folds a wide tube onto itself. Shrinking the sections at the crossing faces
  * toward the fibre's axis removes both without moving any fibre. */
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -87,20 +88,25 @@ static void chunk_capsule(const struct trimesh *m, struct tube_chunk *k)
 			k->r = fmax(k->r, sqrt(seg_seg2(k->a, k->b, v, v)));
 		}
 	}
+	/* wider than the slack tube_chunks_meet allows, so the box test only ever
+	 * spares it a pair it would refuse */
+	double w = k->r * (1 + 1e-9) + 1e-9;
+	for (int c = 0; c < 3; c++)
+		k->lo[c] = fmin(k->a[c], k->b[c]) - w, k->hi[c] = fmax(k->a[c], k->b[c]) + w;
 }
 
 void tube_chunks(const struct trimesh *m, long vo, long fo, int nk, struct tube_chunk *k)
 {
 	long caps = fo + 12L * (nk - 1), ends = vo + 6L * nk;
 	for (int s = 0; s + 1 < nk; s++) {
-		k[s] = (struct tube_chunk){{0}, {0}, 0, fo + 12L * s, 12, 1};
+		k[s] = (struct tube_chunk){.f0 = fo + 12L * s, .n = 12, .stride = 1};
 		centroid6(m, vo + 6L * s, k[s].a), centroid6(m, vo + 6L * (s + 1), k[s].b);
 	}
 	/* the caps: from the end ring's centre to the cap's centre vertex */
-	k[nk - 1] = (struct tube_chunk){{0}, {0}, 0, caps, 6, 2};
+	k[nk - 1] = (struct tube_chunk){.f0 = caps, .n = 6, .stride = 2};
 	centroid6(m, vo, k[nk - 1].a);
 	memcpy(k[nk - 1].b, m->v + 3 * ends, sizeof k->b);
-	k[nk] = (struct tube_chunk){{0}, {0}, 0, caps + 1, 6, 2};
+	k[nk] = (struct tube_chunk){.f0 = caps + 1, .n = 6, .stride = 2};
 	centroid6(m, vo + 6L * (nk - 1), k[nk].a);
 	memcpy(k[nk].b, m->v + 3 * (ends + 1), sizeof k->b);
 	for (int s = 0; s <= nk; s++)
@@ -109,6 +115,9 @@ void tube_chunks(const struct trimesh *m, long vo, long fo, int nk, struct tube_
 
 int tube_chunks_meet(const struct tube_chunk *a, const struct tube_chunk *b)
 {
+	for (int c = 0; c < 3; c++)
+		if (a->lo[c] > b->hi[c] || b->lo[c] > a->hi[c])
+			return 0;
 	double R = a->r + b->r;
 	return seg_seg2(a->a, a->b, b->a, b->b) <= R * R * (1 + 1e-9) + 1e-18;
 }
@@ -165,39 +174,47 @@ static void chunk_pair(const struct trimesh *m, const float *box, const struct t
 	}
 }
 
-/* The crossing face pairs among the candidate tube pairs, in candidate order. */
-static long crossings(const struct trimesh *m, const long *fo, const long *vo, const int *nk, int nc, const int *cand,
-                      long ncand, int *pairs, long maxpairs)
-{
-	long *co = xmalloc((size_t)(nc + 1) * sizeof *co), n = 0;
+/* What the crossing checks keep between rounds: each face's box, and each tube's
+ * capsules, from co[c] to co[c + 1]. */
+struct tube_boxes {
+	float *box;
+	long *co;
 	struct tube_chunk *ch;
+};
+
+/* The crossing face pairs among the candidate tube pairs, in candidate order.
+ * Only pairs with a dirty tube are tested: the others are as they were when last
+ * tested, and had no crossing then, or both would have been thinned. */
+static long crossings(const struct trimesh *m, const long *fo, const long *vo, const int *nk, int nc, const int *cand,
+                      long ncand, const unsigned char *dirty, struct tube_boxes *tb, int *pairs, long maxpairs)
+{
+	long n = 0;
 	struct hits *h = xcalloc((size_t)(ncand > 0 ? ncand : 1), sizeof *h);
-	co[0] = 0;
-	for (int c = 0; c < nc; c++)
-		co[c + 1] = co[c] + nk[c] + 1;
-	ch = xmalloc((size_t)(co[nc] > 0 ? co[nc] : 1) * sizeof *ch);
-	float *box = xmalloc((size_t)(m->nf > 0 ? m->nf : 1) * 6 * sizeof *box);
-	#pragma omp parallel for schedule(static)
-	for (long f = 0; f < m->nf; f++) {
-		/* rounded outwards, so a float box never misses a touch */
-		float *b = box + 6 * f;
-		for (int c = 0; c < 3; c++) {
-			double lo = INFINITY, hi = -INFINITY;
-			for (int e = 0; e < 3; e++)
-				lo = fmin(lo, m->v[3 * (size_t)m->f[3 * f + e] + c]), hi = fmax(hi, m->v[3 * (size_t)m->f[3 * f + e] + c]);
-			b[c] = nextafterf((float)lo, -INFINITY), b[3 + c] = nextafterf((float)hi, INFINITY);
-		}
-	}
 	#pragma omp parallel for schedule(dynamic, 32)
-	for (int c = 0; c < nc; c++)
-		tube_chunks(m, vo[c], fo[c], nk[c], ch + co[c]);
+	for (int c = 0; c < nc; c++) {
+		if (!dirty[c])
+			continue;
+		for (long f = fo[c]; f < fo[c + 1]; f++) {
+			/* rounded outwards, so a float box never misses a touch */
+			float *b = tb->box + 6 * f;
+			for (int k = 0; k < 3; k++) {
+				double lo = INFINITY, hi = -INFINITY;
+				for (int e = 0; e < 3; e++)
+					lo = fmin(lo, m->v[3 * (size_t)m->f[3 * f + e] + k]), hi = fmax(hi, m->v[3 * (size_t)m->f[3 * f + e] + k]);
+				b[k] = nextafterf((float)lo, -INFINITY), b[3 + k] = nextafterf((float)hi, INFINITY);
+			}
+		}
+		tube_chunks(m, vo[c], fo[c], nk[c], tb->ch + tb->co[c]);
+	}
 	#pragma omp parallel for schedule(dynamic, 64)
 	for (long q = 0; q < ncand; q++) {
 		int a = cand[2 * q], b = cand[2 * q + 1];
-		for (long i = co[a]; i < co[a + 1]; i++)
-			for (long j = a == b ? i : co[b]; j < co[b + 1]; j++)
-				if (tube_chunks_meet(&ch[i], &ch[j]))
-					chunk_pair(m, box, &ch[i], &ch[j], a == b, i == j, &h[q]);
+		if (!dirty[a] && !dirty[b])
+			continue;
+		for (long i = tb->co[a]; i < tb->co[a + 1]; i++)
+			for (long j = a == b ? i : tb->co[b]; j < tb->co[b + 1]; j++)
+				if (tube_chunks_meet(&tb->ch[i], &tb->ch[j]))
+					chunk_pair(m, tb->box, &tb->ch[i], &tb->ch[j], a == b, i == j, &h[q]);
 	}
 	for (long q = 0; q < ncand; q++) {
 		for (long k = 0; k < h[q].n; k++, n++)
@@ -205,7 +222,7 @@ static long crossings(const struct trimesh *m, const long *fo, const long *vo, c
 				pairs[2 * n] = (int)h[q].f[2 * k], pairs[2 * n + 1] = (int)h[q].f[2 * k + 1];
 		free(h[q].f);
 	}
-	free(h), free(ch), free(co), free(box);
+	free(h);
 	return n;
 }
 
@@ -255,8 +272,17 @@ static long candidates(const int *nb, const int *idx, int nc, int nf, int **out)
 	return n;
 }
 
-long fibre_cores_untangled(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext,
-                           double shrink, int rounds, struct trimesh *m, long *shrunk, int *fa, int *fb, double at[3])
+/* The printed fibres' cores as one mesh (ends pushed ext mm out), with the
+ * sections shrunk by `shrink` a round where tubes cross, until none do or `rounds`
+ * pass. Sections to keep come from fibre_core_sections once. ver[i] counts the
+ * times fibre i's sections changed, clean[i] the count at which its tube in this
+ * mesh last had no crossing with any of its candidates: pairs of two such tubes
+ * are not tested again. Returns the crossings left; *shrunk adds the sections
+ * shrunk (each once); where a crossing is left, *fa, *fb name two fibres and at[3]
+ * a point. */
+static long untangled(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, double shrink,
+                      int rounds, unsigned *ver, unsigned *clean, struct trimesh *m, long *shrunk, int *fa, int *fb,
+                      double at[3])
 {
 	int nc = 0, *idx = xmalloc((size_t)(nf > 0 ? nf : 1) * sizeof *idx), *nk, **keep;
 	long *fo, *vo, left = 0;
@@ -277,14 +303,24 @@ long fibre_cores_untangled(struct fibre *fib, int nf, const int *nb, double tol,
 	}
 	int *cand;
 	long ncand = candidates(nb, idx, nc, nf, &cand);
+	memset(m, 0, sizeof *m);
+	for (int c = 0; c < nc; c++) {
+		fo[c] = m->nf, vo[c] = m->nv;
+		fibre_core_mesh(&fib[idx[c]], keep[c], nk[c], ext, m);
+	}
+	fo[nc] = m->nf, vo[nc] = m->nv;
+	struct tube_boxes tb;
+	unsigned char *dirty = xmalloc((size_t)(nc > 0 ? nc : 1));
+	for (int c = 0; c < nc; c++)
+		dirty[c] = clean[idx[c]] != ver[idx[c]];
+	tb.co = xmalloc((size_t)(nc + 1) * sizeof *tb.co);
+	tb.co[0] = 0;
+	for (int c = 0; c < nc; c++)
+		tb.co[c + 1] = tb.co[c] + nk[c] + 1;
+	tb.ch = xmalloc((size_t)(tb.co[nc] > 0 ? tb.co[nc] : 1) * sizeof *tb.ch);
+	tb.box = xmalloc((size_t)(m->nf > 0 ? m->nf : 1) * 6 * sizeof *tb.box);
 	for (int round = 0;; round++) {
-		memset(m, 0, sizeof *m);
-		for (int c = 0; c < nc; c++) {
-			fo[c] = m->nf, vo[c] = m->nv;
-			fibre_core_mesh(&fib[idx[c]], keep[c], nk[c], ext, m);
-		}
-		fo[nc] = m->nf;
-		left = crossings(m, fo, vo, nk, nc, cand, ncand, pairs, MAXPAIRS);
+		left = crossings(m, fo, vo, nk, nc, cand, ncand, dirty, &tb, pairs, MAXPAIRS);
 		if (!left || round == rounds)
 			break;
 		for (long k = 0; k < left && k < MAXPAIRS; k++)
@@ -292,16 +328,32 @@ long fibre_cores_untangled(struct fibre *fib, int nf, const int *nb, double tol,
 				int s0, s1, c = face_owner(fo, nc, pairs[2 * k + e], (const int *const *)keep, nk, &s0, &s1);
 				mark[c][s0] |= 1, mark[c][s1] |= 1;
 			}
-		for (int c = 0; c < nc; c++)
+		long more = 0;
+		#pragma omp parallel for schedule(dynamic, 32) reduction(+ : more)
+		for (int c = 0; c < nc; c++) {
+			dirty[c] = 0;
 			for (int j = 0; j < fib[idx[c]].n; j++)
 				if (mark[c][j] & 1) {
 					/* bit 1: shrunk before, counted once */
 					shrink_section(&fib[idx[c]], j, shrink);
-					*shrunk += !(mark[c][j] & 2);
+					more += !(mark[c][j] & 2);
 					mark[c][j] = 2;
+					dirty[c] = 1;
 				}
-		trimesh_free(m);
+			ver[idx[c]] += dirty[c];
+			if (dirty[c]) {
+				/* the same faces: only the tube's vertices move */
+				struct trimesh t = {0};
+				fibre_core_mesh(&fib[idx[c]], keep[c], nk[c], ext, &t);
+				memcpy(m->v + 3 * vo[c], t.v, 3 * (size_t)t.nv * sizeof *t.v);
+				trimesh_free(&t);
+			}
+		}
+		*shrunk += more;
 	}
+	for (int c = 0; !left && c < nc; c++)
+		clean[idx[c]] = ver[idx[c]];
+	free(dirty), free(tb.co), free(tb.ch), free(tb.box);
 	if (left) {
 		int s0, s1, a = face_owner(fo, nc, pairs[0], (const int *const *)keep, nk, &s0, &s1);
 		int b = face_owner(fo, nc, pairs[1], (const int *const *)keep, nk, &s0, &s1);
@@ -330,39 +382,46 @@ static void crossing_cores(char *who, size_t n, int fa, int fb, int thin)
 int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, int thin,
                         struct trimesh *cores, struct trimesh *pushed, long *shrunk, char *err, size_t errlen)
 {
-	int fa = 0, fb = 0, rounds = thin ? 12 : 0;
+	int fa = 0, fb = 0, rounds = thin ? 12 : 0, rc = -1;
 	double at[3] = {0, 0, 0};
+	char who[128];
 	long left;
+	/* versions start at 0, and no tube is clean yet in either mesh */
+	unsigned *ver = xcalloc((size_t)(nf > 0 ? nf : 1), 3 * sizeof *ver), *clean[2] = {ver + nf, ver + 2 * nf};
+	for (int i = 0; i < 2 * nf; i++)
+		ver[nf + i] = UINT_MAX;
 	for (int pass = 0;; pass++) {
 		long before;
 		if (ext >= 0) {
 			trimesh_free(pushed);
 			/* after three passes the sections are left as they are */
-			left = fibre_cores_untangled(fib, nf, nb, tol, max_seg, ext, 0.8, pass < 3 ? rounds : 0, pushed, shrunk,
-			                             &fa, &fb, at);
+			left = untangled(fib, nf, nb, tol, max_seg, ext, 0.8, pass < 3 ? rounds : 0, ver, clean[0], pushed,
+			                 shrunk, &fa, &fb, at);
 			if (left) {
-				char who[128];
 				crossing_cores(who, sizeof who, fa, fb, thin);
 				snprintf(err, errlen, "the cladding: %s near (%.2f, %.2f, %.2f), %ld crossing faces: no boolean on them",
 				         who, at[0], at[1], at[2], left);
-				return -1;
+				break;
 			}
 		}
 		before = *shrunk;
 		trimesh_free(cores);
-		left = fibre_cores_untangled(fib, nf, nb, tol, max_seg, 0, 0.8, rounds, cores, shrunk, &fa, &fb, at);
+		left = untangled(fib, nf, nb, tol, max_seg, 0, 0.8, rounds, ver, clean[1], cores, shrunk, &fa, &fb, at);
 		if (left) {
-			char who[128];
 			crossing_cores(who, sizeof who, fa, fb, thin);
 			snprintf(err, errlen, "%s near (%.2f, %.2f, %.2f), %ld crossing faces", who, at[0], at[1], at[2], left);
-			return -1;
+			break;
 		}
 		/* nothing thinned since the pushed-out copy was built: it is current */
-		if (ext < 0 || *shrunk == before)
-			return 0;
+		if (ext < 0 || *shrunk == before) {
+			rc = 0;
+			break;
+		}
 		if (pass == 6) {
 			snprintf(err, errlen, "the cladding: thinning the cores and their pushed-out copy did not settle");
-			return -1;
+			break;
 		}
 	}
+	free(ver);
+	return rc;
 }
