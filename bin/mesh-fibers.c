@@ -213,6 +213,8 @@ int main(int argc, char **argv)
 			     pr.thinned_out == 1 ? "its pixels" : "their pixels");
 		if (built < 0)
 			afs_die(&r, "%s", err);
+		/* the meta's spacing is the print's: rim fibres moved or left out */
+		fibre_base_spacing(fib, nf, ij, gap + res, &bc);
 		if (pr.below_resolution && meshes)
 			warn("%s: %ld %s narrower than the printer's resolution of %g mm (the thinnest %.3g mm, at "
 			     "(%.2f, %.2f, %.2f) mm): %s not print as cores", r.name, pr.below_resolution,

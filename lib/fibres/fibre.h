@@ -102,6 +102,9 @@ struct base_check {
 };
 void fibre_base_check(const struct fibre_field *F, const struct fibre *fib, int nf, const int *ij, double min_spacing,
                       struct base_check *b);
+/* Its second half alone, over the printed fibres: crammed, min_spacing and
+ * min_at, as they are once rim fibres have moved or been left out. */
+void fibre_base_spacing(const struct fibre *fib, int nf, const int *ij, double min_spacing, struct base_check *b);
 /* The six lattice neighbours of each fibre (n x 6, -1 where none), counter-
  * clockwise in (u, v), from the hexagonal lattice indices of fibre_targets. */
 void fibre_neighbours(const int *ij, int n, int *nb);

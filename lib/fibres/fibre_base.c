@@ -59,16 +59,22 @@ void fibre_base_check(const struct fibre_field *F, const struct fibre *fib, int 
 				b->fold_at[1] = lo[1] + (j + 0.5) * (hi[1] - lo[1]) / G;
 		}
 	free(det);
-	/* crammed: base points of lattice neighbours nearer than min_spacing */
+	fibre_base_spacing(fib, nf, ij, min_spacing, b);
+}
+
+void fibre_base_spacing(const struct fibre *fib, int nf, const int *ij, double min_spacing, struct base_check *b)
+{
 	int *nb = xmalloc((size_t)(nf > 0 ? nf : 1) * 6 * sizeof *nb);
 	fibre_neighbours(ij, nf, nb);
+	b->crammed = 0;
+	b->min_spacing = INFINITY;
 	for (int i = 0; i < nf; i++) {
 		int crammed = 0;
-		if (!fib[i].connected)
+		if (!fibre_printed(&fib[i]))
 			continue;
 		for (int k = 0; k < 6; k++) {
 			int q = nb[6 * i + k];
-			if (q < 0 || !fib[q].connected)
+			if (q < 0 || !fibre_printed(&fib[q]))
 				continue;
 			double d = hypot(fib[q].base[0] - fib[i].base[0], fib[q].base[1] - fib[i].base[1]);
 			crammed |= d < min_spacing;

@@ -67,6 +67,14 @@ START_TEST(base_folds_found_where_they_are)
 	base(&F, fib, ij, 0, k, &cx, &cy);
 	fibre_base_check(&F, fib, 100, ij, 2.5, &b);
 	ck_assert_int_eq(b.crammed, 100);
+	/* as printed: a fibre left out is not counted, and its neighbours still
+	 * have others 2 mm away */
+	fib[0].left_out = 1;
+	fibre_base_spacing(fib, 100, ij, 2.5, &b);
+	ck_assert_int_eq(b.crammed, 99);
+	ck_assert_double_eq_tol(b.min_spacing, 2, 1e-12);
+	fibre_base_spacing(fib, 100, ij, 1.5, &b);
+	ck_assert_int_eq(b.crammed, 0);
 }
 END_TEST
 
