@@ -89,6 +89,11 @@ mesh-fibers -q --fibres 400 --cores-stl "$T/d20c.stl" --cladding-stl "$T/d20cl.s
 ok $? "thinned: cores, cladding and 3MF of the small dome"
 th=$(afs-info "$T/d20f.afs" | sed -n 's/^  meta sections.thinned=//p')
 lt 0 "$th"; ok $? "some sections thinned ($th)"
+# the thinning's rounds test again only tubes that changed; testing every pair in
+# every round must give the same cores and cladding
+APPFAB_THIN_EVERY_PAIR=1 mesh-fibers -q --fibres 400 --cores-stl "$T/d20ce.stl" --cladding-stl "$T/d20cle.stl" -o /dev/null "$T/d20.afs"
+cmp -s "$T/d20c.stl" "$T/d20ce.stl" && cmp -s "$T/d20cl.stl" "$T/d20cle.stl"
+ok $? "thinning: the same cores and cladding when every tube pair is tested in every round"
 cmin=$(afs-info "$T/d20f.afs" | sed -n 's/^  meta core.min_median_max=\([^,]*\),.*/\1/p')
 lt 0.042 "$cmin"; ok $? "the thinnest core ($cmin mm) still above the printer's resolution"
 admesh "$T/d20cl.stl" > "$T/admesh3" 2>&1
@@ -209,6 +214,9 @@ if [ -f "$face" ]; then
 	cut -d ' ' -f 2,3 "$T/fs5pts" | $PY "$TOP/tests/pngread.py" "$T/fs5sl/slice-00000.png" --points | tail -n +2 |
 		paste -d ' ' "$T/fs5pts" - | awk '{ n[$1 ":" $4]++ } END { printf "%d %d %d %d", n["1:255"], n["1:128"] + n["1:0"], n["0:128"], n["0:255"] + n["0:0"] }' > "$T/fs5v"
 	is "$(cat "$T/fs5v")" "4909 0 17 0" "slices: all 4909 printed fibres are core at their bases, the 17 left out cladding"
+	APPFAB_THIN_EVERY_PAIR=1 mesh-fibers -q --fibres 5000 --cores-stl "$T/fs5e.stl" -o /dev/null "$T/fs.afs" 2> /dev/null
+	cmp -s "$T/fs5.stl" "$T/fs5e.stl"
+	ok $? "a second meshing pass tests only the tubes that came out otherwise: the same cores when it tests them all"
 	admesh "$T/fs5.stl" > "$T/admesh5" 2>&1
 	like "$(grep 'Number of parts' "$T/admesh5")" ": +$1 " "admesh: one core per printed fibre ($1)"
 	# sections still too narrow (crammed: the plane's 50 fibres, a 0.8 mm printer) are refused (tests/0020), or with --allow-narrow printed and counted

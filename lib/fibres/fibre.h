@@ -206,8 +206,15 @@ int tube_chunks_meet(const struct tube_chunk *a, const struct tube_chunk *b);
  * where they cross. Tubes are tested against themselves and their lattice
  * neighbours nb (6 per fibre, from fibre_neighbours) and the neighbours'
  * neighbours. 0, or -1 with the fibres and place in err. */
+struct thin_memo;
 int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, int thin,
-                        struct trimesh *cores, struct trimesh *pushed, long *shrunk, char *err, size_t errlen);
+                        struct thin_memo *memo, struct trimesh *cores, struct trimesh *pushed, long *shrunk, char *err,
+                        size_t errlen);
+/* What the first call's crossing checks found before thinning, kept for later
+ * calls on sections built again: the tubes that come out bit for bit as then are
+ * not tested against each other again. */
+struct thin_memo *thin_memo_new(void);
+void thin_memo_free(struct thin_memo *t);
 /* out = a minus b; a, b and out checked closed and free of self-intersections,
  * except b when flags has TRIMESH_B_CHECKED: the caller has (lib/fibres/difference_cgal.cc).
  * When b is tubes (b->ntubes), the openings their ends make are cut directly

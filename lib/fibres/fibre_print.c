@@ -62,6 +62,8 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 		if (!have_solid && (o->cladding))
 			return snprintf(err, errlen, "the display solid: %s", e2), -1;
 		double *t0 = xmalloc((size_t)(nf > 0 ? nf : 1) * 3 * sizeof *t0);
+		/* the second and third passes test again only the tubes that changed */
+		struct thin_memo *memo = thin_memo_new();
 		for (int i = 0; i < nf; i++)
 			memcpy(t0 + 3 * i, fib[i].target, sizeof fib[i].target);
 		/* a fibre that thinning leaves too narrow is left out and the rest
@@ -97,22 +99,22 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 			double thinnest;
 			long nn = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at);
 			if (nn && !o->allow_narrow)
-				return free(t0), narrow_refused(nn, o->resolution, thinnest, pr->narrow_at, "where fibres are crammed",
-				                                err, errlen);
+				return free(t0), thin_memo_free(memo), narrow_refused(nn, o->resolution, thinnest, pr->narrow_at,
+				                                                      "where fibres are crammed", err, errlen);
 			/* thinned where tubes cross: the cores as printed, and (for the
 			 * boolean) pushed out through the base and the surface; thinning
 			 * one may make the other cross again, so until both are clean */
 			struct timespec c0;
 			clock_gettime(CLOCK_MONOTONIC, &c0);
-			if (fibre_cores_thinned(fib, nf, nb, tol * M_PI / 180, seg, o->cladding ? ext : -1, o->thin, &pr->cores,
-			                        &ext_m, &pr->thinned, e2, sizeof e2) < 0)
-				return free(t0), snprintf(err, errlen, "%s", e2), -1;
+			if (fibre_cores_thinned(fib, nf, nb, tol * M_PI / 180, seg, o->cladding ? ext : -1, o->thin, memo,
+			                        &pr->cores, &ext_m, &pr->thinned, e2, sizeof e2) < 0)
+				return free(t0), thin_memo_free(memo), snprintf(err, errlen, "%s", e2), -1;
 			pr->t_cross += since(&c0);
 			if (o->allow_narrow || !(nn = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at)))
 				break;
 			if (pass == 2)
-				return free(t0), narrow_refused(nn, o->resolution, thinnest, pr->narrow_at,
-				                                "where cores crossed and were thinned", err, errlen);
+				return free(t0), thin_memo_free(memo), narrow_refused(nn, o->resolution, thinnest, pr->narrow_at,
+				                                                      "where cores crossed and were thinned", err, errlen);
 			for (int i = 0; i < nf; i++)
 				for (int k = 0; fibre_printed(&fib[i]) && k < fib[i].n; k++)
 					if (fib[i].core[k] > 0 && fib[i].core[k] < o->resolution) {
@@ -122,6 +124,7 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 					}
 		}
 		free(t0);
+		thin_memo_free(memo);
 		free(keep);
 		if (o->max_triangles && pr->cores.nf > o->max_triangles)
 			return snprintf(err, errlen, "the cores need %d triangles even at %.0f degrees tolerance: over --max-triangles %ld", pr->cores.nf, tol, o->max_triangles), -1;

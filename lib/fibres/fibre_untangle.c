@@ -150,6 +150,13 @@ static int face_boxes_meet(const float *box, long f, long g)
 	return !(a[0] > b[3] || b[0] > a[3] || a[1] > b[4] || b[1] > a[4] || a[2] > b[5] || b[2] > a[5]);
 }
 
+static void add_hit(struct hits *h, long f, long g)
+{
+	if (h->n == h->cap)
+		h->cap = h->cap ? 2 * h->cap : 16, h->f = xreallocarray(h->f, h->cap, 2 * sizeof *h->f);
+	h->f[2 * h->n] = f, h->f[2 * h->n + 1] = g, h->n++;
+}
+
 static void chunk_pair(const struct trimesh *m, const float *box, const struct tube_chunk *a, const struct tube_chunk *b,
                        int same_tube, int same_chunk, struct hits *h)
 {
@@ -165,14 +172,30 @@ static void chunk_pair(const struct trimesh *m, const float *box, const struct t
 			if (same_tube && share_vertex(m, f, g))
 				continue;
 			face_coords(m, g, y);
-			if (!triangles_intersect(x, y))
-				continue;
-			if (h->n == h->cap)
-				h->cap = h->cap ? 2 * h->cap : 16, h->f = xreallocarray(h->f, h->cap, 2 * sizeof *h->f);
-			h->f[2 * h->n] = f, h->f[2 * h->n + 1] = g, h->n++;
+			if (triangles_intersect(x, y))
+				add_hit(h, f, g);
 		}
 	}
 }
+
+/* What round 0 of a mesh's first call found, for a later meshing pass (after
+ * fibres were left out, every section is built again, but most come out as they
+ * were): each fibre's tube as it was then (nk 0: none) and, per fibre, the
+ * crossing face pairs it had with each candidate partner of no smaller index, as
+ * face offsets within the two tubes. A pair of tubes both bit for bit as then
+ * crosses where it crossed then. */
+struct memo_hit {
+	int with;
+	long f, g;
+};
+struct tube_memo {
+	int on, nf;             /* recorded; fibres 0 .. nf - 1 in it */
+	int *nk;
+	long *vo;               /* per fibre: its vertices' first double in v */
+	double *v;
+	long *ho;               /* per fibre: its hits from ho[i] to ho[i + 1] */
+	struct memo_hit *h;
+};
 
 /* What the crossing checks keep between rounds: each face's box, and each tube's
  * capsules, from co[c] to co[c + 1]. */
@@ -182,11 +205,63 @@ struct tube_boxes {
 	struct tube_chunk *ch;
 };
 
+static void memo_record(struct tube_memo *mo, const struct trimesh *m, const long *fo, const long *vo, const int *nk,
+                        int nc, const int *cand, long ncand, const int *idx, const struct hits *h)
+{
+	int nf = nc > 0 ? idx[nc - 1] + 1 : 0;
+	long nh = 0;
+	mo->on = 1, mo->nf = nf;
+	mo->nk = xcalloc((size_t)nf + 1, sizeof *mo->nk);
+	mo->vo = xcalloc((size_t)nf + 1, sizeof *mo->vo);
+	mo->ho = xcalloc((size_t)nf + 1, sizeof *mo->ho);
+	mo->v = xmalloc((size_t)(3 * m->nv > 0 ? 3 * m->nv : 1) * sizeof *mo->v);
+	memcpy(mo->v, m->v, 3 * (size_t)m->nv * sizeof *mo->v);
+	for (int c = 0; c < nc; c++)
+		mo->nk[idx[c]] = nk[c], mo->vo[idx[c]] = 3 * vo[c];
+	/* candidates come grouped by their first tube, in order */
+	for (long q = 0; q < ncand; q++)
+		mo->ho[idx[cand[2 * q]] + 1] += h[q].n, nh += h[q].n;
+	for (int i = 0; i < nf; i++)
+		mo->ho[i + 1] += mo->ho[i];
+	mo->h = xmalloc((size_t)(nh > 0 ? nh : 1) * sizeof *mo->h);
+	for (long q = 0, k = 0; q < ncand; q++) {
+		int a = cand[2 * q], b = cand[2 * q + 1];
+		for (long j = 0; j < h[q].n; j++, k++)
+			mo->h[k] = (struct memo_hit){idx[b], h[q].f[2 * j] - fo[a], h[q].f[2 * j + 1] - fo[b]};
+	}
+}
+
+/* Is compact tube c of m bit for bit the memo's tube of fibre i? */
+static int memo_same(const struct tube_memo *mo, const struct trimesh *m, long vo, int nk, int i)
+{
+	return mo->on && i < mo->nf && mo->nk[i] == nk &&
+	       !memcmp(mo->v + mo->vo[i], m->v + 3 * vo, 3 * (size_t)(6 * nk + 2) * sizeof *m->v);
+}
+
+struct thin_memo {
+	struct tube_memo kind[2];       /* the pushed-out copy, the cores */
+};
+
+struct thin_memo *thin_memo_new(void)
+{
+	return xcalloc(1, sizeof(struct thin_memo));
+}
+
+void thin_memo_free(struct thin_memo *t)
+{
+	for (int k = 0; t && k < 2; k++) {
+		struct tube_memo *mo = &t->kind[k];
+		free(mo->nk), free(mo->vo), free(mo->v), free(mo->ho), free(mo->h);
+	}
+	free(t);
+}
+
 /* The crossing face pairs among the candidate tube pairs, in candidate order.
  * Only pairs with a dirty tube are tested: the others are as they were when last
  * tested, and had no crossing then, or both would have been thinned. */
 static long crossings(const struct trimesh *m, const long *fo, const long *vo, const int *nk, int nc, const int *cand,
-                      long ncand, const unsigned char *dirty, struct tube_boxes *tb, int *pairs, long maxpairs)
+                      long ncand, const int *idx, const unsigned char *dirty, const unsigned char *same,
+                      struct tube_memo *memo, struct tube_boxes *tb, int *pairs, long maxpairs)
 {
 	long n = 0;
 	struct hits *h = xcalloc((size_t)(ncand > 0 ? ncand : 1), sizeof *h);
@@ -211,11 +286,19 @@ static long crossings(const struct trimesh *m, const long *fo, const long *vo, c
 		int a = cand[2 * q], b = cand[2 * q + 1];
 		if (!dirty[a] && !dirty[b])
 			continue;
+		if (same && same[a] && same[b]) {
+			for (long k = memo->ho[idx[a]]; k < memo->ho[idx[a] + 1]; k++)
+				if (memo->h[k].with == idx[b])
+					add_hit(&h[q], fo[a] + memo->h[k].f, fo[b] + memo->h[k].g);
+			continue;
+		}
 		for (long i = tb->co[a]; i < tb->co[a + 1]; i++)
 			for (long j = a == b ? i : tb->co[b]; j < tb->co[b + 1]; j++)
 				if (tube_chunks_meet(&tb->ch[i], &tb->ch[j]))
 					chunk_pair(m, tb->box, &tb->ch[i], &tb->ch[j], a == b, i == j, &h[q]);
 	}
+	if (memo && !memo->on)
+		memo_record(memo, m, fo, vo, nk, nc, cand, ncand, idx, h);
 	for (long q = 0; q < ncand; q++) {
 		for (long k = 0; k < h[q].n; k++, n++)
 			if (n < maxpairs)
@@ -281,8 +364,8 @@ static long candidates(const int *nb, const int *idx, int nc, int nf, int **out)
  * shrunk (each once); where a crossing is left, *fa, *fb name two fibres and at[3]
  * a point. */
 static long untangled(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, double shrink,
-                      int rounds, unsigned *ver, unsigned *clean, struct trimesh *m, long *shrunk, int *fa, int *fb,
-                      double at[3])
+                      int rounds, unsigned *ver, unsigned *clean, struct tube_memo *memo, struct trimesh *m,
+                      long *shrunk, int *fa, int *fb, double at[3])
 {
 	int nc = 0, *idx = xmalloc((size_t)(nf > 0 ? nf : 1) * sizeof *idx), *nk, **keep;
 	long *fo, *vo, left = 0;
@@ -311,16 +394,27 @@ static long untangled(struct fibre *fib, int nf, const int *nb, double tol, doub
 	fo[nc] = m->nf, vo[nc] = m->nv;
 	struct tube_boxes tb;
 	unsigned char *dirty = xmalloc((size_t)(nc > 0 ? nc : 1));
+	/* the tests' check on what is not tested again: with this set, everything is */
+	int every = getenv("APPFAB_THIN_EVERY_PAIR") != NULL;
 	for (int c = 0; c < nc; c++)
-		dirty[c] = clean[idx[c]] != ver[idx[c]];
+		dirty[c] = every || clean[idx[c]] != ver[idx[c]];
 	tb.co = xmalloc((size_t)(nc + 1) * sizeof *tb.co);
 	tb.co[0] = 0;
 	for (int c = 0; c < nc; c++)
 		tb.co[c + 1] = tb.co[c] + nk[c] + 1;
 	tb.ch = xmalloc((size_t)(tb.co[nc] > 0 ? tb.co[nc] : 1) * sizeof *tb.ch);
 	tb.box = xmalloc((size_t)(m->nf > 0 ? m->nf : 1) * 6 * sizeof *tb.box);
+	unsigned char *same = NULL;
+	if (memo->on && !every) {
+		same = xmalloc((size_t)(nc > 0 ? nc : 1));
+		#pragma omp parallel for schedule(dynamic, 64)
+		for (int c = 0; c < nc; c++)
+			same[c] = memo_same(memo, m, vo[c], nk[c], idx[c]);
+	}
 	for (int round = 0;; round++) {
-		left = crossings(m, fo, vo, nk, nc, cand, ncand, dirty, &tb, pairs, MAXPAIRS);
+		/* the memo is of a round 0, before any thinning of this call */
+		left = crossings(m, fo, vo, nk, nc, cand, ncand, idx, dirty, round ? NULL : same, round ? NULL : memo, &tb,
+		                 pairs, MAXPAIRS);
 		if (!left || round == rounds)
 			break;
 		for (long k = 0; k < left && k < MAXPAIRS; k++)
@@ -341,6 +435,7 @@ static long untangled(struct fibre *fib, int nf, const int *nb, double tol, doub
 					dirty[c] = 1;
 				}
 			ver[idx[c]] += dirty[c];
+			dirty[c] |= every;
 			if (dirty[c]) {
 				/* the same faces: only the tube's vertices move */
 				struct trimesh t = {0};
@@ -353,7 +448,7 @@ static long untangled(struct fibre *fib, int nf, const int *nb, double tol, doub
 	}
 	for (int c = 0; !left && c < nc; c++)
 		clean[idx[c]] = ver[idx[c]];
-	free(dirty), free(tb.co), free(tb.ch), free(tb.box);
+	free(dirty), free(same), free(tb.co), free(tb.ch), free(tb.box);
 	if (left) {
 		int s0, s1, a = face_owner(fo, nc, pairs[0], (const int *const *)keep, nk, &s0, &s1);
 		int b = face_owner(fo, nc, pairs[1], (const int *const *)keep, nk, &s0, &s1);
@@ -380,7 +475,8 @@ static void crossing_cores(char *who, size_t n, int fa, int fb, int thin)
 }
 
 int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, int thin,
-                        struct trimesh *cores, struct trimesh *pushed, long *shrunk, char *err, size_t errlen)
+                        struct thin_memo *memo, struct trimesh *cores, struct trimesh *pushed, long *shrunk, char *err,
+                        size_t errlen)
 {
 	int fa = 0, fb = 0, rounds = thin ? 12 : 0, rc = -1;
 	double at[3] = {0, 0, 0};
@@ -395,8 +491,8 @@ int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, do
 		if (ext >= 0) {
 			trimesh_free(pushed);
 			/* after three passes the sections are left as they are */
-			left = untangled(fib, nf, nb, tol, max_seg, ext, 0.8, pass < 3 ? rounds : 0, ver, clean[0], pushed,
-			                 shrunk, &fa, &fb, at);
+			left = untangled(fib, nf, nb, tol, max_seg, ext, 0.8, pass < 3 ? rounds : 0, ver, clean[0],
+			                 &memo->kind[0], pushed, shrunk, &fa, &fb, at);
 			if (left) {
 				crossing_cores(who, sizeof who, fa, fb, thin);
 				snprintf(err, errlen, "the cladding: %s near (%.2f, %.2f, %.2f), %ld crossing faces: no boolean on them",
@@ -406,7 +502,8 @@ int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, do
 		}
 		before = *shrunk;
 		trimesh_free(cores);
-		left = untangled(fib, nf, nb, tol, max_seg, 0, 0.8, rounds, ver, clean[1], cores, shrunk, &fa, &fb, at);
+		left = untangled(fib, nf, nb, tol, max_seg, 0, 0.8, rounds, ver, clean[1], &memo->kind[1], cores, shrunk, &fa,
+		                 &fb, at);
 		if (left) {
 			crossing_cores(who, sizeof who, fa, fb, thin);
 			snprintf(err, errlen, "%s near (%.2f, %.2f, %.2f), %ld crossing faces", who, at[0], at[1], at[2], left);

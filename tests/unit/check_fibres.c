@@ -228,6 +228,58 @@ START_TEST(cladding_middles_joined_as_whole)
 }
 END_TEST
 
+/* two fibres along z from 0 to 10, lattice neighbours, hexagons of radius 0.3 in
+ * horizontal planes: the first at x = y = 0, the second from x = -1 to 1 at y = dy */
+static void crossing_pair(struct fibre *fib, double dy)
+{
+	for (int i = 0; i < 2; i++) {
+		struct fibre *f = &fib[i];
+		f->n = 8, f->connected = f->started = 1, f->left_out = 0;
+		for (int j = 0; j < 8; j++) {
+			double z = 10.0 * j / 7, x = i ? -1 + 2 * z / 10 : 0, y = i ? dy : 0;
+			f->p[3 * j] = x, f->p[3 * j + 1] = y, f->p[3 * j + 2] = z;
+			f->core[j] = 0.3 * sqrt(3);
+			for (int k = 0; k < 6; k++) {
+				f->sec[18 * j + 3 * k] = x + 0.3 * cos(k * M_PI / 3);
+				f->sec[18 * j + 3 * k + 1] = y + 0.3 * sin(k * M_PI / 3);
+				f->sec[18 * j + 3 * k + 2] = z;
+			}
+		}
+	}
+}
+
+/* The thinning's memo of a first meshing pass: reused for tubes that come out as
+ * they were, never for one that moved. */
+START_TEST(thinning_memo_only_for_unchanged_tubes)
+{
+	double p[2][24], sec[2][8 * 18], core[2][8];
+	struct fibre fib[2] = {{.p = p[0], .sec = sec[0], .core = core[0]}, {.p = p[1], .sec = sec[1], .core = core[1]}};
+	int nb[12] = {1, -1, -1, -1, -1, -1, 0, -1, -1, -1, -1, -1};
+	struct trimesh first = {0}, m = {0}, none = {0};
+	struct thin_memo *memo = thin_memo_new();
+	char err[256];
+	long shrunk = 0, again = 0;
+	/* axes 0.4 apart where they pass: two rounds of 0.8 part them */
+	crossing_pair(fib, 0.4);
+	ck_assert_int_eq(fibre_cores_thinned(fib, 2, nb, 0.1, 100, -1, 1, memo, &first, &none, &shrunk, err, sizeof err), 0);
+	ck_assert_int_gt(shrunk, 0);
+	/* the second moved away: nothing crosses, though the memo says these two did */
+	crossing_pair(fib, 10);
+	ck_assert_int_eq(fibre_cores_thinned(fib, 2, nb, 0.1, 100, -1, 1, memo, &m, &none, &again, err, sizeof err), 0);
+	ck_assert_int_eq(again, 0);
+	trimesh_free(&m);
+	/* both as in the first pass: the memo's crossings, the same thinning */
+	crossing_pair(fib, 0.4);
+	again = 0;
+	ck_assert_int_eq(fibre_cores_thinned(fib, 2, nb, 0.1, 100, -1, 1, memo, &m, &none, &again, err, sizeof err), 0);
+	ck_assert_int_eq(again, shrunk);
+	ck_assert_int_eq(m.nv, first.nv);
+	ck_assert(!memcmp(m.v, first.v, 3 * sizeof *m.v * m.nv));
+	trimesh_free(&m), trimesh_free(&first);
+	thin_memo_free(memo);
+}
+END_TEST
+
 Suite *suite_fibres(void)
 {
 	Suite *s = suite_create("fibres");
@@ -235,6 +287,7 @@ Suite *suite_fibres(void)
 	tcase_add_test(tc, base_folds_found_where_they_are);
 	tcase_add_test(tc, slivers_dropped_body_kept);
 	tcase_add_test(tc, cladding_middles_joined_as_whole);
+	tcase_add_test(tc, thinning_memo_only_for_unchanged_tubes);
 	suite_add_tcase(s, tc);
 	return s;
 }
