@@ -200,7 +200,7 @@ int main(int argc, char **argv)
 		int built = fibre_print_build(&F, fib, nf, ij, &po, &pr, err, sizeof err);
 		if (pr.walls.left_out)
 			warn("%s: %d %s left out of the print: %s too near the display's side for a core of the "
-			     "printer's resolution even moved half a fibre spacing in (the first at (%.2f, %.2f, %.2f) mm); %s "
+			     "printer's resolution, moved in as far as half a fibre spacing or as their neighbours' cores allow (the first at (%.2f, %.2f, %.2f) mm); %s "
 			     "stay dark", r.name, pr.walls.left_out, pr.walls.left_out == 1 ? "rim fibre is" : "rim fibres are",
 			     pr.walls.left_out == 1 ? "it ends" : "they end", pr.walls.left_at[0], pr.walls.left_at[1],
 			     pr.walls.left_at[2], pr.walls.left_out == 1 ? "its pixels" : "their pixels");

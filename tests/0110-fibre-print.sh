@@ -219,6 +219,14 @@ if [ -f "$face" ]; then
 	ok $? "a second meshing pass tests only the tubes that came out otherwise: the same cores when it tests them all"
 	admesh "$T/fs5.stl" > "$T/admesh5" 2>&1
 	like "$(grep 'Number of parts' "$T/admesh5")" ": +$1 " "admesh: one core per printed fibre ($1)"
+	# 9,000 fibres: the gap is a larger part of the spacing, and a rim fibre moved
+	# in would crowd its inner neighbour below the resolution; it is left out
+	# instead (before, such neighbours made the cores cross after thinning)
+	mesh-fibers -q --fibres 9000 --cores-stl "$T/fs9.stl" -o "$T/fs9.afs" "$T/fs.afs" 2> "$T/fs9.err"
+	ok $? "the face at 9,000 fibres on this coarse grid: cores"
+	set -- $(afs-info "$T/fs9.afs" | sed -n 's/^  meta \(fibres.left_out\|sections.below_resolution\|core.min_median_max\)=//p' | tr ',' ' ')
+	lt 0.042 "$1"; ok $? "every printed core at least the printer's 0.042 mm ($1 mm), no section under it ($5), $4 rim fibres left out"
+	is "$5" 0 "no section under the resolution at 9,000 fibres"
 	# sections still too narrow (crammed: the plane's 50 fibres, a 0.8 mm printer) are refused (tests/0020), or with --allow-narrow printed and counted
 	err=$(mesh-fibers -q --allow-narrow --fibres 50 --gap 0.8 --resolution 0.8 --cores-stl "$T/g.stl" -o "$T/g.afs" "$T/plane.afs" 2>&1)
 	ok $? "--allow-narrow: printed anyway"

@@ -92,7 +92,8 @@ long fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 	unsigned char *narrow = xcalloc(nn, 1), *which = NULL;
 	int *pulled_of = xcalloc(nn, sizeof *pulled_of);
 	int *todo = xmalloc(nn * sizeof *todo);
-	double *to = xmalloc(nn * 2 * sizeof *to);
+	double *to = xmalloc(nn * 2 * sizeof *to), *from = xmalloc(nn * 2 * sizeof *from);
+	double *from_t = xmalloc(nn * 3 * sizeof *from_t), *before = xmalloc(nn * sizeof *before);
 	memset(wm, 0, sizeof *wm);
 	/* each round moves or leaves out every narrow fibre, and a fibre moves at
 	 * most 5 times: a neighbour left out can make another narrow, so a bound */
@@ -104,6 +105,20 @@ long fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 				todo[nt++] = i;
 		if (nt == 0 || round == 24)
 			break;
+		/* the unmoved neighbours' narrowest cores before the moves, unpulled,
+		 * to tell a neighbour the moves crowd from one crammed already */
+		if (!which)
+			which = xmalloc(nn);
+		memset(which, 0, nn);
+		for (int a = 0; a < nt; a++)
+			for (int q = 0; q < 6; q++)
+				if (nb[6 * todo[a] + q] >= 0)
+					which[nb[6 * todo[a] + q]] = 1;
+		for (int a = 0; a < nt; a++)
+			which[todo[a]] = 0;
+		fibre_sections(F, fib, nf, nb, gap, which);
+		for (int i = 0; i < nf; i++)
+			before[i] = which[i] ? fib[i].min_core : INFINITY;
 		/* where each goes, from where all are now; then each grows alone */
 		for (int a = 0; a < nt; a++) {
 			const struct fibre *f = &fib[todo[a]];
@@ -123,6 +138,8 @@ long fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 		for (int a = 0; a < nt; a++) {
 			struct fibre *f = &fib[todo[a]];
 			double uv0[2] = {f->uv[0], f->uv[1]}, tg0[3], tg[3];
+			from[2 * a] = uv0[0], from[2 * a + 1] = uv0[1];
+			memcpy(from_t + 3 * a, f->target, 3 * sizeof *from_t);
 			if (uv_index_locate(ix, to + 2 * a, tg) < 0) {
 				f->left_out = 1;
 				continue;
@@ -141,8 +158,6 @@ long fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 			}
 		}
 		/* again: the fibres that changed and those whose sections they bound */
-		if (!which)
-			which = xmalloc(nn);
 		memset(which, 0, nn);
 		for (int a = 0; a < nt; a++) {
 			which[todo[a]] = 1, narrow[todo[a]] = 0;
@@ -151,6 +166,32 @@ long fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 					which[nb[6 * todo[a] + q]] = 1;
 		}
 		fibre_sections(F, fib, nf, nb, gap, which);
+		/* a move that leaves an unmoved neighbour narrower than res (where it
+		 * was not) crowds it: that fibre goes back and out of the print, and
+		 * its room goes to the neighbours (thin fibres, many of them, where the
+		 * gap is a large part of the spacing) */
+		int back = 0;
+		#pragma omp parallel for schedule(dynamic, 1) reduction(+ : back)
+		for (int a = 0; a < nt; a++) {
+			struct fibre *f = &fib[todo[a]];
+			int crowds = 0;
+			if (f->left_out)
+				continue;
+			for (int q = 0; q < 6; q++) {
+				int o = nb[6 * todo[a] + q];
+				crowds |= o >= 0 && isfinite(before[o]) && fibre_printed(&fib[o]) && fib[o].min_core < res &&
+				          before[o] >= res;
+			}
+			if (crowds) {
+				f->uv[0] = from[2 * a], f->uv[1] = from[2 * a + 1];
+				memcpy(f->target, from_t + 3 * a, sizeof f->target);
+				fibre_grow_at(F, g, f);
+				f->left_out = 1;
+				back++;
+			}
+		}
+		if (back)
+			fibre_sections(F, fib, nf, nb, gap, which);
 	}
 	long pulled = 0;
 	for (int i = 0; i < nf; i++)
@@ -163,6 +204,6 @@ long fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 		else if (!fib[i].left_out && d > 0)
 			wm->moved++, wm->moved_max = fmax(wm->moved_max, d);
 	}
-	free(narrow), free(todo), free(which), free(pulled_of), free(to);
+	free(narrow), free(todo), free(which), free(pulled_of), free(to), free(from), free(from_t), free(before);
 	return pulled;
 }
