@@ -166,15 +166,17 @@ long fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 					which[nb[6 * todo[a] + q]] = 1;
 		}
 		fibre_sections(F, fib, nf, nb, gap, which);
-		/* a move that leaves an unmoved neighbour narrower than res (where it
-		 * was not) crowds it: that fibre goes back and out of the print, and
-		 * its room goes to the neighbours (thin fibres, many of them, where the
-		 * gap is a large part of the spacing) */
+		/* a move that leaves the fibre, before any wall pulls it, or an unmoved
+		 * neighbour (where it was not) narrower than res crowds them: the fibre
+		 * goes back and out of the print, and its room goes to the neighbours
+		 * (thin fibres, many of them, where the gap is a large part of the
+		 * spacing) */
 		int back = 0;
 		#pragma omp parallel for schedule(dynamic, 1) reduction(+ : back)
 		for (int a = 0; a < nt; a++) {
 			struct fibre *f = &fib[todo[a]];
-			int crowds = 0;
+			/* itself too, where no wall pulls: crowded onto its neighbours */
+			int crowds = f->min_core < res;
 			if (f->left_out)
 				continue;
 			for (int q = 0; q < 6; q++) {
