@@ -16,7 +16,7 @@
 #include "correlation.h"
 #include "util.h"
 
-enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER, O_NOTHIN, O_GCVF, O_MATERIALS, O_ALLOWNARROW, O_COREFINE };
+enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER, O_NOTHIN, O_GCVF, O_MATERIALS, O_ALLOWNARROW, O_COREFINE, O_MINCONN };
 
 int main(int argc, char **argv)
 {
@@ -31,13 +31,13 @@ int main(int argc, char **argv)
 		{"slices", required_argument, 0, O_SLICES}, {"dpi", required_argument, 0, O_DPI}, {"layer", required_argument, 0, O_LAYER},
 		{"no-thin", no_argument, 0, O_NOTHIN}, {"gcvf", required_argument, 0, O_GCVF},
 		{"materials", required_argument, 0, O_MATERIALS}, {"allow-narrow", no_argument, 0, O_ALLOWNARROW},
-		{"corefine", no_argument, 0, O_COREFINE}, {0}};
+		{"corefine", no_argument, 0, O_COREFINE}, {"min-connected", required_argument, 0, O_MINCONN}, {0}};
 	const char *output = NULL, *statsfile = NULL, *picture = NULL, *cores = NULL, *clad = NULL, *tmf = NULL, *slices = NULL, *gcvf = NULL;
 	char *material[2] = {"VeroClear", "SUP706"};
 	double dpi[2] = {600, 300}, layer = 0.027;
 	int hex = 1, thin = 1, allow_narrow = 0, corefine = 0;
 	long maxtri = 0;
-	double gap = 0.15, res = 0.042, tol = 3, maxseg = 2;
+	double gap = 0.15, res = 0.042, tol = 3, maxseg = 2, min_conn = 90;
 	int c, count = 1000, timing = 0;
 	double stepf = 0.25;
 	struct afs_reader r;
@@ -82,6 +82,11 @@ int main(int argc, char **argv)
 			allow_narrow = 1;
 		else if (c == O_COREFINE)
 			corefine = 1;
+		else if (c == O_MINCONN) {
+			min_conn = parse_double(optarg, "--min-connected");
+			if (!(min_conn >= 0 && min_conn <= 100))
+				usage_die("--min-connected is a percentage, 0 to 100");
+		}
 		else if (c == O_GCVF)
 			gcvf = optarg;
 		else if (c == O_MATERIALS) {
@@ -172,6 +177,11 @@ int main(int argc, char **argv)
 		        t1.tv_sec - t0.tv_sec + 1e-9 * (t1.tv_nsec - t0.tv_nsec));
 	if (conn == 0)
 		afs_die(&r, "no fibre reaches the surface (of %d grown): the fields do not connect the base to it", nf);
+	/* a print with whole regions dark is not what was asked for */
+	if ((cores || clad || tmf || slices || gcvf) && 100.0 * conn < min_conn * nf)
+		afs_die(&r, "%d of %d fibres reach the surface (%.1f%%, under --min-connected %g%%): %d never leave the base "
+		        "and %d are lost on the way; a finer grid (route --voxels) may connect more",
+		        conn, nf, 100.0 * conn / nf, min_conn, unstarted, nf - conn - unstarted);
 
 	/* the base: folds and fibres too close to print, said before meshing fails on them */
 	struct base_check bc = {0};
@@ -198,6 +208,9 @@ int main(int argc, char **argv)
 	struct fibre_print_opts po = {gap, res, tol, maxseg, maxtri, thin, meshes, clad || tmf, &gr, &uvix, lat[2], allow_narrow, corefine};
 	if (hex) {
 		int built = fibre_print_build(&F, fib, nf, ij, &po, &pr, err, sizeof err);
+		/* refused: the one line says why; what was left out on the way is moot */
+		if (built < 0)
+			afs_die(&r, "%s", err);
 		if (pr.walls.left_out)
 			warn("%s: %d %s left out of the print: %s too near the display's side for a core of the "
 			     "printer's resolution, moved in as far as half a fibre spacing or as their neighbours' cores allow (the first at (%.2f, %.2f, %.2f) mm); %s "
@@ -211,8 +224,12 @@ int main(int argc, char **argv)
 			     pr.thinned_out == 1 ? "its core" : "their cores", pr.thinned_out == 1 ? "it" : "them",
 			     pr.thinned_out_at[0], pr.thinned_out_at[1], pr.thinned_out_at[2],
 			     pr.thinned_out == 1 ? "its pixels" : "their pixels");
-		if (built < 0)
-			afs_die(&r, "%s", err);
+		if (pr.crossed_out)
+			warn("%s: %d %s left out of the print where %s still crossed another's after thinning (the "
+			     "first at (%.2f, %.2f, %.2f) mm); %s dark", r.name, pr.crossed_out,
+			     pr.crossed_out == 1 ? "fibre is" : "fibres are", pr.crossed_out == 1 ? "its core" : "their cores",
+			     pr.crossed_out_at[0], pr.crossed_out_at[1], pr.crossed_out_at[2],
+			     pr.crossed_out == 1 ? "its pixel stays" : "their pixels stay");
 		/* the meta's spacing is the print's: rim fibres moved or left out */
 		fibre_base_spacing(fib, nf, ij, gap + res, &bc);
 		if (pr.below_resolution && meshes)
@@ -284,6 +301,7 @@ int main(int argc, char **argv)
 		afs_meta_setf(&f, "fibres.moved_max_mm", "%.6g", pr.walls.moved_max);
 		afs_meta_setf(&f, "fibres.left_out", "%d", pr.walls.left_out);
 		afs_meta_setf(&f, "fibres.left_out_thinned", "%d", pr.thinned_out);
+		afs_meta_setf(&f, "fibres.left_out_crossing", "%d", pr.crossed_out);
 		afs_meta_setf(&f, "sections.below_resolution", "%ld", thin_cores);
 	}
 	afs_meta_setf(&f, "step", "%.17g", stepf * F.g.h);

@@ -219,6 +219,11 @@ if [ -f "$face" ]; then
 	ok $? "a second meshing pass tests only the tubes that came out otherwise: the same cores when it tests them all"
 	admesh "$T/fs5.stl" > "$T/admesh5" 2>&1
 	like "$(grep 'Number of parts' "$T/admesh5")" ": +$1 " "admesh: one core per printed fibre ($1)"
+	# too few reaching the surface for a print: refused, nothing written
+	u=$(afs-info "$T/fs5.afs" | sed -n 's/^  meta unstarted=//p')
+	err=$(mesh-fibers -q --min-connected 99 --fibres 5000 --cores-stl "$T/fs5m.stl" -o "$T/fs5m.afs" "$T/fs.afs" 2>&1)
+	is "$?:$err:$(ls "$T"/fs5m.* 2>/dev/null)" "1:mesh-fibers: $T/fs.afs: frame 4: 4926 of 4997 fibres reach the surface (98.6%, under --min-connected 99%): $u never leave the base and $((4997 - 4926 - u)) are lost on the way; a finer grid (route --voxels) may connect more:" \
+		"--min-connected 99: refused with the counts, nothing written"
 	# 9,000 fibres: the gap is a larger part of the spacing, and a rim fibre moved
 	# in would crowd its inner neighbour below the resolution; it is left out
 	# instead (before, such neighbours made the cores cross after thinning)

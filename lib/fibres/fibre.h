@@ -27,7 +27,8 @@ struct fibre {
 	int connected, wrong_side;      /* wrong_side: met the surface from its front */
 	int started;                    /* left its base point: found, in the grid, with a tangent there */
 	int left_out;                   /* connected, but no printable core fits: not in the print (1 at the
-	                                 * walls, 2 where cores crossed and were thinned) */
+	                                 * walls, 2 where cores crossed and were thinned, 3 where they
+	                                 * still crossed) */
 	int moves;                      /* steps moved in off the walls */
 	double base[2], uv[2], target[3], hit[3];
 	double length, mean_curv, max_curv, max_comp, arrival, transmission, drift;
@@ -205,11 +206,13 @@ int tube_chunks_meet(const struct tube_chunk *a, const struct tube_chunk *b);
  * about the fibre where tubes cross, a round at a time, or with thin 0 refused
  * where they cross. Tubes are tested against themselves and their lattice
  * neighbours nb (6 per fibre, from fibre_neighbours) and the neighbours'
- * neighbours. 0, or -1 with the fibres and place in err. */
+ * neighbours. 0, or -1 with the fibres and place in err; or, where cores still
+ * cross after thinning and out is not NULL (nf flags, zeroed by the caller), -2
+ * with one fibre of each crossing pair flagged in out and err as for -1. */
 struct thin_memo;
 int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, int thin,
-                        struct thin_memo *memo, struct trimesh *cores, struct trimesh *pushed, long *shrunk, char *err,
-                        size_t errlen);
+                        struct thin_memo *memo, struct trimesh *cores, struct trimesh *pushed, long *shrunk,
+                        unsigned char *out, char *err, size_t errlen);
 /* What the first call's crossing checks found before thinning, kept for later
  * calls on sections built again: the tubes that come out bit for bit as then are
  * not tested against each other again. */
@@ -292,6 +295,8 @@ struct fibre_print {
 	double narrow_at[3];            /* the thinnest section below the resolution */
 	int thinned_out;                /* fibres left out where thinning made them too narrow */
 	double thinned_out_at[3];       /* the first of them, where it meets the surface */
+	int crossed_out;                /* fibres left out where cores still crossed after thinning */
+	double crossed_out_at[3];
 	long slivers;           /* parts of the cladding boolean smaller than a printer voxel, dropped */
 	double core_q[3];               /* core widths: min, median, max (mm) */
 	struct trimesh cores, cladding;

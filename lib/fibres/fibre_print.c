@@ -43,6 +43,10 @@ static int narrow_refused(long n, double res, double thinnest, const double at[3
 	return -1;
 }
 
+/* meshing passes at most: each after fibres were left out (thinned too narrow,
+ * or still crossing), most of the crossing tests kept from the first */
+enum { PASSES = 5 };
+
 int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, const int *ij,
                       const struct fibre_print_opts *o, struct fibre_print *pr, char *err, size_t errlen)
 {
@@ -64,6 +68,8 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 		double *t0 = xmalloc((size_t)(nf > 0 ? nf : 1) * 3 * sizeof *t0);
 		/* the second and third passes test again only the tubes that changed */
 		struct thin_memo *memo = thin_memo_new();
+		size_t nout = nf > 0 ? (size_t)nf : 1;
+		unsigned char *out = xmalloc(nout);
 		for (int i = 0; i < nf; i++)
 			memcpy(t0 + 3 * i, fib[i].target, sizeof fib[i].target);
 		/* a fibre that thinning leaves too narrow is left out and the rest
@@ -99,22 +105,36 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 			double thinnest;
 			long nn = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at);
 			if (nn && !o->allow_narrow)
-				return free(t0), thin_memo_free(memo), narrow_refused(nn, o->resolution, thinnest, pr->narrow_at,
-				                                                      "where fibres are crammed", err, errlen);
+				return free(t0), free(out), thin_memo_free(memo),
+				       narrow_refused(nn, o->resolution, thinnest, pr->narrow_at, "where fibres are crammed", err, errlen);
 			/* thinned where tubes cross: the cores as printed, and (for the
 			 * boolean) pushed out through the base and the surface; thinning
 			 * one may make the other cross again, so until both are clean */
 			struct timespec c0;
 			clock_gettime(CLOCK_MONOTONIC, &c0);
-			if (fibre_cores_thinned(fib, nf, nb, tol * M_PI / 180, seg, o->cladding ? ext : -1, o->thin, memo,
-			                        &pr->cores, &ext_m, &pr->thinned, e2, sizeof e2) < 0)
-				return free(t0), thin_memo_free(memo), snprintf(err, errlen, "%s", e2), -1;
+			memset(out, 0, nout);
+			int rc = fibre_cores_thinned(fib, nf, nb, tol * M_PI / 180, seg, o->cladding ? ext : -1, o->thin, memo,
+			                             &pr->cores, &ext_m, &pr->thinned, pass < PASSES - 1 ? out : NULL, e2,
+			                             sizeof e2);
 			pr->t_cross += since(&c0);
+			if (rc == -1)
+				return free(t0), free(out), thin_memo_free(memo), snprintf(err, errlen, "%s", e2), -1;
+			if (rc == -2) {
+				/* cores that still cross: one of each pair out, the rest meshed again */
+				for (int i = 0; i < nf; i++)
+					if (out[i]) {
+						if (pr->crossed_out++ == 0)
+							memcpy(pr->crossed_out_at, fib[i].hit, sizeof pr->crossed_out_at);
+						fib[i].left_out = 3;
+					}
+				continue;
+			}
 			if (o->allow_narrow || !(nn = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at)))
 				break;
-			if (pass == 2)
-				return free(t0), thin_memo_free(memo), narrow_refused(nn, o->resolution, thinnest, pr->narrow_at,
-				                                                      "where cores crossed and were thinned", err, errlen);
+			if (pass == PASSES - 1)
+				return free(t0), free(out), thin_memo_free(memo),
+				       narrow_refused(nn, o->resolution, thinnest, pr->narrow_at, "where cores crossed and were thinned",
+				                      err, errlen);
 			for (int i = 0; i < nf; i++)
 				for (int k = 0; fibre_printed(&fib[i]) && k < fib[i].n; k++)
 					if (fib[i].core[k] > 0 && fib[i].core[k] < o->resolution) {
@@ -123,7 +143,7 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 						fib[i].left_out = 2;
 					}
 		}
-		free(t0);
+		free(t0), free(out);
 		thin_memo_free(memo);
 		free(keep);
 		if (o->max_triangles && pr->cores.nf > o->max_triangles)

@@ -362,10 +362,10 @@ static long candidates(const int *nb, const int *idx, int nc, int nf, int **out)
  * mesh last had no crossing with any of its candidates: pairs of two such tubes
  * are not tested again. Returns the crossings left; *shrunk adds the sections
  * shrunk (each once); where a crossing is left, *fa, *fb name two fibres and at[3]
- * a point. */
+ * a point, and out (when not NULL) flags one fibre of every pair still crossing. */
 static long untangled(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, double shrink,
                       int rounds, unsigned *ver, unsigned *clean, struct tube_memo *memo, struct trimesh *m,
-                      long *shrunk, int *fa, int *fb, double at[3])
+                      long *shrunk, int *fa, int *fb, double at[3], unsigned char *out)
 {
 	int nc = 0, *idx = xmalloc((size_t)(nf > 0 ? nf : 1) * sizeof *idx), *nk, **keep;
 	long *fo, *vo, left = 0;
@@ -456,6 +456,14 @@ static long untangled(struct fibre *fib, int nf, const int *nb, double tol, doub
 		*fa = idx[a], *fb = idx[b];
 		for (int c = 0; c < 3; c++)
 			at[c] = (m->v[3 * f[0] + c] + m->v[3 * f[1] + c] + m->v[3 * f[2] + c]) / 3;
+		/* one fibre of each pair still crossing: one that moved off the walls
+		 * (its sections know only its lattice neighbours, not the fibres it came
+		 * near), else the later */
+		for (long k = 0; out && k < left && k < MAXPAIRS; k++) {
+			int i = idx[face_owner(fo, nc, pairs[2 * k], (const int *const *)keep, nk, &s0, &s1)];
+			int j = idx[face_owner(fo, nc, pairs[2 * k + 1], (const int *const *)keep, nk, &s0, &s1)];
+			out[fib[i].moves && !fib[j].moves ? i : fib[j].moves && !fib[i].moves ? j : i > j ? i : j] = 1;
+		}
 	}
 	for (int c = 0; c < nc; c++)
 		free(keep[c]), free(mark[c]);
@@ -475,10 +483,12 @@ static void crossing_cores(char *who, size_t n, int fa, int fb, int thin)
 }
 
 int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, int thin,
-                        struct thin_memo *memo, struct trimesh *cores, struct trimesh *pushed, long *shrunk, char *err,
-                        size_t errlen)
+                        struct thin_memo *memo, struct trimesh *cores, struct trimesh *pushed, long *shrunk,
+                        unsigned char *out, char *err, size_t errlen)
 {
 	int fa = 0, fb = 0, rounds = thin ? 12 : 0, rc = -1;
+	/* refused by --no-thin: nothing is left out for it */
+	out = thin ? out : NULL;
 	double at[3] = {0, 0, 0};
 	char who[128];
 	long left;
@@ -492,21 +502,23 @@ int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, do
 			trimesh_free(pushed);
 			/* after three passes the sections are left as they are */
 			left = untangled(fib, nf, nb, tol, max_seg, ext, 0.8, pass < 3 ? rounds : 0, ver, clean[0],
-			                 &memo->kind[0], pushed, shrunk, &fa, &fb, at);
+			                 &memo->kind[0], pushed, shrunk, &fa, &fb, at, out);
 			if (left) {
 				crossing_cores(who, sizeof who, fa, fb, thin);
 				snprintf(err, errlen, "the cladding: %s near (%.2f, %.2f, %.2f), %ld crossing faces: no boolean on them",
 				         who, at[0], at[1], at[2], left);
+				rc = out ? -2 : -1;
 				break;
 			}
 		}
 		before = *shrunk;
 		trimesh_free(cores);
 		left = untangled(fib, nf, nb, tol, max_seg, 0, 0.8, rounds, ver, clean[1], &memo->kind[1], cores, shrunk, &fa,
-		                 &fb, at);
+		                 &fb, at, out);
 		if (left) {
 			crossing_cores(who, sizeof who, fa, fb, thin);
 			snprintf(err, errlen, "%s near (%.2f, %.2f, %.2f), %ld crossing faces", who, at[0], at[1], at[2], left);
+			rc = out ? -2 : -1;
 			break;
 		}
 		/* nothing thinned since the pushed-out copy was built: it is current */

@@ -261,17 +261,17 @@ START_TEST(thinning_memo_only_for_unchanged_tubes)
 	long shrunk = 0, again = 0;
 	/* axes 0.4 apart where they pass: two rounds of 0.8 part them */
 	crossing_pair(fib, 0.4);
-	ck_assert_int_eq(fibre_cores_thinned(fib, 2, nb, 0.1, 100, -1, 1, memo, &first, &none, &shrunk, err, sizeof err), 0);
+	ck_assert_int_eq(fibre_cores_thinned(fib, 2, nb, 0.1, 100, -1, 1, memo, &first, &none, &shrunk, NULL, err, sizeof err), 0);
 	ck_assert_int_gt(shrunk, 0);
 	/* the second moved away: nothing crosses, though the memo says these two did */
 	crossing_pair(fib, 10);
-	ck_assert_int_eq(fibre_cores_thinned(fib, 2, nb, 0.1, 100, -1, 1, memo, &m, &none, &again, err, sizeof err), 0);
+	ck_assert_int_eq(fibre_cores_thinned(fib, 2, nb, 0.1, 100, -1, 1, memo, &m, &none, &again, NULL, err, sizeof err), 0);
 	ck_assert_int_eq(again, 0);
 	trimesh_free(&m);
 	/* both as in the first pass: the memo's crossings, the same thinning */
 	crossing_pair(fib, 0.4);
 	again = 0;
-	ck_assert_int_eq(fibre_cores_thinned(fib, 2, nb, 0.1, 100, -1, 1, memo, &m, &none, &again, err, sizeof err), 0);
+	ck_assert_int_eq(fibre_cores_thinned(fib, 2, nb, 0.1, 100, -1, 1, memo, &m, &none, &again, NULL, err, sizeof err), 0);
 	ck_assert_int_eq(again, shrunk);
 	ck_assert_int_eq(m.nv, first.nv);
 	ck_assert(!memcmp(m.v, first.v, 3 * sizeof *m.v * m.nv));
