@@ -225,8 +225,8 @@ int main(int argc, char **argv)
 			     pr.thinned_out_at[0], pr.thinned_out_at[1], pr.thinned_out_at[2],
 			     pr.thinned_out == 1 ? "its pixels" : "their pixels");
 		if (pr.crossed_out)
-			warn("%s: %d %s left out of the print where %s still crossed another's after thinning (the "
-			     "first at (%.2f, %.2f, %.2f) mm); %s dark", r.name, pr.crossed_out,
+			warn("%s: %d %s left out of the print where %s still crossed after thinning (the first at "
+			     "(%.2f, %.2f, %.2f) mm); %s dark", r.name, pr.crossed_out,
 			     pr.crossed_out == 1 ? "fibre is" : "fibres are", pr.crossed_out == 1 ? "its core" : "their cores",
 			     pr.crossed_out_at[0], pr.crossed_out_at[1], pr.crossed_out_at[2],
 			     pr.crossed_out == 1 ? "its pixel stays" : "their pixels stay");

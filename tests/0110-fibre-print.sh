@@ -232,11 +232,25 @@ if [ -f "$face" ]; then
 	set -- $(afs-info "$T/fs9.afs" | sed -n 's/^  meta \(fibres.left_out\|sections.below_resolution\|core.min_median_max\)=//p' | tr ',' ' ')
 	lt 0.042 "$1"; ok $? "every printed core at least the printer's 0.042 mm ($1 mm), no section under it ($5), $4 rim fibres left out"
 	is "$5" 0 "no section under the resolution at 9,000 fibres"
+	# cores that still cross after thinning: one of each pair is left out and the
+	# rest meshed again (libcgal-demo's mushroom at 60 mm, where before the print
+	# was refused; only 58% of its fibres connect, hence --min-connected 0)
+	route -q --voxels 3000 --base-layout --scale 60 -o "$T/mush.afs" "$TOP/data/meshes/mushroom.off" 2> /dev/null
+	err=$(mesh-fibers -q --min-connected 0 --fibres 200 --cores-stl "$T/mc.stl" --cladding-stl "$T/mcl.stl" -o "$T/mm.afs" "$T/mush.afs" 2>&1)
+	ok $? "the mushroom: cores and cladding, cores that still crossed left out"
+	nx=$(afs-info "$T/mm.afs" | sed -n 's/^  meta fibres.left_out_crossing=//p')
+	like "$err" "^mesh-fibers: $T/mush.afs: $nx fibres are left out of the print where their cores still crossed after thinning \\(the first at \\([-0-9.]+, [-0-9.]+, [-0-9.]+\\) mm\\); their pixels stay dark$" \
+		"one warning, with the count the meta gives ($nx)"
+	pm=$($F printed "$T/mm.afs" | cut -d ' ' -f 1)
+	admesh "$T/mc.stl" > "$T/admeshm" 2>&1
+	admesh "$T/mcl.stl" > "$T/admeshm2" 2>&1
+	like "$(grep 'Number of parts' "$T/admeshm") $(grep 'Total disconnected facets' "$T/admeshm2")" ": +$pm .*: +0 +0$" \
+		"admesh: one core per printed fibre ($pm), the cladding closed"
 	# sections still too narrow (crammed: the plane's 50 fibres, a 0.8 mm printer) are refused (tests/0020), or with --allow-narrow printed and counted
 	err=$(mesh-fibers -q --allow-narrow --fibres 50 --gap 0.8 --resolution 0.8 --cores-stl "$T/g.stl" -o "$T/g.afs" "$T/plane.afs" 2>&1)
 	ok $? "--allow-narrow: printed anyway"
 	like "$err" "sections are narrower than the printer's resolution of 0.8 mm \\(the thinnest [0-9.]+ mm, at \\([-0-9.]+, [-0-9.]+, [-0-9.]+\\) mm\\): they will not print as cores$" "with a warning"
 else
-	for i in 1 2 3 4 5 6 7 8 9 10 11 12 13; do skip "no data/meshes/nefertiti.off (make data)"; done
+	for i in $(seq 21); do skip "no data/meshes/nefertiti.off (make data)"; done
 fi
 done_testing
