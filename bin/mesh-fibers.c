@@ -37,7 +37,7 @@ int main(int argc, char **argv)
 	double dpi[2] = {600, 300}, layer = 0.027;
 	int hex = 1, thin = 1, allow_narrow = 0, corefine = 0;
 	long maxtri = 0;
-	double gap = 0.15, res = 0.042, tol = 3, maxseg = 2, min_conn = 90;
+	double gap = 0.15, res = 0.042, tol = 3, maxseg = 2, min_conn = 95;
 	int c, count = 1000, timing = 0;
 	double stepf = 0.25;
 	struct afs_reader r;

@@ -4,7 +4,7 @@
 # cores, cladding and a 3MF. Each mesh either gives the three print files with at
 # least 95% of its fibres connected, or is refused by one of the two programs with
 # a message that says why (exit 1, nothing written); a printed cladding has most of
-# its openings cut directly (mesh-fibers --min-connected 95 refuses the rest).
+# its openings cut directly (mesh-fibers refuses under 95% by default).
 # A mesh route warns is not in
 # millimetres (most of these are about 1 unit across) is tried again as the
 # warning advises, scaled to 60 mm across. One line per mesh and size.
@@ -31,7 +31,7 @@ walk() {  # MESH LABEL ROUTE-OPTIONS...
 		refused=$((refused + 1))
 		return
 	fi
-	mesh-fibers -q --min-connected 95 --fibres 200 --cores-stl "$T/o/c.stl" --cladding-stl "$T/o/cl.stl" --3mf "$T/o/d.3mf" \
+	mesh-fibers -q --fibres 200 --cores-stl "$T/o/c.stl" --cladding-stl "$T/o/cl.stl" --3mf "$T/o/d.3mf" \
 		-o "$T/o/f.afs" "$T/o/r.afs" 2> "$T/mf.err"
 	st=$?
 	last=$(tail -n 1 "$T/mf.err")

@@ -146,9 +146,10 @@ is "$?:$err:$(ls "$T/dir.gcvf" | wc -l):$(test -e "$T/dirf.afs" && echo written)
 	"--gcvf onto a directory: refused, one line, nothing written"
 
 # a budget: fewer sections where the fibres are straight enough
+# (a fixed base: 93% of the fibres reach the surface, under the default 95)
 route -q --voxels 8000 -o "$T/dome.afs" "$T/dome.obj"
-mesh-fibers -q --fibres 300 --cores-stl "$T/d1.stl" -o "$T/df.afs" "$T/dome.afs"
-mesh-fibers -q --fibres 300 --cores-stl "$T/d2.stl" --max-triangles 20000 -o /dev/null "$T/dome.afs"
+mesh-fibers -q --min-connected 90 --fibres 300 --cores-stl "$T/d1.stl" -o "$T/df.afs" "$T/dome.afs"
+mesh-fibers -q --min-connected 90 --fibres 300 --cores-stl "$T/d2.stl" --max-triangles 20000 -o /dev/null "$T/dome.afs"
 t1=$(od -An -tu4 -j80 -N4 "$T/d1.stl" | tr -d ' ') t2=$(od -An -tu4 -j80 -N4 "$T/d2.stl" | tr -d ' ')
 lt "$t2" 20001; ok $? "--max-triangles 20000 is kept ($t2 triangles, $t1 without)"
 lt "$t2" "$t1"; ok $? "the budget coarsens the mesh"
