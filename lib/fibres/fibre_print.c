@@ -66,7 +66,7 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 		if (!have_solid && (o->cladding))
 			return snprintf(err, errlen, "the display solid: %s", e2), -1;
 		double *t0 = xmalloc((size_t)(nf > 0 ? nf : 1) * 3 * sizeof *t0);
-		/* the second and third passes test again only the tubes that changed */
+		/* later passes test again only the tubes that came out otherwise */
 		struct thin_memo *memo = thin_memo_new();
 		size_t nout = nf > 0 ? (size_t)nf : 1;
 		unsigned char *out = xmalloc(nout);
