@@ -660,10 +660,19 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 		 * by (p-2)/(p-1) per step): try the step stretched by that factor, projected
 		 * back onto the simplex. */
 		if (t == 1 && p > 2) {
-			double Fe;
-			for (i = 0; i < K; i++)
+			double Fe, lo = 0, sum = 0;
+			for (i = 0; i < K; i++) {
 				xe[i] = x[i] + (p - 1) * d[i];
-			simplex_project(xe, K);
+				lo = fmin(lo, xe[i]), sum += xe[i];
+			}
+			/* Already on the simplex but for rounding: projecting would lift every
+			 * ink at zero to about 1e-18 when the sum falls short by an ulp, and
+			 * the next step would then carry all K inks. */
+			if (lo < 0)
+				simplex_project(xe, K);
+			else
+				for (i = 0; i < K; i++)
+					xe[i] /= sum;
 			gamut_render(g, xe, Ie);
 			Fe = image_term(g, Ie, Y, fs, NULL, NULL);
 			if (Fe < Fn) {
