@@ -183,18 +183,19 @@ int main(int argc, char **argv)
 		        "and %d are lost on the way; a finer grid (route --voxels) may connect more",
 		        conn, nf, 100.0 * conn / nf, min_conn, unstarted, nf - conn - unstarted);
 
-	/* the base: folds and fibres too close to print, said before meshing fails on them */
+	/* the base: folds and fibres too close to print, found before meshing; said
+	 * after it, or in the refusal's one line when meshing fails on them */
 	struct base_check bc = {0};
+	char why[256] = "";
 	if (hex) {
 		fibre_base_check(&F, fib, nf, ij, gap + res, &bc);
 		if (bc.fold_cells)
-			warn("%s: the base folds over itself over %.3g mm2 around (%.2f, %.2f) mm: the base layout is not "
-			     "one-to-one there and fibres from both sheets cross (a larger --ws in route keeps it flatter)",
-			     r.name, bc.folded_mm2, bc.fold_at[0], bc.fold_at[1]);
-		if (bc.crammed)
-			warn("%s: %d %s nearer a neighbour than the gap plus the printer's resolution (%.3g mm); "
-			     "the closest pair %.3g mm apart at (%.2f, %.2f) mm: fewer --fibres or a smaller --gap", r.name,
-			     bc.crammed, bc.crammed == 1 ? "fibre starts" : "fibres start", gap + res, bc.min_spacing, bc.min_at[0], bc.min_at[1]);
+			snprintf(why, sizeof why, " (the base folds over itself over %.3g mm2 around (%.2f, %.2f) mm)",
+			         bc.folded_mm2, bc.fold_at[0], bc.fold_at[1]);
+		else if (bc.crammed)
+			snprintf(why, sizeof why, " (%d of the fibres start nearer a neighbour than %.3g mm, the closest "
+			         "pair %.3g mm apart at (%.2f, %.2f) mm)", bc.crammed, gap + res, bc.min_spacing, bc.min_at[0],
+			         bc.min_at[1]);
 	}
 
 	/* hexagonal sections, their width distribution, and the core meshes */
@@ -210,7 +211,25 @@ int main(int argc, char **argv)
 		int built = fibre_print_build(&F, fib, nf, ij, &po, &pr, err, sizeof err);
 		/* refused: the one line says why; what was left out on the way is moot */
 		if (built < 0)
-			afs_die(&r, "%s", err);
+			afs_die(&r, "%s%s", err, why);
+		/* a fibre left out of the print leaves its pixel as dark as a lost one */
+		int printed = 0;
+		for (int i = 0; i < nf; i++)
+			printed += fibre_printed(&fib[i]);
+		if (meshes && 100.0 * printed < min_conn * nf)
+			afs_die(&r, "%d of %d fibres would print (%.1f%%, under --min-connected %g%%): of the %d that reach "
+			        "the surface, %d are left out at the display's walls, %d where thinning left them too narrow "
+			        "and %d where cores still crossed; fewer --fibres may print more%s",
+			        printed, nf, 100.0 * printed / nf, min_conn, conn, pr.walls.left_out, pr.thinned_out,
+			        pr.crossed_out, why);
+		if (bc.fold_cells)
+			warn("%s: the base folds over itself over %.3g mm2 around (%.2f, %.2f) mm: the base layout is not "
+			     "one-to-one there and fibres from both sheets cross (a larger --ws in route keeps it flatter)",
+			     r.name, bc.folded_mm2, bc.fold_at[0], bc.fold_at[1]);
+		if (bc.crammed)
+			warn("%s: %d %s nearer a neighbour than the gap plus the printer's resolution (%.3g mm); "
+			     "the closest pair %.3g mm apart at (%.2f, %.2f) mm: fewer --fibres or a smaller --gap", r.name,
+			     bc.crammed, bc.crammed == 1 ? "fibre starts" : "fibres start", gap + res, bc.min_spacing, bc.min_at[0], bc.min_at[1]);
 		if (pr.walls.left_out)
 			warn("%s: %d %s left out of the print: %s too near the display's side for a core of the "
 			     "printer's resolution, moved in as far as half a fibre spacing or as their neighbours' cores allow (the first at (%.2f, %.2f, %.2f) mm); %s "

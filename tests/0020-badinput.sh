@@ -203,6 +203,8 @@ check_case() {  # program args kind case want
 	infeasible) cp "$good" "$in"; extra="--relay 0.2,0.2,10,10,-2 --relay 0.8,0.8,10,10,-2" ;;
 	low-gap) cp "$good" "$in"; extra="--gap 0.01" ;;
 	narrow) cp "$good" "$in"; extra="--gap 0.8 --resolution 0.8 --cores-stl $T/out/cores.stl" ;;
+	# a gap wider than the fibres' spacing collapses every core to width 0
+	wide-gap) cp "$good" "$in"; extra="--gap 5 --cores-stl $T/out/cores.stl" ;;
 	bad-texture) cp "$good" "$in"; printf 'not an image' > "$T/bad-texture.png"; extra="--texture $T/bad-texture.png" ;;
 	unreadable) in=$T/no-such-file.afs; [ "$kind" = mesh ] && in=$T/no-such-file.obj; [ "$kind" = image ] && in=$T/no-such-file.pgm; [ "$kind" = pbr ] && in=$T/no-such-file.pfm ;;
 	unwritable) case $args in *'{out}'*) out=$T/no-such-dir/result.afs; cp "$good" "$in" ;; *) return ;; esac ;;
@@ -263,7 +265,8 @@ grep -v '^#' "$TOP/tests/badinput.tsv" | while IFS='	' read -r prog kind args sk
 	[ "$kind" = route ] && list="$cases
 flat-fields|frame 4: no fibre reaches the surface
 low-gap|--gap 0.01 mm is below the printer's resolution
-narrow|frame 4: [0-9]+ sections are narrower than the printer's resolution of 0.8 mm"
+narrow|frame 4: [0-9]+ sections are narrower than the printer's resolution of 0.8 mm
+wide-gap|frame 4: [0-9]+ sections are narrower than the printer's resolution of 0.042 mm where fibres are crammed \\(the thinnest 0 mm"
 	[ "$kind" = field-plan ] && list="$cases
 no-imax|frame 1: no meta imax_a
 control-masks|frame 1: meta masks holds the control character 0x01

@@ -139,6 +139,15 @@ like "$w" "^mesh-fibers: $T/plane.afs: 4[0-9][0-9] fibres start nearer a neighbo
 	"crammed fibres: one warning with the count, the spacing and the place"
 is "$(afs-info "$T/cram.afs" | sed -n 's/^  meta base\.\(crammed\|folded_mm2\)=//p' | tr '\n' ' ')" "0 $(echo "$w" | sed -n 's/^mesh-fibers: [^:]*: \([0-9]*\) fibres start nearer.*/\1/p') " \
 	"the meta counts them; the plane's base does not fold"
+# the plane read as millimetres but drawn in metres (0.02 mm across): every fibre
+# reaches the surface and all but one are left out at the walls; refused rather
+# than printed as one core (it printed, exit 0, before)
+awk '/^v /{printf "v %.6f %.6f %.6f\n", $2 / 1000, $3 / 1000, $4 / 1000; next} {print}' "$T/plane.obj" > "$T/tiny.obj"
+route -q --voxels 2000 -o "$T/tiny.afs" "$T/tiny.obj" 2>/dev/null
+err=$(mesh-fibers -q --fibres 50 --cores-stl "$T/tiny.stl" -o "$T/tinyf.afs" "$T/tiny.afs" 2>&1)
+is "$?:$(ls "$T/tiny.stl" "$T/tinyf.afs" 2>/dev/null | wc -l)" "1:0" "too few fibres printed: refused, nothing written"
+like "$err" "^mesh-fibers: $T/tiny.afs: frame 4: 1 of 52 fibres would print \\(1.9%, under --min-connected 95%\\): of the 52 that reach the surface, 51 are left out at the display's walls, 0 where thinning" \
+	"the one line counts what was left out"
 mkdir "$T/dir.gcvf"
 err=$(mesh-fibers -q --fibres 60 --gap 0.2 --layer 0.5 --gcvf "$T/dir.gcvf" -o "$T/dirf.afs" "$T/plane.afs" 2>&1)
 is "$?:$err:$(ls "$T/dir.gcvf" | wc -l):$(test -e "$T/dirf.afs" && echo written)" \

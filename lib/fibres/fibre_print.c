@@ -19,14 +19,16 @@ static double since(const struct timespec *t0)
 	return t1.tv_sec - t0->tv_sec + 1e-9 * (t1.tv_nsec - t0->tv_nsec);
 }
 
-/* The printed sections narrower than res: how many, the thinnest and where. */
+/* The printed sections narrower than res: how many, the thinnest and where. A
+ * collapsed section (core 0: neighbours nearer than the gap) counts: its fibre is
+ * cut there, and a gap wider than the spacing collapses every section. */
 static long narrow_sections(const struct fibre *fib, int nf, double res, double *thinnest, double at[3])
 {
 	long n = 0;
 	*thinnest = INFINITY;
 	for (int i = 0; i < nf; i++)
 		for (int k = 0; fibre_printed(&fib[i]) && k < fib[i].n; k++)
-			if (fib[i].core[k] > 0 && fib[i].core[k] < res) {
+			if (fib[i].core[k] < res) {
 				n++;
 				if (fib[i].core[k] < *thinnest)
 					*thinnest = fib[i].core[k], memcpy(at, fib[i].p + 3 * k, 3 * sizeof *at);
@@ -137,7 +139,7 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 				                      err, errlen);
 			for (int i = 0; i < nf; i++)
 				for (int k = 0; fibre_printed(&fib[i]) && k < fib[i].n; k++)
-					if (fib[i].core[k] > 0 && fib[i].core[k] < o->resolution) {
+					if (fib[i].core[k] < o->resolution) {
 						if (pr->thinned_out++ == 0)
 							memcpy(pr->thinned_out_at, fib[i].hit, sizeof pr->thinned_out_at);
 						fib[i].left_out = 2;
