@@ -31,7 +31,7 @@ int main(void)
 	struct gamut g;
 	static double A[8100];
 	double *inks, *merl, t_ours, t_nl, Y[270], I[270], x[57], F, worse = 0, better = 0;
-	int nk, nm, i, q, nworse = 0, nbetter = 0;
+	int nk, nm, i, q, nworse = 0, nbetter = 0, steps = 0;
 	strcpy(to.name, "theta_o");
 	strcpy(th.name, "theta_h");
 	afs_axis_sampling(&to, AFS_MIDPOINT, 0, M_PI / 2);
@@ -68,7 +68,7 @@ int main(void)
 		gamut_target(&g, I, Y);
 		for (q = 0; q < nk; q++)
 			x[q] = 1.0 / nk;
-		gamut_project(&g, Y, x, NULL, &F);
+		steps += gamut_project(&g, Y, x, NULL, &F);
 		a = pow(F, 0.25), b = pow(fmax(fn[i], 0), 0.25);
 		if (a - b > worse)
 			worse = a - b;
@@ -78,6 +78,8 @@ int main(void)
 		nbetter += b - a > 0.01;
 	}
 	printf("project_57_inks %.3f ms\n", t_ours / nm * 1e3);
+	/* Newton steps (gamut_project's count, the last one the step that stopped) */
+	printf("project_57_inks_newton_steps %.2f mean\n", (double)steps / nm);
 	printf("nlopt_slsqp_57_inks %.3f ms\n", t_nl / nm * 1e3);
 	printf("project_speed_ratio_vs_slsqp %.1f x\n", t_nl / t_ours);
 	printf("project_worst_excess_over_slsqp %.2e delta_e\n", worse);
