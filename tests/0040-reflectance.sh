@@ -144,6 +144,12 @@ pbr-svbrdf --base-color "$T/b128.png" --metallic 0 --roughness 0.5 > "$T/p3.afs"
 rho-sample --model ggx --kd 0.21586050011389926 --f0 0.04 --alpha 0.25 > "$T/r3.afs"
 w=$(worst "$T/p3.afs" "$T/r3.afs" 1)
 awk -v w="$w" 'BEGIN { exit !(w < 1e-6) }'; ok $? "an 8-bit base colour of 128 is sRGB-decoded to 0.2159 (relative difference $w)"
+# an alpha channel (opacity, common in base-colour PNGs) is not multiplied in:
+# OpenImageIO does that by default, and halved this 128 before the sRGB decoding
+$PY -c "import sys; sys.path.insert(0, '$TOP/tests'); import mkmaps; mkmaps.write_png('$T/b128a.png', 1, 1, 4, lambda x, y: (128 / 255.0,) * 3 + (0.5,), 8)"
+pbr-svbrdf --base-color "$T/b128a.png" --metallic 0 --roughness 0.5 > "$T/p3a.afs"
+w=$(worst "$T/p3a.afs" "$T/r3.afs" 1)
+awk -v w="$w" 'BEGIN { exit !(w < 1e-6) }'; ok $? "the same colour with alpha 0.5 beside it: alpha ignored, colour as stored (relative difference $w)"
 pbr-svbrdf --base-color "$T/b128.png" --metallic 0 --roughness 0.5 --color-encoding linear > "$T/p4.afs"
 w=$(worst "$T/p4.afs" "$T/r3.afs" 1)
 awk -v w="$w" 'BEGIN { exit !(w > 0.1) }'; ok $? "and --color-encoding linear does not decode it ($w)"

@@ -33,6 +33,16 @@ extern "C" int image_write(const char *path, int w, int h, int nch, const float 
 	return 0;
 }
 
+/* Colour as the file stores it: OpenImageIO premultiplies colour by an
+ * unassociated alpha (PNG's) by default, which halved a PBR base colour whose alpha
+ * (opacity) was 0.5. The maps read here are data, not layers to composite. */
+static std::unique_ptr<ImageInput> open_straight(const char *path)
+{
+	ImageSpec config;
+	config.attribute("oiio:UnassociatedAlpha", 1);
+	return ImageInput::open(path, &config);
+}
+
 extern "C" int image_read(const char *path, int *w, int *h, int *nch, float **px, char *err, size_t errlen)
 {
 	return image_read_typed(path, w, h, nch, px, NULL, err, errlen);
@@ -41,7 +51,7 @@ extern "C" int image_read(const char *path, int *w, int *h, int *nch, float **px
 extern "C" int image_read_typed(const char *path, int *w, int *h, int *nch, float **px, int *floating, char *err,
                                 size_t errlen)
 {
-	auto in = ImageInput::open(path);
+	auto in = open_straight(path);
 	if (!in) {
 		snprintf(err, errlen, "cannot read image: %s", geterror().c_str());
 		return -1;
@@ -78,7 +88,7 @@ struct image_in {
 extern "C" struct image_in *image_in_open(const char *path, int *w, int *h, int *nch, int *floating, char *err,
                                           size_t errlen)
 {
-	auto in = ImageInput::open(path);
+	auto in = open_straight(path);
 	if (!in) {
 		snprintf(err, errlen, "cannot read image: %s", geterror().c_str());
 		return NULL;
