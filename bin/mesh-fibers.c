@@ -213,14 +213,11 @@ int main(int argc, char **argv)
 		if (built < 0)
 			afs_die(&r, "%s%s", err, why);
 		/* a fibre left out of the print leaves its pixel as dark as a lost one */
-		int printed = 0;
-		for (int i = 0; i < nf; i++)
-			printed += fibre_printed(&fib[i]);
-		if (meshes && 100.0 * printed < min_conn * nf)
+		if (meshes && 100.0 * pr.printed < min_conn * nf)
 			afs_die(&r, "%d of %d fibres would print (%.1f%%, under --min-connected %g%%): of the %d that reach "
 			        "the surface, %d are left out at the display's walls, %d where thinning left them too narrow "
 			        "and %d where cores still crossed; fewer --fibres may print more%s",
-			        printed, nf, 100.0 * printed / nf, min_conn, conn, pr.walls.left_out, pr.thinned_out,
+			        pr.printed, nf, 100.0 * pr.printed / nf, min_conn, conn, pr.walls.left_out, pr.thinned_out,
 			        pr.crossed_out, why);
 		if (bc.fold_cells)
 			warn("%s: the base folds over itself over %.3g mm2 around (%.2f, %.2f) mm: the base layout is not "

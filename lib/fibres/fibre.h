@@ -290,6 +290,7 @@ struct fibre_print_opts {
 };
 struct fibre_print {
 	int collapsed;                  /* sections whose neighbours were nearer than the gap */
+	int printed;                    /* fibres connected and not left out */
 	long inside_walls, thinned, kept, below_resolution;
 	struct wall_moves walls;        /* rim fibres moved off the walls or left out */
 	double narrow_at[3];            /* the thinnest section below the resolution */

@@ -181,7 +181,8 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 			pr->collapsed += fib[i].core[k] == 0;
 	/* the width distribution, after any thinning */
 	for (int i = 0; i < nf; i++)
-		np += fibre_printed(&fib[i]) ? fib[i].n : 0;
+		if (fibre_printed(&fib[i]))
+			np += fib[i].n, pr->printed++;
 	double *cw = xmalloc((np + 1) * sizeof *cw);
 	for (int i = 0; i < nf; i++) {
 		if (fib[i].core)

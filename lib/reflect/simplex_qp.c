@@ -140,7 +140,8 @@ int simplex_qp(int n, const double *H, const double *g, const double *x, double 
 		 * step at a time costs a solve each. Bind them all at once, still at d = 0 (a
 		 * feasible point for any working set), and let the method go on from there.
 		 * The candidate of the smaller set names most of the rest: a second round
-		 * (measured on the MERL projections: 7% fewer solves, a third gains nothing). */
+		 * (on the bench's MERL projections: 4% fewer QP iterations, 7% less time in
+		 * the QP; a third round gained nothing). */
 		if (bulk > 0 && nf > 8) {
 			int nb = 0, k = 0;
 			for (i = 0; i < nf; i++)
