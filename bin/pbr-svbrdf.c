@@ -33,7 +33,7 @@ int main(int argc, char **argv)
 	struct tile t;
 	struct afs_frame meta;
 	int c, levels = 16, samples = 90, halo = 0, basis_only = 0, y;
-	long clamped = 0;
+	long clamped = 0, outside[2] = {0, 0};
 	double max_bytes = 8.0 * (1 << 30);
 	char err[512];
 
@@ -148,7 +148,7 @@ int main(int argc, char **argv)
 		    pbr_weights(&pb, &p, t.win.x, y, wt, err, sizeof err) < 0)
 			die("%s", err);
 		eafs_write_raw(&w, wt, (size_t)t.win.w * h * pb.used);
-		clamped += p.clamped;
+		clamped += p.clamped, outside[0] += p.outside[0], outside[1] += p.outside[1];
 		pbr_params_free(&p);
 		free(wt);
 		progress("writing weights", y + h - t.win.y, t.win.h);
@@ -156,6 +156,10 @@ int main(int argc, char **argv)
 	progress_end();
 	pbr_maps_close(&mp);
 	afs_close_output(&w);
+	for (int k = 0; k < 2; k++)
+		if (outside[k])
+			warn("%ld pixels of %s lie outside sRGB's gamut in its profile '%s': clipped to it", outside[k],
+			     k == 0 ? in.colour : in.second, mp.profile[k]);
 	if (clamped)
 		warn("%ld pixels had roughness below %g, the least the theta_h cells resolve: raised to it", clamped,
 		     PBR_MIN_ROUGHNESS);

@@ -153,6 +153,48 @@ awk -v w="$w" 'BEGIN { exit !(w < 1e-6) }'; ok $? "the same colour with alpha 0.
 pbr-svbrdf --base-color "$T/b128.png" --metallic 0 --roughness 0.5 --color-encoding linear > "$T/p4.afs"
 w=$(worst "$T/p4.afs" "$T/r3.afs" 1)
 awk -v w="$w" 'BEGIN { exit !(w > 0.1) }'; ok $? "and --color-encoding linear does not decode it ($w)"
+# an embedded ICC profile is honoured: Display P3 to linear sRGB by the published
+# matrix (P3-D65 to sRGB, both D65; independent of lcms2 and of the profile's
+# Bradford-adapted colorants)
+$PY "$TOP/tests/mkmaps.py" png "$T/p3.png" 1 1 8 p3 0.8,0.6,0.3
+kd=$(awk 'BEGIN { q[1] = 204; q[2] = 153; q[3] = 76
+	for (c = 1; c <= 3; c++) { v = q[c] / 255; l[c] = v <= 0.04045 ? v / 12.92 : ((v + 0.055) / 1.055) ^ 2.4 }
+	printf "%.9f,%.9f,%.9f", 1.2249401 * l[1] - 0.2249404 * l[2], -0.0420569 * l[1] + 1.0420571 * l[2], -0.0196376 * l[1] - 0.0786361 * l[2] + 1.0982735 * l[3] }')
+pbr-svbrdf --base-color "$T/p3.png" --metallic 0 --roughness 0.5 > "$T/pp3.afs"
+rho-sample --model ggx --kd "$kd" --f0 0.04 --alpha 0.25 > "$T/rp3.afs"
+w=$(worst "$T/pp3.afs" "$T/rp3.afs" 1)
+awk -v w="$w" 'BEGIN { exit !(w < 2e-4) }'; ok $? "a Display P3 base colour (0.8, 0.6, 0.3) is linear sRGB $kd (relative difference $w)"
+$PY "$TOP/tests/mkmaps.py" png "$T/p3red.png" 2 1 8 p3 0.8,0.6,0.3 1,0=1,0,0
+pbr-svbrdf --base-color "$T/p3red.png" --metallic 0 --roughness 0.5 2> "$T/err" > "$T/pp3r.afs"
+is "$?:$(cat "$T/err")" "0:pbr-svbrdf: 1 pixels of $T/p3red.png lie outside sRGB's gamut in its profile 'Display P3 (test)': clipped to it" "P3's red is outside sRGB: clipped, and said"
+# a profile that is sRGB decodes by the formula (the same numbers as none), and a
+# linear one not at all
+$PY "$TOP/tests/mkmaps.py" png "$T/b128s.png" 1 1 8 srgb 0.50196078431372548,0.50196078431372548,0.50196078431372548
+pbr-svbrdf --base-color "$T/b128s.png" --metallic 0 --roughness 0.5 > "$T/p3s.afs"
+is "$(afs-dump "$T/p3s.afs" | md5sum)" "$(afs-dump "$T/p3.afs" | md5sum)" "an sRGB profile gives the bytes of no profile"
+$PY "$TOP/tests/mkmaps.py" png "$T/b128l.png" 1 1 16 linear 0.21586050011389926,0.21586050011389926,0.21586050011389926
+pbr-svbrdf --base-color "$T/b128l.png" --metallic 0 --roughness 0.5 > "$T/p3l.afs"
+rho-sample --model ggx --kd "$(awk 'BEGIN { printf "%.9f", int(0.21586050011389926 * 65535 + 0.5) / 65535 }')" --f0 0.04 --alpha 0.25 > "$T/r3l.afs"
+w=$(worst "$T/p3l.afs" "$T/r3l.afs" 1)
+awk -v w="$w" 'BEGIN { exit !(w < 1e-6) }'; ok $? "a 16-bit map with a linear profile is not sRGB-decoded (relative difference $w)"
+$PY "$TOP/tests/mkmaps.py" png "$T/b128g.png" 1 1 16 gamma22 0.5,0.5,0.5
+pbr-svbrdf --base-color "$T/b128g.png" --metallic 0 --roughness 0.5 > "$T/p3g.afs"
+rho-sample --model ggx --kd "$(awk 'BEGIN { v = 0.5 ^ (563 / 256); printf "%.9f", v }')" --f0 0.04 --alpha 0.25 > "$T/r3g.afs"
+w=$(worst "$T/p3g.afs" "$T/r3g.afs" 1)
+awk -v w="$w" 'BEGIN { exit !(w < 2e-4) }'; ok $? "a gamma 2.2 profile decodes by its gamma (relative difference $w)"
+$PY "$TOP/tests/mkmaps.py" png "$T/g128.png" 1 1 8 grey 0.50196078431372548
+pbr-svbrdf --base-color "$T/g128.png" --metallic 0 --roughness 0.5 > "$T/p3k.afs"
+w=$(worst "$T/p3k.afs" "$T/r3.afs" 1)
+awk -v w="$w" 'BEGIN { exit !(w < 1e-6) }'; ok $? "a grey map with a grey sRGB profile: the formula's numbers ($w)"
+# a scalar map's profile is not applied: roughness is a number, not a colour
+$PY "$TOP/tests/mkmaps.py" tiff "$T/rp3.tif" 1 1 8 p3 0.5,0.5,0.5
+pbr-svbrdf --base-color 0.5 --metallic 0 --roughness "$T/rp3.tif" > "$T/p3r.afs"
+rho-sample --model ggx --kd 0.5 --f0 0.04 --alpha "$(awk 'BEGIN { printf "%.12f", (128 / 255) ^ 2 }')" > "$T/r3r.afs"
+w=$(worst "$T/p3r.afs" "$T/r3r.afs" 1)
+awk -v w="$w" 'BEGIN { exit !(w < 1e-6) }'; ok $? "a roughness map's ICC profile is ignored (relative difference $w)"
+pbr-svbrdf --base-color "$T/p3.png" --metallic 0 --roughness 0.5 --color-encoding srgb > "$T/pp3x.afs"
+w=$(worst "$T/pp3x.afs" "$T/rp3.afs" 1)
+awk -v w="$w" 'BEGIN { exit !(w > 0.05) }'; ok $? "--color-encoding srgb overrides the profile ($w)"
 # equal roughness is reduced once: two values, two nodes, exact
 $PY "$TOP/tests/mkmaps.py" pfm "$T/r2v.pfm" 2 1 0.3,0.3,0.3 1,0=0.7,0.7,0.7
 pbr-svbrdf --base-color 0.5 --metallic 0 --roughness "$T/r2v.pfm" > "$T/p5.afs"

@@ -1,15 +1,101 @@
 """mkmaps.py: small PBR texture maps for the tests and the demo, without libraries.
 
-write_png(path, w, h, nch, pixel, bits): pixel(x, y) gives nch values in [0, 1],
-stored as 8- or 16-bit integers; write_pfm(path, w, h, pixel): a 3-channel float
-map (OpenImageIO reads PFM as floats, so colour in it is taken as linear).
+write_png(path, w, h, nch, pixel, bits, icc): pixel(x, y) gives nch values in
+[0, 1], stored as 8- or 16-bit integers, with an ICC profile embedded (iCCP) when
+icc is given; write_pfm(path, w, h, pixel): a 3-channel float map (OpenImageIO
+reads PFM as floats, so colour in it is taken as linear). icc_profile(...) makes a
+matrix/TRC profile (ICC v2) such as a display's.
 """
 import struct
 import sys
 import zlib
 
 
-def write_png(path, w, h, nch, pixel, bits=8):
+# Primaries and white (CIE xy) of the profiles the tests embed
+PRIMARIES = {"srgb": ((0.64, 0.33), (0.30, 0.60), (0.15, 0.06)),
+             "p3": ((0.680, 0.320), (0.265, 0.690), (0.150, 0.060))}
+D65 = (0.3127, 0.3290)
+D50 = (0.9642, 1.0, 0.8249)
+SRGB_CURVE = (2.4, 1 / 1.055, 0.055 / 1.055, 1 / 12.92, 0.04045)
+
+
+def _xyz(xy):
+    return (xy[0] / xy[1], 1.0, (1 - xy[0] - xy[1]) / xy[1])
+
+
+def _solve3(m, v):
+    # Cramer's rule: small and exact enough for a 3 x 3 colour matrix
+    det = lambda a: (a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+                     + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]))
+    d = det(m)
+    return [det([[v[r] if c == k else m[r][c] for c in range(3)] for r in range(3)]) / d for k in range(3)]
+
+
+def colorants_d50(prim, white=D65):
+    """The red, green, blue colorants (XYZ) of an RGB space, adapted from its white to
+    D50 by Bradford, as an ICC profile stores them."""
+    cols = [_xyz(p) for p in prim]
+    m = [[cols[c][r] for c in range(3)] for r in range(3)]
+    s = _solve3(m, _xyz(white))
+    brad = [[0.8951, 0.2664, -0.1614], [-0.7502, 1.7135, 0.0367], [0.0389, -0.0685, 1.0296]]
+    mul = lambda a, v: [sum(a[r][c] * v[c] for c in range(3)) for r in range(3)]
+    src, dst = mul(brad, _xyz(white)), mul(brad, D50)
+    out = []
+    for c in range(3):
+        lms = mul(brad, [cols[c][r] * s[c] for r in range(3)])
+        lms = [lms[i] * dst[i] / src[i] for i in range(3)]
+        out.append(_solve3(brad, lms))
+    return out
+
+
+def icc_profile(desc, colour="RGB ", prim=None, curve=SRGB_CURVE):
+    """An ICC v2 display profile: RGB with the given primaries (D65 white), or grey;
+    curve is a gamma (a number, 1 for linear) or the five parameters of an ICC
+    parametric curve of type 3 (sRGB's by default)."""
+    s15 = lambda v: struct.pack(">i", int(round(v * 65536)))
+    xyz = lambda v: b"XYZ \0\0\0\0" + b"".join(s15(c) for c in v)
+    if isinstance(curve, tuple):
+        trc = b"para\0\0\0\0" + struct.pack(">HH", 3, 0) + b"".join(s15(c) for c in curve)
+    elif curve == 1:
+        trc = b"curv\0\0\0\0" + struct.pack(">I", 0)
+    else:
+        trc = b"curv\0\0\0\0" + struct.pack(">IH", 1, int(round(curve * 256)))
+    text = desc.encode() + b"\0"
+    tags = [(b"desc", b"desc\0\0\0\0" + struct.pack(">I", len(text)) + text + bytes(4 + 4 + 2 + 1 + 67)),
+            (b"cprt", b"text\0\0\0\0" + b"made by tests/mkmaps.py\0"), (b"wtpt", xyz(D50))]
+    if colour == "RGB ":
+        for sig, c in zip((b"rXYZ", b"gXYZ", b"bXYZ"), colorants_d50(prim)):
+            tags.append((sig, xyz(c)))
+        tags += [(b"rTRC", trc), (b"gTRC", trc), (b"bTRC", trc)]
+    else:
+        tags.append((b"kTRC", trc))
+    table, data = b"", b""
+    off = 128 + 4 + 12 * len(tags)
+    for sig, body in tags:
+        body += bytes(-len(body) % 4)
+        table += sig + struct.pack(">II", off + len(data), len(body))
+        data += body
+    size = off + len(data)
+    head = (struct.pack(">I", size) + bytes(4) + struct.pack(">I", 0x02100000) + b"mntr" + colour.encode() + b"XYZ "
+            + bytes(12) + b"acsp" + bytes(4 + 4 + 4 + 4 + 8 + 4) + b"".join(s15(c) for c in D50) + bytes(4 + 16 + 28))
+    return head + struct.pack(">I", len(tags)) + table + data
+
+
+def named_profile(name):
+    """The profiles the tests use, by name: p3 (Display P3: P3 primaries, D65, the
+    sRGB curve), srgb, linear (sRGB primaries, gamma 1), grey (the sRGB curve),
+    gamma22 (sRGB primaries, gamma 2.2), corrupt (not a profile)."""
+    if name == "corrupt":
+        return b"this is not an ICC profile" * 8
+    if name == "grey":
+        return icc_profile("grey sRGB curve (test)", "GRAY")
+    prim = PRIMARIES["p3" if name == "p3" else "srgb"]
+    curve = {"linear": 1, "gamma22": 2.2}.get(name, SRGB_CURVE)
+    return icc_profile({"p3": "Display P3 (test)", "srgb": "sRGB (test)", "linear": "linear sRGB (test)",
+                        "gamma22": "gamma 2.2 (test)"}[name], "RGB ", prim, curve)
+
+
+def write_png(path, w, h, nch, pixel, bits=8, icc=None):
     colour = {1: 0, 2: 4, 3: 2, 4: 6}[nch]
     top = (1 << bits) - 1
     raw = bytearray()
@@ -26,8 +112,33 @@ def write_png(path, w, h, nch, pixel, bits=8):
     with open(path, "wb") as f:
         f.write(b"\x89PNG\r\n\x1a\n")
         f.write(chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, bits, colour, 0, 0, 0)))
+        if icc is not None:
+            f.write(chunk(b"iCCP", b"test\0\0" + zlib.compress(icc, 9)))
         f.write(chunk(b"IDAT", zlib.compress(bytes(raw), 9)))
         f.write(chunk(b"IEND", b""))
+
+
+def write_tiff(path, w, h, pixel, icc=None):
+    """An 8-bit RGB TIFF, uncompressed, with icc embedded as it is (TIFF, unlike
+    libpng, does not check a profile against the image)."""
+    pix = bytes(int(round(min(1.0, max(0.0, v)) * 255)) for y in range(h) for x in range(w) for v in pixel(x, y))
+    extra = struct.pack("<3H", 8, 8, 8) + bytes(2)
+    tags = [(256, 4, 1, w), (257, 4, 1, h), (258, 3, 3, None), (259, 3, 1, 1), (262, 3, 1, 2), (273, 4, 1, None),
+            (277, 3, 1, 3), (278, 4, 1, h), (279, 4, 1, len(pix)), (284, 3, 1, 1)]
+    if icc is not None:
+        tags.append((34675, 7, len(icc), None))
+    at = 8 + 2 + 12 * len(tags) + 4
+    bits_at, icc_at = at, at + len(extra)
+    pix_at = icc_at + (len(icc) + len(icc) % 2 if icc else 0)
+    ifd = struct.pack("<H", len(tags))
+    for tag, typ, n, v in tags:
+        v = {258: bits_at, 273: pix_at, 34675: icc_at}.get(tag, v)
+        ifd += struct.pack("<HHI", tag, typ, n) + (struct.pack("<HH", v, 0) if typ == 3 and n == 1 else struct.pack("<I", v))
+    with open(path, "wb") as f:
+        f.write(b"II*\0" + struct.pack("<I", 8) + ifd + bytes(4) + extra)
+        if icc:
+            f.write(icc + bytes(len(icc) % 2))
+        f.write(pix)
 
 
 def write_pfm(path, w, h, pixel):
@@ -43,7 +154,23 @@ if __name__ == "__main__":
     # mkmaps.py gradient PATH W BITS: a grey roughness ramp from 0 to 1 across W pixels
     # mkmaps.py pfm PATH W H R,G,B [X,Y=R,G,B ...]: a float map of one colour, with
     # single pixels set otherwise (nan allowed)
-    if sys.argv[1] == "pfm":
+    # mkmaps.py png PATH W H BITS PROFILE R,G,B [X,Y=R,G,B ...]: an RGB PNG of one
+    # stored colour (single pixels set otherwise) with a named profile embedded
+    # (named_profile; "none" for none); grey with one value
+    # mkmaps.py tiff PATH W H 8 PROFILE R,G,B [...]: the same as an RGB TIFF
+    if sys.argv[1] in ("png", "tiff"):
+        w, h, bits, prof = int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), sys.argv[6]
+        base = [float(x) for x in sys.argv[7].split(",")]
+        px = {}
+        for a in sys.argv[8:]:
+            at, c = a.split("=")
+            px[tuple(int(v) for v in at.split(","))] = [float(v) for v in c.split(",")]
+        icc = None if prof == "none" else named_profile(prof)
+        if sys.argv[1] == "tiff":
+            write_tiff(sys.argv[2], w, h, lambda x, y: px.get((x, y), base), icc)
+        else:
+            write_png(sys.argv[2], w, h, len(base), lambda x, y: px.get((x, y), base), bits, icc)
+    elif sys.argv[1] == "pfm":
         w, h = int(sys.argv[3]), int(sys.argv[4])
         base = [float(x) for x in sys.argv[5].split(",")]
         px = {}

@@ -38,6 +38,9 @@ struct image_in *image_in_open(const char *path, int *w, int *h, int *nch, int *
                                size_t errlen);
 int image_in_rows(struct image_in *im, int y0, int y1, float *px, char *err, size_t errlen);
 void image_in_close(struct image_in *im);
+/* The ICC profile the file embeds (PNG's iCCP, TIFF's and JPEG's tags), as a
+ * malloc'd copy of *len bytes, or NULL when it has none. */
+unsigned char *image_in_icc(const struct image_in *im, size_t *len);
 struct image_out;
 struct image_out *image_out_open(const char *path, int w, int h, int nch, int bits, char *err, size_t errlen);
 int image_out_row(struct image_out *o, const float *row, char *err, size_t errlen);

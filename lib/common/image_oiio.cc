@@ -114,6 +114,21 @@ extern "C" int image_in_rows(struct image_in *im, int y0, int y1, float *px, cha
 	return 0;
 }
 
+extern "C" unsigned char *image_in_icc(const struct image_in *im, size_t *len)
+{
+	const ParamValue *p = im->in->spec().find_attribute("ICCProfile");
+	*len = 0;
+	if (!p || p->type().basetype != TypeDesc::UINT8 || p->type().size() == 0)
+		return NULL;
+	*len = p->type().size();
+	unsigned char *icc = (unsigned char *)malloc(*len);
+	if (icc)
+		memcpy(icc, p->data(), *len);
+	else
+		*len = 0;
+	return icc;
+}
+
 extern "C" void image_in_close(struct image_in *im)
 {
 	if (im)

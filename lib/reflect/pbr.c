@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "icc_decode.h"
 #include "image_io.h"
 #include "pbr.h"
 #include "util.h"
@@ -15,6 +16,8 @@ struct pbr_map {
 	int w, h, nch, constant, floating;
 	struct image_in *im;
 	float k[3];
+	/* a colour map's embedded profile, when it is neither sRGB nor linear */
+	struct icc_decode *icc;
 };
 
 static double srgb_decode(double v) { return v <= 0.04045 ? v / 12.92 : pow((v + 0.055) / 1.055, 2.4); }
@@ -63,15 +66,18 @@ static struct pbr_map *map_open(const char *arg, char *err, size_t errlen)
 
 static void map_close(struct pbr_map *m)
 {
-	if (m)
+	if (m) {
 		image_in_close(m->im);
+		icc_decode_free(m->icc);
+	}
 	free(m);
 }
 
 /* A colour map's value, decoded; or a scalar map's, which must be grey. px is the
- * pixel's channels (NULL for a constant); (x, y) its place for messages. */
-static int map_value(const struct pbr_map *m, const float *px, int x, int y, int colour, int srgb, float v[3],
-                     char *err, size_t errlen)
+ * pixel's channels (NULL for a constant), dec its colour through the map's profile
+ * (NULL without one); (x, y) its place for messages. */
+static int map_value(const struct pbr_map *m, const float *px, const float *dec, int x, int y, int colour,
+                     int srgb, float v[3], char *err, size_t errlen)
 {
 	int c, n = colour ? 3 : 1;
 	for (c = 0; c < 3; c++) {
@@ -87,7 +93,9 @@ static int map_value(const struct pbr_map *m, const float *px, int x, int y, int
 		         v[0], v[1], v[2]);
 		return -1;
 	}
-	for (c = 0; c < n && srgb; c++)
+	for (c = 0; c < n && dec; c++)
+		v[c] = dec[c];
+	for (c = 0; c < n && srgb && !dec; c++)
 		v[c] = (float)srgb_decode(v[c]);
 	return 0;
 }
@@ -111,9 +119,29 @@ int pbr_maps_open(const struct pbr_inputs *in, struct pbr_maps *mp, char *err, s
 			w = mp->m[k]->w, h = mp->m[k]->h;
 		}
 	mp->w = w, mp->h = h;
-	/* colour maps stored as integers are sRGB-encoded unless said otherwise */
-	for (k = 0; k < 2; k++)
-		mp->srgb[k] = in->encoding == PBR_ENC_SRGB || (in->encoding == PBR_ENC_AUTO && !mp->m[k]->floating);
+	/* colour maps stored as integers are sRGB-encoded unless their profile or the
+	 * user says otherwise */
+	for (k = 0; k < 2; k++) {
+		struct pbr_map *m = mp->m[k];
+		mp->srgb[k] = in->encoding == PBR_ENC_SRGB || (in->encoding == PBR_ENC_AUTO && !m->floating);
+		if (in->encoding == PBR_ENC_AUTO && m->im && (k == 0 || in->convention == PBR_SPECULAR)) {
+			size_t len;
+			unsigned char *icc = image_in_icc(m->im, &len);
+			int kind;
+			char why[256];
+			if (!icc)
+				continue;
+			m->icc = icc_decode_open(icc, len, m->nch, &kind, mp->profile[k], sizeof mp->profile[k], why, sizeof why);
+			free(icc);
+			if (!m->icc) {
+				snprintf(err, errlen, "%s: %s", arg[k], why);
+				goto fail;
+			}
+			if (kind != ICC_OTHER)
+				icc_decode_free(m->icc), m->icc = NULL;
+			mp->srgb[k] = kind == ICC_SRGB;
+		}
+	}
 	return 0;
 fail:
 	pbr_maps_close(mp);
@@ -130,7 +158,7 @@ int pbr_params_read(struct pbr_maps *mp, int x0, int y0, int w, int h, struct pb
                     size_t errlen)
 {
 	const struct pbr_inputs *in = mp->in;
-	float *band[3] = {NULL, NULL, NULL};
+	float *band[3] = {NULL, NULL, NULL}, *dec[2] = {NULL, NULL};
 	int k, y, b, rc = -1;
 	memset(p, 0, sizeof *p);
 	p->w = w, p->h = h;
@@ -140,6 +168,9 @@ int pbr_params_read(struct pbr_maps *mp, int x0, int y0, int w, int h, struct pb
 	for (k = 0; k < 3; k++)
 		if (!mp->m[k]->constant)
 			band[k] = xmalloc((size_t)PBR_BAND * mp->w * mp->m[k]->nch * sizeof **band);
+	for (k = 0; k < 2; k++)
+		if (mp->m[k]->icc)
+			dec[k] = xmalloc(3 * (size_t)w * sizeof **dec);
 	for (b = y0; b < y0 + h; b += PBR_BAND) {
 		int e = b + PBR_BAND < y0 + h ? b + PBR_BAND : y0 + h;
 		for (k = 0; k < 3; k++)
@@ -149,18 +180,31 @@ int pbr_params_read(struct pbr_maps *mp, int x0, int y0, int w, int h, struct pb
 				snprintf(err, errlen, "%s: %s", mp->m[k]->name, why);
 				goto out;
 			}
-		for (y = b; y < e; y++)
+		for (y = b; y < e; y++) {
+			/* a row of the window through its map's profile; the stored values
+			 * are checked pixel by pixel below, before any is used */
+			for (k = 0; k < 2; k++)
+				if (dec[k]) {
+					const struct pbr_map *m = mp->m[k];
+					const float *row = band[k] + ((size_t)(y - b) * mp->w + x0) * m->nch;
+					for (int x = 0; x < w; x++)
+						for (int c = 0; c < 3; c++)
+							dec[k][3 * x + c] = row[(size_t)x * m->nch + (m->nch >= 3 ? c : 0)];
+					p->outside[k] += icc_decode_apply(m->icc, dec[k], (size_t)w);
+				}
 			for (int x = x0; x < x0 + w; x++) {
 				size_t i = (size_t)(y - y0) * w + (x - x0);
 				float v[3][3];
-				const float *px[3];
+				const float *px[3], *dx[2];
 				int c;
 				for (k = 0; k < 3; k++)
 					px[k] = band[k] ? band[k] + ((size_t)(y - b) * mp->w + x) * mp->m[k]->nch : NULL;
-				if (map_value(mp->m[0], px[0], x, y, 1, mp->srgb[0], v[0], err, errlen) < 0 ||
-				    map_value(mp->m[1], px[1], x, y, in->convention == PBR_SPECULAR,
+				for (k = 0; k < 2; k++)
+					dx[k] = dec[k] ? dec[k] + 3 * (size_t)(x - x0) : NULL;
+				if (map_value(mp->m[0], px[0], dx[0], x, y, 1, mp->srgb[0], v[0], err, errlen) < 0 ||
+				    map_value(mp->m[1], px[1], dx[1], x, y, in->convention == PBR_SPECULAR,
 				              in->convention == PBR_SPECULAR && mp->srgb[1], v[1], err, errlen) < 0 ||
-				    map_value(mp->m[2], px[2], x, y, 0, 0, v[2], err, errlen) < 0)
+				    map_value(mp->m[2], px[2], NULL, x, y, 0, 0, v[2], err, errlen) < 0)
 					goto out;
 				for (c = 0; c < 3; c++) {
 					if (in->convention == PBR_METALLIC) {
@@ -176,11 +220,14 @@ int pbr_params_read(struct pbr_maps *mp, int x0, int y0, int w, int h, struct pb
 				if (p->r[i] < PBR_MIN_ROUGHNESS)
 					p->r[i] = (float)PBR_MIN_ROUGHNESS, p->clamped++;
 			}
+		}
 	}
 	rc = 0;
 out:
 	for (k = 0; k < 3; k++)
 		free(band[k]);
+	for (k = 0; k < 2; k++)
+		free(dec[k]);
 	if (rc < 0)
 		pbr_params_free(p);
 	return rc;

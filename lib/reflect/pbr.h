@@ -22,6 +22,8 @@ struct pbr_params {
 	int w, h;
 	float *kd, *f0, *r;   /* w h 3, w h 3, w h */
 	long clamped;         /* pixels whose roughness was raised to PBR_MIN_ROUGHNESS */
+	long outside[2];      /* pixels of the colour maps whose profile puts them outside
+	                         sRGB's gamut, clipped to it */
 };
 
 /* What the user gave: for each map a file (any format OpenImageIO reads) or a
@@ -43,6 +45,7 @@ struct pbr_maps {
 	const struct pbr_inputs *in;
 	struct pbr_map *m[3];
 	int w, h, srgb[2];
+	char profile[2][128]; /* the colour maps' embedded ICC profiles, named ("" for none) */
 };
 
 /* Opens the maps and checks that they have one size. 0, or -1 with "INPUT: what is
