@@ -39,8 +39,7 @@ static void project_curves(const struct gamut *g, const struct curves *inks, con
 		int it;
 		metric_render(g->m, in->rho + (size_t)i * in->nh * 3, I);
 		gamut_target(g, I, Y);
-		for (q = 0; q < K; q++)
-			x[q] = 1.0 / K;   /* the thesis's start: all inks alike */
+		gamut_start(g, Y, x);
 		it = gamut_project(g, Y, x, NULL, &F);
 		x[K] = pow(F, 1 / g->m->p);
 		x[K + 1] = x[K] <= tol;

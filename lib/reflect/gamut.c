@@ -31,6 +31,9 @@ void gamut_init(struct gamut *g, const struct metric *m, int K, const double *in
 		for (int s = 0; s < ns; s++)
 			for (int c = 0; c < 3; c++)
 				g->GP[((size_t)i * 3 + c) * g->nsp + s] = g->G[((size_t)i * ns + s) * 3 + c];
+	g->Gf = xmalloc((size_t)K * ns * 3 * sizeof *g->Gf);
+	for (i = 0; i < K; i++)
+		gamut_target(g, g->G + (size_t)i * ns * 3, g->Gf + (size_t)i * ns * 3);
 }
 
 void gamut_free(struct gamut *g)
@@ -38,6 +41,7 @@ void gamut_free(struct gamut *g)
 	free(g->GT);
 	free(g->GP);
 	free(g->G);
+	free(g->Gf);
 	free(g->W);
 }
 
@@ -101,7 +105,8 @@ static void feature_jac(const struct gamut *g, const double *I, double *f, doubl
 }
 
 /* |e|^p and, in *dp, p |e|^(p-2): the scale that makes d|e|^p = dp e . de */
-static double powp(double e2, double p, double *dp)
+/* inlined: out of line, its call cost 5% of a cluster print (image_term runs per sample) */
+static inline __attribute__((always_inline)) double powp(double e2, double p, double *dp)
 {
 	if (p == 4) {
 		*dp = 4 * e2;
@@ -735,4 +740,24 @@ int gamut_project_joint(const struct gamut *g, const struct joint *j, double *X,
 	it = spg(joint_obj, &c, j->n, g->K, X, o, f);
 	work_free(&w);
 	return it;
+}
+
+void gamut_start(const struct gamut *g, const double *Y, double *x)
+{
+	const double *w = g->m->w, p = g->m->p;
+	double best = INFINITY, dp;
+	int i, s, k = 0, ns = g->m->ns;
+	for (i = 0; i < g->K; i++) {
+		const double *f = g->Gf + (size_t)i * ns * 3;
+		double F = 0;
+		for (s = 0; s < ns && F < best; s++) {
+			double e[3] = {f[3 * s] - Y[3 * s], f[3 * s + 1] - Y[3 * s + 1], f[3 * s + 2] - Y[3 * s + 2]};
+			F += w[s] * powp(e[0] * e[0] + e[1] * e[1] + e[2] * e[2], p, &dp);
+		}
+		/* the first of equals, so the start does not depend on rounding order */
+		if (F < best)
+			best = F, k = i;
+	}
+	memset(x, 0, (size_t)g->K * sizeof *x);
+	x[k] = 1;
 }

@@ -14,6 +14,7 @@ struct gamut {
 	                     * nsp, a multiple of 4 (the Newton system's layout) */
 	int nsp;
 	double *W;          /* K x nh x 3: the inks' curves */
+	double *Gf;         /* K x ns x 3: each ink's feature (Lab or scaled RGB image) */
 };
 
 struct proj_opts {
@@ -33,6 +34,11 @@ double gamut_objective(const struct gamut *g, const double *x, const double *Y, 
 /* Newton steps on the simplex (gamut.c) from the feasible x given, overwritten with
  * the optimum. Returns iterations used; *f gets F(x). */
 int gamut_project(const struct gamut *g, const double *Y, double *x, const struct proj_opts *o, double *f);
+/* The start of a projection without a better guess: the ink alone whose F is least
+ * (x one there, zero elsewhere). From it the Newton steps meet the optimum with
+ * fewer inks in their systems than from all inks alike (formats/svbrdf.md, Gamut
+ * mapping). */
+void gamut_start(const struct gamut *g, const double *Y, double *x);
 /* Euclidean projection of v (n) onto the probability simplex, in place. */
 void simplex_project(double *v, int n);
 /* The rendered image (ns x 3) of ink weights x. */

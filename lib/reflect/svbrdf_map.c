@@ -109,13 +109,6 @@ static void displaced_feature(const struct ctx *c, size_t p, double *I, double *
 	}
 }
 
-static void uniform(double *x, int K)
-{
-	int i;
-	for (i = 0; i < K; i++)
-		x[i] = 1.0 / K;
-}
-
 /* Every pixel's own projection (the final clip), pixels with identical weights
  * sharing one. Each stops once a step gains less than SV_DE_TOL in distance, three
  * orders below a visible difference: run to the projection's own limit, the bench's
@@ -174,7 +167,7 @@ static long clip_unique(const struct ctx *c, int displaced, float *X)
 				} else {
 					pixel_image(c, first[u], I);
 					gamut_target(c->g, I, Y);
-					uniform(x, K);
+					gamut_start(c->g, Y, x);
 				}
 				total += gamut_project(c->g, Y, x, &po, &F);
 				for (q = 0; q < K; q++)
@@ -235,7 +228,7 @@ static long clip_quantised(const struct ctx *c, int displaced, int N, unsigned l
 		double Y[3 * 512], F;
 		for (s = 0; s < d; s++)
 			Y[s] = centre[(size_t)j * d + s] / c->sw[s / 3];
-		uniform(Xc + (size_t)j * K, K);
+		gamut_start(c->g, Y, Xc + (size_t)j * K);
 		total += gamut_project(c->g, Y, Xc + (size_t)j * K, NULL, &F);
 	}
 	for (i = 0; i < n; i++)
@@ -256,7 +249,7 @@ static long convex(const struct ctx *c, float *X)
 	/* map the basis; every pixel keeps its combination of it */
 	for (j = 0; j < M; j++) {
 		gamut_target(c->g, c->BI + (size_t)j * n3, Y);
-		uniform(Xb + (size_t)j * K, K);
+		gamut_start(c->g, Y, Xb + (size_t)j * K);
 		total += gamut_project(c->g, Y, Xb + (size_t)j * K, NULL, &F);
 	}
 	for (p = 0; p < n; p++)
@@ -390,7 +383,7 @@ static long cluster(struct ctx *c, const struct svmap_opts *o, float *X)
 		gamut_target(c->g, Ik + (size_t)j * n3, Y + (size_t)j * n3);
 	}
 	for (j = 0; j < k; j++) {
-		uniform(Xk + (size_t)j * K, K);
+		gamut_start(c->g, Y + (size_t)j * n3, Xk + (size_t)j * K);
 		total += gamut_project(c->g, Y + (size_t)j * n3, Xk + (size_t)j * K, NULL, &F);
 	}
 	jt.n = k, jt.Y = Y, jt.nedges = e, jt.edges = edges, jt.alpha = o->alpha;

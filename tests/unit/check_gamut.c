@@ -84,6 +84,13 @@ START_TEST(projection_agrees_with_slsqp)
 		/* never worse than SLSQP by more than 1e-6 Delta E, and on the simplex */
 		if (pow(F, 0.25) > pow(fmax(Fs, 0), 0.25) + 1e-6)
 			worse++;
+		/* the programs' start, a single ink, meets the same optimum */
+		{
+			double xv[12], Fv;
+			gamut_start(&g, Y, xv);
+			gamut_project(&g, Y, xv, NULL, &Fv);
+			ck_assert_double_eq_tol(pow(Fv, 0.25), pow(F, 0.25), 1e-6);
+		}
 		/* and the peer converged: the same optimum within 0.01 Delta E */
 		if (pow(fmax(Fs, 0), 0.25) > pow(F, 0.25) + 0.01)
 			peer_off++;
@@ -98,6 +105,14 @@ START_TEST(projection_agrees_with_slsqp)
 	}
 	ck_assert_int_eq(worse, 0);
 	ck_assert_int_eq(peer_off, 0);
+	/* gamut_start takes the ink nearest the target: each ink's own image, itself */
+	for (i = 0; i < 12; i++) {
+		metric_render(&m, W + i * 270, I);
+		gamut_target(&g, I, Y);
+		gamut_start(&g, Y, x);
+		for (q = 0; q < 12; q++)
+			ck_assert_double_eq(x[q], q == i);
+	}
 	/* a mixture of inks is in gamut: found again, at distance ~0 */
 	{
 		double y[270] = {0};
