@@ -102,8 +102,12 @@ int main(int argc, char **argv)
 	}
 	int tw, th, tn;
 	float *src;
-	if (image_read(texture ? texture : camera, &tw, &th, &tn, &src, err, sizeof err) < 0)
+	long clipped;
+	if (image_read_srgb(texture ? texture : camera, &tw, &th, &tn, &src, &clipped, err, sizeof err) < 0)
 		die("%s: %s", texture ? texture : camera, err);
+	if (clipped)
+		warn("%s: %ld pixels lie outside sRGB's gamut in its ICC profile: clipped to it", texture ? texture : camera,
+		     clipped);
 	int nch = tn >= 3 ? 3 : 1;
 	if (!W) {
 		/* the projector: 1024 pixels across the base; the texture: the input's size */

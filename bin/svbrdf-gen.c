@@ -27,6 +27,7 @@ int main(int argc, char **argv)
 		{"noise", required_argument, 0, O_NOISE}, {0}};
 	const char *output = NULL, *cs = NULL, *image = NULL;
 	int c, W = 64, H = 32, x, y, j, M, iw = 0, ih = 0, inch = 0;
+	long clipped = 0;
 	unsigned long long seed = 1;
 	double noise = 0.15;
 	float *w, *px = NULL;
@@ -61,8 +62,10 @@ int main(int argc, char **argv)
 	if (M < 2 || (strcmp(cs, "photo") && M != 2) || M > 3)
 		die("%s: frame 1: %d basis materials; the %s case takes %s", r.name, M, cs,
 		    strcmp(cs, "photo") ? "2" : "2 or 3");
-	if (image && image_read(image, &iw, &ih, &inch, &px, err, sizeof err) < 0)
+	if (image && image_read_srgb(image, &iw, &ih, &inch, &px, &clipped, err, sizeof err) < 0)
 		die("%s: %s", image, err);
+	if (clipped)
+		warn("%s: %ld pixels lie outside sRGB's gamut in its ICC profile: clipped to it", image, clipped);
 	w = xcalloc((size_t)W * H * M, sizeof *w);
 	for (y = 0; y < H; y++)
 		for (x = 0; x < W; x++) {

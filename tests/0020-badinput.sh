@@ -210,6 +210,7 @@ check_case() {  # program args kind case want
 	# a gap wider than the fibres' spacing collapses every core to width 0
 	wide-gap) cp "$good" "$in"; extra="--gap 5 --cores-stl $T/out/cores.stl" ;;
 	bad-texture) cp "$good" "$in"; printf 'not an image' > "$T/bad-texture.png"; extra="--texture $T/bad-texture.png" ;;
+	profile-texture) cp "$good" "$in"; $PY "$TOP/tests/mkmaps.py" tiff "$T/grey-profile.tif" 4 4 8 grey 0.5,0.5,0.5; extra="--texture $T/grey-profile.tif" ;;
 	unreadable) in=$T/no-such-file.afs; [ "$kind" = mesh ] && in=$T/no-such-file.obj; [ "$kind" = image ] && in=$T/no-such-file.pgm; [ "$kind" = pbr ] && in=$T/no-such-file.pfm ;;
 	unwritable) case $args in *'{out}'*) out=$T/no-such-dir/result.afs; cp "$good" "$in" ;; *) return ;; esac ;;
 	devfull) cp "$good" "$in" ;;
@@ -242,6 +243,7 @@ check_case() {  # program args kind case want
 	name=$in
 	[ "$c" = unwritable ] && name=$out
 	[ "$c" = bad-texture ] && name=$T/bad-texture.png
+	[ "$c" = profile-texture ] && name=$T/grey-profile.tif
 	[ "$c" = devfull ] && case $args in *'{out}'*) name=/dev/full ;; *) name='<stdout>' ;; esac
 	[ -n "$full" ] && name=$out
 	is "$st" 1 "$prog $args: $c: exit 1"
@@ -277,7 +279,8 @@ control-masks|frame 1: meta masks holds the control character 0x01
 fast-field|frame 1: pass 2: a 20 Hz field sampled at --rate 100 Hz gets 5.0 commands a turn
 old-plan|frame 2: the current matrix must be 5 x 3"
 	[ "$kind" = fibres ] && list="$cases
-bad-texture|cannot|(not|no) .*image|could not"
+bad-texture|cannot|(not|no) .*image|could not
+profile-texture|its ICC profile is not RGB, but the image has 3 channels"
 	if [ "$kind" = controller ]; then
 		printf '%s\n' "$controller_cases" | while IFS='|' read -r c want; do
 			check_controller "$prog" "$args" "$c" "$want"

@@ -187,6 +187,18 @@ fibre-warp --texture "$T/white.ppm" --base $rect --size 800x800 -o "$T/flat.ppm"
 $F pixels "$T/flat.ppm" "$T/df.afs" -40 -40 40 40 12 > "$T/px2"
 is "$(awk '$1 < 0.999' "$T/px2" | wc -l | tr -d ' ')" 0 "without compensation every core is lit fully"
 
+# a texture with an ICC profile is shown in sRGB: Display P3 (0.8, 0.6, 0.3) is
+# sRGB (213, 150, 58) by the published P3-to-sRGB matrix (tests/0040 checks the
+# decoding to 5.6e-05); read as if sRGB it would stay (204, 153, 76)
+$PY "$TOP/tests/mkmaps.py" png "$T/p3tex.png" 4 4 8 p3 0.8,0.6,0.3
+fibre-warp --texture "$T/p3tex.png" --base $rect --size 200x200 -o "$T/p3proj.ppm" "$T/df.afs"
+top=$($PY -c "
+import collections, sys
+d = open(sys.argv[1], 'rb').read().split(b'\n', 3)[3]
+c = collections.Counter(d[i:i + 3] for i in range(0, len(d), 3) if d[i:i + 3] != bytes(3))
+print(*c.most_common(1)[0][0])" "$T/p3proj.ppm")
+is "$top" "213 150 58" "fibre-warp: a Display P3 texture is projected as its sRGB colour"
+
 # the make-driven display build (examples/display): the same bytes twice
 r=$(make -s -C "$TOP/examples/display" BIN="$APPFAB_BIN" OUT="$T/display" check 2>&1 | tail -n 1)
 like "$r" "^display build: reproducible \(10 files identical\)" "examples/display: a rebuild gives the same 10 files"

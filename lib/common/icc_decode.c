@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "icc_decode.h"
+#include "image_io.h"
 #include "util.h"
 
 struct icc_decode {
@@ -14,6 +15,7 @@ struct icc_decode {
 };
 
 static double srgb_curve(double v) { return v <= 0.04045 ? v / 12.92 : pow((v + 0.055) / 1.055, 2.4); }
+static double srgb_encode(double v) { return v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1 / 2.4) - 0.055; }
 
 /* The destination: linear values on sRGB's primaries and white (or a grey of
  * D65 white), so that relative colorimetry maps the file's white to 1, 1, 1. */
@@ -113,4 +115,42 @@ void icc_decode_free(struct icc_decode *d)
 	if (d)
 		cmsDeleteTransform(d->x);
 	free(d);
+}
+
+int image_read_srgb(const char *path, int *w, int *h, int *nch, float **px, long *clipped, char *err,
+                    size_t errlen)
+{
+	unsigned char *icc = NULL;
+	size_t len = 0, n, i0;
+	int kind, c;
+	char desc[128], why[256];
+	struct icc_decode *d;
+	*clipped = 0;
+	if (image_read_icc(path, w, h, nch, px, NULL, &icc, &len, err, errlen) < 0)
+		return -1;
+	if (!icc)
+		return 0;
+	d = icc_decode_open(icc, len, *nch, &kind, desc, sizeof desc, why, sizeof why);
+	free(icc);
+	if (!d) {
+		snprintf(err, errlen, "%s", why);
+		free(*px), *px = NULL;
+		return -1;
+	}
+	n = (size_t)*w * *h;
+	for (i0 = 0; i0 < n && kind != ICC_SRGB; i0 += 256) {
+		float rgb[3 * 256], *p = *px + i0 * *nch;
+		size_t m = n - i0 < 256 ? n - i0 : 256, i;
+		int nc = *nch >= 3 ? 3 : 1;
+		for (i = 0; i < m; i++)
+			for (c = 0; c < 3; c++)
+				rgb[3 * i + c] = p[i * *nch + (nc == 3 ? c : 0)];
+		if (kind == ICC_OTHER)
+			*clipped += icc_decode_apply(d, rgb, m);
+		for (i = 0; i < m; i++)
+			for (c = 0; c < nc; c++)
+				p[i * *nch + c] = (float)srgb_encode(fmin(1, fmax(0, rgb[3 * i + c])));
+	}
+	icc_decode_free(d);
+	return 0;
 }

@@ -28,6 +28,15 @@ int image_read(const char *path, int *w, int *h, int *nch, float **px, char *err
  * integers (8- or 16-bit PNG or TIFF, scaled to [0, 1]). */
 int image_read_typed(const char *path, int *w, int *h, int *nch, float **px, int *floating, char *err,
                      size_t errlen);
+/* The same, and the ICC profile it embeds (*icc malloc'd, NULL for none). */
+int image_read_icc(const char *path, int *w, int *h, int *nch, float **px, int *floating, unsigned char **icc,
+                   size_t *icclen, char *err, size_t errlen);
+/* A colour image (a texture, a photograph) as sRGB-encoded values whatever its
+ * embedded profile: through lcms2 when it has one that is not sRGB, colours
+ * outside sRGB clipped (their count in *clipped); an alpha channel is left as it
+ * is (lib/common/icc_decode.c). */
+int image_read_srgb(const char *path, int *w, int *h, int *nch, float **px, long *clipped, char *err,
+                    size_t errlen);
 
 /* Row by row, so that an image of any size passes through a few rows of memory:
  * a reader returns rows [y0, y1) in order (all columns, nch floats a pixel); a

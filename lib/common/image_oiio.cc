@@ -33,6 +33,11 @@ extern "C" int image_write(const char *path, int w, int h, int nch, const float 
 	return 0;
 }
 
+struct image_in {
+	std::unique_ptr<ImageInput> in;
+	int nch;
+};
+
 /* Colour as the file stores it: OpenImageIO premultiplies colour by an
  * unassociated alpha (PNG's) by default, which halved a PBR base colour whose alpha
  * (opacity) was 0.5. The maps read here are data, not layers to composite. */
@@ -50,6 +55,12 @@ extern "C" int image_read(const char *path, int *w, int *h, int *nch, float **px
 
 extern "C" int image_read_typed(const char *path, int *w, int *h, int *nch, float **px, int *floating, char *err,
                                 size_t errlen)
+{
+	return image_read_icc(path, w, h, nch, px, floating, NULL, NULL, err, errlen);
+}
+
+extern "C" int image_read_icc(const char *path, int *w, int *h, int *nch, float **px, int *floating,
+                              unsigned char **icc, size_t *icclen, char *err, size_t errlen)
 {
 	auto in = open_straight(path);
 	if (!in) {
@@ -75,15 +86,17 @@ extern "C" int image_read_typed(const char *path, int *w, int *h, int *nch, floa
 	*nch = spec.nchannels;
 	if (floating)
 		*floating = spec.format.is_floating_point();
+	if (icc) {
+		image_in tmp;
+		tmp.in = std::move(in);
+		*icc = image_in_icc(&tmp, icclen);
+		in = std::move(tmp.in);
+	}
 	*px = p;
 	in->close();
 	return 0;
 }
 
-struct image_in {
-	std::unique_ptr<ImageInput> in;
-	int nch;
-};
 
 extern "C" struct image_in *image_in_open(const char *path, int *w, int *h, int *nch, int *floating, char *err,
                                           size_t errlen)
