@@ -83,6 +83,7 @@ other-size|1 x 1 pixels, but the other maps have 4 x 2
 coloured|pixel \(0, 0\) is coloured \(0.5, 0.25, 0.5\); a scalar map must be grey
 grey-profile|its ICC profile is not RGB, but the image has 3 channels
 corrupt-profile|its ICC profile \(208 bytes\) cannot be read
+zero-chromaticities|its chromaticities \(0, 0; 0, 0; 0, 0; white 0, 0\) are not CIE xy coordinates
 unreadable|cannot read image: Could not open
 unwritable|cannot create
 devfull|write error: No space left on device|cannot create.*No space left on device'
@@ -189,6 +190,7 @@ check_case() {  # program args kind case want
 	coloured) $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 0.5,0.5,0.5 0,0=0.5,0.25,0.5 ;;
 	grey-profile) $PY "$TOP/tests/mkmaps.py" tiff "$in" 4 2 8 grey 0.5,0.5,0.5 ;;
 	corrupt-profile) $PY "$TOP/tests/mkmaps.py" tiff "$in" 4 2 8 corrupt 0.5,0.5,0.5 ;;
+	zero-chromaticities) $PY "$TOP/tests/mkmaps.py" exr "$in" 4 2 zero 0.5,0.5,0.5 ;;
 	steep) printf 'P2\n4 2\n255\n0 255 0 255 0 255 0 255\n' > "$in" ;;
 	one-position) head -n 2 "$good" > "$in" ;;
 	singular) awk -F '\t' -v OFS='\t' 'NR > 1 { for (i = 4; i <= 6; i++) $i = 0 } { print }' "$good" > "$in" ;;

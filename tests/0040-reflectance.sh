@@ -186,6 +186,20 @@ $PY "$TOP/tests/mkmaps.py" png "$T/g128.png" 1 1 8 grey 0.50196078431372548
 pbr-svbrdf --base-color "$T/g128.png" --metallic 0 --roughness 0.5 > "$T/p3k.afs"
 w=$(worst "$T/p3k.afs" "$T/r3.afs" 1)
 awk -v w="$w" 'BEGIN { exit !(w < 1e-6) }'; ok $? "a grey map with a grey sRGB profile: the formula's numbers ($w)"
+# a float map's OpenEXR chromaticities are honoured: ACEScg (AP1, ACES white) to
+# linear sRGB by the published matrix (Bradford from the ACES white to D65)
+$PY "$TOP/tests/mkmaps.py" exr "$T/ap1.exr" 2 2 acescg 0.5,0.3,0.1
+kd=$(awk 'BEGIN { r = 0.5; g = 0.3; b = 0.1
+	printf "%.9f,%.9f,%.9f", 1.70505 * r - 0.62179 * g - 0.08326 * b, -0.13026 * r + 1.14080 * g - 0.01055 * b, -0.02400 * r - 0.12897 * g + 1.15297 * b }')
+pbr-svbrdf --base-color "$T/ap1.exr" --metallic 0 --roughness 0.5 > "$T/pap1.afs"
+rho-sample --model ggx --kd "$kd" --f0 0.04 --alpha 0.25 > "$T/rap1.afs"
+w=$(worst "$T/pap1.afs" "$T/rap1.afs" 1)
+awk -v w="$w" 'BEGIN { exit !(w < 1e-4) }'; ok $? "an ACEScg EXR base colour (0.5, 0.3, 0.1) is linear sRGB $kd (relative difference $w)"
+$PY "$TOP/tests/mkmaps.py" exr "$T/709.exr" 2 2 srgb 0.5,0.3,0.1
+$PY "$TOP/tests/mkmaps.py" exr "$T/none.exr" 2 2 none 0.5,0.3,0.1
+pbr-svbrdf --base-color "$T/709.exr" --metallic 0 --roughness 0.5 > "$T/p709.afs"
+pbr-svbrdf --base-color "$T/none.exr" --metallic 0 --roughness 0.5 > "$T/pnone.afs"
+is "$(afs-dump "$T/p709.afs" | md5sum)" "$(afs-dump "$T/pnone.afs" | md5sum)" "Rec. 709 chromaticities give the bytes of none"
 # a scalar map's profile is not applied: roughness is a number, not a colour
 $PY "$TOP/tests/mkmaps.py" tiff "$T/rp3.tif" 1 1 8 p3 0.5,0.5,0.5
 pbr-svbrdf --base-color 0.5 --metallic 0 --roughness "$T/rp3.tif" > "$T/p3r.afs"

@@ -141,6 +141,36 @@ def write_tiff(path, w, h, pixel, icc=None):
         f.write(pix)
 
 
+def write_exr(path, w, h, pixel, chroma=None):
+    """An uncompressed RGB float OpenEXR, with a chromaticities attribute (red,
+    green, blue, white CIE xy) when chroma is given."""
+    def attr(name, typ, data):
+        return name.encode() + b"\0" + typ.encode() + b"\0" + struct.pack("<i", len(data)) + data
+    chl = b"".join(c + b"\0" + struct.pack("<iB3xii", 2, 0, 1, 1) for c in (b"B", b"G", b"R")) + b"\0"
+    box = struct.pack("<4i", 0, 0, w - 1, h - 1)
+    head = (b"\x76\x2f\x31\x01" + struct.pack("<i", 2) + attr("channels", "chlist", chl)
+            + attr("compression", "compression", b"\0") + attr("dataWindow", "box2i", box)
+            + attr("displayWindow", "box2i", box) + attr("lineOrder", "lineOrder", b"\0")
+            + attr("pixelAspectRatio", "float", struct.pack("<f", 1)) + attr("screenWindowCenter", "v2f", struct.pack("<2f", 0, 0))
+            + attr("screenWindowWidth", "float", struct.pack("<f", 1)))
+    if chroma is not None:
+        head += attr("chromaticities", "chromaticities", struct.pack("<8f", *chroma))
+    head += b"\0"
+    size = 3 * 4 * w
+    start = len(head) + 8 * h
+    table = b"".join(struct.pack("<Q", start + y * (8 + size)) for y in range(h))
+    rows = b""
+    for y in range(h):
+        px = [pixel(x, y) for x in range(w)]
+        rows += struct.pack("<ii", y, size) + b"".join(struct.pack("<%df" % w, *[p[c] for p in px]) for c in (2, 1, 0))
+    with open(path, "wb") as f:
+        f.write(head + table + rows)
+
+
+# ACEScg's primaries (AP1) and white (the ACES white, about D60)
+ACESCG = (0.713, 0.293, 0.165, 0.830, 0.128, 0.044, 0.32168, 0.33767)
+
+
 def write_pfm(path, w, h, pixel):
     with open(path, "wb") as f:
         f.write(b"PF\n%d %d\n-1.0\n" % (w, h))
@@ -170,6 +200,14 @@ if __name__ == "__main__":
             write_tiff(sys.argv[2], w, h, lambda x, y: px.get((x, y), base), icc)
         else:
             write_png(sys.argv[2], w, h, len(base), lambda x, y: px.get((x, y), base), bits, icc)
+    # mkmaps.py exr PATH W H CHROMA R,G,B: a float map of one linear colour with
+    # chromaticities acescg, srgb (Rec. 709's), zero (not coordinates) or none
+    elif sys.argv[1] == "exr":
+        w, h, ch = int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
+        base = [float(x) for x in sys.argv[6].split(",")]
+        chroma = {"acescg": ACESCG, "srgb": (0.64, 0.33, 0.30, 0.60, 0.15, 0.06, 0.3127, 0.3290), "none": None,
+                  "zero": (0,) * 8}[ch]
+        write_exr(sys.argv[2], w, h, lambda x, y: base, chroma)
     elif sys.argv[1] == "pfm":
         w, h = int(sys.argv[3]), int(sys.argv[4])
         base = [float(x) for x in sys.argv[5].split(",")]

@@ -48,11 +48,30 @@ static int probe(struct icc_decode *d)
 	return ds <= ICC_SAME_TOL ? ICC_SRGB : dl <= ICC_SAME_TOL ? ICC_LINEAR : ICC_OTHER;
 }
 
+/* The transform from src (closed here) to linear sRGB, probed; desc names src. */
+static struct icc_decode *decode_from(cmsHPROFILE src, int grey, int *kind, const char *desc, char *err,
+                                      size_t errlen)
+{
+	cmsHPROFILE dst = linear_srgb(grey);
+	struct icc_decode *d = xcalloc(1, sizeof *d);
+	d->grey = grey;
+	d->x = cmsCreateTransform(src, grey ? TYPE_GRAY_FLT : TYPE_RGB_FLT, dst, grey ? TYPE_GRAY_FLT : TYPE_RGB_FLT,
+	                          INTENT_RELATIVE_COLORIMETRIC, 0);
+	cmsCloseProfile(src);
+	cmsCloseProfile(dst);
+	if (!d->x) {
+		snprintf(err, errlen, "its colour space '%s' cannot be converted to sRGB by lcms2", desc);
+		free(d);
+		return NULL;
+	}
+	*kind = probe(d);
+	return d;
+}
+
 struct icc_decode *icc_decode_open(const unsigned char *icc, size_t len, int nch, int *kind, char *desc,
                                    size_t desclen, char *err, size_t errlen)
 {
-	cmsHPROFILE src = cmsOpenProfileFromMem(icc, (cmsUInt32Number)len), dst;
-	struct icc_decode *d;
+	cmsHPROFILE src = cmsOpenProfileFromMem(icc, (cmsUInt32Number)len);
 	int grey = nch < 3;
 	if (!src) {
 		snprintf(err, errlen, "its ICC profile (%zu bytes) cannot be read", len);
@@ -66,20 +85,32 @@ struct icc_decode *icc_decode_open(const unsigned char *icc, size_t len, int nch
 	}
 	if (!cmsGetProfileInfoASCII(src, cmsInfoDescription, "en", "US", desc, (cmsUInt32Number)desclen))
 		snprintf(desc, desclen, "unnamed");
-	dst = linear_srgb(grey);
-	d = xcalloc(1, sizeof *d);
-	d->grey = grey;
-	d->x = cmsCreateTransform(src, grey ? TYPE_GRAY_FLT : TYPE_RGB_FLT, dst, grey ? TYPE_GRAY_FLT : TYPE_RGB_FLT,
-	                          INTENT_RELATIVE_COLORIMETRIC, 0);
-	cmsCloseProfile(src);
-	cmsCloseProfile(dst);
-	if (!d->x) {
-		snprintf(err, errlen, "its ICC profile '%s' cannot be converted to sRGB by lcms2", desc);
-		free(d);
+	return decode_from(src, grey, kind, desc, err, errlen);
+}
+
+struct icc_decode *icc_decode_chroma(const float c[8], int *kind, char *desc, size_t desclen, char *err,
+                                     size_t errlen)
+{
+	cmsCIExyY white = {c[6], c[7], 1};
+	cmsCIExyYTRIPLE prim = {{c[0], c[1], 1}, {c[2], c[3], 1}, {c[4], c[5], 1}};
+	cmsToneCurve *lin = cmsBuildGamma(NULL, 1.0), *curves[3] = {lin, lin, lin};
+	cmsHPROFILE src;
+	for (int i = 0; i < 8; i++)
+		if (!(c[i] > 0 && c[i] < 1)) {
+			snprintf(err, errlen, "its chromaticities (%g, %g; %g, %g; %g, %g; white %g, %g) are not CIE xy "
+			         "coordinates", c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]);
+			cmsFreeToneCurve(lin);
+			return NULL;
+		}
+	src = cmsCreateRGBProfile(&white, &prim, curves);
+	cmsFreeToneCurve(lin);
+	snprintf(desc, desclen, "chromaticities %.4g,%.4g %.4g,%.4g %.4g,%.4g white %.4g,%.4g", c[0], c[1], c[2], c[3],
+	         c[4], c[5], c[6], c[7]);
+	if (!src) {
+		snprintf(err, errlen, "its chromaticities (%s) are not a colour space lcms2 can build", desc);
 		return NULL;
 	}
-	*kind = probe(d);
-	return d;
+	return decode_from(src, 0, kind, desc, err, errlen);
 }
 
 long icc_decode_apply(struct icc_decode *d, float *rgb, size_t n)

@@ -21,6 +21,11 @@ struct icc_decode;
  * is not the image's. */
 struct icc_decode *icc_decode_open(const unsigned char *icc, size_t len, int nch, int *kind, char *desc,
                                    size_t desclen, char *err, size_t errlen);
+/* The same for linear RGB on the primaries and white of an OpenEXR file's
+ * chromaticities (red, green, blue, white CIE xy), such as ACEScg's: NULL with err
+ * when they are not xy coordinates. */
+struct icc_decode *icc_decode_chroma(const float c[8], int *kind, char *desc, size_t desclen, char *err,
+                                     size_t errlen);
 /* n pixels of three stored values in [0, 1] (a grey image's in all three) to linear
  * sRGB, in place; values outside [0, 1] (colours outside sRGB's gamut) are clipped
  * to it. Returns the number of pixels clipped. */

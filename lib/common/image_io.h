@@ -50,6 +50,9 @@ void image_in_close(struct image_in *im);
 /* The ICC profile the file embeds (PNG's iCCP, TIFF's and JPEG's tags), as a
  * malloc'd copy of *len bytes, or NULL when it has none. */
 unsigned char *image_in_icc(const struct image_in *im, size_t *len);
+/* An OpenEXR file's chromaticities (red, green, blue, white CIE xy): 1 and c, or 0
+ * when it gives none. */
+int image_in_chromaticities(const struct image_in *im, float c[8]);
 struct image_out;
 struct image_out *image_out_open(const char *path, int w, int h, int nch, int bits, char *err, size_t errlen);
 int image_out_row(struct image_out *o, const float *row, char *err, size_t errlen);

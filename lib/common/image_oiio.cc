@@ -142,6 +142,15 @@ extern "C" unsigned char *image_in_icc(const struct image_in *im, size_t *len)
 	return icc;
 }
 
+extern "C" int image_in_chromaticities(const struct image_in *im, float c[8])
+{
+	const ParamValue *p = im->in->spec().find_attribute("chromaticities");
+	if (!p || p->type() != TypeDesc(TypeDesc::FLOAT, 8))
+		return 0;
+	memcpy(c, p->data(), 8 * sizeof *c);
+	return 1;
+}
+
 extern "C" void image_in_close(struct image_in *im)
 {
 	if (im)

@@ -129,10 +129,17 @@ int pbr_maps_open(const struct pbr_inputs *in, struct pbr_maps *mp, char *err, s
 			unsigned char *icc = image_in_icc(m->im, &len);
 			int kind;
 			char why[256];
-			if (!icc)
+			float chroma[8];
+			if (icc) {
+				m->icc = icc_decode_open(icc, len, m->nch, &kind, mp->profile[k], sizeof mp->profile[k], why,
+				                         sizeof why);
+				free(icc);
+			} else if (m->floating && m->nch >= 3 && image_in_chromaticities(m->im, chroma)) {
+				/* linear, on its own primaries (ACEScg's, say) */
+				m->icc = icc_decode_chroma(chroma, &kind, mp->profile[k], sizeof mp->profile[k], why, sizeof why);
+			} else {
 				continue;
-			m->icc = icc_decode_open(icc, len, m->nch, &kind, mp->profile[k], sizeof mp->profile[k], why, sizeof why);
-			free(icc);
+			}
 			if (!m->icc) {
 				snprintf(err, errlen, "%s: %s", arg[k], why);
 				goto fail;
