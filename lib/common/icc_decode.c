@@ -173,9 +173,13 @@ int image_read_srgb(const char *path, int *w, int *h, int *nch, float **px, long
 		float rgb[3 * 256], *p = *px + i0 * *nch;
 		size_t m = n - i0 < 256 ? n - i0 : 256, i;
 		int nc = *nch >= 3 ? 3 : 1;
+		/* lcms2 meets only values in [0, 1]: a float image's NaN could index a
+		 * profile's tables */
 		for (i = 0; i < m; i++)
-			for (c = 0; c < 3; c++)
-				rgb[3 * i + c] = p[i * *nch + (nc == 3 ? c : 0)];
+			for (c = 0; c < 3; c++) {
+				float q = p[i * *nch + (nc == 3 ? c : 0)];
+				rgb[3 * i + c] = q >= 0 && q <= 1 ? q : q > 1 ? 1 : 0;
+			}
 		if (kind == ICC_OTHER)
 			*clipped += icc_decode_apply(d, rgb, m);
 		for (i = 0; i < m; i++)

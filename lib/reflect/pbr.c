@@ -189,14 +189,17 @@ int pbr_params_read(struct pbr_maps *mp, int x0, int y0, int w, int h, struct pb
 			}
 		for (y = b; y < e; y++) {
 			/* a row of the window through its map's profile; the stored values
-			 * are checked pixel by pixel below, before any is used */
+			 * are checked pixel by pixel below, before any is used, and lcms2
+			 * meets only values in [0, 1] (a NaN could index a profile's tables) */
 			for (k = 0; k < 2; k++)
 				if (dec[k]) {
 					const struct pbr_map *m = mp->m[k];
 					const float *row = band[k] + ((size_t)(y - b) * mp->w + x0) * m->nch;
 					for (int x = 0; x < w; x++)
-						for (int c = 0; c < 3; c++)
-							dec[k][3 * x + c] = row[(size_t)x * m->nch + (m->nch >= 3 ? c : 0)];
+						for (int c = 0; c < 3; c++) {
+							float q = row[(size_t)x * m->nch + (m->nch >= 3 ? c : 0)];
+							dec[k][3 * x + c] = q >= 0 && q <= 1 ? q : 0;
+						}
 					p->outside[k] += icc_decode_apply(m->icc, dec[k], (size_t)w);
 				}
 			for (int x = x0; x < x0 + w; x++) {
