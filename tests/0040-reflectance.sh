@@ -188,7 +188,7 @@ w=$(worst "$T/p3k.afs" "$T/r3.afs" 1)
 awk -v w="$w" 'BEGIN { exit !(w < 1e-6) }'; ok $? "a grey map with a grey sRGB profile: the formula's numbers ($w)"
 # a float map's OpenEXR chromaticities are honoured: ACEScg (AP1, ACES white) to
 # linear sRGB by the published matrix (Bradford from the ACES white to D65)
-$PY "$TOP/tests/mkmaps.py" exr "$T/ap1.exr" 2 2 acescg 0.5,0.3,0.1
+$PY "$TOP/tests/mkmaps.py" exr "$T/ap1.exr" 1 1 acescg 0.5,0.3,0.1
 kd=$(awk 'BEGIN { r = 0.5; g = 0.3; b = 0.1
 	printf "%.9f,%.9f,%.9f", 1.70505 * r - 0.62179 * g - 0.08326 * b, -0.13026 * r + 1.14080 * g - 0.01055 * b, -0.02400 * r - 0.12897 * g + 1.15297 * b }')
 pbr-svbrdf --base-color "$T/ap1.exr" --metallic 0 --roughness 0.5 > "$T/pap1.afs"
