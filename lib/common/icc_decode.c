@@ -14,8 +14,8 @@ struct icc_decode {
 	int grey;
 };
 
-static double srgb_curve(double v) { return v <= 0.04045 ? v / 12.92 : pow((v + 0.055) / 1.055, 2.4); }
-static double srgb_encode(double v) { return v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1 / 2.4) - 0.055; }
+double srgb_decode(double v) { return v <= 0.04045 ? v / 12.92 : pow((v + 0.055) / 1.055, 2.4); }
+double srgb_encode(double v) { return v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1 / 2.4) - 0.055; }
 
 /* The destination: linear values on sRGB's primaries and white (or a grey of
  * D65 white), so that relative colorimetry maps the file's white to 1, 1, 1. */
@@ -42,7 +42,7 @@ static int probe(struct icc_decode *d)
 	memcpy(out, in, sizeof in);
 	icc_decode_apply(d, out, (size_t)n);
 	for (int i = 0; i < 3 * n; i++) {
-		ds = fmax(ds, fabs(out[i] - srgb_curve(in[i])));
+		ds = fmax(ds, fabs(out[i] - srgb_decode(in[i])));
 		dl = fmax(dl, fabs(out[i] - in[i]));
 	}
 	return ds <= ICC_SAME_TOL ? ICC_SRGB : dl <= ICC_SAME_TOL ? ICC_LINEAR : ICC_OTHER;

@@ -9,6 +9,9 @@
  * sRGB curve on each channel, nothing, or something else (other primaries, another
  * curve), which takes the transform. */
 enum { ICC_SRGB, ICC_LINEAR, ICC_OTHER };
+/* The sRGB curve (IEC 61966-2-1): stored value to linear, and back. */
+double srgb_decode(double v);
+double srgb_encode(double v);
 /* Largest difference, in linear values, at which a profile still counts as sRGB or
  * linear: the tabulated curves and rounded colorants of real sRGB profiles land
  * within 1e-4 of the formula. */

@@ -38,6 +38,22 @@ struct image_in {
 	int nch;
 };
 
+/* A copy of the ICC profile the file embeds, or NULL */
+static unsigned char *spec_icc(const ImageSpec &spec, size_t *len)
+{
+	const ParamValue *p = spec.find_attribute("ICCProfile");
+	*len = 0;
+	if (!p || p->type().basetype != TypeDesc::UINT8 || p->type().size() == 0)
+		return NULL;
+	*len = p->type().size();
+	unsigned char *icc = (unsigned char *)malloc(*len);
+	if (icc)
+		memcpy(icc, p->data(), *len);
+	else
+		*len = 0;
+	return icc;
+}
+
 /* Colour as the file stores it: OpenImageIO premultiplies colour by an
  * unassociated alpha (PNG's) by default, which halved a PBR base colour whose alpha
  * (opacity) was 0.5. The maps read here are data, not layers to composite. */
@@ -86,12 +102,8 @@ extern "C" int image_read_icc(const char *path, int *w, int *h, int *nch, float 
 	*nch = spec.nchannels;
 	if (floating)
 		*floating = spec.format.is_floating_point();
-	if (icc) {
-		image_in tmp;
-		tmp.in = std::move(in);
-		*icc = image_in_icc(&tmp, icclen);
-		in = std::move(tmp.in);
-	}
+	if (icc)
+		*icc = spec_icc(spec, icclen);
 	*px = p;
 	in->close();
 	return 0;
@@ -129,17 +141,7 @@ extern "C" int image_in_rows(struct image_in *im, int y0, int y1, float *px, cha
 
 extern "C" unsigned char *image_in_icc(const struct image_in *im, size_t *len)
 {
-	const ParamValue *p = im->in->spec().find_attribute("ICCProfile");
-	*len = 0;
-	if (!p || p->type().basetype != TypeDesc::UINT8 || p->type().size() == 0)
-		return NULL;
-	*len = p->type().size();
-	unsigned char *icc = (unsigned char *)malloc(*len);
-	if (icc)
-		memcpy(icc, p->data(), *len);
-	else
-		*len = 0;
-	return icc;
+	return spec_icc(im->in->spec(), len);
 }
 
 extern "C" int image_in_chromaticities(const struct image_in *im, float c[8])

@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "icc_decode.h"
 #include "image_io.h"
 #include "ofile.h"
 #include "picture.h"
@@ -21,8 +22,7 @@ int tonemap_parse(const char *s)
 
 static double srgb(double v)
 {
-	v = v < 0 ? 0 : v > 1 ? 1 : v;
-	return v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1 / 2.4) - 0.055;
+	return srgb_encode(v < 0 ? 0 : v > 1 ? 1 : v);
 }
 
 static double curve(double v, int tm)

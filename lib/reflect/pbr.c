@@ -20,8 +20,6 @@ struct pbr_map {
 	struct icc_decode *icc;
 };
 
-static double srgb_decode(double v) { return v <= 0.04045 ? v / 12.92 : pow((v + 0.055) / 1.055, 2.4); }
-
 static int parse_constant(const char *s, float k[3], int *n)
 {
 	char *end;

@@ -53,6 +53,17 @@ int main(void)
 		gamut_start(&g, Y, x);
 		gamut_project(&g, Y, x, NULL, &F);
 	});
+	/* ours from equal amounts of every ink, the thesis's start (and ours until
+	 * gamut_start) */
+	double t_uni;
+	int steps_uni = 0;
+	BENCH(5, t_uni, for (i = 0; i < nm; i++) {
+		metric_render(&m, merl + (size_t)i * 270, I);
+		gamut_target(&g, I, Y);
+		for (int q = 0; q < nk; q++)
+			x[q] = 1.0 / nk;
+		steps_uni += gamut_project(&g, Y, x, NULL, &F);
+	});
 	/* SLSQP from the same start; and from all inks alike, the start that serves it
 	 * best (from a single ink it stops short on some materials), so that the ratio
 	 * is not won by handicapping the peer */
@@ -88,6 +99,8 @@ int main(void)
 	printf("project_57_inks %.3f ms\n", t_ours / nm * 1e3);
 	/* Newton steps (gamut_project's count, the last one the step that stopped) */
 	printf("project_57_inks_newton_steps %.2f mean\n", (double)steps / nm);
+	printf("project_57_inks_uniform_start %.3f ms\n", t_uni / nm * 1e3);
+	printf("project_57_inks_uniform_start_newton_steps %.2f mean\n", (double)steps_uni / (5.0 * nm));
 	printf("nlopt_slsqp_57_inks %.3f ms\n", t_nl / nm * 1e3);
 	printf("project_speed_ratio_vs_slsqp %.1f x\n", t_nl / t_ours);
 	printf("project_worst_excess_over_slsqp %.2e delta_e\n", worse);
