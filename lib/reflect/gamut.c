@@ -393,10 +393,13 @@ struct newton {
 	double *xS, *gS, *dS, *Hd, *v, *z;
 };
 
-/* one block for all the arrays: a projection runs per pixel */
+/* one block for all the arrays: a projection runs per pixel. Only D is cleared (its
+ * padded samples multiply the images' zero padding, so must not be NaN); the rest is
+ * written before it is read, and clearing it all cost a tenth of a projection. */
 static void newton_init(struct newton *nw, int K, int nsp)
 {
-	double *p = xcalloc((size_t)nsp * (12 + 3 * K) + (size_t)K * (2 * K + 4), sizeof *p);
+	double *p = xmalloc(((size_t)nsp * (12 + 3 * K) + (size_t)K * (2 * K + 4)) * sizeof *p);
+	memset(p, 0, (size_t)6 * nsp * sizeof *p);
 	nw->D = p, p += (size_t)6 * nsp;
 	nw->T = p, p += (size_t)3 * nsp * K;
 	nw->H = p, p += (size_t)K * K;
@@ -541,16 +544,23 @@ FMA_VARIANTS(newton_hessian, (const struct gamut *g, struct newton *nw, int from
 static inline __attribute__((always_inline)) void newton_hessian_times_body(const struct gamut *g, struct newton *nw)
 {
 	int K = g->K, nsp = g->nsp, m = 3 * nsp, i, k, q;
+	/* m is a multiple of 4; by vectors, as the compiler cannot tell v from GP */
 	memset(nw->v, 0, (size_t)m * sizeof *nw->v);
 	for (k = 0; k < nw->n; k++) {
 		const double *gk = g->GP + (size_t)nw->S[k] * m;
 		double dk = nw->dS[k];
-		for (q = 0; q < m; q++)
-			nw->v[q] += dk * gk[q];
+		v4 dv = {dk, dk, dk, dk}, a;
+		for (q = 0; q < m; q += 4) {
+			memcpy(&a, nw->v + q, sizeof a);
+			V4_MULADD(a, gk + q, dv);
+			memcpy(nw->v + q, &a, sizeof a);
+		}
 	}
 	d_times(nw->D, nsp, nw->v, nw->z);
+	/* only the inks outside S are read */
 	for (i = 0; i < K; i++)
-		nw->Hd[i] = dot_v4(g->GP + (size_t)i * m, nw->z, m);
+		if (!nw->inS[i])
+			nw->Hd[i] = dot_v4(g->GP + (size_t)i * m, nw->z, m);
 }
 FMA_VARIANTS(newton_hessian_times, (const struct gamut *g, struct newton *nw), (g, nw))
 
@@ -646,7 +656,7 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 			break;
 		for (;;) {
 			for (i = 0; i < K; i++)
-				xn[i] = fmax(0, x[i] + t * d[i]);
+				xn[i] = x[i] + t * d[i] > 0 ? x[i] + t * d[i] : 0;
 			gamut_render(g, xn, In);
 			Fn = image_term(g, In, Y, fs, NULL, NULL);
 			if (Fn <= F + 1e-4 * t * gd || t < 1e-10)
@@ -668,7 +678,7 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 			double Fe, lo = 0, sum = 0;
 			for (i = 0; i < K; i++) {
 				xe[i] = x[i] + (p - 1) * d[i];
-				lo = fmin(lo, xe[i]), sum += xe[i];
+				lo = xe[i] < lo ? xe[i] : lo, sum += xe[i];
 			}
 			/* Already on the simplex but for rounding: projecting would lift every
 			 * ink at zero to about 1e-18 when the sum falls short by an ulp, and
@@ -693,7 +703,7 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 		{
 			double step = 0;
 			for (i = 0; i < K; i++)
-				step = fmax(step, fabs(t * d[i]));
+				step = fabs(t * d[i]) > step ? fabs(t * d[i]) : step;
 			if (F - Fn <= 1e-9 * F + 1e-300 || step < 1e-9 ||
 			    (o && o->de_tol > 0 && pow(F, 1 / p) - pow(Fn, 1 / p) < o->de_tol)) {
 				F = Fn;

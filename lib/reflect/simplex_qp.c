@@ -10,15 +10,18 @@
 #include "vec4.h"
 #include "util.h"
 
-__attribute__((target_clones("avx2", "default")))
-static double dot(const double *a, const double *b, int n) { return dot_v4(a, b, n); }
+#define INLINE static inline __attribute__((always_inline))
+
+/* The method runs in the variants of vec4.h: its inner products are short, and the
+ * call into a separately cloned one cost more than the product */
+INLINE double dot(const double *a, const double *b, int n) { return dot_v4(a, b, n); }
 
 /* The Cholesky form. L (nf x nf, lower, row stride n) factors H_FF for the free
  * variables fr[0..nf) in the order they joined; a variable that becomes bound is
  * deleted from L by Givens rotations and one released is appended, so an iteration
  * costs O(nf^2) instead of the O(nf^3) of a new elimination. The KKT system
  * H_FF d_F + mu 1 = r, 1.d_F = c is solved through y = H_FF^-1 r, z = H_FF^-1 1. */
-static int chol_append(double *L, int n, int nf, const double *H, const int *fr, int v)
+INLINE int chol_append(double *L, int n, int nf, const double *H, const int *fr, int v)
 {
 	double *row = L + (size_t)nf * n, s;
 	int j;
@@ -35,7 +38,7 @@ static int chol_append(double *L, int n, int nf, const double *H, const int *fr,
 	return 0;
 }
 
-static void chol_delete(double *L, int n, int nf, int q)
+INLINE void chol_delete(double *L, int n, int nf, int q)
 {
 	int i, j;
 	for (i = q; i + 1 < nf; i++)
@@ -54,17 +57,27 @@ static void chol_delete(double *L, int n, int nf, int q)
 /* L L^T y = y and L L^T z = z together; both sweeps read L by rows (the backward
  * one subtracts each solved entry from those above it), so the factor streams
  * through once per sweep */
-static void chol_solve2(const double *L, int n, int nf, double *y, double *z)
+INLINE void chol_solve2(const double *L, int n, int nf, double *restrict y, double *restrict z,
+                        double *restrict inv)
 {
 	int i, k;
+	/* reciprocals first: each sweep's divisions would lie on its chain of dependences */
+	for (i = 0; i < nf; i++)
+		inv[i] = 1 / L[(size_t)i * n + i];
 	for (i = 0; i < nf; i++) {
 		const double *r = L + (size_t)i * n;
-		y[i] = (y[i] - dot(r, y, i)) / r[i], z[i] = (z[i] - dot(r, z, i)) / r[i];
+		y[i] = (y[i] - dot(r, y, i)) * inv[i], z[i] = (z[i] - dot(r, z, i)) * inv[i];
 	}
 	for (i = nf - 1; i >= 0; i--) {
 		const double *r = L + (size_t)i * n;
-		double yi = y[i] /= r[i], zi = z[i] /= r[i];
-		for (k = 0; k < i; k++)
+		double yi = y[i] *= inv[i], zi = z[i] *= inv[i];
+		v4 yv = {yi, yi, yi, yi}, zv = {zi, zi, zi, zi}, a, b, u;
+		for (k = 0; k + 4 <= i; k += 4) {
+			memcpy(&u, r + k, sizeof u), memcpy(&a, y + k, sizeof a), memcpy(&b, z + k, sizeof b);
+			a -= u * yv, b -= u * zv;
+			memcpy(y + k, &a, sizeof a), memcpy(z + k, &b, sizeof b);
+		}
+		for (; k < i; k++)
 			y[k] -= r[k] * yi, z[k] -= r[k] * zi;
 	}
 }
@@ -88,13 +101,13 @@ static int kkt_lu(int n, const double *H, const int *fr, int nf, double c, doubl
 	return 0;
 }
 
-int simplex_qp(int n, const double *H, const double *g, const double *x, double *d, double *mu_out)
+INLINE int simplex_qp_body(int n, const double *H, const double *g, const double *x, double *d, double *mu_out)
 {
 	/* one block: a Newton step solves this a few times per pixel */
-	double *L = xmalloc(((size_t)n * (n + 5) + 1) * sizeof *L + (size_t)n * (sizeof(int) + 1));
-	double *y = L + (size_t)n * (n + 1), *z = y + n + 1, *cand = z + n, *xa = cand + n, *K = NULL;
-	int *fr = (int *)(xa + n), it, i, j, nf = 0, ret = -1, chol = 1, bulk = 2;
-	unsigned char *act = (unsigned char *)(fr + n);
+	double *L = xmalloc(((size_t)n * (n + 5) + 1) * sizeof *L + (size_t)n * (2 * sizeof(int) + 1));
+	double *y = L + (size_t)n * (n + 1), *z = y + n + 1, *cand = z + n, *inv = cand + n, *K = NULL;
+	int *fr = (int *)(inv + n), *nz = fr + n, it, i, j, na, nf = 0, ret = -1, chol = 1, bulk = 2;
+	unsigned char *act = (unsigned char *)(nz + n);
 	for (i = 0; i < n; i++) {
 		d[i] = 0;
 		act[i] = x[i] <= 0;
@@ -111,15 +124,20 @@ int simplex_qp(int n, const double *H, const double *g, const double *x, double 
 			goto out;
 		/* KKT on the free set: H_FF d_F + mu 1 = -(g_F + H_FA d_A), 1.d_F = -1.d_A,
 		 * with d_A = -x_A */
-		for (j = 0; j < n; j++) {
-			xa[j] = act[j] ? x[j] : 0;
-			c += xa[j];
+		/* d_A is nonzero only where a variable left a positive value, a few at most */
+		for (j = 0, na = 0; j < n; j++)
+			if (act[j] && x[j] != 0)
+				nz[na++] = j, c += x[j];
+		for (i = 0; i < nf; i++) {
+			const double *h = H + (size_t)fr[i] * n;
+			double acc = 0;
+			for (j = 0; j < na; j++)
+				acc += h[nz[j]] * x[nz[j]];
+			y[i] = acc - g[fr[i]], z[i] = 1;
 		}
-		for (i = 0; i < nf; i++)
-			y[i] = dot(H + (size_t)fr[i] * n, xa, n) - g[fr[i]], z[i] = 1;
 		if (chol) {
 			double sy = 0, sz = 0;
-			chol_solve2(L, n, nf, y, z);
+			chol_solve2(L, n, nf, y, z, inv);
 			for (i = 0; i < nf; i++)
 				sy += y[i], sz += z[i];
 			mu = (sy - c) / sz;
@@ -213,4 +231,11 @@ out:
 	free(L);
 	free(K);
 	return ret;
+}
+FMA_VARIANTS_RET(int, simplex_qp, (int n, const double *H, const double *g, const double *x, double *d, double *mu),
+                 (n, H, g, x, d, mu))
+
+int simplex_qp(int n, const double *H, const double *g, const double *x, double *d, double *mu)
+{
+	return FMA_PICK(simplex_qp)(n, H, g, x, d, mu);
 }

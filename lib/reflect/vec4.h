@@ -29,6 +29,11 @@ static inline double dot_v4(const double *a, const double *b, int m)
 		memcpy(&u, b + q + 12, sizeof u);
 		V4_MULADD(s3, a + q + 12, u);
 	}
+	/* the short products of the QP's factor would otherwise run mostly in the tail */
+	for (; q + 4 <= m; q += 4) {
+		memcpy(&u, b + q, sizeof u);
+		V4_MULADD(s0, a + q, u);
+	}
 	s0 += s1 + s2 + s3;
 	acc = s0[0] + s0[1] + s0[2] + s0[3];
 	for (; q < m; q++)
