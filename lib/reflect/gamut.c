@@ -11,6 +11,42 @@
 #include "vec4.h"
 #include "util.h"
 
+void dgesvd_(const char *jobu, const char *jobvt, const int *m, const int *n, double *a, const int *lda,
+             double *s, double *u, const int *ldu, double *vt, const int *ldvt, double *work, const int *lwork,
+             int *info);
+
+/* U and C from the thin SVD of the images (LAPACK's, through OpenBLAS): GP = U S V^T,
+ * C = S V^T. Singular values below 1e-12 of the largest are rounding and dropped.
+ * Inks mixed from a few pigments and lobes span few dimensions: the 57-ink set's
+ * images have rank 13. */
+static void gamut_span(struct gamut *g)
+{
+	int m = 3 * g->nsp, K = g->K, mn = m < K ? m : K, lwork = -1, info, i, j;
+	double *A = xmalloc((size_t)m * K * sizeof *A), *S = xmalloc((size_t)mn * sizeof *S);
+	double *U = xmalloc((size_t)m * mn * sizeof *U), *VT = xmalloc((size_t)mn * K * sizeof *VT), q, *work;
+	memcpy(A, g->GP, (size_t)m * K * sizeof *A);
+	dgesvd_("S", "S", &m, &K, A, &m, S, U, &m, VT, &mn, &q, &lwork, &info);
+	lwork = (int)q;
+	work = xmalloc((size_t)lwork * sizeof *work);
+	dgesvd_("S", "S", &m, &K, A, &m, S, U, &m, VT, &mn, work, &lwork, &info);
+	g->r = 0;
+	if (info == 0)
+		while (g->r < mn && S[g->r] > 1e-12 * S[0])
+			g->r++;
+	g->U = U;
+	g->rp = (g->r + 3) & ~3;
+	g->C = xcalloc((size_t)K * g->rp + 1, sizeof *g->C);
+	for (i = 0; i < K; i++)
+		for (j = 0; j < g->r; j++)
+			g->C[(size_t)i * g->rp + j] = S[j] * VT[(size_t)i * mn + j];
+	/* the images' zero padding, which rotations may have filled with rounding */
+	for (j = 0; j < g->r; j++)
+		for (int c = 0; c < 3; c++)
+			for (i = g->m->ns; i < g->nsp; i++)
+				U[(size_t)j * m + c * g->nsp + i] = 0;
+	free(A), free(S), free(VT), free(work);
+}
+
 void gamut_init(struct gamut *g, const struct metric *m, int K, const double *inks)
 {
 	int i, ns = m->ns, nh = m->nh;
@@ -34,6 +70,7 @@ void gamut_init(struct gamut *g, const struct metric *m, int K, const double *in
 	g->Gf = xmalloc((size_t)K * ns * 3 * sizeof *g->Gf);
 	for (i = 0; i < K; i++)
 		gamut_target(g, g->G + (size_t)i * ns * 3, g->Gf + (size_t)i * ns * 3);
+	gamut_span(g);
 }
 
 void gamut_free(struct gamut *g)
@@ -43,6 +80,8 @@ void gamut_free(struct gamut *g)
 	free(g->G);
 	free(g->Gf);
 	free(g->W);
+	free(g->U);
+	free(g->C);
 }
 
 void gamut_target(const struct gamut *g, const double *I, double *Y)
@@ -391,6 +430,8 @@ struct newton {
 	double *T;                /* n x 3 x nsp: D G_i for the inks of S */
 	double *H0, *H;           /* G^T D G over S, upper triangle at row stride K; damped, n x n */
 	double *xS, *gS, *dS, *Hd, *v, *z;
+	double *M, *P, *w;        /* U^T D U (r x r), and two vectors of r */
+	int span;                 /* H is formed through the span this step */
 };
 
 /* one block for all the arrays: a projection runs per pixel. Only D is cleared (its
@@ -398,7 +439,8 @@ struct newton {
  * written before it is read, and clearing it all cost a tenth of a projection. */
 static void newton_init(struct newton *nw, int K, int nsp)
 {
-	double *p = xmalloc(((size_t)nsp * (12 + 3 * K) + (size_t)K * (2 * K + 4)) * sizeof *p);
+	double *p = xmalloc(((size_t)nsp * (12 + 3 * K) + (size_t)(K + 4) * (K + 4) + (size_t)K * (2 * K + 6) + 8) *
+	                    sizeof *p);
 	memset(p, 0, (size_t)6 * nsp * sizeof *p);
 	nw->D = p, p += (size_t)6 * nsp;
 	nw->T = p, p += (size_t)3 * nsp * K;
@@ -409,7 +451,11 @@ static void newton_init(struct newton *nw, int K, int nsp)
 	nw->dS = p, p += K;
 	nw->Hd = p, p += K;
 	nw->v = p, p += (size_t)3 * nsp;
-	nw->z = p;
+	nw->z = p, p += (size_t)3 * nsp;
+	/* M's padding to rp stays zero */
+	nw->M = memset(p, 0, (size_t)(K + 4) * (K + 4) * sizeof *p), p += (size_t)(K + 4) * (K + 4);
+	nw->P = p, p += K + 4;
+	nw->w = p;
 	nw->S = xmalloc((size_t)K * sizeof *nw->S);
 	nw->inS = xmalloc((size_t)K);
 }
@@ -564,6 +610,87 @@ static inline __attribute__((always_inline)) void newton_hessian_times_body(cons
 }
 FMA_VARIANTS(newton_hessian_times, (const struct gamut *g, struct newton *nw), (g, nw))
 
+/* Through the span, H = C^T (U^T D U) C: M = U^T D U costs r(r + 1)/2 products over
+ * the samples, once a step, after which a column of H costs r^2 + r n and H d for
+ * every ink r (r + K), none of them over the samples. */
+static inline __attribute__((always_inline)) void span_weights_body(const struct gamut *g, struct newton *nw)
+{
+	int r = g->r, rp = g->rp, m = 3 * g->nsp, i, j;
+	for (j = 0; j < r; j++) {
+		d_times(nw->D, g->nsp, g->U + (size_t)j * m, nw->T + (size_t)j * m);
+		for (i = 0; i <= j; i++)
+			nw->M[i * rp + j] = nw->M[j * rp + i] = dot_v4(g->U + (size_t)i * m, nw->T + (size_t)j * m, m);
+	}
+}
+FMA_VARIANTS(span_weights, (const struct gamut *g, struct newton *nw), (g, nw))
+
+/* P = M c over rp entries (M symmetric: a sum of its rows), c and M padded with zeros */
+static inline __attribute__((always_inline)) void span_apply(const struct gamut *g, const struct newton *nw,
+                                                              const double *c, double *P)
+{
+	int r = g->r, rp = g->rp, i, j;
+	for (i = 0; i < rp; i += 4) {
+		v4 a = {0};
+		for (j = 0; j < r; j++) {
+			v4 cj = {c[j], c[j], c[j], c[j]};
+			V4_MULADD(a, nw->M + (size_t)j * rp + i, cj);
+		}
+		memcpy(P + i, &a, sizeof a);
+	}
+}
+
+static inline __attribute__((always_inline)) double span_dot(const double *a, const double *b, int rp)
+{
+	v4 s = {0};
+	for (int j = 0; j < rp; j += 4) {
+		v4 u;
+		memcpy(&u, b + j, sizeof u);
+		V4_MULADD(s, a + j, u);
+	}
+	return lanes_sum(s);
+}
+
+/* columns from `from` of H_SS, as newton_hessian leaves them */
+static inline __attribute__((always_inline)) void span_hessian_body(const struct gamut *g, struct newton *nw,
+								    int from)
+{
+	int rp = g->rp, K = g->K, a, k;
+	for (k = from; k < nw->n; k++) {
+		span_apply(g, nw, g->C + (size_t)nw->S[k] * rp, nw->P);
+		for (a = 0; a <= k; a++)
+			nw->H0[(size_t)a * K + k] = span_dot(g->C + (size_t)nw->S[a] * rp, nw->P, rp);
+	}
+}
+FMA_VARIANTS(span_hessian, (const struct gamut *g, struct newton *nw, int from), (g, nw, from))
+
+/* (H d)_i for the inks outside S, as newton_hessian_times leaves them */
+static inline __attribute__((always_inline)) void span_hessian_times_body(const struct gamut *g, struct newton *nw)
+{
+	int rp = g->rp, i, j, k;
+	for (j = 0; j < rp; j += 4) {
+		v4 a = {0};
+		for (k = 0; k < nw->n; k++) {
+			double dk = nw->dS[k];
+			v4 dv = {dk, dk, dk, dk};
+			V4_MULADD(a, g->C + (size_t)nw->S[k] * rp + j, dv);
+		}
+		memcpy(nw->w + j, &a, sizeof a);
+	}
+	span_apply(g, nw, nw->w, nw->P);
+	for (i = 0; i < g->K; i++)
+		if (!nw->inS[i])
+			nw->Hd[i] = span_dot(g->C + (size_t)i * rp, nw->P, rp);
+}
+FMA_VARIANTS(span_hessian_times, (const struct gamut *g, struct newton *nw), (g, nw))
+
+/* The span's cost, in products over the samples, against the direct form's for n
+ * inks in S (its columns and, about twice a step, H d) */
+static int span_pays(const struct gamut *g, int n)
+{
+	int r = g->r, K = g->K;
+	return r > 0 && r * (r + 1) / 2 + 3 * r < n * (n + 1) / 2 + 3 * n + 2 * (K + 3);
+}
+
 /* The Newton step d (K) at x: the QP on the simplex. Inks at zero whose multiplier
  * stays nonnegative do not move, so the QP is solved over S, the inks in use, and
  * checked against the others' multipliers g_i + mu + (H d)_i; an ink that would move
@@ -580,7 +707,11 @@ static int newton_step(const struct gamut *g, struct newton *nw, const double *x
 	for (i = 0; i < K; i++)
 		if ((nw->inS[i] = x[i] > 0))
 			nw->S[nw->n++] = i;
-	hessian(g, nw, 0);
+	if ((nw->span = span_pays(g, nw->n))) {
+		FMA_PICK(span_weights)(g, nw);
+		FMA_PICK(span_hessian)(g, nw, 0);
+	} else
+		hessian(g, nw, 0);
 	do {
 		double tr = 0;
 		int n = nw->n, a;
@@ -598,12 +729,22 @@ static int newton_step(const struct gamut *g, struct newton *nw, const double *x
 			return -1;
 		more = 0;
 		if (nw->n < K) {
-			hessian_times(g, nw);
+			if (nw->span)
+				FMA_PICK(span_hessian_times)(g, nw);
+			else
+				hessian_times(g, nw);
 			/* the QP's own tolerance for releasing a bound */
 			for (i = 0; i < K; i++)
 				if (!nw->inS[i] && grad[i] + mu + nw->Hd[i] < -1e-14)
 					nw->inS[i] = 1, nw->S[nw->n++] = i, more = 1;
-			if (more)
+			/* many inks joining (from a single ink, most of them) tip the balance */
+			if (more && !nw->span && span_pays(g, nw->n)) {
+				nw->span = 1;
+				FMA_PICK(span_weights)(g, nw);
+				FMA_PICK(span_hessian)(g, nw, 0);
+			} else if (more && nw->span)
+				FMA_PICK(span_hessian)(g, nw, n);
+			else if (more)
 				hessian(g, nw, n);
 		}
 	} while (more);
@@ -613,11 +754,38 @@ static int newton_step(const struct gamut *g, struct newton *nw, const double *x
 	return 0;
 }
 
+/* grad = C^T U^T gs, through the span: r products over the samples where the direct
+ * form takes one per ink */
+static inline __attribute__((always_inline)) void span_backproject_body(const struct gamut *g, const double *gs,
+									double *grad)
+{
+	int r = g->r, rp = g->rp, nsp = g->nsp, ns = g->m->ns, m = 3 * nsp, i, j, c;
+	double buf[3 * 128 + 64], *gp = 3 * nsp + rp <= 3 * 128 + 64 ? buf : xmalloc((size_t)(m + rp) * sizeof *gp);
+	double *u = gp + m;
+	for (c = 0; c < 3; c++) {
+		for (i = 0; i < ns; i++)
+			gp[c * nsp + i] = gs[3 * i + c];
+		for (; i < nsp; i++)
+			gp[c * nsp + i] = 0;
+	}
+	for (j = 0; j < rp; j++)
+		u[j] = j < r ? dot_v4(g->U + (size_t)j * m, gp, m) : 0;
+	for (i = 0; i < g->K; i++)
+		grad[i] = span_dot(g->C + (size_t)i * rp, u, rp);
+	if (gp != buf)
+		free(gp);
+}
+FMA_VARIANTS(span_backproject, (const struct gamut *g, const double *gs, double *grad), (g, gs, grad))
+
 /* F, feature, Jacobian and gradient at the point whose image is I */
 static double image_eval(const struct gamut *g, const double *I, const double *Y, double *f, double *J,
                          double *gs, double *grad)
 {
 	double F = image_term(g, I, Y, f, J, gs);
+	if (g->r > 0 && g->r * 3 * g->nsp + g->K * g->rp < g->K * 3 * g->m->ns) {
+		FMA_PICK(span_backproject)(g, gs, grad);
+		return F;
+	}
 	memset(grad, 0, (size_t)g->K * sizeof *grad);
 	backproject(g, gs, grad);
 	return F;

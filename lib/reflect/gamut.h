@@ -15,6 +15,11 @@ struct gamut {
 	int nsp;
 	double *W;          /* K x nh x 3: the inks' curves */
 	double *Gf;         /* K x ns x 3: each ink's feature (Lab or scaled RGB image) */
+	/* The images' span: GP_i = sum_j C[i rp + j] U_j to rounding, with U (r x 3 x nsp,
+	 * GP's layout) orthonormal and r the images' numerical rank. When r is well
+	 * below K, the Newton system is formed through it (gamut.c). */
+	int r, rp;          /* rp: r rounded up to a multiple of 4, C's row stride (zero padded) */
+	double *U, *C;
 };
 
 struct proj_opts {

@@ -131,6 +131,55 @@ START_TEST(projection_agrees_with_slsqp)
 }
 END_TEST
 
+/* The Newton system through the images' span (gamut.h) against the direct one. The
+ * 57-ink set's images have rank 13; formed either way the steps meet one optimum in
+ * as many steps (a Hessian off by more than rounding would take more, or stop
+ * elsewhere). */
+START_TEST(span_form_agrees_with_direct)
+{
+	struct brdf_set inks = {0}, merl = {0};
+	struct reduction red = {REDUCE_MEAN, 45 * M_PI / 180};
+	struct gamut g;
+	double *W, rho[270], I[270], Y[270], x[57], F[2], worst = 0, big = 0;
+	int i, k, bad, r, steps[2] = {0, 0};
+	setup();
+	brdf_table_read("examples/inks/inks-57.tsv", -1, &inks);
+	brdf_table_read("examples/merl/merl-abc.tsv", BRDF_ABC, &merl);
+	ck_assert_int_eq(inks.n, 57);
+	W = malloc(57 * 270 * sizeof *W);
+	for (i = 0; i < 57; i++)
+		rho_from_brdf(&inks.b[i], &red, &th, W + i * 270, &bad);
+	gamut_init(&g, &m, 57, W);
+	ck_assert_int_eq(g.r, 13);
+	r = g.r;
+	/* the span reproduces every ink's image */
+	for (i = 0; i < 57; i++)
+		for (k = 0; k < 3 * g.nsp; k++) {
+			double v = 0;
+			for (int j = 0; j < r; j++)
+				v += g.C[i * g.rp + j] * g.U[(size_t)j * 3 * g.nsp + k];
+			worst = fmax(worst, fabs(v - g.GP[(size_t)i * 3 * g.nsp + k]));
+			big = fmax(big, fabs(g.GP[(size_t)i * 3 * g.nsp + k]));
+		}
+	ck_assert_double_lt(worst, 1e-14 * big);
+	for (i = 0; i < 100; i += 5) {
+		rho_from_brdf(&merl.b[i], &red, &th, rho, &bad);
+		metric_render(&m, rho, I);
+		gamut_target(&g, I, Y);
+		for (k = 0; k < 2; k++) {
+			g.r = k ? 0 : r;      /* r = 0: the direct form */
+			gamut_start(&g, Y, x);
+			steps[k] += gamut_project(&g, Y, x, NULL, &F[k]);
+		}
+		g.r = r;
+		ck_assert_double_eq_tol(pow(F[0], 0.25), pow(F[1], 0.25), 1e-9);
+	}
+	ck_assert_int_le(abs(steps[0] - steps[1]), 2);
+	gamut_free(&g);
+	free(W);
+}
+END_TEST
+
 /* The variants FMA_PICK chooses (vec4.h): AVX-512 and AVX2 with FMA give the same
  * bytes, the plain x86-64 one the same values within rounding. */
 START_TEST(instruction_set_variants_agree)
@@ -303,6 +352,7 @@ Suite *suite_gamut(void)
 	TCase *tc = tcase_create("gamut");
 	tcase_set_timeout(tc, 300);
 	tcase_add_test(tc, projection_agrees_with_slsqp);
+	tcase_add_test(tc, span_form_agrees_with_direct);
 	tcase_add_test(tc, instruction_set_variants_agree);
 	tcase_add_test(tc, edge_contrast_and_halo);
 	tcase_add_test(tc, gradient_variation_survives_clustering);
