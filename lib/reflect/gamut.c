@@ -437,7 +437,7 @@ struct newton {
 /* one block for all the arrays: a projection runs per pixel. Only D is cleared (its
  * padded samples multiply the images' zero padding, so must not be NaN); the rest is
  * written before it is read, and clearing it all cost a tenth of a projection. */
-static void newton_init(struct newton *nw, int K, int nsp)
+static void newton_init(struct newton *nw, int K, int nsp, int rp)
 {
 	double *p = xmalloc(((size_t)nsp * (12 + 3 * K) + (size_t)(K + 4) * (K + 4) + (size_t)K * (2 * K + 6) + 8) *
 	                    sizeof *p);
@@ -453,7 +453,7 @@ static void newton_init(struct newton *nw, int K, int nsp)
 	nw->v = p, p += (size_t)3 * nsp;
 	nw->z = p, p += (size_t)3 * nsp;
 	/* M's padding to rp stays zero */
-	nw->M = memset(p, 0, (size_t)(K + 4) * (K + 4) * sizeof *p), p += (size_t)(K + 4) * (K + 4);
+	nw->M = memset(p, 0, (size_t)rp * rp * sizeof *p), p += (size_t)(K + 4) * (K + 4);
 	nw->P = p, p += K + 4;
 	nw->w = p;
 	nw->S = xmalloc((size_t)K * sizeof *nw->S);
@@ -810,7 +810,7 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 	double *d = xmalloc((size_t)K * sizeof *d), *xn = xmalloc((size_t)K * sizeof *xn);
 	double *xe = xmalloc((size_t)K * sizeof *xe), F, Fn = 0, damp = 1e-9;
 	struct newton nw;
-	newton_init(&nw, K, g->nsp);
+	newton_init(&nw, K, g->nsp, g->rp);
 	gamut_render(g, x, I);
 	F = image_eval(g, I, Y, fe, J, gs, grad);
 	for (it = 0; it < max_iter; it++) {
