@@ -98,22 +98,11 @@ void gamut_target(const struct gamut *g, const double *I, double *Y)
 /* I = sum_i x_i G_i, summed over the inks in order */
 static inline __attribute__((always_inline)) void render_body(const struct gamut *g, const double *x, double *I)
 {
-	int i, s, n = 3 * g->m->ns;
+	int i, n = 3 * g->m->ns;
 	memset(I, 0, (size_t)n * sizeof *I);
-	for (i = 0; i < g->K; i++) {
-		const double *Gi = g->G + (size_t)i * n;
-		double xi = x[i];
-		v4 xv = {xi, xi, xi, xi}, a;
-		if (xi == 0)
-			continue;
-		for (s = 0; s + 4 <= n; s += 4) {
-			memcpy(&a, I + s, sizeof a);
-			V4_MULADD(a, Gi + s, xv);
-			memcpy(I + s, &a, sizeof a);
-		}
-		for (; s < n; s++)
-			I[s] += xi * Gi[s];
-	}
+	for (i = 0; i < g->K; i++)
+		if (x[i] != 0)
+			axpy_v4(I, x[i], g->G + (size_t)i * n, n);
 }
 FMA_VARIANTS(render, (const struct gamut *g, const double *x, double *I), (g, x, I))
 
@@ -589,19 +578,11 @@ FMA_VARIANTS(newton_hessian, (const struct gamut *g, struct newton *nw, int from
  * S cost one product each rather than their rows of H */
 static inline __attribute__((always_inline)) void newton_hessian_times_body(const struct gamut *g, struct newton *nw)
 {
-	int K = g->K, nsp = g->nsp, m = 3 * nsp, i, k, q;
-	/* m is a multiple of 4; by vectors, as the compiler cannot tell v from GP */
+	int K = g->K, nsp = g->nsp, m = 3 * nsp, i, k;
+	/* by vectors: the compiler, unable to tell v from GP, had left it scalar */
 	memset(nw->v, 0, (size_t)m * sizeof *nw->v);
-	for (k = 0; k < nw->n; k++) {
-		const double *gk = g->GP + (size_t)nw->S[k] * m;
-		double dk = nw->dS[k];
-		v4 dv = {dk, dk, dk, dk}, a;
-		for (q = 0; q < m; q += 4) {
-			memcpy(&a, nw->v + q, sizeof a);
-			V4_MULADD(a, gk + q, dv);
-			memcpy(nw->v + q, &a, sizeof a);
-		}
-	}
+	for (k = 0; k < nw->n; k++)
+		axpy_v4(nw->v, nw->dS[k], g->GP + (size_t)nw->S[k] * m, m);
 	d_times(nw->D, nsp, nw->v, nw->z);
 	/* only the inks outside S are read */
 	for (i = 0; i < K; i++)
@@ -691,6 +672,15 @@ static int span_pays(const struct gamut *g, int n)
 	return r > 0 && r * (r + 1) / 2 + 3 * r < n * (n + 1) / 2 + 3 * n + 2 * (K + 3);
 }
 
+/* columns from `from` of H_SS, in the step's form */
+static void step_columns(const struct gamut *g, struct newton *nw, int from)
+{
+	if (nw->span)
+		FMA_PICK(span_hessian)(g, nw, from);
+	else
+		FMA_PICK(newton_hessian)(g, nw, from);
+}
+
 /* The Newton step d (K) at x: the QP on the simplex. Inks at zero whose multiplier
  * stays nonnegative do not move, so the QP is solved over S, the inks in use, and
  * checked against the others' multipliers g_i + mu + (H d)_i; an ink that would move
@@ -699,7 +689,6 @@ static int span_pays(const struct gamut *g, int n)
 static int newton_step(const struct gamut *g, struct newton *nw, const double *x, const double *grad,
                        double damp, double *d)
 {
-	void (*hessian)(const struct gamut *, struct newton *, int) = FMA_PICK(newton_hessian);
 	void (*hessian_times)(const struct gamut *, struct newton *) = FMA_PICK(newton_hessian_times);
 	int K = g->K, i, k, more;
 	double mu = 0;
@@ -707,11 +696,9 @@ static int newton_step(const struct gamut *g, struct newton *nw, const double *x
 	for (i = 0; i < K; i++)
 		if ((nw->inS[i] = x[i] > 0))
 			nw->S[nw->n++] = i;
-	if ((nw->span = span_pays(g, nw->n))) {
+	if ((nw->span = span_pays(g, nw->n)))
 		FMA_PICK(span_weights)(g, nw);
-		FMA_PICK(span_hessian)(g, nw, 0);
-	} else
-		hessian(g, nw, 0);
+	step_columns(g, nw, 0);
 	do {
 		double tr = 0;
 		int n = nw->n, a;
@@ -737,15 +724,15 @@ static int newton_step(const struct gamut *g, struct newton *nw, const double *x
 			for (i = 0; i < K; i++)
 				if (!nw->inS[i] && grad[i] + mu + nw->Hd[i] < -1e-14)
 					nw->inS[i] = 1, nw->S[nw->n++] = i, more = 1;
-			/* many inks joining (from a single ink, most of them) tip the balance */
+			/* many inks joining (from a single ink, most of them) tip the balance:
+			 * then every column is formed again through the span */
 			if (more && !nw->span && span_pays(g, nw->n)) {
 				nw->span = 1;
 				FMA_PICK(span_weights)(g, nw);
-				FMA_PICK(span_hessian)(g, nw, 0);
-			} else if (more && nw->span)
-				FMA_PICK(span_hessian)(g, nw, n);
-			else if (more)
-				hessian(g, nw, n);
+				n = 0;
+			}
+			if (more)
+				step_columns(g, nw, n);
 		}
 	} while (more);
 	memset(d, 0, (size_t)K * sizeof *d);
@@ -823,8 +810,10 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 		if (gd >= 0)
 			break;
 		for (;;) {
-			for (i = 0; i < K; i++)
-				xn[i] = x[i] + t * d[i] > 0 ? x[i] + t * d[i] : 0;
+			for (i = 0; i < K; i++) {
+				double v = x[i] + t * d[i];
+				xn[i] = v > 0 ? v : 0;       /* fmax's call cost more than the loop */
+			}
 			gamut_render(g, xn, In);
 			Fn = image_term(g, In, Y, fs, NULL, NULL);
 			if (Fn <= F + 1e-4 * t * gd || t < 1e-10)
@@ -870,8 +859,10 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 		 * the distance gained is below the caller's Delta E */
 		{
 			double step = 0;
-			for (i = 0; i < K; i++)
-				step = fabs(t * d[i]) > step ? fabs(t * d[i]) : step;
+			for (i = 0; i < K; i++) {
+				double v = fabs(t * d[i]);
+				step = v > step ? v : step;
+			}
 			if (F - Fn <= 1e-9 * F + 1e-300 || step < 1e-9 ||
 			    (o && o->de_tol > 0 && pow(F, 1 / p) - pow(Fn, 1 / p) < o->de_tol)) {
 				F = Fn;

@@ -10,11 +10,9 @@
 #include "vec4.h"
 #include "util.h"
 
+/* The method runs in the variants of vec4.h, its helpers inlined: its inner products
+ * are short, and a call into a separately cloned one cost more than the product */
 #define INLINE static inline __attribute__((always_inline))
-
-/* The method runs in the variants of vec4.h: its inner products are short, and the
- * call into a separately cloned one cost more than the product */
-INLINE double dot(const double *a, const double *b, int n) { return dot_v4(a, b, n); }
 
 /* The Cholesky form. L (nf x nf, lower, row stride n) factors H_FF for the free
  * variables fr[0..nf) in the order they joined; a variable that becomes bound is
@@ -26,10 +24,10 @@ INLINE int chol_append(double *L, int n, int nf, const double *H, const int *fr,
 	double *row = L + (size_t)nf * n, s;
 	int j;
 	for (j = 0; j < nf; j++) {
-		s = H[(size_t)v * n + fr[j]] - dot(row, L + (size_t)j * n, j);
+		s = H[(size_t)v * n + fr[j]] - dot_v4(row, L + (size_t)j * n, j);
 		row[j] = s / L[(size_t)j * n + j];
 	}
-	s = H[(size_t)v * n + v] - dot(row, row, nf);
+	s = H[(size_t)v * n + v] - dot_v4(row, row, nf);
 	/* a pivot lost to rounding against the diagonal means the block is not
 	 * numerically positive definite: let elimination with pivoting take over */
 	if (!(s > 1e-13 * H[(size_t)v * n + v]))
@@ -60,25 +58,19 @@ INLINE void chol_delete(double *L, int n, int nf, int q)
 INLINE void chol_solve2(const double *L, int n, int nf, double *restrict y, double *restrict z,
                         double *restrict inv)
 {
-	int i, k;
+	int i;
 	/* reciprocals first: each sweep's divisions would lie on its chain of dependences */
 	for (i = 0; i < nf; i++)
 		inv[i] = 1 / L[(size_t)i * n + i];
 	for (i = 0; i < nf; i++) {
 		const double *r = L + (size_t)i * n;
-		y[i] = (y[i] - dot(r, y, i)) * inv[i], z[i] = (z[i] - dot(r, z, i)) * inv[i];
+		y[i] = (y[i] - dot_v4(r, y, i)) * inv[i], z[i] = (z[i] - dot_v4(r, z, i)) * inv[i];
 	}
 	for (i = nf - 1; i >= 0; i--) {
 		const double *r = L + (size_t)i * n;
 		double yi = y[i] *= inv[i], zi = z[i] *= inv[i];
-		v4 yv = {yi, yi, yi, yi}, zv = {zi, zi, zi, zi}, a, b, u;
-		for (k = 0; k + 4 <= i; k += 4) {
-			memcpy(&u, r + k, sizeof u), memcpy(&a, y + k, sizeof a), memcpy(&b, z + k, sizeof b);
-			a -= u * yv, b -= u * zv;
-			memcpy(y + k, &a, sizeof a), memcpy(z + k, &b, sizeof b);
-		}
-		for (; k < i; k++)
-			y[k] -= r[k] * yi, z[k] -= r[k] * zi;
+		axpy_v4(y, -yi, r, i);
+		axpy_v4(z, -zi, r, i);
 	}
 }
 
@@ -210,7 +202,7 @@ INLINE int simplex_qp_body(int n, const double *H, const double *g, const double
 				double l;
 				if (!act[i])
 					continue;
-				l = g[i] + mu + dot(H + (size_t)i * n, d, n);
+				l = g[i] + mu + dot_v4(H + (size_t)i * n, d, n);
 				if (l < wl)
 					wl = l, worst = i;
 			}

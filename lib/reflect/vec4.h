@@ -13,6 +13,20 @@ typedef double v8 __attribute__((vector_size(64)));
 /* acc += the four doubles at p (any alignment) times zq */
 #define V4_MULADD(acc, p, zq) do { v4 r_; memcpy(&r_, (p), sizeof r_); acc += r_ * zq; } while (0)
 
+/* y += a x over m entries, elementwise (so in any variant the same sums) */
+static inline void axpy_v4(double *y, double a, const double *x, int m)
+{
+	v4 av = {a, a, a, a}, s;
+	int q = 0;
+	for (; q + 4 <= m; q += 4) {
+		memcpy(&s, y + q, sizeof s);
+		V4_MULADD(s, x + q, av);
+		memcpy(y + q, &s, sizeof s);
+	}
+	for (; q < m; q++)
+		y[q] += a * x[q];
+}
+
 /* a . b over m entries, in four vector sums: one would wait on its own latency */
 static inline double dot_v4(const double *a, const double *b, int m)
 {
