@@ -11,6 +11,7 @@
 
 #include "angular.h"
 #include "tanh_sinh.h"
+#include "vec4.h"
 
 static struct quad_rule rule;
 static int rule_ready;
@@ -37,24 +38,72 @@ void theta_cell(const struct afs_axis *ax, int64_t h, double *lo, double *hi)
 	}
 }
 
-/* The inner integrand at phi (radians), given theta_h = to + delta exactly. */
-static double inner(const struct env *e, double to, double th, double delta, double phi)
+/* The integrand along one phi_h line, theta_h = to + delta, phi from 0 to pm:
+ * int_0^pm E(2 td) cos_i cos_td dphi, td the angle between h and the view. td is
+ * carried by s = sin(td / 2), half their chord, so cos td and sin td need no
+ * transcendental and only a profile's E(2 td) needs td itself. The chord is formed
+ * free of cancellation near the singular point h = view. For 1/f the E sin(td)
+ * factor is scale cos td, so the loop has no call left and runs by vectors; the
+ * 1/sin(td) left over is integrable, and the breakpoints take care of it. */
+/* sin and cos of x in [0, pi/2] by their Taylor series to x^23 and x^22 (the first
+ * terms left out are under 1e-19), in a form compilers vectorise, where libm's
+ * sincos is a call per node. The sine is x times a series in x^2, so it keeps its
+ * relative precision at the tiny angles tanh-sinh puts next to the singular point. */
+#define R2(n) (1.0 / ((n) * ((n) + 1)))
+static const double sin_r[12] = {0, R2(2), R2(4), R2(6), R2(8), R2(10), R2(12), R2(14), R2(16), R2(18), R2(20), R2(22)};
+static const double cos_r[12] = {0, R2(1), R2(3), R2(5), R2(7), R2(9), R2(11), R2(13), R2(15), R2(17), R2(19), R2(21)};
+#undef R2
+
+static inline __attribute__((always_inline)) void sincos_quadrant(double x, double *s, double *c)
 {
-	double sto = sin(to), cto = cos(to), sth = sin(th), cth = cos(th);
-	double sp2 = sin(phi / 2), s2 = sin(delta / 2), c2 = cos(to + delta / 2), sm = sin(to + delta / 2);
-	/* |h - view|, free of cancellation near the singular point */
-	double dx = -2 * sth * sp2 * sp2 + 2 * c2 * s2, dy = sth * sin(phi), dz = -2 * sm * s2;
-	double chord = sqrt(dx * dx + dy * dy + dz * dz);
-	double td = 2 * asin(fmin(1, chord / 2)), std = sin(td), ctd = cos(td);
-	double cos_i = 2 * ctd * cth - cto;
-	(void)sto;
-	if (cos_i <= 0 || ctd <= 0)
-		return 0;
-	/* E(2 td) cos_i cos_td, with E sin(td) / sin(td) split so 1/f stays finite:
-	 * the 1/sin(td) left over is integrable and taken care of by the breakpoints */
-	if (std == 0)
-		return 0;
-	return env_e_sin(e, td, std, ctd) / std * cos_i * ctd;
+	double x2 = x * x, ps = 1, pc = 1;
+	int j;
+	for (j = 11; j >= 1; j--) {
+		ps = 1 - x2 * sin_r[j] * ps;
+		pc = 1 - x2 * cos_r[j] * pc;
+	}
+	*s = x * ps;
+	*c = pc;
+}
+
+static inline __attribute__((always_inline)) double line_term(const struct env *e, int invf, const double *g,
+								double sp, double cp)
+{
+	double dx = -2 * g[0] * sp * sp + g[3], dy = 2 * g[0] * sp * cp;
+	double s = 0.5 * sqrt(dx * dx + dy * dy + g[4] * g[4]);
+	s = s < 1 ? s : 1;
+	double ctd = 1 - 2 * s * s, std = 2 * s * sqrt(1 - s * s), cos_i = 2 * ctd * g[1] - g[2];
+	double es = invf ? e->scale * ctd : env_e_sin(e, s, std, ctd);
+	return cos_i > 0 && ctd > 0 && std != 0 ? es / std * cos_i * ctd : 0;
+}
+
+static inline __attribute__((always_inline)) double phi_line_body(const struct env *e, double to, double th, double pm)
+{
+	/* sin th, cos th, cos to, and the chord's two terms that are fixed along the line */
+	double s2 = sin((th - to) / 2), sp[QUAD_MAXN], cp[QUAD_MAXN], t = 0;
+	double g[5] = {sin(th), cos(th), cos(to), 2 * cos((th + to) / 2) * s2, -2 * sin((th + to) / 2) * s2};
+	int k;
+	#pragma omp simd
+	for (k = 0; k < rule.n; k++)
+		sincos_quadrant(rule.x[k] * pm / 2, &sp[k], &cp[k]);
+	/* the terms by vectors, their sum in order, so no vector width changes it */
+	if (e->kind == ENV_INVF) {
+		#pragma omp simd
+		for (k = 0; k < rule.n; k++)
+			sp[k] = rule.w[k] * line_term(e, 1, g, sp[k], cp[k]);
+	} else
+		for (k = 0; k < rule.n; k++)
+			sp[k] = rule.w[k] * line_term(e, 0, g, sp[k], cp[k]);
+	for (k = 0; k < rule.n; k++)
+		t += sp[k];
+	return t;
+}
+
+FMA_VARIANTS_RET(double, phi_line, (const struct env *e, double to, double th, double pm), (e, to, th, pm))
+
+static double phi_line(const struct env *e, double to, double th, double pm)
+{
+	return FMA_PICK(phi_line)(e, to, th, pm);
 }
 
 static double phi_max(double to, double th)
@@ -72,15 +121,12 @@ static double phi_max(double to, double th)
 
 double env_kernel(const struct env *e, double to, double th)
 {
-	double pm, s = 0;
-	int i;
+	double pm;
 	ensure_rule();
 	pm = phi_max(to, th);
 	if (pm <= 0)
 		return 0;
-	for (i = 0; i < rule.n; i++)
-		s += rule.w[i] * inner(e, to, th, th - to, rule.x[i] * pm);
-	return 4 * sin(th) * 2 * pm * s;
+	return 4 * sin(th) * 2 * pm * phi_line(e, to, th, pm);
 }
 
 /* int_a^b a(to, th) dth with the singular or kinked points only at a or b. */
@@ -91,13 +137,9 @@ static double piece(const struct env *e, double to, double a, double b)
 	for (i = 0; i < rule.n; i++) {
 		/* take theta_h from the nearer end so delta keeps its precision */
 		double th = rule.x[i] < 0.5 ? a + rule.x[i] * L : b - rule.xr[i] * L;
-		double pm = phi_max(to, th), t = 0;
-		int k;
-		if (pm <= 0)
-			continue;
-		for (k = 0; k < rule.n; k++)
-			t += rule.w[k] * inner(e, to, th, th - to, rule.x[k] * pm);
-		s += rule.w[i] * 4 * sin(th) * 2 * pm * t;
+		double pm = phi_max(to, th);
+		if (pm > 0)
+			s += rule.w[i] * 4 * sin(th) * 2 * pm * phi_line(e, to, th, pm);
 	}
 	return s * L;
 }

@@ -46,11 +46,11 @@ double env_radiance(const struct env *e, double theta)
 	return e->scale * ((1 - w) * e->val[lo] + w * e->val[hi]);
 }
 
-double env_e_sin(const struct env *e, double theta_d, double sin_td, double cos_td)
+double env_e_sin(const struct env *e, double half_chord, double sin_td, double cos_td)
 {
 	if (e->kind == ENV_INVF)
 		return e->scale * cos_td;   /* sin(td) / tan(td) */
-	return env_radiance(e, 2 * theta_d) * sin_td;
+	return env_radiance(e, 4 * asin(half_chord)) * sin_td;
 }
 
 int env_init_profile(struct env *e, int n, double *theta, double *val, const char *name)

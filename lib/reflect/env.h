@@ -15,8 +15,9 @@ struct env {
 };
 
 /* E(2 theta_d) * sin(theta_d), the form the angular integral needs: finite for the
- * 1/f environment, whose E itself is singular at theta_d = 0. */
-double env_e_sin(const struct env *e, double theta_d, double sin_td, double cos_td);
+ * 1/f environment, whose E itself is singular at theta_d = 0. theta_d is given by
+ * half_chord = sin(theta_d / 2), from which the caller has its sine and cosine. */
+double env_e_sin(const struct env *e, double half_chord, double sin_td, double cos_td);
 double env_radiance(const struct env *e, double theta);
 void env_init_invf(struct env *e);
 void env_init_point(struct env *e);
