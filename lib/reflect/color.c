@@ -154,7 +154,8 @@ static inline __attribute__((always_inline)) void lab_body(const double *rgb, do
 							   double *lab, double *jac, int n)
 {
 	const double *m = rgb_to_xyz_d50;
-	int i, j;
+	double w[9];
+	int i, c;
 	white_relative_body(rgb, t, n);
 	lab_f_body(t, f, jac ? df : NULL, 3 * n);
 	#pragma omp simd
@@ -162,14 +163,21 @@ static inline __attribute__((always_inline)) void lab_body(const double *rgb, do
 		lab_from_f(f, lab, i);
 	if (!jac)
 		return;
-	for (i = 0; i < n; i++)
-		for (j = 0; j < 3; j++) {
-			double dx = df[3 * i] / d50_white[0] * m[j], dy = df[3 * i + 1] / d50_white[1] * m[3 + j];
-			double dz = df[3 * i + 2] / d50_white[2] * m[6 + j];
-			jac[9 * i + j] = 116 * dy;
-			jac[9 * i + 3 + j] = 500 * (dx - dy);
-			jac[9 * i + 6 + j] = 200 * (dy - dz);
+	for (c = 0; c < 9; c++)
+		w[c] = m[c] / d50_white[c / 3];
+	/* d Lab / d RGB = the rows of Lab's matrix times f' times the white-relative matrix */
+	/* by planes, each its own loop: one loop writing all nine leaves it scalar */
+	for (c = 0; c < 3; c++) {
+		double *l = jac + (size_t)c * n, *a = jac + (size_t)(3 + c) * n, *b = jac + (size_t)(6 + c) * n;
+		const double wx = w[c], wy = w[3 + c], wz = w[6 + c];
+		#pragma omp simd
+		for (i = 0; i < n; i++) {
+			double dx = df[3 * i] * wx, dy = df[3 * i + 1] * wy, dz = df[3 * i + 2] * wz;
+			l[i] = 116 * dy;
+			a[i] = 500 * (dx - dy);
+			b[i] = 200 * (dy - dz);
 		}
+	}
 }
 
 FMA_VARIANTS(lab, (const double *rgb, double *t, double *f, double *df, double *lab, double *jac, int n),

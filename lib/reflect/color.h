@@ -13,7 +13,9 @@ void xyz_from_rgb(const double rgb[3], double xyz[3]);
 void lab_from_rgb(const double rgb[3], double lab[3]);
 /* n interleaved colours at once (the metric's inner loop); lab may not alias rgb. */
 void lab_from_rgb_n(const double *rgb, double *lab, int n);
-/* The same with the Jacobians d lab / d rgb, 9 per colour (row-major). */
+/* The same with the Jacobians d lab / d rgb by planes: entry (a, b) of colour i,
+ * d lab_a / d rgb_b, at jac[(3 a + b) n + i], so loops over the colours read it in
+ * order. */
 void lab_from_rgb_jac_n(const double *rgb, double *lab, double *jac, int n);
 /* lab and its Jacobian d lab / d rgb (row-major 3x3), for gradients. */
 void lab_from_rgb_jac(const double rgb[3], double lab[3], double jac[9]);

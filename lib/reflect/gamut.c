@@ -111,7 +111,8 @@ void gamut_render(const struct gamut *g, const double *x, double *I)
 	FMA_PICK(render)(g, x, I);
 }
 
-/* The feature of an image and, per sample, the 3x3 Jacobian of feature by image. */
+/* The feature of an image and, per sample, the 3x3 Jacobian of feature by image,
+ * by planes as lab_from_rgb_jac_n leaves it (entry (a, b) of sample s at (3 a + b) ns + s). */
 static void feature_jac(const struct gamut *g, const double *I, double *f, double *J)
 {
 	int s;
@@ -123,12 +124,10 @@ static void feature_jac(const struct gamut *g, const double *I, double *f, doubl
 		lab_from_rgb_jac_n(I, f, J, g->m->ns);
 		return;
 	}
+	memset(J, 0, (size_t)9 * g->m->ns * sizeof *J);
 	for (s = 0; s < g->m->ns; s++) {
-		{
-			memset(J + 9 * s, 0, 9 * sizeof *J);
-			J[9 * s] = J[9 * s + 4] = J[9 * s + 8] = 100;
-			f[3 * s] = 100 * I[3 * s], f[3 * s + 1] = 100 * I[3 * s + 1], f[3 * s + 2] = 100 * I[3 * s + 2];
-		}
+		J[s] = J[4 * g->m->ns + s] = J[8 * g->m->ns + s] = 100;
+		f[3 * s] = 100 * I[3 * s], f[3 * s + 1] = 100 * I[3 * s + 1], f[3 * s + 2] = 100 * I[3 * s + 2];
 	}
 }
 
@@ -219,28 +218,44 @@ static void work_free(struct work *w)
 	free(w->F);
 }
 
+/* The pointwise term from the feature f and, when gs is given, d term / d I through
+ * the Jacobian J. The sum runs in sample order; the gradient by vectors for L4. */
+static inline __attribute__((always_inline)) double image_sum_body(const struct gamut *g, const double *f,
+								   const double *Y, const double *J, double *gs)
+{
+	const double *w = g->m->w, p = g->m->p;
+	double F = 0, dp;
+	int s, b, ns = g->m->ns;
+	for (s = 0; s < ns; s++) {
+		double e[3] = {f[3 * s] - Y[3 * s], f[3 * s + 1] - Y[3 * s + 1], f[3 * s + 2] - Y[3 * s + 2]};
+		F += w[s] * powp(e[0] * e[0] + e[1] * e[1] + e[2] * e[2], p, &dp);
+		if (!gs || p == 4)
+			continue;
+		for (b = 0; b < 3; b++)
+			gs[3 * s + b] = w[s] * dp * (e[0] * J[b * ns + s] + e[1] * J[(3 + b) * ns + s] + e[2] * J[(6 + b) * ns + s]);
+	}
+	if (gs && p == 4) {
+		#pragma omp simd
+		for (s = 0; s < ns; s++) {
+			double e[3] = {f[3 * s] - Y[3 * s], f[3 * s + 1] - Y[3 * s + 1], f[3 * s + 2] - Y[3 * s + 2]};
+			double c = 4 * w[s] * (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+			gs[3 * s] = c * (e[0] * J[s] + e[1] * J[3 * ns + s] + e[2] * J[6 * ns + s]);
+			gs[3 * s + 1] = c * (e[0] * J[ns + s] + e[1] * J[4 * ns + s] + e[2] * J[7 * ns + s]);
+			gs[3 * s + 2] = c * (e[0] * J[2 * ns + s] + e[1] * J[5 * ns + s] + e[2] * J[8 * ns + s]);
+		}
+	}
+	return F;
+}
+FMA_VARIANTS_RET(double, image_sum, (const struct gamut *g, const double *f, const double *Y, const double *J,
+				     double *gs), (g, f, Y, J, gs))
+
 /* The pointwise term of the image I, leaving its feature and, when gs is given, its
  * Jacobian and d term / d I. */
 static double image_term(const struct gamut *g, const double *I, const double *Y, double *f, double *J,
                          double *gs)
 {
-	const double *w = g->m->w, p = g->m->p;
-	double F = 0, dp;
-	int s, a, b, ns = g->m->ns;
 	feature_jac(g, I, f, gs ? J : NULL);
-	for (s = 0; s < ns; s++) {
-		double e[3] = {f[3 * s] - Y[3 * s], f[3 * s + 1] - Y[3 * s + 1], f[3 * s + 2] - Y[3 * s + 2]};
-		F += w[s] * powp(e[0] * e[0] + e[1] * e[1] + e[2] * e[2], p, &dp);
-		if (!gs)
-			continue;
-		for (b = 0; b < 3; b++) {
-			double acc = 0;
-			for (a = 0; a < 3; a++)
-				acc += e[a] * J[9 * s + 3 * a + b];
-			gs[3 * s + b] = w[s] * dp * acc;
-		}
-	}
-	return F;
+	return FMA_PICK(image_sum)(g, f, Y, J, gs);
 }
 
 /* The pointwise term of one node, leaving its image as well. */
@@ -319,8 +334,8 @@ static double joint_objective(const struct gamut *g, const struct joint *jt, con
 			for (b = 0; b < 3; b++) {
 				double au = 0, av = 0;
 				for (a = 0; a < 3; a++) {
-					au += d[a] * w->J[((size_t)u * ns + s) * 9 + 3 * a + b];
-					av += d[a] * w->J[((size_t)v * ns + s) * 9 + 3 * a + b];
+					au += d[a] * w->J[((size_t)u * 9 + 3 * a + b) * ns + s];
+					av += d[a] * w->J[((size_t)v * 9 + 3 * a + b) * ns + s];
 				}
 				w->gs[((size_t)u * ns + s) * 3 + b] += jt->alpha * ww[s] * dp * au;
 				w->gs[((size_t)v * ns + s) * 3 + b] -= jt->alpha * ww[s] * dp * av;
@@ -454,29 +469,45 @@ static void newton_free(struct newton *nw)
 	free(nw->D), free(nw->S), free(nw->inS);
 }
 
-/* D at the current point, whose feature is fe and Jacobian J */
-static void newton_weights(const struct gamut *g, struct newton *nw, const double *fe, const double *Y,
-                           const double *J)
+/* D at the current point, whose feature is fe and Jacobian J: per sample the 3 x 3
+ * c1 J^T J + c2 (J^T e)(J^T e)^T, its upper triangle by planes */
+static inline __attribute__((always_inline)) void weights_at(double *D, int nsp, int s, const double *J, int ns,
+							     double e0, double e1, double e2, double c1, double c2)
+{
+	/* written out: loops over the planes or entries would leave the loop over s scalar */
+	double j0 = J[s], j1 = J[ns + s], j2 = J[2 * ns + s], j3 = J[3 * ns + s], j4 = J[4 * ns + s];
+	double j5 = J[5 * ns + s], j6 = J[6 * ns + s], j7 = J[7 * ns + s], j8 = J[8 * ns + s];
+	double je0 = e0 * j0 + e1 * j3 + e2 * j6, je1 = e0 * j1 + e1 * j4 + e2 * j7, je2 = e0 * j2 + e1 * j5 + e2 * j8;
+	D[s] = c1 * (j0 * j0 + j3 * j3 + j6 * j6) + c2 * je0 * je0;
+	D[nsp + s] = c1 * (j0 * j1 + j3 * j4 + j6 * j7) + c2 * je0 * je1;
+	D[2 * nsp + s] = c1 * (j0 * j2 + j3 * j5 + j6 * j8) + c2 * je0 * je2;
+	D[3 * nsp + s] = c1 * (j1 * j1 + j4 * j4 + j7 * j7) + c2 * je1 * je1;
+	D[4 * nsp + s] = c1 * (j1 * j2 + j4 * j5 + j7 * j8) + c2 * je1 * je2;
+	D[5 * nsp + s] = c1 * (j2 * j2 + j5 * j5 + j8 * j8) + c2 * je2 * je2;
+}
+
+static inline __attribute__((always_inline)) void newton_weights_body(const struct gamut *g, struct newton *nw,
+								      const double *fe, const double *Y, const double *J)
 {
 	const double *w = g->m->w, p = g->m->p;
-	int s, a, b, c, nsp = g->nsp;
-	for (s = 0; s < g->m->ns; s++) {
-		double e[3], e2 = 0, je[3], c1, c2;
-		const double *Js = J + 9 * s;
-		for (a = 0; a < 3; a++) {
-			e[a] = fe[3 * s + a] - Y[3 * s + a];
-			e2 += e[a] * e[a];
+	int s, ns = g->m->ns;
+	if (p == 4) {
+		/* the thesis's L4, by vectors: c1 = 4 w |e|^2, c2 = 8 w */
+		#pragma omp simd
+		for (s = 0; s < ns; s++) {
+			double e0 = fe[3 * s] - Y[3 * s], e1 = fe[3 * s + 1] - Y[3 * s + 1], e2 = fe[3 * s + 2] - Y[3 * s + 2];
+			weights_at(nw->D, g->nsp, s, J, ns, e0, e1, e2, 4 * w[s] * (e0 * e0 + e1 * e1 + e2 * e2), 8 * w[s]);
 		}
-		c1 = w[s] * p * (p == 4 ? e2 : pow(e2, p / 2 - 1));
-		c2 = e2 > 0 && p > 2 ? w[s] * p * (p - 2) * (p == 4 ? 1 : pow(e2, p / 2 - 2)) : 0;
-		for (b = 0; b < 3; b++)
-			je[b] = e[0] * Js[b] + e[1] * Js[3 + b] + e[2] * Js[6 + b];
-		for (b = 0, c = 0; b < 3; b++)
-			for (a = b; a < 3; a++, c++)
-				nw->D[(size_t)c * nsp + s] = c1 * (Js[b] * Js[a] + Js[3 + b] * Js[3 + a] + Js[6 + b] * Js[6 + a]) +
-				                             c2 * je[b] * je[a];
+		return;
+	}
+	for (s = 0; s < ns; s++) {
+		double e0 = fe[3 * s] - Y[3 * s], e1 = fe[3 * s + 1] - Y[3 * s + 1], e2 = fe[3 * s + 2] - Y[3 * s + 2];
+		double q = e0 * e0 + e1 * e1 + e2 * e2, c2 = q > 0 && p > 2 ? w[s] * p * (p - 2) * pow(q, p / 2 - 2) : 0;
+		weights_at(nw->D, g->nsp, s, J, ns, e0, e1, e2, w[s] * p * pow(q, p / 2 - 1), c2);
 	}
 }
+FMA_VARIANTS(newton_weights, (const struct gamut *g, struct newton *nw, const double *fe, const double *Y,
+			      const double *J), (g, nw, fe, Y, J))
 
 /* t = D g for one ink's planar image g, sample by sample */
 static inline __attribute__((always_inline)) void d_times(const double *D, int nsp, const double *g, double *t)
@@ -802,7 +833,7 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 	F = image_eval(g, I, Y, fe, J, gs, grad);
 	for (it = 0; it < max_iter; it++) {
 		double t = 1, gd = 0;
-		newton_weights(g, &nw, fe, Y, J);
+		FMA_PICK(newton_weights)(g, &nw, fe, Y, J);
 		if (newton_step(g, &nw, x, grad, damp, d) < 0)
 			break;
 		for (i = 0; i < K; i++)
@@ -873,14 +904,16 @@ int gamut_project(const struct gamut *g, const double *Y, double *x, const struc
 		F = image_eval(g, I, Y, fe, J, gs, grad);
 	}
 	{
-		/* the clamp above keeps x >= 0; renormalise away rounding */
+		/* the clamp above keeps x >= 0; renormalise away rounding. F is x's before
+		 * this, which moves F by rounding alone: evaluating it again cost one render
+		 * and conversion of about a dozen a projection */
 		double sum = 0;
 		for (i = 0; i < K; i++)
 			sum += x[i];
 		for (i = 0; i < K; i++)
 			x[i] /= sum;
 	}
-	*f = gamut_objective(g, x, Y, NULL);
+	*f = F;
 	newton_free(&nw);
 	free(I), free(In), free(Ie), free(fe), free(fs), free(gs), free(J);
 	free(grad), free(d), free(xn), free(xe);
