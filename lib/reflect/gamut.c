@@ -98,9 +98,18 @@ void gamut_target(const struct gamut *g, const double *I, double *Y)
 /* I = sum_i x_i G_i, summed over the inks in order */
 static inline __attribute__((always_inline)) void render_body(const struct gamut *g, const double *x, double *I)
 {
-	int i, n = 3 * g->m->ns;
-	memset(I, 0, (size_t)n * sizeof *I);
-	for (i = 0; i < g->K; i++)
+	int i, n = 3 * g->m->ns, q;
+	/* the first ink in use sets I, where clearing it first cost a pass as dear as an
+	 * ink's (x G rounds as 0 + x G does) */
+	for (i = 0; i < g->K && x[i] == 0; i++)
+		;
+	if (i == g->K) {
+		memset(I, 0, (size_t)n * sizeof *I);
+		return;
+	}
+	for (q = 0; q < n; q++)
+		I[q] = x[i] * g->G[(size_t)i * n + q];
+	for (i++; i < g->K; i++)
 		if (x[i] != 0)
 			axpy_v4(I, x[i], g->G + (size_t)i * n, n);
 }
@@ -289,11 +298,20 @@ static int cmp_desc(const void *a, const void *b)
 
 void simplex_project(double *v, int n)
 {
-	double u[256], *s = n <= 256 ? u : xmalloc((size_t)n * sizeof *s), cum = 0, theta = 0;
-	int i;
-	memcpy(s, v, (size_t)n * sizeof *s);
-	qsort(s, (size_t)n, sizeof *s, cmp_desc);
-	for (i = 0; i < n; i++) {
+	double u[256], *s = n <= 256 ? u : xmalloc((size_t)n * sizeof *s), cum = 0, theta = 0, pos = 0;
+	int i, m = 0;
+	/* When the positive entries sum clearly past 1, theta > 0 and no other entry can
+	 * stay: only they are sorted (a stretched Newton step leaves most entries below
+	 * zero). The sums run over the same entries in the same order either way. */
+	for (i = 0; i < n; i++)
+		if (v[i] > 0)
+			s[m++] = v[i], pos += v[i];
+	if (!(pos > 1 + 1e-9)) {
+		memcpy(s, v, (size_t)n * sizeof *s);
+		m = n;
+	}
+	qsort(s, (size_t)m, sizeof *s, cmp_desc);
+	for (i = 0; i < m; i++) {
 		cum += s[i];
 		if (s[i] - (cum - 1) / (i + 1) > 0)
 			theta = (cum - 1) / (i + 1);
