@@ -38,13 +38,6 @@ void theta_cell(const struct afs_axis *ax, int64_t h, double *lo, double *hi)
 	}
 }
 
-/* The integrand along one phi_h line, theta_h = to + delta, phi from 0 to pm:
- * int_0^pm E(2 td) cos_i cos_td dphi, td the angle between h and the view. td is
- * carried by s = sin(td / 2), half their chord, so cos td and sin td need no
- * transcendental and only a profile's E(2 td) needs td itself. The chord is formed
- * free of cancellation near the singular point h = view. For 1/f the E sin(td)
- * factor is scale cos td, so the loop has no call left and runs by vectors; the
- * 1/sin(td) left over is integrable, and the breakpoints take care of it. */
 /* sin and cos of x in [0, pi/2] by their Taylor series to x^23 and x^22 (the first
  * terms left out are under 1e-19), in a form compilers vectorise, where libm's
  * sincos is a call per node. The sine is x times a series in x^2, so it keeps its
@@ -66,6 +59,13 @@ static inline __attribute__((always_inline)) void sincos_quadrant(double x, doub
 	*c = pc;
 }
 
+/* The integrand along one phi_h line, theta_h = to + delta, phi from 0 to pm:
+ * int_0^pm E(2 td) cos_i cos_td dphi, td the angle between h and the view. td is
+ * carried by s = sin(td / 2), half their chord, so cos td and sin td need no
+ * transcendental and only a profile's E(2 td) needs td itself. The chord is formed
+ * free of cancellation near the singular point h = view. For 1/f the E sin(td)
+ * factor is scale cos td, so the loop has no call left and runs by vectors; the
+ * 1/sin(td) left over is integrable, and the breakpoints take care of it. */
 static inline __attribute__((always_inline)) double line_term(const struct env *e, int invf, const double *g,
 								double sp, double cp)
 {
