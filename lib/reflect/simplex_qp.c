@@ -198,11 +198,18 @@ INLINE int simplex_qp_body(int n, const double *H, const double *g, const double
 		{
 			int worst = -1;
 			double wl = -1e-14;
+			/* (H d)_i over d's nonzeros only: the free variables and the few bound
+			 * ones that left a positive value */
 			for (i = 0; i < n; i++) {
-				double l;
+				const double *h = H + (size_t)i * n;
+				double l = 0;
 				if (!act[i])
 					continue;
-				l = g[i] + mu + dot_v4(H + (size_t)i * n, d, n);
+				for (j = 0; j < nf; j++)
+					l += h[fr[j]] * d[fr[j]];
+				for (j = 0; j < na; j++)
+					l += h[nz[j]] * d[nz[j]];
+				l = g[i] + mu + l;
 				if (l < wl)
 					wl = l, worst = i;
 			}
