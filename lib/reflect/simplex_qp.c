@@ -141,8 +141,10 @@ INLINE int simplex_qp_body(int n, const double *H, const double *g, const double
 			if (kkt_lu(n, H, fr, nf, c, K, y, &mu) < 0)
 				goto out;
 		}
-		for (i = 0; i < n; i++)
-			cand[i] = act[i] ? -x[i] : 0;
+		/* the candidate and the step live on the free set and nz: every other
+		 * variable is bound at zero with d = 0 */
+		for (j = 0; j < na; j++)
+			cand[nz[j]] = -x[nz[j]];
 		for (i = 0; i < nf; i++)
 			cand[fr[i]] = y[i];
 		/* From a start inside the simplex (every variable free), the first candidate
@@ -181,8 +183,10 @@ INLINE int simplex_qp_body(int n, const double *H, const double *g, const double
 					alpha = a, block = i;
 			}
 		}
-		for (i = 0; i < n; i++)
-			d[i] += alpha * (cand[i] - d[i]);
+		for (j = 0; j < na; j++)
+			d[nz[j]] += alpha * (cand[nz[j]] - d[nz[j]]);
+		for (i = 0; i < nf; i++)
+			d[fr[i]] += alpha * (cand[fr[i]] - d[fr[i]]);
 		if (block >= 0) {
 			int v = fr[block];
 			act[v] = 1;
