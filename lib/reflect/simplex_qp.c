@@ -96,9 +96,9 @@ static int kkt_lu(int n, const double *H, const int *fr, int nf, double c, doubl
 INLINE int simplex_qp_body(int n, const double *H, const double *g, const double *x, double *d, double *mu_out)
 {
 	/* one block: a Newton step solves this a few times per pixel */
-	double *L = xmalloc(((size_t)n * (n + 5) + 1) * sizeof *L + (size_t)n * (2 * sizeof(int) + 1));
-	double *y = L + (size_t)n * (n + 1), *z = y + n + 1, *cand = z + n, *inv = cand + n, *K = NULL;
-	int *fr = (int *)(inv + n), *nz = fr + n, it, i, j, na, nf = 0, ret = -1, chol = 1, bulk = 2;
+	double *L = xmalloc(((size_t)n * (n + 6) + 1) * sizeof *L + (size_t)n * (2 * sizeof(int) + 1));
+	double *y = L + (size_t)n * (n + 1), *z = y + n + 1, *cand = z + n, *inv = cand + n, *hd = inv + n, *K = NULL;
+	int *fr = (int *)(hd + n), *nz = fr + n, it, i, j, na, nf = 0, ret = -1, chol = 1, bulk = 2;
 	unsigned char *act = (unsigned char *)(nz + n);
 	for (i = 0; i < n; i++) {
 		d[i] = 0;
@@ -202,18 +202,19 @@ INLINE int simplex_qp_body(int n, const double *H, const double *g, const double
 		{
 			int worst = -1;
 			double wl = -1e-14;
-			/* (H d)_i over d's nonzeros only: the free variables and the few bound
-			 * ones that left a positive value */
+			/* H d over d's nonzeros only, the free variables and the few bound ones
+			 * that left a positive value, by H's rows (it is symmetric) and in
+			 * vector lanes: each entry sums the same products in the same order */
+			memset(hd, 0, (size_t)n * sizeof *hd);
+			for (j = 0; j < nf; j++)
+				axpy_v4(hd, d[fr[j]], H + (size_t)fr[j] * n, n);
+			for (j = 0; j < na; j++)
+				axpy_v4(hd, d[nz[j]], H + (size_t)nz[j] * n, n);
 			for (i = 0; i < n; i++) {
-				const double *h = H + (size_t)i * n;
-				double l = 0;
+				double l;
 				if (!act[i])
 					continue;
-				for (j = 0; j < nf; j++)
-					l += h[fr[j]] * d[fr[j]];
-				for (j = 0; j < na; j++)
-					l += h[nz[j]] * d[nz[j]];
-				l = g[i] + mu + l;
+				l = g[i] + mu + hd[i];
 				if (l < wl)
 					wl = l, worst = i;
 			}
