@@ -96,12 +96,14 @@ static int kkt_lu(int n, const double *H, const int *fr, int nf, double c, doubl
 INLINE int simplex_qp_body(int n, const double *H, const double *g, const double *x, double *d, double *mu_out)
 {
 	/* one block: a Newton step solves this a few times per pixel */
-	double *L = xmalloc(((size_t)n * (n + 6) + 1) * sizeof *L + (size_t)n * (2 * sizeof(int) + 1));
+	double *L = xmalloc(((size_t)n * (n + 6) + 1) * sizeof *L + (size_t)n * (3 * sizeof(int) + 1));
 	double *y = L + (size_t)n * (n + 1), *z = y + n + 1, *cand = z + n, *inv = cand + n, *hd = inv + n, *K = NULL;
-	int *fr = (int *)(hd + n), *nz = fr + n, it, i, j, na, nf = 0, ret = -1, chol = 1, bulk = 2;
-	unsigned char *act = (unsigned char *)(nz + n);
+	int *fr = (int *)(hd + n), *nz = fr + n, *px = nz + n, npx = 0, it, i, j, na, nf = 0, ret = -1, chol = 1, bulk = 2;
+	unsigned char *act = (unsigned char *)(px + n);
 	for (i = 0; i < n; i++) {
 		d[i] = 0;
+		if (x[i] != 0)
+			px[npx++] = i;
 		act[i] = x[i] <= 0;
 		if (!act[i]) {
 			if (chol && chol_append(L, n, nf, H, fr, i) < 0)
@@ -116,10 +118,11 @@ INLINE int simplex_qp_body(int n, const double *H, const double *g, const double
 			goto out;
 		/* KKT on the free set: H_FF d_F + mu 1 = -(g_F + H_FA d_A), 1.d_F = -1.d_A,
 		 * with d_A = -x_A */
-		/* d_A is nonzero only where a variable left a positive value, a few at most */
-		for (j = 0, na = 0; j < n; j++)
-			if (act[j] && x[j] != 0)
-				nz[na++] = j, c += x[j];
+		/* d_A is nonzero only where a variable left a positive value, a few at most
+		 * (px lists the variables whose x is not zero) */
+		for (j = 0, na = 0; j < npx; j++)
+			if (act[px[j]])
+				nz[na++] = px[j], c += x[px[j]];
 		for (i = 0; i < nf; i++) {
 			const double *h = H + (size_t)fr[i] * n;
 			double acc = 0;
