@@ -53,7 +53,16 @@ static double td_weight(const struct reduction *r, int j)
 	return r->kind == REDUCE_SLICE ? 1 : sin(merl_theta_d(j) + M_PI / 4 / MERL_NTD);
 }
 
-typedef int (*sample_fn)(const void *ctx, double th, int j, int k, double f[3]);
+/* One sample of the reduction: theta_h with its sine and cosine, the MERL grid's
+ * theta_d and phi_d indices, and the sines and cosines of the grid's angles, taken
+ * once a reduction rather than at each of its 700,000 samples. */
+struct rsample {
+	double th, sth, cth;
+	int j, k;
+	const double *std, *ctd, *spd, *cpd;
+};
+
+typedef int (*sample_fn)(const void *ctx, const struct rsample *s, double f[3]);
 
 /* Gauss-Legendre nodes and weights on [0, 1]: four per theta_h cell, so a highlight
  * narrower than a cell still adds its share to the cell's value. */
@@ -64,7 +73,12 @@ static int reduce(sample_fn fn, const void *ctx, const struct reduction *r,
                   const struct afs_axis *theta_h, double *rho, int *bad)
 {
 	int j0, j1, t, failed = -1, n = (int)theta_h->count;
+	double std[MERL_NTD], ctd[MERL_NTD], wtd[MERL_NTD], spd[MERL_NPD], cpd[MERL_NPD];
 	td_range(r, &j0, &j1);
+	for (t = 0; t < MERL_NTD; t++)
+		std[t] = sin(merl_theta_d(t)), ctd[t] = cos(merl_theta_d(t)), wtd[t] = td_weight(r, t);
+	for (t = 0; t < MERL_NPD; t++)
+		spd[t] = sin(merl_phi_d(t)), cpd[t] = cos(merl_phi_d(t));
 	#pragma omp parallel for schedule(dynamic)
 	for (t = 0; t < n; t++) {
 		double acc[3] = {0, 0, 0}, wsum = 0, f[3], lo, hi;
@@ -73,10 +87,12 @@ static int reduce(sample_fn fn, const void *ctx, const struct reduction *r,
 		theta_cell(theta_h, t, &lo, &hi);
 		for (g = 0; g < 4; g++) {
 			double th = lo + gl_x[g] * (hi - lo), wg = gl_w[g] * sin(th);
+			struct rsample sm = {th, sin(th), cos(th), 0, 0, std, ctd, spd, cpd};
 			for (j = j0; j <= j1; j++)
 				for (k = k0; k <= k1; k += PHI_STRIDE) {
-					double w = wg * td_weight(r, j);
-					if (!fn(ctx, th, j, k, f))
+					double w = wg * wtd[j];
+					sm.j = j, sm.k = k;
+					if (!fn(ctx, &sm, f))
 						continue;
 					for (c = 0; c < 3; c++)
 						acc[c] += w * f[c];
@@ -99,10 +115,10 @@ static int reduce(sample_fn fn, const void *ctx, const struct reduction *r,
 	return 0;
 }
 
-static int sample_brdf(const void *ctx, double th, int j, int k, double f[3])
+static int sample_brdf(const void *ctx, const struct rsample *s, double f[3])
 {
 	double wi[3], wo[3];
-	if (!rusink_dirs(th, merl_theta_d(j), merl_phi_d(k), wi, wo))
+	if (!rusink_dirs_sc(s->sth, s->cth, s->std[s->j], s->ctd[s->j], s->spd[s->k], s->cpd[s->k], wi, wo))
 		return 0;
 	brdf_eval(ctx, wi, wo, f);
 	return 1;
@@ -114,10 +130,11 @@ int rho_from_brdf(const struct brdf *b, const struct reduction *r, const struct 
 	return reduce(sample_brdf, b, r, theta_h, rho, bad);
 }
 
-static int sample_merl(const void *ctx, double th, int j, int k, double f[3])
+static int sample_merl(const void *ctx, const struct rsample *s, double f[3])
 {
 	const struct merl *m = ctx;
-	double x = sqrt(th / (M_PI / 2)) * MERL_NTH, w;
+	double x = sqrt(s->th / (M_PI / 2)) * MERL_NTH, w;
+	int j = s->j, k = s->k;
 	int i = (int)floor(x), c;
 	if (i >= MERL_NTH - 1)
 		i = MERL_NTH - 1, x = i;
