@@ -227,6 +227,13 @@ static void work_free(struct work *w)
 	free(w->F);
 }
 
+/* Column b of J^T e at sample s, J by planes (color.h): what a feature error e
+ * sends back to channel b of the image. */
+static inline __attribute__((always_inline)) double jte(const double *J, int ns, int s, int b, const double *e)
+{
+	return e[0] * J[b * ns + s] + e[1] * J[(3 + b) * ns + s] + e[2] * J[(6 + b) * ns + s];
+}
+
 /* The pointwise term from the feature f and, when gs is given, d term / d I through
  * the Jacobian J. The sum runs in sample order; the gradient by vectors for L4. */
 static inline __attribute__((always_inline)) double image_sum_body(const struct gamut *g, const double *f,
@@ -241,16 +248,16 @@ static inline __attribute__((always_inline)) double image_sum_body(const struct 
 		if (!gs || p == 4)
 			continue;
 		for (b = 0; b < 3; b++)
-			gs[3 * s + b] = w[s] * dp * (e[0] * J[b * ns + s] + e[1] * J[(3 + b) * ns + s] + e[2] * J[(6 + b) * ns + s]);
+			gs[3 * s + b] = w[s] * dp * jte(J, ns, s, b, e);
 	}
 	if (gs && p == 4) {
 		#pragma omp simd
 		for (s = 0; s < ns; s++) {
 			double e[3] = {f[3 * s] - Y[3 * s], f[3 * s + 1] - Y[3 * s + 1], f[3 * s + 2] - Y[3 * s + 2]};
 			double c = 4 * w[s] * (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-			gs[3 * s] = c * (e[0] * J[s] + e[1] * J[3 * ns + s] + e[2] * J[6 * ns + s]);
-			gs[3 * s + 1] = c * (e[0] * J[ns + s] + e[1] * J[4 * ns + s] + e[2] * J[7 * ns + s]);
-			gs[3 * s + 2] = c * (e[0] * J[2 * ns + s] + e[1] * J[5 * ns + s] + e[2] * J[8 * ns + s]);
+			gs[3 * s] = c * jte(J, ns, s, 0, e);
+			gs[3 * s + 1] = c * jte(J, ns, s, 1, e);
+			gs[3 * s + 2] = c * jte(J, ns, s, 2, e);
 		}
 	}
 	return F;
@@ -341,6 +348,7 @@ static double joint_objective(const struct gamut *g, const struct joint *jt, con
 	for (e = 0; e < jt->nedges; e++) {
 		int u = jt->edges[2 * e], v = jt->edges[2 * e + 1], s, a, b;
 		const double *fu = w->f + (size_t)u * ns * 3, *fv = w->f + (size_t)v * ns * 3;
+		const double *Ju = w->J + (size_t)u * 9 * ns, *Jv = w->J + (size_t)v * 9 * ns;
 		const double *Yu = jt->Y + (size_t)u * ns * 3, *Yv = jt->Y + (size_t)v * ns * 3;
 		for (s = 0; s < ns; s++) {
 			double d[3], dp, e2 = 0;
@@ -350,13 +358,8 @@ static double joint_objective(const struct gamut *g, const struct joint *jt, con
 			}
 			F += jt->alpha * ww[s] * powp(e2, p, &dp);
 			for (b = 0; b < 3; b++) {
-				double au = 0, av = 0;
-				for (a = 0; a < 3; a++) {
-					au += d[a] * w->J[((size_t)u * 9 + 3 * a + b) * ns + s];
-					av += d[a] * w->J[((size_t)v * 9 + 3 * a + b) * ns + s];
-				}
-				w->gs[((size_t)u * ns + s) * 3 + b] += jt->alpha * ww[s] * dp * au;
-				w->gs[((size_t)v * ns + s) * 3 + b] -= jt->alpha * ww[s] * dp * av;
+				w->gs[((size_t)u * ns + s) * 3 + b] += jt->alpha * ww[s] * dp * jte(Ju, ns, s, b, d);
+				w->gs[((size_t)v * ns + s) * 3 + b] -= jt->alpha * ww[s] * dp * jte(Jv, ns, s, b, d);
 			}
 		}
 	}
