@@ -103,13 +103,16 @@ $(BUILD)/tests/unit: $(UNITSRC) $(BUILD)/libappfab.a
 # (0105: outcomes, of programs 0100 and 0110 run under the sanitizer) and the
 # bench scripts' smoke run (0120).
 # The longest tests start first, so neither of prove's two jobs idles at the end.
+# Two tests run at once on the machine's cores, each program with its OpenMP team:
+# a team's idle threads would spin at every barrier and hold a core the other test
+# needs (tests/0075's cluster tiles: 5 s passive against 9 to 80 s), so they sleep.
 SLOW = $(wildcard tests/0110-*.sh tests/0100-*.sh tests/0020-*.sh tests/0105-*.sh tests/0120-*.sh tests/0075-*.sh)
 TESTS = $(SLOW) $(filter-out $(SLOW),$(sort $(wildcard tests/[0-9]*.sh)))
 SANSKIP = tests/0002-% tests/0005-% tests/0030-% tests/0090-% tests/0105-% tests/0120-%
 SANTESTS = $(filter-out $(SANSKIP),$(TESTS))
 test: all $(BUILD)/tests/unit san data $(BENCHES)
-	APPFAB_BIN=$(CURDIR)/$(OUT) APPFAB_BUILD=$(CURDIR)/$(BUILD) prove -j2 $(TESTS)
-	APPFAB_BIN=$(CURDIR)/build/san/bin APPFAB_BUILD=$(CURDIR)/build/san \
+	OMP_WAIT_POLICY=passive APPFAB_BIN=$(CURDIR)/$(OUT) APPFAB_BUILD=$(CURDIR)/$(BUILD) prove -j2 $(TESTS)
+	OMP_WAIT_POLICY=passive APPFAB_BIN=$(CURDIR)/build/san/bin APPFAB_BUILD=$(CURDIR)/build/san \
 		ASAN_OPTIONS=detect_leaks=0 prove -j2 $(SANTESTS)
 
 BENCHSRC = $(sort $(wildcard tests/bench/*.c))

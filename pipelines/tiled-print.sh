@@ -7,6 +7,9 @@
 # The tiles run under make -j here (--run local, the default) or as a Slurm job
 # array (--run slurm: sbatch --array, each task a range of tiles, then a wait).
 # Both run the same make rules (OUTDIR/tiles.mk), so both give the same bytes.
+# Tiles run side by side, each program with its OpenMP team, so idle threads sleep
+# rather than spin (OMP_WAIT_POLICY=passive unless it is set): spinning, they held
+# the cores the other tiles needed (6 cluster tiles: 9 to 80 s, against 5 s).
 #
 #   --tile N            tile side in pixels (default 512)
 #   --halo N            pixels around each tile the methods see (default 0; the
@@ -100,6 +103,8 @@ done
 
 # the tiles are a make of their own, not a part of one this script runs under
 unset MAKEFLAGS MFLAGS MAKELEVEL
+OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+export OMP_WAIT_POLICY
 status=0
 if [ "$run" = local ]; then
 	# progress on a terminal: a line a tile
@@ -113,7 +118,8 @@ else
 #!/bin/sh
 set -eu
 PATH=$PATH
-export PATH
+OMP_WAIT_POLICY=$OMP_WAIT_POLICY
+export PATH OMP_WAIT_POLICY
 i=\$((SLURM_ARRAY_TASK_ID * $per)) t=
 while [ \$i -lt \$(( (SLURM_ARRAY_TASK_ID + 1) * $per )) ] && [ \$i -lt $ntiles ]; do
 	t="\$t $out/tiles/t-\$i.afs"; i=\$((i + 1))

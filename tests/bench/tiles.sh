@@ -22,6 +22,19 @@ s=$(cut -d' ' -f1 "$t/a" | med) kb=$(cut -d' ' -f2 "$t/a" | med)
 echo "tiled_print_${S}x${S}_clip_22inks $s s"
 awk -v s="$s" -v S=$S 'BEGIN { printf "tiled_print_throughput %.2f MP/min\n", S * S / 1e6 / s * 60 }'
 echo "tiled_print_${S}x${S}_peak_memory $((kb / 1024)) MiB"
+# cluster in tiles, two tiles at a time: the pipeline's default has idle OpenMP
+# threads sleep; beside it the same job with them spinning (OMP_WAIT_POLICY=active),
+# as libgomp's own default nearly does
+C=128 CT=48 [ -n "${APPFAB_BENCH_TINY:-}" ] && C=40 CT=24
+mkdir "$t/c"; /usr/bin/python3 "$top/tests/mkmaps.py" tiles "$t/c" $C $C
+for pol in passive active; do
+	for i in $runs; do
+		rm -rf "$t/o"
+		/usr/bin/time -f '%e' -o "$t/time" env OMP_WAIT_POLICY=$pol sh "$top/pipelines/tiled-print.sh" \
+			--tile $CT --halo 8 --method cluster --project-opts "-k 8" "$t/c" "$t/o" > /dev/null
+		cat "$t/time"
+	done | med | awk -v n="tiled_print_${C}x${C}_cluster_tiles_of_${CT}_omp_$pol" '{ print n, $1, "s" }'
+done
 job $S2 > "$t/b"
 echo "tiled_print_${S2}x${S2}_peak_memory $(( $(cut -d' ' -f2 "$t/b") / 1024 )) MiB"
 # the print-shop size, on request (about an hour on 2 cores; 35 GB of outputs):
