@@ -32,7 +32,7 @@ CPPFLAGS = -D_GNU_SOURCE -DAPPFAB_VERSION=\"$(VERSION)\" $(LIBDIRS:%=-I%) -I/usr
 # colour conversion, the metric) stay scalar
 CFLAGS = -std=c11 $(OPT) -g $(WARN) $(SAN) -fopenmp -fno-trapping-math
 CXXFLAGS = -std=c++17 $(OPT) -g -Wall -Wextra -Wno-unused-parameter $(SAN) $(CXXPKG) -fopenmp
-PKGS = OpenEXR OpenImageIO lcms2 openblas ipopt
+PKGS = OpenEXR lcms2 openblas ipopt
 CXXPKG = $$(pkg-config --cflags OpenEXR)
 # --as-needed after the sanitizer flags: GCC links libasan with --no-as-needed, which
 # otherwise holds for every library after it (Debian's default is --as-needed), and
@@ -42,16 +42,20 @@ LDLIBS = $$(pkg-config --libs $(PKGS)) -l3MF -lcholmod -lgmp -lmpfr -lz -lm -lst
 FUZZ_SECONDS = 20
 
 LIBSRC = $(sort $(wildcard lib/*/*.c))
-LIBCXX = $(sort $(wildcard lib/*/*.cc))
+# OpenImageIO's bridge is a shared object of its own, opened on the first image a
+# program reads or writes (lib/common/image_oiio_load.c says why)
+OIIOSRC = lib/common/image_oiio.cc
+LIBCXX = $(filter-out $(OIIOSRC),$(sort $(wildcard lib/*/*.cc)))
 LIBHDR = $(sort $(wildcard lib/*/*.h))
 # The C++ bridges' objects: the sanitizer build links the plain build's (CGAL's
 # templates take minutes to compile and are not what the sanitizers are for)
 CXXOBJDIR = $(BUILD)
 LIBOBJ = $(LIBSRC:lib/%.c=$(BUILD)/lib/%.o) $(LIBCXX:lib/%.cc=$(CXXOBJDIR)/lib/%.o)
 BINS = $(PROGS:%=$(OUT)/%)
+OIIOSO = $(CXXOBJDIR)/appfab-oiio.so
 SETUP = $(BUILD)/.setup-ok
 
-all: $(BINS)
+all: $(BINS) $(OIIOSO)
 
 $(SETUP): .ci/setup-debian
 	@mkdir -p $(BUILD)
@@ -67,6 +71,13 @@ $(BUILD)/lib/%.o: lib/%.cc $(LIBHDR) | $(SETUP)
 	@mkdir -p $(@D)
 	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c -o $@ $<
 
+$(BUILD)/lib/common/image_oiio_load.o: CPPFLAGS += -DAPPFAB_OIIO_BUILT=\"$(CURDIR)/$(OIIOSO)\" \
+	-DAPPFAB_OIIO_INSTALLED=\"$(PREFIX)/lib/appfab/appfab-oiio.so\"
+$(CXXOBJDIR)/appfab-oiio.so: $(OIIOSRC) lib/common/image_oiio.h lib/common/image_io.h | $(SETUP)
+	@mkdir -p $(@D)
+	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -fPIC -shared -fvisibility=hidden -o $@ $(OIIOSRC) \
+		-Wl,--as-needed $$(pkg-config --libs OpenImageIO)
+
 $(BUILD)/libappfab.a: $(LIBOBJ)
 	rm -f $@
 	$(AR) rcs $@ $(LIBOBJ)
@@ -75,12 +86,12 @@ $(BUILD)/gen/%.usage.h: bin/%.1 lib/stream/man2usage.awk
 	@mkdir -p $(@D)
 	awk -v prog=$* -f lib/stream/man2usage.awk $< > $@.tmp && mv $@.tmp $@
 
-$(BINS): $(OUT)/%: bin/%.c $(BUILD)/gen/%.usage.h $(BUILD)/libappfab.a
+$(BINS): $(OUT)/%: bin/%.c $(BUILD)/gen/%.usage.h $(BUILD)/libappfab.a | $(OIIOSO)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -include $(BUILD)/gen/$*.usage.h -o $@ $< $(LDFLAGS) $(BUILD)/libappfab.a $(LDLIBS)
 
 # The sanitizer build: the same programs with ASan and UBSan, in build/san/bin.
-san: $(SETUP) $(LIBCXX:lib/%.cc=build/lib/%.o)
+san: $(SETUP) $(LIBCXX:lib/%.cc=build/lib/%.o) build/appfab-oiio.so
 	$(MAKE) BUILD=build/san OUT=build/san/bin OPT=-O1 SETUP=$(SETUP) CXXOBJDIR=build \
 		SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
 		build/san/bin/afs-info $(PROGS:%=build/san/bin/%) build/san/tests/unit
@@ -157,6 +168,8 @@ install: all appfab.pc
 		$(DESTDIR)$(PREFIX)/include/appfab $(DESTDIR)$(MANPREFIX)/man1
 	cp -f $(BINS) $(DESTDIR)$(PREFIX)/bin/
 	cp -f $(BUILD)/libappfab.a $(DESTDIR)$(PREFIX)/lib/
+	mkdir -p $(DESTDIR)$(PREFIX)/lib/appfab
+	cp -f $(OIIOSO) $(DESTDIR)$(PREFIX)/lib/appfab/
 	cp -f $(LIBHDR) $(DESTDIR)$(PREFIX)/include/appfab/
 	cp -f $(BUILD)/appfab.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/
 	for p in $(PROGS); do sed 's/^\.TH \([^ ]*\) 1 appfab/.TH \1 1 "appfab $(VERSION)"/' bin/$$p.1 \
@@ -165,6 +178,7 @@ install: all appfab.pc
 uninstall:
 	for p in $(PROGS); do rm -f $(DESTDIR)$(PREFIX)/bin/$$p $(DESTDIR)$(MANPREFIX)/man1/$$p.1; done
 	rm -f $(DESTDIR)$(PREFIX)/lib/libappfab.a $(DESTDIR)$(PREFIX)/lib/pkgconfig/appfab.pc
+	rm -rf $(DESTDIR)$(PREFIX)/lib/appfab
 	rm -rf $(DESTDIR)$(PREFIX)/include/appfab
 
 clean:

@@ -118,6 +118,22 @@ ok $? "a program calling the gamut and routing functions links with pkg-config's
 is "$("$T/g" "$T/plane.obj" 2> "$T/g.log" | tr '\n' ' ')" "0.2500 0.7500 agree 0e+00 " \
 	"it finds the mixture of two inks and CHOLMOD and IPOPT agree on the plane's u"
 [ -s "$T/g.log" ] && sed 's/^/# /' "$T/g.log" | head -5
+# OpenImageIO is opened on a program's first image, from the program's own tree
+# (lib/common/image_oiio_load.c); no program links it, so those that write no image
+# do not load its 260 libraries
+[ -f "$d/usr/lib/appfab/appfab-oiio.so" ]
+ok $? "the OpenImageIO bridge is installed"
+linked=$(for p in $(sed -n 's/^PROGS = //p' "$TOP/Makefile"); do
+	readelf -d "$d/usr/bin/$p" | grep -q 'NEEDED.*OpenImageIO' && printf '%s ' "$p"; done)
+is "$linked" "" "no installed program links OpenImageIO"
+rho-sample -q --model lambert --kd 0.5 -o "$T/lam.afs"
+LD_DEBUG=files "$d/usr/bin/render" --env point --size 17 --no-labels -o "$T/lam.png" "$T/lam.afs" 2> "$T/ld.log"
+is "$?:$(grep -c "file=$d/usr/bin/../lib/appfab/appfab-oiio.so .*dynamically loaded" "$T/ld.log")" "0:1" \
+	"the installed render writes its PNG through the installed bridge"
+printf 'material\ttheta_h\tR\tG\tB\n0\t0\t0.5\t0.5\t0.5\n1\t0\t0.1\t0.1\t0.1\n' |
+	afs-pack -k rho -a material:2 -a theta_h:1:midpoint:0:1.5707963267948966 -a channel > "$T/two.afs"
+LD_DEBUG=files "$d/usr/bin/svbrdf-gen" --case edge --size 4x2 -o "$T/sv.afs" "$T/two.afs" 2> "$T/ld.log"
+is "$?:$(grep -c 'appfab-oiio\|libOpenImageIO' "$T/ld.log")" "0:0" "svbrdf-gen, writing no picture, loads no OpenImageIO"
 make -s -C "$TOP" uninstall DESTDIR="$d" PREFIX=/usr > "$T/log" 2>&1
 is "$(find "$d" -type f | wc -l | tr -d ' ')" 0 "make uninstall removes every installed file"
 done_testing

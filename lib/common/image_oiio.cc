@@ -1,4 +1,7 @@
-// image_oiio.cc: OpenImageIO behind lib/common/image_io.h's C functions.
+// image_oiio.cc: OpenImageIO behind lib/common/image_io.h's C functions, built as
+// its own shared object (appfab-oiio.so) that lib/common/image_oiio_load.c opens on
+// the first image a program reads or writes: Debian's OpenImageIO brings some 260
+// libraries, whose loading cost every start of a program that links it 0.32 s.
 #include <OpenImageIO/imageio.h>
 #include <cstdio>
 #include <cstdlib>
@@ -6,11 +9,12 @@
 #include <memory>
 
 #include "image_io.h"
+#include "image_oiio.h"
 
 using namespace OIIO;
 
-extern "C" int image_write(const char *path, int w, int h, int nch, const float *px, int bits,
-                           char *err, size_t errlen)
+int oiio_image_write(const char *path, int w, int h, int nch, const float *px, int bits,
+                     char *err, size_t errlen)
 {
 	auto out = ImageOutput::create(path);
 	if (!out) {
@@ -64,19 +68,8 @@ static std::unique_ptr<ImageInput> open_straight(const char *path)
 	return ImageInput::open(path, &config);
 }
 
-extern "C" int image_read(const char *path, int *w, int *h, int *nch, float **px, char *err, size_t errlen)
-{
-	return image_read_typed(path, w, h, nch, px, NULL, err, errlen);
-}
-
-extern "C" int image_read_typed(const char *path, int *w, int *h, int *nch, float **px, int *floating, char *err,
-                                size_t errlen)
-{
-	return image_read_icc(path, w, h, nch, px, floating, NULL, NULL, err, errlen);
-}
-
-extern "C" int image_read_icc(const char *path, int *w, int *h, int *nch, float **px, int *floating,
-                              unsigned char **icc, size_t *icclen, char *err, size_t errlen)
+int oiio_image_read_icc(const char *path, int *w, int *h, int *nch, float **px, int *floating,
+                        unsigned char **icc, size_t *icclen, char *err, size_t errlen)
 {
 	auto in = open_straight(path);
 	if (!in) {
@@ -110,8 +103,8 @@ extern "C" int image_read_icc(const char *path, int *w, int *h, int *nch, float 
 }
 
 
-extern "C" struct image_in *image_in_open(const char *path, int *w, int *h, int *nch, int *floating, char *err,
-                                          size_t errlen)
+struct image_in *oiio_image_in_open(const char *path, int *w, int *h, int *nch, int *floating, char *err,
+                                    size_t errlen)
 {
 	auto in = open_straight(path);
 	if (!in) {
@@ -128,7 +121,7 @@ extern "C" struct image_in *image_in_open(const char *path, int *w, int *h, int 
 	return im;
 }
 
-extern "C" int image_in_rows(struct image_in *im, int y0, int y1, float *px, char *err, size_t errlen)
+int oiio_image_in_rows(struct image_in *im, int y0, int y1, float *px, char *err, size_t errlen)
 {
 	if (!im->in->read_scanlines(0, 0, y0, y1, 0, 0, im->nch, TypeDesc::FLOAT, px)) {
 		std::string why = im->in->geterror();
@@ -139,12 +132,12 @@ extern "C" int image_in_rows(struct image_in *im, int y0, int y1, float *px, cha
 	return 0;
 }
 
-extern "C" unsigned char *image_in_icc(const struct image_in *im, size_t *len)
+unsigned char *oiio_image_in_icc(const struct image_in *im, size_t *len)
 {
 	return spec_icc(im->in->spec(), len);
 }
 
-extern "C" int image_in_chromaticities(const struct image_in *im, float c[8])
+int oiio_image_in_chromaticities(const struct image_in *im, float c[8])
 {
 	const ParamValue *p = im->in->spec().find_attribute("chromaticities");
 	if (!p || p->type() != TypeDesc(TypeDesc::FLOAT, 8))
@@ -153,7 +146,7 @@ extern "C" int image_in_chromaticities(const struct image_in *im, float c[8])
 	return 1;
 }
 
-extern "C" void image_in_close(struct image_in *im)
+void oiio_image_in_close(struct image_in *im)
 {
 	if (im)
 		im->in->close();
@@ -165,8 +158,8 @@ struct image_out {
 	int y;
 };
 
-extern "C" struct image_out *image_out_open(const char *path, int w, int h, int nch, int bits, char *err,
-                                            size_t errlen)
+struct image_out *oiio_image_out_open(const char *path, int w, int h, int nch, int bits, char *err,
+                                      size_t errlen)
 {
 	auto out = ImageOutput::create(path);
 	if (!out) {
@@ -188,7 +181,7 @@ extern "C" struct image_out *image_out_open(const char *path, int w, int h, int 
 	return o;
 }
 
-extern "C" int image_out_row(struct image_out *o, const float *row, char *err, size_t errlen)
+int oiio_image_out_row(struct image_out *o, const float *row, char *err, size_t errlen)
 {
 	if (!o->out->write_scanline(o->y++, 0, TypeDesc::FLOAT, row)) {
 		snprintf(err, errlen, "%s", o->out->geterror().c_str());
@@ -197,7 +190,7 @@ extern "C" int image_out_row(struct image_out *o, const float *row, char *err, s
 	return 0;
 }
 
-extern "C" int image_out_close(struct image_out *o, char *err, size_t errlen)
+int oiio_image_out_close(struct image_out *o, char *err, size_t errlen)
 {
 	int rc = 0;
 	if (!o->out->close()) {

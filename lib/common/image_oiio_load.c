@@ -1,0 +1,165 @@
+/* image_oiio_load.c: image_io.h's OpenImageIO functions, forwarded to
+ * appfab-oiio.so, which is opened on the first call. A program that reads or writes
+ * no image then never loads OpenImageIO and the libraries under it (some 260 on
+ * Debian 12: 0.32 s of page faults and relocations at every start, and log4cplus's
+ * threads, which hang a forked child at exit).
+ *
+ * The object is looked for beside the program as installed (BIN/../lib/appfab/),
+ * then in the build tree that made this library, then under the PREFIX it was
+ * built for. */
+#include <dlfcn.h>
+#include <limits.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "image_oiio.h"
+
+#ifndef APPFAB_OIIO_BUILT
+#define APPFAB_OIIO_BUILT ""
+#endif
+#ifndef APPFAB_OIIO_INSTALLED
+#define APPFAB_OIIO_INSTALLED ""
+#endif
+
+static struct {
+	__typeof__(oiio_image_write) *write;
+	__typeof__(oiio_image_read_icc) *read_icc;
+	__typeof__(oiio_image_in_open) *in_open;
+	__typeof__(oiio_image_in_rows) *in_rows;
+	__typeof__(oiio_image_in_icc) *in_icc;
+	__typeof__(oiio_image_in_chromaticities) *in_chromaticities;
+	__typeof__(oiio_image_in_close) *in_close;
+	__typeof__(oiio_image_out_open) *out_open;
+	__typeof__(oiio_image_out_row) *out_row;
+	__typeof__(oiio_image_out_close) *out_close;
+} f;
+static char why[768];
+static pthread_once_t once = PTHREAD_ONCE_INIT;
+
+static void *try_open(const char *path)
+{
+	void *h;
+	if (!*path || access(path, F_OK) != 0)
+		return NULL;
+	if (!(h = dlopen(path, RTLD_NOW | RTLD_LOCAL)))
+		snprintf(why, sizeof why, "cannot load %s: %s", path, dlerror());
+	return h;
+}
+
+static void load(void)
+{
+	char exe[PATH_MAX], beside[PATH_MAX + 32];
+	ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+	void *h = NULL;
+	snprintf(why, sizeof why, "appfab-oiio.so (OpenImageIO) is not installed beside the program, in %s or at %s",
+		 APPFAB_OIIO_BUILT, APPFAB_OIIO_INSTALLED);
+	if (n > 0) {
+		char *slash;
+		exe[n] = 0;
+		if ((slash = strrchr(exe, '/')))
+			*slash = 0;
+		snprintf(beside, sizeof beside, "%s/../lib/appfab/appfab-oiio.so", exe);
+		h = try_open(beside);
+	}
+	if (!h)
+		h = try_open(APPFAB_OIIO_BUILT);
+	if (!h)
+		h = try_open(APPFAB_OIIO_INSTALLED);
+	if (!h)
+		return;
+#define SYM(field, name) \
+	if (!(*(void **)&f.field = dlsym(h, #name))) { \
+		snprintf(why, sizeof why, "appfab-oiio.so has no %s: another build's", #name); \
+		memset(&f, 0, sizeof f); \
+		return; \
+	}
+	SYM(write, oiio_image_write)
+	SYM(read_icc, oiio_image_read_icc)
+	SYM(in_open, oiio_image_in_open)
+	SYM(in_rows, oiio_image_in_rows)
+	SYM(in_icc, oiio_image_in_icc)
+	SYM(in_chromaticities, oiio_image_in_chromaticities)
+	SYM(in_close, oiio_image_in_close)
+	SYM(out_open, oiio_image_out_open)
+	SYM(out_row, oiio_image_out_row)
+	SYM(out_close, oiio_image_out_close)
+#undef SYM
+}
+
+/* 0 when OpenImageIO is there; -1 with the reason in err */
+static int ready(char *err, size_t errlen)
+{
+	pthread_once(&once, load);
+	if (f.out_close)
+		return 0;
+	snprintf(err, errlen, "%s", why);
+	return -1;
+}
+
+int image_write(const char *path, int w, int h, int nch, const float *px, int bits, char *err, size_t errlen)
+{
+	return ready(err, errlen) ? -1 : f.write(path, w, h, nch, px, bits, err, errlen);
+}
+
+int image_read_icc(const char *path, int *w, int *h, int *nch, float **px, int *floating, unsigned char **icc,
+                   size_t *icclen, char *err, size_t errlen)
+{
+	return ready(err, errlen) ? -1 : f.read_icc(path, w, h, nch, px, floating, icc, icclen, err, errlen);
+}
+
+int image_read_typed(const char *path, int *w, int *h, int *nch, float **px, int *floating, char *err,
+                     size_t errlen)
+{
+	return image_read_icc(path, w, h, nch, px, floating, NULL, NULL, err, errlen);
+}
+
+int image_read(const char *path, int *w, int *h, int *nch, float **px, char *err, size_t errlen)
+{
+	return image_read_typed(path, w, h, nch, px, NULL, err, errlen);
+}
+
+struct image_in *image_in_open(const char *path, int *w, int *h, int *nch, int *floating, char *err,
+                               size_t errlen)
+{
+	return ready(err, errlen) ? NULL : f.in_open(path, w, h, nch, floating, err, errlen);
+}
+
+/* the rest take what an open returned, so the object is loaded */
+int image_in_rows(struct image_in *im, int y0, int y1, float *px, char *err, size_t errlen)
+{
+	return f.in_rows(im, y0, y1, px, err, errlen);
+}
+
+unsigned char *image_in_icc(const struct image_in *im, size_t *len)
+{
+	return f.in_icc(im, len);
+}
+
+int image_in_chromaticities(const struct image_in *im, float c[8])
+{
+	return f.in_chromaticities(im, c);
+}
+
+void image_in_close(struct image_in *im)
+{
+	if (im)
+		f.in_close(im);
+}
+
+struct image_out *image_out_open(const char *path, int w, int h, int nch, int bits, char *err, size_t errlen)
+{
+	return ready(err, errlen) ? NULL : f.out_open(path, w, h, nch, bits, err, errlen);
+}
+
+int image_out_row(struct image_out *o, const float *row, char *err, size_t errlen)
+{
+	return f.out_row(o, row, err, errlen);
+}
+
+int image_out_close(struct image_out *o, char *err, size_t errlen)
+{
+	return f.out_close(o, err, errlen);
+}
