@@ -59,6 +59,11 @@ static inline __attribute__((always_inline)) void sincos_quadrant(double x, doub
 	*c = pc;
 }
 
+void angular_sincos(double x, double *s, double *c)
+{
+	sincos_quadrant(x, s, c);
+}
+
 /* The integrand along one phi_h line, theta_h = to + delta, phi from 0 to pm:
  * int_0^pm E(2 td) cos_i cos_td dphi, td the angle between h and the view. td is
  * carried by s = sin(td / 2), half their chord, so cos td and sin td need no

@@ -16,5 +16,8 @@ void env_matrix(const struct env *e, const struct afs_axis *theta_o,
                 const struct afs_axis *theta_h, double *A);
 /* a(theta_o, theta_h) itself, the integrand over theta_h (for tests). */
 double env_kernel(const struct env *e, double theta_o, double theta_h);
+/* sin and cos of x in [0, pi/2] as the matrix's phi_h lines take them, by series
+ * rather than libm (for tests). */
+void angular_sincos(double x, double *s, double *c);
 
 #endif

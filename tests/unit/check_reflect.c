@@ -2,6 +2,7 @@
  * against a Monte Carlo rendering, CIELAB against Little CMS, metric axioms, and
  * the correlation code against hand-computed values. */
 #include <lcms2.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -151,6 +152,27 @@ static double mc_render(double to, const double *rho, int nh, long samples)
 	/* total power of the normalised 1/f environment: 2 pi^2 c */
 	return sum / samples * 2 * M_PI * M_PI / (2 + M_PI / 2);
 }
+
+/* The phi_h lines' series against libm over the quarter turn, and at the tiny
+ * angles tanh-sinh puts next to the singular point, where the sine must keep its
+ * relative precision: within 2 ulp (1.09 and 0.94 measured). */
+START_TEST(angular_series_sin_cos)
+{
+	double worst_s = 0, worst_c = 0, tiny[] = {1e-300, 1e-150, 1e-20, 1e-8, 1e-4};
+	int i;
+	for (i = 0; i <= 100000 + 5; i++) {
+		double x = i <= 100000 ? i * (M_PI / 2) / 100000 : tiny[i - 100001], s, c;
+		angular_sincos(x, &s, &c);
+		if (x > 0)
+			worst_s = fmax(worst_s, fabs(s - sin(x)) / sin(x));
+		else
+			ck_assert(s == 0);
+		worst_c = fmax(worst_c, fabs(c - cos(x)));
+	}
+	ck_assert_msg(worst_s < 2 * DBL_EPSILON && worst_c < 2 * DBL_EPSILON,
+		      "sine %.3g relative, cosine %.3g", worst_s, worst_c);
+}
+END_TEST
 
 START_TEST(angular_matrix_against_monte_carlo)
 {
@@ -369,6 +391,7 @@ Suite *suite_reflect(void)
 	tcase_set_timeout(tc, 120);
 	tcase_add_test(tc, merl_round_trip);
 	tcase_add_test(tc, reduction_of_models_and_tables_agrees);
+	tcase_add_test(tc, angular_series_sin_cos);
 	tcase_add_test(tc, angular_matrix_against_monte_carlo);
 	tcase_add_test(tc, cielab_against_lcms);
 	tcase_add_test(tc, cielab_cube_root_to_rounding);
