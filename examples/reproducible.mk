@@ -1,5 +1,9 @@
 # reproducible.mk: `make check` for the make-driven example builds: build OUT
 # twice from scratch and compare every file. Set BUILD_NAME before including.
+# Under make -j the programs run side by side, each with its OpenMP team: idle
+# threads sleep rather than spin on the cores the others need (README, Gamut
+# mapping: 9 cluster tiles 6.05 s passive against 17.84 s spinning).
+export OMP_WAIT_POLICY ?= passive
 check:
 	rm -rf $(OUT) $(OUT).first
 	$(MAKE) all
