@@ -229,9 +229,10 @@ static void work_free(struct work *w)
 
 /* Column b of J^T e at sample s, J by planes (color.h): what a feature error e
  * sends back to channel b of the image. */
-static inline __attribute__((always_inline)) double jte(const double *J, int ns, int s, int b, const double *e)
+static inline __attribute__((always_inline)) double jte(const double *J, int ns, int s, int b, double e0, double e1,
+							  double e2)
 {
-	return e[0] * J[b * ns + s] + e[1] * J[(3 + b) * ns + s] + e[2] * J[(6 + b) * ns + s];
+	return e0 * J[b * ns + s] + e1 * J[(3 + b) * ns + s] + e2 * J[(6 + b) * ns + s];
 }
 
 /* The pointwise term from the feature f and, when gs is given, d term / d I through
@@ -248,16 +249,18 @@ static inline __attribute__((always_inline)) double image_sum_body(const struct 
 		if (!gs || p == 4)
 			continue;
 		for (b = 0; b < 3; b++)
-			gs[3 * s + b] = w[s] * dp * jte(J, ns, s, b, e);
+			gs[3 * s + b] = w[s] * dp * jte(J, ns, s, b, e[0], e[1], e[2]);
 	}
 	if (gs && p == 4) {
 		#pragma omp simd
 		for (s = 0; s < ns; s++) {
-			double e[3] = {f[3 * s] - Y[3 * s], f[3 * s + 1] - Y[3 * s + 1], f[3 * s + 2] - Y[3 * s + 2]};
-			double c = 4 * w[s] * (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-			gs[3 * s] = c * jte(J, ns, s, 0, e);
-			gs[3 * s + 1] = c * jte(J, ns, s, 1, e);
-			gs[3 * s + 2] = c * jte(J, ns, s, 2, e);
+			/* the error as scalars: an array's address in the helper kept this
+			 * loop from vectorising */
+			double e0 = f[3 * s] - Y[3 * s], e1 = f[3 * s + 1] - Y[3 * s + 1], e2 = f[3 * s + 2] - Y[3 * s + 2];
+			double c = 4 * w[s] * (e0 * e0 + e1 * e1 + e2 * e2);
+			gs[3 * s] = c * jte(J, ns, s, 0, e0, e1, e2);
+			gs[3 * s + 1] = c * jte(J, ns, s, 1, e0, e1, e2);
+			gs[3 * s + 2] = c * jte(J, ns, s, 2, e0, e1, e2);
 		}
 	}
 	return F;
@@ -358,8 +361,8 @@ static double joint_objective(const struct gamut *g, const struct joint *jt, con
 			}
 			F += jt->alpha * ww[s] * powp(e2, p, &dp);
 			for (b = 0; b < 3; b++) {
-				w->gs[((size_t)u * ns + s) * 3 + b] += jt->alpha * ww[s] * dp * jte(Ju, ns, s, b, d);
-				w->gs[((size_t)v * ns + s) * 3 + b] -= jt->alpha * ww[s] * dp * jte(Jv, ns, s, b, d);
+				w->gs[((size_t)u * ns + s) * 3 + b] += jt->alpha * ww[s] * dp * jte(Ju, ns, s, b, d[0], d[1], d[2]);
+				w->gs[((size_t)v * ns + s) * 3 + b] -= jt->alpha * ww[s] * dp * jte(Jv, ns, s, b, d[0], d[1], d[2]);
 			}
 		}
 	}
