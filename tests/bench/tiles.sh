@@ -25,7 +25,8 @@ echo "tiled_print_${S}x${S}_peak_memory $((kb / 1024)) MiB"
 # cluster in tiles, two tiles at a time: the pipeline's default has idle OpenMP
 # threads sleep; beside it the same job with them spinning (OMP_WAIT_POLICY=active),
 # as libgomp's own default nearly does
-C=128 CT=48 [ -n "${APPFAB_BENCH_TINY:-}" ] && C=40 CT=24
+C=128 CT=48
+[ -n "${APPFAB_BENCH_TINY:-}" ] && C=40 CT=24
 mkdir "$t/c"; /usr/bin/python3 "$top/tests/mkmaps.py" tiles "$t/c" $C $C
 for pol in passive active; do
 	for i in $runs; do
