@@ -74,4 +74,4 @@ echo "   (the demo uses the base layout); rim fibres too near the walls move in 
 echo "   out, but crammed sections below the printer's resolution are refused, not relaxed"
 echo "   apart; the .gcvf job has not been opened in GrabCAD Print; cluster prints in tiles"
 echo "   differ from the whole print (within a stated tolerance); the projection's speed"
-echo "   target is not met, the metric's only with AVX-512; see the README."
+echo "   target holds on a quiet machine only, the metric's only with AVX-512; see the README."
