@@ -2,7 +2,7 @@
 # twice from scratch and compare every file. Set BUILD_NAME before including.
 # Under make -j the programs run side by side, each with its OpenMP team: idle
 # threads sleep rather than spin on the cores the others need (README, Gamut
-# mapping: 9 cluster tiles 6.05 s passive against 17.84 s spinning).
+# mapping, gives tests/bench/tiles.sh's figures for both).
 export OMP_WAIT_POLICY ?= passive
 check:
 	rm -rf $(OUT) $(OUT).first
