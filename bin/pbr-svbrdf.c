@@ -72,20 +72,23 @@ int main(int argc, char **argv)
 	}
 	if (optind < argc)
 		usage_die("unexpected argument '%s': the maps are given by options", argv[optind]);
+	if (!!gloss == !!rough)
+		usage_die("give one of --roughness, --glossiness (a file, a file's channel or a constant)");
+	in.gloss = !!gloss, in.rough = gloss ? gloss : rough;
 	if (base || metal) {
-		if (diff || spec || gloss)
-			usage_die("--base-color and --metallic (metallic/roughness) or --diffuse, --specular and "
-			          "--glossiness or --roughness (specular/glossiness), not both");
-		if (!base || !metal || !rough)
-			usage_die("the metallic/roughness convention needs --base-color, --metallic and --roughness "
-			          "(a file or a constant each)");
-		in.colour = base, in.second = metal, in.rough = rough;
+		if (diff || spec)
+			usage_die("--base-color and --metallic (metallic/roughness) or --diffuse and --specular "
+			          "(specular/glossiness), not both");
+		if (!base || !metal)
+			usage_die("the metallic/roughness convention needs --base-color and --metallic (a file or a "
+			          "constant each)");
+		in.colour = base, in.second = metal;
 	} else {
-		if (!diff || !spec || !!gloss == !!rough)
-			usage_die("give --base-color, --metallic and --roughness, or --diffuse, --specular and one of "
-			          "--glossiness, --roughness (a file or a constant each)");
-		in.convention = PBR_SPECULAR, in.gloss = !!gloss;
-		in.colour = diff, in.second = spec, in.rough = gloss ? gloss : rough;
+		if (!diff || !spec)
+			usage_die("give --base-color and --metallic, or --diffuse and --specular (a file or a constant "
+			          "each), and one of --roughness, --glossiness");
+		in.convention = PBR_SPECULAR;
+		in.colour = diff, in.second = spec;
 	}
 	if (basis_only && (basisfile || region))
 		usage_die("--basis-only writes the basis of the whole maps: not with --basis or --region");

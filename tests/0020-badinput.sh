@@ -81,6 +81,7 @@ out-of-range|value 1.5 at pixel \(1, 0\) is outside \[0, 1\]
 nan|value nan at pixel \(0, 1\) is outside \[0, 1\]
 other-size|1 x 1 pixels, but the other maps have 4 x 2
 coloured|pixel \(0, 0\) is coloured \(0.5, 0.25, 0.5\); a scalar map must be grey
+missing-channel|the map has 1 channel, so no .b. to read
 grey-profile|its ICC profile is not RGB, but the image has 3 channels
 corrupt-profile|its ICC profile \(208 bytes\) cannot be read
 zero-chromaticities|its chromaticities \(0, 0; 0, 0; 0, 0; white 0, 0\) are not CIE xy coordinates
@@ -188,6 +189,8 @@ check_case() {  # program args kind case want
 	out-of-range) $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 0.5,0.5,0.5 1,0=1.5,1.5,1.5 ;;
 	other-size) $PY "$TOP/tests/mkmaps.py" pfm "$in" 1 1 0.5,0.5,0.5 ;;
 	coloured) $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 0.5,0.5,0.5 0,0=0.5,0.25,0.5 ;;
+	# a grey map named with a channel it lacks (a packed map's :b)
+	missing-channel) $PY "$TOP/tests/mkmaps.py" png "$in" 4 2 8 none 0.5 ;;
 	grey-profile) $PY "$TOP/tests/mkmaps.py" tiff "$in" 4 2 8 grey 0.5,0.5,0.5 ;;
 	corrupt-profile) $PY "$TOP/tests/mkmaps.py" tiff "$in" 4 2 8 corrupt 0.5,0.5,0.5 ;;
 	zero-chromaticities) $PY "$TOP/tests/mkmaps.py" exr "$in" 4 2 zero 0.5,0.5,0.5 ;;
@@ -250,7 +253,7 @@ check_case() {  # program args kind case want
 	[ -n "$full" ] && name=$out
 	is "$st" 1 "$prog $args: $c: exit 1"
 	is "$(wc -l < "$T/err" | tr -d ' ')" 1 "$prog $args: $c: one line on stderr"
-	like "$(cat "$T/err")" "^$prog: $name[^:]*: ($want)" "$prog $args: $c: message names program, input and defect"
+	like "$(cat "$T/err")" "^$prog: $name(:[rgba])?[^:]*: ($want)" "$prog $args: $c: message names program, input and defect"
 	is "$(ls -A "$T/out" | grep -v -x '.fill' | wc -l | tr -d ' ')" 0 "$prog $args: $c${full:+ (a full file system)}: no output file left"
 	[ -n "$full" ] && umount "$T/out"
 }

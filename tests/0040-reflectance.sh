@@ -230,6 +230,33 @@ for m in 0 1; do
 	awk -v d="$d" -v l=$lim 'BEGIN { exit !(d <= l && d > 0) }'; ok $? "metallic $m: a 64-value roughness ramp on 16 nodes is at most $d Delta E from exact (formats/svbrdf.md: at most $lim)"
 done
 like "$(cat "$T/err")" "^pbr-svbrdf: 3 pixels had roughness below 0.045" "roughness below 0.045 is raised, and said"
+# packed maps: glTF's metallic-roughness texture (occlusion R, roughness G, metallic
+# B) read by channel gives the bytes of the same values as separate grey maps
+$PY - "$TOP/tests" "$T" <<'PYEOF'
+import sys; sys.path.insert(0, sys.argv[1]); import mkmaps
+t = sys.argv[2]
+rough = lambda x, y: ((x * 37 + y * 53) % 256) / 255.0
+metal = lambda x, y: float((x * y) % 2)
+occl = lambda x, y: ((x * 7 + y * 3) % 11) / 10.0
+mkmaps.write_png(t + "/orm.png", 6, 5, 3, lambda x, y: (occl(x, y), rough(x, y), metal(x, y)), 8)
+mkmaps.write_png(t + "/rough.png", 6, 5, 1, lambda x, y: (rough(x, y),), 8)
+mkmaps.write_png(t + "/metal.png", 6, 5, 1, lambda x, y: (metal(x, y),), 8)
+mkmaps.write_png(t + "/base.png", 6, 5, 3, lambda x, y: (x / 5.0, y / 4.0, 0.5), 8)
+# glossiness (smoothness) in alpha: Unity's mask map, glTF's specular-glossiness
+mkmaps.write_png(t + "/sg.png", 6, 5, 4, lambda x, y: (0.3, 0.5, 0.7, 1 - rough(x, y)), 8)
+mkmaps.write_png(t + "/ga.png", 6, 5, 2, lambda x, y: (0.2, 1 - rough(x, y)), 8)
+PYEOF
+pbr-svbrdf -q --base-color "$T/base.png" --metallic "$T/orm.png:b" --roughness "$T/orm.png:g" > "$T/orm.afs" 2> /dev/null
+ok $? "a packed map's channels as metallic (:b) and roughness (:g)"
+pbr-svbrdf -q --base-color "$T/base.png" --metallic "$T/metal.png" --roughness "$T/rough.png" > "$T/grey.afs" 2> /dev/null
+is "$(afs-dump "$T/orm.afs" | md5sum)" "$(afs-dump "$T/grey.afs" | md5sum)" "give the bytes of the same values as grey maps"
+pbr-svbrdf -q --base-color "$T/base.png" --metallic "$T/orm.png" --roughness 0.5 > /dev/null 2> "$T/err"
+is "$?:$(cat "$T/err")" "1:pbr-svbrdf: $T/orm.png: pixel (1, 0) is coloured (0.698039, 0.145098, 0); a scalar map must be grey" "and without a channel the packed map is refused as coloured"
+for g in sg ga; do
+	pbr-svbrdf -q --base-color "$T/base.png" --metallic "$T/metal.png" --glossiness "$T/$g.png:a" > "$T/gl.afs" 2> /dev/null
+	d=$(metric -q --pixels "$T/gl.afs" "$T/grey.afs" | afs-dump | awk 'NR > 1 && $3 > m { m = $3 } END { printf "%.1e", m }')
+	awk -v d="$d" 'BEGIN { exit !(d != "" && d < 1e-3) }'; ok $? "glossiness from $g.png's alpha with the metallic convention: 1 - g is the roughness (largest difference $d Delta E)"
+done
 # weights that would not fit are refused before they are allocated, and nothing is written
 err=$(pbr-svbrdf --base-color "$T/ramp.png" --metallic 0 --roughness 0.5 --max-memory 1e-6 -o "$T/big.afs" 2>&1)
 is "$?:$(ls "$T" | grep -c '^big.afs')" "1:0" "--max-memory: exit 1 and no output"

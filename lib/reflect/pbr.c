@@ -14,6 +14,9 @@
 struct pbr_map {
 	const char *name;
 	int w, h, nch, constant, floating;
+	/* the one channel a scalar map is read from (a packed map's, glTF's roughness
+	 * in G, say), or -1: every channel, which must then be equal */
+	int chan;
 	struct image_in *im;
 	float k[3];
 	/* a colour map's embedded profile, when it is neither sRGB nor linear */
@@ -43,23 +46,58 @@ static int parse_constant(const char *s, float k[3], int *n)
 	return 0;
 }
 
-static struct pbr_map *map_open(const char *arg, char *err, size_t errlen)
+/* The channel a scalar map names with a suffix ":r", ":g", ":b" or ":a" (cut from
+ * name), or -1. */
+static int channel_suffix(char *name)
 {
+	size_t n = strlen(name);
+	const char *c = n > 2 && name[n - 2] == ':' ? strchr("rgba", name[n - 1]) : NULL;
+	if (!c || !name[n - 1])
+		return -1;
+	name[n - 2] = 0;
+	return (int)(c - "rgba");
+}
+
+/* scalar: the map holds one number a pixel (metallic, roughness, glossiness), so it
+ * may name one channel of a packed map. */
+static struct pbr_map *map_open(const char *arg, int scalar, char *err, size_t errlen)
+{
+	static const char letter[] = "rgba";
 	struct pbr_map *m = xcalloc(1, sizeof *m);
+	char *file = xstrdup(arg);
 	int n;
 	m->name = arg;
-	if (parse_constant(arg, m->k, &n) == 0) {
+	m->chan = scalar ? channel_suffix(file) : -1;
+	if (parse_constant(file, m->k, &n) == 0) {
+		if (m->chan >= 0) {
+			snprintf(err, errlen, "%s: a constant has no channels to pick from", arg);
+			goto fail;
+		}
 		m->constant = 1, m->nch = n, m->w = m->h = 1, m->floating = 1;
+		free(file);
 		return m;
 	}
-	if (!(m->im = image_in_open(arg, &m->w, &m->h, &m->nch, &m->floating, err, errlen))) {
+	if (!(m->im = image_in_open(file, &m->w, &m->h, &m->nch, &m->floating, err, errlen))) {
 		char why[384];
 		snprintf(why, sizeof why, "%s", err);
 		snprintf(err, errlen, "%s: %s", arg, why);
-		free(m);
-		return NULL;
+		goto fail;
 	}
+	/* grey and alpha (PNG's LA) holds its alpha second */
+	if (m->chan == 3 && m->nch == 2)
+		m->chan = 1;
+	else if (m->chan >= m->nch || (m->chan > 0 && m->nch == 2)) {
+		snprintf(err, errlen, "%s: the map has %d channel%s, so no '%c' to read", arg, m->nch,
+		         m->nch == 1 ? "" : "s", letter[m->chan]);
+		goto fail;
+	}
+	free(file);
 	return m;
+fail:
+	image_in_close(m->im);
+	free(file);
+	free(m);
+	return NULL;
 }
 
 static void map_close(struct pbr_map *m)
@@ -79,7 +117,7 @@ static int map_value(const struct pbr_map *m, const float *px, const float *dec,
 {
 	int c, n = colour ? 3 : 1;
 	for (c = 0; c < 3; c++) {
-		float q = px ? px[m->nch >= 3 ? c : 0] : m->k[c];
+		float q = px ? px[m->chan >= 0 ? m->chan : m->nch >= 3 ? c : 0] : m->k[c];
 		if (!isfinite(q) || q < 0 || q > 1) {
 			snprintf(err, errlen, "%s: value %g at pixel (%d, %d) is outside [0, 1]", m->name, q, x, y);
 			return -1;
@@ -105,7 +143,7 @@ int pbr_maps_open(const struct pbr_inputs *in, struct pbr_maps *mp, char *err, s
 	memset(mp, 0, sizeof *mp);
 	mp->in = in;
 	for (k = 0; k < 3; k++)
-		if (!(mp->m[k] = map_open(arg[k], err, errlen)))
+		if (!(mp->m[k] = map_open(arg[k], k == 2 || (k == 1 && in->convention == PBR_METALLIC), err, errlen)))
 			goto fail;
 	for (k = 0; k < 3; k++)
 		if (!mp->m[k]->constant) {
