@@ -13,7 +13,7 @@
 #include "svbrdf_tile.h"
 #include "util.h"
 
-enum { O_PREFIX = 256, O_NOHALFTONE, O_EXR, O_BASIS, O_PRINT };
+enum { O_PREFIX = 256, O_NOHALFTONE, O_EXR, O_BASIS, O_PRINT, O_DPI };
 
 static void out_row(struct image_out *o, const float *row, const char *path)
 {
@@ -27,10 +27,11 @@ int main(int argc, char **argv)
 	static const struct option longopts[] = {
 		COMMON_LONGOPTS, {"prefix", required_argument, 0, O_PREFIX}, {"no-halftone", no_argument, 0, O_NOHALFTONE},
 		{"exr", required_argument, 0, O_EXR}, {"basis", required_argument, 0, O_BASIS},
-		{"print", required_argument, 0, O_PRINT}, {0}};
+		{"print", required_argument, 0, O_PRINT}, {"dpi", required_argument, 0, O_DPI}, {0}};
 	const char *prefix = NULL, *exr = NULL, *basis = NULL, *print = NULL;
 	char *stdin_only[] = {"-"};
 	int c, halftone = 1, i, y, K, W, H;
+	double dpi = 0;
 	uint32_t expect = 0;
 	struct curves inks;
 	struct stitch *st;
@@ -52,7 +53,11 @@ int main(int argc, char **argv)
 			basis = optarg;
 		else if (c == O_PRINT)
 			print = optarg;
-		else
+		else if (c == O_DPI) {
+			dpi = parse_double(optarg, "--dpi");
+			if (!(dpi > 0 && dpi <= 1e6))
+				usage_die("--dpi: %s is not a resolution in (0, 1e6] pixels an inch", optarg);
+		} else
 			args_common(c, NULL);
 	}
 	if (!prefix)
@@ -78,8 +83,9 @@ int main(int argc, char **argv)
 			break;
 		path[i] = xmalloc(strlen(prefix) + strlen(ink) + 16);
 		sprintf(path[i], i < K ? "%s-%s.tif" : "%s-%s-dots.png", prefix, ink);
-		/* contone: the ink amount, linear (no sRGB curve: this is data, not a picture) */
-		if (!((i < K ? sep : dots)[i % K] = image_out_open(ofile_path(path[i]), W, H, 3, i < K ? 16 : 8, e, sizeof e)))
+		/* one grey channel, as a print workflow takes a plate; contone: the ink
+		 * amount, linear (no sRGB curve: this is data, not a picture) */
+		if (!((i < K ? sep : dots)[i % K] = image_out_open(ofile_path(path[i]), W, H, 1, i < K ? 16 : 8, dpi, e, sizeof e)))
 			die("%s: %s", path[i], e);
 	}
 	if (exr && !(ex = exr_out_open(ofile_path(exr), W, H, K, (const char *const *)inks.f.axis[0].labels, e, sizeof e)))
@@ -90,7 +96,7 @@ int main(int argc, char **argv)
 		svbrdf_write_head(&pw, &inks, H, W, argc, argv, "stitched", NULL);
 	}
 	w = xmalloc((size_t)W * K * sizeof *w);
-	plane = xmalloc((size_t)W * 3 * sizeof *plane);
+	plane = xmalloc((size_t)W * sizeof *plane);
 	/* Floyd-Steinberg on the weight vector: each pixel prints the ink with the
 	 * largest wanted-plus-carried amount, and the difference moves on */
 	err0 = xcalloc((size_t)(W + 2) * K, sizeof *err0);
@@ -121,12 +127,12 @@ int main(int argc, char **argv)
 			memset(err1, 0, (size_t)(W + 2) * K * sizeof *err1);
 			for (i = 0; i < K; i++) {
 				for (int x = 0; x < W; x++)
-					plane[3 * x] = plane[3 * x + 1] = plane[3 * x + 2] = w[(size_t)x * K + i];
+					plane[x] = w[(size_t)x * K + i];
 				out_row(sep[i], plane, path[i]);
 				if (!halftone)
 					continue;
 				for (int x = 0; x < W; x++)
-					plane[3 * x] = plane[3 * x + 1] = plane[3 * x + 2] = dot[x] == i;
+					plane[x] = dot[x] == i;
 				out_row(dots[i], plane, path[K + i]);
 			}
 			if (print)

@@ -17,6 +17,8 @@
 #   --method M          project's method (default clip); --project-opts "..." adds
 #                       options to project (for instance "-k 8 --alpha 1000")
 #   --inks TABLE        the ink table (default examples/inks/inks-22.tsv)
+#   --dpi N             the separations' resolution, recorded in them so that a
+#                       print workflow places them at their size (default none)
 #   --jobs N            make -j for local runs (default: the cores)
 #   --run local|slurm
 #   --partition P, --account A, --tiles-per-task N (default 4), --sbatch-opts "..."
@@ -32,7 +34,7 @@ me=tiled-print
 usage() { echo "$me: $*" >&2; echo "usage: $me [--tile N] [--halo N] [--method M] [--run local|slurm] MAPS-DIR OUTDIR" >&2; exit 2; }
 num() { case $2 in '' | *[!0-9]*) usage "$1 needs a whole number, not $2" ;; esac; }
 tile=512 halo=0 method=clip popts= inks=$top/examples/inks/inks-22.tsv jobs=$(nproc 2>/dev/null || echo 2)
-run=local partition= account= per=4 sbopts=
+run=local partition= account= per=4 sbopts= dpi=
 while [ $# -gt 0 ]; do
 	case $1 in
 	--tile) num "$1" "${2-}"; tile=$2; shift 2 ;;
@@ -41,6 +43,7 @@ while [ $# -gt 0 ]; do
 	--project-opts) popts=${2?}; shift 2 ;;
 	--inks) inks=${2?}; shift 2 ;;
 	--jobs) num "$1" "${2-}"; jobs=$2; shift 2 ;;
+	--dpi) num "$1" "${2-}"; dpi=$2; shift 2 ;;
 	--run) run=${2?}; shift 2 ;;
 	--partition) partition=${2?}; shift 2 ;;
 	--account) account=${2?}; shift 2 ;;
@@ -141,5 +144,5 @@ fi
 [ "$status" -eq 0 ] || { echo "$me: the tile run failed (exit $status): nothing stitched" >&2; exit 1; }
 files=$(awk -F '\t' -v d="$out/tiles" '{ printf "%s/t-%s.afs ", d, $1 }' "$out/tiles.tsv")
 # shellcheck disable=SC2086
-separate --basis "$out/basis.afs" --exr "$out/print.exr" --prefix "$out/sep" $files || exit 1
+separate --basis "$out/basis.afs" --exr "$out/print.exr" ${dpi:+--dpi "$dpi"} --prefix "$out/sep" $files || exit 1
 echo "$me: $W x $H pixels in $ntiles tiles of $tile ($run); $out/print.exr and $(ls "$out" | grep -c '^sep-.*\.tif$') separations"

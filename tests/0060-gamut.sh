@@ -71,6 +71,18 @@ separate --prefix "$T/sep" "$T/grad.afs"
 ok $? "separate"
 is "$(ls "$T" | grep -c '^sep-')" 4 "a TIFF and a mask per ink"
 is "$(head -c 4 "$T/sep-diffuse-ink.tif" | od -An -tx1 | tr -d ' ')" "49492a00" "contone separations are TIFF"
+# a plate is one grey channel (it was RGB, three equal channels) holding the ink's
+# weight; without --dpi no size is recorded, with it the TIFF and PNG record it
+is "$($PY "$TOP/tests/tiffread.py" "$T/sep-diffuse-ink.tif")" "64 32 16 1 1 - - -" "a 16-bit grey TIFF (min-is-black), no resolution without --dpi"
+px=$(afs-dump -f 2 "$T/grad.afs" | awk -F '\t' 'NR == 1 { for (i = 3; i <= NF; i++) if ($i == "diffuse-ink") c = i } $1 == 5 && $2 == 62 { printf "%d", $c * 65535 + 0.5 }')
+is "$($PY "$TOP/tests/tiffread.py" "$T/sep-diffuse-ink.tif" 62 5 | tail -n 1)" "$px" "its pixel (62, 5) is the ink's weight times 65535 ($px)"
+is "$($PY "$TOP/tests/pngread.py" "$T/sep-diffuse-ink-dots.png" | head -n 1)" "64 32 1" "the dot masks are grey PNGs"
+separate -q --dpi 600 --prefix "$T/sep600" "$T/grad.afs"
+is "$($PY "$TOP/tests/tiffread.py" "$T/sep600-diffuse-ink.tif")" "64 32 16 1 1 600 600 2" "--dpi 600: the TIFF records 600 pixels an inch"
+is "$($PY -c "import struct, sys; d = open(sys.argv[1], 'rb').read(); i = d.index(b'pHYs'); print(*struct.unpack('>IIB', d[i + 4 : i + 13]))" "$T/sep600-diffuse-ink-dots.png")" "23622 23622 1" "and the mask 23622 pixels a metre (600 dpi)"
+cmp -s "$T/sep600-diffuse-ink-dots.png" "$T/sep-diffuse-ink-dots.png"; is $? 1 "(so the files differ)"
+separate -q --dpi 0 --prefix "$T/sep0" "$T/grad.afs" 2> /dev/null
+is "$?:$(ls "$T" | grep -c '^sep0')" "2:0" "--dpi 0: a usage error, nothing written"
 afs-dump -f 2 "$T/grad.afs" | awk -F '\t' 'NR > 1 { s[int($1 / 8) "," int($2 / 8)] += $3 } END { for (k in s) print k, s[k] / 64 }' | sort > "$T/want"
 $PY "$TOP/tests/pngread.py" "$T/sep-diffuse-ink-dots.png" --block-means | awk 'NR > 1 { print $2 "," $1, $3 }' | sort > "$T/got"
 worst=$(join "$T/want" "$T/got" | awk '{ d = $2 - $3; if (d < 0) d = -d; if (d > m) m = d } END { printf "%.3f", m }')

@@ -54,7 +54,11 @@ unsigned char *image_in_icc(const struct image_in *im, size_t *len);
  * when it gives none. */
 int image_in_chromaticities(const struct image_in *im, float c[8]);
 struct image_out;
-struct image_out *image_out_open(const char *path, int w, int h, int nch, int bits, char *err, size_t errlen);
+/* dpi > 0 records the pixels' size (TIFF's XResolution and YResolution in pixels
+ * an inch, PNG's pHYs in pixels a metre), so that a print workflow places the image
+ * at its size; 0 records none. */
+struct image_out *image_out_open(const char *path, int w, int h, int nch, int bits, double dpi, char *err,
+                                 size_t errlen);
 int image_out_row(struct image_out *o, const float *row, char *err, size_t errlen);
 int image_out_close(struct image_out *o, char *err, size_t errlen);
 /* An EXR of named float channels (as exr_write_channels), a scanline at a time. */

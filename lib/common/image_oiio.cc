@@ -158,7 +158,7 @@ struct image_out {
 	int y;
 };
 
-struct image_out *oiio_image_out_open(const char *path, int w, int h, int nch, int bits, char *err,
+struct image_out *oiio_image_out_open(const char *path, int w, int h, int nch, int bits, double dpi, char *err,
                                       size_t errlen)
 {
 	auto out = ImageOutput::create(path);
@@ -171,6 +171,11 @@ struct image_out *oiio_image_out_open(const char *path, int w, int h, int nch, i
 	spec.attribute("DateTime", "1970:01:01 00:00:00");
 	// strips of a few rows, so a reader never needs the whole image either
 	spec.attribute("tiff:RowsPerStrip", 16);
+	if (dpi > 0) {
+		spec.attribute("XResolution", (float)dpi);
+		spec.attribute("YResolution", (float)dpi);
+		spec.attribute("ResolutionUnit", "inch");
+	}
 	if (!out->open(path, spec)) {
 		snprintf(err, errlen, "cannot create: %s", out->geterror().c_str());
 		return NULL;

@@ -23,8 +23,8 @@ APPFAB_OIIO_API int oiio_image_in_rows(struct image_in *im, int y0, int y1, floa
 APPFAB_OIIO_API unsigned char *oiio_image_in_icc(const struct image_in *im, size_t *len);
 APPFAB_OIIO_API int oiio_image_in_chromaticities(const struct image_in *im, float c[8]);
 APPFAB_OIIO_API void oiio_image_in_close(struct image_in *im);
-APPFAB_OIIO_API struct image_out *oiio_image_out_open(const char *path, int w, int h, int nch, int bits, char *err,
-                                                      size_t errlen);
+APPFAB_OIIO_API struct image_out *oiio_image_out_open(const char *path, int w, int h, int nch, int bits, double dpi,
+                                                      char *err, size_t errlen);
 APPFAB_OIIO_API int oiio_image_out_row(struct image_out *o, const float *row, char *err, size_t errlen);
 APPFAB_OIIO_API int oiio_image_out_close(struct image_out *o, char *err, size_t errlen);
 

@@ -149,9 +149,10 @@ void image_in_close(struct image_in *im)
 		f.in_close(im);
 }
 
-struct image_out *image_out_open(const char *path, int w, int h, int nch, int bits, char *err, size_t errlen)
+struct image_out *image_out_open(const char *path, int w, int h, int nch, int bits, double dpi, char *err,
+                                 size_t errlen)
 {
-	return ready(err, errlen) ? NULL : f.out_open(path, w, h, nch, bits, err, errlen);
+	return ready(err, errlen) ? NULL : f.out_open(path, w, h, nch, bits, dpi, err, errlen);
 }
 
 int image_out_row(struct image_out *o, const float *row, char *err, size_t errlen)
