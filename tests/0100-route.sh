@@ -53,6 +53,22 @@ lt 0.99 "$1"; ok $? "turn: fibres leave the base along +z ($1)"
 lt 0.99 "$2"; ok $? "turn: fibres arrive along +x ($2)"
 lt "$($F stat "$T/turn-f.afs" arrival_deg median)" 5; ok $? "turn: median arrival angle under 5 degrees"
 
+# STL, a triangle soup (every corner repeated, no (u, v)), as CAD writes meshes:
+# its corners are merged, so it routes as the same mesh without (u, v) does
+grep -v '^vt' "$T/dome.obj" | sed 's#/[0-9]*##g' > "$T/dome-novt.obj"
+$F stl "$T/dome.obj" "$T/dome-a.stl" ascii && $F stl "$T/dome.obj" "$T/dome-b.stl" binary
+for m in dome-novt.obj dome-a.stl dome-b.stl; do route -q --voxels 6000 -o "$T/$m.afs" "$T/$m" || break; done
+ok $? "route: the hemisphere as OBJ without (u, v), ASCII STL and binary STL"
+is "$($F diff "$T/dome-novt.obj.afs" "$T/dome-a.stl.afs")" 0 "ASCII STL (17 digits): the same fields"
+d=$($F diff "$T/dome-novt.obj.afs" "$T/dome-b.stl.afs")
+lt "$d" 1e-6; ok $? "binary STL (float32 corners, 30 mm dome): fields within 1e-6 ($d)"
+head -c 1000 "$T/dome-b.stl" > "$T/cut-b.stl"; { head -n 4 "$T/dome-a.stl"; echo 'vertex 1 0'; } > "$T/cut-a.stl"
+for m in cut-b cut-a; do
+	err=$(route -q --voxels 3000 -o "$T/$m.afs" "$T/$m.stl" 2>&1)
+	like "$?:$([ -e "$T/$m.afs" ] && echo written):$err" "^1::route: $T/$m.stl: not a readable mesh \\((CGAL could not parse it|no whole face)\\)$" "$m: a cut-off STL: exit 1, said, nothing written"
+done
+is "$(afs-info "$T/dome-b.stl.afs" | awk '/table f64 row=[0-9]+ x col=8/ { sub(/.*row=/, ""); print $1; exit }')" "$(grep -c '^v ' "$T/dome.obj")" "and the soup's corners merge into the mesh's vertices"
+
 # Hemispheres looking out and in (Figure 4.14); base layout straightens them.
 route --voxels 12000 -o "$T/dome.afs" "$T/dome.obj" && route --voxels 12000 --base-layout -o "$T/dome-l.afs" "$T/dome.obj"
 ok $? "route: outward hemisphere, fixed base and base layout"

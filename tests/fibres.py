@@ -28,6 +28,8 @@ read with formats/afs.py (a second reader, independent of the C one).
                       hexagons, and the smallest hexagon area
   roundtrip A B       the fraction of B's lit pixels within 0.1 of A (PPM images
                       of one size)
+  stl OBJ OUT ascii|binary   writes the OBJ's triangles as an STL triangle soup
+                      (every corner repeated, as CAD writes it; binary in float32)
   pixels P F X0 Y0 X1 Y1 N   for N connected fibres spread over the table: the
                       projector image P's grey level at each fibre's base centre
                       (base rectangle X0..Y1) and the fibre's transmission
@@ -238,6 +240,30 @@ def main(a):
                     continue
                 best = min(best, polydist(p, hx[j]))
         print("%.6g %.6g" % (best, area))
+    elif cmd == "stl":
+        v, tris = [], []
+        for line in open(a[2]):
+            w = line.split()
+            if w and w[0] == "v":
+                v.append([float(c) for c in w[1:4]])
+            elif w and w[0] == "f":
+                idx = [int(c.split("/")[0]) for c in w[1:]]
+                idx = [i - 1 if i > 0 else len(v) + i for i in idx]
+                tris += [(idx[0], idx[k], idx[k + 1]) for k in range(1, len(idx) - 1)]
+        if a[4] == "binary":
+            import struct
+            with open(a[3], "wb") as f:
+                f.write(b"fibres.py".ljust(80, b" ") + struct.pack("<I", len(tris)))
+                for t in tris:
+                    f.write(struct.pack("<12fH", 0, 0, 0, *[c for i in t for c in v[i]], 0))
+        else:
+            with open(a[3], "w") as f:
+                f.write("solid test\n")
+                for t in tris:
+                    f.write("facet normal 0 0 0\nouter loop\n")
+                    f.write("".join("vertex %.17g %.17g %.17g\n" % tuple(v[i]) for i in t))
+                    f.write("endloop\nendfacet\n")
+                f.write("endsolid test\n")
     elif cmd == "roundtrip":
         A, B = ppm(a[2]), ppm(a[3])
         lit = B.sum(axis=2) > 0.05

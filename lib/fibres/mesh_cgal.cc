@@ -71,8 +71,10 @@ extern "C" int mesh_read(const char *path, struct mesh *m, char *err, size_t err
 	memset(m, 0, sizeof *m);
 	if (ext == ".obj")
 		return mesh_read_obj(path, m, err, errlen);
-	if (ext != ".off" && ext != ".ply")
-		return fail(err, errlen, "unknown mesh format (expected .off, .obj or .ply)");
+	// STL, what CAD and slicers hand around, is a triangle soup: CGAL's reader
+	// merges its repeated corners into shared vertices
+	if (ext != ".off" && ext != ".ply" && ext != ".stl")
+		return fail(err, errlen, "unknown mesh format (expected .off, .obj, .ply or .stl)");
 	std::vector<K::Point_3> pts;
 	std::vector<std::vector<std::size_t>> polys;
 	FILE *probe = fopen(path, "rb");
@@ -87,6 +89,9 @@ extern "C" int mesh_read(const char *path, struct mesh *m, char *err, size_t err
 	}
 	if (!ok || pts.empty())
 		return fail(err, errlen, "not a readable mesh (CGAL could not parse it)");
+	// a cut-off ASCII STL parses as corners without a whole facet
+	if (polys.empty())
+		return fail(err, errlen, "not a readable mesh (no whole face)");
 	std::size_t nt = 0;
 	for (auto &f : polys) {
 		if (f.size() < 3)
