@@ -1,7 +1,8 @@
 #!/bin/sh
 # tiled-print.sh [OPTIONS] MAPS-DIR OUTDIR: a print of any size from PBR maps, in
 # tiles. The maps (MAPS-DIR/base-color, metallic, roughness; .png, .tif, .tiff or
-# .exr) get one basis; every tile is cut with its halo, mapped onto the inks by
+# .exr; or base-color and glTF's packed metallic-roughness or orm map, metallic in
+# blue and roughness in green) get one basis; every tile is cut with its halo, mapped onto the inks by
 # project, and written as OUTDIR/tiles/t-N.afs; the tiles are stitched a row at a
 # time into OUTDIR/sep-INK.tif, OUTDIR/sep-INK-dots.png and OUTDIR/print.exr.
 # The tiles run under make -j here (--run local, the default) or as a Slurm job
@@ -60,14 +61,21 @@ case $run in local|slurm) ;; *) usage "--run local or slurm, not $run" ;; esac
 maps=$1 out=$2
 # make cannot name files with spaces or colons: plain names only
 case $out$maps in *[!A-Za-z0-9._/+-]*) usage "OUTDIR and MAPS-DIR may hold letters, digits and . _ / + - only" ;; esac
+has() { for e in png tif tiff exr; do [ -f "$maps/$1.$e" ] && { echo "$maps/$1.$e"; return; }; done; }
 map() {
-	for e in png tif tiff exr; do [ -f "$maps/$1.$e" ] && { echo "$maps/$1.$e"; return; }; done
-	echo "$me: $maps: no $1.png, .tif, .tiff or .exr" >&2; exit 1
+	has "$1" | grep . && return
+	echo "$me: $maps: no $1.png, .tif, .tiff or .exr${2:+$2}" >&2; exit 1
 }
-bc=$(map base-color) me_=$(map metallic) ro=$(map roughness)
+bc=$(map base-color)
+case $bc in /*) ;; *) maps=$PWD/$maps bc=$PWD/$bc ;; esac
+# glTF packs metallic (blue) and roughness (green) into one texture
+if [ -z "$(has metallic)$(has roughness)" ] && pk=$(has metallic-roughness || has orm) && [ -n "$pk" ]; then
+	me_=$pk:b ro=$pk:g
+else
+	me_=$(map metallic " (nor a packed metallic-roughness or orm map)") ro=$(map roughness)
+fi
 mkdir -p "$out/tiles"
 out=$(cd "$out" && pwd)
-case $bc in /*) ;; *) bc=$PWD/$bc me_=$PWD/$me_ ro=$PWD/$ro ;; esac
 mopts="--base-color $bc --metallic $me_ --roughness $ro"
 
 # one basis for every tile, and the inks

@@ -45,6 +45,11 @@ same() {  # same DIR-A DIR-B: the count of identical files, or the first that di
 is "$(same "$T/A" "$T/B")" "45 identical" "the clipped print in tiles is the whole print to the byte (22 TIFFs, 22 masks, the EXR)"
 sh "$TOP/pipelines/tiled-print.sh" --tile 24 --halo 3 "$M" "$T/B" > /dev/null 2>&1
 is "$(same "$T/A" "$T/B")" "45 identical" "and a rerun over its own tiles gives the same bytes"
+# glTF's packed metallic-roughness map in place of the two grey maps: the same print
+mkdir -p "$T/Mp"
+$PY "$TOP/tests/mkmaps.py" tiles "$T/Mp" 67 53 packed
+sh "$TOP/pipelines/tiled-print.sh" --tile 24 --halo 3 "$T/Mp" "$T/Bp" > /dev/null 2>&1
+is "$?:$(same "$T/A" "$T/Bp")" "0:45 identical" "glTF's packed metallic-roughness.png (B, G) in place of two grey maps: the same bytes"
 
 # cluster in tiles sees only its window: with a halo of 8 the stitched print stays
 # within the stated tolerance of the whole (mean 1.0, max 3.5 Delta E on this set;

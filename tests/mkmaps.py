@@ -219,8 +219,11 @@ if __name__ == "__main__":
     elif sys.argv[1] == "tiles":
         # mkmaps.py tiles DIR W H: a larger metallic/roughness set for the bench: 8 x 8
         # tiles of gold, copper, red and blue plastic, white paint, with roughness
-        # varying smoothly across the whole map (16-bit: many distinct values)
+        # varying smoothly across the whole map (16-bit: many distinct values);
+        # with "packed" after H, metallic and roughness go into glTF's one
+        # metallic-roughness.png instead (16-bit: occlusion 1, roughness, metallic)
         out, w, h = sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
+        packed = sys.argv[5:] == ["packed"]
         mats = [((1.0, 0.766, 0.336), 1), ((0.955, 0.638, 0.538), 1), ((0.6, 0.05, 0.04), 0),
                 ((0.05, 0.12, 0.5), 0), ((0.8, 0.8, 0.78), 0)]
 
@@ -229,8 +232,12 @@ if __name__ == "__main__":
 
         enc = lambda v: 12.92 * v if v <= 0.0031308 else 1.055 * v ** (1 / 2.4) - 0.055
         write_png(out + "/base-color.png", w, h, 3, lambda x, y: [enc(c) for c in mat(x, y)[0]], 8)
-        write_png(out + "/metallic.png", w, h, 1, lambda x, y: (mat(x, y)[1],), 8)
-        write_png(out + "/roughness.png", w, h, 1, lambda x, y: (0.1 + 0.7 * (x + y) / (w + h),), 16)
+        rough = lambda x, y: 0.1 + 0.7 * (x + y) / (w + h)
+        if packed:
+            write_png(out + "/metallic-roughness.png", w, h, 3, lambda x, y: (1, rough(x, y), mat(x, y)[1]), 16)
+        else:
+            write_png(out + "/metallic.png", w, h, 1, lambda x, y: (mat(x, y)[1],), 8)
+            write_png(out + "/roughness.png", w, h, 1, lambda x, y: (rough(x, y),), 16)
     elif sys.argv[1] == "tiles-np":
         # mkmaps.py tiles-np DIR W H: the same pixels as tiles, made with numpy a band
         # of rows at a time and compressed fast, for maps of 100 megapixels
