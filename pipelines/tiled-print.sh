@@ -72,7 +72,8 @@ case $bc in /*) ;; *) maps=$PWD/$maps bc=$PWD/$bc ;; esac
 if [ -z "$(has metallic)$(has roughness)" ] && pk=$(has metallic-roughness || has orm) && [ -n "$pk" ]; then
 	me_=$pk:b ro=$pk:g
 else
-	me_=$(map metallic " (nor a packed metallic-roughness or orm map)") ro=$(map roughness)
+	me_=$(map metallic " (nor a packed metallic-roughness or orm map)")
+	ro=$(map roughness)
 fi
 mkdir -p "$out/tiles"
 out=$(cd "$out" && pwd)
