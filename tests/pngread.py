@@ -1,14 +1,15 @@
-"""pngread.py FILE [X Y | --block-means | --points]: prints a PNG's width, height and
-channels, and the pixel at (X, Y), or the mean of channel 0 over each 8 x 8 block
-(0..1, one block a line), or channel 0 at each "X Y" line of standard input (one
-value a line). Only what the tests need: 8-bit, non-interlaced, any filter."""
+"""pngread.py FILE [X Y | --block-means | --points | --phys]: prints a PNG's width,
+height and channels, and the pixel at (X, Y), or the mean of channel 0 over each
+8 x 8 block (0..1, one block a line), or channel 0 at each "X Y" line of standard
+input (one value a line), or its pHYs chunk (x and y pixels a unit, the unit: 1 for
+the metre; "-" without one). Only what the tests need: 8-bit, non-interlaced, any filter."""
 import struct
 import sys
 import zlib
 
 data = open(sys.argv[1], "rb").read()
 assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
-pos, idat, w = 8, b"", None
+pos, idat, w, phys = 8, b"", None, "-"
 while pos < len(data):
     n, kind = struct.unpack(">I4s", data[pos : pos + 8])
     body = data[pos + 8 : pos + 8 + n]
@@ -16,6 +17,8 @@ while pos < len(data):
         w, h, depth, ctype = struct.unpack(">IIBB", body[:10])
     elif kind == b"IDAT":
         idat += body
+    elif kind == b"pHYs":
+        phys = "%d %d %d" % struct.unpack(">IIB", body[:9])
     pos += 12 + n
 ch = {0: 1, 2: 3, 4: 2, 6: 4}[ctype]
 
@@ -49,6 +52,8 @@ elif len(sys.argv) == 3 and sys.argv[2] == "--block-means":
         for bx in range(0, w - 7, 8):
             s = sum(r[by + j][(bx + i) * ch] for j in range(8) for i in range(8))
             print("%d %d %.4f" % (bx // 8, by // 8, s / 64 / 255))
+elif len(sys.argv) == 3 and sys.argv[2] == "--phys":
+    print(phys)
 elif len(sys.argv) == 3 and sys.argv[2] == "--points":
     r = rows()
     for line in sys.stdin:
