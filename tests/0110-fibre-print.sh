@@ -163,6 +163,29 @@ t1=$(od -An -tu4 -j80 -N4 "$T/d1.stl" | tr -d ' ') t2=$(od -An -tu4 -j80 -N4 "$T
 lt "$t2" 20001; ok $? "--max-triangles 20000 is kept ($t2 triangles, $t1 without)"
 lt "$t2" "$t1"; ok $? "the budget coarsens the mesh"
 
+# A sheet a user brings with no (u, v) (shapes.py wave: 101.6 x 63.5 mm, waves 6.35
+# mm high): CGAL's parameterisation bulges past the sheet's outline, so rim fibres
+# start outside its shadow on the base. They move in, or are left out, as rim
+# fibres too near the walls do; before, the print was refused ("21 fibres start
+# outside the display solid's base ...: no cladding can hold them").
+$PY "$TOP/examples/fibres/shapes.py" wave 101.6 40 > "$T/wave.obj"
+route -q --voxels 6000 -o "$T/wave.afs" "$T/wave.obj"
+err=$(mesh-fibers -q --fibres 1500 --cores-stl "$T/wc.stl" --cladding-stl "$T/wcl.stl" -o "$T/wave-f.afs" "$T/wave.afs" 2>&1)
+ok $? "a wavy sheet without (u, v): cores and cladding"
+like "$err" "^mesh-fibers: $T/wave.afs: [0-9]+ rim fibres are left out of the print" "its rim fibres outside the shadow moved in or left out, and said"
+# the same sheet in inches with a base layout: two fibres that are no lattice
+# neighbours come near where it bends the lattice, which the thinning's tests
+# (each tube against two rings of neighbours) miss; every tube is now tested
+# against every other before the cladding, and one of the pair left out (before:
+# "the cladding: the fibre cores cross near (0.88, 55.69, -30.84): no boolean")
+$PY "$TOP/examples/fibres/shapes.py" wave 4 40 > "$T/wave-in.obj"
+route -q --voxels 20000 --base-layout --units in -o "$T/wave-in.afs" "$T/wave-in.obj"
+mesh-fibers -q --min-connected 90 --fibres 3000 --cores-stl "$T/wic.stl" --cladding-stl "$T/wicl.stl" -o "$T/wave-in-f.afs" "$T/wave-in.afs" 2> /dev/null
+ok $? "in inches with a base layout: cores and cladding"
+is "$(afs-info "$T/wave-in-f.afs" | sed -n 's/^  meta fibres.left_out_crossing=//p')" 1 "one fibre of the pair that met left out"
+admesh "$T/wicl.stl" > "$T/admeshw" 2>&1
+like "$(grep 'Total disconnected facets' "$T/admeshw")" ": +0 +0$" "admesh: the cladding closed"
+
 # the projector warp: a checkerboard onto the hemisphere's base and back again
 $PY -c "
 w = 256

@@ -6,6 +6,11 @@ vertex (vt). Sizes in mm.
   shapes.py turn W N         the square stood up at x = 0 facing +x: (u, v) = (y, z)/W
   shapes.py dome R N [in]    a hemisphere of radius R (polar angle up to 85 degrees),
                              azimuthal equidistant (u, v); facing out, or in with "in"
+  shapes.py wave W N         a W x 0.625 W sheet facing +z (N x 0.625 N cells), waves
+                             0.0625 W high, one and a half along x, half a wave
+                             along y; no (u, v), so
+                             route parameterises it (its (u, v) then bulges past the
+                             sheet's outline on the base)
 """
 import math
 import sys
@@ -17,17 +22,18 @@ def write(verts, uvs, faces, out):
     for t in uvs:
         out.write("vt %.9g %.9g\n" % t)
     for f in faces:
-        out.write("f %s\n" % " ".join("%d/%d" % (i + 1, i + 1) for i in f))
+        out.write("f %s\n" % " ".join("%d/%d" % (i + 1, i + 1) if uvs else "%d" % (i + 1) for i in f))
 
 
-def square(w, n, place):
-    verts, uvs, faces = [], [], []
-    for j in range(n + 1):
+def square(w, n, place, m=None):
+    # n x m cells (m = n unless given)
+    verts, uvs, faces, m = [], [], [], n if m is None else m
+    for j in range(m + 1):
         for i in range(n + 1):
-            a, b = i / n, j / n
+            a, b = i / n, j / m
             verts.append(place(a * w, b * w))
             uvs.append((a, b))
-    for j in range(n):
+    for j in range(m):
         for i in range(n):
             p = j * (n + 1) + i
             faces += [(p, p + 1, p + n + 2), (p, p + n + 2, p + n + 1)]
@@ -68,6 +74,11 @@ def main(argv):
         # facing +x: the square's (y, z) winding must be counter-clockwise seen from +x
     elif kind == "dome":
         shape = dome(size, n, len(argv) > 4 and argv[4] == "in")
+    elif kind == "wave":
+        h = 0.625 * size
+        shape = square(1.0, n, lambda a, b: (a * size, b * h, 0.0625 * size * math.sin(3 * math.pi * a) * math.cos(math.pi * b)),
+                       round(0.625 * n))
+        shape = (shape[0], [], shape[2])
     else:
         sys.exit("shapes.py: unknown shape %r" % kind)
     write(*shape, sys.stdout)

@@ -303,7 +303,10 @@ static void face_coords(const struct trimesh *m, long f, double *x)
  * them, and the tubes' own test (fibre_cores_untangled) covers only their lattice
  * neighbours and theirs: here every tube whose box comes near, through the same
  * groups and capsules. */
-static int stretches_meet(const struct trimesh *b, const std::vector<tube> &tu, double at[3])
+/* Whether a middle stretch of one tube meets another tube (at: a corner of the
+ * first face that does); with who, every pair of tubes that meet, each once. */
+static int stretches_meet(const struct trimesh *b, const std::vector<tube> &tu, double at[3],
+                          std::vector<std::pair<int, int>> *who = nullptr)
 {
 	std::vector<tube_chunk> ch;
 	std::vector<IBox> mid, all;
@@ -350,7 +353,11 @@ static int stretches_meet(const struct trimesh *b, const std::vector<tube> &tu, 
 				face_coords(b, g, y);
 				if (triangles_intersect(x, y)) {
 					#pragma omp critical
-					hit = hit < 0 || f < hit ? f : hit;
+					{
+						hit = hit < 0 || f < hit ? f : hit;
+						if (who)
+							who->push_back(std::minmax(owner[pairs[i].first], owner[pairs[i].second]));
+					}
 				}
 			}
 		}
@@ -358,7 +365,38 @@ static int stretches_meet(const struct trimesh *b, const std::vector<tube> &tu, 
 	if (hit >= 0)
 		for (int d = 0; d < 3; d++)
 			at[d] = b->v[3 * (size_t)b->f[3 * hit] + d];
+	if (who) {
+		/* the order the threads found them in is not the same twice */
+		std::sort(who->begin(), who->end());
+		who->erase(std::unique(who->begin(), who->end()), who->end());
+	}
 	return hit >= 0;
+}
+
+/* b's tubes one after another, each with its middle stretch (all but the end
+ * segments), or none when b is not such tubes */
+static std::vector<tube> tubes_of(const struct trimesh *b)
+{
+	std::vector<tube> tu(b->ntubes);
+	long v = 0, f = 0;
+	for (int c = 0; c < b->ntubes; c++) {
+		tu[c] = {v, f, b->tube_nk[c], 1, b->tube_nk[c] - 2};
+		v += 6L * tu[c].nk + 2, f += 12L * tu[c].nk;
+	}
+	if (v != b->nv || f != b->nf)
+		return {};
+	return tu;
+}
+
+extern "C" long trimesh_tubes_crossing(const struct trimesh *b, int *pairs, long max, double at[3])
+{
+	std::vector<tube> tu = tubes_of(b);
+	std::vector<std::pair<int, int>> who;
+	if (tu.empty() || !stretches_meet(b, tu, at, &who))
+		return 0;
+	for (long k = 0; k < (long)who.size() && k < max; k++)
+		pairs[2 * k] = who[k].first, pairs[2 * k + 1] = who[k].second;
+	return (long)who.size();
 }
 
 void faces_sm(const struct trimesh *b, const std::vector<long> &faces, ESM &B)
@@ -473,7 +511,7 @@ extern "C" int trimesh_difference(const struct trimesh *a, const struct trimesh 
 		std::vector<tube> mid(tu);
 		for (auto &t : mid)
 			t.s1 = 1, t.s2 = t.nk - 2;
-		if (stretches_meet(b, mid, at)) {
+		if (!(flags & TRIMESH_B_APART) && stretches_meet(b, mid, at)) {
 			snprintf(err, errlen, "the fibre cores cross near (%.2f, %.2f, %.2f): no boolean on them", at[0], at[1], at[2]);
 			return -1;
 		}

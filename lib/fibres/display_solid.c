@@ -1,6 +1,6 @@
 /* display_solid.c: the solid between the base and the surface, the body the
  * cladding is cut from: the surface, walls straight down from its boundary, and
- * the boundary's shadow on the base as a cap (ear clipping). */
+ * the boundary's shadow on the base as a cap (lib/fibres/polygon_cgal.cc). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,11 +10,6 @@
 #include "util.h"
 
 #define DERR(...) do { snprintf(err, errlen, __VA_ARGS__); goto fail; } while (0)
-
-static double cross2(const double *a, const double *b, const double *c)
-{
-	return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-}
 
 int polygon_inside(const double *poly, int n, double x, double y)
 {
@@ -106,38 +101,13 @@ int display_solid(const struct mesh *q, double zb, struct trimesh *out, double *
 		area += poly[2 * i] * poly[2 * ((i + 1) % nl) + 1] - poly[2 * ((i + 1) % nl)] * poly[2 * i + 1];
 	if (!(area > 0))
 		DERR("the surface's boundary does not wind around it seen from the base: it is not a height field over the base");
-	idx = xmalloc(nl * sizeof *idx);
-	for (int i = 0; i < nl; i++)
-		idx[i] = i;
-	int m = nl, guard = 0;
-	while (m > 3 && guard < 4 * nl * nl) {
-		int found = 0;
-		for (int i = 0; i < m && !found; i++) {
-			int ia = idx[(i + m - 1) % m], ib = idx[i], ic = idx[(i + 1) % m];
-			const double *A = poly + 2 * ia, *B = poly + 2 * ib, *C = poly + 2 * ic;
-			if (cross2(A, B, C) <= 0)
-				continue;
-			int ear = 1;
-			for (int k = 0; k < m && ear; k++) {
-				int ik = idx[k];
-				if (ik == ia || ik == ib || ik == ic)
-					continue;
-				const double *P = poly + 2 * ik;
-				ear = !(cross2(A, B, P) >= 0 && cross2(B, C, P) >= 0 && cross2(C, A, P) >= 0);
-			}
-			if (!ear)
-				continue;
-			/* the cap faces down: clockwise seen from above */
-			add_tri(out, q->nv + ia, q->nv + ic, q->nv + ib);
-			memmove(idx + i, idx + i + 1, (m - i - 1) * sizeof *idx);
-			m--, found = 1;
-		}
-		if (!found)
-			DERR("the surface's shadow on the base is not a simple polygon");
-		guard++;
-	}
-	if (m == 3)
-		add_tri(out, q->nv + idx[0], q->nv + idx[2], q->nv + idx[1]);
+	/* the cap faces down: clockwise seen from above */
+	idx = xmalloc(3 * (size_t)(nl - 2) * sizeof *idx);
+	char why[160];
+	if (polygon_triangulate(poly, nl, idx, why, sizeof why) < 0)
+		DERR("%s", why);
+	for (int t = 0; t < nl - 2; t++)
+		add_tri(out, q->nv + idx[3 * t], q->nv + idx[3 * t + 2], q->nv + idx[3 * t + 1]);
 	out->capf = out->nf;
 	*capo = poly, *ncap = nl;
 	free(from), free(to), free(next), free(loop), free(idx);

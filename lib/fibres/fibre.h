@@ -156,6 +156,11 @@ int threemf_write(const char *path, const struct threemf_object *obj, int n, cha
  * down from its boundary to the base plane z = zb and a cap there. The surface must
  * have one boundary loop whose shadow on the base is a simple polygon. */
 int display_solid(const struct mesh *q, double zb, struct trimesh *out, double **cap, int *ncap, char *err, size_t errlen);
+/* A simple polygon (n points, x y pairs, counter-clockwise) as n - 2 triangles of
+ * its corners (tri: 3 (n - 2) indices, each counter-clockwise): ear clipping with
+ * exact orientation tests (lib/fibres/polygon_cgal.cc). n - 2, or -1 with err when
+ * no ear is left (the polygon is not simple). */
+int polygon_triangulate(const double *poly, int n, int *tri, char *err, size_t errlen);
 /* Is (x, y) inside the polygon (n points, x y pairs)? */
 int polygon_inside(const double *poly, int n, double x, double y);
 /* Distance from (x, y) to the polygon's boundary (lib/fibres/fibre_walls.c). */
@@ -172,8 +177,9 @@ long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n,
  * res moves inwards on the lattice (its (u, v) towards its neighbours', at most
  * half the spacing) and grows again, sections recomputed, until none is; one
  * that cannot move far enough is left out of the print (f->left_out 1). Moves
- * are counted from t0, the fibres' first targets (nf x 3). Returns the sections
- * pulled in, as fibre_sections_inside counts them. */
+ * are counted from t0, the fibres' first targets (nf x 3). With shadow, a fibre
+ * that passes outside the polygon moves too (the cladding cannot hold it there).
+ * Returns the sections pulled in, as fibre_sections_inside counts them. */
 struct wall_moves {
 	int moved, left_out;
 	double moved_max;       /* the largest move, mm on the surface */
@@ -181,7 +187,7 @@ struct wall_moves {
 };
 long fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, const double *poly,
                             int n, double gap, double res, const struct fibre_growth *g, const struct uv_index *ix,
-                            double spacing, const double *t0, struct wall_moves *wm);
+                            double spacing, const double *t0, int shadow, struct wall_moves *wm);
 /* Do triangles a and b (9 coordinates each) meet? Exact predicates; degenerate
  * triangles meet nothing (lib/fibres/crossing_cgal.cc). */
 int triangles_intersect(const double *a, const double *b);
@@ -224,10 +230,16 @@ void thin_memo_free(struct thin_memo *t);
  * where they cross a's faces cleanly (into cut_ends, how many ends were; none
  * with TRIMESH_COREFINE), the rest by CGAL's corefinement; the stretch of each tube that no face of a comes
  * near stays out of it and is joined to its result afterwards, checked against
- * every other tube. Returns how many tubes were, or -1. */
-enum { TRIMESH_B_CHECKED = 1, TRIMESH_COREFINE = 2 };
+ * every other tube (unless TRIMESH_B_APART: the caller has, by
+ * trimesh_tubes_crossing). Returns how many tubes were, or -1. */
+enum { TRIMESH_B_CHECKED = 1, TRIMESH_COREFINE = 2, TRIMESH_B_APART = 4 };
 int trimesh_difference(const struct trimesh *a, const struct trimesh *b, int flags, struct trimesh *out,
                        int *cut_ends, char *err, size_t errlen);
+/* Tubes b (b->ntubes) whose middle stretches (all but the end segments) meet
+ * another tube, tested every tube against every other, not only lattice
+ * neighbours: how many pairs (tube indices, the lesser first, sorted; at most max
+ * into pairs), and in at a corner where they meet. 0 when none do. */
+long trimesh_tubes_crossing(const struct trimesh *b, int *pairs, long max, double at[3]);
 
 /* Voxel slices (lib/fibres/fibre_slices.c): layers of `layer` mm at dpi_x x dpi_y,
  * each voxel core, cladding or empty; cladding also wherever core would come

@@ -49,6 +49,32 @@ static int narrow_refused(long n, double res, double thinnest, const double at[3
  * or still crossing), most of the crossing tests kept from the first */
 enum { PASSES = 5 };
 
+/* 1 when no two of the pushed-out tubes meet; else 0, one fibre of each pair
+ * that does left out (one that moved off a wall, else the later: as
+ * fibre_cores_thinned chooses), counted with those still crossing */
+static int tubes_apart(struct fibre *fib, int nf, const struct trimesh *tubes, struct fibre_print *pr)
+{
+	enum { MAX = 4096 };
+	int *pairs = xmalloc(2 * MAX * sizeof *pairs), *idx = xmalloc((size_t)(nf > 0 ? nf : 1) * sizeof *idx), nc = 0;
+	double at[3];
+	/* the tubes are the printed fibres of two sections or more, in order */
+	for (int i = 0; i < nf; i++)
+		if (fibre_printed(&fib[i]) && fib[i].n >= 2)
+			idx[nc++] = i;
+	long n = nc == tubes->ntubes ? trimesh_tubes_crossing(tubes, pairs, MAX, at) : 0;
+	for (long k = 0; k < n && k < MAX; k++) {
+		int i = idx[pairs[2 * k]], j = idx[pairs[2 * k + 1]];
+		int o = fib[i].moves && !fib[j].moves ? i : fib[j].moves && !fib[i].moves ? j : i > j ? i : j;
+		if (!fibre_printed(&fib[i]) || !fibre_printed(&fib[j]))
+			continue;   /* one of them is out already */
+		if (pr->crossed_out++ == 0)
+			memcpy(pr->crossed_out_at, fib[o].hit, sizeof pr->crossed_out_at);
+		fib[o].left_out = 3;
+	}
+	free(pairs), free(idx);
+	return n == 0;
+}
+
 int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, const int *ij,
                       const struct fibre_print_opts *o, struct fibre_print *pr, char *err, size_t errlen)
 {
@@ -60,7 +86,7 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 	fibre_neighbours(ij, nf, nb);
 	fibre_sections(F, fib, nf, nb, o->gap, NULL);
 	if (o->meshes) {
-		int *keep = NULL, cap = 0, ncap = 0, have_solid;
+		int *keep = NULL, cap = 0, ncap = 0, have_solid, apart = 0;
 		double ext = fmax(o->gap, 0.05), *capp = NULL;
 		struct trimesh ext_m = {0}, solid = {0};
 		/* the display solid, whose walls the outermost sections must not pass */
@@ -84,7 +110,7 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 			}
 			if (have_solid && o->growth && o->uvix)
 				pr->inside_walls = fibre_moved_from_walls(F, fib, nf, nb, capp, ncap, o->gap, o->resolution, o->growth,
-				                                          o->uvix, o->spacing, t0, &pr->walls);
+				                                          o->uvix, o->spacing, t0, o->cladding, &pr->walls);
 			else if (have_solid)
 				pr->inside_walls = fibre_sections_inside(fib, nf, capp, ncap, o->gap / 2, o->resolution, NULL, NULL,
 				                                         NULL);
@@ -131,8 +157,16 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 					}
 				continue;
 			}
-			if (o->allow_narrow || !(nn = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at)))
+			if (o->allow_narrow || !(nn = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at))) {
+				/* the thinning tested each tube against its lattice neighbours,
+				 * but a fibre moved off a wall, or a base layout that bends the
+				 * lattice, can bring others near: for the cladding every tube
+				 * against every other, one of each pair that meets left out as
+				 * for cores still crossing, and the rest meshed again */
+				if (o->cladding && pass < PASSES - 1 && (apart = tubes_apart(fib, nf, &ext_m, pr)) == 0)
+					continue;
 				break;
+			}
 			if (pass == PASSES - 1)
 				return free(t0), free(out), thin_memo_free(memo),
 				       narrow_refused(nn, o->resolution, thinnest, pr->narrow_at, "where cores crossed and were thinned",
@@ -163,7 +197,8 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 			clock_gettime(CLOCK_MONOTONIC, &b0);
 			/* ext_m was checked tube by tube against its neighbours above */
 			pr->tubes = ext_m.ntubes;
-			if ((pr->joined = trimesh_difference(&solid, &ext_m, TRIMESH_B_CHECKED | (o->corefine ? TRIMESH_COREFINE : 0), &pr->cladding, &pr->ends_cut, e2, sizeof e2)) < 0)
+			int flags = TRIMESH_B_CHECKED | (o->corefine ? TRIMESH_COREFINE : 0) | (apart > 0 ? TRIMESH_B_APART : 0);
+			if ((pr->joined = trimesh_difference(&solid, &ext_m, flags, &pr->cladding, &pr->ends_cut, e2, sizeof e2)) < 0)
 				return snprintf(err, errlen, "the cladding: %s", e2), -1;
 			/* a part smaller than one printer voxel is a sliver of the cut, not cladding */
 			pr->slivers = trimesh_drop_slivers(&pr->cladding, o->resolution * o->resolution * o->resolution);

@@ -47,7 +47,7 @@ long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n,
 			const double *p = f->p + 3 * j;
 			double *sv = f->sec + 18 * j, R = 0, d, fmin_k = 1;
 			if (!polygon_inside(poly, n, p[0], p[1]))
-				continue;   /* a fibre outside the shadow: the cladding refuses those */
+				continue;   /* a fibre outside the shadow: see fibre_moved_from_walls */
 			for (int k = 0; k < 6; k++)
 				R = fmax(R, hypot(sv[3 * k] - p[0], sv[3 * k + 1] - p[1]));
 			d = polygon_edge_distance(poly, n, p[0], p[1]);
@@ -86,7 +86,7 @@ long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n,
  * take its room. */
 long fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, const double *poly,
                             int n, double gap, double res, const struct fibre_growth *g, const struct uv_index *ix,
-                            double spacing, const double *t0, struct wall_moves *wm)
+                            double spacing, const double *t0, int shadow, struct wall_moves *wm)
 {
 	size_t nn = nf > 0 ? (size_t)nf : 1;
 	unsigned char *narrow = xcalloc(nn, 1), *which = NULL;
@@ -100,6 +100,12 @@ long fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 	for (int round = 0;; round++) {
 		int nt = 0;
 		fibre_sections_inside(fib, nf, poly, n, gap / 2, res, which, narrow, pulled_of);
+		/* a fibre that passes outside the shadow (a rim fibre of a surface whose
+		 * parameterisation bulges past its outline on the base) moves in too,
+		 * when a cladding is to hold it */
+		for (int i = 0; shadow && i < nf; i++)
+			for (int j = 0; !narrow[i] && (!which || which[i]) && fibre_printed(&fib[i]) && fib[i].sec && j < fib[i].n; j++)
+				narrow[i] = !polygon_inside(poly, n, fib[i].p[3 * j], fib[i].p[3 * j + 1]);
 		for (int i = 0; i < nf; i++)
 			if (narrow[i])
 				todo[nt++] = i;
