@@ -313,7 +313,8 @@ struct fibre_print {
 	long slivers;           /* parts of the cladding boolean smaller than a printer voxel, dropped */
 	double core_q[3];               /* core widths: min, median, max (mm) */
 	struct trimesh cores, cladding;
-	double t_cross, t_bool;         /* seconds: crossing checks and thinning, the boolean */
+	double t_cross, t_bool;         /* seconds: crossing checks and thinning, the boolean
+	                                   (with its test of every tube against every other) */
 	int tubes, joined;      /* cores in the boolean, and those whose middles it left out */
 	int ends_cut;           /* tube ends whose openings were cut without the corefinement */
 };

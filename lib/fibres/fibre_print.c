@@ -163,8 +163,15 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 				 * lattice, can bring others near: for the cladding every tube
 				 * against every other, one of each pair that meets left out as
 				 * for cores still crossing, and the rest meshed again */
-				if (o->cladding && pass < PASSES - 1 && (apart = tubes_apart(fib, nf, &ext_m, pr)) == 0)
-					continue;
+				if (o->cladding && pass < PASSES - 1) {
+					/* timed with the boolean, whose own test it was */
+					struct timespec a0;
+					clock_gettime(CLOCK_MONOTONIC, &a0);
+					apart = tubes_apart(fib, nf, &ext_m, pr);
+					pr->t_bool += since(&a0);
+					if (!apart)
+						continue;
+				}
 				break;
 			}
 			if (pass == PASSES - 1)
@@ -203,7 +210,7 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 			/* a part smaller than one printer voxel is a sliver of the cut, not cladding */
 			pr->slivers = trimesh_drop_slivers(&pr->cladding, o->resolution * o->resolution * o->resolution);
 			trimesh_canonical(&pr->cladding);
-			pr->t_bool = since(&b0);
+			pr->t_bool += since(&b0);
 			trimesh_free(&ext_m);
 		}
 		trimesh_free(&solid);
