@@ -1,6 +1,7 @@
 #!/bin/sh
 # pbr-print.sh [MAPS-DIR [OUTDIR]]: the print shop's job, PBR maps in, separations
-# out. The metallic/roughness maps (base-color.png, metallic.png, roughness.png;
+# out. The metallic/roughness maps (base-color, metallic, roughness, or base-color
+# and glTF's packed metallic-roughness or orm map: pipelines/pbr-maps.sh;
 # examples/pbr by default) become an svBRDF, are mapped onto the default 22-ink set
 # by clip and by cluster, and the cluster print is split into separations. One
 # picture shows the target, both prints and their error maps.
@@ -9,9 +10,11 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 PATH=$top/bin:$PATH
 maps=${1:-$top/examples/pbr}
 out=${2:-$top/build/pbr-print}
+. "$top/pipelines/pbr-maps.sh"
+mopts=$(pbr_maps "$maps" pbr-print) || exit 1
 mkdir -p "$out"
-pbr-svbrdf -q --base-color "$maps/base-color.png" --metallic "$maps/metallic.png" \
-	--roughness "$maps/roughness.png" -o "$out/target.afs"
+# shellcheck disable=SC2086
+pbr-svbrdf -q $mopts -o "$out/target.afs"
 rho-sample -q --kind inks --table "$top/examples/inks/inks-22.tsv" -o "$out/inks.afs"
 for m in clip cluster; do
 	project -q --inks "$out/inks.afs" --method $m -k 8 -o "$out/print-$m.afs" "$out/target.afs"

@@ -61,23 +61,10 @@ case $run in local|slurm) ;; *) usage "--run local or slurm, not $run" ;; esac
 maps=$1 out=$2
 # make cannot name files with spaces or colons: plain names only
 case $out$maps in *[!A-Za-z0-9._/+-]*) usage "OUTDIR and MAPS-DIR may hold letters, digits and . _ / + - only" ;; esac
-has() { for e in png tif tiff exr; do [ -f "$maps/$1.$e" ] && { echo "$maps/$1.$e"; return; }; done; }
-map() {
-	has "$1" | grep . && return
-	echo "$me: $maps: no $1.png, .tif, .tiff or .exr${2:+$2}" >&2; exit 1
-}
-bc=$(map base-color)
-case $bc in /*) ;; *) maps=$PWD/$maps bc=$PWD/$bc ;; esac
-# glTF packs metallic (blue) and roughness (green) into one texture
-if [ -z "$(has metallic)$(has roughness)" ] && pk=$(has metallic-roughness || has orm) && [ -n "$pk" ]; then
-	me_=$pk:b ro=$pk:g
-else
-	me_=$(map metallic " (nor a packed metallic-roughness or orm map)")
-	ro=$(map roughness)
-fi
+. "$top/pipelines/pbr-maps.sh"
+mopts=$(pbr_maps "$maps" "$me") || exit 1
 mkdir -p "$out/tiles"
 out=$(cd "$out" && pwd)
-mopts="--base-color $bc --metallic $me_ --roughness $ro"
 
 # one basis for every tile, and the inks
 pbr-svbrdf -q --basis-only $mopts -o "$out/basis.afs"

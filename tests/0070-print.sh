@@ -18,6 +18,13 @@ sh "$TOP/pipelines/pbr-print.sh" "$TOP/examples/pbr" "$T/pbr" > "$T/pbr.log" 2>&
 ok $? "pipelines/pbr-print.sh on examples/pbr"
 is "$(ls "$T/pbr" | grep -c '^sep-.*\.tif$')" 22 "a separation for each of the 22 inks"
 [ -s "$T/pbr/target-and-prints.png" ]; ok $? "and the picture of target, prints and error maps"
+# the same maps with metallic and roughness packed as glTF packs them: the same plates
+mkdir -p "$T/packed"
+$PY "$TOP/examples/pbr/make-maps.py" "$T/packed" packed
+sh "$TOP/pipelines/pbr-print.sh" "$T/packed" "$T/pbr-packed" > /dev/null 2>&1
+ok $? "pipelines/pbr-print.sh on base-color.png and a packed metallic-roughness.png"
+same=0; for f in "$T"/pbr/sep-*; do cmp -s "$f" "$T/pbr-packed/${f##*/}" && same=$((same + 1)); done
+is "$same" 44 "the same 22 plates and 22 masks, byte for byte"
 for m in clip cluster; do
 	l=$(grep "^pbr-print: $m:" "$T/pbr.log")
 	grep -qF "$l" "$TOP/README.md"; ok $? "README quotes '$l'"

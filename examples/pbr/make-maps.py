@@ -1,9 +1,11 @@
-"""make-maps.py DIR: the small PBR texture set of the demo (metallic/roughness).
+"""make-maps.py DIR [packed]: the small PBR texture set of the demo (metallic/roughness).
 
 48 x 32 pixels: a gold band (metal, roughness 0.3), a red plastic band whose
 roughness runs from 0.2 at the top to 0.8 at the bottom, and a blue paint band
 (roughness 0.6) with a glossy round spot (roughness 0.1). base-color.png is 8-bit
-sRGB, metallic.png 8-bit grey, roughness.png 16-bit grey.
+sRGB, metallic.png 8-bit grey, roughness.png 16-bit grey; with "packed", glTF's
+metallic-roughness.png (16-bit: occlusion 1, roughness green, metallic blue) in
+place of the two grey maps.
 """
 import os
 import sys
@@ -29,5 +31,9 @@ def material(x, y):
 
 out = sys.argv[1] if len(sys.argv) > 1 else "."
 write_png(os.path.join(out, "base-color.png"), W, H, 3, lambda x, y: [srgb(c) for c in material(x, y)[0]], 8)
-write_png(os.path.join(out, "metallic.png"), W, H, 1, lambda x, y: (material(x, y)[1],), 8)
-write_png(os.path.join(out, "roughness.png"), W, H, 1, lambda x, y: (material(x, y)[2],), 16)
+if sys.argv[2:] == ["packed"]:
+    write_png(os.path.join(out, "metallic-roughness.png"), W, H, 3,
+              lambda x, y: (1, material(x, y)[2], material(x, y)[1]), 16)
+else:
+    write_png(os.path.join(out, "metallic.png"), W, H, 1, lambda x, y: (material(x, y)[1],), 8)
+    write_png(os.path.join(out, "roughness.png"), W, H, 1, lambda x, y: (material(x, y)[2],), 16)
