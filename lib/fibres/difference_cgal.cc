@@ -508,10 +508,7 @@ extern "C" int trimesh_difference(const struct trimesh *a, const struct trimesh 
 	double at[3];
 	if (!tu.empty()) {
 		/* every tube between its end segments checked against every other */
-		std::vector<tube> mid(tu);
-		for (auto &t : mid)
-			t.s1 = 1, t.s2 = t.nk - 2;
-		if (!(flags & TRIMESH_B_APART) && stretches_meet(b, mid, at)) {
+		if (!(flags & TRIMESH_B_APART) && stretches_meet(b, tubes_of(b), at)) {
 			snprintf(err, errlen, "the fibre cores cross near (%.2f, %.2f, %.2f): no boolean on them", at[0], at[1], at[2]);
 			return -1;
 		}

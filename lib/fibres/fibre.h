@@ -46,6 +46,13 @@ static inline int fibre_printed(const struct fibre *f)
 {
 	return f->connected && !f->left_out;
 }
+/* Of fibres i and j whose cores meet, the one left out: one that moved off the
+ * walls (its sections know only its lattice neighbours, not the fibres it came
+ * near), else the later. */
+static inline int fibre_crossing_loser(const struct fibre *fib, int i, int j)
+{
+	return fib[i].moves && !fib[j].moves ? i : fib[j].moves && !fib[i].moves ? j : i > j ? i : j;
+}
 
 /* Reads route's frames (lib/fibres/route_stream.c), dying with the stream's message on a
  * defect. */
@@ -169,10 +176,10 @@ double polygon_edge_distance(const double *poly, int n, double x, double y);
  * polygon and margin mm from its edges (the display solid's walls), for fibres
  * whose point is inside; returns how many sections changed (lib/fibres/fibre_walls.c).
  * Only the fibres which flags (all when NULL); narrow (nf flags, may be NULL)
- * marks those a pull left narrower than res, pulled_of (may be NULL) counts
- * each one's sections pulled. */
+ * marks those a pull left narrower than res, and with shadow those with a point
+ * outside the polygon; pulled_of (may be NULL) counts each one's sections pulled. */
 long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n, double margin, double res,
-                           const unsigned char *which, unsigned char *narrow, int *pulled_of);
+                           int shadow, const unsigned char *which, unsigned char *narrow, int *pulled_of);
 /* The walls' pull with rim fibres moved: a fibre the pull leaves narrower than
  * res moves inwards on the lattice (its (u, v) towards its neighbours', at most
  * half the spacing) and grows again, sections recomputed, until none is; one

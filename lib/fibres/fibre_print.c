@@ -50,8 +50,7 @@ static int narrow_refused(long n, double res, double thinnest, const double at[3
 enum { PASSES = 5 };
 
 /* 1 when no two of the pushed-out tubes meet; else 0, one fibre of each pair
- * that does left out (one that moved off a wall, else the later: as
- * fibre_cores_thinned chooses), counted with those still crossing */
+ * that does left out (fibre_crossing_loser), counted with those still crossing */
 static int tubes_apart(struct fibre *fib, int nf, const struct trimesh *tubes, struct fibre_print *pr)
 {
 	enum { MAX = 4096 };
@@ -63,10 +62,10 @@ static int tubes_apart(struct fibre *fib, int nf, const struct trimesh *tubes, s
 			idx[nc++] = i;
 	long n = nc == tubes->ntubes ? trimesh_tubes_crossing(tubes, pairs, MAX, at) : 0;
 	for (long k = 0; k < n && k < MAX; k++) {
-		int i = idx[pairs[2 * k]], j = idx[pairs[2 * k + 1]];
-		int o = fib[i].moves && !fib[j].moves ? i : fib[j].moves && !fib[i].moves ? j : i > j ? i : j;
+		int i = idx[pairs[2 * k]], j = idx[pairs[2 * k + 1]], o;
 		if (!fibre_printed(&fib[i]) || !fibre_printed(&fib[j]))
 			continue;   /* one of them is out already */
+		o = fibre_crossing_loser(fib, i, j);
 		if (pr->crossed_out++ == 0)
 			memcpy(pr->crossed_out_at, fib[o].hit, sizeof pr->crossed_out_at);
 		fib[o].left_out = 3;
@@ -112,7 +111,7 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 				pr->inside_walls = fibre_moved_from_walls(F, fib, nf, nb, capp, ncap, o->gap, o->resolution, o->growth,
 				                                          o->uvix, o->spacing, t0, o->cladding, &pr->walls);
 			else if (have_solid)
-				pr->inside_walls = fibre_sections_inside(fib, nf, capp, ncap, o->gap / 2, o->resolution, NULL, NULL,
+				pr->inside_walls = fibre_sections_inside(fib, nf, capp, ncap, o->gap / 2, o->resolution, 0, NULL, NULL,
 				                                         NULL);
 			for (int round = 0; round < 12; round++) {
 				long ntri = 0;

@@ -462,7 +462,7 @@ static long untangled(struct fibre *fib, int nf, const int *nb, double tol, doub
 		for (long k = 0; out && k < left && k < MAXPAIRS; k++) {
 			int i = idx[face_owner(fo, nc, pairs[2 * k], (const int *const *)keep, nk, &s0, &s1)];
 			int j = idx[face_owner(fo, nc, pairs[2 * k + 1], (const int *const *)keep, nk, &s0, &s1)];
-			out[fib[i].moves && !fib[j].moves ? i : fib[j].moves && !fib[i].moves ? j : i > j ? i : j] = 1;
+			out[fibre_crossing_loser(fib, i, j)] = 1;
 		}
 	}
 	for (int c = 0; c < nc; c++)

@@ -29,7 +29,7 @@ static int clear_of_wall(const double *poly, int n, double x, double y, double m
 }
 
 long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n, double margin, double res,
-                           const unsigned char *which, unsigned char *narrow, int *pulled_of)
+                           int shadow, const unsigned char *which, unsigned char *narrow, int *pulled_of)
 {
 	long pulled = 0;
 	#pragma omp parallel for schedule(dynamic, 16) reduction(+ : pulled)
@@ -46,8 +46,14 @@ long fibre_sections_inside(struct fibre *fib, int nf, const double *poly, int n,
 		for (int j = 0; j < f->n; j++) {
 			const double *p = f->p + 3 * j;
 			double *sv = f->sec + 18 * j, R = 0, d, fmin_k = 1;
-			if (!polygon_inside(poly, n, p[0], p[1]))
-				continue;   /* a fibre outside the shadow: see fibre_moved_from_walls */
+			if (!polygon_inside(poly, n, p[0], p[1])) {
+				/* a fibre outside the shadow (a rim fibre of a surface whose
+				 * parameterisation bulges past its outline on the base): with
+				 * shadow it is to move in, else the cladding refuses it */
+				if (shadow && narrow)
+					narrow[i] = 1;
+				continue;
+			}
 			for (int k = 0; k < 6; k++)
 				R = fmax(R, hypot(sv[3 * k] - p[0], sv[3 * k + 1] - p[1]));
 			d = polygon_edge_distance(poly, n, p[0], p[1]);
@@ -99,13 +105,7 @@ long fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int 
 	 * most 5 times: a neighbour left out can make another narrow, so a bound */
 	for (int round = 0;; round++) {
 		int nt = 0;
-		fibre_sections_inside(fib, nf, poly, n, gap / 2, res, which, narrow, pulled_of);
-		/* a fibre that passes outside the shadow (a rim fibre of a surface whose
-		 * parameterisation bulges past its outline on the base) moves in too,
-		 * when a cladding is to hold it */
-		for (int i = 0; shadow && i < nf; i++)
-			for (int j = 0; !narrow[i] && (!which || which[i]) && fibre_printed(&fib[i]) && fib[i].sec && j < fib[i].n; j++)
-				narrow[i] = !polygon_inside(poly, n, fib[i].p[3 * j], fib[i].p[3 * j + 1]);
+		fibre_sections_inside(fib, nf, poly, n, gap / 2, res, shadow, which, narrow, pulled_of);
 		for (int i = 0; i < nf; i++)
 			if (narrow[i])
 				todo[nt++] = i;

@@ -6,7 +6,6 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <cstdio>
-#include <cstring>
 #include <vector>
 
 extern "C" {

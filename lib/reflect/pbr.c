@@ -48,21 +48,22 @@ static int parse_constant(const char *s, float k[3], int *n)
 
 /* The channel a scalar map names with a suffix ":r", ":g", ":b" or ":a" (cut from
  * name), or -1. */
+static const char channel_letter[] = "rgba";
+
 static int channel_suffix(char *name)
 {
 	size_t n = strlen(name);
-	const char *c = n > 2 && name[n - 2] == ':' ? strchr("rgba", name[n - 1]) : NULL;
+	const char *c = n > 2 && name[n - 2] == ':' ? strchr(channel_letter, name[n - 1]) : NULL;
 	if (!c || !name[n - 1])
 		return -1;
 	name[n - 2] = 0;
-	return (int)(c - "rgba");
+	return (int)(c - channel_letter);
 }
 
 /* scalar: the map holds one number a pixel (metallic, roughness, glossiness), so it
  * may name one channel of a packed map. */
 static struct pbr_map *map_open(const char *arg, int scalar, char *err, size_t errlen)
 {
-	static const char letter[] = "rgba";
 	struct pbr_map *m = xcalloc(1, sizeof *m);
 	char *file = xstrdup(arg);
 	int n;
@@ -88,7 +89,7 @@ static struct pbr_map *map_open(const char *arg, int scalar, char *err, size_t e
 		m->chan = 1;
 	else if (m->chan >= m->nch || (m->chan > 0 && m->nch == 2)) {
 		snprintf(err, errlen, "%s: the map has %d channel%s, so no '%c' to read", arg, m->nch,
-		         m->nch == 1 ? "" : "s", letter[m->chan]);
+		         m->nch == 1 ? "" : "s", channel_letter[m->chan]);
 		goto fail;
 	}
 	free(file);
