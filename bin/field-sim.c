@@ -2,7 +2,9 @@
  * (field_controller.h) bound to a log instead of pins, so a host can be tested
  * against exactly what the board runs. Faults a real link has are injected on the
  * way in and out: a hung controller, refused frames, corrupted answers, missing or
- * foreign announcements. */
+ * foreign announcements, a loop of another resistance than the firmware assumes, a
+ * coil that shorts mid-run. The coils are modelled: the shunt reads the current the
+ * duty drives through the true loop at the supply. */
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
@@ -20,7 +22,8 @@
 #include "magnet.h"
 #include "util.h"
 
-enum { O_LOG = 256, O_LINK, O_WATCHDOG, O_SPIN, O_MUTE, O_NAK, O_LIMIT, O_AVERSION, O_NOANN, O_CORRUPT };
+enum { O_LOG = 256, O_LINK, O_WATCHDOG, O_SPIN, O_MUTE, O_NAK, O_LIMIT, O_AVERSION, O_NOANN, O_CORRUPT, O_OHM,
+       O_SUPPLY, O_SHORT, O_CONT, O_TAU };
 
 struct sim {
 	int fd;
@@ -28,6 +31,9 @@ struct sim {
 	struct timespec t0;
 	int announce_version, no_announce;
 	long corrupt_every, answers;
+	int16_t duty[FC_CHANNELS];
+	double loop_ohm[FC_CHANNELS];
+	long supply_mV;
 };
 
 static volatile sig_atomic_t stop;
@@ -40,20 +46,24 @@ static double now_ms(const struct sim *s)
 	return (t.tv_sec - s->t0.tv_sec) * 1e3 + (t.tv_nsec - s->t0.tv_nsec) / 1e6;
 }
 
-static void set_current(void *ctx, int m, int16_t mA) { (void)ctx, (void)m, (void)mA; }
+static void set_duty(void *ctx, int m, int16_t d) { ((struct sim *)ctx)->duty[m] = d; }
+/* the current the duty drives through the true loop: what the shunt reads */
+static double true_mA(const struct sim *s, int m) { return abs(s->duty[m]) / 255.0 * s->supply_mV / s->loop_ohm[m]; }
+static uint16_t sense(void *ctx, int m) { return (uint16_t)(true_mA(ctx, m) + 0.5); }
+static uint16_t supply(void *ctx) { return (uint16_t)((struct sim *)ctx)->supply_mV; }
 static void projector(void *ctx, int on) { (void)ctx, (void)on; }
 static uint32_t millis(void *ctx) { return (uint32_t)now_ms(ctx); }
 
 static void send(void *ctx, const uint8_t *p, int n)
 {
 	struct sim *s = ctx;
-	uint8_t b[8];
+	uint8_t b[16];
 	memcpy(b, p, (size_t)n);
-	if (n == 8) {
+	if (p[0] == FC_ANNOUNCE) {
 		if (s->no_announce)
 			return;
 		b[1] = (uint8_t)s->announce_version;
-		b[7] = fp_crc8(b + 1, 6);
+		b[13] = fp_crc8(b + 1, 12);
 	} else if (s->corrupt_every && ++s->answers % s->corrupt_every == 0) {
 		b[2] ^= 0x40;   /* the line flips a bit: the answer's checksum no longer holds */
 	}
@@ -63,19 +73,23 @@ static void send(void *ctx, const uint8_t *p, int n)
 
 static void log_frame(struct sim *s, const struct controller *c)
 {
-	static const char *const refused[] = {"ok", "refused-checksum", "refused-unknown", "refused-stale"};
+	static const char *const refused[] = {"ok", "refused-checksum", "refused-unknown", "refused-stale",
+	                                      "refused-disarmed", "refused-busy", "refused", "refused"};
 	int m;
 	fprintf(s->log, "%.3f\t%u\t", now_ms(s), c->seq);
 	if (c->status != FC_OK)
-		fprintf(s->log, "%s\t\t\t\t\t\n", refused[c->status & 3]);
+		fprintf(s->log, "%s\t\t\t\t\t\n", refused[c->status & 7]);
 	else if (c->cmd == FIELD_PROJECTOR)
 		fprintf(s->log, "projector-%s\t\t\t\t\t\n", c->proj ? "on" : "off");
-	else if (c->cmd == FIELD_IDENTIFY)
-		fprintf(s->log, "identify\t\t\t\t\t\n");
+	else if (c->cmd == FIELD_IDENTIFY || c->cmd == FIELD_ARM || c->cmd == FIELD_CALIBRATE)
+		fprintf(s->log, "%s\t\t\t\t\t\n", c->cmd == FIELD_ARM ? "arm" : c->cmd == FIELD_CALIBRATE ? "calibrate" : "identify");
 	else {
+		/* the commanded currents, then the true ones the duties drive */
 		fprintf(s->log, "%s", c->cmd == FIELD_SET ? "set" : c->cmd == FIELD_ZERO ? "zero" : "direction");
 		for (m = 0; m < FC_CHANNELS; m++)
 			fprintf(s->log, "\t%d", c->cur[m]);
+		for (m = 0; m < FC_CHANNELS; m++)
+			fprintf(s->log, "\t%.0f", true_mA(s, m) * (s->duty[m] < 0 ? -1 : 1));
 		fputc('\n', s->log);
 	}
 }
@@ -87,14 +101,21 @@ int main(int argc, char **argv)
 		{"watchdog-ms", required_argument, 0, O_WATCHDOG}, {"spin", no_argument, 0, O_SPIN},
 		{"mute-after", required_argument, 0, O_MUTE}, {"nak-every", required_argument, 0, O_NAK},
 		{"limit", required_argument, 0, O_LIMIT}, {"announce-version", required_argument, 0, O_AVERSION},
-		{"no-announce", no_argument, 0, O_NOANN}, {"corrupt-acks", required_argument, 0, O_CORRUPT}, {0}};
+		{"no-announce", no_argument, 0, O_NOANN}, {"corrupt-acks", required_argument, 0, O_CORRUPT},
+		{"loop-ohm", required_argument, 0, O_OHM}, {"supply-mv", required_argument, 0, O_SUPPLY},
+		{"short-after", required_argument, 0, O_SHORT}, {"cont-ma", required_argument, 0, O_CONT},
+		{"tau-s", required_argument, 0, O_TAU}, {0}};
 	const char *logpath = NULL, *link = NULL;
 	int c, m, n = 0, spin = 0, hold;
-	long mute = -1, nak = 0, frames = 0;
+	long mute = -1, nak = 0, frames = 0, short_after = -1;
+	double ohm = 34;
 	unsigned char buf[512];
 	static float matrix[NMAG][3];
-	struct sim s = {.announce_version = FC_VERSION};
-	struct fc_board b = {set_current, projector, send, millis, &s, 700, 200, (const float (*)[3])matrix};
+	static const char *const trips[] = {"none", "watchdog", "over-current", "heat", "supply", "reset", "idle"};
+	struct sim s = {.announce_version = FC_VERSION, .supply_mV = 24000};
+	/* the firmware's defaults (examples/firmware/field.ino) */
+	struct fc_board b = {set_duty, projector, send, millis, sense, supply, &s, 700, 200, 340, 20000, 28000, 500, 120,
+	                     FC_TRIP_NONE, (const float (*)[3])matrix};
 	struct controller ctl;
 	struct calibration cal;
 	struct field_fit fit;
@@ -113,11 +134,20 @@ int main(int argc, char **argv)
 		case O_AVERSION: s.announce_version = (int)parse_long(optarg, 0, 255, "--announce-version"); break;
 		case O_NOANN: s.no_announce = 1; break;
 		case O_CORRUPT: s.corrupt_every = parse_long(optarg, 1, 1L << 30, "--corrupt-acks"); break;
+		case O_OHM: ohm = parse_double(optarg, "--loop-ohm"); break;
+		case O_SUPPLY: s.supply_mV = parse_long(optarg, 0, 60000, "--supply-mv"); break;
+		case O_SHORT: short_after = parse_long(optarg, 0, 1L << 30, "--short-after"); break;
+		case O_CONT: b.cont_mA = (uint16_t)parse_long(optarg, 1, 20000, "--cont-ma"); break;
+		case O_TAU: b.tau_s = (uint16_t)parse_long(optarg, 1, 60000, "--tau-s"); break;
 		default: args_common(c, NULL);
 		}
 	}
 	if (!logpath || !link)
 		usage_die("--log FILE and --link PATH are needed");
+	if (!(ohm >= 1 && ohm <= 1000))
+		usage_die("--loop-ohm in [1, 1000]");
+	for (m = 0; m < FC_CHANNELS; m++)
+		s.loop_ohm[m] = ohm;
 	/* the firmware's field.h as field-plan --header makes it for the simulated
 	 * magnets, at this controller's limit */
 	calibration_simulate(&cal);
@@ -155,7 +185,7 @@ int main(int argc, char **argv)
 		 * milliseconds on a virtual machine, which is not the link's delay */
 		int r = poll(&pf, 1, spin ? 0 : 5), k;
 		if (fc_poll(&ctl))
-			fprintf(s.log, "%.3f\t-\twatchdog\t0\t0\t0\t0\t0\n", now_ms(&s));
+			fprintf(s.log, "%.3f\t-\ttripped-%s\t0\t0\t0\t0\t0\n", now_ms(&s), trips[ctl.trip % 7]);
 		if (r <= 0)
 			continue;
 		k = (int)read(s.fd, buf + n, sizeof buf - (size_t)n);
@@ -182,6 +212,8 @@ int main(int argc, char **argv)
 			} else {
 				if (good && ++frames && nak && frames % nak == 0)
 					buf[4 + L] ^= 0xFF;   /* as if the line had corrupted this frame */
+				if (frames == short_after)
+					s.loop_ohm[0] = ohm / 10;   /* magnet 0's coil shorts across most of its turns */
 				for (i = 0; i < 5 + L; i++)
 					if (fc_byte(&ctl, buf[i]))
 						log_frame(&s, &ctl);

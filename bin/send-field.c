@@ -11,6 +11,7 @@
 
 #include "afs_io.h"
 #include "args.h"
+#include "coil_heat.h"
 #include "field_link.h"
 #include "field_protocol.h"
 #include "magnet.h"
@@ -18,7 +19,7 @@
 #include "util.h"
 
 enum { O_RATE = 256, O_IMAX, O_DRY, O_DEVICE, O_BAUD, O_DECODE, O_PROJECTOR, O_REALTIME, O_RCTAU, O_ACKTO, O_NOACK,
-       O_PTIMEOUT, O_ANNTO };
+       O_PTIMEOUT, O_ANNTO, O_MAXWD, O_MAXLATE };
 /* a rotating field sampled fewer times a turn is a polygon, at 2 a line */
 #define MIN_SAMPLES_PER_TURN 10
 
@@ -50,8 +51,8 @@ static int decode(void)
 		} else if (h[2] == FIELD_DIRECTION && h[3] == 7) {
 			printf("%u\tdirection\t%d\t%d\t%d\t%u\t\n", h[1], (int16_t)(pay[0] | pay[1] << 8),
 			       (int16_t)(pay[2] | pay[3] << 8), (int16_t)(pay[4] | pay[5] << 8), pay[6]);
-		} else if (h[2] == FIELD_IDENTIFY && h[3] == 0) {
-			printf("%u\tidentify\t\t\t\t\t\n", h[1]);
+		} else if ((h[2] == FIELD_IDENTIFY || h[2] == FIELD_ARM || h[2] == FIELD_CALIBRATE) && h[3] == 0) {
+			printf("%u\t%s\t\t\t\t\t\n", h[1], h[2] == FIELD_ARM ? "arm" : h[2] == FIELD_CALIBRATE ? "calibrate" : "identify");
 		} else {
 			die("<stdin>: frame %u: unknown command %u of %u bytes", h[1], h[2], h[3]);
 		}
@@ -62,8 +63,10 @@ static int decode(void)
 }
 
 /* The projector command for one pass, run without a shell while the field is held;
- * a command that hangs is killed. */
-static void run_projector(struct field_link *l, const char *prog, int pass, const char *mask, double timeout_s, double rate)
+ * a command that hangs is killed, at --projector-timeout or sooner when the held
+ * field would heat a coil past its rating (heat_s, negative for never). */
+static void run_projector(struct field_link *l, const char *prog, int pass, const char *mask, double timeout_s,
+                          double heat_s, double rate)
 {
 	char num[16];
 	char *av[] = {(char *)prog, num, (char *)mask, NULL};
@@ -85,12 +88,21 @@ static void run_projector(struct field_link *l, const char *prog, int pass, cons
 	}
 	setpgid(pid, pid);
 	link_child(pid);
+	/* a margin below the controller's own trip, which would end the run unexplained */
+	if (heat_s >= 0 && 0.9 * heat_s < timeout_s)
+		timeout_s = 0.9 * heat_s;
+	else
+		heat_s = -1;
 	end = next + (long long)(timeout_s * 1e9);
 	while (waitpid(pid, &st, WNOHANG) == 0) {
 		if (link_now_ns() > end) {
 			kill(-pid, SIGKILL);
 			waitpid(pid, &st, 0);
 			link_child(0);
+			if (heat_s >= 0)
+				die("pass %d: the projector command %s did not finish within %.3g s, as long as the held field "
+				    "may heat the coils (their rating and time constant, announced by the controller)", pass,
+				    prog, timeout_s);
 			die("pass %d: the projector command %s did not finish within %g s (--projector-timeout)", pass, prog, timeout_s);
 		}
 		link_hold(l);
@@ -103,6 +115,61 @@ static void run_projector(struct field_link *l, const char *prog, int pass, cons
 		    WIFEXITED(st) ? "exit status" : "signal", WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st));
 }
 
+/* The controller's half of the handshake: who it is (announcement), armed, and its
+ * loops measured (calibration); anything that cannot carry the plan safely ends
+ * the run before a coil is driven. */
+static void handshake(struct field_link *l, const char *device, double imax, double anto, double max_wd,
+                      struct coil_heat *heat)
+{
+	const struct field_announce *a = link_announce(l, anto);
+	const struct field_calibration *cal;
+	int m;
+	if (a->version != FIELD_PROTOCOL_VERSION || a->channels != NMAG)
+		die("%s: the controller speaks protocol %d with %d channels; send-field speaks %d with %d: "
+		    "flash examples/firmware", device, a->version, a->channels, FIELD_PROTOCOL_VERSION, NMAG);
+	if (a->limit_ma < lround(imax * 1e3))
+		die("%s: the controller's limit is %d mA, the plan needs %.0f mA (meta imax_a; --imax %g "
+		    "scales the field down)", device, a->limit_ma, imax * 1e3, a->limit_ma / 1e3);
+	if (a->watchdog_ms > max_wd)
+		die("%s: the controller's watchdog is %d ms, above the %g ms this run allows (--max-watchdog): a "
+		    "host that dies would leave the magnets on that long", device, a->watchdog_ms, max_wd);
+	if (!(a->cont_ma > 0 && a->tau_s > 0))
+		die("%s: the controller announces no coil rating (continuous %d mA, time constant %d s)", device,
+		    a->cont_ma, a->tau_s);
+	if (a->trip != FIELD_TRIP_NONE && a->trip != FIELD_TRIP_IDLE)
+		warn("%s: the controller had tripped before this run (%s); this run's handshake re-arms it", device,
+		     fp_trip_name(a->trip));
+	heat_init(heat, a->cont_ma / 1e3, a->tau_s);
+	link_arm(l);
+	cal = link_calibrate(l, 2000);
+	for (m = 0; m < NMAG; m++) {
+		double ohm = cal->dohm[m] / 10.0, full_ma = cal->supply_mv / ohm;
+		if (cal->dohm[m] == FIELD_OHM_UNKNOWN || cal->dohm[m] == 0)
+			die("%s: magnet %d carried no current at calibration: an open coil, a dead driver or shunt", device, m);
+		if (full_ma < imax * 1e3)
+			die("%s: magnet %d's loop measures %.1f ohm at %.2f V, so it drives at most %.0f mA; the plan needs "
+			    "%.0f mA (--imax %g scales the field down)", device, m, ohm, cal->supply_mv / 1e3, full_ma,
+			    imax * 1e3, floor(full_ma) / 1e3);
+	}
+	if (isatty(STDERR_FILENO) || getenv("APPFAB_VERBOSE"))
+		fprintf(stderr, "send-field: %s: loops %.1f %.1f %.1f %.1f %.1f ohm at %.2f V\n", device,
+		        cal->dohm[0] / 10.0, cal->dohm[1] / 10.0, cal->dohm[2] / 10.0, cal->dohm[3] / 10.0,
+		        cal->dohm[4] / 10.0, cal->supply_mv / 1e3);
+}
+
+/* "N of M frames refused by the controller (k checksum error, ...)" */
+static void report_refusals(const struct field_link *l)
+{
+	char why[256] = "";
+	int s, n = 0;
+	for (s = 1; s < FIELD_STATUSES; s++)
+		if (l->acks.refused_as[s])
+			n += snprintf(why + n, sizeof why - (size_t)n, "%s%ld %s", n ? ", " : "", l->acks.refused_as[s],
+			              fp_status_name(s));
+	warn("%s: %ld of %ld frames refused by the controller (%s), %ld answers corrupted; the next command "
+	     "replaced each", l->name, l->acks.refused, l->acks.sent, n ? why : "none", l->acks.corrupt);
+}
+
 int main(int argc, char **argv)
 {
 	static const struct option longopts[] = {
@@ -112,9 +179,12 @@ int main(int argc, char **argv)
 		{"projector", required_argument, 0, O_PROJECTOR}, {"realtime", no_argument, 0, O_REALTIME},
 		{"rc-tau", required_argument, 0, O_RCTAU}, {"ack-timeout", required_argument, 0, O_ACKTO},
 		{"no-ack", no_argument, 0, O_NOACK}, {"projector-timeout", required_argument, 0, O_PTIMEOUT},
-		{"announce-timeout", required_argument, 0, O_ANNTO}, {0}};
+		{"announce-timeout", required_argument, 0, O_ANNTO}, {"max-watchdog", required_argument, 0, O_MAXWD},
+		{"max-late", required_argument, 0, O_MAXLATE}, {0}};
 	const char *device = NULL, *projector = NULL, *masks, *s;
 	double rate = 100, imax = -1, plan_imax, rctau = 0, ack_timeout = 100, ptimeout = 30, anto = 3000;
+	double max_wd = 250, max_late = -1;
+	struct coil_heat heat;
 	double *plan, *mat, prev[NMAG] = {0};
 	long baud = 115200;
 	int c, dry = 0, realtime = 0, p, m, np, scaled = 0, noack = 0;
@@ -146,6 +216,8 @@ int main(int argc, char **argv)
 		case O_NOACK: noack = 1; break;
 		case O_PTIMEOUT: ptimeout = parse_double(optarg, "--projector-timeout"); break;
 		case O_ANNTO: anto = parse_double(optarg, "--announce-timeout"); break;
+		case O_MAXWD: max_wd = parse_double(optarg, "--max-watchdog"); break;
+		case O_MAXLATE: max_late = parse_double(optarg, "--max-late"); break;
 		default: args_common(c, NULL);
 		}
 	}
@@ -157,6 +229,8 @@ int main(int argc, char **argv)
 		usage_die("--rate in [1, 2000] Hz, --imax in (0, 5] A, --rc-tau >= 0, --ack-timeout >= 10 ms");
 	if (!(ptimeout > 0) || !(anto >= 100))
 		usage_die("--projector-timeout > 0 s and --announce-timeout >= 100 ms");
+	if (!(max_wd >= 10 && max_wd <= 10000) || !(max_late == -1 || (max_late >= 1 && max_late <= 10000)))
+		usage_die("--max-watchdog in [10, 10000] ms, --max-late in [1, 10000] ms");
 	if (argc - optind > 1)
 		usage_die("one plan at most");
 
@@ -175,9 +249,11 @@ int main(int argc, char **argv)
 		imax = plan_imax;
 	masks = afs_meta_get(&f, "masks");
 	for (s = masks; s && *s; s++)
-		if ((unsigned char)*s < 0x20 || *s == 0x7f)
-			afs_die(&r, "meta masks holds the control character 0x%02x: not a path a projector should get",
+		if ((unsigned char)*s < 0x20 || (unsigned char)*s == 0x7f || ((unsigned char)*s >= 0x80 && (unsigned char)*s <= 0x9f))
+			afs_die(&r, "meta masks holds the control byte 0x%02x: not a path a projector should get",
 			        (unsigned char)*s);
+	if (masks && !*masks)
+		afs_die(&r, "meta masks is empty: not a path a projector should get");
 	plan = eafs_read_all_f64(&r, &f, &n);
 	np = (int)f.axis[0].count;
 	for (p = 0; p < np; p++) {
@@ -200,21 +276,27 @@ int main(int argc, char **argv)
 
 	/* from here on the magnets may carry current: every exit zeroes them */
 	link_hold_signals();
+	/* with no controller to say otherwise, the coils are taken to carry the plan's
+	 * current for ever: no heat bound */
+	heat_init(&heat, 1e3, 1);
 	if (device) {
 		link_open_device(&link, device, baud, ack_timeout, !noack);
 		if (noack) {
-			warn("%s: --no-ack: the controller's version and current limit are not checked", device);
+			warn("%s: --no-ack: the controller's version, limit, watchdog and loops are not checked", device);
+			link_arm(&link);
+			link.late_bound_ms = max_late > 0 ? max_late : 100;
 		} else {
-			const struct field_announce *a = link_announce(&link, anto);
-			if (a->version != FIELD_PROTOCOL_VERSION || a->channels != NMAG)
-				die("%s: the controller speaks protocol %d with %d channels; send-field speaks %d with %d: "
-				    "flash examples/firmware", device, a->version, a->channels, FIELD_PROTOCOL_VERSION, NMAG);
-			if (a->limit_ma < lround(imax * 1e3))
-				die("%s: the controller's limit is %d mA, the plan needs %.0f mA (meta imax_a; --imax %g "
-				    "scales the field down)", device, a->limit_ma, imax * 1e3, a->limit_ma / 1e3);
+			handshake(&link, device, imax, anto, max_wd, &heat);
+			/* half the watchdog: a late frame is caught before the controller trips */
+			link.late_bound_ms = link.acks.an.watchdog_ms / 2.0;
+			if (max_late > 0 && max_late < link.late_bound_ms)
+				link.late_bound_ms = max_late;
 		}
 	} else {
 		link_open_stdout(&link);
+		/* the stream a controller takes starts with the handshake's arming frame */
+		link_arm(&link);
+		link.late_bound_ms = realtime ? (max_late > 0 ? max_late : 100) : 0;
 	}
 	next = link_now_ns();
 	for (p = 0; p < np; p++) {
@@ -225,11 +307,14 @@ int main(int argc, char **argv)
 		nk = lround((ps.align_s + ps.cure_s) * rate);
 		if (projector && ps.kind != SCHED_RESET) {
 			char mask[4096];
+			/* a path always starts with / or ./, so it is never an option and never the
+			 * word white */
 			if (masks && ps.kind != SCHED_CURE)
-				snprintf(mask, sizeof mask, "%s-%02d.png", masks, p);
+				snprintf(mask, sizeof mask, "%s%s-%02d.png", masks[0] == '/' ? "" : "./", masks, p);
 			else
 				snprintf(mask, sizeof mask, "white");
-			run_projector(&link, projector, p, mask, ptimeout, rate);
+			run_projector(&link, projector, p, mask, ptimeout, heat_seconds_left(&heat, (const short *)link.last_set_mA),
+			              rate);
 			/* the pass's clock starts now, not when the command began */
 			next = link_now_ns();
 		}
@@ -262,6 +347,7 @@ int main(int argc, char **argv)
 				mA[m] = (short)lround(v * 1e3);
 			}
 			link_set(&link, mA);
+			heat_step(&heat, mA, 1 / rate);
 			if (realtime || device)
 				next += (long long)(1e9 / rate);
 			link_wait(&link, realtime || device ? next : 0);
@@ -275,7 +361,6 @@ int main(int argc, char **argv)
 	if (link_safe_stop(&link) < 0)
 		die("%s: the controller refused the zero frames five times: check the magnets", link.name);
 	if (link.acks.refused || link.acks.corrupt)
-		warn("%s: %ld of %ld frames refused by the controller (checksum errors), %ld answers corrupted; the "
-		     "next command replaced each", link.name, link.acks.refused, link.acks.sent, link.acks.corrupt);
+		report_refusals(&link);
 	return EXIT_OK;
 }

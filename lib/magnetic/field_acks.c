@@ -32,6 +32,8 @@ static void answered(struct field_acks *a, unsigned char s, unsigned char st)
 	} else {
 		a->refused++;
 		a->refused_run++;
+		a->refused_as[st & 7]++;
+		a->last_refusal = st;
 	}
 	for (k = 1; k < 128; k++) {
 		unsigned char t = (unsigned char)(s - k);
@@ -40,9 +42,12 @@ static void answered(struct field_acks *a, unsigned char s, unsigned char st)
 	}
 }
 
+static int u16(const unsigned char *p) { return p[0] | p[1] << 8; }
+
 static int message_len(unsigned char start)
 {
-	return start == FIELD_ACK ? FIELD_ACK_LEN : start == FIELD_ANNOUNCE ? FIELD_ANNOUNCE_LEN : 0;
+	return start == FIELD_ACK ? FIELD_ACK_LEN : start == FIELD_ANNOUNCE ? FIELD_ANNOUNCE_LEN
+	     : start == FIELD_CALIBRATION ? FIELD_CALIBRATION_LEN : 0;
 }
 
 void acks_feed(struct field_acks *a, const unsigned char *p, int n)
@@ -57,7 +62,7 @@ void acks_feed(struct field_acks *a, const unsigned char *p, int n)
 			continue;
 		if (fp_crc8(a->buf + 1, len - 2) != a->buf[len - 1]) {
 			/* a corrupted message: read its bytes again from the second on */
-			unsigned char rest[8];
+			unsigned char rest[16];
 			a->corrupt++;
 			memcpy(rest, a->buf + 1, (size_t)(len - 1));
 			a->nb = 0;
@@ -67,12 +72,21 @@ void acks_feed(struct field_acks *a, const unsigned char *p, int n)
 		a->nb = 0;
 		if (a->buf[0] == FIELD_ACK) {
 			answered(a, a->buf[1], a->buf[2]);
-		} else {
-			a->announced = 1;
+		} else if (a->buf[0] == FIELD_ANNOUNCE) {
+			a->announced++;
 			a->an.version = a->buf[1];
 			a->an.channels = a->buf[2];
-			a->an.limit_ma = a->buf[3] | a->buf[4] << 8;
-			a->an.watchdog_ms = a->buf[5] | a->buf[6] << 8;
+			a->an.limit_ma = u16(a->buf + 3);
+			a->an.watchdog_ms = u16(a->buf + 5);
+			a->an.armed = a->buf[7], a->an.trip = a->buf[8];
+			a->an.cont_ma = u16(a->buf + 9);
+			a->an.tau_s = u16(a->buf + 11);
+		} else {
+			int m;
+			a->calibrated++;
+			for (m = 0; m < 5; m++)
+				a->cal.dohm[m] = u16(a->buf + 1 + 2 * m);
+			a->cal.supply_mv = u16(a->buf + 11);
 		}
 	}
 }

@@ -7,6 +7,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
+#include <sys/ioctl.h>
 #include <sys/signalfd.h>
 #include <termios.h>
 #include <time.h>
@@ -30,6 +32,8 @@ static volatile int inflight_off, inflight_len;
 /* The signals whose default is to end the process and that can wait for a checkpoint. */
 static const int async_sigs[] = {SIGHUP, SIGINT, SIGQUIT, SIGUSR1, SIGUSR2, SIGPIPE, SIGALRM, SIGTERM, SIGSTKFLT,
                                  SIGXCPU, SIGXFSZ, SIGVTALRM, SIGPROF, SIGIO, SIGPWR};
+/* The stop signals a terminal sends: the run zeroes, then stops, and cannot resume. */
+static const int stop_sigs[] = {SIGTSTP, SIGTTIN, SIGTTOU};
 /* Those that cannot wait: the process is failing where it stands. */
 static const int sync_sigs[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP, SIGSYS, SIGABRT};
 
@@ -108,6 +112,9 @@ void link_hold_signals(void)
 		if (sigaction(async_sigs[i], NULL, &sa) == 0 && sa.sa_handler != SIG_IGN)
 			sigaddset(&held, async_sigs[i]);
 	}
+	for (i = 0; i < sizeof stop_sigs / sizeof *stop_sigs; i++)
+		if (sigaction(stop_sigs[i], NULL, &sa) == 0 && sa.sa_handler != SIG_IGN)
+			sigaddset(&held, stop_sigs[i]);
 	for (i = SIGRTMIN; (int)i <= SIGRTMAX; i++)
 		if (sigaction((int)i, NULL, &sa) == 0 && sa.sa_handler != SIG_IGN)
 			sigaddset(&held, (int)i);
@@ -145,22 +152,46 @@ static void link_init(struct field_link *l, int fd, const char *name)
 	the_link = l;
 }
 
+/* Every flag an Uno's line needs, whatever an earlier program left on the port: 8N1,
+ * no flow control in either direction, no echo or line editing, modem lines ignored
+ * (CLOCAL), DTR dropped on close (HUPCL, which also resets the board). */
+static void line_settings(struct termios *t, speed_t sp)
+{
+	memset(t, 0, sizeof *t);
+	t->c_cflag = CS8 | CREAD | CLOCAL | HUPCL;
+	t->c_cc[VMIN] = 0, t->c_cc[VTIME] = 0;
+	cfsetispeed(t, sp);
+	cfsetospeed(t, sp);
+}
+
+#define LINE_CFLAGS (CSIZE | CSTOPB | PARENB | PARODD | CRTSCTS | CLOCAL | HUPCL | CREAD)
+#define LINE_IFLAGS (IXON | IXOFF | IXANY | INPCK | ISTRIP | ICRNL | INLCR | IGNCR | BRKINT | PARMRK)
+
 void link_open_device(struct field_link *l, const char *dev, long baud, double ack_timeout_ms, int tracking)
 {
-	struct termios tio;
+	struct termios tio, got;
 	speed_t sp = baud == 9600 ? B9600 : baud == 19200 ? B19200 : baud == 38400 ? B38400 : baud == 57600 ? B57600
 	           : baud == 115200 ? B115200 : B230400;
 	int fd = open(dev, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
 	if (fd < 0)
 		die("%s: cannot open: %s", dev, strerror(errno));
-	if (tcgetattr(fd, &tio) == 0) {
-		cfmakeraw(&tio);
-		cfsetispeed(&tio, sp);
-		cfsetospeed(&tio, sp);
-		tcsetattr(fd, TCSANOW, &tio);
-		/* what the line held before this run is not an answer to it */
-		tcflush(fd, TCIFLUSH);
-	}
+	/* one run drives one controller: a second is refused before it sends a byte */
+	if (flock(fd, LOCK_EX | LOCK_NB) < 0)
+		die("%s: in use by another run (locked): one controller takes one host", dev);
+	if (tcgetattr(fd, &got) < 0)
+		die("%s: not a serial line: %s", dev, strerror(errno));
+	ioctl(fd, TIOCEXCL);
+	line_settings(&tio, sp);
+	if (tcsetattr(fd, TCSANOW, &tio) < 0 || tcgetattr(fd, &got) < 0)
+		die("%s: cannot set the line to 8N1 without flow control: %s", dev, strerror(errno));
+	/* tcsetattr succeeds when any one change took: read back what the line holds */
+	if ((got.c_cflag & LINE_CFLAGS) != (tio.c_cflag & LINE_CFLAGS) || (got.c_iflag & LINE_IFLAGS) ||
+	    (got.c_lflag & (ICANON | ECHO | ISIG | IEXTEN)) || (got.c_oflag & OPOST) ||
+	    cfgetospeed(&got) != sp || cfgetispeed(&got) != sp)
+		die("%s: the line did not take 8N1 at %ld baud without flow control (cflag 0%o, iflag 0%o read back)",
+		    dev, baud, (unsigned)got.c_cflag, (unsigned)got.c_iflag);
+	/* what the line held before this run is not an answer to it */
+	tcflush(fd, TCIFLUSH);
 	link_init(l, fd, dev);
 	l->tracking = tracking;
 	l->ack_timeout_ms = ack_timeout_ms;
@@ -170,8 +201,20 @@ void link_open_stdout(struct field_link *l) { link_init(l, STDOUT_FILENO, "<stdo
 
 static void take_signal(struct field_link *l, int sig)
 {
+	int stop = sig == SIGTSTP || sig == SIGTTIN || sig == SIGTTOU;
 	if (child_pid > 0)
 		kill(-child_pid, SIGTERM);
+	if (stop) {
+		/* stopped as asked, but only with everything off; a field plan cannot take up
+		 * a pass in the middle, so a resumed run ends */
+		if (link_safe_stop(l) < 0)
+			warn("%s: the zero frames were not confirmed: check that the magnets and the UV are off", strsignal(sig));
+		else
+			warn("%s: the magnets are zeroed and the UV is off; the run ends when continued", strsignal(sig));
+		kill(getpid(), SIGSTOP);
+		die("%s: continued after %s: a pass cannot resume in the middle; start the run again", l->name,
+		    strsignal(sig));
+	}
 	if (link_safe_stop(l) == 0)
 		warn("%s: the magnets are zeroed and the UV is off", strsignal(sig));
 	else
@@ -238,11 +281,44 @@ void link_set(struct field_link *l, const short mA[5])
 {
 	int m;
 	for (m = 0; m < 5; m++)
+		l->last_set_mA[m] = mA[m];
+	for (m = 0; m < 5; m++)
 		l->last_set[2 * m] = (unsigned char)(mA[m] & 0xff), l->last_set[2 * m + 1] = (unsigned char)((unsigned short)mA[m] >> 8);
 	link_send(l, FIELD_SET, l->last_set, 10);
 }
 
 void link_hold(struct field_link *l) { link_send(l, FIELD_SET, l->last_set, 10); }
+
+/* Waits at most timeout_ms for the controller's count-th message of a kind
+ * (*counter: acks.announced or acks.calibrated), reading answers and signals. */
+static int await_message(struct field_link *l, const int *counter, int count, double timeout_ms)
+{
+	long long end = link_now_ns() + (long long)(timeout_ms * 1e6);
+	while (*counter < count) {
+		struct pollfd pf[2] = {{l->fd, POLLIN, 0}, {sig_fd, POLLIN, 0}};
+		if (link_now_ns() >= end)
+			return -1;
+		poll(pf, 2, 10);
+		check_signals(l);
+		read_answers(l);
+	}
+	return 0;
+}
+
+/* A controller that refuses as disarmed has tripped: its outputs are off and only a
+ * new handshake arms it again, which a run never sends. Ask it why, and end. */
+static void disarmed(struct field_link *l)
+{
+	unsigned char f[8];
+	int n = l->acks.announced;
+	put(l, f, fp_frame(f, l->seq++, FIELD_IDENTIFY, NULL, 0));
+	if (await_message(l, &l->acks.announced, n + 1, l->ack_timeout_ms) < 0)
+		die("%s: the controller refused frames as %s, and did not say why", l->name,
+		    fp_status_name(l->acks.last_refusal));
+	die("%s: the controller %s: %s; its outputs are off until a new run arms it", l->name,
+	    l->acks.last_refusal == FIELD_BUSY ? "was busy calibrating" : "has tripped",
+	    fp_trip_name(l->acks.an.trip));
+}
 
 void link_wait(struct field_link *l, long long deadline_ns)
 {
@@ -253,17 +329,26 @@ void link_wait(struct field_link *l, long long deadline_ns)
 		check_signals(l);
 		if (l->tracking) {
 			read_answers(l);
+			if (l->acks.refused_as[FIELD_DISARMED] || l->acks.refused_as[FIELD_BUSY])
+				disarmed(l);
 			if (l->acks.refused_run >= 10)
-				die("%s: %d frames in a row refused by the controller (checksum errors): the link is "
-				    "corrupting commands", l->name, l->acks.refused_run);
+				die("%s: %d frames in a row refused by the controller (the last: %s)%s", l->name,
+				    l->acks.refused_run, fp_status_name(l->acks.last_refusal),
+				    l->acks.last_refusal == FIELD_BADCRC ? ": the link is corrupting commands" : "");
 			age = acks_oldest(&l->acks, now_ms(), &s);
 			if (age > l->ack_timeout_ms)
 				die("%s: frame %d not acknowledged within %g ms: the controller is not answering",
 				    l->name, s, l->ack_timeout_ms);
 		}
 		now = link_now_ns();
-		if (now >= deadline_ns)
+		if (now >= deadline_ns) {
+			/* a host that froze (SIGSTOP, a swapped-out page, a debugger) does not catch
+			 * up: its controller may have tripped meanwhile, and the schedule is lost */
+			if (deadline_ns && l->late_bound_ms > 0 && (now - deadline_ns) / 1e6 > l->late_bound_ms)
+				die("%s: frame %ld was %.0f ms late (bound %g ms): the host stalled; the run is stopped",
+				    l->name, l->acks.sent, (now - deadline_ns) / 1e6, l->late_bound_ms);
 			return;
+		}
 		/* an absolute sleep keeps the schedule to the timer's precision; answers and
 		 * held signals wait in their descriptors, looked at every 10 ms at least */
 		{
@@ -327,4 +412,45 @@ int link_safe_stop(struct field_link *l)
 			return 0;
 	}
 	return stop_result = -1;
+}
+
+/* Sends one frame and waits for its own answer: 0 when taken, else its status. */
+static int send_confirmed(struct field_link *l, int cmd)
+{
+	unsigned char f[8], z = l->seq;
+	long long end = link_now_ns() + (long long)(l->ack_timeout_ms * 1e6);
+	int s;
+	acks_sent(&l->acks, z, now_ms());
+	put(l, f, fp_frame(f, l->seq++, cmd, NULL, 0));
+	while (acks_oldest(&l->acks, now_ms(), &s) >= 0) {
+		struct pollfd pf[2] = {{l->fd, POLLIN, 0}, {sig_fd, POLLIN, 0}};
+		if (link_now_ns() >= end)
+			die("%s: frame %d not acknowledged within %g ms: the controller is not answering", l->name, z,
+			    l->ack_timeout_ms);
+		poll(pf, 2, 10);
+		check_signals(l);
+		read_answers(l);
+	}
+	return l->acks.status[z];
+}
+
+void link_arm(struct field_link *l)
+{
+	unsigned char f[8];
+	if (!l->tracking) {
+		put(l, f, fp_frame(f, l->seq++, FIELD_ARM, NULL, 0));
+		return;
+	}
+	if (send_confirmed(l, FIELD_ARM) != FIELD_OK)
+		die("%s: the controller refused to arm (%s)", l->name, fp_status_name(l->acks.status[(unsigned char)(l->seq - 1)]));
+}
+
+const struct field_calibration *link_calibrate(struct field_link *l, double timeout_ms)
+{
+	int n = l->acks.calibrated, st = send_confirmed(l, FIELD_CALIBRATE);
+	if (st != FIELD_OK)
+		die("%s: the controller refused to calibrate (%s)", l->name, fp_status_name(st));
+	if (await_message(l, &l->acks.calibrated, n + 1, timeout_ms) < 0)
+		die("%s: no calibration from the controller within %g ms", l->name, timeout_ms);
+	return &l->acks.cal;
 }

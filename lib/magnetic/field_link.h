@@ -19,9 +19,11 @@ struct field_link {
 	const char *name;
 	int tracking;            /* a device that answers */
 	double ack_timeout_ms;
+	double late_bound_ms;    /* a frame later than this ends the run (0: no bound) */
 	unsigned char seq;
 	struct field_acks acks;
 	unsigned char last_set[10];   /* the last currents sent, for holding the field */
+	short last_set_mA[5];         /* the same, as numbers */
 };
 
 /* Blocks the terminating signals (those not ignored at start) and installs the crash
@@ -37,14 +39,21 @@ void link_open_stdout(struct field_link *l);
  * lost while a reset board boots) and waits at most timeout_ms; dies if nothing
  * answers. */
 const struct field_announce *link_announce(struct field_link *l, double timeout_ms);
+/* The handshake's second half: arms the controller (clears a latched trip and its
+ * sequence state). Only a run's start calls it: a tripped controller stays off. */
+void link_arm(struct field_link *l);
+/* Asks the controller to measure its loops (each coil in turn at a small current);
+ * waits at most timeout_ms for the answer. */
+const struct field_calibration *link_calibrate(struct field_link *l, double timeout_ms);
 /* One frame, tracked for its answer. */
 void link_send(struct field_link *l, int cmd, const unsigned char *pay, int len);
 void link_set(struct field_link *l, const short mA[5]);
 /* Sends the last currents again: holds the field and keeps the watchdog fed. */
 void link_hold(struct field_link *l);
 /* A checkpoint until the monotonic time deadline_ns (0: just once): answers read,
- * a silent or refusing controller ends the run, and a held signal ends it through the
- * zeroing path with status 128 + signal. */
+ * a silent, refusing or tripped controller ends the run, so does reaching the
+ * deadline later than late_bound_ms, and a held signal ends it through the zeroing
+ * path with status 128 + signal (a stop signal: zeroed, stopped, then status 1). */
 void link_wait(struct field_link *l, long long deadline_ns);
 long long link_now_ns(void);
 /* Registers a child to be killed (its process group) when a signal ends the run. */

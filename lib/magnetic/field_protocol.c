@@ -22,3 +22,17 @@ int fp_frame(unsigned char *f, unsigned char seq, int cmd, const unsigned char *
 	f[4 + len] = fp_crc8(f + 1, 3 + len);
 	return 5 + len;
 }
+
+const char *fp_status_name(int status)
+{
+	static const char *const names[FIELD_STATUSES] = {"ok", "checksum error", "unknown command or wrong length",
+		"stale sequence number", "controller disarmed", "controller busy calibrating"};
+	return status >= 0 && status < FIELD_STATUSES ? names[status] : "unknown status";
+}
+
+const char *fp_trip_name(int cause)
+{
+	static const char *const names[FIELD_TRIPS] = {"not armed since power-on", "host silent past the watchdog",
+		"over-current", "coil heat (I^2 t)", "supply out of range", "hardware watchdog reset", "idle past the watchdog"};
+	return cause >= 0 && cause < FIELD_TRIPS ? names[cause] : "unknown cause";
+}

@@ -183,15 +183,30 @@ END_TEST
 START_TEST(announcement_read)
 {
 	struct field_acks a;
-	unsigned char in[12] = {0x5A, 0x5B, 2, 5, 0xBC, 0x02, 0xC8, 0x00, 0};
+	/* protocol 3: limit 700 mA, watchdog 200 ms, disarmed by over-current, 500 mA
+	 * continuous, tau 120 s */
+	unsigned char in[16] = {0x5A, 0x5B, 3, 5, 0xBC, 0x02, 0xC8, 0x00, 0, 2, 0xF4, 0x01, 120, 0, 0};
+	unsigned char cal[14] = {0x5C, 200, 0, 0xFF, 0xFF, 88, 2, 0, 0, 1, 0, 0xC0, 0x5D, 0};
 	acks_init(&a);
-	in[8] = fp_crc8(in + 2, 6);
-	acks_feed(&a, in, 9);   /* a stray 0x5A first: its "CRC" fails, the announcement after it is found */
+	in[14] = fp_crc8(in + 2, 12);
+	acks_feed(&a, in, 15);   /* a stray 0x5A first: its "CRC" fails, the announcement after it is found */
 	ck_assert_int_eq(a.announced, 1);
-	ck_assert_int_eq(a.an.version, 2);
+	ck_assert_int_eq(a.an.version, 3);
 	ck_assert_int_eq(a.an.channels, 5);
 	ck_assert_int_eq(a.an.limit_ma, 700);
 	ck_assert_int_eq(a.an.watchdog_ms, 200);
+	ck_assert_int_eq(a.an.armed, 0);
+	ck_assert_int_eq(a.an.trip, FIELD_TRIP_OVERCURRENT);
+	ck_assert_int_eq(a.an.cont_ma, 500);
+	ck_assert_int_eq(a.an.tau_s, 120);
+	cal[13] = fp_crc8(cal + 1, 12);
+	acks_feed(&a, cal, 14);
+	ck_assert_int_eq(a.calibrated, 1);
+	ck_assert_int_eq(a.cal.dohm[0], 200);
+	ck_assert_int_eq(a.cal.dohm[1], FIELD_OHM_UNKNOWN);
+	ck_assert_int_eq(a.cal.dohm[2], 600);
+	ck_assert_int_eq(a.cal.dohm[4], 1);
+	ck_assert_int_eq(a.cal.supply_mv, 24000);
 }
 END_TEST
 
