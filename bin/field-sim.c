@@ -205,8 +205,9 @@ int main(int argc, char **argv)
 			if (n < 4 || n < 5 + buf[3])
 				break;
 			L = buf[3];
-			/* the faults act on commands; identify frames always go through */
-			good = fp_crc8(buf + 1, 3 + L) == buf[4 + L] && buf[2] != FIELD_IDENTIFY;
+			/* the faults act on commands; the handshake's frames always go through */
+			good = fp_crc8(buf + 1, 3 + L) == buf[4 + L] && buf[2] != FIELD_IDENTIFY && buf[2] != FIELD_ARM &&
+			       buf[2] != FIELD_CALIBRATE;
 			if (mute >= 0 && frames >= mute) {
 				/* a hung controller: takes nothing, answers nothing */
 			} else {

@@ -177,9 +177,9 @@ send-field --device "$T/dog.dev" "$T/plan.afs" &
 sf=$!
 wait_for "$T/dog.log" 600
 kill -KILL $sf; wait $sf 2>/dev/null
-for i in $(seq 100); do grep -q watchdog "$T/dog.log" && break; sleep 0.05; done
+for i in $(seq 100); do grep -q tripped-watchdog "$T/dog.log" && break; sleep 0.05; done
 kill -TERM $sim; wait $sim
-gap=$(awk -F '\t' '$3 == "set" { last = $1 } $3 == "watchdog" { printf "%.0f", $1 - last; exit }' "$T/dog.log")
+gap=$(awk -F '\t' '$3 == "set" { last = $1 } $3 == "tripped-watchdog" { printf "%.0f", $1 - last; exit }' "$T/dog.log")
 like "$gap" "^[0-9]+$" "a killed sender (no zero frame) trips the watchdog"
 awk -v g="$gap" 'BEGIN { exit !(g >= 190 && g < 1000) }'
 ok $? "after the 200 ms of silence ($gap ms)"
@@ -197,14 +197,14 @@ err=$(send-field --device "$T/mute.dev" "$T/plan.afs" 2>&1); st=$?
 sleep 0.3; kill -TERM $sim; wait $sim
 nl='
 '
-is "$st:$err" "1:send-field: $T/mute.dev: frame 31 not acknowledged within 100 ms: the controller is not answering${nl}send-field: $T/mute.dev: the zero frames were not confirmed (5 tries): the controller's watchdog is the last guard; check that the magnets and the UV are off" "a hung controller is noticed (frame 31: 0 was the identify), and the zeroing could not be confirmed"
+is "$st:$err" "1:send-field: $T/mute.dev: frame 33 not acknowledged within 100 ms: the controller is not answering${nl}send-field: $T/mute.dev: the zero frames were not confirmed (5 tries): the controller's watchdog is the last guard; check that the magnets and the UV are off" "a hung controller is noticed (frame 33: 0 to 2 were the handshake), and the zeroing could not be confirmed"
 is "$(awk -F '\t' '$3 == "set"' "$T/mute.log" | wc -l | tr -d ' ')" 30 "it took 30 commands"
-is "$(tail -n 1 "$T/mute.log" | cut -f3)" watchdog "and its watchdog zeroed the magnets"
+is "$(tail -n 1 "$T/mute.log" | cut -f3)" tripped-watchdog "and its watchdog zeroed the magnets"
 start_sim nak --nak-every 7
 err=$(send-field --device "$T/nak.dev" "$T/short.afs" 2>&1); st=$?
 sleep 0.1; kill -TERM $sim; wait $sim
 is "$st" 0 "every 7th frame refused: the run still ends"
-like "$err" "^send-field: $T/nak.dev: [0-9]+ of [0-9]+ frames refused by the controller \\(checksum errors\\), 0 answers corrupted; the next command replaced each$" "and the refusals are reported"
+like "$err" "^send-field: $T/nak.dev: [0-9]+ of [0-9]+ frames refused by the controller \\([0-9]+ checksum error\\), 0 answers corrupted; the next command replaced each$" "and the refusals are reported, named"
 refused=$(echo "$err" | sed 's/.*: \([0-9]*\) of \([0-9]*\) frames.*/\1 \2/')
 awk -v r="$refused" 'BEGIN { split(r, a, " "); exit !(a[1] >= int(a[2] / 7) - 1 && a[1] <= int(a[2] / 7) + 2) }'
 ok $? "one in seven ($refused)"
@@ -212,18 +212,18 @@ is "$(tail -n 2 "$T/nak.log" | cut -f3 | tr '\n' ' ')" "zero projector-off " "th
 start_sim deaf --nak-every 1
 err=$(send-field --device "$T/deaf.dev" "$T/short.afs" 2>&1); st=$?
 sleep 0.1; kill -TERM $sim; wait $sim
-is "$st:$err" "1:send-field: $T/deaf.dev: 10 frames in a row refused by the controller (checksum errors): the link is corrupting commands${nl}send-field: $T/deaf.dev: the zero frames were not confirmed (5 tries): the controller's watchdog is the last guard; check that the magnets and the UV are off" "refusal after refusal is an error"
+is "$st:$err" "1:send-field: $T/deaf.dev: 10 frames in a row refused by the controller (the last: checksum error): the link is corrupting commands${nl}send-field: $T/deaf.dev: the zero frames were not confirmed (5 tries): the controller's watchdog is the last guard; check that the magnets and the UV are off" "refusal after refusal is an error"
 
 # The controller says who it is; send-field refuses one that does not match the plan.
 start_sim silent --no-announce
 err=$(send-field --device "$T/silent.dev" --announce-timeout 500 "$T/short.afs" 2>&1); st=$?
 kill -TERM $sim; wait $sim
-is "$st:$(echo "$err" | head -n 1)" "1:send-field: $T/silent.dev: no announcement from the controller within 500 ms: not a field controller, or firmware older than protocol 2" "a controller that does not announce itself"
+is "$st:$(echo "$err" | head -n 1)" "1:send-field: $T/silent.dev: no announcement from the controller within 500 ms: not a field controller, or firmware older than protocol 3" "a controller that does not announce itself"
 is "$(awk -F '\t' '$3 == "set"' "$T/silent.log" | wc -l | tr -d ' ')" 0 "is sent no current"
 start_sim old --announce-version 1
 err=$(send-field --device "$T/old.dev" "$T/short.afs" 2>&1); st=$?
 kill -TERM $sim; wait $sim
-is "$st:$(echo "$err" | head -n 1)" "1:send-field: $T/old.dev: the controller speaks protocol 1 with 5 channels; send-field speaks 2 with 5: flash examples/firmware" "a controller of another protocol version"
+is "$st:$(echo "$err" | head -n 1)" "1:send-field: $T/old.dev: the controller speaks protocol 1 with 5 channels; send-field speaks 3 with 5: flash examples/firmware" "a controller of another protocol version"
 start_sim weak --limit 500
 err=$(send-field --device "$T/weak.dev" "$T/short.afs" 2>&1); st=$?
 kill -TERM $sim; wait $sim
@@ -247,16 +247,23 @@ import os, struct, sys, time
 sys.path.insert(0, sys.argv[2])
 from fieldframes import crc8, frame
 fd = os.open(sys.argv[1], os.O_RDWR | os.O_NOCTTY)
+def answer(seq):
+    got, end = b"", time.time() + 2
+    while time.time() < end and bytes([0x5A, seq]) not in got:
+        got += os.read(fd, 64)
+    i = got.index(bytes([0x5A, seq]))
+    return "%d %d" % (got[i + 2], got[i + 3] == crc8(got[i + 1 : i + 3]))
+# before the handshake's arming frame a command is refused as disarmed (4)
+os.write(fd, frame(5, 4, struct.pack("<hhhB", 0, 0, 10000, 255)))
+first = answer(5)
+os.write(fd, frame(6, 7, b""))
+answer(6)
 os.write(fd, frame(7, 4, struct.pack("<hhhB", 0, 0, 10000, 255)))
-got, end = b"", time.time() + 2
-while time.time() < end and b"\x5a\x07" not in got:
-    got += os.read(fd, 64)
-i = got.index(b"\x5a\x07")
-print("%d %d" % (got[i + 2], got[i + 3] == crc8(got[i + 1 : i + 3])))
+print(first, answer(7))
 PY
 )
 sleep 0.1; kill -TERM $sim; wait $sim
-is "$ack" "0 1" "a direction frame is acknowledged ok, with a good CRC"
+is "$ack" "4 1 0 1" "a direction frame is refused before the arming frame (4), then acknowledged ok, with a good CRC"
 want=$(awk '/^static const float field_matrix/ { for (i = 0; i < 5; i++) getline; gsub(/[{},f]/, " "); printf "%d", $3 * 1000 + 0.5; exit }' "$T/field.h")
 is "$(awk -F '\t' '$3 == "direction" { print $8 }' "$T/dir.log")" "$want" "and drives the z magnet with the matrix's z entry ($want mA)"
 
@@ -265,7 +272,7 @@ start_sim noisy --corrupt-acks 5
 err=$(send-field --device "$T/noisy.dev" "$T/short.afs" 2>&1); st=$?
 sleep 0.1; kill -TERM $sim; wait $sim
 is "$st" 0 "every 5th answer corrupted on the way back: the run still ends"
-like "$err" "^send-field: $T/noisy.dev: 0 of [0-9]+ frames refused by the controller \\(checksum errors\\), [1-9][0-9]* answers corrupted; the next command replaced each$" "and the corrupted answers are reported"
+like "$err" "^send-field: $T/noisy.dev: 0 of [0-9]+ frames refused by the controller \\(none\\), [1-9][0-9]* answers corrupted; the next command replaced each$" "and the corrupted answers are reported"
 is "$(tail -n 2 "$T/noisy.log" | cut -f3 | tr '\n' ' ')" "zero projector-off " "the zero frames were taken"
 
 # A signal against the controller: zeroed by frames the controller confirmed, not by

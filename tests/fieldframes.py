@@ -1,6 +1,7 @@
 """fieldframes.py: frames of formats/field-protocol.md by hand, for the tests.
-As a program: reads lines "SEQ CMD PAYLOAD-HEX" and "gap N" (N x 10 ms of silence
-for examples/firmware/host_test.c) and writes the stream. As a module: crc8, frame."""
+As a program: reads lines "SEQ CMD PAYLOAD-HEX", "gap N" (N x 10 ms of silence
+for tests/firmware/host_test.c) and "raw HEX" (bytes as they are: a half frame) and
+writes the stream. As a module: crc8, frame."""
 import sys
 
 
@@ -24,6 +25,8 @@ if __name__ == "__main__":
         w = line.split()
         if w[0] == "gap":
             out += bytes([0xFF, int(w[1])])
+        elif w[0] == "raw":
+            out += bytes.fromhex(w[1])
         else:
             out += frame(int(w[0]), int(w[1]), bytes.fromhex(w[2]) if len(w) > 2 else b"")
     sys.stdout.buffer.write(out)

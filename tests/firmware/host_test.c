@@ -90,6 +90,8 @@ int main(int argc, char **argv)
 	}
 	for (m = 0; m < 5; m++)
 		printf("end\tmagnet\t%d\t%d\n", m, cur[m]);
+	for (m = 0; m < 5; m++)
+		printf("end\ttrue\t%d\t%d\n", m, (duty[m] < 0 ? -1 : 1) * sense(0, m));
 	printf("end\tprojector\t-\t%d\n", proj);
 	printf("end\tarmed\t-\t%d\t%u\n", c.armed, c.trip);
 	return 0;
