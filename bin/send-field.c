@@ -22,6 +22,8 @@ enum { O_RATE = 256, O_IMAX, O_DRY, O_DEVICE, O_BAUD, O_DECODE, O_PROJECTOR, O_R
        O_PTIMEOUT, O_ANNTO, O_MAXWD, O_MAXLATE };
 /* a rotating field sampled fewer times a turn is a polygon, at 2 a line */
 #define MIN_SAMPLES_PER_TURN 10
+/* a loop measured this close to the plan's current is within the calibration's error */
+#define CAL_TOLERANCE 0.97
 
 static int decode(void)
 {
@@ -146,7 +148,13 @@ static void handshake(struct field_link *l, const char *device, double imax, dou
 		double ohm = cal->dohm[m] / 10.0, full_ma = cal->supply_mv / ohm;
 		if (cal->dohm[m] == FIELD_OHM_UNKNOWN || cal->dohm[m] == 0)
 			die("%s: magnet %d carried no current at calibration: an open coil, a dead driver or shunt", device, m);
-		if (full_ma < imax * 1e3)
+		/* the calibration reads a current to about 1% on a 10-bit ADC: a loop within 3%
+		 * of the plan's current clips its peaks, by no more than that */
+		if (full_ma < imax * 1e3 && full_ma >= CAL_TOLERANCE * imax * 1e3)
+			warn("%s: magnet %d's loop measures %.1f ohm at %.2f V: %.0f mA at full duty, %.1f%% short of "
+			     "the plan's %.0f mA at its peaks", device, m, ohm, cal->supply_mv / 1e3, full_ma,
+			     100 * (1 - full_ma / (imax * 1e3)), imax * 1e3);
+		if (full_ma < CAL_TOLERANCE * imax * 1e3)
 			die("%s: magnet %d's loop measures %.1f ohm at %.2f V, so it drives at most %.0f mA; the plan needs "
 			    "%.0f mA (--imax %g scales the field down)", device, m, ohm, cal->supply_mv / 1e3, full_ma,
 			    imax * 1e3, floor(full_ma) / 1e3);

@@ -5,7 +5,7 @@ set -u
 TOP=$(cd "$(dirname "$0")/.." && pwd)
 PATH=$APPFAB_BIN:$PATH
 T=$(mktemp -d "${TMPDIR:-/tmp}/appfab-test.XXXXXX")
-trap 'rm -rf "$T"' EXIT
+trap '[ -n "${KEEP:-}" ] || rm -rf "$T"' EXIT
 n=0
 nfail=0
 

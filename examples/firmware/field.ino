@@ -55,8 +55,13 @@ static void set_duty(void *ctx, int m, int16_t duty)
 	analogWrite(pwm_pin[m], duty < 0 ? -duty : duty);
 }
 
-static uint16_t adc_mV(uint8_t pin) { return (uint16_t)(analogRead(pin) * ADC_REF_MV / 1023); }
-static uint16_t sense(void *ctx, int m) { (void)ctx; return (uint16_t)(adc_mV(sense_pin[m]) * 1000L / SENSE_MV_PER_A); }
+// rounded, not truncated: truncation reads every current low and every loop high
+static uint16_t adc_mV(uint8_t pin) { return (uint16_t)((analogRead(pin) * ADC_REF_MV + 511) / 1023); }
+static uint16_t sense(void *ctx, int m)
+{
+	(void)ctx;
+	return (uint16_t)((adc_mV(sense_pin[m]) * 1000L + SENSE_MV_PER_A / 2) / SENSE_MV_PER_A);
+}
 static uint16_t supply(void *ctx) { (void)ctx; return (uint16_t)(adc_mV(supply_pin) * SUPPLY_DIVIDER); }
 static void projector(void *ctx, int on) { (void)ctx; digitalWrite(projector_pin, on ? HIGH : LOW); }
 static void send(void *ctx, const uint8_t *p, int n) { (void)ctx; Serial.write(p, n); }

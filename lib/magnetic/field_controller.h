@@ -19,8 +19,9 @@
  * filter's ripple and the shunt's tolerance stay inside it. */
 #define FC_OVERCURRENT_PCT 110
 /* Calibration drives each coil in turn at this current (by the nominal loop) and
- * waits for the RC filter and the coil to settle before reading the shunt. */
-#define FC_CAL_MA 100
+ * waits for the RC filter and the coil to settle before reading the shunt: high
+ * enough that a 10-bit ADC reads it to about 1%, brief enough (40 ms) not to warm. */
+#define FC_CAL_MA 250
 #define FC_CAL_SETTLE_MS 40
 #define FC_DUTY_MAX 255
 #define FC_OHM_UNKNOWN 0xFFFF   /* calibration read no current: an open loop */
@@ -189,7 +190,7 @@ static inline void fc_init(struct controller *c, const struct fc_board *b)
 
 static inline int16_t fc_i16(const uint8_t *p) { return (int16_t)(p[0] | p[1] << 8); }
 
-/* Applies one checked command of an armed, idle controller; returns its status. */
+/* Applies one checked command (anything but off only when armed); returns its status. */
 static inline uint8_t fc_command(struct controller *c, const uint8_t *f)
 {
 	uint8_t len = f[3];
@@ -198,13 +199,9 @@ static inline uint8_t fc_command(struct controller *c, const uint8_t *f)
 	if (f[2] == FC_ZERO && len == 0) {
 		fc_zero(c);
 	} else if (f[2] == FC_PROJECTOR && len == 1) {
-		if (f[4] && !c->armed)
-			return FC_DISARMED;
 		fc_projector(c, f[4] != 0);
 	} else if ((f[2] == FC_SET && len == 10) || (f[2] == FC_DIRECTION && len == 7 && c->b->matrix) ||
 	           (f[2] == FC_CALIBRATE && len == 0)) {
-		if (!c->armed)
-			return FC_DISARMED;
 		if (c->cal)
 			return FC_BUSY;
 		if (f[2] == FC_SET) {
@@ -248,6 +245,9 @@ static inline void fc_frame(struct controller *c)
 		fc_zero(c);
 		c->armed = 1, c->trip = FC_TRIP_NONE, c->have_seq = 0;
 		c->last_valid = c->b->millis(c->b->ctx);
+	} else if (!c->armed && f[2] != FC_ZERO && !(f[2] == FC_PROJECTOR && len == 1 && !f[4])) {
+		/* tripped or never armed: only "off" is taken, whatever its number */
+		ack[2] = FC_DISARMED;
 	} else if (c->have_seq && (ahead == 0 || ahead >= 128)) {
 		/* a repeat or an old frame overtaken by newer ones: never applied */
 		ack[2] = FC_STALE;

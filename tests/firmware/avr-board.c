@@ -11,6 +11,7 @@
  *   t pins I0 I1 I2 I3 I4 UV     currents (mA) and projector at the pins, on change
  *   t announce ARMED TRIP        an announcement on the UART
  *   t refused SEQ STATUS         an acknowledgement that is not 0
+ *   t rx SEQ CMD                 a frame's last byte reached the UART
  *   t reset                      the chip restarted (its reset vector ran)
  *   t exit CYCLE                 the firmware left main(): it is dead
  *   end frames N max_cycles M median_cycles K   cycles from a frame's last byte
@@ -55,7 +56,7 @@ static FILE *trace;
 static volatile sig_atomic_t stop;
 static double loop_ohm = 34, supply_mV = 24000;
 /* frame timing: the cycle of the byte that completed a frame, and what was seen */
-static int in_n, in_len;
+static int in_n, in_len, in_seq, in_cmd;
 static uint64_t frame_done_cycle;
 static long nframes;
 static uint32_t cycles[1 << 16];
@@ -85,10 +86,19 @@ static void on_uart_in(struct avr_irq_t *irq, uint32_t v, void *param)
 	(void)irq, (void)param;
 	if (in_n == 0 && v != 0xA5)
 		return;
-	if (++in_n == 4)
+	++in_n;
+	if (in_n == 2)
+		in_seq = (int)v;
+	if (in_n == 3)
+		in_cmd = (int)v;
+	if (in_n == 4)
 		in_len = (int)v;
-	if (in_n >= 4 && in_n == 5 + in_len)
+	if (in_n >= 4 && in_n == 5 + in_len) {
 		frame_done_cycle = avr->cycle, in_n = 0;
+		fprintf(trace, "%.3f\trx\t%d\t%d\n", t_ms(), in_seq, in_cmd);
+	}
+	if (in_n == 4 && in_len > 20)
+		in_n = 0;
 }
 
 static void on_uart_out(struct avr_irq_t *irq, uint32_t v, void *param)
