@@ -15,8 +15,8 @@ cp -RL "$TOP/examples/firmware" "$T/fw"
 (cd "$T/fw" && field-plan --header field.h && make -s) > "$T/avr.log" 2>&1
 ok $? "the firmware builds as its Makefile says"
 ELF=$(ls "$T"/fw/build-uno/*.elf)
-cc -O2 -Wall -Wextra -I/usr/include/simavr -I/usr/include/simavr/parts -o "$T/board" \
-	"$TOP/tests/firmware/avr-board.c" -lsimavrparts -lsimavr -lpthread -lutil -lm 2> "$T/cc.log"
+cc -O2 -Wall -Wextra -I/usr/include/simavr -o "$T/board" \
+	"$TOP/tests/firmware/avr-board.c" -lsimavr -lm 2> "$T/cc.log"
 ok $? "the emulated board (libsimavr) builds"
 # the same folder with the one line the hardware watchdog needs taken out of loop()
 cp -RL "$TOP/examples/firmware" "$T/fw-nowdr"
@@ -106,7 +106,7 @@ ok $? "the pins went off ${gap} ms after the last frame before the freeze"
 is "$(awk -F '\t' -v f="$frz" '$2 == "rx" && $3 == 200 { exit } $2 == "rx" && $1 > f + 500 { printf "%s ", $4 }' "$T/freeze.log")" "2 3 " "on waking send-field sends no current frame, only zero and projector-off"
 is "$(head -n 1 "$T/freeze.raw")" "ack 200 4" "after the trip a current frame is refused as disarmed (4)"
 arm=$(awk -F '\t' -v f="$frz" '$2 == "rx" && $1 > f && $4 == 7 { print $1; exit }' "$T/freeze.log")
-is "$(awk -F '\t' -v f="$frz" -v a="$arm" '$2 == "pins" && $1 > f + 1 && $1 < a && ($3 != 0 || $4 != 0 || $5 != 0 || $6 != 0 || $7 != 0 || $8 != 0)' "$T/freeze.log" | wc -l | tr -d ' ')" 0 "from the trip to the new arming frame no pin is on"
+is "$(awk -F '\t' -v f="$frz" -v g="$gap" -v a="$arm" '$2 == "pins" && $1 > f + g + 1 && $1 < a && ($3 != 0 || $4 != 0 || $5 != 0 || $6 != 0 || $7 != 0 || $8 != 0)' "$T/freeze.log" | wc -l | tr -d ' ')" 0 "from the trip to the new arming frame no pin is on"
 like "$(awk -F '\t' -v a="$arm" '$2 == "pins" && $1 > a && $3 != 0 { print $3; exit }' "$T/freeze.log")" "^(29[0-9]|30[0-9])$" "and after it 300 mA asked drives $(awk -F '\t' -v a="$arm" '$2 == "pins" && $1 > a && $3 != 0 { print $3; exit }' "$T/freeze.log") mA"
 
 # Whatever the host sends, the limit holds at the pins: 30 A asked of a calibrated

@@ -1,6 +1,8 @@
 /* avr-board: the Uno of examples/firmware/field.ino, emulated by simavr: the
  * firmware's ELF, as its Makefile built it, runs on an ATmega328P at 16 MHz in real
- * time, its UART on a pseudo-terminal that send-field opens as it would the board.
+ * time, its UART on a pseudo-terminal that send-field opens as it would the board
+ * (bridged here, in the emulator's own thread: simavr's uart_pty thread aborts
+ * when the host hangs up, and shares one /tmp link between emulators).
  * The coils are modelled at the pins: each magnet's current is its PWM duty (the
  * timer's compare register while the pin is connected to it, else the port level,
  * nothing while the pin is an input) times the supply over the loop's resistance,
@@ -19,18 +21,21 @@
  * Faults: --hang-at MS wedges the CPU where it stands (its instruction becomes a jump
  * to itself) until the next reset; --overcurrent-at MS makes magnet 0's shunt read
  * twice the limit; --loop-ohm and --supply-mv set the model. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <termios.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <simavr/avr_adc.h>
 #include <simavr/avr_uart.h>
-#include <simavr/parts/uart_pty.h>
 #include <simavr/sim_avr.h>
 #include <simavr/sim_elf.h>
 
@@ -62,6 +67,12 @@ static long nframes;
 static uint32_t cycles[1 << 16];
 static unsigned char out_buf[16];
 static int out_n;
+/* the pty's master end, and the UART's flow control: simavr says XOFF when its
+ * receive queue is full */
+static int master = -1, xon = 1;
+
+static void on_xon(struct avr_irq_t *irq, uint32_t v, void *param) { (void)irq, (void)v, (void)param; xon = 1; }
+static void on_xoff(struct avr_irq_t *irq, uint32_t v, void *param) { (void)irq, (void)v, (void)param; xon = 0; }
 
 static void on_term(int s) { (void)s; stop = 1; }
 static double t_ms(void) { return avr->cycle * 1e3 / F_CPU; }
@@ -103,7 +114,11 @@ static void on_uart_in(struct avr_irq_t *irq, uint32_t v, void *param)
 
 static void on_uart_out(struct avr_irq_t *irq, uint32_t v, void *param)
 {
+	unsigned char b = (unsigned char)v;
 	(void)irq, (void)param;
+	/* nobody reading: the byte is lost, as on a real line */
+	if (write(master, &b, 1) < 0)
+		(void)0;
 	if (out_n == 0) {
 		if (v != 0x5A && v != 0x5B && v != 0x5C)
 			return;
@@ -137,9 +152,9 @@ int main(int argc, char **argv)
 	int uv0 = -1, hang_pc = -1, k, m, st;
 	uint16_t hang_saved = 0;
 	elf_firmware_t fw;
-	uart_pty_t pty;
 	struct timespec w0;
-	avr_irq_t *adc[6];
+	avr_irq_t *adc[6], *uart_in;
+	int hold;
 
 	for (k = 1; k < argc; k++) {
 		if (!strcmp(argv[k], "--link") && k + 1 < argc) link = argv[++k];
@@ -182,13 +197,36 @@ int main(int argc, char **argv)
 		return 1;
 	}
 	setvbuf(trace, NULL, _IOLBF, 0);
-	uart_pty_init(avr, &pty);
-	uart_pty_connect(&pty, '0');
+	master = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK);
+	if (master < 0 || grantpt(master) < 0 || unlockpt(master) < 0) {
+		perror("avr-board: posix_openpt");
+		return 1;
+	}
+	/* a slave kept open: the master reads no hang-up between one host and the next */
+	hold = open(ptsname(master), O_RDWR | O_NOCTTY);
 	unlink(link);
-	if (symlink(pty.port[0].slavename, link) < 0) {
+	if (hold < 0 || symlink(ptsname(master), link) < 0) {
 		perror(link);
 		return 1;
 	}
+	{
+		/* raw until a host sets the line: no echo of the board's bytes back to it */
+		struct termios tio;
+		if (tcgetattr(hold, &tio) == 0) {
+			cfmakeraw(&tio);
+			tcsetattr(hold, TCSANOW, &tio);
+		}
+	}
+	{
+		/* simavr copies a UART's output to its own stdout unless told not to */
+		uint32_t f = 0;
+		avr_ioctl(avr, AVR_IOCTL_UART_GET_FLAGS('0'), &f);
+		f &= ~AVR_UART_FLAG_STDIO;
+		avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &f);
+	}
+	uart_in = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
+	avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON), on_xon, NULL);
+	avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XOFF), on_xoff, NULL);
 	avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT), on_uart_in, NULL);
 	avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), on_uart_out, NULL);
 	for (k = 0; k < 6; k++)
@@ -224,6 +262,13 @@ int main(int argc, char **argv)
 			avr->flash[hang_pc] = 0xFF, avr->flash[hang_pc + 1] = 0xCF;   /* rjmp .-2 */
 			fprintf(trace, "%.3f\thang\t0x%04x\n", t, hang_pc);
 			hang_at = -1;
+		}
+		/* what the host wrote, a few bytes at a time as the line's baud rate would */
+		for (k = 0; k < 4 && xon; k++) {
+			unsigned char b;
+			if (read(master, &b, 1) != 1)
+				break;
+			avr_raise_irq(uart_in, b);
 		}
 		/* the shunts and the supply, as the model has them now */
 		for (m = 0; m < 5; m++) {
@@ -263,7 +308,7 @@ int main(int argc, char **argv)
 	qsort(cycles, (size_t)nframes, sizeof *cycles, cmp_u32);
 	fprintf(trace, "end\tframes\t%ld\tmax_cycles\t%u\tmedian_cycles\t%u\n", nframes, nframes ? cycles[nframes - 1] : 0,
 	        nframes ? cycles[nframes / 2] : 0);
-	/* not uart_pty_stop(): it joins a thread that may wait in select() for ever */
+	close(hold);
 	unlink(link);
 	fclose(trace);
 	return st == cpu_Done || st == cpu_Crashed ? 3 : 0;
