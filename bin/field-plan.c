@@ -109,9 +109,14 @@ int main(int argc, char **argv)
 		usage_die("frequency in (0, 50] Hz, times >= 0 and --imax > 0 are needed");
 	if (!(max_tilt > 0 && max_tilt < 90))
 		usage_die("--max-tilt %g is outside (0, 90) degrees", max_tilt);
-	for (const char *q = masks; q && *q; q++)
-		if ((unsigned char)*q < 0x20 || *q == 0x7f)
-			usage_die("--masks holds the control character 0x%02x: give a plain path prefix", (unsigned char)*q);
+	if (masks) {
+		int len;
+		unsigned code;
+		if (text_control_at(masks, &len, &code) >= 0)
+			usage_die("--masks holds the control character 0x%02x: give a plain path prefix", code);
+		if (!*masks)
+			usage_die("--masks is empty: give a path prefix");
+	}
 	if (!(pitch > 0 && pitch <= 1e4) || !(resolution > 0 && resolution <= 1e5))
 		usage_die("--pitch in (0, 10000] um and --resolution in (0, 100000] um");
 	if (bump >= 0 && bump_um >= 0)

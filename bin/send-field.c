@@ -256,12 +256,14 @@ int main(int argc, char **argv)
 	if (imax < 0)
 		imax = plan_imax;
 	masks = afs_meta_get(&f, "masks");
-	for (s = masks; s && *s; s++)
-		if ((unsigned char)*s < 0x20 || (unsigned char)*s == 0x7f || ((unsigned char)*s >= 0x80 && (unsigned char)*s <= 0x9f))
-			afs_die(&r, "meta masks holds the control byte 0x%02x: not a path a projector should get",
-			        (unsigned char)*s);
-	if (masks && !*masks)
-		afs_die(&r, "meta masks is empty: not a path a projector should get");
+	if (masks) {
+		int len;
+		unsigned code;
+		if (text_control_at(masks, &len, &code) >= 0)
+			afs_die(&r, "meta masks holds the control character 0x%02x: not a path a projector should get", code);
+		if (!*masks)
+			afs_die(&r, "meta masks is empty: not a path a projector should get");
+	}
 	plan = eafs_read_all_f64(&r, &f, &n);
 	np = (int)f.axis[0].count;
 	for (p = 0; p < np; p++) {

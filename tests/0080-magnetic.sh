@@ -323,6 +323,95 @@ is "$st:$err" "1:send-field: pass 1: the projector command $T/fail.sh 1 $T/pm;to
 err=$(field-plan --height "$T/bump.pgm" --masks "$(printf 'a\tb')" -o "$T/none.afs" 2>&1); st=$?
 is "$st:$(echo "$err" | head -n 1)" "2:field-plan: --masks holds the control character 0x09: give a plain path prefix" "a mask prefix with a control character is refused at the start"
 
+# A mask prefix that looks like an option, or holds a C1 control, reaches nobody as
+# such: a relative path is passed as ./PATH, and the cure pass's word "white" is
+# never a path (paths start with / or ./).
+field-plan --height "$T/bump.pgm" --levels 2 --align 0.3 --cure 0.1 --final-cure 0.05 --masks=--help -o "$T/dash.afs"
+rm -f "$T/proj.args"
+(cd "$T" && send-field --dry-run --projector "$T/proj.sh" "$T/dash.afs" > /dev/null)
+is "$(cat "$T/proj.args" | tr '\n' ' ')" "1|./--help-01.png 2|./--help-02.png 3|white " "a mask prefix --help reaches the projector as ./--help-NN.png"
+err=$(field-plan --height "$T/bump.pgm" --masks "$(printf 'a\302\233b')" -o "$T/none.afs" 2>&1); st=$?
+is "$st:$(echo "$err" | head -n 1)" "2:field-plan: --masks holds the control character 0x9b: give a plain path prefix" "a mask prefix with U+009B (CSI) is refused"
+field-plan --height "$T/bump.pgm" --levels 1 --masks "$(printf 'm\321\200\305\221')" -o "$T/utf.afs" 2> /dev/null
+ok $? "a mask prefix of Cyrillic and Hungarian letters (continuation bytes 0x80, 0x91) is taken"
+
+# The handshake refuses what cannot carry the plan safely, before any current.
+start_sim longdog --watchdog-ms 5000
+err=$(send-field --device "$T/longdog.dev" "$T/short.afs" 2>&1); st=$?
+kill -TERM $sim; wait $sim
+is "$st:$(echo "$err" | head -n 1)" "1:send-field: $T/longdog.dev: the controller's watchdog is 5000 ms, above the 250 ms this run allows (--max-watchdog): a host that dies would leave the magnets on that long" "a controller announcing a 5 s watchdog is refused"
+is "$(awk -F '\t' '$3 == "set"' "$T/longdog.log" | wc -l | tr -d ' ')" 0 "is sent no current"
+start_sim ohm40 --loop-ohm 40
+err=$(send-field --device "$T/ohm40.dev" "$T/short.afs" 2>&1); st=$?
+kill -TERM $sim; wait $sim
+like "$st:$(echo "$err" | head -n 1)" "^1:send-field: $T/ohm40.dev: magnet 0's loop measures (39\\.9|40\\.0) ohm at 24\\.00 V, so it drives at most 60[0-2] mA; the plan needs 700 mA \\(--imax 0\\.60[0-2]? scales the field down\\)$" "a 40 ohm loop cannot drive the plan: refused, with the --imax that fits"
+is "$(awk -F '\t' '$3 == "set"' "$T/ohm40.log" | wc -l | tr -d ' ')" 0 "is sent no current"
+start_sim ohm20 --loop-ohm 20
+send-field --device "$T/ohm20.dev" "$T/short.afs"
+ok $? "a 20 ohm loop (the firmware assumes 34) runs"
+kill -TERM $sim; wait $sim
+peak=$(awk -F '\t' '$3 == "set" { for (i = 9; i <= 13; i++) { v = $i < 0 ? -$i : $i; if (v > m) m = v } } END { print m }' "$T/ohm20.log")
+want=$(send-field --dry-run "$T/short.afs" | send-field --decode | awk -F '\t' 'NR > 1 && $2 == "set" { for (i = 3; i <= 7; i++) { v = $i < 0 ? -$i : $i; if (v > m) m = v } } END { print m }')
+near "$peak" "$want" 5 "its coils carry at most $peak mA for $want asked (uncalibrated: $((want * 34 / 20)))"
+start_sim short --short-after 40
+err=$(send-field --device "$T/short.dev" "$T/plan.afs" 2>&1); st=$?
+sleep 0.1; kill -TERM $sim; wait $sim
+is "$st:$(echo "$err" | head -n 1)" "1:send-field: $T/short.dev: the controller has tripped: over-current; its outputs are off until a new run arms it" "a coil that shorts mid-run trips the controller, and send-field says so"
+is "$(grep -c tripped-over-current "$T/short.log")" 1 "the simulated shunt tripped it"
+
+# The line is set whole: flow control, two stop bits and a parity a previous program
+# left on the port are gone after the run, read back from the line.
+start_sim line
+$PY -c 'import sys, termios
+f = open(sys.argv[1], "rb", buffering=0); fd = f.fileno(); t = termios.tcgetattr(fd)
+t[0] |= termios.IXOFF | termios.IXON; t[2] |= termios.CRTSCTS | termios.CSTOPB | termios.PARENB
+termios.tcsetattr(fd, termios.TCSANOW, t)' "$T/line.dev"
+send-field --device "$T/line.dev" "$T/short.afs"
+ok $? "a port left with CRTSCTS, CSTOPB, PARENB and IXON/IXOFF: the run goes through"
+flags=$($PY -c 'import sys, termios
+f = open(sys.argv[1], "rb", buffering=0); t = termios.tcgetattr(f.fileno())
+print(" ".join(n for n in ("IXON", "IXOFF", "CRTSCTS", "CSTOPB", "PARENB") if (t[0] if n.startswith("IX") else t[2]) & getattr(termios, n)) or "none",
+      "CS8" if t[2] & termios.CSIZE == termios.CS8 else "not-CS8", "CLOCAL" if t[2] & termios.CLOCAL else "", "HUPCL" if t[2] & termios.HUPCL else "")' "$T/line.dev")
+kill -TERM $sim; wait $sim
+is "$flags" "none CS8 CLOCAL HUPCL" "and the line holds 8N1, no flow control, CLOCAL and HUPCL"
+
+# One controller, one host: a second run on a locked port is refused before a byte;
+# and a controller not reset between runs takes the second run whole.
+start_sim lock
+send-field --device "$T/lock.dev" "$T/plan.afs" 2> /dev/null &
+sf=$!
+wait_for "$T/lock.log" 600
+err=$(send-field --device "$T/lock.dev" "$T/short.afs" 2>&1); st=$?
+kill -TERM $sf; wait $sf 2> /dev/null
+is "$st:$err" "1:send-field: $T/lock.dev: in use by another run (locked): one controller takes one host" "a second run on a port in use is refused"
+send-field --device "$T/lock.dev" "$T/short.afs" 2> "$T/again.err"; st=$?
+kill -TERM $sim; wait $sim
+is "$st:$(cat "$T/again.err")" "0:" "a third run on the same controller, not reset: no frame refused, nothing said"
+
+# A terminal's stop (^Z, SIGTSTP): zeroed and confirmed first, then stopped; on SIGCONT
+# the run ends, since a pass cannot resume in the middle.
+start_sim tstp
+dfl send-field --device "$T/tstp.dev" "$T/plan.afs" 2> "$T/tstp.err" &
+sf=$!
+wait_for "$T/tstp.log" 600
+kill -TSTP $sf
+for i in $(seq 40); do [ "$(ps -o stat= -p $sf | cut -c1)" = T ] && break; sleep 0.05; done
+state=$(ps -o stat= -p $sf | cut -c1)
+last=$(tail -n 2 "$T/tstp.log" | cut -f3 | tr '\n' ' ')
+kill -CONT $sf; wait $sf; st=$?
+kill -TERM $sim; wait $sim
+is "$state:$last" "T:zero projector-off " "SIGTSTP: zero and projector-off confirmed, then the process stops"
+is "$st:$(tail -n 1 "$T/tstp.err")" "1:send-field: $T/tstp.dev: continued after Stopped: a pass cannot resume in the middle; start the run again" "on SIGCONT it ends with exit 1"
+
+# The held field is bounded by the coils' heat: on coils rated 100 mA continuous with
+# a 10 s time constant, a hung projector is killed when the held currents would pass
+# the rating, before --projector-timeout.
+start_sim heat --cont-ma 100 --tau-s 10
+err=$(send-field --device "$T/heat.dev" --projector "$T/hang.sh" "$T/proj.afs" 2>&1); st=$?
+sleep 0.1; kill -TERM $sim; wait $sim
+like "$st:$err" "^1:send-field: pass 1: the projector command $T/hang.sh did not finish within [0-9.]+ s, as long as the held field may heat the coils" "a hung projector on hot coils is killed at the heat bound"
+is "$(grep -c tripped "$T/heat.log")" 0 "before the controller's own heat trip"
+
 # The field's frequency against the command rate: 20 Hz at 100 commands a second.
 field-plan --height "$T/bump.pgm" --levels 2 --freq 20 -o "$T/fast.afs"
 err=$(send-field --dry-run "$T/fast.afs" 2>&1 > "$T/none.bin"); st=$?

@@ -189,3 +189,28 @@ void progress_end(void)
 		fputc('\n', stderr);
 	progress_shown = 0;
 }
+
+long text_control_at(const char *s, int *len, unsigned *code)
+{
+	const unsigned char *p = (const unsigned char *)s;
+	long i = 0;
+	while (p[i]) {
+		unsigned c = p[i];
+		int n = c >= 0xF0 && c < 0xF5 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 && c < 0xE0 ? 2 : 1, k;
+		if (c >= 0xF5)
+			n = 1;
+		for (k = 1; k < n; k++)
+			if ((p[i + k] & 0xC0) != 0x80)
+				n = 1;
+		if (n == 1 && (c < 0x20 || (c >= 0x7F && c <= 0x9F))) {
+			*len = 1, *code = c;
+			return i;
+		}
+		if (n == 2 && c == 0xC2 && p[i + 1] <= 0x9F) {
+			*len = 2, *code = p[i + 1];
+			return i;
+		}
+		i += n;
+	}
+	return -1;
+}

@@ -37,6 +37,11 @@ long parse_long(const char *s, long lo, long hi, const char *what);
 int parse_doubles(const char *s, double *out, int max, const char *what);
 
 /* Progress for long work, only when stderr is a terminal and not --quiet. */
+/* The first control character in s that a terminal would act on, or -1: C0 and DEL,
+ * C1 as UTF-8 (U+0080..U+009F) and raw 0x80..0x9f bytes that are not part of a UTF-8
+ * character (an 8-bit terminal's CSI). *len gets its length in bytes, *code its
+ * value. UTF-8 letters whose continuation bytes fall in 0x80..0x9f are not controls. */
+long text_control_at(const char *s, int *len, unsigned *code);
 void progress(const char *what, double done, double total);
 void progress_end(void);
 

@@ -9,6 +9,7 @@
 #include "lobe_inverse.h"
 #include "magnet.h"
 #include "unit.h"
+#include "util.h"
 
 /* The thesis's measure of anisotropy (3.7.3): the lobe over azimuths of a light at
  * 45 degrees elevation, seen from the normal; the ratio of its largest and smallest. */
@@ -180,6 +181,27 @@ START_TEST(acks_match_frames)
 }
 END_TEST
 
+START_TEST(mask_controls)
+{
+	int len;
+	unsigned code;
+	/* letters of other scripts pass, though their continuation bytes lie in 0x80..0x9f */
+	ck_assert_int_eq(text_control_at("masks/\xd1\x80\xc5\x91\xc4\x80-x", &len, &code), -1);
+	ck_assert_int_eq(text_control_at("pm\x01x", &len, &code), 2);
+	ck_assert_uint_eq(code, 0x01);
+	/* U+009B (CSI) in UTF-8, and a raw 8-bit CSI */
+	ck_assert_int_eq(text_control_at("ab\xc2\x9b[2J", &len, &code), 2);
+	ck_assert_int_eq(len, 2);
+	ck_assert_uint_eq(code, 0x9b);
+	ck_assert_int_eq(text_control_at("ab\x9b[2J", &len, &code), 2);
+	ck_assert_int_eq(len, 1);
+	/* a lead byte without its continuation is not a letter */
+	ck_assert_int_eq(text_control_at("a\xd1\x85", &len, &code), -1);
+	ck_assert_int_eq(text_control_at("a\xd1 \x85", &len, &code), 3);
+	ck_assert_int_eq(text_control_at("\x7f", &len, &code), 0);
+}
+END_TEST
+
 START_TEST(announcement_read)
 {
 	struct field_acks a;
@@ -247,6 +269,7 @@ Suite *suite_flake(void)
 	tcase_add_test(tc, tilted_spiral_moves_towards_normal);
 	tcase_add_test(tc, acks_match_frames);
 	tcase_add_test(tc, announcement_read);
+	tcase_add_test(tc, mask_controls);
 	tcase_add_test(tc, current_matrix_exact);
 	suite_add_tcase(s, tc);
 	return s;
