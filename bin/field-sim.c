@@ -213,8 +213,14 @@ int main(int argc, char **argv)
 			} else {
 				if (good && ++frames && nak && frames % nak == 0)
 					buf[4 + L] ^= 0xFF;   /* as if the line had corrupted this frame */
-				if (frames == short_after)
-					s.loop_ohm[0] = ohm / 10;   /* magnet 0's coil shorts across most of its turns */
+				if (frames == short_after) {
+					/* the coil carrying most shorts across most of its turns */
+					int big = 0;
+					for (m = 1; m < FC_CHANNELS; m++)
+						if (abs(s.duty[m]) > abs(s.duty[big]))
+							big = m;
+					s.loop_ohm[big] = ohm / 10;
+				}
 				for (i = 0; i < 5 + L; i++)
 					if (fc_byte(&ctl, buf[i]))
 						log_frame(&s, &ctl);

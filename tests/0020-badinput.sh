@@ -116,6 +116,7 @@ mkplan() {  # mkplan CASE GOOD OUT: the good field plan with one defect
 	set -- "$1" "$2" "$3" -m imax_a=0.7
 	[ "$1" = no-imax ] && set -- "$1" "$2" "$3"
 	[ "$1" = control-masks ] && set -- "$@" -m "masks=pm$(printf '\001')x"
+	[ "$1" = c1-masks ] && set -- "$@" -m "masks=pm$(printf '\302\233')x"
 	c=$1 good=$2 out=$3; shift 3
 	afs-dump -f 1 "$good" | awk -F '\t' -v OFS='\t' -v c="$c" 'c == "fast-field" && NR == 3 { $11 = 20 } { print }' |
 		afs-pack -k field-plan "$@" -a pass:"$np" -a channel > "$out"
@@ -132,6 +133,10 @@ mkplan() {  # mkplan CASE GOOD OUT: the good field plan with one defect
 controller_cases='silent|no announcement from the controller within 300 ms
 old-firmware|the controller speaks protocol 1 with 5 channels
 weak-driver|the controller.s limit is 500 mA, the plan needs 700 mA
+long-watchdog|the controller.s watchdog is 5000 ms, above the 250 ms this run allows
+weak-loop|magnet 0.s loop measures (39.9|40.0) ohm at 24.00 V, so it drives at most 60[0-2] mA
+shorted-coil|the controller has tripped: over-current
+locked-port|in use by another run \(locked\)
 projector-hangs|the projector command .* did not finish within 0.3 s'
 check_controller() {  # program args case want
 	prog=$1 c=$3 want=$4 dev=$T/sim-$3.dev opt= plan=$T/good-field-plan.afs cargs=$2
@@ -139,6 +144,9 @@ check_controller() {  # program args case want
 	silent) opt=--no-announce; cargs="$cargs --announce-timeout 300" ;;
 	old-firmware) opt="--announce-version 1" ;;
 	weak-driver) opt="--limit 500" ;;
+	long-watchdog) opt="--watchdog-ms 5000" ;;
+	weak-loop) opt="--loop-ohm 40" ;;
+	shorted-coil) opt="--short-after 5" ;;
 	projector-hangs) printf '#!/bin/sh\nsleep 30\n' > "$T/hang.sh"; chmod +x "$T/hang.sh"
 		cargs="$cargs --projector $T/hang.sh --projector-timeout 0.3" ;;
 	esac
@@ -146,17 +154,24 @@ check_controller() {  # program args case want
 	field-sim --link "$dev" --log "$T/sim.log" $opt &
 	sim=$!
 	for i in $(seq 50); do [ -e "$dev" ] && break; sleep 0.05; done
+	holder=
+	if [ "$c" = locked-port ]; then
+		flock "$dev" sleep 30 &
+		holder=$!
+		sleep 0.2
+	fi
 	a=$(printf '%s' "$cargs" | sed "s#{dev}#$dev#g; s#{good-field-plan}#$plan#g")
 	# shellcheck disable=SC2086
 	$prog $a > "$T/stdout" 2> "$T/err"
 	st=$?
+	[ -n "$holder" ] && { kill $holder; wait $holder 2> /dev/null; }
 	kill -TERM $sim; wait $sim
 	name=$dev
 	[ "$c" = projector-hangs ] && name="pass 1"
 	is "$st" 1 "$prog $cargs: $c: exit 1"
 	is "$(wc -l < "$T/err" | tr -d ' ')" 1 "$prog $cargs: $c: one line on stderr"
 	like "$(cat "$T/err")" "^$prog: $name[^:]*: ($want)" "$prog $cargs: $c: message names program, device and defect"
-	if [ "$c" = projector-hangs ]; then
+	if [ "$c" = projector-hangs ] || [ "$c" = shorted-coil ]; then
 		is "$(tail -n 2 "$T/sim.log" | cut -f3 | tr '\n' ' ')" "zero projector-off " "$prog $cargs: $c: the run ends zeroed"
 	else
 		is "$(awk -F '\t' '$3 == "set" { for (i = 4; i <= 8; i++) if ($i != 0) k++ } END { print k + 0 }' "$T/sim.log")" 0 "$prog $cargs: $c: no current sent"
@@ -181,7 +196,7 @@ check_case() {  # program args kind case want
 	wrong-dims) { head -c 4 "$good"; printf '\133\0\0\0'; tail -c +9 "$good"; } > "$in" ;;
 	long-merl) { cat "$good"; printf '12345678'; } > "$in" ;;
 	not-a-number) case $kind in targets) sed '2s/\t10\t/\tten\t/' "$good" ;; cal) sed '2s/\t[^\t]*/\tx/3' "$good" ;; *) sed '2s/1/x1/' "$good" ;; esac > "$in" ;;
-	no-imax|control-masks|fast-field|old-plan) mkplan "$c" "$good" "$in" ;;
+	no-imax|control-masks|c1-masks|fast-field|old-plan) mkplan "$c" "$good" "$in" ;;
 	bad-label) sed '2s/^0/300/' "$good" > "$in" ;;
 	far-width) sed '3s/\t15\t/\t40\t/' "$good" > "$in" ;;
 	far-tilt) sed '2s/\t10\t/\t80\t/' "$good" > "$in" ;;
@@ -281,6 +296,7 @@ wide-gap|frame 4: [0-9]+ sections are narrower than the printer's resolution of 
 	[ "$kind" = field-plan ] && list="$cases
 no-imax|frame 1: no meta imax_a
 control-masks|frame 1: meta masks holds the control character 0x01
+c1-masks|frame 1: meta masks holds the control character 0x9b
 fast-field|frame 1: pass 2: a 20 Hz field sampled at --rate 100 Hz gets 5.0 commands a turn
 old-plan|frame 2: the current matrix must be 5 x 3"
 	[ "$kind" = fibres ] && list="$cases
