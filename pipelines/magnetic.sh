@@ -39,7 +39,7 @@ field-plan --labels "$out/labels.pgm" --targets "$out/targets.tsv" --pitch 50 --
 	--predict "$out/label-predicted.png" -o "$out/label-plan.afs"
 send-field --dry-run "$out/plan.afs" > "$out/commands.bin"
 send-field --decode < "$out/commands.bin" > "$out/commands.tsv"
-awk -F '\t' '$1 ~ /^(full_field|pair_field|dense_|protocol_)/ { printf "magnetic: %s %s\n", $1, $2 }' "$out/report.tsv"
+awk -F '\t' '$1 ~ /^(full_field|pair_field|out_of_sample_angle|out_of_sample_normal_error_max|protocol_)/ { printf "magnetic: %s %s\n", $1, $2 }' "$out/report.tsv"
 afs-dump -f 1 "$out/plan.afs" | awk -F '\t' 'NR > 1 { t += $12 + $13; n++ } END { printf "magnetic: %d passes, %.0f s of printing\n", n, t }'
 awk -F '\t' 'NR > 1 { c[$2]++ } END { printf "magnetic: %d current commands, %d projector switches, ending with %s\n", c["set"], c["projector-on"] + c["projector-off"], "zero" in c ? "zero current" : "?" }' "$out/commands.tsv"
 afs-dump -f 1 "$out/plan.afs" | awk -F '\t' 'NR > 1 { c[$2]++ } END { printf "magnetic: schedules: %d circular, %d spiral, %d line\n", c[1], c[2], c[3] }'

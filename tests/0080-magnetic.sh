@@ -18,22 +18,29 @@ print("%.4f %.4f" % (c[3] / -x, c[3 + 12 + 2] / (x * f(16, 25, 20) / f(20, 25, 2
 PY
 )" "1.0000 0.9999" "the +x magnet's centre field is 9 / 1.4 mT/A, the z magnet's the closed form's to 0.02%"
 
-# The report: in sample, out of sample on a dense grid, the thesis's protocol, the
-# perceived normal; the five-magnet solve beats the naive drive everywhere.
+# The report: in sample, out of sample on grids off every solve position, the
+# thesis's protocol, the perceived normal, and magnets built within tolerances; the
+# five-magnet solve beats the naive drive everywhere.
 field-plan --report "$T/report" > "$T/stdout"
 ok $? "field-plan --report FILE"
 is "$(wc -c < "$T/stdout" | tr -d ' ')" 0 "and nothing on standard output"
 get() { awk -F '\t' -v k="$1" '$1 == k { print $2 }' "$T/report"; }
 near "$(get full_field_mT)" 5.837 0.001 "full field at 0.7 A in the simulated geometry (the exact least-squares map)"
-for w in in_sample dense centre protocol; do
-	mean=$(get ${w}_angle_error_mean_deg) max=$(get ${w}_angle_error_max_deg) nmean=$(get ${w}_naive_angle_error_mean_deg) nmax=$(get ${w}_naive_angle_error_max_deg)
+for w in in_sample out_of_sample centre protocol protocol_tolerance tolerance; do
+	mx=max; case $w in *tolerance) mx=max_mean ;; esac
+	mean=$(get ${w}_angle_error_mean_deg) max=$(get ${w}_angle_error_${mx}_deg) nmean=$(get ${w}_naive_angle_error_mean_deg) nmax=$(get ${w}_naive_angle_error_${mx}_deg)
 	awk -v a="$mean" -v b="$nmean" -v c="$max" -v d="$nmax" 'BEGIN { exit !(a < b && c < d) }'
 	ok $? "$w: angle error of 5 magnets $mean/$max degrees, naive $nmean/$nmax (mean/max)"
 done
-is "$(get dense_positions):$(get dense_area_mm):$(get centre_positions)" "289:8:81" "the dense grid: 17 x 17 over 8 x 8 mm; the centre 9 x 9 over 2 x 2 mm"
-like "$(get dense_normal_error_mean_deg):$(get dense_normal_error_max_deg)" "^[0-9]\.[0-9][0-9]:[0-9]\.[0-9][0-9]$" "the perceived normal's error is reported ($(get dense_normal_error_mean_deg)/$(get dense_normal_error_max_deg))"
+is "$(get out_of_sample_positions):$(get out_of_sample_area_mm):$(get centre_positions)" "256:7.5:64" "out of sample: 16 x 16 over 7.5 x 7.5 mm; the centre 8 x 8 over 1.75 x 1.75 mm"
+like "$(get out_of_sample_normal_error_mean_deg):$(get out_of_sample_normal_error_max_deg)" "^[0-9]\.[0-9][0-9]:[0-9]\.[0-9][0-9]$" "the perceived normal's error is reported ($(get out_of_sample_normal_error_mean_deg)/$(get out_of_sample_normal_error_max_deg))"
+# built within tolerances the solve is worse than on its own model, and still better
+# than the naive drive is on its own model
+awk -v t="$(get protocol_tolerance_angle_error_mean_deg)" -v i="$(get protocol_angle_error_mean_deg)" -v n="$(get protocol_naive_angle_error_mean_deg)" 'BEGIN { exit !(t > i && t < n) }'
+ok $? "the protocol under tolerances: $(get protocol_tolerance_angle_error_mean_deg) mean, between in sample $(get protocol_angle_error_mean_deg) and naive $(get protocol_naive_angle_error_mean_deg)"
+is "$(get tolerance_draws):$(get tolerance_position_mm):$(get tolerance_strength_percent):$(get tolerance_tilt_deg)" "100:1:5:2" "100 builds within 1 mm, 5% and 2 degrees"
 # the README's figures are the report's
-for k in protocol_angle_error_mean_deg protocol_angle_error_max_deg protocol_naive_angle_error_mean_deg protocol_naive_angle_error_max_deg dense_angle_error_max_deg dense_normal_error_max_deg full_field_mT pair_field_mT full_field_loss_percent; do
+for k in protocol_angle_error_mean_deg protocol_angle_error_max_deg protocol_naive_angle_error_mean_deg protocol_naive_angle_error_max_deg out_of_sample_angle_error_mean_deg out_of_sample_angle_error_max_deg out_of_sample_normal_error_max_deg protocol_tolerance_angle_error_mean_deg protocol_tolerance_angle_error_max_mean_deg protocol_tolerance_angle_error_max_worst_deg protocol_tolerance_naive_angle_error_mean_deg protocol_tolerance_naive_angle_error_max_mean_deg protocol_tolerance_naive_angle_error_max_worst_deg full_field_mT pair_field_mT full_field_loss_percent; do
 	grep -q "$k $(get $k)" "$TOP/README.md"; ok $? "README quotes $k $(get $k)"
 done
 

@@ -67,12 +67,48 @@ static void cylinder(const struct magnet_shape *g, const double x[3], double B[3
 	}
 }
 
-void calibration_simulate_grid(struct calibration *cal, double half, double step)
+void magnets_nominal(struct magnet_set *s)
+{
+	int m;
+	for (m = 0; m < NMAG; m++) {
+		memcpy(s->face_mm[m], magnets[m].face, sizeof magnets[m].face);
+		memcpy(s->axis[m], magnets[m].axis, sizeof magnets[m].axis);
+		s->radius_mm[m] = magnets[m].radius, s->length_mm[m] = magnets[m].length;
+		s->strength[m] = 1;
+	}
+}
+
+static double uniform(unsigned long long *seed)
+{
+	unsigned long long z = (*seed += 0x9E3779B97F4A7C15ULL);
+	z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+	z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+	return ((z ^ (z >> 31)) >> 11) * 0x1p-53;
+}
+
+void magnets_perturb(struct magnet_set *s, double pos_mm, double strength_frac, double tilt_deg,
+                     unsigned long long *seed)
+{
+	int m, c;
+	for (m = 0; m < NMAG; m++) {
+		double u[3], v[3], t = tilt_deg * M_PI / 180 * uniform(seed), ph = 2 * M_PI * uniform(seed), a[3];
+		for (c = 0; c < 3; c++)
+			s->face_mm[m][c] += pos_mm * (2 * uniform(seed) - 1);
+		s->strength[m] *= 1 + strength_frac * (2 * uniform(seed) - 1);
+		perpendicular_basis(s->axis[m], u, v);
+		for (c = 0; c < 3; c++)
+			a[c] = cos(t) * s->axis[m][c] + sin(t) * (cos(ph) * u[c] + sin(ph) * v[c]);
+		memcpy(s->axis[m], a, sizeof a);
+	}
+}
+
+void calibration_simulate_set(struct calibration *cal, const struct magnet_set *s, double half, double step)
 {
 	static const double centre[3] = {0, 0, 0};
 	double b0[3], mpa;
 	int k = (int)lround(2 * half / step) + 1, i, j, m, c, p = 0;
-	/* magnetisation per ampere: the x pair at 0.7 A makes 9 mT at the centre */
+	/* magnetisation per ampere of the nominal magnets: the x pair at 0.7 A makes
+	 * 9 mT at the centre; a built magnet has its share of it */
 	cylinder(&magnets[0], centre, b0);
 	mpa = 9e-3 / (2 * 0.7 * fabs(b0[0]));
 	cal->np = k * k;
@@ -83,12 +119,23 @@ void calibration_simulate_grid(struct calibration *cal, double half, double step
 			double x[3] = {-half + step * i, -half + step * j, 0};
 			memcpy(cal->pos + 3 * p, x, sizeof x);
 			for (m = 0; m < NMAG; m++) {
+				struct magnet_shape g;
 				double B[3];
-				cylinder(&magnets[m], x, B);
+				memcpy(g.face, s->face_mm[m], sizeof g.face);
+				memcpy(g.axis, s->axis[m], sizeof g.axis);
+				g.radius = s->radius_mm[m], g.length = s->length_mm[m];
+				cylinder(&g, x, B);
 				for (c = 0; c < 3; c++)
-					cal->R[(p * NMAG + m) * 3 + c] = B[c] * mpa * 1e3;   /* mT per A */
+					cal->R[(p * NMAG + m) * 3 + c] = B[c] * mpa * s->strength[m] * 1e3;   /* mT per A */
 			}
 		}
+}
+
+void calibration_simulate_grid(struct calibration *cal, double half, double step)
+{
+	struct magnet_set s;
+	magnets_nominal(&s);
+	calibration_simulate_set(cal, &s, half, step);
 }
 
 void calibration_simulate(struct calibration *cal) { calibration_simulate_grid(cal, 4, 2); }
@@ -247,7 +294,7 @@ static double angle_deg(const double a[3], const double b[3])
 void field_angle_error(const struct calibration *solve, const struct calibration *eval, const struct field_fit *fit,
                        int naive, const double (*dirs)[3], int ndirs, struct field_error *e)
 {
-	static double grid[1024][3];
+	double grid[1024][3];   /* on the stack: the tolerance study calls this from threads */
 	int k, p;
 	double sum = 0;
 	if (!dirs)

@@ -30,6 +30,21 @@ struct field_fit {
 /* u, v: unit vectors with n, u, v right-handed and orthonormal (n unit). */
 void perpendicular_basis(const double n[3], double u[3], double v[3]);
 
+/* The magnets as built: each face's centre and axis, its size, and its strength per
+ * ampere as a share of the nominal (the thesis geometry, magnets_nominal). */
+struct magnet_set {
+	double face_mm[NMAG][3], axis[NMAG][3];
+	double radius_mm[NMAG], length_mm[NMAG];
+	double strength[NMAG];
+};
+void magnets_nominal(struct magnet_set *s);
+/* A build within tolerances: each face moved by up to pos_mm along each axis, each
+ * strength off by up to strength_frac, each axis tilted by up to tilt_deg in any
+ * direction, all uniform; *seed advances (splitmix64), so a seed is one build. */
+void magnets_perturb(struct magnet_set *s, double pos_mm, double strength_frac, double tilt_deg,
+                     unsigned long long *seed);
+/* The response of set s on the square grid of half-width half (mm) at step. */
+void calibration_simulate_set(struct calibration *cal, const struct magnet_set *s, double half, double step);
 void calibration_simulate_grid(struct calibration *cal, double half, double step);
 void calibration_simulate(struct calibration *cal);
 void calibration_free(struct calibration *cal);
