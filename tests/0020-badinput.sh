@@ -20,6 +20,7 @@ printf 'P2\n4 2\n255\n0 1 1 0 0 1 1 0\n' > "$T/good-labels.pgm"
 cp "$T/bump.pgm" "$T/good-image.pgm"
 $PY "$TOP/tests/mkmaps.py" pfm "$T/good-pbr.pfm" 4 2 0.5,0.5,0.5
 field-plan --write-calibration "$T/good-cal.tsv"
+magnet-fit --simulate 0 --noise-mt 0 -o "$T/good-hall.tsv"
 
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n1\t3\t4\n' > "$T/good.tsv"
 $PY "$TOP/examples/fibres/shapes.py" plane 20 4 > "$T/good.obj"
@@ -91,6 +92,17 @@ devfull|write error: No space left on device|cannot create.*No space left on dev
 cal_cases='empty|line 1: not a calibration table
 one-position|1 positions: at least 2 are needed
 singular|the magnets. response is singular
+not-a-number|line 2: field 4 is not a finite number
+unreadable|cannot open
+unwritable|cannot create
+devfull|write error: No space left on device|cannot create.*No space left on device'
+
+# magnet-fit's Hall-probe readings
+hall_cases='empty|line 1: not a Hall-probe reading table
+too-few|magnet 4 has 3 readings: at least 6 are needed
+inconsistent|lines 2 and 127: magnet 0 reads .* mT/A apart at the same point: the readings are inconsistent
+out-of-range|line 2: field 900 mT is beyond what these magnets make
+bad-magnet|line 2: magnet 7 is not one of 0 to 4
 not-a-number|line 2: field 4 is not a finite number
 unreadable|cannot open
 unwritable|cannot create
@@ -184,10 +196,10 @@ check_case() {  # program args kind case want
 	[ "$kind" = tsv ] && good=$T/good.tsv
 	[ "$kind" = merl ] && good=$T/good.merl
 	[ "$kind" = mesh ] && good=$T/good.obj
-	case $kind in targets|cal) good=$T/good-$kind.tsv ;; image) good=$T/good-image.pgm ;; pbr) good=$T/good-pbr.pfm ;; esac
+	case $kind in targets|cal|hall) good=$T/good-$kind.tsv ;; image) good=$T/good-image.pgm ;; pbr) good=$T/good-pbr.pfm ;; esac
 	in=$T/in-$c.afs out=$T/out/result.afs extra=
 	[ "$kind" = mesh ] && in=$T/in-$c.obj
-	case $kind in targets|cal) in=$T/in-$c.tsv ;; image) in=$T/in-$c.pgm ;; pbr) in=$T/in-$c.pfm ;; esac
+	case $kind in targets|cal|hall) in=$T/in-$c.tsv ;; image) in=$T/in-$c.pgm ;; pbr) in=$T/in-$c.pfm ;; esac
 	rm -rf "$T/out"; mkdir -p "$T/out"
 	case $c in
 	empty) : > "$in" ;;
@@ -195,13 +207,12 @@ check_case() {  # program args kind case want
 	truncated-merl) head -c 1000 "$good" > "$in" ;;
 	wrong-dims) { head -c 4 "$good"; printf '\133\0\0\0'; tail -c +9 "$good"; } > "$in" ;;
 	long-merl) { cat "$good"; printf '12345678'; } > "$in" ;;
-	not-a-number) case $kind in targets) sed '2s/\t10\t/\tten\t/' "$good" ;; cal) sed '2s/\t[^\t]*/\tx/3' "$good" ;; *) sed '2s/1/x1/' "$good" ;; esac > "$in" ;;
+	not-a-number) case $kind in targets) sed '2s/\t10\t/\tten\t/' "$good" ;; cal|hall) sed '2s/\t[^\t]*/\tx/3' "$good" ;; *) sed '2s/1/x1/' "$good" ;; esac > "$in" ;;
 	no-imax|control-masks|c1-masks|fast-field|old-plan) mkplan "$c" "$good" "$in" ;;
 	bad-label) sed '2s/^0/300/' "$good" > "$in" ;;
 	far-width) sed '3s/\t15\t/\t40\t/' "$good" > "$in" ;;
 	far-tilt) sed '2s/\t10\t/\t80\t/' "$good" > "$in" ;;
 	not-an-image) case $kind in pbr) printf 'PF\n4 2\n-1.0\n0123' ;; *) printf 'P2\n4 2\n255\n0 1\n' ;; esac > "$in" ;;
-	out-of-range) $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 0.5,0.5,0.5 1,0=1.5,1.5,1.5 ;;
 	other-size) $PY "$TOP/tests/mkmaps.py" pfm "$in" 1 1 0.5,0.5,0.5 ;;
 	coloured) $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 0.5,0.5,0.5 0,0=0.5,0.25,0.5 ;;
 	# a grey map named with a channel it lacks (a packed map's :b)
@@ -211,6 +222,11 @@ check_case() {  # program args kind case want
 	zero-chromaticities) $PY "$TOP/tests/mkmaps.py" exr "$in" 4 2 zero 0.5,0.5,0.5 ;;
 	steep) printf 'P2\n4 2\n255\n0 255 0 255 0 255 0 255\n' > "$in" ;;
 	one-position) head -n 2 "$good" > "$in" ;;
+	too-few) awk -F '\t' 'NR == 1 || $4 != 4 || ++k <= 3' "$good" > "$in" ;;
+	inconsistent) { cat "$good"; sed -n 2p "$good" | awk -F '\t' -v OFS='\t' '{ $6 = $6 + 1; print }'; } > "$in" ;;
+	out-of-range) case $kind in pbr) $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 0.5,0.5,0.5 1,0=1.5,1.5,1.5 ;;
+		*) awk -F '\t' -v OFS='\t' 'NR == 2 { $6 = 900 } { print }' "$good" > "$in" ;; esac ;;
+	bad-magnet) awk -F '\t' -v OFS='\t' 'NR == 2 { $4 = 7 } { print }' "$good" > "$in" ;;
 	singular) awk -F '\t' -v OFS='\t' 'NR > 1 { for (i = 4; i <= 6; i++) $i = 0 } { print }' "$good" > "$in" ;;
 	short-row) sed '2s/\t2$//' "$good" > "$in" ;;
 	wrong-kind) [ "$kind" = any ] && return; cp "$T/good-table.afs" "$in" ;;
@@ -287,6 +303,7 @@ grep -v '^#' "$TOP/tests/badinput.tsv" | while IFS='	' read -r prog kind args sk
 	[ "$kind" = targets ] && list=$targets_cases
 	[ "$kind" = image ] && list=$image_cases
 	[ "$kind" = cal ] && list=$cal_cases
+	[ "$kind" = hall ] && list=$hall_cases
 	[ "$kind" = pbr ] && list=$pbr_cases
 	[ "$kind" = route ] && list="$cases
 flat-fields|frame 4: no fibre reaches the surface

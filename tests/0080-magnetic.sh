@@ -44,6 +44,29 @@ for k in protocol_angle_error_mean_deg protocol_angle_error_max_deg protocol_nai
 	grep -q "$k $(get $k)" "$TOP/README.md"; ok $? "README quotes $k $(get $k)"
 done
 
+# Calibration beyond the thesis: the magnets as built, fitted to Hall-probe readings.
+# Noise-free readings of the nominal magnets give them back; readings of a build
+# within tolerances (seed 7) with a probe's 0.05 mT noise fit to the noise, and the
+# currents solved on the fit bring the protocol back near the nominal figure.
+magnet-fit --simulate 0 --noise-mt 0 -o "$T/hall0.tsv"
+magnet-fit --report "$T/fit0.tsv" -o "$T/cal0.tsv" "$T/hall0.tsv"
+fget() { awk -F '\t' -v k="$2" '$1 == k { print $2 }' "$1"; }
+is "$(for m in 0 1 2 3 4; do printf '%s %s %s ' "$(fget "$T/fit0.tsv" m${m}_dx_mm)" "$(fget "$T/fit0.tsv" m${m}_strength)" "$(fget "$T/fit0.tsv" m${m}_rms_mT)"; done)" \
+	"0.000 1.0000 0.0000 0.000 1.0000 0.0000 0.000 1.0000 0.0000 0.000 1.0000 0.0000 0.000 1.0000 0.0000 " "noise-free readings of the nominal magnets fit back to them exactly"
+magnet-fit --simulate 7 -o "$T/hall7.tsv"
+is "$(wc -l < "$T/hall7.tsv" | tr -d ' ')" 126 "a simulated session: 25 points x 5 magnets, one at a time"
+magnet-fit --report "$T/fit7.tsv" --truth 7 -o "$T/cal7.tsv" "$T/hall7.tsv"
+ok $? "magnet-fit fits the readings"
+worst=$(for m in 0 1 2 3 4; do fget "$T/fit7.tsv" m${m}_rms_mT; done | sort -g | tail -n 1)
+awk -v r="$worst" 'BEGIN { exit !(r > 0.035 && r < 0.06) }'
+ok $? "every magnet fits to the probe's noise (worst rms $worst mT for 0.05)"
+fm=$(fget "$T/fit7.tsv" fitted_protocol_angle_error_mean_deg) nm=$(fget "$T/fit7.tsv" nominal_protocol_angle_error_mean_deg)
+near "$fm" "$(get protocol_angle_error_mean_deg)" 0.3 "on build 7 the fitted calibration gives $fm degrees mean on the protocol, near the nominal model's in-sample $(get protocol_angle_error_mean_deg)"
+awk -v f="$fm" -v n="$nm" 'BEGIN { exit !(f < 0.7 * n) }'
+ok $? "where the nominal calibration gives $nm"
+field-plan --calibration "$T/cal7.tsv" --report "$T/fitted-report.tsv"
+ok $? "field-plan takes the fitted calibration"
+
 # A measured calibration goes through the same path, with a leave-one-out error;
 # too few positions are refused.
 field-plan --calibration "$T/cal.tsv" --report "$T/mreport"

@@ -102,15 +102,30 @@ void magnets_perturb(struct magnet_set *s, double pos_mm, double strength_frac, 
 	}
 }
 
-void calibration_simulate_set(struct calibration *cal, const struct magnet_set *s, double half, double step)
+double magnet_strength_per_A(void)
 {
 	static const double centre[3] = {0, 0, 0};
-	double b0[3], mpa;
-	int k = (int)lround(2 * half / step) + 1, i, j, m, c, p = 0;
-	/* magnetisation per ampere of the nominal magnets: the x pair at 0.7 A makes
-	 * 9 mT at the centre; a built magnet has its share of it */
+	double b0[3];
 	cylinder(&magnets[0], centre, b0);
-	mpa = 9e-3 / (2 * 0.7 * fabs(b0[0]));
+	return 9e-3 / (2 * 0.7 * fabs(b0[0]));
+}
+
+void magnet_field(const struct magnet_set *s, int m, double mpa, const double x[3], double B_mT[3])
+{
+	struct magnet_shape g;
+	int c;
+	memcpy(g.face, s->face_mm[m], sizeof g.face);
+	memcpy(g.axis, s->axis[m], sizeof g.axis);
+	g.radius = s->radius_mm[m], g.length = s->length_mm[m];
+	cylinder(&g, x, B_mT);
+	for (c = 0; c < 3; c++)
+		B_mT[c] *= mpa * s->strength[m] * 1e3;
+}
+
+void calibration_simulate_set(struct calibration *cal, const struct magnet_set *s, double half, double step)
+{
+	double mpa = magnet_strength_per_A();
+	int k = (int)lround(2 * half / step) + 1, i, j, m, p = 0;
 	cal->np = k * k;
 	cal->pos = xmalloc((size_t)cal->np * 3 * sizeof *cal->pos);
 	cal->R = xmalloc((size_t)cal->np * NMAG * 3 * sizeof *cal->R);
@@ -118,16 +133,8 @@ void calibration_simulate_set(struct calibration *cal, const struct magnet_set *
 		for (i = 0; i < k; i++, p++) {
 			double x[3] = {-half + step * i, -half + step * j, 0};
 			memcpy(cal->pos + 3 * p, x, sizeof x);
-			for (m = 0; m < NMAG; m++) {
-				struct magnet_shape g;
-				double B[3];
-				memcpy(g.face, s->face_mm[m], sizeof g.face);
-				memcpy(g.axis, s->axis[m], sizeof g.axis);
-				g.radius = s->radius_mm[m], g.length = s->length_mm[m];
-				cylinder(&g, x, B);
-				for (c = 0; c < 3; c++)
-					cal->R[(p * NMAG + m) * 3 + c] = B[c] * mpa * s->strength[m] * 1e3;   /* mT per A */
-			}
+			for (m = 0; m < NMAG; m++)
+				magnet_field(s, m, mpa, x, cal->R + (p * NMAG + m) * 3);
 		}
 }
 

@@ -43,6 +43,15 @@ void magnets_nominal(struct magnet_set *s);
  * direction, all uniform; *seed advances (splitmix64), so a seed is one build. */
 void magnets_perturb(struct magnet_set *s, double pos_mm, double strength_frac, double tilt_deg,
                      unsigned long long *seed);
+/* A build's tolerances, as the report and magnet-fit --simulate draw them. */
+#define TOL_POSITION_MM 1.0
+#define TOL_STRENGTH_FRAC 0.05
+#define TOL_TILT_DEG 2.0
+/* Magnetisation per ampere of the nominal magnets (the x pair at 0.7 A makes 9 mT
+ * at the centre), for magnet_field. */
+double magnet_strength_per_A(void);
+/* Magnet m of s at 1 A, at x (mm): B in mT. mpa: magnet_strength_per_A(). */
+void magnet_field(const struct magnet_set *s, int m, double mpa, const double x[3], double B_mT[3]);
 /* The response of set s on the square grid of half-width half (mm) at step. */
 void calibration_simulate_set(struct calibration *cal, const struct magnet_set *s, double half, double step);
 void calibration_simulate_grid(struct calibration *cal, double half, double step);

@@ -13,9 +13,6 @@ static const double targets[5][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {M_SQRT1_2
 /* Tolerances of a build (each face within 1 mm per axis, strength within 5%, axis
  * within 2 degrees): the currents solved on the nominal magnets, the field made by
  * perturbed ones. */
-#define TOL_POSITION_MM 1.0
-#define TOL_STRENGTH_FRAC 0.05
-#define TOL_TILT_DEG 2.0
 #define TOL_DRAWS 100
 #define TOL_SEED 20261224ULL
 
