@@ -11,12 +11,13 @@ import math, sys
 rows = [list(map(float, l.split("\t"))) for l in open(sys.argv[1]).read().split("\n")[1:] if l]
 c = [r for r in rows if r[0] == 0 and r[1] == 0][0]
 # B on the axis at z from the face of a cylinder (length L, radius a) magnetised at M:
-# mu0 M / 2 ((z + L) / hypot(z + L, a) - z / hypot(z, a)); the x pair makes 9 mT at 0.7 A
+# mu0 M / 2 ((z + L) / hypot(z + L, a) - z / hypot(z, a)); the x pair makes 13.877 mT
+# at 0.7 A (so that the full field, after the scaling, is the thesis's 9 mT)
 f = lambda z, L, a: (z + L) / math.hypot(z + L, a) - z / math.hypot(z, a)
-x = 9 / 1.4
+x = 13.877 / 1.4
 print("%.4f %.4f" % (c[3] / -x, c[3 + 12 + 2] / (x * f(16, 25, 20) / f(20, 25, 20))))
 PY
-)" "1.0000 0.9999" "the +x magnet's centre field is 9 / 1.4 mT/A, the z magnet's the closed form's to 0.02%"
+)" "1.0000 0.9999" "the +x magnet's centre field is 13.877 / 1.4 mT/A, the z magnet's the closed form's to 0.02%"
 
 # The report: in sample, out of sample on grids off every solve position, the
 # thesis's protocol, the perceived normal, and magnets built within tolerances; the
@@ -25,7 +26,8 @@ field-plan --report "$T/report" > "$T/stdout"
 ok $? "field-plan --report FILE"
 is "$(wc -c < "$T/stdout" | tr -d ' ')" 0 "and nothing on standard output"
 get() { awk -F '\t' -v k="$1" '$1 == k { print $2 }' "$T/report"; }
-near "$(get full_field_mT)" 5.837 0.001 "full field at 0.7 A in the simulated geometry (the exact least-squares map)"
+near "$(get full_field_mT)" 9.000 0.0005 "full field at 0.7 A: the thesis's 9 mT after the scaling (3.5.1)"
+near "$(get pair_field_mT)" 13.877 0.001 "which the x pair alone makes 13.877 mT of (the exact least-squares map loses 35.1%)"
 for w in in_sample out_of_sample centre protocol protocol_tolerance tolerance; do
 	mx=max; case $w in *tolerance) mx=max_mean ;; esac
 	mean=$(get ${w}_angle_error_mean_deg) max=$(get ${w}_angle_error_${mx}_deg) nmean=$(get ${w}_naive_angle_error_mean_deg) nmax=$(get ${w}_naive_angle_error_${mx}_deg)
@@ -476,8 +478,8 @@ printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n7\t0\t0\t16\t-\n' 
 err=$(field-plan --labels "$T/labels.pgm" --targets "$T/t1.tsv" -o "$T/none.afs" 2>&1); st=$?
 is "$st:$err" "1:field-plan: $T/labels.pgm: pixel (4, 0): label 3 is not in $T/t1.tsv" "a label the table lacks"
 printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n7\t0\t0\t30\t-\n' > "$T/t2.tsv"
-is "$(field-plan --labels "$T/labels.pgm" --targets "$T/t2.tsv" -o "$T/none.afs" 2>&1)" "field-plan: $T/t2.tsv: line 2: lobe width 30 degrees is out of reach at tilt 0 (10.73 to 18.73)" "a lobe width out of reach (the simulated magnets' 5.84 mT align less than the thesis's 9 mT)"
-is "$(field-plan --imax 0.35 --labels "$T/labels.pgm" --targets "$T/t2.tsv" -o "$T/none.afs" 2>&1)" "field-plan: $T/t2.tsv: line 2: lobe width 30 degrees is out of reach at tilt 0 (11.87 to 19.87)" "half the current, half the millitesla: wider lobes (13 - 3.5 x 2.92 / 9)"
+is "$(field-plan --labels "$T/labels.pgm" --targets "$T/t2.tsv" -o "$T/none.afs" 2>&1)" "field-plan: $T/t2.tsv: line 2: lobe width 30 degrees is out of reach at tilt 0 (9.50 to 17.50)" "a lobe width out of reach (the full 9 mT field: the thesis's narrowest lobe, 9.5 degrees)"
+is "$(field-plan --imax 0.35 --labels "$T/labels.pgm" --targets "$T/t2.tsv" -o "$T/none.afs" 2>&1)" "field-plan: $T/t2.tsv: line 2: lobe width 30 degrees is out of reach at tilt 0 (11.25 to 19.25)" "half the current, half the millitesla: wider lobes (13 - 3.5 x 4.5 / 9)"
 printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n7\t75\t0\t-\t-\n' > "$T/t3.tsv"
 is "$(field-plan --labels "$T/labels.pgm" --targets "$T/t3.tsv" -o "$T/none.afs" 2>&1)" "field-plan: $T/t3.tsv: line 2: tilt 75 degrees is outside [0, 60] (--max-tilt)" "a tilt out of reach"
 is "$(ls "$T"/none.afs 2>/dev/null)" "" "and nothing written"

@@ -17,8 +17,8 @@
  * magnet's radius) and the z face 16 mm below the printing plane. Lengths are not in
  * the thesis: 25 and 27 mm, the catalogue proportions of such magnets. Each is a
  * cylinder magnetised along its axis in proportion to the current, the same per
- * ampere for both sizes (equal coils, 20 ohm each), fixed so that the x pair at
- * 0.7 A makes 9 mT at the centre (the thesis's field). Nothing here is fitted to the
+ * ampere for both sizes (equal coils, 20 ohm each), fixed so that the full field at
+ * 0.7 A is the thesis's 9 mT (magnet_strength_per_A). Nothing here is fitted to the
  * errors the report prints. */
 struct magnet_shape {
 	double face[3];   /* centre of the face towards the print, mm */
@@ -102,12 +102,31 @@ void magnets_perturb(struct magnet_set *s, double pos_mm, double strength_frac, 
 	}
 }
 
+/* Thesis 3.5.1: after the uniform scaling that keeps every direction within the
+ * current (about 40% of the field lost), "our final system achieves fields of 9000
+ * uT". The strength per ampere is the one at which the full field of the nominal
+ * magnets at their 0.7 A is that 9 mT; the x pair alone then makes more. */
+#define THESIS_FULL_FIELD_MT 9.0
+#define THESIS_IMAX_A 0.7
+
+static void simulate_at(struct calibration *cal, const struct magnet_set *s, double mpa, double half, double step);
+
 double magnet_strength_per_A(void)
 {
-	static const double centre[3] = {0, 0, 0};
-	double b0[3];
-	cylinder(&magnets[0], centre, b0);
-	return 9e-3 / (2 * 0.7 * fabs(b0[0]));
+	/* computed on the first call, which comes before any thread's */
+	static double mpa;
+	if (!mpa) {
+		struct magnet_set nom;
+		struct calibration cal;
+		struct field_fit fit;
+		magnets_nominal(&nom);
+		simulate_at(&cal, &nom, 1, 4, 2);
+		if (field_fit(&cal, THESIS_IMAX_A, &fit) < 0)
+			die("the nominal magnets' response is singular");
+		mpa = THESIS_FULL_FIELD_MT / fit.scale;
+		calibration_free(&cal);
+	}
+	return mpa;
 }
 
 void magnet_field(const struct magnet_set *s, int m, double mpa, const double x[3], double B_mT[3])
@@ -122,9 +141,8 @@ void magnet_field(const struct magnet_set *s, int m, double mpa, const double x[
 		B_mT[c] *= mpa * s->strength[m] * 1e3;
 }
 
-void calibration_simulate_set(struct calibration *cal, const struct magnet_set *s, double half, double step)
+static void simulate_at(struct calibration *cal, const struct magnet_set *s, double mpa, double half, double step)
 {
-	double mpa = magnet_strength_per_A();
 	int k = (int)lround(2 * half / step) + 1, i, j, m, p = 0;
 	cal->np = k * k;
 	cal->pos = xmalloc((size_t)cal->np * 3 * sizeof *cal->pos);
@@ -136,6 +154,11 @@ void calibration_simulate_set(struct calibration *cal, const struct magnet_set *
 			for (m = 0; m < NMAG; m++)
 				magnet_field(s, m, mpa, x, cal->R + (p * NMAG + m) * 3);
 		}
+}
+
+void calibration_simulate_set(struct calibration *cal, const struct magnet_set *s, double half, double step)
+{
+	simulate_at(cal, s, magnet_strength_per_A(), half, step);
 }
 
 void calibration_simulate_grid(struct calibration *cal, double half, double step)

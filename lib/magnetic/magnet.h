@@ -23,8 +23,8 @@ struct field_fit {
 
 /* The thesis geometry as finite cylinders magnetised along their axes (magnet.c):
  * +x, -x, +y, -y magnets with faces 20 mm from the centre pointing at it, the z
- * magnet's face 16 mm below pointing up; one strength per ampere, chosen so 0.7 A
- * gives 9 mT at the centre from the x pair. _grid
+ * magnet's face 16 mm below pointing up; one strength per ampere, chosen so the
+ * full field (every direction within 0.7 A) is 9 mT at the centre. _grid
  * samples a square of half-width half (mm) at step; the calibration of the plain
  * one is x, y = -4..4 mm, step 2 (an 8 x 8 mm square, 25 positions). */
 /* u, v: unit vectors with n, u, v right-handed and orthonormal (n unit). */
@@ -47,8 +47,8 @@ void magnets_perturb(struct magnet_set *s, double pos_mm, double strength_frac, 
 #define TOL_POSITION_MM 1.0
 #define TOL_STRENGTH_FRAC 0.05
 #define TOL_TILT_DEG 2.0
-/* Magnetisation per ampere of the nominal magnets (the x pair at 0.7 A makes 9 mT
- * at the centre), for magnet_field. */
+/* Magnetisation per ampere of the nominal magnets (their full field at 0.7 A is the
+ * thesis's 9 mT), for magnet_field. */
 double magnet_strength_per_A(void);
 /* Magnet m of s at 1 A, at x (mm): B in mT. mpa: magnet_strength_per_A(). */
 void magnet_field(const struct magnet_set *s, int m, double mpa, const double x[3], double B_mT[3]);
