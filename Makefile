@@ -4,7 +4,7 @@ PREFIX = /usr/local
 MANPREFIX = $(PREFIX)/share/man
 DESTDIR =
 
-PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric render svbrdf-gen pbr-svbrdf project separate cluster field-plan send-field field-sim magnet-fit route mesh-fibers fibre-warp
+PROGS = afs-info afs-dump afs-pack rho-sample env-precompute metric render svbrdf-gen pbr-svbrdf project separate cluster field-plan send-field field-sim magnet-fit lobe-fit route mesh-fibers fibre-warp
 
 # builds use every core (the test run's prove has its own -j); sub-makes share
 # the top one's job server

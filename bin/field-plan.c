@@ -23,7 +23,7 @@
 
 enum { O_CAL = 256, O_WCAL, O_HEIGHT, O_NORMALS, O_BUMP, O_LEVELS, O_INT, O_ALIGN, O_CURE, O_FINAL,
        O_FREQ, O_MASKS, O_HEADER, O_REPORT, O_IMAX, O_PREDICT, O_SPREAD, O_TANGENT, O_LABELS, O_TARGETS,
-       O_DITHER, O_MAXTILT, O_PITCH, O_RES, O_BUMPUM };
+       O_DITHER, O_MAXTILT, O_PITCH, O_RES, O_BUMPUM, O_LOBES };
 /* the tilt the lobe model's widths were fitted up to */
 #define FITTED_TILT_DEG 30
 
@@ -46,6 +46,7 @@ int main(int argc, char **argv)
 {
 	static const struct option longopts[] = {
 		COMMON_LONGOPTS, {"calibration", required_argument, 0, O_CAL}, {"write-calibration", required_argument, 0, O_WCAL},
+		{"lobes", required_argument, 0, O_LOBES},
 		{"height", required_argument, 0, O_HEIGHT}, {"normals", required_argument, 0, O_NORMALS},
 		{"bump", required_argument, 0, O_BUMP}, {"levels", required_argument, 0, O_LEVELS},
 		{"intensity", required_argument, 0, O_INT}, {"align", required_argument, 0, O_ALIGN},
@@ -58,6 +59,7 @@ int main(int argc, char **argv)
 		{"dither", no_argument, 0, O_DITHER}, {"max-tilt", required_argument, 0, O_MAXTILT},
 		{"pitch", required_argument, 0, O_PITCH}, {"resolution", required_argument, 0, O_RES},
 		{"bump-um", required_argument, 0, O_BUMPUM}, {0}};
+	const char *lobes = NULL;
 	const char *output = NULL, *calpath = NULL, *wcal = NULL, *height = NULL, *normals = NULL, *masks = NULL, *header = NULL;
 	const char *predicted = NULL, *report = NULL, *spread = NULL, *tangent = NULL, *labels = NULL, *targets = NULL;
 	double pitch = 250, resolution = 250, bump_um = -1, bump = -1, intensity = 1, align = 45, cure = 20, final = 30, freq = 2, imax = 0.7, max_tilt = 60, *plan, *coef;
@@ -76,6 +78,7 @@ int main(int argc, char **argv)
 	while ((c = getopt_long(argc, argv, COMMON_SHORTOPTS, longopts, NULL)) != -1) {
 		switch (c) {
 		case O_CAL: calpath = optarg; break;
+		case O_LOBES: lobes = optarg; break;
 		case O_WCAL: wcal = optarg; break;
 		case O_HEIGHT: height = optarg; break;
 		case O_NORMALS: normals = optarg; break;
@@ -127,6 +130,11 @@ int main(int argc, char **argv)
 		usage_die("--labels IMG and --targets TSV go together");
 	if (labels && (spread || tangent || dither))
 		usage_die("--spread, --tangent and --dither go with --height or --normals (a target table holds its own)");
+	if (lobes) {
+		struct lobe_constants lk;
+		lobe_constants_read(lobes, &lk);
+		lobe_use(&lk);
+	}
 	if (calpath)
 		calibration_read(calpath, &cal);
 	else

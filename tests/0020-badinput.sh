@@ -21,6 +21,7 @@ cp "$T/bump.pgm" "$T/good-image.pgm"
 $PY "$TOP/tests/mkmaps.py" pfm "$T/good-pbr.pfm" 4 2 0.5,0.5,0.5
 field-plan --write-calibration "$T/good-cal.tsv"
 magnet-fit --simulate 0 --noise-mt 0 -o "$T/good-hall.tsv"
+printf 'schedule\tintensity\tfull_field_mT\ttau\ttilt_deg\twidth_deg\tpolar_ratio\ncircular\t0\t9\t0\t0\t13\t-\ncircular\t1\t9\t0\t0\t9.5\t-\n' > "$T/good-lobes.tsv"
 
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n1\t3\t4\n' > "$T/good.tsv"
 $PY "$TOP/examples/fibres/shapes.py" plane 20 4 > "$T/good.obj"
@@ -104,6 +105,16 @@ inconsistent|lines 2 and 127: magnet 0 reads .* mT/A apart at the same point: th
 out-of-range|line 2: field 900 mT is beyond what these magnets make
 bad-magnet|line 2: magnet 7 is not one of 0 to 4
 not-a-number|line 2: field 4 is not a finite number
+unreadable|cannot open
+unwritable|cannot create
+devfull|write error: No space left on device|cannot create.*No space left on device'
+
+# lobe-fit's swatch measurements
+lobes_cases='empty|line 1: not a swatch table
+bad-schedule|line 2: schedule swirl is not circular, spiral or line
+too-few|1 swatch: at least 2 are needed to fit anything
+out-of-range|line 2: lobe width 900 degrees is outside \(0, 90\]
+not-a-number|line 2: field 2 is not a finite number
 unreadable|cannot open
 unwritable|cannot create
 devfull|write error: No space left on device|cannot create.*No space left on device'
@@ -196,10 +207,10 @@ check_case() {  # program args kind case want
 	[ "$kind" = tsv ] && good=$T/good.tsv
 	[ "$kind" = merl ] && good=$T/good.merl
 	[ "$kind" = mesh ] && good=$T/good.obj
-	case $kind in targets|cal|hall) good=$T/good-$kind.tsv ;; image) good=$T/good-image.pgm ;; pbr) good=$T/good-pbr.pfm ;; esac
+	case $kind in targets|cal|hall|lobes) good=$T/good-$kind.tsv ;; image) good=$T/good-image.pgm ;; pbr) good=$T/good-pbr.pfm ;; esac
 	in=$T/in-$c.afs out=$T/out/result.afs extra=
 	[ "$kind" = mesh ] && in=$T/in-$c.obj
-	case $kind in targets|cal|hall) in=$T/in-$c.tsv ;; image) in=$T/in-$c.pgm ;; pbr) in=$T/in-$c.pfm ;; esac
+	case $kind in targets|cal|hall|lobes) in=$T/in-$c.tsv ;; image) in=$T/in-$c.pgm ;; pbr) in=$T/in-$c.pfm ;; esac
 	rm -rf "$T/out"; mkdir -p "$T/out"
 	case $c in
 	empty) : > "$in" ;;
@@ -207,7 +218,7 @@ check_case() {  # program args kind case want
 	truncated-merl) head -c 1000 "$good" > "$in" ;;
 	wrong-dims) { head -c 4 "$good"; printf '\133\0\0\0'; tail -c +9 "$good"; } > "$in" ;;
 	long-merl) { cat "$good"; printf '12345678'; } > "$in" ;;
-	not-a-number) case $kind in targets) sed '2s/\t10\t/\tten\t/' "$good" ;; cal|hall) sed '2s/\t[^\t]*/\tx/3' "$good" ;; *) sed '2s/1/x1/' "$good" ;; esac > "$in" ;;
+	not-a-number) case $kind in targets) sed '2s/\t10\t/\tten\t/' "$good" ;; cal|hall) sed '2s/\t[^\t]*/\tx/3' "$good" ;; lobes) sed '2s/\t0\t/\tx\t/' "$good" ;; *) sed '2s/1/x1/' "$good" ;; esac > "$in" ;;
 	no-imax|control-masks|c1-masks|fast-field|old-plan) mkplan "$c" "$good" "$in" ;;
 	bad-label) sed '2s/^0/300/' "$good" > "$in" ;;
 	far-width) sed '3s/\t15\t/\t40\t/' "$good" > "$in" ;;
@@ -222,7 +233,8 @@ check_case() {  # program args kind case want
 	zero-chromaticities) $PY "$TOP/tests/mkmaps.py" exr "$in" 4 2 zero 0.5,0.5,0.5 ;;
 	steep) printf 'P2\n4 2\n255\n0 255 0 255 0 255 0 255\n' > "$in" ;;
 	one-position) head -n 2 "$good" > "$in" ;;
-	too-few) awk -F '\t' 'NR == 1 || $4 != 4 || ++k <= 3' "$good" > "$in" ;;
+	too-few) case $kind in lobes) head -n 2 "$good" ;; *) awk -F '\t' 'NR == 1 || $4 != 4 || ++k <= 3' "$good" ;; esac > "$in" ;;
+	bad-schedule) sed '2s/^circular/swirl/' "$good" > "$in" ;;
 	inconsistent) { cat "$good"; sed -n 2p "$good" | awk -F '\t' -v OFS='\t' '{ $6 = $6 + 1; print }'; } > "$in" ;;
 	out-of-range) case $kind in pbr) $PY "$TOP/tests/mkmaps.py" pfm "$in" 4 2 0.5,0.5,0.5 1,0=1.5,1.5,1.5 ;;
 		*) awk -F '\t' -v OFS='\t' 'NR == 2 { $6 = 900 } { print }' "$good" > "$in" ;; esac ;;
@@ -304,6 +316,7 @@ grep -v '^#' "$TOP/tests/badinput.tsv" | while IFS='	' read -r prog kind args sk
 	[ "$kind" = image ] && list=$image_cases
 	[ "$kind" = cal ] && list=$cal_cases
 	[ "$kind" = hall ] && list=$hall_cases
+	[ "$kind" = lobes ] && list=$lobes_cases
 	[ "$kind" = pbr ] && list=$pbr_cases
 	[ "$kind" = route ] && list="$cases
 flat-fields|frame 4: no fibre reaches the surface

@@ -69,6 +69,45 @@ ok $? "where the nominal calibration gives $nm"
 field-plan --calibration "$T/cal7.tsv" --report "$T/fitted-report.tsv"
 ok $? "field-plan takes the fitted calibration"
 
+# Lobes from measurements: swatches a printer measured (here made from known
+# constants by the model's own formula, with 0.1 degree of measurement noise) give the
+# constants back; field-plan --lobes plans with them. Swatches at one tilt fit no
+# tilt term: it stays the thesis's, marked assumed.
+$PY - "$T/swatches.tsv" "$T/flat-swatches.tsv" <<'PY'
+import math, random, sys
+random.seed(7)
+U, D, TILT, S, R = 14.0, 4.2, 0.15, 6.0, 2.8   # the "printer's" constants
+step = lambda tau: 1 / (1 + math.exp(-(tau - 0.3) / 0.03))
+def rows(tilts):
+    out = ["schedule\tintensity\tfull_field_mT\ttau\ttilt_deg\twidth_deg\tpolar_ratio"]
+    for tilt in tilts:
+        for i in (0, 0.25, 0.5, 0.75, 1):
+            w = U - D * min(1, i * 9 / 9) + TILT * tilt + random.gauss(0, 0.1)
+            out.append("circular\t%g\t9\t0\t%g\t%.3f\t-" % (i, tilt, w))
+        for tau in (0.2, 0.3, 0.45, 0.8):
+            st = step(tau)
+            w = U - D + TILT * tilt + S * st + random.gauss(0, 0.1)
+            out.append("spiral\t1\t9\t%g\t%g\t%.3f\t-" % (tau, tilt, w))
+            out.append("line\t1\t9\t%g\t%g\t%.3f\t%.3f" % (tau, tilt, w, 1 + (R - 1) * st + random.gauss(0, 0.02)))
+    return "\n".join(out) + "\n"
+open(sys.argv[1], "w").write(rows((0, 10, 20, 30)))
+open(sys.argv[2], "w").write(rows((0,)))
+PY
+lobe-fit -q -o "$T/lobes.tsv" "$T/swatches.tsv"
+ok $? "lobe-fit fits 52 swatches"
+lk() { awk -F '\t' -v k="$2" '$1 == k { print $2 }' "$1"; }
+near "$(lk "$T/lobes.tsv" width_unaligned_deg)" 14 0.1 "the unaligned width comes back ($(lk "$T/lobes.tsv" width_unaligned_deg) for 14)"
+near "$(lk "$T/lobes.tsv" width_drop_deg)" 4.2 0.15 "its drop at full alignment ($(lk "$T/lobes.tsv" width_drop_deg) for 4.2)"
+near "$(lk "$T/lobes.tsv" width_per_tilt_deg)" 0.15 0.01 "the growth per degree of tilt ($(lk "$T/lobes.tsv" width_per_tilt_deg) for 0.15)"
+near "$(lk "$T/lobes.tsv" width_spiral_deg)" 6 0.15 "the spiral's widening ($(lk "$T/lobes.tsv" width_spiral_deg) for 6)"
+near "$(lk "$T/lobes.tsv" line_polar_ratio)" 2.8 0.03 "the line field's polar ratio ($(lk "$T/lobes.tsv" line_polar_ratio) for 2.8)"
+is "$(awk -F '\t' 'NR > 1 && $3 ~ /^assumed/ { printf "%s ", $1 }' "$T/lobes.tsv")" "full_alignment_mT spiral_step_tau rounding_radius_per_tilt spiral_darkening line_min_tau " "and names each constant still assumed"
+lobe-fit -q -o "$T/flat-lobes.tsv" "$T/flat-swatches.tsv"
+is "$(awk -F '\t' '$1 == "width_per_tilt_deg" { print $2, substr($3, 1, 7) }' "$T/flat-lobes.tsv")" "0.1000 assumed" "swatches at one tilt: the tilt term stays the thesis's 0.1, assumed"
+printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n0\t0\t0\t30\t-\n' > "$T/far.tsv"
+printf 'P2\n2 1\n255\n0 0\n' > "$T/far.pgm"
+is "$(field-plan --lobes "$T/lobes.tsv" --labels "$T/far.pgm" --targets "$T/far.tsv" -o "$T/none.afs" 2>&1)" "field-plan: $T/far.tsv: line 2: lobe width 30 degrees is out of reach at tilt 0 ($(awk -v u="$(lk "$T/lobes.tsv" width_unaligned_deg)" -v d="$(lk "$T/lobes.tsv" width_drop_deg)" -v s="$(lk "$T/lobes.tsv" width_spiral_deg)" 'BEGIN { printf "%.2f to %.2f", u - d, u - d + s / (1 + exp(-0.7 / 0.03)) }'))" "field-plan --lobes plans with the fitted constants (its reach is theirs)"
+
 # A measured calibration goes through the same path, with a leave-one-out error;
 # too few positions are refused.
 field-plan --calibration "$T/cal.tsv" --report "$T/mreport"

@@ -4,6 +4,77 @@
 #include <string.h>
 
 #include "lobe_model.h"
+#include "tsv.h"
+
+const struct lobe_constants lobe_thesis = {
+	{LOBE_W_UNALIGNED, LOBE_W_DROP, LOBE_W_TILT, LOBE_W_SPIRAL, LOBE_LINE_RATIO}, {0, 0, 0, 0, 0}};
+const char *const lobe_constant_name[LOBE_K_COUNT] = {"width_unaligned_deg", "width_drop_deg",
+	"width_per_tilt_deg", "width_spiral_deg", "line_polar_ratio"};
+static struct lobe_constants in_use = {
+	{LOBE_W_UNALIGNED, LOBE_W_DROP, LOBE_W_TILT, LOBE_W_SPIRAL, LOBE_LINE_RATIO}, {0, 0, 0, 0, 0}};
+
+const struct lobe_constants *lobe_k(void) { return &in_use; }
+void lobe_use(const struct lobe_constants *k) { in_use = *k; }
+
+/* The constants no swatch table fits here, named in every constants file so a user
+ * sees what is still read off the thesis or assumed. */
+static const char *const still_assumed[][3] = {
+	{"full_alignment_mT", "9", "thesis 3.5.1 and 3.7.1: the field of the narrowest lobes; saturation above it unmeasured"},
+	{"spiral_step_tau", "0.3", "thesis 3.7.2: the transition; its width 0.03 assumed"},
+	{"rounding_radius_per_tilt", "0.2", "assumed, for the thesis's rounded fits at higher tilts"},
+	{"spiral_darkening", "0.7", "assumed (thesis 3.6.3: darker)"},
+	{"line_min_tau", "0.45", "thesis 3.8: the spiral before a line"}};
+
+void lobe_constants_write(FILE *fp, const struct lobe_constants *k, int swatches, double rms_deg)
+{
+	size_t i;
+	fprintf(fp, "constant\tvalue\tsource\n");
+	for (i = 0; i < LOBE_K_COUNT; i++)
+		if (k->fitted[i])
+			fprintf(fp, "%s\t%.4f\tfitted: %d swatches, width rms %.2f degrees\n", lobe_constant_name[i], k->v[i],
+			        swatches, rms_deg);
+		else
+			fprintf(fp, "%s\t%.4f\tassumed: the thesis's reading (the swatches do not vary what it scales)\n",
+			        lobe_constant_name[i], k->v[i]);
+	for (i = 0; i < sizeof still_assumed / sizeof *still_assumed; i++)
+		fprintf(fp, "%s\t%s\tassumed: %s\n", still_assumed[i][0], still_assumed[i][1], still_assumed[i][2]);
+}
+
+void lobe_constants_read(const char *path, struct lobe_constants *k)
+{
+	struct tsv t;
+	size_t i;
+	int seen[LOBE_K_COUNT] = {0};
+	*k = lobe_thesis;
+	tsv_open(&t, path);
+	if (t.nhead != 3 || strcmp(t.head[0], "constant") || strcmp(t.head[1], "value") || strcmp(t.head[2], "source"))
+		tsv_die(&t, "not a lobe constants table (header constant value source)");
+	while (tsv_row(&t)) {
+		if (t.nf != 3)
+			tsv_die(&t, "%d fields, a constant has 3", t.nf);
+		for (i = 0; i < LOBE_K_COUNT; i++)
+			if (!strcmp(t.f[0], lobe_constant_name[i]))
+				break;
+		if (i < LOBE_K_COUNT) {
+			double v = tsv_num(&t, 1, 0);
+			if (!(i == LOBE_K_LINE_RATIO ? v >= 1 && v <= LOBE_MAX_RATIO : i == LOBE_K_TILT ? v >= 0 && v <= 1 : v >= 0 && v <= 60))
+				tsv_die(&t, "%s %g is out of range", t.f[0], v);
+			k->v[i] = v, k->fitted[i] = !strncmp(t.f[2], "fitted", 6), seen[i] = 1;
+			continue;
+		}
+		for (i = 0; i < sizeof still_assumed / sizeof *still_assumed; i++)
+			if (!strcmp(t.f[0], still_assumed[i][0]))
+				break;
+		if (i == sizeof still_assumed / sizeof *still_assumed)
+			tsv_die(&t, "unknown constant %s", t.f[0]);
+	}
+	for (i = 0; i < LOBE_K_COUNT; i++)
+		if (!seen[i])
+			tsv_die(&t, "no %s", lobe_constant_name[i]);
+	if (!(k->v[LOBE_K_DROP] < k->v[LOBE_K_UNALIGNED]))
+		tsv_die(&t, "width_drop_deg %g leaves no lobe (width_unaligned_deg %g)", k->v[LOBE_K_DROP], k->v[LOBE_K_UNALIGNED]);
+	tsv_close(&t);
+}
 
 double lobe_spiral_step(double tau) { return 1 / (1 + exp(-(tau - 0.3) / 0.03)); }
 
@@ -17,12 +88,13 @@ void lobe_from_pass(const struct pass *p, double full_mt, struct lobe *l)
 	if (p->kind == SCHED_RESET || p->kind == SCHED_CURE)
 		l->n[0] = l->n[1] = 0, l->n[2] = 1;
 	tilt = acos(fmin(1, l->n[2])) * 180 / M_PI;
-	l->width = LOBE_W_UNALIGNED - LOBE_W_DROP * lobe_level(p->intensity, full_mt) + LOBE_W_TILT * tilt;
+	l->width = in_use.v[LOBE_K_UNALIGNED] - in_use.v[LOBE_K_DROP] * lobe_level(p->intensity, full_mt) +
+	           in_use.v[LOBE_K_TILT] * tilt;
 	l->ratio = 1;
 	l->radius = 0.2 * tilt;
 	if (p->kind == SCHED_SPIRAL || p->kind == SCHED_LINE) {
 		s = lobe_spiral_step(p->tau);
-		l->width += LOBE_W_SPIRAL * s;
+		l->width += in_use.v[LOBE_K_SPIRAL] * s;
 	}
 	if (p->kind == SCHED_LINE) {
 		/* after a circular field (no spiral) the flakes are already planar and the
@@ -31,7 +103,7 @@ void lobe_from_pass(const struct pass *p, double full_mt, struct lobe *l)
 		 * half vector 22.5 degrees off) has axes 2.5 : 1. The lobe's widths take
 		 * the ratio that makes that plot's: along the tangent the lobe at X falls
 		 * by exp(-X / (R b)), across by exp(-X / b), and their quotient is P. */
-		double P = 1 + (LOBE_LINE_RATIO - 1) * lobe_spiral_step(p->tau), r = 0.2 * tilt;
+		double P = 1 + (in_use.v[LOBE_K_LINE_RATIO] - 1) * lobe_spiral_step(p->tau), r = 0.2 * tilt;
 		double X = sqrt(LOBE_POLAR_HALF_DEG * LOBE_POLAR_HALF_DEG + r * r) - r, q = 1 - l->width * log(P) / X;
 		l->ratio = q > 1 / LOBE_MAX_RATIO ? 1 / q : LOBE_MAX_RATIO;
 		memcpy(l->t, p->a, sizeof l->t);

@@ -11,6 +11,8 @@
 #ifndef APPFAB_FLAKE_LOBE_H
 #define APPFAB_FLAKE_LOBE_H
 
+#include <stdio.h>
+
 #include "field_schedule.h"
 
 struct lobe {
@@ -39,6 +41,22 @@ struct lobe {
 /* The field at which the thesis measured its narrowest lobes (3.7.1: 9.5 degrees at
  * its strongest field, 9 mT, 3.5.1): widths are keyed to millitesla through it. */
 #define LOBE_B_FULL_MT 9.0
+
+/* The constants the width model takes, in use: the thesis's reading above until
+ * lobe_use gives others (lobe-fit's, from a user's own swatches). */
+enum { LOBE_K_UNALIGNED, LOBE_K_DROP, LOBE_K_TILT, LOBE_K_SPIRAL, LOBE_K_LINE_RATIO, LOBE_K_COUNT };
+struct lobe_constants {
+	double v[LOBE_K_COUNT];      /* degrees, degrees, degrees per degree, degrees, ratio */
+	int fitted[LOBE_K_COUNT];    /* 1: from measurements; 0: the thesis's reading, assumed */
+};
+extern const struct lobe_constants lobe_thesis;
+extern const char *const lobe_constant_name[LOBE_K_COUNT];
+const struct lobe_constants *lobe_k(void);
+void lobe_use(const struct lobe_constants *k);
+/* The constants TSV (formats/field-plan.md, Lobe constants): "constant value source"
+ * rows; read dies naming file and line. */
+void lobe_constants_read(const char *path, struct lobe_constants *k);
+void lobe_constants_write(FILE *fp, const struct lobe_constants *k, int swatches, double rms_deg);
 
 /* How aligned a field leaves the flakes, 0..1: the field (intensity times the
  * plan's full field, mT) as a fraction of LOBE_B_FULL_MT, at most 1 (the thesis
