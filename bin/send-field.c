@@ -159,7 +159,7 @@ static void handshake(struct field_link *l, const char *device, double imax, dou
 			    "%.0f mA (--imax %g scales the field down)", device, m, ohm, cal->supply_mv / 1e3, full_ma,
 			    imax * 1e3, floor(full_ma) / 1e3);
 	}
-	if (isatty(STDERR_FILENO) || getenv("APPFAB_VERBOSE"))
+	if (isatty(STDERR_FILENO) && !quiet)
 		fprintf(stderr, "send-field: %s: loops %.1f %.1f %.1f %.1f %.1f ohm at %.2f V\n", device,
 		        cal->dohm[0] / 10.0, cal->dohm[1] / 10.0, cal->dohm[2] / 10.0, cal->dohm[3] / 10.0,
 		        cal->dohm[4] / 10.0, cal->supply_mv / 1e3);

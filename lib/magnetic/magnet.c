@@ -78,13 +78,15 @@ void magnets_nominal(struct magnet_set *s)
 	}
 }
 
-static double uniform(unsigned long long *seed)
+unsigned long long splitmix64(unsigned long long *seed)
 {
 	unsigned long long z = (*seed += 0x9E3779B97F4A7C15ULL);
 	z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
 	z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-	return ((z ^ (z >> 31)) >> 11) * 0x1p-53;
+	return z ^ (z >> 31);
 }
+
+static double uniform(unsigned long long *seed) { return (splitmix64(seed) >> 11) * 0x1p-53; }
 
 void magnets_perturb(struct magnet_set *s, double pos_mm, double strength_frac, double tilt_deg,
                      unsigned long long *seed)

@@ -41,6 +41,8 @@ void magnets_nominal(struct magnet_set *s);
 /* A build within tolerances: each face moved by up to pos_mm along each axis, each
  * strength off by up to strength_frac, each axis tilted by up to tilt_deg in any
  * direction, all uniform; *seed advances (splitmix64), so a seed is one build. */
+/* splitmix64: the next of a seeded sequence, for builds and a probe's noise. */
+unsigned long long splitmix64(unsigned long long *seed);
 void magnets_perturb(struct magnet_set *s, double pos_mm, double strength_frac, double tilt_deg,
                      unsigned long long *seed);
 /* A build's tolerances, as the report and magnet-fit --simulate draw them. */

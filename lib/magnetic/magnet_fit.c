@@ -97,13 +97,8 @@ void hall_free(struct hall_readings *h)
 	h->r = NULL, h->n = 0;
 }
 
-static double uniform01(unsigned long long *seed)
-{
-	unsigned long long z = (*seed += 0x9E3779B97F4A7C15ULL);
-	z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-	z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-	return (((z ^ (z >> 31)) >> 11) + 0.5) * 0x1p-53;
-}
+/* in (0, 1), never 0: Box-Muller takes its logarithm */
+static double uniform01(unsigned long long *seed) { return ((splitmix64(seed) >> 11) + 0.5) * 0x1p-53; }
 
 void hall_simulate(const struct magnet_set *s, double half, double step, double current_A, double noise_mT,
                    unsigned long long seed, struct hall_readings *h)
