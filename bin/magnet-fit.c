@@ -25,13 +25,12 @@ static void build(unsigned long long seed, struct magnet_set *s)
  * solved on cal. */
 static void protocol_error(const struct calibration *cal, const struct magnet_set *truth, struct field_error *e)
 {
-	static const double targets[5][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {M_SQRT1_2, 0, M_SQRT1_2}, {0, M_SQRT1_2, M_SQRT1_2}};
 	struct calibration g;
 	struct field_fit fit;
 	if (field_fit(cal, 0.7, &fit) < 0)
 		die("the fitted magnets' response is singular");
 	calibration_simulate_set(&g, truth, 4, 8);
-	field_angle_error(cal, &g, &fit, 0, targets, 5, e);
+	field_angle_error(cal, &g, &fit, 0, field_protocol_targets, 5, e);
 	calibration_free(&g);
 }
 

@@ -23,12 +23,8 @@ static struct swatch *read_swatches(const char *path, int *n)
 {
 	struct tsv t;
 	struct swatch *w = NULL;
-	int k;
 	tsv_open(&t, path);
-	for (k = 0; k < 7 && t.nhead == 7; k++)
-		if (strcmp(t.head[k], swatch_head[k]))
-			break;
-	if (t.nhead != 7 || k < 7)
+	if (!tsv_header_is(&t, swatch_head, 7))
 		tsv_die(&t, "not a swatch table (header schedule intensity full_field_mT tau tilt_deg width_deg polar_ratio)");
 	*n = 0;
 	while (tsv_row(&t)) {

@@ -47,7 +47,8 @@ void lobe_constants_read(const char *path, struct lobe_constants *k)
 	int seen[LOBE_K_COUNT] = {0};
 	*k = lobe_thesis;
 	tsv_open(&t, path);
-	if (t.nhead != 3 || strcmp(t.head[0], "constant") || strcmp(t.head[1], "value") || strcmp(t.head[2], "source"))
+	static const char *const head[3] = {"constant", "value", "source"};
+	if (!tsv_header_is(&t, head, 3))
 		tsv_die(&t, "not a lobe constants table (header constant value source)");
 	while (tsv_row(&t)) {
 		if (t.nf != 3)

@@ -95,6 +95,9 @@ void field_normal_error(const struct calibration *eval, const struct field_fit *
 /* For a measured calibration: each position left out of the solve in turn and the
  * angle error measured there; -1 with fewer than 3 positions or a singular solve. */
 int field_error_leave_one_out(const struct calibration *cal, double imax, struct field_error *e);
+/* The thesis's validation targets (3.5.1): x, y, z and 45 degrees between z and each
+ * of x, y, measured at the 4 corners of the 8 x 8 mm square. */
+extern const double field_protocol_targets[5][3];
 /* field-plan --report: the angle errors in sample, out of sample (a dense grid of the
  * simulated magnets, or leave-one-out for a measured calibration), on the thesis's
  * protocol of 3.5.1 (5 targets at 4 positions of the 8 x 8 mm square), and in the

@@ -24,10 +24,7 @@ void hall_read(const char *path, struct hall_readings *h)
 	struct tsv t;
 	int k, count[NMAG] = {0}, i, j;
 	tsv_open(&t, path);
-	for (k = 0; k < 8 && t.nhead == 8; k++)
-		if (strcmp(t.head[k], hall_head[k]))
-			break;
-	if (t.nhead != 8 || k < 8)
+	if (!tsv_header_is(&t, hall_head, 8))
 		tsv_die(&t, "not a Hall-probe reading table (header x_mm y_mm z_mm magnet current_A bx_mT by_mT bz_mT)");
 	h->n = 0, h->r = NULL;
 	while (tsv_row(&t)) {

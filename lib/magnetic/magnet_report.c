@@ -8,7 +8,7 @@
 #include "ofile.h"
 
 /* The thesis's validation: x, y, z and 45 degrees between z and each of x, y. */
-static const double targets[5][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {M_SQRT1_2, 0, M_SQRT1_2}, {0, M_SQRT1_2, M_SQRT1_2}};
+const double field_protocol_targets[5][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {M_SQRT1_2, 0, M_SQRT1_2}, {0, M_SQRT1_2, M_SQRT1_2}};
 
 /* Tolerances of a build (each face within 1 mm per axis, strength within 5%, axis
  * within 2 degrees): the currents solved on the nominal magnets, the field made by
@@ -48,7 +48,7 @@ static void tolerance_study(const struct calibration *solve, const struct field_
 		calibration_simulate_set(&corners, &s[d], 4, 8);
 		calibration_simulate_set(&grid, &s[d], 3.5, 1);
 		for (j = 0; j < 2; j++) {
-			field_angle_error(solve, &corners, fit, j, targets, 5, &e[d][j]);
+			field_angle_error(solve, &corners, fit, j, field_protocol_targets, 5, &e[d][j]);
 			field_angle_error(solve, &grid, fit, j, NULL, 0, &e[d][2 + j]);
 		}
 		calibration_free(&corners);
@@ -118,8 +118,8 @@ void field_report_write(const char *path, const struct calibration *cal, int sim
 		}
 		/* the corners of the 8 x 8 mm square: solve positions, so in sample */
 		calibration_simulate_grid(&g, 4, 8);
-		field_angle_error(cal, &g, fit, 0, targets, 5, &e);
-		field_angle_error(cal, &g, fit, 1, targets, 5, &en);
+		field_angle_error(cal, &g, fit, 0, field_protocol_targets, 5, &e);
+		field_angle_error(cal, &g, fit, 1, field_protocol_targets, 5, &en);
 		fprintf(fp, "protocol_angle_error_mean_deg\t%.2f\nprotocol_angle_error_max_deg\t%.2f\n"
 			    "protocol_naive_angle_error_mean_deg\t%.2f\nprotocol_naive_angle_error_max_deg\t%.2f\n",
 			e.mean, e.max, en.mean, en.max);

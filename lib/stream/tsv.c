@@ -116,3 +116,14 @@ void tsv_close(struct tsv *t)
 		fclose(t->fp);
 	memset(t, 0, sizeof *t);
 }
+
+int tsv_header_is(const struct tsv *t, const char *const *names, int n)
+{
+	int k;
+	if (t->nhead != n)
+		return 0;
+	for (k = 0; k < n; k++)
+		if (strcmp(t->head[k], names[k]))
+			return 0;
+	return 1;
+}

@@ -32,6 +32,8 @@ void tsv_init(struct tsv *t, FILE *fp, const char *name);
 int tsv_row(struct tsv *t);
 /* The header's column named NAME, or -1. */
 int tsv_col(const struct tsv *t, const char *name);
+/* 1 when the header is exactly these n names, in order. */
+int tsv_header_is(const struct tsv *t, const char *const *names, int n);
 /* Field K (from 0) of the row as a finite number; dies "field K+1 is not a finite
  * number" otherwise. With dash_ok a lone "-" is NaN (a value left out). */
 double tsv_num(const struct tsv *t, int k, int dash_ok);
