@@ -38,7 +38,7 @@ CXXPKG = $$(pkg-config --cflags OpenEXR)
 # otherwise holds for every library after it (Debian's default is --as-needed), and
 # each sanitizer program loaded some 280 libraries, 0.3 s a start
 LDFLAGS = $(SAN) -fopenmp -Wl,--as-needed
-LDLIBS = $$(pkg-config --libs $(PKGS)) -l3MF -lcholmod -lgmp -lmpfr -lz -lm -lstdc++
+LDLIBS = $$(pkg-config --libs $(PKGS)) -ltinygltf -l3MF -lcholmod -lgmp -lmpfr -lz -lm -lstdc++
 FUZZ_SECONDS = 20
 
 LIBSRC = $(sort $(wildcard lib/*/*.c))
@@ -157,7 +157,7 @@ demo: all data
 	sh pipelines/demo.sh
 
 # pkg-config: everything a program calling any of libappfab's functions links with
-PCLIBS = -l3MF -lcholmod -lgmp -lmpfr -lz -lm -lstdc++ -fopenmp
+PCLIBS = -ltinygltf -l3MF -lcholmod -lgmp -lmpfr -lz -lm -lstdc++ -fopenmp
 appfab.pc: Makefile
 	@mkdir -p $(BUILD)
 	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: appfab\nDescription: computational fabrication of appearance: the appfab stream and its mathematics\nVersion: %s\nLibs: -L$${libdir} -lappfab %s\nRequires: %s\nCflags: -I$${includedir}/appfab -fopenmp\n' \

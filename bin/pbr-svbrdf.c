@@ -7,10 +7,11 @@
 #include "afs_io.h"
 #include "args.h"
 #include "pbr.h"
+#include "pbr_find.h"
 #include "svbrdf_tile.h"
 #include "util.h"
 
-enum { O_BASE = 256, O_METAL, O_ROUGH, O_DIFF, O_SPEC, O_GLOSS, O_ENC, O_LEVELS, O_SAMPLES, O_RED, O_MAXMEM, O_REGION, O_HALO, O_BASIS, O_BASISONLY };
+enum { O_BASE = 256, O_METAL, O_ROUGH, O_DIFF, O_SPEC, O_GLOSS, O_ENC, O_LEVELS, O_SAMPLES, O_RED, O_MAXMEM, O_REGION, O_HALO, O_BASIS, O_BASISONLY, O_MAPS, O_MATERIAL, O_LIST };
 
 int main(int argc, char **argv)
 {
@@ -22,9 +23,12 @@ int main(int argc, char **argv)
 		{"samples", required_argument, 0, O_SAMPLES}, {"reduction", required_argument, 0, O_RED},
 		{"max-memory", required_argument, 0, O_MAXMEM}, {"region", required_argument, 0, O_REGION},
 		{"halo", required_argument, 0, O_HALO}, {"basis", required_argument, 0, O_BASIS},
-		{"basis-only", no_argument, 0, O_BASISONLY}, {0}};
-	const char *output = NULL, *basisfile = NULL, *region = NULL, *base = NULL, *metal = NULL, *rough = NULL, *diff = NULL, *spec = NULL, *gloss = NULL;
-	struct pbr_inputs in = {PBR_METALLIC, PBR_ENC_AUTO, 0, NULL, NULL, NULL};
+		{"basis-only", no_argument, 0, O_BASISONLY}, {"maps", required_argument, 0, O_MAPS},
+		{"material", required_argument, 0, O_MATERIAL}, {"list-maps", no_argument, 0, O_LIST}, {0}};
+	const char *output = NULL, *basisfile = NULL, *region = NULL, *maps = NULL, *material = NULL;
+	const char *role[PBR_R_COUNT] = {NULL};
+	struct pbr_inputs in = {.convention = PBR_METALLIC, .encoding = PBR_ENC_AUTO};
+	struct pbr_found found = {0};
 	struct reduction red = {REDUCE_MEAN, 45 * M_PI / 180};
 	struct pbr_maps mp;
 	struct pbr_basis pb;
@@ -32,7 +36,7 @@ int main(int argc, char **argv)
 	struct afs_writer w;
 	struct tile t;
 	struct afs_frame meta;
-	int c, levels = 16, samples = 90, halo = 0, basis_only = 0, y;
+	int c, levels = 16, samples = 90, halo = 0, basis_only = 0, list = 0, y;
 	long clamped = 0, outside[2] = {0, 0};
 	double max_bytes = 8.0 * (1 << 30);
 	char err[512];
@@ -40,12 +44,15 @@ int main(int argc, char **argv)
 	args_init(argc, argv);
 	while ((c = getopt_long(argc, argv, COMMON_SHORTOPTS, longopts, NULL)) != -1) {
 		switch (c) {
-		case O_BASE: base = optarg; break;
-		case O_METAL: metal = optarg; break;
-		case O_ROUGH: rough = optarg; break;
-		case O_DIFF: diff = optarg; break;
-		case O_SPEC: spec = optarg; break;
-		case O_GLOSS: gloss = optarg; break;
+		case O_BASE: role[PBR_R_BASE] = optarg; break;
+		case O_METAL: role[PBR_R_METAL] = optarg; break;
+		case O_ROUGH: role[PBR_R_ROUGH] = optarg; break;
+		case O_DIFF: role[PBR_R_DIFFUSE] = optarg; break;
+		case O_SPEC: role[PBR_R_SPECULAR] = optarg; break;
+		case O_GLOSS: role[PBR_R_GLOSS] = optarg; break;
+		case O_MAPS: maps = optarg; break;
+		case O_MATERIAL: material = optarg; break;
+		case O_LIST: list = 1; break;
 		case O_ENC:
 			if (!strcmp(optarg, "auto"))
 				in.encoding = PBR_ENC_AUTO;
@@ -72,6 +79,24 @@ int main(int argc, char **argv)
 	}
 	if (optind < argc)
 		usage_die("unexpected argument '%s': the maps are given by options", argv[optind]);
+	if (material && !maps)
+		usage_die("--material picks a material of --maps FILE.gltf");
+	if (list && !maps)
+		usage_die("--list-maps lists what --maps finds");
+	if (maps) {
+		if (pbr_find(maps, material, role, &found, err, sizeof err) < 0)
+			die("%s", err);
+		pbr_found_apply(&found, role);
+		if (list) {
+			for (int r = 0; r < PBR_R_COUNT; r++)
+				if (found.role[r] && role[r] == found.role[r])
+					printf("%s\t%s\t%s\n", pbr_role_name[r], found.role[r], found.how[r]);
+			fshut(stdout, "<stdout>");
+			return EXIT_OK;
+		}
+	}
+	const char *base = role[PBR_R_BASE], *metal = role[PBR_R_METAL], *rough = role[PBR_R_ROUGH];
+	const char *diff = role[PBR_R_DIFFUSE], *spec = role[PBR_R_SPECULAR], *gloss = role[PBR_R_GLOSS];
 	if (!!gloss == !!rough)
 		usage_die("give one of --roughness, --glossiness (a file, a file's channel or a constant)");
 	in.gloss = !!gloss, in.rough = gloss ? gloss : rough;
@@ -94,6 +119,7 @@ int main(int argc, char **argv)
 		usage_die("--basis-only writes the basis of the whole maps: not with --basis or --region");
 	if (halo && !region)
 		usage_die("--halo needs --region");
+	pbr_found_inputs(&found, &in);
 	if (pbr_maps_open(&in, &mp, err, sizeof err) < 0)
 		die("%s", err);
 	t.W = mp.w, t.H = mp.h;
@@ -135,6 +161,8 @@ int main(int argc, char **argv)
 	if (basis_only) {
 		curves_write(&w, &basis, argc, argv);
 		afs_close_output(&w);
+		if (maps && !quiet)
+			pbr_found_say(&found, role, maps);
 		return EXIT_OK;
 	}
 	t.basis = tile_basis_crc(&basis);
@@ -159,6 +187,10 @@ int main(int argc, char **argv)
 	progress_end();
 	pbr_maps_close(&mp);
 	afs_close_output(&w);
+	/* what was found, once it is all written: a refusal stays one line */
+	if (maps && !quiet)
+		pbr_found_say(&found, role, maps);
+	pbr_found_free(&found);
 	for (int k = 0; k < 2; k++)
 		if (outside[k])
 			warn("%ld pixels of %s lie outside sRGB's gamut in its profile '%s': clipped to it", outside[k],

@@ -1,16 +1,19 @@
 #!/bin/sh
-# tiled-print.sh [OPTIONS] MAPS-DIR OUTDIR: a print of any size from PBR maps, in
-# tiles. The maps (MAPS-DIR/base-color, metallic, roughness; .png, .tif, .tiff or
-# .exr; or base-color and glTF's packed metallic-roughness or orm map, metallic in
-# blue and roughness in green) get one basis; every tile is cut with its halo, mapped onto the inks by
-# project, and written as OUTDIR/tiles/t-N.afs; the tiles are stitched a row at a
-# time into OUTDIR/sep-INK.tif, OUTDIR/sep-INK-dots.png and OUTDIR/print.exr.
+# tiled-print.sh [OPTIONS] MAPS OUTDIR: a print of any size from PBR maps, in
+# tiles. MAPS is a folder of texture maps found by the tags in their names, or a
+# .gltf or .glb file's material (pbr-svbrdf(1), --maps). The maps get one basis;
+# every tile is cut with its halo, mapped onto the inks by project, and written as
+# OUTDIR/tiles/t-N.afs; the tiles are stitched a row at a time into
+# OUTDIR/sep-INK.tif, OUTDIR/sep-INK-dots.png and OUTDIR/print.exr, and removed.
 # The tiles run under make -j here (--run local, the default) or as a Slurm job
 # array (--run slurm: sbatch --array, each task a range of tiles, then a wait).
-# Both run the same make rules (OUTDIR/tiles.mk), so both give the same bytes.
+# Both run the same make rules (OUTDIR/tiles.mk), so both give the same bytes, and
+# a rerun after a failure makes only the tiles that are missing or whose inputs
+# (the maps, the inks, the options) changed.
 # Tiles run side by side, each program with its OpenMP team, so idle threads sleep
 # rather than spin (OMP_WAIT_POLICY=passive unless it is set): spinning, they held
-# the cores the other tiles needed (6 cluster tiles: 9 to 80 s, against 5 s).
+# the cores the other tiles needed (6 cluster tiles: 9 to 80 s, against 5 s). A
+# Slurm task runs as many threads as it was given CPUs.
 #
 #   --tile N            tile side in pixels (default 512)
 #   --halo N            pixels around each tile the methods see (default 0; the
@@ -20,24 +23,37 @@
 #   --inks TABLE        the ink table (default examples/inks/inks-22.tsv)
 #   --dpi N             the separations' resolution, recorded in them so that a
 #                       print workflow places them at their size (default none)
+#   --base-color, --metallic, --roughness, --glossiness, --diffuse, --specular MAP
+#                       a map named, not looked for; --material NAME a glTF material
 #   --jobs N            make -j for local runs (default: the cores)
+#   --progress          a line on stderr for each tile made, also when stderr is
+#                       not a terminal (a terminal always gets them; Slurm task
+#                       logs always do)
+#   --keep-tiles        leave OUTDIR/tiles when the print is made
 #   --run local|slurm
 #   --partition P, --account A, --tiles-per-task N (default 4), --sbatch-opts "..."
 #                       where the Slurm job goes (a site's own cluster)
-# Exit status: 0 done; 1 a tile failed or the stitch refused (no print written);
-# 2 usage.
+# Exit status: 0 done; 1 a tile failed or the stitch refused (no print written;
+# the tiles made are kept, for the rerun); 2 usage.
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
 # the programs: APPFAB_BIN when set (a test's build), else this tree's bin
 PATH=${APPFAB_BIN:-$top/bin}:$PATH
 export PATH
 me=tiled-print
-usage() { echo "$me: $*" >&2; echo "usage: $me [--tile N] [--halo N] [--method M] [--run local|slurm] MAPS-DIR OUTDIR" >&2; exit 2; }
+usage() { echo "$me: $*" >&2; echo "usage: $me [--tile N] [--halo N] [--method M] [--run local|slurm] [--progress] MAPS OUTDIR" >&2; exit 2; }
 num() { case $2 in '' | *[!0-9]*) usage "$1 needs a whole number, not $2" ;; esac; }
 tile=512 halo=0 method=clip popts= inks=$top/examples/inks/inks-22.tsv jobs=$(nproc 2>/dev/null || echo 2)
-run=local partition= account= per=4 sbopts= dpi=
+run=local partition= account= per=4 sbopts= dpi= roles= progress=: keep=0
+. "$top/pipelines/pbr-maps.sh"
 while [ $# -gt 0 ]; do
+	if pbr_role_opt "$1"; then
+		[ $# -ge 2 ] || usage "$1 needs a value"
+		roles="$roles $1 $2"; shift 2; continue
+	fi
 	case $1 in
+	--progress) progress=echo; shift ;;
+	--keep-tiles) keep=1; shift ;;
 	--tile) num "$1" "${2-}"; tile=$2; shift 2 ;;
 	--halo) num "$1" "${2-}"; halo=$2; shift 2 ;;
 	--method) method=${2?}; shift 2 ;;
@@ -55,25 +71,51 @@ while [ $# -gt 0 ]; do
 	*) break ;;
 	esac
 done
-[ $# -eq 2 ] || usage "give MAPS-DIR and OUTDIR"
+[ $# -eq 2 ] || usage "give MAPS and OUTDIR"
+[ -t 2 ] && progress=echo
 [ "$tile" -ge 1 ] && [ "$per" -ge 1 ] || usage "--tile and --tiles-per-task must be at least 1"
 case $run in local|slurm) ;; *) usage "--run local or slurm, not $run" ;; esac
 maps=$1 out=$2
 # make cannot name files with spaces or colons: plain names only
-case $out$maps in *[!A-Za-z0-9._/+-]*) usage "OUTDIR and MAPS-DIR may hold letters, digits and . _ / + - only" ;; esac
-. "$top/pipelines/pbr-maps.sh"
-mopts=$(pbr_maps "$maps" "$me") || exit 1
+case $out$maps$roles in *[!A-Za-z0-9._/+\ -]*) usage "OUTDIR, MAPS and the maps named may hold letters, digits and . _ / + - only" ;; esac
+case $method in cluster|gradient) [ "$halo" -gt 0 ] || echo "$me: warning: --method $method with --halo 0: each tile is mapped alone, so it differs from the whole print at its seams; give --halo 16 or more" >&2 ;; esac
+# shellcheck disable=SC2086
+mopts=$(pbr_maps "$maps" "$me" $roles) || exit 1
+case $inks in /*) ;; *) inks=$PWD/$inks ;; esac
+[ -f "$inks" ] || { echo "$me: $inks: no such ink table" >&2; exit 1; }
 mkdir -p "$out/tiles"
 out=$(cd "$out" && pwd)
+# the files the maps come from (constants and channels aside): what the basis and
+# every tile depend on, so that a rerun remakes what they changed
+# shellcheck disable=SC2086
+found=$(pbr-svbrdf --list-maps $mopts)
+deps=$(echo "$found" | awk -F '\t' '$2 ~ /^\// && !($3 == "glTF texture" && $2 ~ / image /) {
+	f = $2; sub(/:[rgba]$/, "", f); print f }' | sort -u | tr '\n' ' ')
+mpath=$(echo "$mopts" | awk '{ print $2 }')
+[ -f "$mpath" ] && deps="$deps$mpath"
+# what the basis and the tiles are made with, each rewritten only when it changes,
+# so that its date says when
+opts() { printf '%s\n' "$2" | cmp -s - "$1" 2> /dev/null || printf '%s\n' "$2" > "$1"; }
+opts "$out/maps.opts" "$mopts
+$found"
+opts "$out/job.opts" "$method $popts halo $halo inks $inks"
 
-# one basis for every tile, and the inks
-pbr-svbrdf -q --basis-only $mopts -o "$out/basis.afs"
-rho-sample -q --kind inks --table "$inks" -o "$out/inks.afs"
+# one basis for every tile, and the inks: made (and remade) by the same rules
+cat > "$out/basis.mk" <<EOF
+OUT = $out
+MAPS = $mopts
+\$(OUT)/basis.afs: $deps \$(OUT)/maps.opts
+	pbr-svbrdf -q --basis-only \$(MAPS) -o \$@
+\$(OUT)/inks.afs: $inks \$(OUT)/job.opts
+	rho-sample -q --kind inks --table $inks -o \$@
+EOF
+unset MAKEFLAGS MFLAGS MAKELEVEL
+make -s -f "$out/basis.mk" "$out/basis.afs" "$out/inks.afs" || exit 1
 size=$(afs-info "$out/basis.afs" | sed -n 's/^ *meta size=//p')
 W=${size%,*} H=${size#*,}
 
-# the tiles and their make rules: each tile depends on the basis and the inks, so
-# a tile made over other maps is made again
+# the tiles and their make rules: each tile depends on the maps, the basis, the
+# inks and the options, so a tile made over other maps is made again
 awk -v W="$W" -v H="$H" -v T="$tile" 'BEGIN { n = 0
 	for (y = 0; y < H; y += T) for (x = 0; x < W; x += T)
 		printf "%d\t%d,%d,%d,%d\n", n++, x, y, (x + T < W ? T : W - x), (y + T < H ? T : H - y) }' > "$out/tiles.tsv"
@@ -85,7 +127,7 @@ ntiles=$(wc -l < "$out/tiles.tsv" | tr -d ' ')
 	echo "PROGRESS = :"
 	while IFS='	' read -r i region; do
 		printf 'all: $(OUT)/tiles/t-%s.afs\n' "$i"
-		printf '$(OUT)/tiles/t-%s.afs: $(OUT)/basis.afs $(OUT)/inks.afs\n' "$i"
+		printf '$(OUT)/tiles/t-%s.afs: $(OUT)/basis.afs $(OUT)/inks.afs $(OUT)/job.opts $(OUT)/maps.opts %s\n' "$i" "$deps"
 		printf '\tpbr-svbrdf -q --basis $(OUT)/basis.afs $(MAPS) --region %s --halo %s -o $(OUT)/tiles/t-%s.svbrdf.afs\n' "$region" "$halo" "$i"
 		printf '\tproject -q --inks $(OUT)/inks.afs --method %s %s -o $@ $(OUT)/tiles/t-%s.svbrdf.afs\n' "$method" "$popts" "$i"
 		printf '\trm -f $(OUT)/tiles/t-%s.svbrdf.afs\n' "$i"
@@ -100,16 +142,11 @@ for f in "$out"/tiles/t-*.afs; do
 	[ "$i" -lt "$ntiles" ] || rm -f "$f"
 done
 
-# the tiles are a make of their own, not a part of one this script runs under
-unset MAKEFLAGS MFLAGS MAKELEVEL
 OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 export OMP_WAIT_POLICY
 status=0
 if [ "$run" = local ]; then
-	# progress on a terminal: a line a tile
-	prog=:
-	[ -t 2 ] && prog=echo
-	make -s -f "$out/tiles.mk" -j"$jobs" PROGRESS=$prog all || status=$?
+	make -s -f "$out/tiles.mk" -j"$jobs" PROGRESS=$progress all || status=$?
 else
 	ntasks=$(( (ntiles + per - 1) / per ))
 	# each task makes its range of tiles by the same rules
@@ -118,12 +155,15 @@ else
 set -eu
 PATH=$PATH
 OMP_WAIT_POLICY=$OMP_WAIT_POLICY
-export PATH OMP_WAIT_POLICY
+# the CPUs the task was given, not the node's
+OMP_NUM_THREADS=\${SLURM_CPUS_PER_TASK:-\${SLURM_CPUS_ON_NODE:-1}}
+export PATH OMP_WAIT_POLICY OMP_NUM_THREADS
 i=\$((SLURM_ARRAY_TASK_ID * $per)) t=
 while [ \$i -lt \$(( (SLURM_ARRAY_TASK_ID + 1) * $per )) ] && [ \$i -lt $ntiles ]; do
 	t="\$t $out/tiles/t-\$i.afs"; i=\$((i + 1))
 done
-exec make -s -f $out/tiles.mk \$t
+echo "tiled-print: task \$SLURM_ARRAY_TASK_ID: tiles\$t, \$OMP_NUM_THREADS threads" >&2
+exec make -s -f $out/tiles.mk PROGRESS=echo \$t
 EOF
 	set -- --wait --parsable --array=0-$((ntasks - 1)) --job-name=appfab-tiles --output="$out/slurm-%A_%a.log"
 	[ -n "$partition" ] && set -- "$@" --partition="$partition"
@@ -141,4 +181,5 @@ fi
 files=$(awk -F '\t' -v d="$out/tiles" '{ printf "%s/t-%s.afs ", d, $1 }' "$out/tiles.tsv")
 # shellcheck disable=SC2086
 separate --basis "$out/basis.afs" --exr "$out/print.exr" ${dpi:+--dpi "$dpi"} --prefix "$out/sep" $files || exit 1
+[ "$keep" -eq 1 ] || rm -rf "$out/tiles" "$out/tiles.tsv" "$out/tiles.mk" "$out/basis.mk"
 echo "$me: $W x $H pixels in $ntiles tiles of $tile ($run); $out/print.exr and $(ls "$out" | grep -c '^sep-.*\.tif$') separations"

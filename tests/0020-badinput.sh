@@ -19,6 +19,10 @@ printf 'label\ttilt_deg\tazimuth_deg\twidth_deg\ttangent_deg\n0\t10\t0\t-\t-\n1\
 printf 'P2\n4 2\n255\n0 1 1 0 0 1 1 0\n' > "$T/good-labels.pgm"
 cp "$T/bump.pgm" "$T/good-image.pgm"
 $PY "$TOP/tests/mkmaps.py" pfm "$T/good-pbr.pfm" 4 2 0.5,0.5,0.5
+# a folder of maps as a texture site names them
+mkdir "$T/good-maps"
+$PY "$TOP/tests/mkmaps.py" png "$T/good-maps/stone_color.png" 4 2 8 none 0.5,0.4,0.3
+$PY "$TOP/tests/mkmaps.py" png "$T/good-maps/stone_rough.png" 4 2 8 none 0.6
 field-plan --write-calibration "$T/good-cal.tsv"
 magnet-fit --simulate 0 --noise-mt 0 -o "$T/good-hall.tsv"
 printf 'schedule\tintensity\tfull_field_mT\ttau\ttilt_deg\twidth_deg\tpolar_ratio\ncircular\t0\t9\t0\t0\t13\t-\ncircular\t1\t9\t0\t0\t9.5\t-\n' > "$T/good-lobes.tsv"
@@ -88,6 +92,18 @@ grey-profile|its ICC profile is not RGB, but the image has 3 channels
 corrupt-profile|its ICC profile \(208 bytes\) cannot be read
 zero-chromaticities|its chromaticities \(0, 0; 0, 0; 0, 0; white 0, 0\) are not CIE xy coordinates
 unreadable|cannot read image: Could not open
+unwritable|cannot create
+devfull|write error: No space left on device|cannot create.*No space left on device'
+# pbr-svbrdf --maps: folders (found by the tags in the names) and glTF files
+maps_cases='ambiguous|two base colour maps, stone_color.png and stone_diff.png: name one with an option
+no-base|no base colour map \(a file whose name carries basecolor, .*\); name it with --base-color
+no-roughness|no roughness map \(.*\); name it with --roughness or --glossiness
+mixed-sizes|1 x 1 pixels, but the other maps have 4 x 2
+gltf-missing|the base colour texture.s image .missing.png. is not there
+gltf-remote|the base colour texture.s image .https://example.com/base.png. is not a local file
+gltf-two|2 materials \(rock, gold\): choose one with --material NAME or INDEX
+gltf-corrupt|not a readable glTF file
+unreadable|no such folder or glTF file
 unwritable|cannot create
 devfull|write error: No space left on device|cannot create.*No space left on device'
 cal_cases='empty|line 1: not a calibration table
@@ -207,13 +223,22 @@ check_case() {  # program args kind case want
 	[ "$kind" = tsv ] && good=$T/good.tsv
 	[ "$kind" = merl ] && good=$T/good.merl
 	[ "$kind" = mesh ] && good=$T/good.obj
-	case $kind in targets|cal|hall|lobes) good=$T/good-$kind.tsv ;; image) good=$T/good-image.pgm ;; pbr) good=$T/good-pbr.pfm ;; esac
+	case $kind in targets|cal|hall|lobes) good=$T/good-$kind.tsv ;; image) good=$T/good-image.pgm ;; pbr) good=$T/good-pbr.pfm ;; maps) good=$T/good-maps ;; esac
 	in=$T/in-$c.afs out=$T/out/result.afs extra=
 	[ "$kind" = mesh ] && in=$T/in-$c.obj
-	case $kind in targets|cal|hall|lobes) in=$T/in-$c.tsv ;; image) in=$T/in-$c.pgm ;; pbr) in=$T/in-$c.pfm ;; esac
-	rm -rf "$T/out"; mkdir -p "$T/out"
+	case $kind in targets|cal|hall|lobes) in=$T/in-$c.tsv ;; image) in=$T/in-$c.pgm ;; pbr) in=$T/in-$c.pfm ;; maps) in=$T/in-$c ;; esac
+	case $c in gltf-*) in=$T/in-$c.gltf ;; esac
+	rm -rf "$T/out" "$in"; mkdir -p "$T/out"
 	case $c in
 	empty) : > "$in" ;;
+	ambiguous) cp -r "$good" "$in"; cp "$good/stone_color.png" "$in/stone_diff.png" ;;
+	no-base) mkdir "$in"; cp "$good/stone_rough.png" "$in/" ;;
+	no-roughness) mkdir "$in"; cp "$good/stone_color.png" "$in/" ;;
+	mixed-sizes) cp -r "$good" "$in"; $PY "$TOP/tests/mkmaps.py" png "$in/stone_rough.png" 1 1 8 none 0.6 ;;
+	gltf-missing) $PY "$TOP/tests/mkgltf.py" missing "$in" ;;
+	gltf-remote) $PY "$TOP/tests/mkgltf.py" remote "$in" ;;
+	gltf-two) $PY "$TOP/tests/mkgltf.py" two "$in" ;;
+	gltf-corrupt) $PY "$TOP/tests/mkgltf.py" two "$in"; head -c 60 "$in" > "$in.cut"; mv "$in.cut" "$in" ;;
 	truncated-table) head -n 2 "$good" > "$in" ;;
 	truncated-merl) head -c 1000 "$good" > "$in" ;;
 	wrong-dims) { head -c 4 "$good"; printf '\133\0\0\0'; tail -c +9 "$good"; } > "$in" ;;
@@ -259,9 +284,9 @@ check_case() {  # program args kind case want
 	wide-gap) cp "$good" "$in"; extra="--gap 5 --cores-stl $T/out/cores.stl" ;;
 	bad-texture) cp "$good" "$in"; printf 'not an image' > "$T/bad-texture.png"; extra="--texture $T/bad-texture.png" ;;
 	profile-texture) cp "$good" "$in"; $PY "$TOP/tests/mkmaps.py" tiff "$T/grey-profile.tif" 4 4 8 grey 0.5,0.5,0.5; extra="--texture $T/grey-profile.tif" ;;
-	unreadable) in=$T/no-such-file.afs; [ "$kind" = mesh ] && in=$T/no-such-file.obj; [ "$kind" = image ] && in=$T/no-such-file.pgm; [ "$kind" = pbr ] && in=$T/no-such-file.pfm ;;
-	unwritable) case $args in *'{out}'*) out=$T/no-such-dir/result.afs; cp "$good" "$in" ;; *) return ;; esac ;;
-	devfull) cp "$good" "$in" ;;
+	unreadable) in=$T/no-such-file.afs; [ "$kind" = mesh ] && in=$T/no-such-file.obj; [ "$kind" = image ] && in=$T/no-such-file.pgm; [ "$kind" = pbr ] && in=$T/no-such-file.pfm; [ "$kind" = maps ] && in=$T/no-such-maps ;;
+	unwritable) case $args in *'{out}'*) out=$T/no-such-dir/result.afs; cp -r "$good" "$in" ;; *) return ;; esac ;;
+	devfull) cp -r "$good" "$in" ;;
 	*) $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in" ;;
 	esac
 	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-texture}#$T/good-texture.ppm#g; s#{good-labels}#$T/good-labels.pgm#g; s#{good-image}#$T/good-image.pgm#g; s#{good-pbr}#$T/good-pbr.pfm#g")
@@ -318,6 +343,7 @@ grep -v '^#' "$TOP/tests/badinput.tsv" | while IFS='	' read -r prog kind args sk
 	[ "$kind" = hall ] && list=$hall_cases
 	[ "$kind" = lobes ] && list=$lobes_cases
 	[ "$kind" = pbr ] && list=$pbr_cases
+	[ "$kind" = maps ] && list=$maps_cases
 	[ "$kind" = route ] && list="$cases
 flat-fields|frame 4: no fibre reaches the surface
 low-gap|--gap 0.01 mm is below the printer's resolution

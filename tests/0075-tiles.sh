@@ -32,7 +32,7 @@ cmp -s "$T/w1" "$T/w2"
 ok $? "and its weights are the whole svBRDF's window ($(wc -l < "$T/w2" | tr -d ' ') pixels)"
 
 # the tiled job, local: every file the same bytes as the whole's
-sh "$TOP/pipelines/tiled-print.sh" --tile 24 --halo 3 "$M" "$T/B" > "$T/B.log" 2>&1
+sh "$TOP/pipelines/tiled-print.sh" --tile 24 --halo 3 --keep-tiles "$M" "$T/B" > "$T/B.log" 2>&1
 is "$?:$(cat "$T/B.log")" "0:tiled-print: 67 x 53 pixels in 9 tiles of 24 (local); $T/B/print.exr and 22 separations" "pipelines/tiled-print.sh: 9 tiles under make -j"
 same() {  # same DIR-A DIR-B: the count of identical files, or the first that differs
 	c=0
@@ -43,7 +43,7 @@ same() {  # same DIR-A DIR-B: the count of identical files, or the first that di
 	echo "$c identical"
 }
 is "$(same "$T/A" "$T/B")" "45 identical" "the clipped print in tiles is the whole print to the byte (22 TIFFs, 22 masks, the EXR)"
-sh "$TOP/pipelines/tiled-print.sh" --tile 24 --halo 3 "$M" "$T/B" > /dev/null 2>&1
+sh "$TOP/pipelines/tiled-print.sh" --tile 24 --halo 3 --keep-tiles "$M" "$T/B" > /dev/null 2>&1
 is "$(same "$T/A" "$T/B")" "45 identical" "and a rerun over its own tiles gives the same bytes"
 # glTF's packed metallic-roughness map in place of the two grey maps: the same print
 mkdir -p "$T/Mp"
@@ -55,7 +55,7 @@ is "$?:$(same "$T/A" "$T/Bp")" "0:45 identical" "glTF's packed metallic-roughnes
 # within the stated tolerance of the whole (mean 1.0, max 3.5 Delta E on this set;
 # tests/bench/tile_halo.sh prints 0.94 and 3.15) and no further from the target
 project -q --inks "$T/inks.afs" --method cluster -k 8 -o "$T/whole-cluster.afs" "$T/whole.afs"
-sh "$TOP/pipelines/tiled-print.sh" --tile 32 --halo 8 --method cluster --project-opts "-k 8" "$M" "$T/K" > /dev/null 2>&1
+sh "$TOP/pipelines/tiled-print.sh" --tile 32 --halo 8 --method cluster --project-opts "-k 8" --keep-tiles "$M" "$T/K" > /dev/null 2>&1
 separate -q --print "$T/K/stitched.afs" --prefix "$T/K/again" "$T"/K/tiles/t-*.afs
 vs=$(metric --pixels "$T/K/stitched.afs" "$T/whole-cluster.afs" -o "$T/K/d.afs" 2>&1)
 like "$vs" "^metric: 3551 pixels: mean 0\.[0-9]+, max [0-3]\.[0-9]+ Delta E$" "cluster in tiles of 32, halo 8: within 1 Delta E of the whole on average, 3.5 at most ($vs)"
@@ -114,6 +114,8 @@ else
 		want="0:tiled-print: 67 x 53 pixels in 9 tiles of 24 (slurm); $T/E/print.exr and 22 separations:45 identical"
 		is "$got" "$want" "Slurm: 9 tiles as an array of 3 tasks, stitched: the local run's bytes"
 		[ "$got" = "$want" ] || tail -n 5 "$T/E.log" "$T/slurm/slurmctld.log" "$T/slurm/slurmd.log" | sed 's/^/# /'
+		is "$(cat "$T/E"/slurm-*.log | grep -c 'made, of 9'):$(cat "$T/E"/slurm-*.log | grep -c 'threads$')" "9:3" \
+			"Slurm: the task logs show each task's tiles and threads, and a line per tile made"
 		# a job cancelled while it waits: nothing stitched, the tiles named
 		rm -rf "$T/E/tiles" "$T/E"/sep-* "$T/E/print.exr"
 		sh "$TOP/pipelines/tiled-print.sh" --run slurm --sbatch-opts --begin=now+600 --tile 24 --halo 3 "$M" "$T/E" > "$T/F.log" 2>&1 &

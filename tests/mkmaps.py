@@ -118,6 +118,78 @@ def write_png(path, w, h, nch, pixel, bits=8, icc=None):
         f.write(chunk(b"IEND", b""))
 
 
+def write_png_rows(path, w, h, nch, bits, rows):
+    """A PNG written a band of rows at a time, compressed fast: rows(y) gives row y's
+    bytes (big-endian for 16 bits)."""
+    colour = {1: 0, 3: 2}[nch]
+    z = zlib.compressobj(1)
+
+    def chunk(f, tag, data):
+        f.write(struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF))
+
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n")
+        chunk(f, b"IHDR", struct.pack(">IIBBBBB", w, h, bits, colour, 0, 0, 0))
+        data = bytearray()
+        for y0 in range(0, h, 256):
+            for y in range(y0, min(h, y0 + 256)):
+                data += b"\x00" + rows(y)
+            comp = z.compress(bytes(data))
+            data = bytearray()
+            if comp:
+                chunk(f, b"IDAT", comp)
+        chunk(f, b"IDAT", z.flush())
+        chunk(f, b"IEND", b"")
+
+
+def noisy_maps(out, w, h, seed):
+    """A photograph-like metallic/roughness set: value noise summed over octaves
+    (cells of 2 to 256 pixels, amplitude growing with the cell) in the colour, the
+    roughness and the metallic map; metal islands (a fifth of the area, gold, copper
+    or silver, with soft edges) in a painted, weathered dielectric. Almost every
+    pixel is distinct, as in a scanned or painted texture."""
+    import numpy as np
+    rng = np.random.default_rng(seed)
+
+    def noise(cells=(256, 128, 64, 32, 16, 8, 4, 2), beta=0.7):
+        acc = np.zeros((h, w))
+        total = 0.0
+        for c in cells:
+            gy, gx = h // c + 2, w // c + 2
+            g = rng.random((gy, gx))
+            fy, fx = np.arange(h) / c, np.arange(w) / c
+            iy, ix = fy.astype(int), fx.astype(int)
+            ty, tx = (fy - iy)[:, None], (fx - ix)[None, :]
+            ty, tx = ty * ty * (3 - 2 * ty), tx * tx * (3 - 2 * tx)
+            a = g[iy][:, ix] * (1 - tx) + g[iy][:, ix + 1] * tx
+            b = g[iy + 1][:, ix] * (1 - tx) + g[iy + 1][:, ix + 1] * tx
+            amp = c ** beta
+            acc += amp * (a * (1 - ty) + b * ty)
+            total += amp
+        n = acc / total
+        return (n - n.min()) / (n.max() - n.min())
+
+    paint = np.array([[0.55, 0.12, 0.08], [0.12, 0.30, 0.14], [0.70, 0.66, 0.58], [0.10, 0.14, 0.40]])
+    metals = np.array([[1.0, 0.766, 0.336], [0.955, 0.638, 0.538], [0.972, 0.960, 0.915]])
+    hue, grime, island, which = noise(), noise((8, 4, 2), 0.3), noise((256, 128, 64, 32, 16), 1.0), noise((256, 128))
+    k = np.clip(hue * (len(paint) - 1), 0, len(paint) - 1 - 1e-9)
+    i0 = k.astype(int)
+    t = (k - i0)[..., None]
+    col = paint[i0] * (1 - t) + paint[i0 + 1] * t
+    col *= (0.55 + 0.45 * grime)[..., None]
+    metal = np.clip((island - 0.66) / 0.04, 0, 1)
+    mcol = metals[np.clip((which * 3).astype(int), 0, 2)] * (0.85 + 0.15 * grime)[..., None]
+    col = col * (1 - metal[..., None]) + mcol * metal[..., None]
+    rough = np.clip(0.2 + 0.6 * noise() * (1 - 0.4 * metal), 0.05, 1)
+    enc = np.where(col <= 0.0031308, 12.92 * col, 1.055 * np.clip(col, 0, 1) ** (1 / 2.4) - 0.055)
+    c8 = np.round(np.clip(enc, 0, 1) * 255).astype(np.uint8)
+    m8 = np.round(metal * 255).astype(np.uint8)
+    r16 = np.round(rough * 65535).astype(">u2")
+    write_png_rows(out + "/base-color.png", w, h, 3, 8, lambda y: c8[y].tobytes())
+    write_png_rows(out + "/metallic.png", w, h, 1, 8, lambda y: m8[y].tobytes())
+    write_png_rows(out + "/roughness.png", w, h, 1, 16, lambda y: r16[y].tobytes())
+
+
 def write_tiff(path, w, h, pixel, icc=None):
     """An 8-bit RGB TIFF, uncompressed, with icc embedded as it is (TIFF, unlike
     libpng, does not check a profile against the image)."""
@@ -250,30 +322,15 @@ if __name__ == "__main__":
         met = np.array([int(round(m[1] * 255)) for m in mats], dtype=np.uint8)
         x = np.arange(w)
 
-        def write(path, nch, bits, rows):
-            colour = {1: 0, 3: 2}[nch]
-            z = zlib.compressobj(1)
-            with open(path, "wb") as f:
-                f.write(b"\x89PNG\r\n\x1a\n")
-                hdr = struct.pack(">IIBBBBB", w, h, bits, colour, 0, 0, 0)
-                f.write(struct.pack(">I", 13) + b"IHDR" + hdr + struct.pack(">I", zlib.crc32(b"IHDR" + hdr) & 0xFFFFFFFF))
-                data = bytearray()
-                for y0 in range(0, h, 256):
-                    for y in range(y0, min(h, y0 + 256)):
-                        data += b"\x00" + rows(y)
-                    comp = z.compress(bytes(data))
-                    data = bytearray()
-                    if comp:
-                        f.write(struct.pack(">I", len(comp)) + b"IDAT" + comp + struct.pack(">I", zlib.crc32(b"IDAT" + comp) & 0xFFFFFFFF))
-                comp = z.flush()
-                f.write(struct.pack(">I", len(comp)) + b"IDAT" + comp + struct.pack(">I", zlib.crc32(b"IDAT" + comp) & 0xFFFFFFFF))
-                f.write(struct.pack(">I", 0) + b"IEND" + struct.pack(">I", zlib.crc32(b"IEND") & 0xFFFFFFFF))
-
         idx = lambda y: (x * 8 // w + 3 * (y * 8 // h)) % len(mats)
+        write = lambda path, nch, bits, rows: write_png_rows(path, w, h, nch, bits, rows)
         write(out + "/base-color.png", 3, 8, lambda y: col[idx(y)].tobytes())
         write(out + "/metallic.png", 1, 8, lambda y: met[idx(y)].tobytes())
         rough = lambda y: np.round(np.clip(0.1 + 0.7 * (x + y) / (w + h), 0, 1) * 65535).astype(">u2").tobytes()
         write(out + "/roughness.png", 1, 16, rough)
+    elif sys.argv[1] == "noisy":
+        # mkmaps.py noisy DIR W H [SEED]: a photograph-like set (noisy_maps)
+        noisy_maps(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]) if len(sys.argv) > 5 else 1)
     elif sys.argv[1] == "gradient":
         w, bits = int(sys.argv[3]), int(sys.argv[4])
         write_png(sys.argv[2], w, 1, 1, lambda x, y: (x / (w - 1),), bits)

@@ -45,6 +45,12 @@ int image_read_srgb(const char *path, int *w, int *h, int *nch, float **px, long
 struct image_in;
 struct image_in *image_in_open(const char *path, int *w, int *h, int *nch, int *floating, char *err,
                                size_t errlen);
+/* The same from an encoded image in memory (bytes stay the caller's until close),
+ * its format named by a file extension (png, jpg). */
+struct image_in *image_in_open_mem(const unsigned char *bytes, size_t len, const char *ext, int *w, int *h, int *nch,
+                                   int *floating, char *err, size_t errlen);
+/* 1 when OpenImageIO has a reader for files ending in .ext (any case), else 0. */
+int image_reads_extension(const char *ext);
 int image_in_rows(struct image_in *im, int y0, int y1, float *px, char *err, size_t errlen);
 void image_in_close(struct image_in *im);
 /* The ICC profile the file embeds (PNG's iCCP, TIFF's and JPEG's tags), as a

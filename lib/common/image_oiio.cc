@@ -2,6 +2,7 @@
 // its own shared object (appfab-oiio.so) that lib/common/image_oiio_load.c opens on
 // the first image a program reads or writes: Debian's OpenImageIO brings some 260
 // libraries, whose loading cost every start of a program that links it 0.32 s.
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <cstdio>
 #include <cstdlib>
@@ -38,6 +39,9 @@ int oiio_image_write(const char *path, int w, int h, int nch, const float *px, i
 }
 
 struct image_in {
+	// an image in memory (embedded in a glTF file) is read through this proxy,
+	// which must outlive the reader: members are destroyed in reverse order
+	std::unique_ptr<Filesystem::IOMemReader> mem;
 	std::unique_ptr<ImageInput> in;
 	int nch;
 };
@@ -61,11 +65,15 @@ static unsigned char *spec_icc(const ImageSpec &spec, size_t *len)
 /* Colour as the file stores it: OpenImageIO premultiplies colour by an
  * unassociated alpha (PNG's) by default, which halved a PBR base colour whose alpha
  * (opacity) was 0.5. The maps read here are data, not layers to composite. */
-static std::unique_ptr<ImageInput> open_straight(const char *path)
+static std::unique_ptr<ImageInput> open_straight(const char *path, Filesystem::IOProxy *proxy = nullptr)
 {
 	ImageSpec config;
 	config.attribute("oiio:UnassociatedAlpha", 1);
-	return ImageInput::open(path, &config);
+	// OpenImageIO 2.4 takes the proxy from the configuration; the argument alone
+	// still looks for the file
+	if (proxy)
+		config.attribute("oiio:ioproxy", TypeDesc::PTR, &proxy);
+	return ImageInput::open(path, &config, proxy);
 }
 
 int oiio_image_read_icc(const char *path, int *w, int *h, int *nch, float **px, int *floating,
@@ -103,10 +111,10 @@ int oiio_image_read_icc(const char *path, int *w, int *h, int *nch, float **px, 
 }
 
 
-struct image_in *oiio_image_in_open(const char *path, int *w, int *h, int *nch, int *floating, char *err,
-                                    size_t errlen)
+static struct image_in *in_open(const char *path, std::unique_ptr<Filesystem::IOMemReader> mem, int *w, int *h,
+                                 int *nch, int *floating, char *err, size_t errlen)
 {
-	auto in = open_straight(path);
+	auto in = open_straight(path, mem.get());
 	if (!in) {
 		snprintf(err, errlen, "cannot read image: %s", geterror().c_str());
 		return NULL;
@@ -117,8 +125,47 @@ struct image_in *oiio_image_in_open(const char *path, int *w, int *h, int *nch, 
 		*floating = spec.format.is_floating_point();
 	image_in *im = new image_in;
 	im->nch = spec.nchannels;
+	im->mem = std::move(mem);
 	im->in = std::move(in);
 	return im;
+}
+
+struct image_in *oiio_image_in_open(const char *path, int *w, int *h, int *nch, int *floating, char *err,
+                                    size_t errlen)
+{
+	return in_open(path, nullptr, w, h, nch, floating, err, errlen);
+}
+
+struct image_in *oiio_image_in_open_mem(const unsigned char *bytes, size_t len, const char *ext, int *w, int *h,
+                                        int *nch, int *floating, char *err, size_t errlen)
+{
+	std::string name = std::string("embedded.") + ext;
+	auto mem = std::unique_ptr<Filesystem::IOMemReader>(new Filesystem::IOMemReader(bytes, len));
+	return in_open(name.c_str(), std::move(mem), w, h, nch, floating, err, errlen);
+}
+
+int oiio_image_reads_extension(const char *ext)
+{
+	// "tiff:tif,tiff;jpeg:jpg,jpe,jpeg;...": every format's extensions; a format
+	// counts only when input_format_list has a reader for it
+	static const std::string list = std::string(OIIO::get_string_attribute("extension_list"));
+	static const std::string readers = "," + std::string(OIIO::get_string_attribute("input_format_list")) + ",";
+	std::string e(ext);
+	for (auto &c : e)
+		c = (char)tolower((unsigned char)c);
+	for (size_t i = 0; !e.empty() && i < list.size();) {
+		size_t semi = list.find(';', i), colon;
+		if (semi == std::string::npos)
+			semi = list.size();
+		colon = list.find(':', i);
+		if (colon != std::string::npos && colon < semi) {
+			std::string fmt = list.substr(i, colon - i), exts = "," + list.substr(colon + 1, semi - colon - 1) + ",";
+			if (exts.find("," + e + ",") != std::string::npos && readers.find("," + fmt + ",") != std::string::npos)
+				return 1;
+		}
+		i = semi + 1;
+	}
+	return 0;
 }
 
 int oiio_image_in_rows(struct image_in *im, int y0, int y1, float *px, char *err, size_t errlen)

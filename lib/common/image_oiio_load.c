@@ -28,6 +28,8 @@ static struct {
 	__typeof__(oiio_image_write) *write;
 	__typeof__(oiio_image_read_icc) *read_icc;
 	__typeof__(oiio_image_in_open) *in_open;
+	__typeof__(oiio_image_in_open_mem) *in_open_mem;
+	__typeof__(oiio_image_reads_extension) *reads_extension;
 	__typeof__(oiio_image_in_rows) *in_rows;
 	__typeof__(oiio_image_in_icc) *in_icc;
 	__typeof__(oiio_image_in_chromaticities) *in_chromaticities;
@@ -79,6 +81,8 @@ static void load(void)
 	SYM(write, oiio_image_write)
 	SYM(read_icc, oiio_image_read_icc)
 	SYM(in_open, oiio_image_in_open)
+	SYM(in_open_mem, oiio_image_in_open_mem)
+	SYM(reads_extension, oiio_image_reads_extension)
 	SYM(in_rows, oiio_image_in_rows)
 	SYM(in_icc, oiio_image_in_icc)
 	SYM(in_chromaticities, oiio_image_in_chromaticities)
@@ -125,6 +129,18 @@ struct image_in *image_in_open(const char *path, int *w, int *h, int *nch, int *
                                size_t errlen)
 {
 	return ready(err, errlen) ? NULL : f.in_open(path, w, h, nch, floating, err, errlen);
+}
+
+struct image_in *image_in_open_mem(const unsigned char *bytes, size_t len, const char *ext, int *w, int *h, int *nch,
+                                   int *floating, char *err, size_t errlen)
+{
+	return ready(err, errlen) ? NULL : f.in_open_mem(bytes, len, ext, w, h, nch, floating, err, errlen);
+}
+
+int image_reads_extension(const char *ext)
+{
+	pthread_once(&once, load);
+	return f.reads_extension ? f.reads_extension(ext) : 0;
 }
 
 /* the rest take what an open returned, so the object is loaded */

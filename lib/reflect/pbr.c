@@ -19,6 +19,8 @@ struct pbr_map {
 	int chan;
 	struct image_in *im;
 	float k[3];
+	/* glTF's factor, multiplied into the decoded values */
+	float factor[3];
 	/* a colour map's embedded profile, when it is neither sRGB nor linear */
 	struct icc_decode *icc;
 };
@@ -62,12 +64,15 @@ static int channel_suffix(char *name)
 
 /* scalar: the map holds one number a pixel (metallic, roughness, glossiness), so it
  * may name one channel of a packed map. */
-static struct pbr_map *map_open(const char *arg, int scalar, char *err, size_t errlen)
+static struct pbr_map *map_open(const struct pbr_inputs *in, int k, int scalar, char *err, size_t errlen)
 {
+	const char *arg = k == 0 ? in->colour : k == 1 ? in->second : in->rough;
 	struct pbr_map *m = xcalloc(1, sizeof *m);
 	char *file = xstrdup(arg);
 	int n;
 	m->name = arg;
+	for (n = 0; n < 3; n++)
+		m->factor[n] = in->factored ? in->factor[k][n] : 1;
 	m->chan = scalar ? channel_suffix(file) : -1;
 	if (parse_constant(file, m->k, &n) == 0) {
 		if (m->chan >= 0) {
@@ -78,7 +83,9 @@ static struct pbr_map *map_open(const char *arg, int scalar, char *err, size_t e
 		free(file);
 		return m;
 	}
-	if (!(m->im = image_in_open(file, &m->w, &m->h, &m->nch, &m->floating, err, errlen))) {
+	if (!(m->im = in->bytes[k] ? image_in_open_mem(in->bytes[k], in->len[k], in->ext[k], &m->w, &m->h, &m->nch,
+	                                              &m->floating, err, errlen)
+	                           : image_in_open(file, &m->w, &m->h, &m->nch, &m->floating, err, errlen))) {
 		char why[384];
 		snprintf(why, sizeof why, "%s", err);
 		snprintf(err, errlen, "%s: %s", arg, why);
@@ -126,14 +133,16 @@ static int map_value(const struct pbr_map *m, const float *px, const float *dec,
 		v[c] = q;
 	}
 	if (!colour && (v[1] != v[0] || v[2] != v[0])) {
-		snprintf(err, errlen, "%s: pixel (%d, %d) is coloured (%g, %g, %g); a scalar map must be grey", m->name, x, y,
-		         v[0], v[1], v[2]);
+		snprintf(err, errlen, "%s: pixel (%d, %d) is coloured (%g, %g, %g); a scalar map must be grey (or name one "
+		         "channel: %s:g)", m->name, x, y, v[0], v[1], v[2], m->name);
 		return -1;
 	}
 	for (c = 0; c < n && dec; c++)
 		v[c] = dec[c];
 	for (c = 0; c < n && srgb && !dec; c++)
 		v[c] = (float)srgb_decode(v[c]);
+	for (c = 0; c < 3; c++)
+		v[c] *= m->factor[c];
 	return 0;
 }
 
@@ -144,7 +153,7 @@ int pbr_maps_open(const struct pbr_inputs *in, struct pbr_maps *mp, char *err, s
 	memset(mp, 0, sizeof *mp);
 	mp->in = in;
 	for (k = 0; k < 3; k++)
-		if (!(mp->m[k] = map_open(arg[k], k == 2 || (k == 1 && in->convention == PBR_METALLIC), err, errlen)))
+		if (!(mp->m[k] = map_open(in, k, k == 2 || (k == 1 && in->convention == PBR_METALLIC), err, errlen)))
 			goto fail;
 	for (k = 0; k < 3; k++)
 		if (!mp->m[k]->constant) {

@@ -33,6 +33,14 @@ struct pbr_params {
 struct pbr_inputs {
 	int convention, encoding, gloss;
 	const char *colour, *second, *rough;
+	/* a glTF material's: an image embedded in the file for map k (bytes[k], len[k]
+	 * bytes of format ext[k]; the argument then only names it), and factors
+	 * multiplied into each map's decoded values (factor[k] all 1 unless factored) */
+	const unsigned char *bytes[3];
+	size_t len[3];
+	const char *ext[3];
+	int factored;
+	float factor[3][3];
 };
 
 /* Rows read from a map at once: a band of the widest maps in a few MiB. */
