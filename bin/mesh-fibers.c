@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <time.h>
 #include <errno.h>
 #include <sys/stat.h>
@@ -33,7 +34,7 @@ int main(int argc, char **argv)
 		{"materials", required_argument, 0, O_MATERIALS}, {"allow-narrow", no_argument, 0, O_ALLOWNARROW},
 		{"corefine", no_argument, 0, O_COREFINE}, {"min-connected", required_argument, 0, O_MINCONN}, {0}};
 	const char *output = NULL, *statsfile = NULL, *picture = NULL, *cores = NULL, *clad = NULL, *tmf = NULL, *slices = NULL, *gcvf = NULL;
-	char *material[2] = {"VeroClear", "SUP706"};
+	char *material[2] = {"VeroClear", "Agilus30Clr"};
 	double dpi[2] = {600, 300}, layer = 0.027;
 	int hex = 1, thin = 1, allow_narrow = 0, corefine = 0;
 	long maxtri = 0;
@@ -123,6 +124,15 @@ int main(int argc, char **argv)
 		usage_die("one input at most");
 	if (gcvf) {
 		struct stat st;
+		/* the modes of the public .gcvf builders: 600 x 300 dpi, 27 or 14 um layers */
+		if (dpi[0] != 600 || dpi[1] != 300)
+			usage_die("--gcvf: --dpi %g,%g is no voxel-print resolution (GrabCAD's is 600,300)", dpi[0], dpi[1]);
+		if (fabs(layer - 0.027) > 1e-9 && fabs(layer - 0.014) > 1e-9)
+			usage_die("--gcvf: --layer %g mm is no voxel-print layer (0.027 or 0.014)", layer);
+		for (int k = 0; k < 2; k++)
+			if (!strncasecmp(material[k], "SUP", 3))
+				usage_die("--gcvf: %s is a support material, which a MODEL_ONLY voxel print does not place; "
+				          "name model materials (default VeroClear,Agilus30Clr)", material[k]);
 		if (stat(gcvf, &st) == 0 && S_ISDIR(st.st_mode))
 			die("%s: exists and is a directory; --gcvf writes one file (a zip)", gcvf);
 	}

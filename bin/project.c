@@ -14,7 +14,7 @@
 #include "util.h"
 
 enum { O_INKS = 256, O_METRIC, O_ANGULAR, O_METHOD, O_ALPHA, O_K, O_SPATIAL, O_NEIGH, O_QUANT, O_SEED,
-       O_EXR, O_TOL, O_MAXMEM };
+       O_EXR, O_TOL, O_MAXMEM, O_START };
 
 static void same_theta(const struct curves *a, const struct curves *b, const char *an, const char *bn)
 {
@@ -72,9 +72,9 @@ int main(int argc, char **argv)
 		{"spatial", required_argument, 0, O_SPATIAL}, {"neighbours", required_argument, 0, O_NEIGH},
 		{"quantise", required_argument, 0, O_QUANT}, {"seed", required_argument, 0, O_SEED},
 		{"exr", required_argument, 0, O_EXR}, {"gamut-tol", required_argument, 0, O_TOL},
-		{"max-memory", required_argument, 0, O_MAXMEM}, {0}};
+		{"max-memory", required_argument, 0, O_MAXMEM}, {"start", required_argument, 0, O_START}, {0}};
 	const char *output = NULL, *inkpath = NULL, *mname = "thesis", *angular = NULL, *exr = NULL;
-	struct svmap_opts o = {SV_CLIP, 1, 25, 50, 4, 0, 1};
+	struct svmap_opts o = {SV_CLIP, 1, 25, 50, 4, 0, 1, 0};
 	double tol = 0.5, max_bytes = 8.0 * (1 << 30);
 	int c;
 	struct afs_reader ri, r;
@@ -99,6 +99,11 @@ int main(int argc, char **argv)
 		case O_SPATIAL: o.spatial = parse_double(optarg, "--spatial"); break;
 		case O_NEIGH: o.neighbours = (int)parse_long(optarg, 1, 16, "--neighbours"); break;
 		case O_QUANT: o.quantise = (int)parse_long(optarg, 1, 1000000, "--quantise"); break;
+		case O_START:
+			if (strcmp(optarg, "neighbour") && strcmp(optarg, "ink"))
+				usage_die("--start: '%s' is not neighbour or ink", optarg);
+			o.cold = !strcmp(optarg, "ink");
+			break;
 		case O_SEED: o.seed = (unsigned long long)parse_long(optarg, 1, 1L << 40, "--seed"); break;
 		case O_EXR: exr = optarg; break;
 		case O_TOL: tol = parse_double(optarg, "--gamut-tol"); break;

@@ -251,7 +251,7 @@ ok $? "a packed map's channels as metallic (:b) and roughness (:g)"
 pbr-svbrdf -q --base-color "$T/base.png" --metallic "$T/metal.png" --roughness "$T/rough.png" > "$T/grey.afs" 2> /dev/null
 is "$(afs-dump "$T/orm.afs" | md5sum)" "$(afs-dump "$T/grey.afs" | md5sum)" "give the bytes of the same values as grey maps"
 pbr-svbrdf -q --base-color "$T/base.png" --metallic "$T/orm.png" --roughness 0.5 > /dev/null 2> "$T/err"
-is "$?:$(cat "$T/err")" "1:pbr-svbrdf: $T/orm.png: pixel (1, 0) is coloured (0.698039, 0.145098, 0); a scalar map must be grey" "and without a channel the packed map is refused as coloured"
+is "$?:$(cat "$T/err")" "1:pbr-svbrdf: $T/orm.png: pixel (1, 0) is coloured (0.698039, 0.145098, 0); a scalar map must be grey (or name one channel: $T/orm.png:g)" "and without a channel the packed map is refused as coloured"
 for g in sg ga; do
 	pbr-svbrdf -q --base-color "$T/base.png" --metallic "$T/metal.png" --glossiness "$T/$g.png:a" > "$T/gl.afs" 2> /dev/null
 	d=$(metric -q --pixels "$T/gl.afs" "$T/grey.afs" | afs-dump | awk 'NR > 1 && $3 > m { m = $3 } END { printf "%.1e", m }')

@@ -124,14 +124,26 @@ is "$(cd "$T/slices" && for f in *; do cmp -s "$f" "../slices2/$f" || echo "$f";
 # the same slices as a GrabCAD Voxel Print job at the printer's 600 x 300 dpi: a
 # zip of RGBA layers and ConfigFile.xml whose voxel counts are the layers', no core
 # open to the walls (a skin of cladding there), the materials as given
-mesh-fibers -q --fibres 60 --gap 0.2 --layer 0.5 --gcvf "$T/plane.gcvf" --materials VeroClear,Agilus30Clr -o /dev/null "$T/plane.afs"
-ok $? "mesh-fibers --gcvf: a voxel print job"
+mesh-fibers -q --fibres 60 --gap 0.2 --gcvf "$T/plane.gcvf" -o /dev/null "$T/plane.afs"
+ok $? "mesh-fibers --gcvf: a voxel print job, at the printer's own mode (600 x 300 dpi, 27 um)"
 set -- $($F gcvf "$T/plane.gcvf")
-is "$1 $2 $3 $7" "600 300 500000 $nl" "ConfigFile.xml: 600 x 300 dpi, 0.5 mm layers, one PNG per slice ($7)"
+is "$1 $2 $3" "600 300 27000" "ConfigFile.xml: 600 x 300 dpi, 27 um layers ($7 slices)"
 is "$6 $8 $9" "$7 ${10} ${11}" "ConfigFile.xml counts what the layers hold ($8 core, $9 cladding voxels)"
-is "${12} ${13} ${14}" "VeroClear Agilus30Clr 0" "the materials as given; no core voxel touches the outside"
-mesh-fibers -q --fibres 60 --gap 0.2 --layer 0.5 --gcvf "$T/plane2.gcvf" --materials VeroClear,Agilus30Clr -o /dev/null "$T/plane.afs"
-cmp -s "$T/plane.gcvf" "$T/plane2.gcvf"; ok $? "--gcvf: the same bytes on a rerun"
+is "${12} ${13} ${14}" "VeroClear Agilus30Clr 0" "model materials by default (the cladding Agilus30 Clear); no core voxel touches the outside"
+mesh-fibers -q --fibres 60 --gap 0.2 --gcvf "$T/plane2.gcvf" --materials VeroClear,Agilus30Clr -o /dev/null "$T/plane.afs"
+cmp -s "$T/plane.gcvf" "$T/plane2.gcvf"; ok $? "--gcvf: the same bytes on a rerun, the materials named"
+# what the printer cannot take: refused before anything is sliced or written
+for a in "--dpi 150.5,150|--gcvf: --dpi 150.5,150 is no voxel-print resolution (GrabCAD's is 600,300)" \
+	"--layer 0.5|--gcvf: --layer 0.5 mm is no voxel-print layer (0.027 or 0.014)" \
+	"--materials VeroClear,SUP706|--gcvf: SUP706 is a support material, which a MODEL_ONLY voxel print does not place; name model materials (default VeroClear,Agilus30Clr)"; do
+	# shellcheck disable=SC2086
+	err=$(mesh-fibers -q --fibres 60 --gap 0.2 ${a%%|*} --gcvf "$T/bad.gcvf" -o "$T/bad.afs" "$T/plane.afs" 2>&1)
+	st=$?
+	is "$st:$(printf '%s\n' "$err" | head -n 1):$(ls "$T"/bad.* 2>/dev/null | wc -l)" "2:mesh-fibers: ${a#*|}:0" "--gcvf ${a%%|*}: a usage error (exit 2), nothing written"
+done
+err=$(GCVF_MAX_VOXELS=1000 mesh-fibers -q --fibres 60 --gap 0.2 --gcvf "$T/bad.gcvf" -o "$T/bad.afs" "$T/plane.afs" 2>&1)
+like "$?:$err:$(ls "$T"/bad.* 2>/dev/null | wc -l)" "^1:mesh-fibers: $T/bad.gcvf: [0-9]+ cladding voxels: a .gcvf's VoxelCount holds at most 1000 \\(a 32-bit number in the public builders\\), so the job is not written:0$" \
+	"a voxel count past the limit (lowered to 1000 here; 2^31 - 1 for a printer): exit 1, nothing written"
 # fibres crammed on the base: a gap wider than their spacing is found and said,
 # with where, before any meshing
 w=$(mesh-fibers -q --fibres 400 --gap 1.1 -o "$T/cram.afs" "$T/plane.afs" 2>&1)
@@ -149,7 +161,7 @@ is "$?:$(ls "$T/tiny.stl" "$T/tinyf.afs" 2>/dev/null | wc -l)" "1:0" "too few fi
 like "$err" "^mesh-fibers: $T/tiny.afs: frame 4: 1 of 52 fibres would print \\(1.9%, under --min-connected 95%\\): of the 52 that reach the surface, 51 are left out at the display's walls, 0 where thinning" \
 	"the one line counts what was left out"
 mkdir "$T/dir.gcvf"
-err=$(mesh-fibers -q --fibres 60 --gap 0.2 --layer 0.5 --gcvf "$T/dir.gcvf" -o "$T/dirf.afs" "$T/plane.afs" 2>&1)
+err=$(mesh-fibers -q --fibres 60 --gap 0.2 --gcvf "$T/dir.gcvf" -o "$T/dirf.afs" "$T/plane.afs" 2>&1)
 is "$?:$err:$(ls "$T/dir.gcvf" | wc -l):$(test -e "$T/dirf.afs" && echo written)" \
 	"1:mesh-fibers: $T/dir.gcvf: exists and is a directory; --gcvf writes one file (a zip):0:" \
 	"--gcvf onto a directory: refused, one line, nothing written"

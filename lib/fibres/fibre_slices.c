@@ -250,6 +250,20 @@ int fibre_slices(const struct fibre_field *F, const struct fibre *fib, int nf, c
 	progress_end();
 	if (k.man)
 		fshut(k.man, k.path);
+	/* the public .gcvf builders write VoxelCount as a 32-bit int: a 100 mm display
+	 * at 27 um holds some 3.6e9 voxels, a count the printer's software would
+	 * misread (GCVF_MAX_VOXELS can lower the limit, for tests) */
+	if (!o->dir && rc == 0) {
+		const char *lim = getenv("GCVF_MAX_VOXELS");
+		long max = lim && *lim ? atol(lim) : 2147483647L;
+		for (int c = 1; c <= 2 && rc == 0; c++)
+			if (count[c] > max) {
+				snprintf(err, errlen, "%ld %s voxels: a .gcvf's VoxelCount holds at most %ld (a 32-bit number in the "
+				         "public builders), so the job is not written%s", count[c], c == 2 ? "core" : "cladding", max,
+				         o->layer < 0.02 ? "; --layer 0.027 halves the count" : "");
+				rc = -1;
+			}
+	}
 	if (!o->dir) {
 		if (rc == 0) {
 			gcvf_config(&k, W, H, nl, count);

@@ -167,15 +167,29 @@ void env_matrix(const struct env *e, const struct afs_axis *theta_o,
 	for (o = 0; o < no; o++) {
 		double to = afs_axis_coord(theta_o, o), lo, hi;
 		int64_t h;
+		if (e->kind == ENV_POINT) {
+			/* all light from the viewer: the half vector is the view, theta_h =
+			 * theta_o, read from the curve between its two nearest samples (one
+			 * cell's sample alone was 7% off a glossy curve on 360 cells seen on
+			 * 90 rows); beyond the first or last sample, that sample */
+			int64_t h1 = 0;
+			double t = 0;
+			while (h1 < nh && afs_axis_coord(theta_h, h1) <= to)
+				h1++;
+			if (h1 == 0)
+				A[o * nh] = e->scale * cos(to);
+			else if (h1 == nh)
+				A[o * nh + nh - 1] = e->scale * cos(to);
+			else {
+				double a = afs_axis_coord(theta_h, h1 - 1), b = afs_axis_coord(theta_h, h1);
+				t = (to - a) / (b - a);
+				A[o * nh + h1 - 1] = e->scale * cos(to) * (1 - t);
+				A[o * nh + h1] += e->scale * cos(to) * t;
+			}
+			continue;
+		}
 		for (h = 0; h < nh; h++) {
 			theta_cell(theta_h, h, &lo, &hi);
-			if (e->kind == ENV_POINT) {
-				/* all light from the viewer: the mirror half vector is the view,
-				 * in the one cell [lo, hi) that holds theta_o (the last one closed) */
-				if (to >= lo && (to < hi || (h == nh - 1 && to <= hi)))
-					A[o * nh + h] = e->scale * cos(to);
-				continue;
-			}
 			double br[5] = {lo, to, M_PI / 4 - to / 2, M_PI / 4 + to / 2, hi};
 			int nb = 5, k;
 			double s = 0;

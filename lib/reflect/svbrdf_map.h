@@ -15,6 +15,7 @@ struct svmap_opts {
 	int neighbours;      /* clusters interpolated per pixel (cluster) */
 	int quantise;        /* 0: project every pixel; N: only N k-means centres */
 	unsigned long long seed;
+	int cold;            /* clip: every pixel from its nearest ink, not its neighbour's answer */
 };
 
 /* X (pixels x K ink weights) and err (pixels: the metric from the printed to the

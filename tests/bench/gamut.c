@@ -113,5 +113,57 @@ int main(void)
 	printf("project_worst_excess_over_slsqp_uniform_start %.2e delta_e\n", worse_u);
 	printf("project_worse_than_slsqp_uniform_start_materials %d of_%d\n", nworse_u, nm);
 	printf("slsqp_uniform_start_worse_than_project_materials %d of_%d\n", nbetter_u, nm);
+
+	/* The peers a user would pick, on the same problem at our accuracy (ftol_rel
+	 * 1e-9, our stopping rule, and tighter where a peer needs it to match), each timed alone over the same materials from
+	 * equal amounts of every ink, its answer checked against ours: SLSQP without
+	 * the upper bounds the simplex implies, and NLopt's L-BFGS and preconditioned
+	 * truncated Newton on the simplex reparametrised. The headline is the fastest
+	 * peer whose answers are as good as ours (none worse by more than 0.01 Delta E
+	 * on more than 5 of the materials). */
+	struct peer {
+		const char *name;
+		int alg; /* -1: SLSQP */
+		double tol, t, worst;
+		int nworse;
+	} peers[] = {{"slsqp_1e-9_no_upper_bounds", -1, 1e-9, 0, 0, 0},
+	             {"lbfgs_reparametrised", NLOPT_LD_LBFGS, 1e-9, 0, 0, 0},
+	             {"tnewton_precond_restart_reparametrised", NLOPT_LD_TNEWTON_PRECOND_RESTART, 1e-9, 0, 0, 0},
+	             /* L-BFGS at 1e-9 stops short of our answers on some materials; at
+	              * 1e-12 (and 1e-14, tried) on the same ones by as much: its
+	              * reparametrisation, not its tolerance, holds it (an ink at y = 0
+	              * has no gradient to come back by) */
+	             {"lbfgs_reparametrised_1e-12", NLOPT_LD_LBFGS, 1e-12, 0, 0, 0}};
+	int np = (int)(sizeof peers / sizeof *peers), best = -1, fastest = 0;
+	for (int k = 0; k < np; k++) {
+		static double fp[100];
+		BENCH(3, peers[k].t, for (i = 0; i < nm; i++) {
+			metric_render(&m, merl + (size_t)i * 270, I);
+			gamut_target(&g, I, Y);
+			for (int q = 0; q < nk; q++)
+				xn[i][q] = 1.0 / nk;
+			fp[i] = peers[k].alg < 0 ? nlopt_gamut_slsqp_bounds(&g, Y, xn[i], peers[k].tol, 0)
+			                         : nlopt_gamut_simplex((nlopt_algorithm)peers[k].alg, &g, Y, xn[i], peers[k].tol);
+		});
+		for (i = 0; i < nm; i++) {
+			double d = a[i] - pow(fmax(fp[i], 0), 0.25);
+			peers[k].worst = fmax(peers[k].worst, -d);
+			peers[k].nworse += -d > 0.01;
+		}
+		printf("nlopt_%s_57_inks %.3f ms\n", peers[k].name, peers[k].t / nm * 1e3);
+		printf("project_speed_ratio_vs_%s %.1f x\n", peers[k].name, peers[k].t / t_ours);
+		printf("%s_worse_than_project_materials %d of_%d\n", peers[k].name, peers[k].nworse, nm);
+		printf("%s_worst_shortfall %.2e delta_e\n", peers[k].name, peers[k].worst);
+		if (peers[k].nworse <= 5 && (best < 0 || peers[k].t < peers[best].t))
+			best = k;
+		if (peers[k].t < peers[fastest].t)
+			fastest = k;
+	}
+	printf("project_speed_ratio_vs_fastest_peer %.1f x (%s, short of our answers on %d of %d by up to %.2g delta_e)\n",
+	       peers[fastest].t / t_ours, peers[fastest].name, peers[fastest].nworse, nm, peers[fastest].worst);
+	if (best >= 0)
+		printf("project_speed_ratio_vs_fastest_equal_peer %.1f x (%s)\n", peers[best].t / t_ours, peers[best].name);
+	else
+		printf("project_speed_ratio_vs_fastest_equal_peer none x (no peer reached our answers)\n");
 	return 0;
 }

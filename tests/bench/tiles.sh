@@ -38,6 +38,52 @@ for pol in passive active; do
 done
 job $S2 > "$t/b"
 echo "tiled_print_${S2}x${S2}_peak_memory $(( $(cut -d' ' -f2 "$t/b") / 1024 )) MiB"
+# a photograph-like texture (tests/mkmaps.py noisy: noise at several scales in
+# colour, roughness and metallic, metal islands; almost every pixel distinct)
+# beside the pattern above, whose pixels are few: the same job, and the peak of
+# the whole job (every process of the run, their resident sets summed, sampled
+# every 0.1 s; shared pages count once per process, so this is an upper bound)
+N=1024 NC=512
+[ -n "${APPFAB_BENCH_TINY:-}" ] && N=64 NC=32
+mkdir "$t/n"; /usr/bin/python3 "$top/tests/mkmaps.py" noisy "$t/n" $N $N
+whole_job() {  # whole_job CMD...: seconds and the job's peak KiB
+	s0=$(date +%s.%N)
+	setsid "$@" > /dev/null 2>&1 &
+	pid=$! peak=0
+	while kill -0 $pid 2> /dev/null; do
+		k=$(ps -o rss= -s $pid | awk '{ k += $1 } END { print k + 0 }')
+		[ "$k" -gt "$peak" ] && peak=$k
+		sleep 0.1
+	done
+	wait $pid || { echo "tiles.sh: $* failed" >&2; exit 1; }
+	echo "$(echo "$(date +%s.%N) $s0" | awk '{ printf "%.2f", $1 - $2 }') $peak"
+}
+for i in $runs; do rm -rf "$t/o"; whole_job sh "$top/pipelines/tiled-print.sh" --tile $T "$t/n" "$t/o"; done > "$t/nj"
+s=$(cut -d' ' -f1 "$t/nj" | med) kb=$(cut -d' ' -f2 "$t/nj" | med)
+echo "tiled_print_noisy_${N}x${N}_clip_22inks $s s"
+awk -v s="$s" -v S=$N 'BEGIN { printf "tiled_print_noisy_throughput %.2f MP/min\n", S * S / 1e6 / s * 60 }'
+echo "tiled_print_noisy_${N}x${N}_whole_job_peak_memory $((kb / 1024)) MiB"
+P=$top/bin
+for m in "$t/m$S" "$t/n"; do
+	"$P/pbr-svbrdf" -q --maps "$m" -o "$t/sv.afs"
+	"$P/afs-dump" -f 2 "$t/sv.afs" | tail -n +2 | cut -f3- | sort -u | wc -l | tr -d ' '
+done > "$t/distinct"
+{ read -r a; read -r b; } < "$t/distinct"
+awk -v a="$a" -v b="$b" -v S=$S -v N=$N 'BEGIN { printf "tiled_print_pattern_distinct_pixels %.2f %%\ntiled_print_noisy_distinct_pixels %.2f %%\n", 100 * a / (S * S), 100 * b / (N * N) }'
+# the clip's warm start (each pixel from its neighbour's answer) against every
+# pixel from its nearest ink, the exact per-pixel reference, on the noisy texture's
+# top-left NC x NC: time of each and how far apart the prints are
+"$P/pbr-svbrdf" -q --maps "$t/n" --basis-only -o "$t/nb.afs"
+"$P/pbr-svbrdf" -q --maps "$t/n" --basis "$t/nb.afs" --region 0,0,$NC,$NC -o "$t/nc.afs"
+"$P/rho-sample" -q --kind inks --table "$top/examples/inks/inks-22.tsv" -o "$t/inks.afs"
+for st in neighbour ink; do
+	for i in $runs; do
+		/usr/bin/time -f '%e' -o "$t/time" "$P/project" -q --start $st --inks "$t/inks.afs" -o "$t/p-$st.afs" "$t/nc.afs"
+		cat "$t/time"
+	done | med | awk -v n="clip_noisy_${NC}x${NC}_start_$st" '{ print n, $1, "s" }'
+done
+"$P/metric" --pixels "$t/p-neighbour.afs" "$t/p-ink.afs" -o /dev/null 2>&1 |
+	sed -n 's/.*mean \([0-9.]*\), max \([0-9.]*\).*/clip_warm_vs_cold_mean \1 delta_e\nclip_warm_vs_cold_max \2 delta_e/p'
 # the print-shop size, on request (about an hour on 2 cores; 35 GB of outputs):
 # APPFAB_BENCH_100MP=1 sh tests/bench/tiles.sh
 if [ -n "${APPFAB_BENCH_100MP:-}" ]; then

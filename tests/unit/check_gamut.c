@@ -270,7 +270,7 @@ static double target(const struct fig *f, int a, int b)
 
 static double run(struct fig *f, int method, double alpha, int k, float *X)
 {
-	struct svmap_opts o = {method, alpha, k, 50, 4, 0, 1};
+	struct svmap_opts o = {method, alpha, k, 50, 4, 0, 1, 0};
 	float *err = malloc(sizeof(float) * f->sv.rows * f->sv.cols);
 	svmap_run(&f->g, &f->sv, &o, X, err);
 	free(err);
