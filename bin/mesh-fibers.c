@@ -190,8 +190,10 @@ int main(int argc, char **argv)
 	/* a print with whole regions dark is not what was asked for */
 	if ((cores || clad || tmf || slices || gcvf) && 100.0 * conn < min_conn * nf)
 		afs_die(&r, "%d of %d fibres reach the surface (%.1f%%, under --min-connected %g%%): %d never leave the base "
-		        "and %d are lost on the way; a finer grid (route --voxels) may connect more",
-		        conn, nf, 100.0 * conn / nf, min_conn, unstarted, nf - conn - unstarted);
+		        "and %d are lost on the way; %s may connect more",
+		        conn, nf, 100.0 * conn / nf, min_conn, unstarted, nf - conn - unstarted,
+		        F.base_layout ? "a finer grid (route --voxels)"
+		                      : "route --base-layout (a base spread under the display) or a finer grid (route --voxels)");
 
 	/* the base: folds and fibres too close to print, found before meshing; said
 	 * after it, or in the refusal's one line when meshing fails on them */
@@ -223,12 +225,21 @@ int main(int argc, char **argv)
 		if (built < 0)
 			afs_die(&r, "%s%s", err, why);
 		/* a fibre left out of the print leaves its pixel as dark as a lost one */
-		if (meshes && 100.0 * pr.printed < min_conn * nf)
+		if (meshes && 100.0 * pr.printed < min_conn * nf) {
+			/* the advice for the largest loss, and only what helps it: fewer fibres
+			 * do not keep rim fibres off the walls (a dome at 1,000 fibres printed
+			 * 73.6% against 74.6% at 1,500); the base layout does */
+			const char *advice = pr.walls.left_out >= pr.thinned_out && pr.walls.left_out >= pr.crossed_out
+			                         ? (F.base_layout ? "the walls take the most: a lower --min-connected prints what fits"
+			                                          : "the walls take the most: route --base-layout spreads the base "
+			                                            "under the display and keeps rim fibres off them")
+			                         : "fewer --fibres or a smaller --gap leaves each fibre more room";
 			afs_die(&r, "%d of %d fibres would print (%.1f%%, under --min-connected %g%%): of the %d that reach "
 			        "the surface, %d are left out at the display's walls, %d where thinning left them too narrow "
-			        "and %d where cores still crossed; fewer --fibres may print more%s",
+			        "and %d where cores still crossed; %s%s",
 			        pr.printed, nf, 100.0 * pr.printed / nf, min_conn, conn, pr.walls.left_out, pr.thinned_out,
-			        pr.crossed_out, why);
+			        pr.crossed_out, advice, why);
+		}
 		if (bc.fold_cells)
 			warn("%s: the base folds over itself over %.3g mm2 around (%.2f, %.2f) mm: the base layout is not "
 			     "one-to-one there and fibres from both sheets cross (a larger --ws in route keeps it flatter)",

@@ -127,8 +127,6 @@ int main(int argc, char **argv)
 	curves_read(&r, &sv.basis);
 	same_theta(&inks, &sv.basis, inkpath, r.name);
 	metric_setup(&m, mname, 4, angular, &inks.f.axis[1], inkpath);
-	if (m.kind != METRIC_THESIS && m.kind != METRIC_RGB)
-		usage_die("--metric %s: gamut mapping needs a rendered metric (thesis, point or rgb)", mname);
 	gamut_init(&g, &m, inks.n, inks.rho);
 
 	/* per pixel beside the weights: the ink weights, the error, and the methods'

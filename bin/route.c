@@ -74,6 +74,7 @@ int main(int argc, char **argv)
 	int c, timing = 0, ineq[2] = {0, 0}, use_ipopt = -1;
 	double scale = 1, unit = 1;
 	int scaled = 0;
+	const char *unit_given = NULL;
 	char err[512];
 	struct mesh m;
 	struct route_problem p;
@@ -135,7 +136,7 @@ int main(int argc, char **argv)
 				;
 			if (u == sizeof units / sizeof *units)
 				usage_die("--units is um, mm, cm, m, in or ft, not '%s'", optarg);
-			unit = units[u].mm, scaled = 1;
+			unit = units[u].mm, scaled = 1, unit_given = units[u].name;
 			break;
 		}
 		case O_SEP: o.sample_sep = parse_double(optarg, "--sample-spacing"); if (!(o.sample_sep >= 0.5)) usage_die("--sample-spacing must be at least 0.5 (voxels)"); break;
@@ -144,7 +145,7 @@ int main(int argc, char **argv)
 	}
 	afs_check_output(output);
 	if (argc - optind != 1)
-		usage_die("one mesh file is needed (OFF, OBJ or PLY)");
+		usage_die("one mesh file is needed (OFF, OBJ, PLY, STL or 3MF)");
 	const char *in = argv[optind];
 	if (mesh_read(in, &m, err, sizeof err) == 0)
 		mesh_drop_unused(&m);
@@ -153,6 +154,14 @@ int main(int argc, char **argv)
 	if (mesh_check_geometry(&m, err, sizeof err) < 0 ||
 	    mesh_check_manifold(&m, !m.uv, err, sizeof err) < 0)
 		die("%s: %s", in, err);
+	/* a 3MF states its unit; the user's --units still has the last word */
+	char unit_from[64];
+	if (unit_given)
+		snprintf(unit_from, sizeof unit_from, "--units %s", unit_given);
+	else if (m.unit_mm > 0)
+		unit = m.unit_mm, snprintf(unit_from, sizeof unit_from, "the 3MF file's unit, %g mm", m.unit_mm);
+	else
+		snprintf(unit_from, sizeof unit_from, "no unit stated: millimetres");
 	for (int i = 0; i < 3 * m.nv; i++)
 		m.xyz[i] *= scale * unit;
 	double across = mesh_extent(&m);
@@ -192,9 +201,18 @@ int main(int argc, char **argv)
 	/* a mesh read as millimetres that no printer would make at that size was most
 	 * likely modelled in metres, inches or unit size (said after the output, so
 	 * that a refused mesh gets one line) */
-	if (!scaled && (across < 5 || across > 2000))
+	if (!scaled && !(m.unit_mm > 0) && (across < 5 || across > 2000))
 		warn("%s: the mesh is %.3g mm across, read as millimetres: if it is in other units, give "
 		     "--units (um, mm, cm, m, in, ft) or --scale", in, across);
+	else if (!quiet) {
+		/* the size assumed, always: a 10 in sheet read as 10 mm is found out here */
+		double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+		for (int i = 0; i < m.nv; i++)
+			for (int k = 0; k < 3; k++)
+				lo[k] = fmin(lo[k], m.xyz[3 * i + k]), hi[k] = fmax(hi[k], m.xyz[3 * i + k]);
+		fprintf(stderr, "%s: %s: read as %.4g x %.4g x %.4g mm (%s%s); --units or --scale to change\n", argv0, in,
+		        hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], unit_from, scale != 1 ? ", scaled" : "");
+	}
 	route_energy_free(&e);
 	free(p.rows), free(x), free(nrm), free(o.paths);
 	mesh_free(&m);

@@ -78,7 +78,7 @@ case $run in local|slurm) ;; *) usage "--run local or slurm, not $run" ;; esac
 maps=$1 out=$2
 # make cannot name files with spaces or colons: plain names only
 case $out$maps$roles in *[!A-Za-z0-9._/+\ -]*) usage "OUTDIR, MAPS and the maps named may hold letters, digits and . _ / + - only" ;; esac
-[ "$method" = clip ] && [ $((tile % 8)) -ne 0 ] && echo "$me: warning: --tile $tile is no multiple of 8: the clip's tiles then differ from the whole print in the blocks they cut (project(1))" >&2
+[ "$method" = clip ] && [ $((tile % 8)) -ne 0 ] && echo "$me: warning: --tile $tile is no multiple of 8: the clip tiles then differ from the whole print in the blocks they cut, project(1)" >&2
 case $method in cluster|gradient) [ "$halo" -gt 0 ] || echo "$me: warning: --method $method with --halo 0: each tile is mapped alone, so it differs from the whole print at its seams; give --halo 16 or more" >&2 ;; esac
 # shellcheck disable=SC2086
 mopts=$(pbr_maps "$maps" "$me" $roles) || exit 1

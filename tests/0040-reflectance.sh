@@ -48,15 +48,18 @@ c=$(afs-dump -f 1 "$T/A.afs" | awk 'NR == 2 { for (i = 2; i <= NF; i++) s += $i;
 near "$c" 1 1e-4 "a white Lambertian sphere renders to 1 at the centre ($c)"
 env-precompute --env point --theta-o 4 --theta-h 4 > "$T/P.afs"
 is "$(afs-dump "$T/P.afs" | awk 'NR == 3 { printf "%.6f %.6f", $2, $3 }')" "0.000000 2.612139" "point light: A = pi cos(theta_o) on the diagonal (theta_o = 3 pi / 16)"
-# every row holds pi cos(theta_o) once, in the cell that contains theta_o, whether
-# theta_o falls on cell boundaries (all rows of 18 and 540, 720, 180; some of 90 and
-# 1000, 45 and 90) or not (90 and 7, 33)
+# every row holds pi cos(theta_o), read between the two theta_h samples nearest
+# theta_o (so a line through them gives theta_o back) or, beyond the first or the
+# last sample, from that one; on grids whose samples meet theta_o (18:540, 7:7) and
+# whose do not (90:7, 90:33, 45:90)
 for g in 18:540 18:720 18:180 90:7 90:33 90:1000 45:90 7:7; do
-	c=$(env-precompute -q --env point --theta-o ${g%:*} --theta-h ${g#*:} | afs-dump | awk -v no=${g%:*} 'NR > 1 {
-		s = 0; n = 0; for (i = 2; i <= NF; i++) if ($i != 0) { s += $i; n++ }
-		want = 3.141592653589793 * cos(($1 + 0.5) * 3.141592653589793 / 2 / no)
-		if (n != 1 || (s - want) ^ 2 > 1e-18 * want ^ 2) bad++ } END { print bad + 0 }')
-	is "$c" 0 "point light, theta_o $g theta_h: every row is pi cos(theta_o) in one cell"
+	c=$(env-precompute -q --env point --theta-o ${g%:*} --theta-h ${g#*:} | afs-dump | awk -v no=${g%:*} -v nh=${g#*:} 'NR > 1 {
+		pi = 3.141592653589793; s = 0; n = 0; m = 0; to = ($1 + 0.5) * pi / 2 / no
+		for (i = 2; i <= NF; i++) if ($i != 0) { s += $i; n++; m += $i * (i - 1.5) * pi / 2 / nh; if (n == 2 && i != last + 1) n = 9; last = i }
+		want = pi * cos(to)
+		if (n > 2 || (s - want) ^ 2 > 1e-18 * want ^ 2) bad++
+		else if (to > 0.5 * pi / 2 / nh && to < (nh - 0.5) * pi / 2 / nh && (m / s - to) ^ 2 > 1e-20) bad++ } END { print bad + 0 }')
+	is "$c" 0 "point light, theta_o $g theta_h: every row is pi cos(theta_o), between the nearest samples"
 done
 printf 'theta_deg\tvalue\n0\t1\n180\t1\n' > "$T/const.tsv"
 env-precompute --profile "$T/const.tsv" --theta-o 90 > "$T/C.afs"

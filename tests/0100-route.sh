@@ -121,12 +121,25 @@ else
 fi
 # the mesh's size: warned when read as millimetres and implausible, not when the units are given
 w=$(route --voxels 3000 -o "$T/tiny.afs" "$T/dome-in.obj" 2>&1 >/dev/null; route --voxels 3000 --scale 0.01 -o "$T/tiny.afs" "$T/dome-in.obj" 2>&1)
-is "$w" "" "a 60 mm mesh, or one scaled by --scale: no size warning"
+like "$w" "^route: $T/dome-in.obj: read as 59.77 x 59.77 x 27.39 mm \\(no unit stated: millimetres\\); --units or --scale to change
+route: $T/dome-in.obj: read as 0.5977 x 0.5977 x 0.2739 mm \\(no unit stated: millimetres, scaled\\); --units or --scale to change$" \
+	"a 60 mm mesh, or one scaled by --scale: no size warning, and the size assumed stated"
 $S dome 0.3 12 > "$T/small.obj"
 w=$(route --voxels 3000 -o "$T/small.afs" "$T/small.obj" 2>&1)
 is "$w" "route: $T/small.obj: the mesh is 0.598 mm across, read as millimetres: if it is in other units, give --units (um, mm, cm, m, in, ft) or --scale" \
 	"a 0.598 mm mesh read as millimetres: warned with its size and the options"
-w=$(route --voxels 3000 --units m -o "$T/small.afs" "$T/small.obj" 2>&1); is "$?:$w" "0:" "--units m: no warning"
+w=$(route --voxels 3000 --units m -o "$T/small.afs" "$T/small.obj" 2>&1)
+like "$?:$w" "^0:route: $T/small.obj: read as 59[0-9.]* x 59[0-9.]* x [0-9.]+ mm \\(--units m\\); --units or --scale to change$" "--units m: no warning; the size in mm stated"
+# a 3MF says its unit: the same sheet drawn in inches is read as inches
+$PY "$TOP/tests/fibres.py" 3mf "$T/plane.obj" "$T/plane-in.3mf" inch 0.03937007874015748
+w=$(route --voxels 8000 -o "$T/plane3.afs" "$T/plane-in.3mf" 2>&1)
+like "$?:$w" "^0:route: $T/plane-in.3mf: read as 20 x 20 x 0 mm \\(the 3MF file's unit, 25.4 mm\\); --units or --scale to change$" \
+	"a 3MF in inches: read with its unit, the size stated in mm"
+err=$(route --voxels 8000 -o "$T/x.afs" "$T/plane.obj.3mf" 2>&1)
+is "$?:$err" "1:route: $T/plane.obj.3mf: cannot open: No such file or directory" "a missing 3MF: one line"
+printf 'not a zip' > "$T/bad.3mf"
+err=$(route --voxels 8000 -o "$T/x.afs" "$T/bad.3mf" 2>&1)
+is "$?:$err" "1:route: $T/bad.3mf: not a readable 3MF file (lib3mf could not read it)" "a 3MF that is not one: one line"
 
 # Triharmonic against thin-plate (Figure 4.10) on an S-bend: similar mean
 # curvature, but thin-plate concentrates it.

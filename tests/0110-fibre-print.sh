@@ -144,6 +144,20 @@ done
 err=$(GCVF_MAX_VOXELS=1000 mesh-fibers -q --fibres 60 --gap 0.2 --gcvf "$T/bad.gcvf" -o "$T/bad.afs" "$T/plane.afs" 2>&1)
 like "$?:$err:$(ls "$T"/bad.* 2>/dev/null | wc -l)" "^1:mesh-fibers: $T/bad.gcvf: [0-9]+ cladding voxels: a .gcvf's VoxelCount holds at most 1000 \\(a 32-bit number in the public builders\\), so the job is not written:0$" \
 	"a voxel count past the limit (lowered to 1000 here; 2^31 - 1 for a printer): exit 1, nothing written"
+# the advice in a refusal is taken, and the print gets better: a dome routed with
+# route's defaults loses its rim fibres at the walls, and one on a coarse grid
+# loses fibres on the way; both are told of --base-layout, which prints them
+$PY "$TOP/examples/fibres/shapes.py" dome 30 16 > "$T/dome16.obj"
+for v in default 8000; do
+	vo=; [ $v = default ] || vo="--voxels $v"
+	# shellcheck disable=SC2086
+	route -q $vo -o "$T/adv.afs" "$T/dome16.obj" && route -q $vo --base-layout -o "$T/adv-l.afs" "$T/dome16.obj"
+	err=$(mesh-fibers -q --fibres 1500 --cladding-stl "$T/adv.stl" -o "$T/adv-f.afs" "$T/adv.afs" 2>&1)
+	like "$?:$err" "^1:mesh-fibers: $T/adv.afs: frame 4: .*(route --base-layout spreads the base under the display|route --base-layout \\(a base spread under the display\\) or a finer grid)" \
+		"the dome at $v voxels without a base layout: refused, and route --base-layout named ($(echo "$err" | sed 's/.*(\([0-9.]*%\).*/\1/'))"
+	mesh-fibers -q --fibres 1500 --cladding-stl "$T/adv.stl" -o "$T/adv-f.afs" "$T/adv-l.afs"
+	is "$?:$(afs-info "$T/adv-f.afs" | sed -n 's/^  meta fibres.left_out=//p')" "0:0" "and with --base-layout it prints, no fibre left out"
+done
 # fibres crammed on the base: a gap wider than their spacing is found and said,
 # with where, before any meshing
 w=$(mesh-fibers -q --fibres 400 --gap 1.1 -o "$T/cram.afs" "$T/plane.afs" 2>&1)

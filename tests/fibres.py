@@ -122,9 +122,42 @@ def polydist(P, Q):
                min(segdist(q, P[k], P[(k + 1) % 6]) for q in Q for k in range(6)))
 
 
+def write_3mf(obj, out, unit, scale):
+    """An OBJ's vertices and faces (fans) as a 3MF build of one mesh object, its
+    coordinates times scale, drawn in unit (micron, millimeter, centimeter, inch,
+    foot, meter), without lib3mf."""
+    import zipfile
+    v, f = [], []
+    for line in open(obj):
+        w = line.split()
+        if w and w[0] == "v":
+            v.append([float(x) * scale for x in w[1:4]])
+        elif w and w[0] == "f":
+            ix = [int(x.split("/")[0]) - 1 for x in w[1:]]
+            f += [(ix[0], ix[k], ix[k + 1]) for k in range(1, len(ix) - 1)]
+    xml = ['<?xml version="1.0" encoding="UTF-8"?>',
+           '<model unit="%s" xml:lang="en-US" xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02">' % unit,
+           '<resources><object id="1" type="model"><mesh><vertices>']
+    xml += ['<vertex x="%.9g" y="%.9g" z="%.9g"/>' % tuple(p) for p in v]
+    xml += ['</vertices><triangles>'] + ['<triangle v1="%d" v2="%d" v3="%d"/>' % t for t in f]
+    xml += ['</triangles></mesh></object></resources><build><item objectid="1"/></build></model>']
+    ct = ('<?xml version="1.0" encoding="UTF-8"?><Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">'
+          '<Default Extension="rels" ContentType="application/vnd.openxmlformats-package.relationships+xml"/>'
+          '<Default Extension="model" ContentType="application/vnd.ms-package.3dmanufacturing-3dmodel+xml"/></Types>')
+    rels = ('<?xml version="1.0" encoding="UTF-8"?><Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
+            '<Relationship Target="/3D/3dmodel.model" Id="rel0" Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/>'
+            '</Relationships>')
+    with zipfile.ZipFile(out, "w") as z:
+        for name, data in (("[Content_Types].xml", ct), ("_rels/.rels", rels), ("3D/3dmodel.model", "\n".join(xml))):
+            z.writestr(zipfile.ZipInfo(name, (1980, 1, 1, 0, 0, 0)), data)
+
+
 def main(a):
     cmd = a[1]
-    if cmd == "linear":
+    if cmd == "3mf":
+        # fibres.py 3mf OBJ OUT UNIT SCALE
+        write_3mf(a[2], a[3], a[4], float(a[5]))
+    elif cmd == "linear":
         g, x, y, z = grid(a[2])
         w = float(a[3])
         eu = np.abs(g.data[..., 0] - x[None, None, :] / w).max()

@@ -18,6 +18,7 @@ struct fibre_field {
 	struct mesh_tree *tree;
 	double density;         /* the surface's mean |d(u,v)/dA|: compression 1 */
 	double zb;
+	int base_layout;        /* route solved the base layout (--base-layout), not a fixed base */
 };
 
 struct fibre {
@@ -148,6 +149,8 @@ long trimesh_drop_slivers(struct trimesh *m, double min_volume);
 /* The volume a closed, outward-facing mesh encloses. */
 double trimesh_volume(const struct trimesh *m);
 /* Binary STL through a temporary (lib/fibres/stl.c); `what` fills the 80-byte header. */
+/* An STL past this many bytes gets a warning naming its size. */
+#define STL_LARGE_BYTES (256.0 * (1 << 20))
 void stl_write(const char *path, const struct trimesh *m, const char *what);
 
 /* 3MF bodies: a mesh, its name, and an object-level base material. */

@@ -11,9 +11,14 @@ struct mesh {
 	double *xyz;    /* nv x 3 */
 	double *uv;     /* nv x 2, or NULL when the file has none */
 	int *tri;       /* nf x 3, counter-clockwise seen from the normal's side */
+	double unit_mm; /* the file's own unit in mm (3MF states one), or 0: none stated */
 };
 
+/* OFF, OBJ, PLY, STL or 3MF, by the name's extension. */
 int mesh_read(const char *path, struct mesh *m, char *err, size_t errlen);
+/* A 3MF file's build items' meshes, placed, as one mesh; *unit_mm its unit
+ * (lib/fibres/threemf.cc, beside the writer). */
+int mesh_read_3mf(const char *path, struct mesh *m, double *unit_mm, char *err, size_t errlen);
 /* OBJ v, vt and f lines (polygons as fans); vt indices must agree per vertex. */
 int mesh_read_obj(const char *path, struct mesh *m, char *err, size_t errlen);
 void mesh_free(struct mesh *m);

@@ -71,10 +71,16 @@ extern "C" int mesh_read(const char *path, struct mesh *m, char *err, size_t err
 	memset(m, 0, sizeof *m);
 	if (ext == ".obj")
 		return mesh_read_obj(path, m, err, errlen);
+	if (ext == ".3mf") {
+		double u = 1;
+		int rc = mesh_read_3mf(path, m, &u, err, errlen);
+		m->unit_mm = u;
+		return rc;
+	}
 	// STL, what CAD and slicers hand around, is a triangle soup: CGAL's reader
 	// merges its repeated corners into shared vertices
 	if (ext != ".off" && ext != ".ply" && ext != ".stl")
-		return fail(err, errlen, "unknown mesh format (expected .off, .obj, .ply or .stl)");
+		return fail(err, errlen, "unknown mesh format (expected .off, .obj, .ply, .stl or .3mf)");
 	std::vector<K::Point_3> pts;
 	std::vector<std::vector<std::size_t>> polys;
 	FILE *probe = fopen(path, "rb");

@@ -58,6 +58,7 @@ void fibre_field_read(struct afs_reader *r, struct fibre_field *F)
 	if (parse_doubles(meta_need(r, &f, "tps.rect"), rect, 4, "tps.rect") != 4 || !(rect[2] > rect[0]) || !(rect[3] > rect[1]))
 		afs_die(r, "tps.rect must be four numbers lo_x,lo_y,hi_x,hi_y");
 	tps_init(&F->tps, rect, rect + 2);
+	F->base_layout = afs_meta_get(&f, "base.kind") && !strcmp(afs_meta_get(&f, "base.kind"), "layout");
 	for (int i = 0; i < TPS_COEF; i++)
 		F->alpha[0][i] = b[4 * i + 2], F->alpha[1][i] = b[4 * i + 3];
 	free(b);

@@ -47,4 +47,11 @@ void stl_write(const char *path, const struct trimesh *m, const char *what)
 		fputc(0, fp), fputc(0, fp);
 	}
 	ofile_close(fp);
+	/* binary STL holds 50 bytes a triangle, uncompressed: 160,000 fibres run to
+	 * gigabytes, and a slicer takes many minutes over a file that size (PrusaSlicer
+	 * did not finish the demo dome's 1,500 fibres in 10) */
+	double bytes = 84.0 + 50.0 * m->nf;
+	if (bytes > STL_LARGE_BYTES)
+		warn("%s: %.0f MiB of STL (%d triangles): slicers may take many minutes over it; the 3MF (--3mf) holds the "
+		     "same triangles deflated", path, bytes / (1 << 20), m->nf);
 }

@@ -1,6 +1,7 @@
 // threemf.cc: 3MF through lib3mf (its C-style interface, in namespace NMR): one
 // mesh object holding every body, a base material per triangle (the first body's
 // also the object's), and PrusaSlicer's model config naming each body's extruder.
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -139,6 +140,96 @@ out:
 		lib3mf_release(mesh);
 	if (mat)
 		lib3mf_release(mat);
+	if (model)
+		lib3mf_release(model);
+	return rc;
+}
+
+/* A 3MF file's build: every build item's mesh object, placed by the item's
+ * transform, as one mesh, and the unit the file is drawn in (a 3MF says so; OBJ,
+ * STL, OFF and PLY do not) in *unit_mm. */
+extern "C" int mesh_read_3mf(const char *path, struct mesh *m, double *unit_mm, char *err, size_t errlen)
+{
+	static const double mm_of[6] = {1e-3, 1, 10, 25.4, 304.8, 1000};
+	PLib3MFModel *model = nullptr;
+	PLib3MFModelReader *reader = nullptr;
+	PLib3MFModelBuildItemIterator *items = nullptr;
+	std::vector<double> xyz;
+	std::vector<int> tri;
+	DWORD unit = 1;
+	BOOL more = 0;
+	int rc = -1;
+	memset(m, 0, sizeof *m);
+	FILE *probe = fopen(path, "rb");
+	if (!probe) {
+		snprintf(err, errlen, "cannot open: %s", strerror(errno));
+		return -1;
+	}
+	fclose(probe);
+	TRY(lib3mf_createmodel(&model), "creating a model");
+	TRY(lib3mf_model_queryreader(model, "3mf", &reader), "making a reader");
+	if (lib3mf_reader_readfromfileutf8(reader, path) != 0) {
+		snprintf(err, errlen, "not a readable 3MF file (lib3mf could not read it)");
+		goto out;
+	}
+	TRY(lib3mf_model_getunit(model, &unit), "reading the unit");
+	*unit_mm = unit < 6 ? mm_of[unit] : 1;
+	TRY(lib3mf_model_getbuilditems(model, &items), "listing the build");
+	while (lib3mf_builditemiterator_movenext(items, &more) == 0 && more) {
+		PLib3MFModelBuildItem *item = nullptr;
+		PLib3MFModelObjectResource *obj = nullptr;
+		MODELTRANSFORM tr;
+		BOOL mesh = 0, has = 0;
+		DWORD nv = 0, nt = 0;
+		TRY(lib3mf_builditemiterator_getcurrent(items, &item), "reading a build item");
+		TRY(lib3mf_builditem_getobjectresource(item, &obj), "reading a build item's object");
+		TRY(lib3mf_object_ismeshobject(obj, &mesh), "reading an object's kind");
+		if (!mesh) {
+			snprintf(err, errlen, "a build item is made of components, which are not read: flatten it to a mesh");
+			lib3mf_release(obj), lib3mf_release(item);
+			goto out;
+		}
+		TRY(lib3mf_builditem_hasobjecttransform(item, &has), "reading a transform");
+		if (has)
+			TRY(lib3mf_builditem_getobjecttransform(item, &tr), "reading a transform");
+		TRY(lib3mf_meshobject_getvertexcount(obj, &nv), "counting vertices");
+		TRY(lib3mf_meshobject_gettrianglecount(obj, &nt), "counting triangles");
+		std::vector<MODELMESHVERTEX> v(nv ? nv : 1);
+		std::vector<MODELMESHTRIANGLE> t(nt ? nt : 1);
+		TRY(lib3mf_meshobject_getvertices(obj, v.data(), nv, nullptr), "reading vertices");
+		TRY(lib3mf_meshobject_gettriangleindices(obj, t.data(), nt, nullptr), "reading triangles");
+		int base = (int)(xyz.size() / 3);
+		for (DWORD i = 0; i < nv; i++) {
+			const float *p = v[i].m_fPosition;
+			for (int k = 0; k < 3; k++)
+				xyz.push_back(has ? (double)tr.m_fFields[k][0] * p[0] + (double)tr.m_fFields[k][1] * p[1] +
+				                        (double)tr.m_fFields[k][2] * p[2] + tr.m_fFields[k][3]
+				                  : p[k]);
+		}
+		for (DWORD i = 0; i < nt; i++)
+			for (int k = 0; k < 3; k++)
+				tri.push_back(base + (int)t[i].m_nIndices[k]);
+		lib3mf_release(obj), lib3mf_release(item);
+	}
+	if (tri.empty()) {
+		snprintf(err, errlen, "the 3MF file builds no triangle");
+		goto out;
+	}
+	m->nv = (int)(xyz.size() / 3), m->nf = (int)(tri.size() / 3);
+	m->xyz = (double *)malloc(xyz.size() * sizeof *m->xyz);
+	m->tri = (int *)malloc(tri.size() * sizeof *m->tri);
+	if (!m->xyz || !m->tri) {
+		snprintf(err, errlen, "out of memory");
+		goto out;
+	}
+	memcpy(m->xyz, xyz.data(), xyz.size() * sizeof *m->xyz);
+	memcpy(m->tri, tri.data(), tri.size() * sizeof *m->tri);
+	rc = 0;
+out:
+	if (items)
+		lib3mf_release(items);
+	if (reader)
+		lib3mf_release(reader);
 	if (model)
 		lib3mf_release(model);
 	return rc;

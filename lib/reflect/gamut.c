@@ -84,10 +84,17 @@ void gamut_free(struct gamut *g)
 	free(g->C);
 }
 
+/* The metrics whose feature is CIELAB (thesis and point rendered, l2 on the curve)
+ * rather than 100 times the linear image (rgb rendered, cosine on the curve). */
+static int lab_feature(const struct metric *m)
+{
+	return m->kind == METRIC_THESIS || m->kind == METRIC_L2TH;
+}
+
 void gamut_target(const struct gamut *g, const double *I, double *Y)
 {
 	int s;
-	if (g->m->kind == METRIC_THESIS) {
+	if (lab_feature(g->m)) {
 		lab_from_rgb_n(I, Y, g->m->ns);
 		return;
 	}
@@ -129,7 +136,7 @@ static void feature_jac(const struct gamut *g, const double *I, double *f, doubl
 		gamut_target(g, I, f);
 		return;
 	}
-	if (g->m->kind == METRIC_THESIS) {
+	if (lab_feature(g->m)) {
 		lab_from_rgb_jac_n(I, f, J, g->m->ns);
 		return;
 	}

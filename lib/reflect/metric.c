@@ -230,6 +230,14 @@ static void render_coloured(const struct metric *m, const double *rho, double *I
 
 void metric_render(const struct metric *m, const double *rho, double *I)
 {
+	/* the curve metrics see the curve itself, as a point light at every theta_h
+	 * would: pi rho, sample by sample (so gamut mapping takes them as it takes a
+	 * rendered image) */
+	if (m->kind == METRIC_L2TH || m->kind == METRIC_COSINE) {
+		for (int s = 0; s < 3 * m->nh; s++)
+			I[s] = M_PI * rho[s];
+		return;
+	}
 	if (m->coloured)
 		render_coloured(m, rho, I);
 	else

@@ -159,11 +159,9 @@ int main(void)
 		if (peers[k].t < peers[fastest].t)
 			fastest = k;
 	}
-	printf("project_speed_ratio_vs_fastest_peer %.1f x (%s, short of our answers on %d of %d by up to %.2g delta_e)\n",
-	       peers[fastest].t / t_ours, peers[fastest].name, peers[fastest].nworse, nm, peers[fastest].worst);
+	/* the peer's name in the line's name: NAME VALUE UNIT */
+	printf("project_speed_ratio_vs_fastest_peer_%s %.1f x\n", peers[fastest].name, peers[fastest].t / t_ours);
 	if (best >= 0)
-		printf("project_speed_ratio_vs_fastest_equal_peer %.1f x (%s)\n", peers[best].t / t_ours, peers[best].name);
-	else
-		printf("project_speed_ratio_vs_fastest_equal_peer none x (no peer reached our answers)\n");
+		printf("project_speed_ratio_vs_fastest_equal_peer_%s %.1f x\n", peers[best].name, peers[best].t / t_ours);
 	return 0;
 }

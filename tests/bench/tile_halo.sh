@@ -26,7 +26,7 @@ study() {
 	echo "tiled_${method}_whole_to_target_mean $(dist "$t/whole.afs" "$t/sv.afs" | cut -d' ' -f1) delta_e"
 	for h in "$@"; do
 		rm -rf "$t/o"
-		sh "$top/pipelines/tiled-print.sh" --tile "$T" --halo "$h" --method "$method" --project-opts "$opts" "$t/m" "$t/o" > /dev/null
+		sh "$top/pipelines/tiled-print.sh" --keep-tiles --tile "$T" --halo "$h" --method "$method" --project-opts "$opts" "$t/m" "$t/o" > /dev/null
 		separate -q --print "$t/st.afs" --prefix "$t/o/again" "$t"/o/tiles/t-*.afs
 		# shellcheck disable=SC2046
 		set -- $(dist "$t/st.afs" "$t/whole.afs")

@@ -346,6 +346,61 @@ START_TEST(in_gamut_svbrdf_comes_back_unchanged)
 }
 END_TEST
 
+/* The curve metrics (l2, cosine) in gamut mapping: over three inks the projection
+ * reaches the least distance a search of the simplex finds (steps of 1/300), the
+ * distance computed by metric_distance on metric_feature, which share nothing with
+ * the gamut code but the curves; and a target mixed from the inks is met. */
+START_TEST(curve_metrics_project_to_the_least_distance)
+{
+	static const char *inks[] = {"lambert kd=0.2", "ggx kd=0.05 ks=1 alpha=0.1 fresnel=exact",
+	                             "ggx kd=0.6 ks=0.3 alpha=0.4 fresnel=exact"};
+	static const char *targets[] = {"ggx kd=0.4 ks=2 alpha=0.05 fresnel=exact", "lambert kd=0.9"};
+	int kinds[2] = {METRIC_L2TH, METRIC_COSINE};
+	double *rho, *tg;
+	setup();
+	rho = curves(inks, 3), tg = curves(targets, 2);
+	for (int k = 0; k < 2; k++) {
+		struct metric mc;
+		struct gamut g;
+		double I[270], Y[270], x[3], F, f1[270], f2[270], mix[270];
+		metric_init_curves(&mc, kinds[k], &th);
+		gamut_init(&g, &mc, 3, rho);
+		for (int t = 0; t < 3; t++) {
+			double best = INFINITY, d;
+			const double *target = t < 2 ? tg + (size_t)t * 270 : mix;
+			if (t == 2)
+				for (int q = 0; q < 270; q++)
+					mix[q] = 0.3 * rho[q] + 0.7 * rho[270 + q];
+			metric_feature(&mc, target, f2);
+			for (int a = 0; t < 2 && a <= 300; a++)
+				for (int b = 0; a + b <= 300; b++) {
+					double probe[270];
+					for (int q = 0; q < 270; q++)
+						probe[q] = (a * rho[q] + b * rho[270 + q] + (300 - a - b) * rho[540 + q]) / 300;
+					metric_feature(&mc, probe, f1);
+					best = fmin(best, metric_distance(&mc, f1, f2));
+				}
+			metric_render(&mc, target, I);
+			gamut_target(&g, I, Y);
+			gamut_start(&g, Y, x);
+			gamut_project(&g, Y, x, NULL, &F);
+			d = pow(F, 1 / mc.p);
+			if (t < 2) {
+				ck_assert_msg(d <= best + 1e-9 && d > best - 0.05, "%s, target %d: %g against the search's %g",
+				              metric_kind_name(kinds[k]), t, d, best);
+			} else {
+				ck_assert_msg(d < 1e-4 && fabs(x[0] - 0.3) < 1e-4 && fabs(x[1] - 0.7) < 1e-4,
+				              "%s: the 30/70 mixture found as %g, %g, %g at %g", metric_kind_name(kinds[k]), x[0], x[1],
+				              x[2], d);
+			}
+		}
+		gamut_free(&g);
+		metric_free(&mc);
+	}
+	free(rho), free(tg);
+}
+END_TEST
+
 Suite *suite_gamut(void)
 {
 	Suite *s = suite_create("gamut");
@@ -357,6 +412,7 @@ Suite *suite_gamut(void)
 	tcase_add_test(tc, edge_contrast_and_halo);
 	tcase_add_test(tc, gradient_variation_survives_clustering);
 	tcase_add_test(tc, in_gamut_svbrdf_comes_back_unchanged);
+	tcase_add_test(tc, curve_metrics_project_to_the_least_distance);
 	suite_add_tcase(s, tc);
 	return s;
 }
