@@ -28,6 +28,19 @@ if [ -f data/env/city.exr ] && [ -f data/env/night.exr ]; then
 	near "$(corr merl point city)" 0.785 0.0701 "README: MERL, point against the outdoor maps 0.72 to 0.85 (city $(corr merl point city))"
 	near "$(corr merl point night)" 0.975 0.0101 "README: MERL, point against the lamp-lit maps 0.97 to 0.98 (night $(corr merl point night))"
 	near "$(corr merl 1f night)" 0.835 0.0301 "README: MERL, 1/f against the lamp-lit maps 0.81 to 0.86 (night $(corr merl 1f night))"
+	# the metrics inside gamut mapping, on one map and the 22 inks: a mean rendered
+	# error and a share of the best prints per metric (the shares sum to 1), the
+	# stand-in for Table 2.1, the picture, and the figures the README quotes
+	INKS=inks-22 MAPS=city sh pipelines/metric-study.sh "$T/ms" > "$T/mlog" 2>&1
+	ok $? "pipelines/metric-study.sh runs"
+	is "$(awk -F '\t' 'NR > 1 { n++; s += $4 } END { printf "%d %.2f", n, s }' "$T/ms/summary.tsv")" "5 1.00" \
+		"five metrics, each with its share of the best prints"
+	row() { awk -F '\t' -v m="$1" -v c="$2" '$2 == m { print $c }' "$T/ms/$3"; }
+	is "$(row thesis 3 summary.tsv) $(row point 3 summary.tsv) $(row cosine 3 summary.tsv)" "6.659 7.640 10.341" \
+		"README: under city the 1/f print renders 6.659 Delta E from its target on average, point's 7.640, cosine's 10.341"
+	is "$(row point 3 table-2.1.tsv):$(row point 4 table-2.1.tsv) $(row cosine 3 table-2.1.tsv):$(row cosine 4 table-2.1.tsv)" "70:0.929 73:0.973" \
+		"README: of the materials whose prints differ visibly, the 1/f print is nearer than point's on 0.929 (of 70), than cosine's on 0.973 (of 73)"
+	[ -s "$T/ms/prints-by-metric.png" ]; ok $? "and the picture of prints by metric"
 else
 	skip "no data/env: run 'make data' for the environment study test"
 fi
