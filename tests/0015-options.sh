@@ -28,4 +28,15 @@ printf 'P2\n4 2\n255\n0 50 100 150 0 50 100 150\n' > "$T/b.pgm"
 field-plan --height "$T/b.pgm" --levels 2 --align 0.05 --cure 0.02 --final-cure 0.01 -o "$T/p.afs"
 like "$(ontty send-field --dry-run "$T/p.afs")" "^2:send-field: standard output is a terminal" "send-field --dry-run refuses a terminal"
 is "$(ontty afs-info "$T/p.afs" | cut -c1-2)" "0:" "a text listing on a terminal is fine"
+# --progress: lines where stderr is a file (a job's log), with -q too; without it
+# such a log gets none
+rho-sample -q --kind inks --table "$TOP/examples/inks/inks-12.tsv" -o "$T/inks.afs"
+rho-sample -q --table "$TOP/examples/svbrdf/fig29-half.tsv" | svbrdf-gen --case gradient --size 16x8 -o "$T/sv.afs"
+project -q --progress --inks "$T/inks.afs" -o "$T/pr.afs" "$T/sv.afs" 2> "$T/log"
+like "$?:$(tail -n 1 "$T/log")" "^0:project: projecting 100% \([0-9]+ s\)$" "--progress: a line in a log, the last at 100%, with -q"
+project --inks "$T/inks.afs" -o "$T/pr.afs" "$T/sv.afs" 2> "$T/log"
+is "$(wc -c < "$T/log" | tr -d ' ')" 0 "without it, a log gets no progress"
+route -q --voxels 1000 -o "$T/r.afs" "$T/plane.obj"
+mesh-fibers -q --progress --fibres 40 -o "$T/mf.afs" "$T/r.afs" 2> "$T/log"
+like "$?:$(tail -n 1 "$T/log")" "^0:mesh-fibers: [a-z ]+ 100% \([0-9]+ s\)$" "mesh-fibers --progress: the same in its log"
 done_testing

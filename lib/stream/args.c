@@ -38,6 +38,9 @@ void args_common(int c, const char **output)
 	case 'q':
 		quiet = 1;
 		return;
+	case 'P':
+		progress_lines = 1;
+		return;
 	case 'o':
 		/* a program with no output file refuses -o rather than ignoring it */
 		if (!output)

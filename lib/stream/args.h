@@ -1,5 +1,5 @@
 /* args.h: the argument conventions all programs share: -h/--help, --version,
- * -q/--quiet, -o FILE, and "-" for stdin/stdout. */
+ * -q/--quiet, --progress, -o FILE, and "-" for stdin/stdout. */
 #ifndef APPFAB_ARGS_H
 #define APPFAB_ARGS_H
 #include <getopt.h>
@@ -8,7 +8,7 @@
 #define COMMON_SHORTOPTS ":hqo:"
 #define COMMON_LONGOPTS \
 	{"help", no_argument, 0, 'h'}, {"version", no_argument, 0, 'V'}, \
-	{"quiet", no_argument, 0, 'q'}, {"output", required_argument, 0, 'o'}
+	{"quiet", no_argument, 0, 'q'}, {"output", required_argument, 0, 'o'}, {"progress", no_argument, 0, 'P'}
 
 /* Set by the build from the program's man page (build/gen/NAME.usage.h). */
 extern const char usage_synopsis[];

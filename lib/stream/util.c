@@ -5,6 +5,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "ofile.h"
@@ -169,14 +170,43 @@ int parse_doubles(const char *s, double *out, int max, const char *what)
 
 static int progress_shown;
 
+int progress_lines;
+#define PROGRESS_LINE_S 5.0
+
+static double seconds_now(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* the lines mode's state, per phase of work (progress_end closes a phase) */
+static int line_last = -1;
+static double line_start, line_next;
+static const char *line_what;
+
 void progress(const char *what, double done, double total)
 {
-	static int last = -1;
+	static int last = -1, tty = -1;
 	int pct;
-	if (quiet || !isatty(STDERR_FILENO) || total <= 0)
+	if (total <= 0)
 		return;
+	if (tty < 0)
+		tty = isatty(STDERR_FILENO);
 	pct = (int)(100.0 * done / total);
-	if (pct == last)
+	if (progress_lines && !tty) {
+		/* lines in a log: the first call starts the clock */
+		double now = seconds_now();
+		if (!line_start)
+			line_start = now, line_next = now + PROGRESS_LINE_S;
+		line_what = what;
+		if (now >= line_next || (done >= total && line_last != 100)) {
+			fprintf(stderr, "%s: %s %d%% (%.0f s)\n", argv0, what, pct, now - line_start);
+			line_next = now + PROGRESS_LINE_S, line_last = pct;
+		}
+		return;
+	}
+	if ((quiet && !progress_lines) || !tty || pct == last)
 		return;
 	last = pct;
 	fprintf(stderr, "\r%s: %s %3d%%", argv0, what, pct);
@@ -188,6 +218,10 @@ void progress_end(void)
 	if (progress_shown)
 		fputc('\n', stderr);
 	progress_shown = 0;
+	/* the phase's end as its last line, when the calls stopped short of 100% */
+	if (line_start && line_last != 100)
+		fprintf(stderr, "%s: %s 100%% (%.0f s)\n", argv0, line_what, seconds_now() - line_start);
+	line_start = 0, line_last = -1, line_what = NULL;
 }
 
 long text_control_at(const char *s, int *len, unsigned *code)

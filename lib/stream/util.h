@@ -9,6 +9,7 @@ enum { EXIT_OK = 0, EXIT_ERR = 1, EXIT_USAGE = 2 };
 
 extern const char *argv0;   /* program name for messages */
 extern int quiet;           /* --quiet: no progress on stderr */
+extern int progress_lines;  /* --progress: a line every few seconds, terminal or not */
 
 /* Messages are one line: "argv0: ...". die() removes pending temporaries first. */
 void warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -36,7 +37,9 @@ long parse_long(const char *s, long lo, long hi, const char *what);
 /* "a,b,c" -> n doubles; returns how many were given (1 or n allowed by caller). */
 int parse_doubles(const char *s, double *out, int max, const char *what);
 
-/* Progress for long work, only when stderr is a terminal and not --quiet. */
+/* Progress for long work: on a terminal (and not --quiet) a line redrawn in place;
+ * with --progress, also where stderr is a file or a pipe (a job's log), a line
+ * every 5 s and one at the end, -q or not. */
 /* The first control character in s that a terminal would act on, or -1: C0 and DEL,
  * C1 as UTF-8 (U+0080..U+009F) and raw 0x80..0x9f bytes that are not part of a UTF-8
  * character (an 8-bit terminal's CSI). *len gets its length in bytes, *code its
