@@ -203,8 +203,10 @@ static int set(struct pbr_found *f, const struct folder *fo, int role, int at, i
                const char *how)
 {
 	if (fo->two[s] >= 0) {
-		snprintf(fo->err, fo->errlen, "%s: two %s maps, %s and %s: name one with an option", fo->dir, slot_name[s],
-		         fo->nm[at].file, fo->nm[fo->two[s]].file);
+		/* the first role found twice is the one named */
+		if (!fo->err[0])
+			snprintf(fo->err, fo->errlen, "%s: two %s maps, %s and %s: name one with an option", fo->dir, slot_name[s],
+			         fo->nm[at].file, fo->nm[fo->two[s]].file);
 		return -1;
 	}
 	f->role[role] = joined(fo->dir, fo->nm[at].file, chan);
@@ -256,6 +258,7 @@ static int from_folder(const char *dir, const char *const given[PBR_R_COUNT], st
 				break;
 		}
 	struct folder fo = {dir, nm, two, err, errlen};
+	err[0] = 0;
 	slot = xcalloc(n ? (size_t)n : 1, sizeof *slot);
 	for (i = 0; i < n; i++)
 		slot[i] = slot_of(&nm[i], from);
