@@ -2,7 +2,8 @@
 # fig29.sh [OUTDIR]: thesis Figure 2.9 again. Three svBRDFs (a gradient between two
 # out-of-gamut materials, a half-in-gamut gradient with noisy weights, and an edge
 # between two out-of-gamut whites) mapped onto a two-ink gamut by the four methods,
-# as one picture of cylinders, with the contrast kept across each edge.
+# as one picture of cylinders, with what each keeps: the change along the gradient,
+# the noise in each half, and the contrast across the edge.
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
 PATH=$top/bin:$PATH
@@ -25,4 +26,17 @@ echo "fig29: pictures $out/gradient.png $out/noisy.png $out/edge.png"
 for m in clip convex gradient cluster; do
 	afs-dump -f 2 "$out/edge-$m.afs" | awk -F '\t' -v m=$m '$1 == 12 && ($2 == 23 || $2 == 24) { w[$2] = $3 }
 		END { printf "fig29: edge, %s: diffuse-ink weight %.3f | %.3f\n", m, w[23], w[24] }'
+done
+# the gradient along row 12 (columns 0 and 47) as printed, per method: clip and
+# convex flatten it, gradient and cluster keep some of it (thesis 2.6)
+for m in clip convex gradient cluster; do
+	afs-dump -f 2 "$out/gradient-$m.afs" | awk -F '\t' -v m=$m '$1 == 12 && ($2 == 0 || $2 == 47) { w[$2] = $3 }
+		END { printf "fig29: gradient, %s: diffuse-ink weight %.3f to %.3f\n", m, w[0], w[47] }'
+done
+# the noise in each half (the standard deviation of the diffuse-ink weight over
+# the left, in-gamut half and the right, out-of-gamut one), per method
+for m in clip convex gradient cluster; do
+	afs-dump -f 2 "$out/noisy-$m.afs" | awk -F '\t' -v m=$m 'NR > 1 { h = $2 < 24; n[h]++; s[h] += $3; q[h] += $3 * $3 }
+		END { for (h = 0; h < 2; h++) sd[h] = sqrt(q[h] / n[h] - (s[h] / n[h]) ^ 2)
+			printf "fig29: noisy, %s: diffuse-ink spread %.4f left, %.4f right\n", m, sd[1], sd[0] }'
 done
