@@ -17,7 +17,7 @@
 #include "correlation.h"
 #include "util.h"
 
-enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER, O_NOTHIN, O_GCVF, O_MATERIALS, O_ALLOWNARROW, O_COREFINE, O_MINCONN };
+enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER, O_NOTHIN, O_GCVF, O_MATERIALS, O_ALLOWNARROW, O_COREFINE, O_MINCONN, O_PRINTER, O_NOZZLE };
 
 int main(int argc, char **argv)
 {
@@ -32,13 +32,16 @@ int main(int argc, char **argv)
 		{"slices", required_argument, 0, O_SLICES}, {"dpi", required_argument, 0, O_DPI}, {"layer", required_argument, 0, O_LAYER},
 		{"no-thin", no_argument, 0, O_NOTHIN}, {"gcvf", required_argument, 0, O_GCVF},
 		{"materials", required_argument, 0, O_MATERIALS}, {"allow-narrow", no_argument, 0, O_ALLOWNARROW},
+		{"printer", required_argument, 0, O_PRINTER}, {"nozzle", required_argument, 0, O_NOZZLE},
 		{"corefine", no_argument, 0, O_COREFINE}, {"min-connected", required_argument, 0, O_MINCONN}, {0}};
 	const char *output = NULL, *statsfile = NULL, *picture = NULL, *cores = NULL, *clad = NULL, *tmf = NULL, *slices = NULL, *gcvf = NULL;
 	char *material[2] = {"VeroClear", "Agilus30Clr"};
 	double dpi[2] = {600, 300}, layer = 0.027;
 	int hex = 1, thin = 1, allow_narrow = 0, corefine = 0;
 	long maxtri = 0;
-	double gap = 0.15, res = 0.042, tol = 3, maxseg = 2, min_conn = 95;
+	/* the PolyJet preset: the thesis's 0.15 mm cladding gap at a 0.042 mm resolution */
+	double gap = 0.15, res = 0.042, tol = 3, maxseg = 2, min_conn = 95, nozzle_mm = 0;
+	int gap_given = 0, res_given = 0, fdm = 0;
 	int c, count = 1000, timing = 0;
 	double stepf = 0.25;
 	struct afs_reader r;
@@ -64,8 +67,17 @@ int main(int argc, char **argv)
 				usage_die("--lattice is hex or square");
 			hex = !strcmp(optarg, "hex");
 		} else if (c == O_GAP)
-			gap = parse_double(optarg, "--gap");
-		else if (c == O_RES) {
+			gap = parse_double(optarg, "--gap"), gap_given = 1;
+		else if (c == O_PRINTER) {
+			if (strcmp(optarg, "polyjet") && strcmp(optarg, "fdm"))
+				usage_die("--printer is polyjet or fdm, not '%s'", optarg);
+			fdm = !strcmp(optarg, "fdm");
+		} else if (c == O_NOZZLE) {
+			nozzle_mm = parse_double(optarg, "--nozzle");
+			if (!(nozzle_mm >= 0.1 && nozzle_mm <= 2))
+				usage_die("--nozzle is a nozzle's diameter in mm, 0.1 to 2");
+		} else if (c == O_RES) {
+			res_given = 1;
 			res = parse_double(optarg, "--resolution");
 			if (!(res > 0))
 				usage_die("--resolution must be positive");
@@ -122,6 +134,21 @@ int main(int argc, char **argv)
 	afs_check_output(output);
 	if (argc - optind > 1)
 		usage_die("one input at most");
+	if (nozzle_mm && !fdm)
+		usage_die("--nozzle goes with --printer fdm");
+	/* FDM: a wall is one extrusion wide, so the cladding gap and the narrowest
+	 * core are the nozzle's width (0.15 mm gaps were laid down as 115 to 146% of
+	 * the cladding's volume by PrusaSlicer, a 0.4 mm nozzle's within 10%) */
+	if (fdm) {
+		if (!nozzle_mm)
+			nozzle_mm = 0.4;
+		if (!gap_given)
+			gap = nozzle_mm;
+		if (!res_given)
+			res = nozzle_mm;
+		if (gcvf)
+			usage_die("--gcvf is a PolyJet job: not with --printer fdm");
+	}
 	if (gcvf) {
 		struct stat st;
 		/* the modes of the public .gcvf builders: 600 x 300 dpi, 27 or 14 um layers */

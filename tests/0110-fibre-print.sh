@@ -64,8 +64,27 @@ if command -v prusa-slicer > /dev/null; then
 	prusa-slicer --load "$TOP/examples/fibres/prusa-two-extruders.ini" --export-gcode -o "$T/noconf.gcode" "$T/noconf.3mf" > "$T/ps" 2>&1
 	is "$(grep -c '^T1' "$T/noconf.gcode") $(sed -n 's/^; filament used \[mm\] = //p' "$T/noconf.gcode" | tr -cd ',' | wc -c)" "0 0" \
 		"without the model config: one extruder only (the control)"
+	# the FDM preset: the slicer lays down the cores and the cladding within 10% of
+	# the meshes' volumes; PolyJet's 0.15 mm gap, sliced the same, does not (the control)
+	for p in fdm polyjet; do
+		mesh-fibers -q --fibres 60 --printer $p --cores-stl "$T/$p-cores.stl" --3mf "$T/$p.3mf" -o "$T/$p.afs" "$T/plane.afs"
+		prusa-slicer --load "$TOP/examples/fibres/prusa-two-extruders.ini" --export-gcode -o "$T/$p.gcode" "$T/$p.3mf" > "$T/ps" 2>&1
+		set -- $(sed -n 's/^; filament used \[cm3\] = //p' "$T/$p.gcode" | tr ',' ' ') \
+			$(admesh "$T/$p-cores.stl" 2> /dev/null | sed -n 's/.*Volume *: *\([0-9.]*\).*/\1/p') \
+			$(afs-info "$T/$p.afs" | sed -n 's/^  meta cladding.volume_mm3=//p')
+		r=$(awk -v a="$1" -v b="$2" -v c="$3" -v d="$4" 'BEGIN { printf "%.3f %.3f", 1000 * a / c, 1000 * b / d }')
+		if [ $p = fdm ]; then
+			awk -v r="$r" 'BEGIN { split(r, x, " "); exit !(x[1] > 0.9 && x[1] < 1.1 && x[2] > 0.9 && x[2] < 1.1) }'
+			ok $? "--printer fdm, sliced by PrusaSlicer: cores and cladding laid down at $r of the meshes' volumes (within 10%)"
+		else
+			awk -v r="$r" 'BEGIN { split(r, x, " "); exit !(x[2] > 1.1) }'
+			ok $? "the PolyJet gap sliced for FDM: cladding laid down at ${r#* } of its volume, beyond 10% (the control)"
+		fi
+	done
 else
 	skip "prusa-slicer is not installed (.ci/setup-debian installs it)"
+	skip "prusa-slicer is not installed"
+	skip "prusa-slicer is not installed"
 	skip "prusa-slicer is not installed"
 	skip "prusa-slicer is not installed"
 	skip "prusa-slicer is not installed"
