@@ -22,7 +22,14 @@ awk 'BEGIN { OFS = "\t"; print "name", "kd", "ks", "alpha"
 		kd = i * 0.25; ks = j * 0.25; if (ks == 0) continue
 		print "ward-" kd "-" ks "-" a[k], kd, ks, a[k] } }' > "$out/ward.tsv"
 rho-sample -q --model ward --table "$out/ward.tsv" -o "$out/ward.afs"
-sets="merl ward"
+# the Ward set split by lobe width (sharp: alpha 0.02 and 0.05; broad: 0.1 and
+# 0.25): on the whole set point correlates better with the maps than 1/f, the
+# reverse of MERL's; within each half it does not
+for half in sharp broad; do
+	awk -F '\t' -v h=$half 'NR == 1 || (h == "sharp" ? $4 <= 0.05 : $4 >= 0.1)' "$out/ward.tsv" > "$out/ward-$half.tsv"
+	rho-sample -q --model ward --table "$out/ward-$half.tsv" -o "$out/ward-$half.afs"
+done
+sets="merl ward ward-sharp ward-broad"
 [ -f "$top/examples/inks/inks-12.tsv" ] && {
 	rho-sample -q --table "$top/examples/inks/inks-12.tsv" -o "$out/inks.afs"; sets="$sets inks"; }
 
