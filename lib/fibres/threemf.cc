@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 #include <string>
 #include <vector>
 #include <unistd.h>
@@ -51,6 +52,14 @@ static std::string prusa_config(DWORD objid, const struct threemf_object *obj, i
 		first = last + 1;
 	}
 	return c + " </object>\n</config>\n";
+}
+
+/* lib3mf's handles, released in the order given (NULL ones skipped) */
+static void release(std::initializer_list<PLib3MFBase *> handles)
+{
+	for (PLib3MFBase *h : handles)
+		if (h)
+			lib3mf_release(h);
 }
 
 #define TRY(call, what) do { if ((call) != 0) { snprintf(err, errlen, "lib3mf: %s failed", what); goto out; } } while (0)
@@ -132,16 +141,7 @@ extern "C" int threemf_write(const char *path, const struct threemf_object *obj,
 out:
 	if (rc)
 		ofile_drop(tmp);
-	if (writer)
-		lib3mf_release(writer);
-	if (att)
-		lib3mf_release(att);
-	if (mesh)
-		lib3mf_release(mesh);
-	if (mat)
-		lib3mf_release(mat);
-	if (model)
-		lib3mf_release(model);
+	release({writer, att, mesh, mat, model});
 	return rc;
 }
 
@@ -186,7 +186,7 @@ extern "C" int mesh_read_3mf(const char *path, struct mesh *m, double *unit_mm, 
 		TRY(lib3mf_object_ismeshobject(obj, &mesh), "reading an object's kind");
 		if (!mesh) {
 			snprintf(err, errlen, "a build item is made of components, which are not read: flatten it to a mesh");
-			lib3mf_release(obj), lib3mf_release(item);
+			release({obj, item});
 			goto out;
 		}
 		TRY(lib3mf_builditem_hasobjecttransform(item, &has), "reading a transform");
@@ -209,7 +209,7 @@ extern "C" int mesh_read_3mf(const char *path, struct mesh *m, double *unit_mm, 
 		for (DWORD i = 0; i < nt; i++)
 			for (int k = 0; k < 3; k++)
 				tri.push_back(base + (int)t[i].m_nIndices[k]);
-		lib3mf_release(obj), lib3mf_release(item);
+		release({obj, item});
 	}
 	if (tri.empty()) {
 		snprintf(err, errlen, "the 3MF file builds no triangle");
@@ -226,11 +226,6 @@ extern "C" int mesh_read_3mf(const char *path, struct mesh *m, double *unit_mm, 
 	memcpy(m->tri, tri.data(), tri.size() * sizeof *m->tri);
 	rc = 0;
 out:
-	if (items)
-		lib3mf_release(items);
-	if (reader)
-		lib3mf_release(reader);
-	if (model)
-		lib3mf_release(model);
+	release({items, reader, model});
 	return rc;
 }

@@ -50,7 +50,7 @@ static const char *ext_of(const std::string &mime, const std::vector<unsigned ch
 }
 
 // The texture info's image as map m. 0, or -1 with err.
-static int texture_map(const Model &md, const std::string &dir, int index, int texcoord, const char *role,
+static int texture_map(const Model &md, const std::string &dir, int index, const char *role,
                        gltf_map *m, char *err, size_t errlen)
 {
 	if (index < 0)
@@ -65,7 +65,6 @@ static int texture_map(const Model &md, const std::string &dir, int index, int t
 	const Image &im = md.images[src];
 	snprintf(m->name, sizeof m->name, "image %d%s%s%s", src, im.name.empty() ? "" : " (", im.name.c_str(),
 	         im.name.empty() ? "" : ")");
-	(void)texcoord;
 	if (!im.uri.empty()) {
 		std::string u = url_decode(im.uri);
 		struct stat st;
@@ -181,12 +180,12 @@ int gltf_material_read(const char *path, const char *material, gltf_material *g,
 		for (int c = 0; c < 3; c++)
 			g->map[2].factor[c] = (float)number(o, "glossinessFactor", 1);
 		g->map[2].chan = 3;
-		rc = texture_map(md, dir, info_index(o, "diffuseTexture"), 0, "diffuse", &g->map[0], err, errlen);
+		rc = texture_map(md, dir, info_index(o, "diffuseTexture"), "diffuse", &g->map[0], err, errlen);
 		int t = info_index(o, "specularGlossinessTexture");
 		if (!rc)
-			rc = texture_map(md, dir, t, 0, "specular-glossiness", &g->map[1], err, errlen);
+			rc = texture_map(md, dir, t, "specular-glossiness", &g->map[1], err, errlen);
 		if (!rc)
-			rc = texture_map(md, dir, t, 0, "specular-glossiness", &g->map[2], err, errlen);
+			rc = texture_map(md, dir, t, "specular-glossiness", &g->map[2], err, errlen);
 	} else {
 		const PbrMetallicRoughness &pm = mt.pbrMetallicRoughness;
 		for (int c = 0; c < 3; c++) {
@@ -195,12 +194,12 @@ int gltf_material_read(const char *path, const char *material, gltf_material *g,
 			g->map[2].factor[c] = (float)pm.roughnessFactor;
 		}
 		g->map[1].chan = 2, g->map[2].chan = 1;
-		rc = texture_map(md, dir, pm.baseColorTexture.index, 0, "base colour", &g->map[0], err, errlen);
+		rc = texture_map(md, dir, pm.baseColorTexture.index, "base colour", &g->map[0], err, errlen);
 		if (!rc)
-			rc = texture_map(md, dir, pm.metallicRoughnessTexture.index, 0, "metallic-roughness", &g->map[1], err,
+			rc = texture_map(md, dir, pm.metallicRoughnessTexture.index, "metallic-roughness", &g->map[1], err,
 			                 errlen);
 		if (!rc)
-			rc = texture_map(md, dir, pm.metallicRoughnessTexture.index, 0, "metallic-roughness", &g->map[2], err,
+			rc = texture_map(md, dir, pm.metallicRoughnessTexture.index, "metallic-roughness", &g->map[2], err,
 			                 errlen);
 	}
 	if (rc)

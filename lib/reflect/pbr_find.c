@@ -60,19 +60,19 @@ static void tokens(const char *file, struct name *nm)
 		nm->tok[nm->n++] = xstrdup(p);
 }
 
-static int has(const struct name *nm, int from, const char *const *list)
-{
-	for (int i = from; i < nm->n; i++)
-		for (int t = 0; list[t]; t++)
-			if (!strcmp(nm->tok[i], list[t]))
-				return 1;
-	return 0;
-}
 
 static int tag_at(const struct name *nm, int i, const char *const *list)
 {
 	for (int t = 0; list[t]; t++)
 		if (!strcmp(nm->tok[i], list[t]))
+			return 1;
+	return 0;
+}
+
+static int has(const struct name *nm, int from, const char *const *list)
+{
+	for (int i = from; i < nm->n; i++)
+		if (tag_at(nm, i, list))
 			return 1;
 	return 0;
 }
@@ -388,14 +388,12 @@ void pbr_found_inputs(const struct pbr_found *f, struct pbr_inputs *in)
 	in->factored = 1;
 	for (int k = 0; k < 3; k++) {
 		const struct gltf_map *m = &f->gm.map[k];
-		int textured = m->path || m->bytes;
+		int ours = slot[k] == f->role[(f->gm.specular ? PBR_R_DIFFUSE : PBR_R_BASE) + k];
 		/* a map the user named, or a factor alone (written as the constant), is
 		 * taken as it is */
 		for (int c = 0; c < 3; c++)
-			in->factor[k][c] = textured && slot[k] == f->role[(f->gm.specular ? PBR_R_DIFFUSE : PBR_R_BASE) + k]
-			                       ? m->factor[c]
-			                       : 1;
-		if (m->bytes && slot[k] == f->role[(f->gm.specular ? PBR_R_DIFFUSE : PBR_R_BASE) + k])
+			in->factor[k][c] = ours && (m->path || m->bytes) ? m->factor[c] : 1;
+		if (ours && m->bytes)
 			in->bytes[k] = m->bytes, in->len[k] = m->len, in->ext[k] = m->ext;
 	}
 }
