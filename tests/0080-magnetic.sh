@@ -397,13 +397,13 @@ is "$st:$(echo "$err" | head -n 1)" "2:field-plan: --masks holds the control cha
 # A mask prefix that looks like an option, or holds a C1 control, reaches nobody as
 # such: a relative path is passed as ./PATH, and the cure pass's word "white" is
 # never a path (paths start with / or ./).
-field-plan --height "$T/bump.pgm" --levels 2 --align 0.3 --cure 0.1 --final-cure 0.05 --masks=--help -o "$T/dash.afs"
+(cd "$T" && field-plan --height "$T/bump.pgm" --levels 2 --align 0.3 --cure 0.1 --final-cure 0.05 --masks=--help -o "$T/dash.afs")
 rm -f "$T/proj.args"
 (cd "$T" && send-field --dry-run --projector "$T/proj.sh" "$T/dash.afs" > /dev/null)
 is "$(cat "$T/proj.args" | tr '\n' ' ')" "1|./--help-01.png 2|./--help-02.png 3|white " "a mask prefix --help reaches the projector as ./--help-NN.png"
 err=$(field-plan --height "$T/bump.pgm" --masks "$(printf 'a\302\233b')" -o "$T/none.afs" 2>&1); st=$?
 is "$st:$(echo "$err" | head -n 1)" "2:field-plan: --masks holds the control character 0x9b: give a plain path prefix" "a mask prefix with U+009B (CSI) is refused"
-field-plan --height "$T/bump.pgm" --levels 1 --masks "$(printf 'm\321\200\305\221')" -o "$T/utf.afs" 2> /dev/null
+(cd "$T" && field-plan --height "$T/bump.pgm" --levels 1 --masks "$(printf 'm\321\200\305\221')" -o "$T/utf.afs" 2> /dev/null)
 ok $? "a mask prefix of Cyrillic and Hungarian letters (continuation bytes 0x80, 0x91) is taken"
 
 # The handshake refuses what cannot carry the plan safely, before any current.
