@@ -256,15 +256,16 @@ int main(int argc, char **argv)
 			/* the advice for the largest loss, and only what helps it: fewer fibres
 			 * do not keep rim fibres off the walls (a dome at 1,000 fibres printed
 			 * 73.6% against 74.6% at 1,500); the base layout does */
-			const char *advice = pr.walls.left_out >= pr.thinned_out && pr.walls.left_out >= pr.crossed_out
+			int walls = pr.walls.left_out;
+			const char *advice = walls >= pr.thinned_out && walls >= pr.crossed_out && walls >= pr.crammed_out
 			                         ? (F.base_layout ? "the walls take the most: a lower --min-connected prints what fits"
 			                                          : "the walls take the most: route --base-layout spreads the base "
 			                                            "under the display and keeps rim fibres off them")
 			                         : "fewer --fibres or a smaller --gap leaves each fibre more room";
 			afs_die(&r, "%d of %d fibres would print (%.1f%%, under --min-connected %g%%): of the %d that reach "
-			        "the surface, %d are left out at the display's walls, %d where thinning left them too narrow "
-			        "and %d where cores still crossed; %s%s",
-			        pr.printed, nf, 100.0 * pr.printed / nf, min_conn, conn, pr.walls.left_out, pr.thinned_out,
+			        "the surface, %d are left out at the display's walls, %d where neighbours crammed them, "
+			        "%d where thinning left them too narrow and %d where cores still crossed; %s%s",
+			        pr.printed, nf, 100.0 * pr.printed / nf, min_conn, conn, walls, pr.crammed_out, pr.thinned_out,
 			        pr.crossed_out, advice, why);
 		}
 		if (bc.fold_cells)
@@ -281,6 +282,12 @@ int main(int argc, char **argv)
 			     "stay dark", r.name, pr.walls.left_out, pr.walls.left_out == 1 ? "rim fibre is" : "rim fibres are",
 			     pr.walls.left_out == 1 ? "it ends" : "they end", pr.walls.left_at[0], pr.walls.left_at[1],
 			     pr.walls.left_at[2], pr.walls.left_out == 1 ? "its pixels" : "their pixels");
+		if (pr.crammed_out)
+			warn("%s: %d %s left out of the print where %s neighbours left a section narrower than the "
+			     "printer's resolution (the first at (%.2f, %.2f, %.2f) mm); %s stay dark", r.name, pr.crammed_out,
+			     pr.crammed_out == 1 ? "fibre is" : "fibres are", pr.crammed_out == 1 ? "its" : "their",
+			     pr.crammed_out_at[0], pr.crammed_out_at[1], pr.crammed_out_at[2],
+			     pr.crammed_out == 1 ? "its pixels" : "their pixels");
 		if (pr.thinned_out)
 			warn("%s: %d %s left out of the print where %s crossed and thinning left %s narrower "
 			     "than the printer's resolution (the first at (%.2f, %.2f, %.2f) mm); %s stay dark", r.name,
@@ -298,9 +305,10 @@ int main(int argc, char **argv)
 		fibre_base_spacing(fib, nf, ij, gap + res, &bc);
 		if (pr.below_resolution && meshes)
 			warn("%s: %ld %s narrower than the printer's resolution of %g mm (the thinnest %.3g mm, at "
-			     "(%.2f, %.2f, %.2f) mm): %s not print as cores", r.name, pr.below_resolution,
-			     pr.below_resolution == 1 ? "section is" : "sections are", res,
-			     pr.core_q[0], pr.narrow_at[0], pr.narrow_at[1], pr.narrow_at[2], pr.below_resolution == 1 ? "it will" : "they will");
+			     "(%.2f, %.2f, %.2f) mm): %s", r.name, pr.below_resolution,
+			     pr.below_resolution == 1 ? "section is" : "sections are", res, pr.core_q[0], pr.narrow_at[0],
+			     pr.narrow_at[1], pr.narrow_at[2],
+			     pr.below_resolution == 1 ? "it will not print as a core" : "they will not print as cores");
 	}
 	int collapsed = pr.collapsed;
 	double *core_q = pr.core_q, t_bool = pr.t_bool, t_cross = pr.t_cross;
@@ -366,6 +374,7 @@ int main(int argc, char **argv)
 		afs_meta_setf(&f, "fibres.left_out", "%d", pr.walls.left_out);
 		afs_meta_setf(&f, "fibres.left_out_thinned", "%d", pr.thinned_out);
 		afs_meta_setf(&f, "fibres.left_out_crossing", "%d", pr.crossed_out);
+		afs_meta_setf(&f, "fibres.left_out_crammed", "%d", pr.crammed_out);
 		afs_meta_setf(&f, "sections.below_resolution", "%ld", thin_cores);
 	}
 	afs_meta_setf(&f, "step", "%.17g", stepf * F.g.h);

@@ -279,7 +279,7 @@ check_case() {  # program args kind case want
 	huge-grid) cp "$good" "$in"; extra="--spacing 0.001" ;;
 	infeasible) cp "$good" "$in"; extra="--relay 0.2,0.2,10,10,-2 --relay 0.8,0.8,10,10,-2" ;;
 	low-gap) cp "$good" "$in"; extra="--gap 0.01" ;;
-	narrow) cp "$good" "$in"; extra="--gap 0.8 --resolution 0.8 --cores-stl $T/out/cores.stl" ;;
+	narrow) cp "$good" "$in"; extra="--gap 2.5 --resolution 2.5 --cores-stl $T/out/cores.stl" ;;
 	# a gap wider than the fibres' spacing collapses every core to width 0
 	wide-gap) cp "$good" "$in"; extra="--gap 5 --cores-stl $T/out/cores.stl" ;;
 	bad-texture) cp "$good" "$in"; printf 'not an image' > "$T/bad-texture.png"; extra="--texture $T/bad-texture.png" ;;
@@ -347,8 +347,8 @@ grep -v '^#' "$TOP/tests/badinput.tsv" | while IFS='	' read -r prog kind args sk
 	[ "$kind" = route ] && list="$cases
 flat-fields|frame 4: no fibre reaches the surface
 low-gap|--gap 0.01 mm is below the printer's resolution
-narrow|frame 4: [0-9]+ sections are narrower than the printer's resolution of 0.8 mm
-wide-gap|frame 4: [0-9]+ sections are narrower than the printer's resolution of 0.042 mm where fibres are crammed \\(the thinnest 0 mm"
+narrow|frame 4: 0 of 52 fibres would print \\(0.0%, under --min-connected 95%\\): of the 52 that reach the surface, [0-9]+ are left out at the display's walls, [1-9][0-9]* where neighbours crammed them
+wide-gap|frame 4: 0 of 52 fibres would print \\(0.0%, .* [1-9][0-9]* where neighbours crammed them, .*fewer --fibres or a smaller --gap leaves each fibre more room \\(52 of the fibres start nearer a neighbour than 5.04 mm"
 	[ "$kind" = field-plan ] && list="$cases
 no-imax|frame 1: no meta imax_a
 control-masks|frame 1: meta masks holds the control character 0x01

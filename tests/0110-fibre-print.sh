@@ -185,13 +185,13 @@ like "$w" "^mesh-fibers: $T/plane.afs: 4[0-9][0-9] fibres start nearer a neighbo
 is "$(afs-info "$T/cram.afs" | sed -n 's/^  meta base\.\(crammed\|folded_mm2\)=//p' | tr '\n' ' ')" "0 $(echo "$w" | sed -n 's/^mesh-fibers: [^:]*: \([0-9]*\) fibres start nearer.*/\1/p') " \
 	"the meta counts them; the plane's base does not fold"
 # the plane read as millimetres but drawn in metres (0.02 mm across): every fibre
-# reaches the surface and all but one are left out at the walls; refused rather
+# reaches the surface and all are left out at the walls; refused rather
 # than printed as one core (it printed, exit 0, before)
 awk '/^v /{printf "v %.6f %.6f %.6f\n", $2 / 1000, $3 / 1000, $4 / 1000; next} {print}' "$T/plane.obj" > "$T/tiny.obj"
 route -q --voxels 2000 -o "$T/tiny.afs" "$T/tiny.obj" 2>/dev/null
 err=$(mesh-fibers -q --fibres 50 --cores-stl "$T/tiny.stl" -o "$T/tinyf.afs" "$T/tiny.afs" 2>&1)
 is "$?:$(ls "$T/tiny.stl" "$T/tinyf.afs" 2>/dev/null | wc -l)" "1:0" "too few fibres printed: refused, nothing written"
-like "$err" "^mesh-fibers: $T/tiny.afs: frame 4: 1 of 52 fibres would print \\(1.9%, under --min-connected 95%\\): of the 52 that reach the surface, 51 are left out at the display's walls, 0 where thinning" \
+like "$err" "^mesh-fibers: $T/tiny.afs: frame 4: 0 of 52 fibres would print \\(0.0%, under --min-connected 95%\\): of the 52 that reach the surface, 52 are left out at the display's walls, 0 where neighbours crammed them, 0 where thinning" \
 	"the one line counts what was left out"
 mkdir "$T/dir.gcvf"
 err=$(mesh-fibers -q --fibres 60 --gap 0.2 --gcvf "$T/dir.gcvf" -o "$T/dirf.afs" "$T/plane.afs" 2>&1)
@@ -289,11 +289,11 @@ if [ -f "$face" ]; then
 	ok $? "moved $mv mm at most on the surface: under half the median spacing (core $4 + gap 0.15 mm)"
 	err=$(mesh-fibers -q --fibres 5000 --cores-stl "$T/fs5.stl" --slices "$T/fs5sl" --dpi 300,300 --layer 4 -o "$T/fs5.afs" "$T/fs.afs" 2>&1)
 	ok $? "the face at 5,000 fibres on this coarse grid: cores"
-	like "$(echo "$err" | head -n 1)" "^mesh-fibers: $T/fs.afs: 15 rim fibres are left out of the print" "warning of the 15 rim fibres left out"
-	like "$(echo "$err" | tail -n 1)" "^mesh-fibers: $T/fs.afs: 2 fibres are left out of the print where their cores crossed and thinning left them narrower than the printer's resolution \\(the first at \\([-0-9.]+, [-0-9.]+, [-0-9.]+\\) mm\\)" \
-		"and of the 2 that thinning left too narrow, with the place"
+	like "$(echo "$err" | head -n 1)" "^mesh-fibers: $T/fs.afs: 18 rim fibres are left out of the print" "warning of the 18 rim fibres left out"
+	like "$(echo "$err" | tail -n 1)" "^mesh-fibers: $T/fs.afs: 1 fibre is left out of the print where its core crossed and thinning left it narrower than the printer's resolution \\(the first at \\([-0-9.]+, [-0-9.]+, [-0-9.]+\\) mm\\)" \
+		"and of the 1 that thinning left too narrow, with the place"
 	set -- $($F printed "$T/fs5.afs") $(afs-info "$T/fs5.afs" | sed -n 's/^  meta \(connected\|fibres.left_out\|fibres.left_out_thinned\|sections.below_resolution\|core.min_median_max\)=//p' | tr ',' ' ')
-	is "$3 $(( $3 - $1 )) $4 $7 $8" "4926 17 0.0420792 15 2" "4926 connected, 17 not printed (15 at the walls, 2 thinned), the thinnest core 0.0421 mm"
+	is "$3 $(( $3 - $1 )) $4 $7 $8" "4926 19 0.0420792 18 1" "4926 connected, 19 not printed (18 at the walls, 1 thinned), the thinnest core 0.0421 mm"
 	is "$9" 0 "no section under the resolution left"
 	# the slices print what the meshes print: at each fibre's base (moved ones where
 	# they moved to), core in the first layer when it is printed, cladding when not
@@ -303,7 +303,7 @@ if [ -f "$face" ]; then
 		NR > 1 && $c["connected"] == 1 { printf "%d %d %d\n", $c["printed"], ($c["base_x"] - x0) / (25.4 / 300), (y0 - $c["base_y"]) / (25.4 / 300) }' > "$T/fs5pts"
 	cut -d ' ' -f 2,3 "$T/fs5pts" | $PY "$TOP/tests/pngread.py" "$T/fs5sl/slice-00000.png" --points | tail -n +2 |
 		paste -d ' ' "$T/fs5pts" - | awk '{ n[$1 ":" $4]++ } END { printf "%d %d %d %d", n["1:255"], n["1:128"] + n["1:0"], n["0:128"], n["0:255"] + n["0:0"] }' > "$T/fs5v"
-	is "$(cat "$T/fs5v")" "4909 0 17 0" "slices: all 4909 printed fibres are core at their bases, the 17 left out cladding"
+	is "$(cat "$T/fs5v")" "4907 0 19 0" "slices: all 4907 printed fibres are core at their bases, the 19 left out cladding"
 	APPFAB_THIN_EVERY_PAIR=1 mesh-fibers -q --fibres 5000 --cores-stl "$T/fs5e.stl" -o /dev/null "$T/fs.afs" 2> /dev/null
 	cmp -s "$T/fs5.stl" "$T/fs5e.stl"
 	ok $? "a second meshing pass tests only the tubes that came out otherwise: the same cores when it tests them all"
@@ -336,11 +336,27 @@ if [ -f "$face" ]; then
 	admesh "$T/mcl.stl" > "$T/admeshm2" 2>&1
 	like "$(grep 'Number of parts' "$T/admeshm") $(grep 'Total disconnected facets' "$T/admeshm2")" ": +$pm .*: +0 +0$" \
 		"admesh: one core per printed fibre ($pm), the cladding closed"
-	# sections still too narrow (crammed: the plane's 50 fibres, a 0.8 mm printer) are refused (tests/0020), or with --allow-narrow printed and counted
-	err=$(mesh-fibers -q --allow-narrow --fibres 50 --gap 0.8 --resolution 0.8 --cores-stl "$T/g.stl" -o "$T/g.afs" "$T/plane.afs" 2>&1)
-	ok $? "--allow-narrow: printed anyway"
-	like "$err" "sections are narrower than the printer's resolution of 0.8 mm \\(the thinnest [0-9.]+ mm, at \\([-0-9.]+, [-0-9.]+, [-0-9.]+\\) mm\\): they will not print as cores$" "with a warning"
 else
-	for i in $(seq 21); do skip "no data/meshes/nefertiti.off (make data)"; done
+	for i in $(seq 19); do skip "no data/meshes/nefertiti.off (make data)"; done
 fi
+
+# A local fault stays local: on a 40 mm height field at 3,000 fibres and a 0.1 mm
+# printer, neighbours crowd one section to 0.0326 mm. That fibre alone is left out,
+# counted and placed; the print was refused whole for it before. With
+# --allow-narrow it prints, and the narrow section is counted instead.
+$PY "$TOP/examples/fibres/shapes.py" height 40 40 > "$T/h40.obj"
+route -q -o "$T/h40.afs" "$T/h40.obj"
+err=$(mesh-fibers -q --fibres 3000 --resolution 0.1 --cores-stl "$T/h40.stl" -o "$T/h40f.afs" "$T/h40.afs" 2>&1)
+ok $? "a section crammed to under the resolution: the print is made"
+like "$err" "^mesh-fibers: $T/h40.afs: 1 fibre is left out of the print where its neighbours left a section narrower than the printer's resolution \\(the first at \\(38.91, 13.20, 0.06\\) mm\\); its pixels stay dark$" \
+	"one warning, with the place"
+set -- $(afs-info "$T/h40f.afs" | sed -n 's/^  meta fibres.left_out\(_crammed\)*=//p')
+walls=$1 cram=$2
+is "$cram:$(( $($F count "$T/h40f.afs" | cut -d ' ' -f 2) - $($F printed "$T/h40f.afs" | cut -d ' ' -f 1) ))" "1:$((walls + 1))" \
+	"the meta counts it, and the fibres table prints all but it and the $walls rim fibres"
+err=$(mesh-fibers -q --allow-narrow --fibres 3000 --resolution 0.1 --cores-stl "$T/h40.stl" -o "$T/h40n.afs" "$T/h40.afs" 2>&1)
+ok $? "--allow-narrow: the print is made"
+like "$err" "1 section is narrower than the printer's resolution of 0.1 mm \\(the thinnest 0.0326 mm, at \\(38.91, 13.20, 0.06\\) mm\\): it will not print as a core$" \
+	"the narrow section counted and placed"
+is "$(afs-info "$T/h40n.afs" | sed -n 's/^  meta fibres.left_out_crammed=//p')" 0 "and no fibre left out for it"
 done_testing

@@ -11,6 +11,9 @@ vertex (vt). Sizes in mm.
                              along y; no (u, v), so
                              route parameterises it (its (u, v) then bulges past the
                              sheet's outline on the base)
+  shapes.py height W N       a W x W height field facing +z, (u, v) = (x, y)/W: hills
+                             at three scales (a wave across, 2.5 and 5.5 along), at
+                             most 0.08 W high; a relief of the size people print
 """
 import math
 import sys
@@ -74,6 +77,12 @@ def main(argv):
         # facing +x: the square's (y, z) winding must be counter-clockwise seen from +x
     elif kind == "dome":
         shape = dome(size, n, len(argv) > 4 and argv[4] == "in")
+    elif kind == "height":
+        def z(a, b):
+            return 0.08 * size * (0.6 * math.sin(2 * math.pi * a) * math.cos(math.pi * b)
+                                  + 0.3 * math.sin(5 * math.pi * a + 1) * math.sin(4 * math.pi * b)
+                                  + 0.1 * math.sin(11 * math.pi * a) * math.cos(9 * math.pi * b + 0.5))
+        shape = square(size, n, lambda x, y: (x, y, z(x / size, y / size)))
     elif kind == "wave":
         h = 0.625 * size
         shape = square(1.0, n, lambda a, b: (a * size, b * h, 0.0625 * size * math.sin(3 * math.pi * a) * math.cos(math.pi * b)),

@@ -29,7 +29,7 @@ struct fibre {
 	int started;                    /* left its base point: found, in the grid, with a tangent there */
 	int left_out;                   /* connected, but no printable core fits: not in the print (1 at the
 	                                 * walls, 2 where cores crossed and were thinned, 3 where they
-	                                 * still crossed) */
+	                                 * still crossed, 4 where neighbours crammed its section) */
 	int moves;                      /* steps moved in off the walls */
 	double base[2], uv[2], target[3], hit[3];
 	double length, mean_curv, max_curv, max_comp, arrival, transmission, drift;
@@ -307,7 +307,7 @@ struct fibre_print_opts {
 	const struct fibre_growth *growth;
 	const struct uv_index *uvix;
 	double spacing;         /* the lattice's, in (u, v) */
-	int allow_narrow;       /* print sections narrower than the resolution (else refuse them) */
+	int allow_narrow;       /* print sections narrower than the resolution (else leave their fibres out) */
 	int corefine;           /* the cladding by CGAL's corefinement alone, no openings cut directly */
 };
 struct fibre_print {
@@ -320,6 +320,8 @@ struct fibre_print {
 	double thinned_out_at[3];       /* the first of them, where it meets the surface */
 	int crossed_out;                /* fibres left out where cores still crossed after thinning */
 	double crossed_out_at[3];
+	int crammed_out;                /* fibres left out where neighbours left a section too narrow */
+	double crammed_out_at[3];
 	long slivers;           /* parts of the cladding boolean smaller than a printer voxel, dropped */
 	double core_q[3];               /* core widths: min, median, max (mm) */
 	struct trimesh cores, cladding;

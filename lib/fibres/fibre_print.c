@@ -45,9 +45,37 @@ static int narrow_refused(long n, double res, double thinnest, const double at[3
 	return -1;
 }
 
-/* meshing passes at most: each after fibres were left out (thinned too narrow,
- * or still crossing), most of the crossing tests kept from the first */
-enum { PASSES = 5 };
+/* meshing passes with the crossing tests: each after fibres were left out
+ * (thinned too narrow, crammed, or still crossing), most of the tests kept from
+ * the first; and the passes at most, those after leaving out only what is still
+ * too narrow (each leaves one out at least, and a fibre out widens the others) */
+enum { PASSES = 5, MAX_PASSES = 40 };
+
+/* Fibres with a section narrower than res left out (left_out CODE), each unless a
+ * lattice neighbour went out in this call: of a crammed pair one goes, and the
+ * other gets its room when the sections are made again. Returns how many. */
+static int leave_out_narrow(struct fibre *fib, int nf, const int *nb, double res, int code, int *count,
+                            double first_at[3])
+{
+	int n = 0;
+	for (int i = 0; i < nf; i++) {
+		int narrow = 0, near_out = 0;
+		for (int k = 0; fibre_printed(&fib[i]) && k < fib[i].n && !narrow; k++)
+			narrow = fib[i].core[k] < res;
+		if (!narrow)
+			continue;
+		for (int s = 0; s < 6; s++)
+			near_out |= nb[6 * i + s] >= 0 && fib[nb[6 * i + s]].left_out == -code;
+		if (near_out)
+			continue;
+		if ((*count)++ == 0)
+			memcpy(first_at, fib[i].hit, 3 * sizeof *first_at);
+		fib[i].left_out = -code, n++;
+	}
+	for (int i = 0; i < nf; i++)
+		fib[i].left_out = abs(fib[i].left_out);
+	return n;
+}
 
 /* 1 when no two of the pushed-out tubes meet; else 0, one fibre of each pair
  * that does left out (fibre_crossing_loser), counted with those still crossing */
@@ -101,7 +129,7 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 			memcpy(t0 + 3 * i, fib[i].target, sizeof fib[i].target);
 		/* a fibre that thinning leaves too narrow is left out and the rest
 		 * meshed again, its neighbours taking its room: a few passes */
-		for (int pass = 0;; pass++) {
+		for (int pass = 0, xpass = 0;; pass++) {
 			if (pass > 0) {
 				fibre_sections(F, fib, nf, nb, o->gap, NULL);
 				trimesh_free(&pr->cores), trimesh_free(&ext_m);
@@ -128,12 +156,17 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 					break;
 				tol *= 2, seg *= 2;
 			}
-			/* crammed fibres' sections: said before the thinning fails on them */
+			/* crammed fibres' sections, before thinning: one of each pair out, and
+			 * the rest meshed again */
 			double thinnest;
-			long nn = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at);
-			if (nn && !o->allow_narrow)
-				return free(t0), free(out), thin_memo_free(memo),
-				       narrow_refused(nn, o->resolution, thinnest, pr->narrow_at, "where fibres are crammed", err, errlen);
+			if (!o->allow_narrow && narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at)) {
+				if (pass == MAX_PASSES - 1)
+					return free(t0), free(out), thin_memo_free(memo),
+					       narrow_refused(narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at),
+					                      o->resolution, thinnest, pr->narrow_at, "where fibres are crammed", err, errlen);
+				leave_out_narrow(fib, nf, nb, o->resolution, 4, &pr->crammed_out, pr->crammed_out_at);
+				continue;
+			}
 			/* thinned where tubes cross: the cores as printed, and (for the
 			 * boolean) pushed out through the base and the surface; thinning
 			 * one may make the other cross again, so until both are clean */
@@ -141,9 +174,10 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 			clock_gettime(CLOCK_MONOTONIC, &c0);
 			memset(out, 0, nout);
 			int rc = fibre_cores_thinned(fib, nf, nb, tol * M_PI / 180, seg, o->cladding ? ext : -1, o->thin, memo,
-			                             &pr->cores, &ext_m, &pr->thinned, pass < PASSES - 1 ? out : NULL, e2,
+			                             &pr->cores, &ext_m, &pr->thinned, xpass < PASSES - 1 ? out : NULL, e2,
 			                             sizeof e2);
 			pr->t_cross += since(&c0);
+			xpass++;
 			if (rc == -1)
 				return free(t0), free(out), thin_memo_free(memo), snprintf(err, errlen, "%s", e2), -1;
 			if (rc == -2) {
@@ -156,13 +190,13 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 					}
 				continue;
 			}
-			if (o->allow_narrow || !(nn = narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at))) {
+			if (o->allow_narrow || !narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at)) {
 				/* the thinning tested each tube against its lattice neighbours,
 				 * but a fibre moved off a wall, or a base layout that bends the
 				 * lattice, can bring others near: for the cladding every tube
 				 * against every other, one of each pair that meets left out as
 				 * for cores still crossing, and the rest meshed again */
-				if (o->cladding && pass < PASSES - 1) {
+				if (o->cladding && xpass < PASSES) {
 					/* timed with the boolean, whose own test it was */
 					struct timespec a0;
 					clock_gettime(CLOCK_MONOTONIC, &a0);
@@ -173,17 +207,11 @@ int fibre_print_build(const struct fibre_field *F, struct fibre *fib, int nf, co
 				}
 				break;
 			}
-			if (pass == PASSES - 1)
+			if (pass == MAX_PASSES - 1)
 				return free(t0), free(out), thin_memo_free(memo),
-				       narrow_refused(nn, o->resolution, thinnest, pr->narrow_at, "where cores crossed and were thinned",
-				                      err, errlen);
-			for (int i = 0; i < nf; i++)
-				for (int k = 0; fibre_printed(&fib[i]) && k < fib[i].n; k++)
-					if (fib[i].core[k] < o->resolution) {
-						if (pr->thinned_out++ == 0)
-							memcpy(pr->thinned_out_at, fib[i].hit, sizeof pr->thinned_out_at);
-						fib[i].left_out = 2;
-					}
+				       narrow_refused(narrow_sections(fib, nf, o->resolution, &thinnest, pr->narrow_at), o->resolution,
+				                      thinnest, pr->narrow_at, "where cores crossed and were thinned", err, errlen);
+			leave_out_narrow(fib, nf, nb, o->resolution, 2, &pr->thinned_out, pr->thinned_out_at);
 		}
 		free(t0), free(out);
 		thin_memo_free(memo);

@@ -44,6 +44,22 @@ static int crossing(const struct fibre *g, const double p[3], const double t[3],
 	return found;
 }
 
+/* The mean distance from fibre i's first point to its lattice neighbours' first
+ * points, in the print or not (1 mm with none): the base's own spacing there. */
+static double base_spacing(const struct fibre *fib, const int *nb, int i)
+{
+	double sum = 0;
+	int n = 0;
+	for (int k = 0; k < 6; k++) {
+		int m = nb[6 * i + k];
+		if (m >= 0 && fib[m].n > 0 && fib[i].n > 0) {
+			double r[3] = {fib[m].p[0] - fib[i].p[0], fib[m].p[1] - fib[i].p[1], fib[m].p[2] - fib[i].p[2]};
+			sum += sqrt(dot3(r, r)), n++;
+		}
+	}
+	return n ? sum / n : 1;
+}
+
 int fibre_sections(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, double gap,
                    const unsigned char *which)
 {
@@ -106,8 +122,14 @@ int fibre_sections(const struct fibre_field *F, struct fibre *fib, int nf, const
 						d[k][0] = d[p1][0] + d[m1][0], d[k][1] = d[p1][1] + d[m1][1], ok[k] = 2, nok++;
 				}
 			if (nok < 6) {
-				/* alone: a regular hexagon as wide as the lattice's own spacing */
-				double R = j > 0 && f->core[j - 1] > 0 ? f->core[j - 1] + gap : 1;
+				/* alone, or too few neighbours left in the print to fill the six: a
+				 * regular hexagon as wide as the neighbours that are there, or as
+				 * the section before, or as the lattice on the base */
+				double R = 0;
+				for (int k = 0; k < 6; k++)
+					R += ok[k] ? hypot(d[k][0], d[k][1]) / nok : 0;
+				if (!(R > 0))
+					R = j > 0 && f->core[j - 1] > 0 ? f->core[j - 1] + gap : base_spacing(fib, nb, i);
 				for (int k = 0; k < 6; k++)
 					d[k][0] = R * cos(M_PI / 3 * k), d[k][1] = R * sin(M_PI / 3 * k);
 			}

@@ -130,3 +130,23 @@ sed -n 's/^peak \([0-9]*\)/\1/p' "$t/fboolc.log" | awk '{ printf "cladding_boole
 for s in mf3 mf3c; do afs-info "$t/$s.afs" | sed -n 's/^  meta cladding.volume_mm3=//p'; done | tr '\n' ' ' |
 	awk '{ d = $1 - $2; if (d < 0) d = -d; printf "cladding_face_5000_volume_relative_difference %.2g ratio\n", d / $2 }'
 afs-info "$t/mf3.afs" | sed -n 's/^  meta sections.thinned=\(.*\)/face_5000_sections_thinned \1 count/p'
+
+# issue 35's size: a 100 x 100 mm height field (shapes.py height: hills at three
+# scales, 8 mm high) at 40k voxels, 40,000 fibres with cores and cladding (target:
+# under 60 s and 2 GiB on 2 cores); wall time, peak memory, the boolean's share, and
+# how many fibres print
+NH=40000 VH=40000
+[ -n "${APPFAB_BENCH_TINY:-}" ] && NH=300 VH=3000
+/usr/bin/python3 "$top/examples/fibres/shapes.py" height 100 100 > "$t/height.obj"
+route -q --voxels $VH -o "$t/height.afs" "$t/height.obj"
+for i in $runs; do
+	/usr/bin/time -f 'time %e %M' mesh-fibers -q --timing --fibres $NH --cores-stl "$t/hc.stl" --cladding-stl "$t/hcl.stl" \
+		-o "$t/hf.afs" "$t/height.afs" 2>&1 |
+		sed -n 's/.*cladding boolean \([0-9.]*\) s.*/\1/p; s/^time //p' | tr '\n' ' '
+	echo
+done > "$t/height.runs"
+awk '{ print $2 }' "$t/height.runs" | med | awk '{ print "mesh_fibers_height100_40k_cladding_total", $1, "s" }'
+awk '{ print $1 }' "$t/height.runs" | med | awk '{ print "mesh_fibers_height100_40k_cladding_boolean", $1, "s" }'
+awk '{ print $3 }' "$t/height.runs" | med | awk '{ printf "mesh_fibers_height100_40k_cladding_peak_memory %.0f MiB\n", $1 / 1024 }'
+afs-info "$t/hf.afs" | sed -n 's/^  meta fibres=//p' > "$t/hn"
+/usr/bin/python3 "$top/tests/fibres.py" printed "$t/hf.afs" | awk -v n="$(cat "$t/hn")" '{ printf "mesh_fibers_height100_40k_printed %.2f %%\n", 100 * $1 / n }'
