@@ -23,7 +23,7 @@ WARN += -Werror
 endif
 SAN =
 OPT = -O2
-# lib/ has one folder per part of the house (formats/stream.md, Layout in README.md):
+# lib/ has one folder per part of the house (formats/stream.md, HACKING.md):
 # every folder is on the include path and in the library, by rule.
 LIBDIRS = $(sort $(patsubst %/,%,$(dir $(wildcard lib/*/*.c lib/*/*.cc lib/*/*.h))))
 CPPFLAGS = -D_GNU_SOURCE -DAPPFAB_VERSION=\"$(VERSION)\" $(LIBDIRS:%=-I%) -I/usr/include/coin -I/usr/include/eigen3 -I/usr/include/lib3mf
@@ -108,7 +108,8 @@ $(BUILD)/tests/unit: $(UNITSRC) $(BUILD)/libappfab.a
 # make test: unit tests (Check, as TAP) and program tests (numbered shell scripts,
 # TAP), run by prove, first on the plain build and then on the sanitizer build.
 # The sanitizer pass is for memory and undefined behaviour in the programs: it
-# leaves out the tests that check files and docs (0002, 0005), the install
+# leaves out the tests that check files and docs (0002, 0005, and 0006, whose
+# jobs' programs run under the sanitizer in the tests of each wing), the install
 # (0030, which links the plain library), the firmware (0090: its controller is
 # compiled with cc and avr-gcc, not the sanitizer), the walk over the demo meshes
 # (0105: outcomes, of programs 0100 and 0110 run under the sanitizer) and the
@@ -119,7 +120,7 @@ $(BUILD)/tests/unit: $(UNITSRC) $(BUILD)/libappfab.a
 # needs (tests/0075's cluster tiles: 5 s passive against 9 to 80 s), so they sleep.
 SLOW = $(wildcard tests/0110-*.sh tests/0100-*.sh tests/0020-*.sh tests/0105-*.sh tests/0120-*.sh tests/0075-*.sh)
 TESTS = $(SLOW) $(filter-out $(SLOW),$(sort $(wildcard tests/[0-9]*.sh)))
-SANSKIP = tests/0002-% tests/0005-% tests/0030-% tests/0090-% tests/0105-% tests/0120-%
+SANSKIP = tests/0002-% tests/0005-% tests/0006-% tests/0030-% tests/0090-% tests/0105-% tests/0120-%
 SANTESTS = $(filter-out $(SANSKIP),$(TESTS))
 test: all $(BUILD)/tests/unit san data $(BENCHES)
 	OMP_WAIT_POLICY=passive APPFAB_BIN=$(CURDIR)/$(OUT) APPFAB_BUILD=$(CURDIR)/$(BUILD) prove -j2 $(TESTS)

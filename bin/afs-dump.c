@@ -1,4 +1,6 @@
-/* afs-dump: frames of an appfab stream as TSV (formats/tsv.md). */
+/* afs-dump: print the frames of an appfab stream as TSV.
+ *
+ * The TSV is formats/tsv.md. */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,4 +1,6 @@
-/* afs-pack: a TSV table (formats/tsv.md) and a shape to one appfab frame. */
+/* afs-pack: make an appfab frame from a TSV table.
+ *
+ * The TSV is formats/tsv.md; the shape comes from -a. */
 #include <errno.h>
 #include <inttypes.h>
 #include <math.h>

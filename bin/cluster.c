@@ -1,5 +1,7 @@
-/* cluster: k-means of an svBRDF's pixels in the metric's perceptual space plus
- * position: the label image, the cluster means and the graph of touching clusters. */
+/* cluster: k-means of an svBRDF's pixels in the metric's perceptual space.
+ *
+ * K-means of an svBRDF's pixels in the metric's perceptual space plus position: the
+ * label image, the cluster means and the graph of touching clusters. */
 #include <stdlib.h>
 #include <string.h>
 

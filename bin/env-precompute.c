@@ -1,5 +1,7 @@
-/* env-precompute: the angular matrix A(theta_o, theta_h) of a radially symmetric
- * environment (formats/rho.md), or the spherical-harmonic spectrum of a map. */
+/* env-precompute: the angular matrix of a radially symmetric environment.
+ *
+ * The angular matrix A(theta_o, theta_h) of a radially symmetric environment
+ * (formats/rho.md), or the spherical-harmonic spectrum of a map. */
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>

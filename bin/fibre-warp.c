@@ -1,7 +1,10 @@
-/* fibre-warp: the display's projector image (thesis 4.5.1): each pixel on the
- * base takes the colour of the texture at the (u, v) of the fibre whose core it
- * enters; or, for sensing (4.5.2), a camera image of the base back onto the
- * surface's texture. Optionally evens out the fibres' estimated transmission. */
+/* fibre-warp: projector images for fibre displays, and camera images back onto the
+ * surface.
+ *
+ * The display's projector image (thesis 4.5.1): each pixel on the base takes the
+ * colour of the texture at the (u, v) of the fibre whose core it enters; or, for
+ * sensing (4.5.2), a camera image of the base back onto the surface's texture.
+ * Optionally evens out the fibres' estimated transmission. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

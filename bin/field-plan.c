@@ -1,7 +1,9 @@
-/* field-plan: from a wanted appearance (a bump or normal map with optional lobe
- * spread and tangent maps, or a label image and a target table) to magnetic-flake
- * print passes: field schedules, UV masks, and the magnets' current polynomials
- * (formats/field-plan.md). */
+/* field-plan: magnetic-flake print passes from target maps or labels: schedules, UV
+ * masks, currents.
+ *
+ * From a wanted appearance (a bump or normal map with optional lobe spread and
+ * tangent maps, or a label image and a target table) to magnetic-flake print passes:
+ * field schedules, UV masks, and the magnets' current matrix (formats/field-plan.md). */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>

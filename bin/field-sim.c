@@ -1,4 +1,6 @@
-/* field-sim: the field controller on a pseudo-terminal: the firmware's own logic
+/* field-sim: a simulated field controller on a pseudo-terminal.
+ *
+ * The field controller on a pseudo-terminal: the firmware's own logic
  * (field_controller.h) bound to a log instead of pins, so a host can be tested
  * against exactly what the board runs. Faults a real link has are injected on the
  * way in and out: a hung controller, refused frames, corrupted answers, missing or

@@ -1,7 +1,10 @@
-/* mesh-fibers: fibres grown through the fields route(1) solved: one per (u, v)
- * pixel of the surface, from its base position (Newton on the base layout) along
- * grad u x grad v until it meets the surface; per-point curvature and compression,
- * per-fibre and bundle statistics (thesis Table 4.1). */
+/* mesh-fibers: grow fibres through routed fields, measure them, and make their print
+ * files (meshes, 3MF, slices, .gcvf).
+ *
+ * Fibres grown through the fields route(1) solved: one per (u, v) pixel of the
+ * surface, from its base position (Newton on the base layout) along grad u x grad v
+ * until it meets the surface; per-point curvature and compression, per-fibre and
+ * bundle statistics (thesis Table 4.1). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,4 +1,4 @@
-/* metric: distances between rho curves, or correlations between distance matrices. */
+/* metric: distances between rho curves, and correlations between distance matrices. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

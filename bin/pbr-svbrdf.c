@@ -1,5 +1,7 @@
-/* pbr-svbrdf: parametric texture maps (base colour, metallic, roughness; or
- * diffuse, specular, glossiness) as an svBRDF whose pixels are rho-sample's GGX. */
+/* pbr-svbrdf: an svBRDF from PBR texture maps.
+ *
+ * Parametric texture maps (base colour, metallic, roughness; or diffuse, specular,
+ * glossiness) as an svBRDF whose pixels are rho-sample's GGX. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,4 +1,4 @@
-/* project: gamut mapping onto a printer's inks, of single BRDFs or of svBRDFs. */
+/* project: gamut mapping of BRDFs and svBRDFs onto a printer's inks. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

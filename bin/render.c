@@ -1,4 +1,6 @@
-/* render: pictures of materials as spheres under an environment. */
+/* render: pictures of materials as spheres, and of svBRDFs.
+ *
+ * Spheres under an environment; svBRDFs, targets and prints, on cylinders or flat. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,5 +1,7 @@
-/* rho-sample: rho(theta_h) curves from analytic models, MERL files and tabulated
- * measurements, as one rho frame (formats/rho.md). */
+/* rho-sample: rho(theta_h) curves from BRDF models, MERL files or measured tables.
+ *
+ * Rho(theta_h) curves from analytic models, MERL files and tabulated measurements,
+ * as one rho frame (formats/rho.md). */
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>

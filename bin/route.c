@@ -1,6 +1,8 @@
-/* route: fibre routing by the implicit variational method (thesis 4.4): a
- * parameterised surface in, the u and v fields on a voxel grid out, with the base
- * layout and the surface itself, for mesh-fibers. formats/route.md has the frames. */
+/* route: route optical fibres from a flat base to a parameterised surface.
+ *
+ * Fibre routing by the implicit variational method (thesis 4.4): a parameterised
+ * surface in, the u and v fields on a voxel grid out, with the base layout and the
+ * surface itself, for mesh-fibers. formats/route.md has the frames. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,5 +1,8 @@
-/* send-field: runs a field plan: time-sampled currents for the five magnets, framed
- * as formats/field-protocol.md, to a serial device or (--dry-run) standard output;
+/* send-field: run a magnetic field plan on the controller, or decode a command
+ * stream.
+ *
+ * Runs a field plan: time-sampled currents for the five magnets, framed as
+ * formats/field-protocol.md, to a serial device or (--dry-run) standard output;
  * --decode turns such a stream back into a table. Every way out zeroes the magnets
  * and turns the UV off (lib/magnetic/field_link.c). */
 #include <errno.h>

@@ -1,7 +1,9 @@
-/* separate: ink separations of a printed svBRDF for a print workflow: one contone
- * image per ink (16-bit TIFF) and halftoned masks whose local ink fractions match the
- * weights (vector error diffusion: every dot gets exactly one ink stack). The print
- * may come as tiles (project's outputs for tiles of one image); either way it is read,
+/* separate: ink separations and halftone masks of a printed svBRDF.
+ *
+ * Ink separations of a printed svBRDF for a print workflow: one contone image per
+ * ink (16-bit TIFF) and halftoned masks whose local ink fractions match the weights
+ * (vector error diffusion: every dot gets exactly one ink stack). The print may come
+ * as tiles (project's outputs for tiles of one image); either way it is read,
  * diffused and written a row at a time, so a print of any size fits in memory. */
 #include <stdlib.h>
 #include <string.h>

@@ -1,5 +1,7 @@
-/* svbrdf-gen: the thesis's svBRDF test cases (Figure 2.9) and svBRDFs whose weights
- * come from a photograph, over the basis materials of a rho stream. */
+/* svbrdf-gen: svBRDF test cases over basis materials.
+ *
+ * The thesis's svBRDF test cases (Figure 2.9) and svBRDFs whose weights come from a
+ * photograph, over the basis materials of a rho stream. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -68,11 +68,5 @@ echo "== printed optical fibres: the face and two hemispheres routed, printed an
 sh "$top/pipelines/fibres.sh" "$out/fibres"
 
 echo
-echo "== not done: the firmware has been compiled for an Arduino Uno but not run on a board;"
-echo "   a fixed-base hemisphere's rim fibres start outside its shadow and a fifth are left"
-echo "   out, so --min-connected refuses its cladding (the demo uses the base layout); rim"
-echo "   fibres too near the walls move in or are left out, but crammed sections below the"
-echo "   printer's resolution are refused, not relaxed apart; the .gcvf job has not been"
-echo "   opened in GrabCAD Print; cluster prints in tiles differ from the whole print (within"
-echo "   a stated tolerance); the projection's speed target holds on a quiet machine only,"
-echo "   the metric's only with AVX-512; see the README."
+echo "== not done: each guide's last section says what is not built:"
+echo "   examples/reflectance/README.md, examples/magnetic/README.md, examples/fibres/README.md"

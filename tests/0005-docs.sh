@@ -19,6 +19,11 @@ for p in $progs; do
 	ex=$(awk '/^\.SH EXAMPLES/ { e = 1; next } /^\.SH/ { e = 0 } e && !/^\./ { print; exit }' "$m" | sed 's/\\-/-/g; s/\\f[BIRP]//g')
 	like "$h" "$(printf '%s' "$ex" | sed 's/[][\.*^$|+?(){}]/\\&/g')" "$p --help shows the man page's first example"
 	like "$h" "$(sed -n '/^\.SH DESCRIPTION/{n;n;p;q}' "$m" | sed 's/\\-/-/g; s/\\f[BIRP]//g' | cut -d' ' -f1-4 | sed 's/[][\.*^$|+?(){}]/\\&/g')" "$p --help shows the description"
+	# the program's opening comment begins with its man page's NAME line
+	name=$(sed -n '/^\.SH NAME/{n;p;q}' "$m" | sed 's/ \\- /: /; s/\\-/-/g')
+	head=$(awk '{ e = /\*\//; sub(/^\/\* /, ""); sub(/^ \* ?/, ""); sub(/ ?\*\/.*/, "") }
+		$0 == "" { exit } { printf "%s%s", (NR > 1 ? " " : ""), $0 } e { exit }' "$TOP/bin/$p.c")
+	is "$head" "$name." "bin/$p.c opens with its NAME line"
 	grep -q "^| \`$p\` " "$TOP/README.md"
 	ok $? "README lists $p"
 done

@@ -7,6 +7,13 @@ for p in separate send-field field-sim; do
 	is "$?:$(echo "$err" | head -1)" "2:$p: -o: $p writes no output file" "$p refuses -o"
 done
 [ ! -e "$T/x" ]; ok $? "... and writes nothing there"
+# a usage error shows the synopsis, the usage lines of --help, before the pointer to it
+for p in $(sed -n 's/^PROGS = //p' "$TOP/Makefile"); do
+	err=$($p --no-such-option 2>&1 < /dev/null); st=$?
+	want=$(printf "%s: unknown option '--no-such-option'\n%s\nTry '%s --help' for more information." "$p" \
+		"$($p --help | sed -n '/^usage: /,/^$/p' | sed '$d')" "$p")
+	is "$st:$err" "2:$want" "$p: a usage error prints the synopsis"
+done
 err=$(send-field --baud 14400 --device /dev/null "$T/none.afs" 2>&1)
 is "$?:$(echo "$err" | head -1)" "2:send-field: --baud must be 9600, 19200, 38400, 57600, 115200 or 230400" "send-field --baud 14400 is refused, not replaced"
 # a terminal on standard output: a pseudo-terminal stands in for one

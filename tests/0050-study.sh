@@ -1,11 +1,11 @@
 #!/bin/sh
-# The documented pipelines run as documented: the README's example, and the
+# The documented pipelines run as documented: formats/stream.md's example, and the
 # environment study on two of the natural maps (when 'make data' has fetched them).
 . "$(dirname "$0")/lib.sh"
 cd "$TOP" || exit 1
-ex=$(sed -n '/^## A pipeline/,/^## /p' README.md | sed -n 's/^    //p')
+ex=$(sed -n '/^## A pipeline/,/^## /p' formats/stream.md | sed -n 's/^    //p')
 out=$(sh -c "$ex" 2>&1)
-like "$out" "frame 1: rho f32 material=2 x theta_h=3" "the README's pipeline runs and prints what it says"
+like "$out" "frame 1: rho f32 material=2 x theta_h=3" "the pipeline of formats/stream.md runs and prints what it says"
 if [ -f data/env/city.exr ] && [ -f data/env/night.exr ]; then
 	MAPS="city night" sh pipelines/env-study.sh "$T/study" > "$T/log" 2>&1
 	ok $? "pipelines/env-study.sh runs"

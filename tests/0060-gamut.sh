@@ -30,7 +30,7 @@ for k in 22 12 57; do
 	fi
 	l=$(afs-dump "$f" | awk -F '\t' -v k=$k 'NR > 1 { d += $(k + 2); g += $(k + 3); n++; if ($(k + 2) > x) x = $(k + 2) }
 		END { printf "inks-%d: mean distance to the gamut %.2f Delta E, max %.2f; %d of %d materials in gamut", k, d / n, x, g, n }')
-	grep -qF "$l" "$TOP/README.md"; ok $? "README quotes '$l'"
+	grep -qF "$l" "$TOP/examples/reflectance/README.md"; ok $? "the reflectance guide quotes '$l'"
 	eval "d$k=$(printf '%s' "$l" | awk '{ print $7 }')"
 done
 # the default set carries the dark and metallic inks the 12 lack

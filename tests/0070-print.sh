@@ -27,6 +27,6 @@ same=0; for f in "$T"/pbr/sep-*; do cmp -s "$f" "$T/pbr-packed/${f##*/}" && same
 is "$same" 44 "the same 22 plates and 22 masks, byte for byte"
 for m in clip cluster; do
 	l=$(grep "^pbr-print: $m:" "$T/pbr.log")
-	grep -qF "$l" "$TOP/README.md"; ok $? "README quotes '$l'"
+	grep -qF "$l" "$TOP/examples/reflectance/README.md"; ok $? "the reflectance guide quotes '$l'"
 done
 done_testing

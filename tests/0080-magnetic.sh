@@ -41,9 +41,9 @@ like "$(get out_of_sample_normal_error_mean_deg):$(get out_of_sample_normal_erro
 awk -v t="$(get protocol_tolerance_angle_error_mean_deg)" -v i="$(get protocol_angle_error_mean_deg)" -v n="$(get protocol_naive_angle_error_mean_deg)" 'BEGIN { exit !(t > i && t < n) }'
 ok $? "the protocol under tolerances: $(get protocol_tolerance_angle_error_mean_deg) mean, between in sample $(get protocol_angle_error_mean_deg) and naive $(get protocol_naive_angle_error_mean_deg)"
 is "$(get tolerance_draws):$(get tolerance_position_mm):$(get tolerance_strength_percent):$(get tolerance_tilt_deg)" "100:1:5:2" "100 builds within 1 mm, 5% and 2 degrees"
-# the README's figures are the report's
+# the guide's figures are the report's
 for k in protocol_angle_error_mean_deg protocol_angle_error_max_deg protocol_naive_angle_error_mean_deg protocol_naive_angle_error_max_deg out_of_sample_angle_error_mean_deg out_of_sample_angle_error_max_deg out_of_sample_normal_error_max_deg protocol_tolerance_angle_error_mean_deg protocol_tolerance_angle_error_max_mean_deg protocol_tolerance_angle_error_max_worst_deg protocol_tolerance_naive_angle_error_mean_deg protocol_tolerance_naive_angle_error_max_mean_deg protocol_tolerance_naive_angle_error_max_worst_deg full_field_mT pair_field_mT full_field_loss_percent; do
-	grep -q "$k $(get $k)" "$TOP/README.md"; ok $? "README quotes $k $(get $k)"
+	grep -q "$k $(get $k)" "$TOP/examples/magnetic/README.md"; ok $? "the magnetic guide quotes $k $(get $k)"
 done
 
 # Calibration beyond the thesis: the magnets as built, fitted to Hall-probe readings.

@@ -152,8 +152,8 @@ m3=$($F stat "$T/s-triharmonic-f.afs" mean_curvature median) m2=$($F stat "$T/s-
 near "$m2" "$m3" "$(awk -v a="$m3" 'BEGIN { print 0.15 * a }')" "S-bend: median mean curvature within 15% ($m2 against $m3)"
 x3=$($F stat "$T/s-triharmonic-f.afs" max_curvature max) x2=$($F stat "$T/s-thin-plate-f.afs" max_curvature max)
 lt "$(awk -v a="$x3" 'BEGIN { print 1.4 * a }')" "$x2"; ok $? "S-bend: thin-plate's max curvature is over 1.4x ($x2 against $x3)"
-# the README quotes these four figures to three digits
-readme=$(tr '\n' ' ' < "$TOP/README.md" | sed 's/  */ /g')
+# the fibres guide quotes these four figures to three digits
+readme=$(tr '\n' ' ' < "$TOP/examples/fibres/README.md" | sed 's/  */ /g')
 set -- $(printf '%s' "$readme" | sed -n 's/.*similar median mean curvature (\([0-9.]*\) against \([0-9.]*\) \/mm) and a maximum curvature [0-9.]* times higher for thin-plate (\([0-9.]*\) against \([0-9.]*\) \/mm).*/\1 \2 \3 \4/p')
 near "$m2" "${1:-x}" 0.00006 "README: S-bend median mean curvature, thin-plate ${1:-?}"
 near "$m3" "${2:-x}" 0.00006 "README: S-bend median mean curvature, triharmonic ${2:-?}"

@@ -40,12 +40,20 @@ void die(const char *fmt, ...)
 	exit(EXIT_ERR);
 }
 
+/* each program's, from its man page (build/gen/NAME.usage.h); weak, so that the
+ * unit tests, which have none, link */
+extern const char usage_synopsis[] __attribute__((weak));
+
 void usage_die(const char *fmt, ...)
 {
 	va_list ap;
 	va_start(ap, fmt);
 	vmsg(fmt, ap);
 	va_end(ap);
+	/* the synopsis, as sbase's usage() gives it: most usage errors are a
+	 * forgotten argument, and the synopsis shows which */
+	if (usage_synopsis)
+		fputs(usage_synopsis, stderr);
 	fprintf(stderr, "Try '%s --help' for more information.\n", argv0);
 	ofile_abort_all();
 	exit(EXIT_USAGE);
