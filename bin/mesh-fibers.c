@@ -22,7 +22,109 @@
 
 enum { O_FIBRES = 256, O_STEP, O_STATS, O_TIMING, O_PICTURE, O_LATTICE, O_GAP, O_RES, O_CORES, O_MAXTRI, O_TOL, O_SEG, O_CLAD, O_3MF, O_SLICES, O_DPI, O_LAYER, O_NOTHIN, O_GCVF, O_MATERIALS, O_ALLOWNARROW, O_COREFINE, O_MINCONN, O_PRINTER, O_NOZZLE };
 
-int main(int argc, char **argv)
+/* What the command line asks for; the PolyJet preset (the thesis's 0.15 mm
+ * cladding gap at a 0.042 mm resolution) unless --printer fdm. */
+struct mf_opts {
+	const char *output, *statsfile, *picture, *cores, *clad, *tmf, *slices, *gcvf;
+	char *material[2];
+	double dpi[2], layer, gap, res, tol, maxseg, min_conn, nozzle_mm, stepf;
+	int hex, thin, allow_narrow, corefine, gap_given, res_given, fdm, count, timing;
+	long maxtri;
+};
+
+/* Print files asked for: the fibres become cores (and slices print the same). */
+static int mf_meshes(const struct mf_opts *o)
+{
+	return o->cores || o->clad || o->tmf || o->slices || o->gcvf;
+}
+
+static void mf_option(int c, struct mf_opts *o)
+{
+	if (c == O_FIBRES)
+		o->count = (int)parse_long(optarg, 1, 10000000, "--fibres");
+	else if (c == O_STEP) {
+		o->stepf = parse_double(optarg, "--step");
+		if (!(o->stepf > 0 && o->stepf <= 1))
+			usage_die("--step is a fraction of a voxel in (0, 1]");
+	} else if (c == O_STATS)
+		o->statsfile = optarg;
+	else if (c == O_TIMING)
+		o->timing = 1;
+	else if (c == O_PICTURE)
+		o->picture = optarg;
+	else if (c == O_LATTICE) {
+		if (strcmp(optarg, "hex") && strcmp(optarg, "square"))
+			usage_die("--lattice is hex or square");
+		o->hex = !strcmp(optarg, "hex");
+	} else if (c == O_GAP)
+		o->gap = parse_double(optarg, "--gap"), o->gap_given = 1;
+	else if (c == O_PRINTER) {
+		if (strcmp(optarg, "polyjet") && strcmp(optarg, "fdm"))
+			usage_die("--printer is polyjet or fdm, not '%s'", optarg);
+		o->fdm = !strcmp(optarg, "fdm");
+	} else if (c == O_NOZZLE) {
+		o->nozzle_mm = parse_double(optarg, "--nozzle");
+		if (!(o->nozzle_mm >= 0.1 && o->nozzle_mm <= 2))
+			usage_die("--nozzle is a nozzle's diameter in mm, 0.1 to 2");
+	} else if (c == O_RES) {
+		o->res_given = 1;
+		o->res = parse_double(optarg, "--resolution");
+		if (!(o->res > 0))
+			usage_die("--resolution must be positive");
+	} else if (c == O_CORES)
+		o->cores = optarg;
+	else if (c == O_CLAD)
+		o->clad = optarg;
+	else if (c == O_3MF)
+		o->tmf = optarg;
+	else if (c == O_SLICES)
+		o->slices = optarg;
+	else if (c == O_NOTHIN)
+		o->thin = 0;
+	else if (c == O_ALLOWNARROW)
+		o->allow_narrow = 1;
+	else if (c == O_COREFINE)
+		o->corefine = 1;
+	else if (c == O_MINCONN) {
+		o->min_conn = parse_double(optarg, "--min-connected");
+		if (!(o->min_conn >= 0 && o->min_conn <= 100))
+			usage_die("--min-connected is a percentage, 0 to 100");
+	}
+	else if (c == O_GCVF)
+		o->gcvf = optarg;
+	else if (c == O_MATERIALS) {
+		char *comma = strchr(optarg, ',');
+		if (!comma || comma == optarg || !comma[1] || strchr(comma + 1, ',') || strpbrk(optarg, "<>&\"'"))
+			usage_die("--materials is CORE,CLADDING: two names, without XML's special characters");
+		o->material[0] = xstrdup(optarg), o->material[1] = strchr(o->material[0], ',') + 1;
+		o->material[1][-1] = 0;
+	}
+	else if (c == O_DPI) {
+		if (parse_doubles(optarg, o->dpi, 2, "--dpi") != 2 || !(o->dpi[0] > 0 && o->dpi[1] > 0))
+			usage_die("--dpi is X,Y (positive)");
+	} else if (c == O_LAYER) {
+		o->layer = parse_double(optarg, "--layer");
+		if (!(o->layer > 0))
+			usage_die("--layer must be positive");
+	}
+	else if (c == O_MAXTRI)
+		o->maxtri = parse_long(optarg, 12, 2000000000, "--max-triangles");
+	else if (c == O_TOL) {
+		o->tol = parse_double(optarg, "--tolerance");
+		if (!(o->tol > 0 && o->tol < 90))
+			usage_die("--tolerance is in degrees, between 0 and 90");
+	} else if (c == O_SEG) {
+		o->maxseg = parse_double(optarg, "--max-segment");
+		if (!(o->maxseg > 0))
+			usage_die("--max-segment must be positive");
+	}
+	else
+		args_common(c, &o->output);
+}
+
+/* The options, the printer's preset, and what the printer cannot take, refused
+ * before any input is read. */
+static void mf_options(int argc, char **argv, struct mf_opts *o)
 {
 	static const struct option longopts[] = {
 		COMMON_LONGOPTS, {"fibres", required_argument, 0, O_FIBRES}, {"step", required_argument, 0, O_STEP},
@@ -37,141 +139,360 @@ int main(int argc, char **argv)
 		{"materials", required_argument, 0, O_MATERIALS}, {"allow-narrow", no_argument, 0, O_ALLOWNARROW},
 		{"printer", required_argument, 0, O_PRINTER}, {"nozzle", required_argument, 0, O_NOZZLE},
 		{"corefine", no_argument, 0, O_COREFINE}, {"min-connected", required_argument, 0, O_MINCONN}, {0}};
-	const char *output = NULL, *statsfile = NULL, *picture = NULL, *cores = NULL, *clad = NULL, *tmf = NULL, *slices = NULL, *gcvf = NULL;
-	char *material[2] = {"VeroClear", "Agilus30Clr"};
-	double dpi[2] = {600, 300}, layer = 0.027;
-	int hex = 1, thin = 1, allow_narrow = 0, corefine = 0;
-	long maxtri = 0;
-	/* the PolyJet preset: the thesis's 0.15 mm cladding gap at a 0.042 mm resolution */
-	double gap = 0.15, res = 0.042, tol = 3, maxseg = 2, min_conn = 95, nozzle_mm = 0;
-	int gap_given = 0, res_given = 0, fdm = 0;
-	int c, count = 1000, timing = 0;
-	double stepf = 0.25;
-	struct afs_reader r;
-	struct fibre_field F;
-	char err[256];
-
+	int c;
+	*o = (struct mf_opts){.material = {"VeroClear", "Agilus30Clr"}, .dpi = {600, 300}, .layer = 0.027, .gap = 0.15,
+	                      .res = 0.042, .tol = 3, .maxseg = 2, .min_conn = 95, .stepf = 0.25, .hex = 1, .thin = 1,
+	                      .count = 1000};
 	args_init(argc, argv);
-	while ((c = getopt_long(argc, argv, COMMON_SHORTOPTS, longopts, NULL)) != -1) {
-		if (c == O_FIBRES)
-			count = (int)parse_long(optarg, 1, 10000000, "--fibres");
-		else if (c == O_STEP) {
-			stepf = parse_double(optarg, "--step");
-			if (!(stepf > 0 && stepf <= 1))
-				usage_die("--step is a fraction of a voxel in (0, 1]");
-		} else if (c == O_STATS)
-			statsfile = optarg;
-		else if (c == O_TIMING)
-			timing = 1;
-		else if (c == O_PICTURE)
-			picture = optarg;
-		else if (c == O_LATTICE) {
-			if (strcmp(optarg, "hex") && strcmp(optarg, "square"))
-				usage_die("--lattice is hex or square");
-			hex = !strcmp(optarg, "hex");
-		} else if (c == O_GAP)
-			gap = parse_double(optarg, "--gap"), gap_given = 1;
-		else if (c == O_PRINTER) {
-			if (strcmp(optarg, "polyjet") && strcmp(optarg, "fdm"))
-				usage_die("--printer is polyjet or fdm, not '%s'", optarg);
-			fdm = !strcmp(optarg, "fdm");
-		} else if (c == O_NOZZLE) {
-			nozzle_mm = parse_double(optarg, "--nozzle");
-			if (!(nozzle_mm >= 0.1 && nozzle_mm <= 2))
-				usage_die("--nozzle is a nozzle's diameter in mm, 0.1 to 2");
-		} else if (c == O_RES) {
-			res_given = 1;
-			res = parse_double(optarg, "--resolution");
-			if (!(res > 0))
-				usage_die("--resolution must be positive");
-		} else if (c == O_CORES)
-			cores = optarg;
-		else if (c == O_CLAD)
-			clad = optarg;
-		else if (c == O_3MF)
-			tmf = optarg;
-		else if (c == O_SLICES)
-			slices = optarg;
-		else if (c == O_NOTHIN)
-			thin = 0;
-		else if (c == O_ALLOWNARROW)
-			allow_narrow = 1;
-		else if (c == O_COREFINE)
-			corefine = 1;
-		else if (c == O_MINCONN) {
-			min_conn = parse_double(optarg, "--min-connected");
-			if (!(min_conn >= 0 && min_conn <= 100))
-				usage_die("--min-connected is a percentage, 0 to 100");
-		}
-		else if (c == O_GCVF)
-			gcvf = optarg;
-		else if (c == O_MATERIALS) {
-			char *comma = strchr(optarg, ',');
-			if (!comma || comma == optarg || !comma[1] || strchr(comma + 1, ',') || strpbrk(optarg, "<>&\"'"))
-				usage_die("--materials is CORE,CLADDING: two names, without XML's special characters");
-			material[0] = xstrdup(optarg), material[1] = strchr(material[0], ',') + 1;
-			material[1][-1] = 0;
-		}
-		else if (c == O_DPI) {
-			if (parse_doubles(optarg, dpi, 2, "--dpi") != 2 || !(dpi[0] > 0 && dpi[1] > 0))
-				usage_die("--dpi is X,Y (positive)");
-		} else if (c == O_LAYER) {
-			layer = parse_double(optarg, "--layer");
-			if (!(layer > 0))
-				usage_die("--layer must be positive");
-		}
-		else if (c == O_MAXTRI)
-			maxtri = parse_long(optarg, 12, 2000000000, "--max-triangles");
-		else if (c == O_TOL) {
-			tol = parse_double(optarg, "--tolerance");
-			if (!(tol > 0 && tol < 90))
-				usage_die("--tolerance is in degrees, between 0 and 90");
-		} else if (c == O_SEG) {
-			maxseg = parse_double(optarg, "--max-segment");
-			if (!(maxseg > 0))
-				usage_die("--max-segment must be positive");
-		}
-		else
-			args_common(c, &output);
-	}
-	afs_check_output(output);
+	while ((c = getopt_long(argc, argv, COMMON_SHORTOPTS, longopts, NULL)) != -1)
+		mf_option(c, o);
+	afs_check_output(o->output);
 	if (argc - optind > 1)
 		usage_die("one input at most");
-	if (nozzle_mm && !fdm)
+	if (o->nozzle_mm && !o->fdm)
 		usage_die("--nozzle goes with --printer fdm");
 	/* FDM: a wall is one extrusion wide, so the cladding gap and the narrowest
 	 * core are the nozzle's width (0.15 mm gaps were laid down as 115 to 146% of
 	 * the cladding's volume by PrusaSlicer, a 0.4 mm nozzle's within 10%) */
-	if (fdm) {
-		if (!nozzle_mm)
-			nozzle_mm = 0.4;
-		if (!gap_given)
-			gap = nozzle_mm;
-		if (!res_given)
-			res = nozzle_mm;
-		if (gcvf)
+	if (o->fdm) {
+		if (!o->nozzle_mm)
+			o->nozzle_mm = 0.4;
+		if (!o->gap_given)
+			o->gap = o->nozzle_mm;
+		if (!o->res_given)
+			o->res = o->nozzle_mm;
+		if (o->gcvf)
 			usage_die("--gcvf is a PolyJet job: not with --printer fdm");
 	}
-	if (gcvf) {
+	if (o->gcvf) {
 		struct stat st;
 		/* the modes of the public .gcvf builders: 600 x 300 dpi, 27 or 14 um layers */
-		if (dpi[0] != 600 || dpi[1] != 300)
-			usage_die("--gcvf: --dpi %g,%g is no voxel-print resolution (GrabCAD's is 600,300)", dpi[0], dpi[1]);
-		if (fabs(layer - 0.027) > 1e-9 && fabs(layer - 0.014) > 1e-9)
-			usage_die("--gcvf: --layer %g mm is no voxel-print layer (0.027 or 0.014)", layer);
+		if (o->dpi[0] != 600 || o->dpi[1] != 300)
+			usage_die("--gcvf: --dpi %g,%g is no voxel-print resolution (GrabCAD's is 600,300)", o->dpi[0], o->dpi[1]);
+		if (fabs(o->layer - 0.027) > 1e-9 && fabs(o->layer - 0.014) > 1e-9)
+			usage_die("--gcvf: --layer %g mm is no voxel-print layer (0.027 or 0.014)", o->layer);
 		for (int k = 0; k < 2; k++)
-			if (!strncasecmp(material[k], "SUP", 3))
+			if (!strncasecmp(o->material[k], "SUP", 3))
 				usage_die("--gcvf: %s is a support material, which a MODEL_ONLY voxel print does not place; "
-				          "name model materials (default VeroClear,Agilus30Clr)", material[k]);
-		if (stat(gcvf, &st) == 0 && S_ISDIR(st.st_mode))
-			die("%s: exists and is a directory; --gcvf writes one file (a zip)", gcvf);
+				          "name model materials (default VeroClear,Agilus30Clr)", o->material[k]);
+		if (stat(o->gcvf, &st) == 0 && S_ISDIR(st.st_mode))
+			die("%s: exists and is a directory; --gcvf writes one file (a zip)", o->gcvf);
 	}
-	if ((cores || clad || tmf || slices || gcvf) && !hex)
+	if (mf_meshes(o) && !o->hex)
 		usage_die("core meshes need hexagonal sections: --lattice hex");
 	/* the printer cannot print a cladding wall thinner than its resolution */
-	if (!(gap >= res))
+	if (!(o->gap >= o->res))
 		die("%s: --gap %g mm is below the printer's resolution of %g mm: the cladding would not print",
-		    optind < argc ? argv[optind] : "<stdin>", gap, res);
+		    optind < argc ? argv[optind] : "<stdin>", o->gap, o->res);
+}
+
+/* The fibres, one per target (u, v) of the lattice, and what became of them. */
+struct grown {
+	struct fibre *fib;
+	int nf, conn, wrong, unstarted, *ij;
+	double *tuv, *txyz, lat[4];
+	struct fibre_growth gr;
+};
+
+/* Every fibre grown from its base point through the fields, in parallel. */
+static void grow(const struct fibre_field *F, const struct mf_opts *o, struct grown *g)
+{
+	struct timespec t0, t1;
+	clock_gettime(CLOCK_MONOTONIC, &t0);
+	double zmax = -INFINITY;
+	g->gr = (struct fibre_growth){o->stepf * F->g.h, 0, {0, 0}};
+	g->nf = fibre_targets(&F->m, o->count, o->hex, &g->tuv, &g->txyz, &g->ij, g->lat);
+	for (int i = 0; i < F->m.nv; i++)
+		g->gr.prefer[0] += F->m.xyz[3 * i] / F->m.nv, g->gr.prefer[1] += F->m.xyz[3 * i + 1] / F->m.nv,
+		zmax = fmax(zmax, F->m.xyz[3 * i + 2]);
+	int nf = g->nf;
+	struct fibre *fib = g->fib = xcalloc(nf > 0 ? nf : 1, sizeof *fib);
+	/* a fibre longer than this many times the base-to-top height loops */
+	g->gr.max_len = 4 * ((zmax - F->zb) + (F->g.nx + F->g.ny) * F->g.h);
+	int done = 0;
+	#pragma omp parallel for schedule(dynamic, 16)
+	for (int i = 0; i < nf; i++) {
+		struct fibre *f = &fib[i];
+		f->uv[0] = g->tuv[2 * i], f->uv[1] = g->tuv[2 * i + 1];
+		memcpy(f->target, g->txyz + 3 * i, sizeof f->target);
+		fibre_grow_at(F, &g->gr, f);
+		#pragma omp atomic
+		done++;
+		if ((i & 63) == 0)
+			#pragma omp critical
+			progress("growing fibres", done, nf);
+	}
+	progress_end();
+	clock_gettime(CLOCK_MONOTONIC, &t1);
+	g->conn = g->wrong = g->unstarted = 0;
+	for (int i = 0; i < nf; i++)
+		g->conn += fib[i].connected, g->wrong += fib[i].wrong_side, g->unstarted += !fib[i].started;
+	if (o->timing)
+		fprintf(stderr, "%s: %d fibres grown in %.3f s\n", argv0, nf,
+		        t1.tv_sec - t0.tv_sec + 1e-9 * (t1.tv_nsec - t0.tv_nsec));
+}
+
+/* No fibre connected, or (with print files asked for) too few: refused. */
+static void refuse_unconnected(struct afs_reader *r, const struct fibre_field *F, const struct mf_opts *o,
+                               const struct grown *g)
+{
+	int conn = g->conn, nf = g->nf;
+	if (conn == 0)
+		afs_die(r, "no fibre reaches the surface (of %d grown): the fields do not connect the base to it", nf);
+	/* a print with whole regions dark is not what was asked for */
+	if (mf_meshes(o) && 100.0 * conn < o->min_conn * nf)
+		afs_die(r, "%d of %d fibres reach the surface (%.1f%%, under --min-connected %g%%): %d never leave the base "
+		        "and %d are lost on the way; %s may connect more",
+		        conn, nf, 100.0 * conn / nf, o->min_conn, g->unstarted, nf - conn - g->unstarted,
+		        F->base_layout ? "a finer grid (route --voxels)"
+		                       : "route --base-layout (a base spread under the display) or a finer grid (route --voxels)");
+}
+
+/* The base: folds and fibres too close to print, found before meshing; said after
+ * it, or in the refusal's one line (why) when meshing fails on them. */
+static void check_base(const struct fibre_field *F, const struct mf_opts *o, const struct grown *g,
+                       struct base_check *bc, char *why, size_t whylen)
+{
+	if (!o->hex)
+		return;
+	fibre_base_check(F, g->fib, g->nf, g->ij, o->gap + o->res, bc);
+	if (bc->fold_cells)
+		snprintf(why, whylen, " (the base folds over itself over %.3g mm2 around (%.2f, %.2f) mm)",
+		         bc->folded_mm2, bc->fold_at[0], bc->fold_at[1]);
+	else if (bc->crammed)
+		snprintf(why, whylen, " (%d of the fibres start nearer a neighbour than %.3g mm, the closest "
+		         "pair %.3g mm apart at (%.2f, %.2f) mm)", bc->crammed, o->gap + o->res, bc->min_spacing, bc->min_at[0],
+		         bc->min_at[1]);
+}
+
+/* "NAME: N fibres are left out of the print where WHY (the first at (x, y, z)
+ * mm); DARK", in the singular for one */
+static void warn_left_out(const char *name, int n, const double at[3], const char *why_one, const char *why_many,
+                          const char *dark_one, const char *dark_many)
+{
+	if (n)
+		warn("%s: %d %s left out of the print where %s (the first at (%.2f, %.2f, %.2f) mm); %s", name, n,
+		     n == 1 ? "fibre is" : "fibres are", n == 1 ? why_one : why_many, at[0], at[1], at[2],
+		     n == 1 ? dark_one : dark_many);
+}
+
+/* What the print left out or moved, and the base's faults, as warnings. */
+static void warn_print(const char *name, const struct mf_opts *o, const struct base_check *bc,
+                       const struct fibre_print *pr)
+{
+	if (bc->fold_cells)
+		warn("%s: the base folds over itself over %.3g mm2 around (%.2f, %.2f) mm: the base layout is not "
+		     "one-to-one there and fibres from both sheets cross (a larger --ws in route keeps it flatter)",
+		     name, bc->folded_mm2, bc->fold_at[0], bc->fold_at[1]);
+	if (bc->crammed)
+		warn("%s: %d %s nearer a neighbour than the gap plus the printer's resolution (%.3g mm); "
+		     "the closest pair %.3g mm apart at (%.2f, %.2f) mm: fewer --fibres or a smaller --gap", name,
+		     bc->crammed, bc->crammed == 1 ? "fibre starts" : "fibres start", o->gap + o->res, bc->min_spacing,
+		     bc->min_at[0], bc->min_at[1]);
+	if (pr->walls.left_out)
+		warn("%s: %d %s left out of the print: %s too near the display's side for a core of the "
+		     "printer's resolution, moved in as far as half a fibre spacing or as their neighbours' cores allow (the first at (%.2f, %.2f, %.2f) mm); %s "
+		     "stay dark", name, pr->walls.left_out, pr->walls.left_out == 1 ? "rim fibre is" : "rim fibres are",
+		     pr->walls.left_out == 1 ? "it ends" : "they end", pr->walls.left_at[0], pr->walls.left_at[1],
+		     pr->walls.left_at[2], pr->walls.left_out == 1 ? "its pixels" : "their pixels");
+	warn_left_out(name, pr->crammed_out, pr->crammed_out_at,
+	              "its neighbours left a section narrower than the printer's resolution",
+	              "their neighbours left a section narrower than the printer's resolution", "its pixels stay dark",
+	              "their pixels stay dark");
+	warn_left_out(name, pr->thinned_out, pr->thinned_out_at,
+	              "its core crossed and thinning left it narrower than the printer's resolution",
+	              "their cores crossed and thinning left them narrower than the printer's resolution",
+	              "its pixels stay dark", "their pixels stay dark");
+	warn_left_out(name, pr->crossed_out, pr->crossed_out_at, "its core still crossed after thinning",
+	              "their cores still crossed after thinning", "its pixel stays dark", "their pixels stay dark");
+}
+
+/* Hexagonal sections, their width distribution, and the core meshes and the
+ * cladding when asked for (fibre_print_build); refused, with the advice for the
+ * largest loss, when fewer than --min-connected would print. */
+static void build_print(struct afs_reader *r, const struct fibre_field *F, const struct mf_opts *o, struct grown *g,
+                        const struct uv_index *uvix, struct base_check *bc, const char *why, struct fibre_print *pr)
+{
+	char err[256];
+	int meshes = mf_meshes(o), nf = g->nf;
+	/* slices print the fibres the meshes would: moved off the walls, or left out */
+	struct fibre_print_opts po = {o->gap, o->res, o->tol, o->maxseg, o->maxtri, o->thin, meshes, o->clad || o->tmf,
+	                              &g->gr, uvix, g->lat[2], o->allow_narrow, o->corefine};
+	/* refused: the one line says why; what was left out on the way is moot */
+	if (fibre_print_build(F, g->fib, nf, g->ij, &po, pr, err, sizeof err) < 0)
+		afs_die(r, "%s%s", err, why);
+	/* a fibre left out of the print leaves its pixel as dark as a lost one */
+	if (meshes && 100.0 * pr->printed < o->min_conn * nf) {
+		/* the advice for the largest loss, and only what helps it: fewer fibres
+		 * do not keep rim fibres off the walls (a dome at 1,000 fibres printed
+		 * 73.6% against 74.6% at 1,500); the base layout does */
+		int walls = pr->walls.left_out;
+		const char *advice = walls >= pr->thinned_out && walls >= pr->crossed_out && walls >= pr->crammed_out
+		                         ? (F->base_layout ? "the walls take the most: a lower --min-connected prints what fits"
+		                                           : "the walls take the most: route --base-layout spreads the base "
+		                                             "under the display and keeps rim fibres off them")
+		                         : "fewer --fibres or a smaller --gap leaves each fibre more room";
+		afs_die(r, "%d of %d fibres would print (%.1f%%, under --min-connected %g%%): of the %d that reach "
+		        "the surface, %d are left out at the display's walls, %d where neighbours crammed them, "
+		        "%d where thinning left them too narrow and %d where cores still crossed; %s%s",
+		        pr->printed, nf, 100.0 * pr->printed / nf, o->min_conn, g->conn, walls, pr->crammed_out,
+		        pr->thinned_out, pr->crossed_out, advice, why);
+	}
+	warn_print(r->name, o, bc, pr);
+	/* the meta's spacing is the print's: rim fibres moved or left out */
+	fibre_base_spacing(g->fib, nf, g->ij, o->gap + o->res, bc);
+	if (pr->below_resolution && meshes)
+		warn("%s: %ld %s narrower than the printer's resolution of %g mm (the thinnest %.3g mm, at "
+		     "(%.2f, %.2f, %.2f) mm): %s", r->name, pr->below_resolution,
+		     pr->below_resolution == 1 ? "section is" : "sections are", o->res, pr->core_q[0], pr->narrow_at[0],
+		     pr->narrow_at[1], pr->narrow_at[2],
+		     pr->below_resolution == 1 ? "it will not print as a core" : "they will not print as cores");
+}
+
+/* The polylines frame's meta: the counts and figures of the bundle and the print. */
+static void set_meta(struct afs_frame *f, const struct mf_opts *o, const struct fibre_field *F, const struct grown *g,
+                     const struct base_check *bc, const struct fibre_print *pr, const int peak[2][3])
+{
+	afs_meta_setf(f, "fibres", "%d", g->nf);
+	afs_meta_setf(f, "connected", "%d", g->conn);
+	afs_meta_setf(f, "wrong_side", "%d", g->wrong);
+	afs_meta_setf(f, "unstarted", "%d", g->unstarted);
+	if (o->hex) {
+		afs_meta_setf(f, "base.folded_mm2", "%.6g", bc->folded_mm2);
+		afs_meta_setf(f, "base.crammed", "%d", bc->crammed);
+		afs_meta_setf(f, "base.min_spacing", "%.6g", isfinite(bc->min_spacing) ? bc->min_spacing : -1);
+	}
+	afs_meta_setf(f, "compression.peaks_base_middle_surface", "%d,%d,%d", peak[0][0], peak[0][1], peak[0][2]);
+	afs_meta_setf(f, "compression_linear.peaks_base_middle_surface", "%d,%d,%d", peak[1][0], peak[1][1], peak[1][2]);
+	if (o->hex) {
+		afs_meta_setf(f, "core.min_median_max", "%.6g,%.6g,%.6g", pr->core_q[0], pr->core_q[1], pr->core_q[2]);
+		afs_meta_setf(f, "gap", "%.17g", o->gap);
+		afs_meta_setf(f, "sections.collapsed", "%d", pr->collapsed);
+		afs_meta_setf(f, "sections.thinned", "%ld", pr->thinned);
+		if (pr->kept)
+			afs_meta_setf(f, "sections.kept", "%ld", pr->kept);
+		if (pr->cores.nf)
+			afs_meta_setf(f, "cores.triangles", "%d", pr->cores.nf);
+		if (pr->cladding.nf) {
+			afs_meta_setf(f, "cladding.triangles", "%d", pr->cladding.nf);
+			afs_meta_setf(f, "cladding.slivers_dropped", "%ld", pr->slivers);
+			afs_meta_setf(f, "cladding.ends_cut", "%d", pr->ends_cut);
+			afs_meta_setf(f, "cladding.volume_mm3", "%.17g", trimesh_volume(&pr->cladding));
+		}
+		afs_meta_setf(f, "sections.inside_walls", "%ld", pr->inside_walls);
+		afs_meta_setf(f, "fibres.moved_off_walls", "%d", pr->walls.moved);
+		afs_meta_setf(f, "fibres.moved_max_mm", "%.6g", pr->walls.moved_max);
+		afs_meta_setf(f, "fibres.left_out", "%d", pr->walls.left_out);
+		afs_meta_setf(f, "fibres.left_out_thinned", "%d", pr->thinned_out);
+		afs_meta_setf(f, "fibres.left_out_crossing", "%d", pr->crossed_out);
+		afs_meta_setf(f, "fibres.left_out_crammed", "%d", pr->crammed_out);
+		afs_meta_setf(f, "sections.below_resolution", "%ld", pr->below_resolution);
+	}
+	afs_meta_setf(f, "step", "%.17g", o->stepf * F->g.h);
+}
+
+/* The stream (the polylines, then the fibres tables), the statistics, the meshes,
+ * 3MF, picture, slices and .gcvf: each a temporary until all are whole (ofile.h). */
+static void write_outputs(const struct mf_opts *o, const struct fibre_field *F, const struct grown *g,
+                          const struct base_check *bc, const struct fibre_print *pr,
+                          const double bundle[2][FIBRE_BUNDLE_NCOLS], const int peak[2][3], int argc, char **argv)
+{
+	static const char *pcols[] = {"line", "x", "y", "z", "curvature", "compression", NULL};
+	const struct fibre *fib = g->fib;
+	int nf = g->nf;
+	char err[256];
+	struct afs_frame f;
+	struct afs_writer w;
+	afs_frame_init(&f, "polylines", AFS_F64);
+	size_t npts = 0;        /* after any fibre moved off the walls grew again */
+	for (int i = 0; i < nf; i++)
+		npts += fib[i].n;
+	afs_add_axis(&f, "point", (int64_t)npts);
+	afs_axis_labels(afs_add_axis(&f, "channel", 6), (char **)pcols);
+	set_meta(&f, o, F, g, bc, pr, peak);
+	afs_meta_provenance(&f, argc, argv);
+	FILE *sfp = o->statsfile ? ofile_open(o->statsfile) : NULL;
+	afs_open_output(&w, o->output);
+	eafs_write_header(&w, &f);
+	for (int i = 0; i < nf; i++)
+		for (int k = 0; k < fib[i].n; k++) {
+			double row[6] = {i, fib[i].p[3 * k], fib[i].p[3 * k + 1], fib[i].p[3 * k + 2], fib[i].curv[k], fib[i].comp[k]};
+			eafs_write_f64(&w, row, 6);
+		}
+	afs_frame_free(&f);
+	fibre_tables_write(&w, fib, nf, bundle, argc, argv);
+	if (sfp)
+		fibre_bundle_tsv(sfp, bundle);
+	if (o->cores)
+		stl_write(o->cores, &pr->cores, "appfab mesh-fibers: fibre cores, mm");
+	if (o->clad)
+		stl_write(o->clad, &pr->cladding, "appfab mesh-fibers: cladding, mm");
+	if (o->tmf) {
+		struct threemf_object ob[2] = {{"fibre cores", "VeroClear (core)", &pr->cores, {225, 235, 255}, 1},
+		                               {"cladding", "Support (cladding)", &pr->cladding, {110, 110, 110}, 2}};
+		if (threemf_write(o->tmf, ob, 2, err, sizeof err) < 0)
+			die("%s: %s", o->tmf, err);
+	}
+	afs_close_output(&w);
+	if (sfp)
+		ofile_close(sfp);
+	if (o->picture && fibre_picture(o->picture, fib, nf, F, err, sizeof err) < 0)
+		die("%s: %s", o->picture, err);
+	if (o->slices) {
+		struct slice_opts so = {o->gap, o->dpi[0], o->dpi[1], o->layer, ofile_dir(o->slices, "manifest.tsv"), NULL, NULL,
+		                        {o->material[0], o->material[1]}};
+		if (fibre_slices(F, fib, nf, g->ij, g->lat, &so, NULL, err, sizeof err) < 0)
+			die("%s: %s", o->slices, err);
+	}
+	if (o->gcvf) {
+		FILE *gf = ofile_open(o->gcvf);
+		struct slice_opts so = {o->gap, o->dpi[0], o->dpi[1], o->layer, NULL, gf, o->gcvf, {o->material[0], o->material[1]}};
+		if (fibre_slices(F, fib, nf, g->ij, g->lat, &so, NULL, err, sizeof err) < 0)
+			die("%s: %s", o->gcvf, err);
+		ofile_close(gf);
+	}
+}
+
+/* The summary on stderr (not with -q). */
+static void summary(const struct mf_opts *o, const struct grown *g, const struct fibre_print *pr,
+                    const double bundle[2][FIBRE_BUNDLE_NCOLS], const int peak[2][3])
+{
+	const double *core_q = pr->core_q;
+	fprintf(stderr, "%s: %d of %d fibres reach the surface (%d do not: %d never start, %d from its front)\n",
+	        argv0, g->conn, g->nf, g->nf - g->conn, g->unstarted, g->wrong);
+	if (o->hex)
+		fprintf(stderr, "%s: core width (across flats) %.3f / %.3f / %.3f mm (min / median / max), gap %.3f mm, "
+		        "%d collapsed sections\n", argv0, core_q[0], core_q[1], core_q[2], o->gap, pr->collapsed);
+	if (mf_meshes(o))
+		fprintf(stderr, "%s: core mesh %d triangles, %d vertices; %d rim fibres moved off the walls (at most "
+		        "%.3f mm) to keep their cores printable\n", argv0, pr->cores.nf, pr->cores.nv, pr->walls.moved,
+		        pr->walls.moved_max);
+	if (o->clad || o->tmf)
+		fprintf(stderr, "%s: cladding %d triangles (the boolean took %.2f s)\n", argv0, pr->cladding.nf, pr->t_bool);
+	fprintf(stderr, "%-7s %14s %14s %15s %15s %10s %11s %12s %9s\n", "", "mean curv/mm", "max curv/mm",
+	        "max compression", "(per field)", "length mm", "arrival deg", "transmission", "drift mm");
+	for (int rr = 0; rr < 2; rr++)
+		fprintf(stderr, "%-7s %14.4f %14.4f %15.3f %15.3f %10.2f %11.2f %12.4f %9.3f\n", rr ? "max" : "median",
+		        bundle[rr][0], bundle[rr][1], bundle[rr][2], bundle[rr][7], bundle[rr][3], bundle[rr][4],
+		        bundle[rr][5], bundle[rr][6]);
+	fprintf(stderr, "%s: compression peaks at the base, middle, surface third of the fibres: %d, %d, %d "
+	        "(areal), %d, %d, %d (per field)\n", argv0, peak[0][0], peak[0][1], peak[0][2], peak[1][0], peak[1][1],
+	        peak[1][2]);
+}
+
+int main(int argc, char **argv)
+{
+	struct mf_opts o;
+	struct afs_reader r;
+	struct fibre_field F;
+	struct grown g;
+	struct base_check bc = {0};
+	struct fibre_print pr = {0};
+	struct uv_index uvix;
+	struct timespec m0, m1;
+	char err[256], why[256] = "";
+
+	mf_options(argc, argv, &o);
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
 	fibre_field_read(&r, &F);
 	if (mesh_check_geometry(&F.m, err, sizeof err) < 0)
@@ -182,275 +503,39 @@ int main(int argc, char **argv)
 	if (!(F.density > 0))
 		afs_die(&r, "the surface's (u, v) has no area");
 
-	struct timespec t0, t1;
-	clock_gettime(CLOCK_MONOTONIC, &t0);
-	double *tuv, *txyz, zmax = -INFINITY;
-	double lat[4];
-	struct fibre_growth gr = {stepf * F.g.h, 0, {0, 0}};
-	int *ij, nf = fibre_targets(&F.m, count, hex, &tuv, &txyz, &ij, lat);
-	for (int i = 0; i < F.m.nv; i++)
-		gr.prefer[0] += F.m.xyz[3 * i] / F.m.nv, gr.prefer[1] += F.m.xyz[3 * i + 1] / F.m.nv,
-		zmax = fmax(zmax, F.m.xyz[3 * i + 2]);
-	struct fibre *fib = xcalloc(nf > 0 ? nf : 1, sizeof *fib);
-	/* a fibre longer than this many times the base-to-top height loops */
-	gr.max_len = 4 * ((zmax - F.zb) + (F.g.nx + F.g.ny) * F.g.h);
-	int done = 0;
-	#pragma omp parallel for schedule(dynamic, 16)
-	for (int i = 0; i < nf; i++) {
-		struct fibre *f = &fib[i];
-		f->uv[0] = tuv[2 * i], f->uv[1] = tuv[2 * i + 1];
-		memcpy(f->target, txyz + 3 * i, sizeof f->target);
-		fibre_grow_at(&F, &gr, f);
-		#pragma omp atomic
-		done++;
-		if ((i & 63) == 0)
-			#pragma omp critical
-			progress("growing fibres", done, nf);
-	}
-	progress_end();
-	clock_gettime(CLOCK_MONOTONIC, &t1);
-	int conn = 0, wrong = 0, unstarted = 0;
-	for (int i = 0; i < nf; i++)
-		conn += fib[i].connected, wrong += fib[i].wrong_side, unstarted += !fib[i].started;
-	if (timing)
-		fprintf(stderr, "%s: %d fibres grown in %.3f s\n", argv0, nf,
-		        t1.tv_sec - t0.tv_sec + 1e-9 * (t1.tv_nsec - t0.tv_nsec));
-	if (conn == 0)
-		afs_die(&r, "no fibre reaches the surface (of %d grown): the fields do not connect the base to it", nf);
-	/* a print with whole regions dark is not what was asked for */
-	if ((cores || clad || tmf || slices || gcvf) && 100.0 * conn < min_conn * nf)
-		afs_die(&r, "%d of %d fibres reach the surface (%.1f%%, under --min-connected %g%%): %d never leave the base "
-		        "and %d are lost on the way; %s may connect more",
-		        conn, nf, 100.0 * conn / nf, min_conn, unstarted, nf - conn - unstarted,
-		        F.base_layout ? "a finer grid (route --voxels)"
-		                      : "route --base-layout (a base spread under the display) or a finer grid (route --voxels)");
-
-	/* the base: folds and fibres too close to print, found before meshing; said
-	 * after it, or in the refusal's one line when meshing fails on them */
-	struct base_check bc = {0};
-	char why[256] = "";
-	if (hex) {
-		fibre_base_check(&F, fib, nf, ij, gap + res, &bc);
-		if (bc.fold_cells)
-			snprintf(why, sizeof why, " (the base folds over itself over %.3g mm2 around (%.2f, %.2f) mm)",
-			         bc.folded_mm2, bc.fold_at[0], bc.fold_at[1]);
-		else if (bc.crammed)
-			snprintf(why, sizeof why, " (%d of the fibres start nearer a neighbour than %.3g mm, the closest "
-			         "pair %.3g mm apart at (%.2f, %.2f) mm)", bc.crammed, gap + res, bc.min_spacing, bc.min_at[0],
-			         bc.min_at[1]);
-	}
-
-	/* hexagonal sections, their width distribution, and the core meshes */
-	struct timespec m0, m1;
+	grow(&F, &o, &g);
+	refuse_unconnected(&r, &F, &o, &g);
+	check_base(&F, &o, &g, &bc, why, sizeof why);
 	clock_gettime(CLOCK_MONOTONIC, &m0);
-	struct fibre_print pr = {0};
-	struct uv_index uvix;
 	uv_index_build(&F.m, &uvix);
-	/* slices print the fibres the meshes would: moved off the walls, or left out */
-	int meshes = cores || clad || tmf || slices || gcvf;
-	struct fibre_print_opts po = {gap, res, tol, maxseg, maxtri, thin, meshes, clad || tmf, &gr, &uvix, lat[2], allow_narrow, corefine};
-	if (hex) {
-		int built = fibre_print_build(&F, fib, nf, ij, &po, &pr, err, sizeof err);
-		/* refused: the one line says why; what was left out on the way is moot */
-		if (built < 0)
-			afs_die(&r, "%s%s", err, why);
-		/* a fibre left out of the print leaves its pixel as dark as a lost one */
-		if (meshes && 100.0 * pr.printed < min_conn * nf) {
-			/* the advice for the largest loss, and only what helps it: fewer fibres
-			 * do not keep rim fibres off the walls (a dome at 1,000 fibres printed
-			 * 73.6% against 74.6% at 1,500); the base layout does */
-			int walls = pr.walls.left_out;
-			const char *advice = walls >= pr.thinned_out && walls >= pr.crossed_out && walls >= pr.crammed_out
-			                         ? (F.base_layout ? "the walls take the most: a lower --min-connected prints what fits"
-			                                          : "the walls take the most: route --base-layout spreads the base "
-			                                            "under the display and keeps rim fibres off them")
-			                         : "fewer --fibres or a smaller --gap leaves each fibre more room";
-			afs_die(&r, "%d of %d fibres would print (%.1f%%, under --min-connected %g%%): of the %d that reach "
-			        "the surface, %d are left out at the display's walls, %d where neighbours crammed them, "
-			        "%d where thinning left them too narrow and %d where cores still crossed; %s%s",
-			        pr.printed, nf, 100.0 * pr.printed / nf, min_conn, conn, walls, pr.crammed_out, pr.thinned_out,
-			        pr.crossed_out, advice, why);
-		}
-		if (bc.fold_cells)
-			warn("%s: the base folds over itself over %.3g mm2 around (%.2f, %.2f) mm: the base layout is not "
-			     "one-to-one there and fibres from both sheets cross (a larger --ws in route keeps it flatter)",
-			     r.name, bc.folded_mm2, bc.fold_at[0], bc.fold_at[1]);
-		if (bc.crammed)
-			warn("%s: %d %s nearer a neighbour than the gap plus the printer's resolution (%.3g mm); "
-			     "the closest pair %.3g mm apart at (%.2f, %.2f) mm: fewer --fibres or a smaller --gap", r.name,
-			     bc.crammed, bc.crammed == 1 ? "fibre starts" : "fibres start", gap + res, bc.min_spacing, bc.min_at[0], bc.min_at[1]);
-		if (pr.walls.left_out)
-			warn("%s: %d %s left out of the print: %s too near the display's side for a core of the "
-			     "printer's resolution, moved in as far as half a fibre spacing or as their neighbours' cores allow (the first at (%.2f, %.2f, %.2f) mm); %s "
-			     "stay dark", r.name, pr.walls.left_out, pr.walls.left_out == 1 ? "rim fibre is" : "rim fibres are",
-			     pr.walls.left_out == 1 ? "it ends" : "they end", pr.walls.left_at[0], pr.walls.left_at[1],
-			     pr.walls.left_at[2], pr.walls.left_out == 1 ? "its pixels" : "their pixels");
-		if (pr.crammed_out)
-			warn("%s: %d %s left out of the print where %s neighbours left a section narrower than the "
-			     "printer's resolution (the first at (%.2f, %.2f, %.2f) mm); %s stay dark", r.name, pr.crammed_out,
-			     pr.crammed_out == 1 ? "fibre is" : "fibres are", pr.crammed_out == 1 ? "its" : "their",
-			     pr.crammed_out_at[0], pr.crammed_out_at[1], pr.crammed_out_at[2],
-			     pr.crammed_out == 1 ? "its pixels" : "their pixels");
-		if (pr.thinned_out)
-			warn("%s: %d %s left out of the print where %s crossed and thinning left %s narrower "
-			     "than the printer's resolution (the first at (%.2f, %.2f, %.2f) mm); %s stay dark", r.name,
-			     pr.thinned_out, pr.thinned_out == 1 ? "fibre is" : "fibres are",
-			     pr.thinned_out == 1 ? "its core" : "their cores", pr.thinned_out == 1 ? "it" : "them",
-			     pr.thinned_out_at[0], pr.thinned_out_at[1], pr.thinned_out_at[2],
-			     pr.thinned_out == 1 ? "its pixels" : "their pixels");
-		if (pr.crossed_out)
-			warn("%s: %d %s left out of the print where %s still crossed after thinning (the first at "
-			     "(%.2f, %.2f, %.2f) mm); %s dark", r.name, pr.crossed_out,
-			     pr.crossed_out == 1 ? "fibre is" : "fibres are", pr.crossed_out == 1 ? "its core" : "their cores",
-			     pr.crossed_out_at[0], pr.crossed_out_at[1], pr.crossed_out_at[2],
-			     pr.crossed_out == 1 ? "its pixel stays" : "their pixels stay");
-		/* the meta's spacing is the print's: rim fibres moved or left out */
-		fibre_base_spacing(fib, nf, ij, gap + res, &bc);
-		if (pr.below_resolution && meshes)
-			warn("%s: %ld %s narrower than the printer's resolution of %g mm (the thinnest %.3g mm, at "
-			     "(%.2f, %.2f, %.2f) mm): %s", r.name, pr.below_resolution,
-			     pr.below_resolution == 1 ? "section is" : "sections are", res, pr.core_q[0], pr.narrow_at[0],
-			     pr.narrow_at[1], pr.narrow_at[2],
-			     pr.below_resolution == 1 ? "it will not print as a core" : "they will not print as cores");
-	}
-	int collapsed = pr.collapsed;
-	double *core_q = pr.core_q, t_bool = pr.t_bool, t_cross = pr.t_cross;
-	long shrunk = pr.thinned, clipped = pr.inside_walls, thin_cores = pr.below_resolution, kept = pr.kept;
-	struct trimesh cm = pr.cores, clm = pr.cladding;
-
+	if (o.hex)
+		build_print(&r, &F, &o, &g, &uvix, &bc, why, &pr);
 	clock_gettime(CLOCK_MONOTONIC, &m1);
-	if (timing)
+	if (o.timing)
 		fprintf(stderr, "%s: sections and core mesh in %.3f s (crossing checks and thinning %.3f s), the cladding "
 		        "boolean %.3f s (%d of %d core ends cut directly, %d of %d cores' middles kept out of the "
-		        "corefinement)\n", argv0, m1.tv_sec - m0.tv_sec + 1e-9 * (m1.tv_nsec - m0.tv_nsec) - t_bool, t_cross,
-		        t_bool, pr.ends_cut, 2 * pr.tubes, pr.joined, pr.tubes);
+		        "corefinement)\n", argv0, m1.tv_sec - m0.tv_sec + 1e-9 * (m1.tv_nsec - m0.tv_nsec) - pr.t_bool,
+		        pr.t_cross, pr.t_bool, pr.ends_cut, 2 * pr.tubes, pr.joined, pr.tubes);
 
-	/* the bundle: medians and maxima over the connected fibres */
+	/* the bundle: medians and maxima over the connected fibres; and where along
+	 * them each compression peaks: base, middle or surface third of the arc length */
 	double bundle[2][FIBRE_BUNDLE_NCOLS];
-	fibre_bundle(fib, nf, bundle);
-	static const char *pcols[] = {"line", "x", "y", "z", "curvature", "compression", NULL};
-	struct afs_frame f;
-	struct afs_writer w;
-	afs_frame_init(&f, "polylines", AFS_F64);
-	size_t npts = 0;        /* after any fibre moved off the walls grew again */
-	for (int i = 0; i < nf; i++)
-		npts += fib[i].n;
-	afs_add_axis(&f, "point", (int64_t)npts);
-	afs_axis_labels(afs_add_axis(&f, "channel", 6), (char **)pcols);
-	afs_meta_setf(&f, "fibres", "%d", nf);
-	afs_meta_setf(&f, "connected", "%d", conn);
-	afs_meta_setf(&f, "wrong_side", "%d", wrong);
-	afs_meta_setf(&f, "unstarted", "%d", unstarted);
-	if (hex) {
-		afs_meta_setf(&f, "base.folded_mm2", "%.6g", bc.folded_mm2);
-		afs_meta_setf(&f, "base.crammed", "%d", bc.crammed);
-		afs_meta_setf(&f, "base.min_spacing", "%.6g", isfinite(bc.min_spacing) ? bc.min_spacing : -1);
-	}
-	/* where along the connected fibres each compression peaks: base, middle or
-	 * surface third of the arc length */
 	int peak[2][3] = {{0, 0, 0}, {0, 0, 0}};
-	for (int i = 0; i < nf; i++)
-		if (fib[i].connected && isfinite(fib[i].max_comp_at) && isfinite(fib[i].max_comp_lin_at)) {
-			peak[0][(int)fmin(2, 3 * fib[i].max_comp_at)]++;
-			peak[1][(int)fmin(2, 3 * fib[i].max_comp_lin_at)]++;
+	fibre_bundle(g.fib, g.nf, bundle);
+	for (int i = 0; i < g.nf; i++)
+		if (g.fib[i].connected && isfinite(g.fib[i].max_comp_at) && isfinite(g.fib[i].max_comp_lin_at)) {
+			peak[0][(int)fmin(2, 3 * g.fib[i].max_comp_at)]++;
+			peak[1][(int)fmin(2, 3 * g.fib[i].max_comp_lin_at)]++;
 		}
-	afs_meta_setf(&f, "compression.peaks_base_middle_surface", "%d,%d,%d", peak[0][0], peak[0][1], peak[0][2]);
-	afs_meta_setf(&f, "compression_linear.peaks_base_middle_surface", "%d,%d,%d", peak[1][0], peak[1][1], peak[1][2]);
-	if (hex) {
-		afs_meta_setf(&f, "core.min_median_max", "%.6g,%.6g,%.6g", core_q[0], core_q[1], core_q[2]);
-		afs_meta_setf(&f, "gap", "%.17g", gap);
-		afs_meta_setf(&f, "sections.collapsed", "%d", collapsed);
-		afs_meta_setf(&f, "sections.thinned", "%ld", shrunk);
-		if (kept)
-			afs_meta_setf(&f, "sections.kept", "%ld", kept);
-		if (cm.nf)
-			afs_meta_setf(&f, "cores.triangles", "%d", cm.nf);
-		if (clm.nf) {
-			afs_meta_setf(&f, "cladding.triangles", "%d", clm.nf);
-			afs_meta_setf(&f, "cladding.slivers_dropped", "%ld", pr.slivers);
-			afs_meta_setf(&f, "cladding.ends_cut", "%d", pr.ends_cut);
-			afs_meta_setf(&f, "cladding.volume_mm3", "%.17g", trimesh_volume(&clm));
-		}
-		afs_meta_setf(&f, "sections.inside_walls", "%ld", clipped);
-		afs_meta_setf(&f, "fibres.moved_off_walls", "%d", pr.walls.moved);
-		afs_meta_setf(&f, "fibres.moved_max_mm", "%.6g", pr.walls.moved_max);
-		afs_meta_setf(&f, "fibres.left_out", "%d", pr.walls.left_out);
-		afs_meta_setf(&f, "fibres.left_out_thinned", "%d", pr.thinned_out);
-		afs_meta_setf(&f, "fibres.left_out_crossing", "%d", pr.crossed_out);
-		afs_meta_setf(&f, "fibres.left_out_crammed", "%d", pr.crammed_out);
-		afs_meta_setf(&f, "sections.below_resolution", "%ld", thin_cores);
-	}
-	afs_meta_setf(&f, "step", "%.17g", stepf * F.g.h);
-	afs_meta_provenance(&f, argc, argv);
-	FILE *sfp = statsfile ? ofile_open(statsfile) : NULL;
-	afs_open_output(&w, output);
-	eafs_write_header(&w, &f);
-	for (int i = 0; i < nf; i++)
-		for (int k = 0; k < fib[i].n; k++) {
-			double row[6] = {i, fib[i].p[3 * k], fib[i].p[3 * k + 1], fib[i].p[3 * k + 2], fib[i].curv[k], fib[i].comp[k]};
-			eafs_write_f64(&w, row, 6);
-		}
-	afs_frame_free(&f);
-	fibre_tables_write(&w, fib, nf, (const double (*)[FIBRE_BUNDLE_NCOLS])bundle, argc, argv);
-	if (sfp)
-		fibre_bundle_tsv(sfp, (const double (*)[FIBRE_BUNDLE_NCOLS])bundle);
-
-	if (cores)
-		stl_write(cores, &cm, "appfab mesh-fibers: fibre cores, mm");
-	if (clad)
-		stl_write(clad, &clm, "appfab mesh-fibers: cladding, mm");
-	if (tmf) {
-		struct threemf_object o[2] = {{"fibre cores", "VeroClear (core)", &cm, {225, 235, 255}, 1},
-		                              {"cladding", "Support (cladding)", &clm, {110, 110, 110}, 2}};
-		if (threemf_write(tmf, o, 2, err, sizeof err) < 0)
-			die("%s: %s", tmf, err);
-	}
-	/* every output stays a temporary until all are whole (ofile.h) */
-	afs_close_output(&w);
-	if (sfp)
-		ofile_close(sfp);
-	if (picture && fibre_picture(picture, fib, nf, &F, err, sizeof err) < 0)
-		die("%s: %s", picture, err);
-	if (slices) {
-		struct slice_opts so = {gap, dpi[0], dpi[1], layer, ofile_dir(slices, "manifest.tsv"), NULL, NULL,
-		                        {material[0], material[1]}};
-		if (fibre_slices(&F, fib, nf, ij, lat, &so, NULL, err, sizeof err) < 0)
-			die("%s: %s", slices, err);
-	}
-	if (gcvf) {
-		FILE *gf = ofile_open(gcvf);
-		struct slice_opts so = {gap, dpi[0], dpi[1], layer, NULL, gf, gcvf, {material[0], material[1]}};
-		if (fibre_slices(&F, fib, nf, ij, lat, &so, NULL, err, sizeof err) < 0)
-			die("%s: %s", gcvf, err);
-		ofile_close(gf);
-	}
-	if (!quiet) {
-		fprintf(stderr, "%s: %d of %d fibres reach the surface (%d do not: %d never start, %d from its front)\n",
-		        argv0, conn, nf, nf - conn, unstarted, wrong);
-		if (hex)
-			fprintf(stderr, "%s: core width (across flats) %.3f / %.3f / %.3f mm (min / median / max), gap %.3f mm, "
-			        "%d collapsed sections%s\n", argv0, core_q[0], core_q[1], core_q[2], gap, collapsed,
-			        cores ? "" : "");
-		if (meshes)
-			fprintf(stderr, "%s: core mesh %d triangles, %d vertices; %d rim fibres moved off the walls (at most "
-			        "%.3f mm) to keep their cores printable\n", argv0, cm.nf, cm.nv, pr.walls.moved, pr.walls.moved_max);
-		if (clad || tmf)
-			fprintf(stderr, "%s: cladding %d triangles (the boolean took %.2f s)\n", argv0, clm.nf, t_bool);
-		fprintf(stderr, "%-7s %14s %14s %15s %15s %10s %11s %12s %9s\n", "", "mean curv/mm", "max curv/mm",
-		        "max compression", "(per field)", "length mm", "arrival deg", "transmission", "drift mm");
-		for (int rr = 0; rr < 2; rr++)
-			fprintf(stderr, "%-7s %14.4f %14.4f %15.3f %15.3f %10.2f %11.2f %12.4f %9.3f\n", rr ? "max" : "median",
-			        bundle[rr][0], bundle[rr][1], bundle[rr][2], bundle[rr][7], bundle[rr][3], bundle[rr][4],
-			        bundle[rr][5], bundle[rr][6]);
-		fprintf(stderr, "%s: compression peaks at the base, middle, surface third of the fibres: %d, %d, %d "
-		        "(areal), %d, %d, %d (per field)\n", argv0, peak[0][0], peak[0][1], peak[0][2], peak[1][0], peak[1][1],
-		        peak[1][2]);
-	}
-	for (int i = 0; i < nf; i++)
-		fibre_free(&fib[i]);
-	free(fib), free(tuv), free(txyz), free(ij);
+	write_outputs(&o, &F, &g, &bc, &pr, (const double (*)[FIBRE_BUNDLE_NCOLS])bundle, (const int (*)[3])peak, argc,
+	              argv);
+	if (!quiet)
+		summary(&o, &g, &pr, (const double (*)[FIBRE_BUNDLE_NCOLS])bundle, (const int (*)[3])peak);
+	for (int i = 0; i < g.nf; i++)
+		fibre_free(&g.fib[i]);
+	free(g.fib), free(g.tuv), free(g.txyz), free(g.ij);
 	uv_index_free(&uvix);
-	trimesh_free(&cm);
-	trimesh_free(&clm);
+	trimesh_free(&pr.cores);
+	trimesh_free(&pr.cladding);
 	return 0;
 }

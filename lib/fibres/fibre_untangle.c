@@ -12,6 +12,7 @@
 
 #include "fibre.h"
 #include "util.h"
+#include "vec3.h"
 
 #define MAXPAIRS 200000
 
@@ -45,8 +46,6 @@ static void centroid6(const struct trimesh *m, long v0, double *c)
 			c[e] += m->v[3 * (v0 + k) + e] / 6;
 }
 
-static double dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
 /* Squared distance between segments p0 p1 and q0 q1 (Ericson, Real-Time Collision
  * Detection, 5.1.9). */
 static double seg_seg2(const double *p0, const double *p1, const double *q0, const double *q1)
@@ -54,17 +53,17 @@ static double seg_seg2(const double *p0, const double *p1, const double *q0, con
 	double d1[3], d2[3], r[3], a, e, f, s, t, c, b, den, x[3];
 	for (int k = 0; k < 3; k++)
 		d1[k] = p1[k] - p0[k], d2[k] = q1[k] - q0[k], r[k] = p0[k] - q0[k];
-	a = dot(d1, d1), e = dot(d2, d2), f = dot(d2, r);
+	a = vec3_dot(d1, d1), e = vec3_dot(d2, d2), f = vec3_dot(d2, r);
 	if (a <= 1e-300 && e <= 1e-300)
-		return dot(r, r);
+		return vec3_dot(r, r);
 	if (a <= 1e-300) {
 		s = 0, t = fmin(fmax(f / e, 0), 1);
 	} else {
-		c = dot(d1, r);
+		c = vec3_dot(d1, r);
 		if (e <= 1e-300) {
 			t = 0, s = fmin(fmax(-c / a, 0), 1);
 		} else {
-			b = dot(d1, d2), den = a * e - b * b;
+			b = vec3_dot(d1, d2), den = a * e - b * b;
 			s = den > 0 ? fmin(fmax((b * f - c * e) / den, 0), 1) : 0;
 			t = (b * s + f) / e;
 			if (t < 0)
@@ -75,7 +74,7 @@ static double seg_seg2(const double *p0, const double *p1, const double *q0, con
 	}
 	for (int k = 0; k < 3; k++)
 		x[k] = p0[k] + d1[k] * s - q0[k] - d2[k] * t;
-	return dot(x, x);
+	return vec3_dot(x, x);
 }
 
 static void chunk_capsule(const struct trimesh *m, struct tube_chunk *k)
@@ -215,7 +214,8 @@ static void memo_record(struct tube_memo *mo, const struct trimesh *m, const lon
 	mo->vo = xcalloc((size_t)nf + 1, sizeof *mo->vo);
 	mo->ho = xcalloc((size_t)nf + 1, sizeof *mo->ho);
 	mo->v = xmalloc((size_t)(3 * m->nv > 0 ? 3 * m->nv : 1) * sizeof *mo->v);
-	memcpy(mo->v, m->v, 3 * (size_t)m->nv * sizeof *mo->v);
+	if (m->nv)   /* no tubes: m->v may be NULL */
+		memcpy(mo->v, m->v, 3 * (size_t)m->nv * sizeof *mo->v);
 	for (int c = 0; c < nc; c++)
 		mo->nk[idx[c]] = nk[c], mo->vo[idx[c]] = 3 * vo[c];
 	/* candidates come grouped by their first tube, in order */
