@@ -123,9 +123,9 @@ TESTS = $(SLOW) $(filter-out $(SLOW),$(sort $(wildcard tests/[0-9]*.sh)))
 SANSKIP = tests/0002-% tests/0005-% tests/0006-% tests/0030-% tests/0090-% tests/0105-% tests/0120-%
 SANTESTS = $(filter-out $(SANSKIP),$(TESTS))
 test: all $(BUILD)/tests/unit san data $(BENCHES)
-	OMP_WAIT_POLICY=passive APPFAB_BIN=$(CURDIR)/$(OUT) APPFAB_BUILD=$(CURDIR)/$(BUILD) prove -j2 $(TESTS)
+	OMP_WAIT_POLICY=passive APPFAB_BIN=$(CURDIR)/$(OUT) APPFAB_BUILD=$(CURDIR)/$(BUILD) prove --timer -j2 $(TESTS)
 	OMP_WAIT_POLICY=passive APPFAB_BIN=$(CURDIR)/build/san/bin APPFAB_BUILD=$(CURDIR)/build/san \
-		ASAN_OPTIONS=detect_leaks=0 prove -j2 $(SANTESTS)
+		ASAN_OPTIONS=detect_leaks=0 prove --timer -j2 $(SANTESTS)
 
 BENCHSRC = $(sort $(wildcard tests/bench/*.c))
 BENCHES = $(BENCHSRC:tests/bench/%.c=$(BUILD)/bench/%)

@@ -64,7 +64,7 @@ int main(int argc, char **argv)
 	const char *lobes = NULL;
 	const char *output = NULL, *calpath = NULL, *wcal = NULL, *height = NULL, *normals = NULL, *masks = NULL, *header = NULL;
 	const char *predicted = NULL, *report = NULL, *spread = NULL, *tangent = NULL, *labels = NULL, *targets = NULL;
-	double pitch = 250, resolution = 250, bump_um = -1, bump = -1, intensity = 1, align = 45, cure = 20, final = 30, freq = 2, imax = 0.7, max_tilt = 60, *plan, *coef;
+	double pitch = 250, resolution = 250, bump_um = -1, bump = -1, intensity = 1, align = 45, cure = 20, final = 30, freq = 2, imax = THESIS_IMAX_A, max_tilt = 60, *plan, *coef;
 	int c, levels = 8, k, np, dither = 0, nt, cell;
 	struct cell_detail cd;
 	struct calibration cal;

@@ -9,8 +9,6 @@
 #include "fibre.h"
 #include "util.h"
 
-#define DERR(...) do { snprintf(err, errlen, __VA_ARGS__); goto fail; } while (0)
-
 int polygon_inside(const double *poly, int n, double x, double y)
 {
 	int in = 0;
@@ -58,7 +56,7 @@ int display_solid(const struct mesh *q, double zb, struct trimesh *out, double *
 	free(sorted);
 	free(key);
 	if (nb < 3)
-		DERR("the surface has no boundary: a display solid needs an open surface");
+		ERRF_GOTO(fail, "the surface has no boundary: a display solid needs an open surface");
 	next = xmalloc(q->nv * sizeof *next);
 	for (int i = 0; i < q->nv; i++)
 		next[i] = -1;
@@ -71,13 +69,13 @@ int display_solid(const struct mesh *q, double zb, struct trimesh *out, double *
 	int nl = 0;
 	for (int v = start; nl <= nb; v = next[v]) {
 		if (v < 0)
-			DERR("the surface's boundary is not a loop");
+			ERRF_GOTO(fail, "the surface's boundary is not a loop");
 		loop[nl++] = v;
 		if (next[v] == start)
 			break;
 	}
 	if (nl != nb)
-		DERR("the surface has %d boundary loops or a pinched boundary: one loop is needed", nb == nl ? 1 : 2);
+		ERRF_GOTO(fail, "the surface has %d boundary loops or a pinched boundary: one loop is needed", nb == nl ? 1 : 2);
 	/* vertices: the surface's, then the boundary's shadows */
 	out->nv = out->capv = q->nv + nl;
 	out->v = xmalloc(out->nv * 3 * sizeof *out->v);
@@ -100,12 +98,12 @@ int display_solid(const struct mesh *q, double zb, struct trimesh *out, double *
 	for (int i = 0; i < nl; i++)
 		area += poly[2 * i] * poly[2 * ((i + 1) % nl) + 1] - poly[2 * ((i + 1) % nl)] * poly[2 * i + 1];
 	if (!(area > 0))
-		DERR("the surface's boundary does not wind around it seen from the base: it is not a height field over the base");
+		ERRF_GOTO(fail, "the surface's boundary does not wind around it seen from the base: it is not a height field over the base");
 	/* the cap faces down: clockwise seen from above */
 	idx = xmalloc(3 * (size_t)(nl - 2) * sizeof *idx);
 	char why[160];
 	if (polygon_triangulate(poly, nl, idx, why, sizeof why) < 0)
-		DERR("%s", why);
+		ERRF_GOTO(fail, "%s", why);
 	for (int t = 0; t < nl - 2; t++)
 		add_tri(out, q->nv + idx[3 * t], q->nv + idx[3 * t + 2], q->nv + idx[3 * t + 1]);
 	out->capf = out->nf;

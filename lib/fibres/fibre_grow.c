@@ -7,6 +7,7 @@
 
 #include "fibre.h"
 #include "util.h"
+#include "vec3.h"
 
 void fibre_field_gradients(struct fibre_field *F)
 {
@@ -47,26 +48,14 @@ int fibre_sample(const struct fibre_field *F, const double p[3], double uv[2], d
 	return 0;
 }
 
-static void cross(const double a[3], const double b[3], double c[3])
-{
-	c[0] = a[1] * b[2] - a[2] * b[1];
-	c[1] = a[2] * b[0] - a[0] * b[2];
-	c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static double norm(const double a[3])
-{
-	return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-}
-
 /* the unit tangent at p, oriented by s; -1 outside or where grad u || grad v */
 static int tangent(const struct fibre_field *F, const double p[3], double s, double t[3])
 {
 	double uv[2], gu[3], gv[3], l;
 	if (fibre_sample(F, p, uv, gu, gv) < 0)
 		return -1;
-	cross(gu, gv, t);
-	l = norm(t);
+	vec3_cross(gu, gv, t);
+	l = vec3_norm(t);
 	if (!(l > 1e-300))
 		return -1;
 	for (int d = 0; d < 3; d++)
@@ -129,7 +118,7 @@ void fibre_grow(const struct fibre_field *F, const double base[2], double step, 
 				push(f, hit);
 			memcpy(f->hit, hit, sizeof hit);
 			f->connected = 1;
-			double fn[3], dir[3] = {hit[0] - p[0], hit[1] - p[1], hit[2] - p[2]}, l = norm(dir);
+			double fn[3], dir[3] = {hit[0] - p[0], hit[1] - p[1], hit[2] - p[2]}, l = vec3_norm(dir);
 			mesh_face_normal(&F->m, face, fn);
 			if (!(l > 0))
 				for (int d = 0; d < 3; d++)
@@ -164,9 +153,9 @@ void fibre_measure(const struct fibre_field *F, struct fibre *f)
 		f->curv[i] = 0;
 		f->comp[i] = 0;
 		if (fibre_sample(F, p, uv, gu, gv) == 0) {
-			cross(gu, gv, c);
-			f->comp[i] = F->density > 0 ? norm(c) / F->density : 0;
-			lin = F->density > 0 ? fmax(norm(gu), norm(gv)) / sqrt(F->density) : 0;
+			vec3_cross(gu, gv, c);
+			f->comp[i] = F->density > 0 ? vec3_norm(c) / F->density : 0;
+			lin = F->density > 0 ? fmax(vec3_norm(gu), vec3_norm(gv)) / sqrt(F->density) : 0;
 		}
 		if (f->comp[i] > f->max_comp)
 			f->max_comp = f->comp[i], at = i;
@@ -192,14 +181,14 @@ void fibre_measure(const struct fibre_field *F, struct fibre *f)
 	for (int i = 0; i < f->n && f->n > 1; i++) {
 		int a = i > 0 ? i - 1 : 0, b = i + 1 < f->n ? i + 1 : i;
 		double d[3] = {T[3 * b] - T[3 * a], T[3 * b + 1] - T[3 * a + 1], T[3 * b + 2] - T[3 * a + 2]};
-		f->curv[i] = sarc[b] > sarc[a] ? norm(d) / (sarc[b] - sarc[a]) : 0;
+		f->curv[i] = sarc[b] > sarc[a] ? vec3_norm(d) / (sarc[b] - sarc[a]) : 0;
 	}
 	f->max_comp_at = f->n > 1 && sarc[f->n - 1] > 0 ? sarc[at] / sarc[f->n - 1] : NAN;
 	f->max_comp_lin_at = f->n > 1 && sarc[f->n - 1] > 0 ? sarc[at_lin] / sarc[f->n - 1] : NAN;
 	free(T);
 	free(sarc);
 	for (int i = 0; i + 1 < f->n; i++) {
-		double *p = f->p + 3 * i, d[3] = {p[3] - p[0], p[4] - p[1], p[5] - p[2]}, l = norm(d);
+		double *p = f->p + 3 * i, d[3] = {p[3] - p[0], p[4] - p[1], p[5] - p[2]}, l = vec3_norm(d);
 		double k = 0.5 * (f->curv[i] + f->curv[i + 1]);
 		f->length += l;
 		f->mean_curv += k * l;

@@ -11,11 +11,7 @@
 
 #include "fibre.h"
 #include "util.h"
-
-static double dot3(const double *a, const double *b)
-{
-	return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
+#include "vec3.h"
 
 /* where fibre g crosses the plane through p normal to t, nearest p; 0 if nowhere */
 static int crossing(const struct fibre *g, const double p[3], const double t[3], int *hint, double q[3])
@@ -54,7 +50,7 @@ static double base_spacing(const struct fibre *fib, const int *nb, int i)
 		int m = nb[6 * i + k];
 		if (m >= 0 && fib[m].n > 0 && fib[i].n > 0) {
 			double r[3] = {fib[m].p[0] - fib[i].p[0], fib[m].p[1] - fib[i].p[1], fib[m].p[2] - fib[i].p[2]};
-			sum += sqrt(dot3(r, r)), n++;
+			sum += sqrt(vec3_dot(r, r)), n++;
 		}
 	}
 	return n ? sum / n : 1;
@@ -81,31 +77,31 @@ int fibre_sections(const struct fibre_field *F, struct fibre *fib, int nf, const
 				t[c] = f->n > 1 ? f->p[3 * (a + 1) + c] - f->p[3 * a + c] : (c == 2);
 			if (fibre_sample(F, p, uv, gu, gv) < 0)
 				memcpy(gu, (double[3]){1, 0, 0}, sizeof gu);
-			l = sqrt(dot3(t, t));
+			l = sqrt(vec3_dot(t, t));
 			for (int c = 0; c < 3; c++)
 				t[c] /= l > 0 ? l : 1;
-			double g = dot3(gu, t);
+			double g = vec3_dot(gu, t);
 			for (int c = 0; c < 3; c++)
 				e1[c] = gu[c] - g * t[c];
-			l = sqrt(dot3(e1, e1));
+			l = sqrt(vec3_dot(e1, e1));
 			if (!(l > 1e-12)) {
 				/* grad u along the fibre: any normal direction will do */
 				double z[3] = {fabs(t[0]) < 0.9, fabs(t[0]) >= 0.9, 0};
-				g = dot3(z, t);
+				g = vec3_dot(z, t);
 				for (int c = 0; c < 3; c++)
 					e1[c] = z[c] - g * t[c];
-				l = sqrt(dot3(e1, e1));
+				l = sqrt(vec3_dot(e1, e1));
 			}
 			for (int c = 0; c < 3; c++)
 				e1[c] /= l;
-			e2[0] = t[1] * e1[2] - t[2] * e1[1], e2[1] = t[2] * e1[0] - t[0] * e1[2], e2[2] = t[0] * e1[1] - t[1] * e1[0];
+			vec3_cross(t, e1, e2);
 			for (int k = 0; k < 6; k++) {
 				int m = nb[6 * i + k];
 				double q[3];
 				ok[k] = 0;
 				if (m >= 0 && fibre_printed(&fib[m]) && crossing(&fib[m], p, t, &hint[k], q)) {
 					double r[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-					d[k][0] = dot3(r, e1), d[k][1] = dot3(r, e2);
+					d[k][0] = vec3_dot(r, e1), d[k][1] = vec3_dot(r, e2);
 					ok[k] = 1, nok++;
 				}
 			}

@@ -9,8 +9,6 @@
 #include "mesh.h"
 #include "util.h"
 
-#define MERR(...) do { snprintf(err, errlen, __VA_ARGS__); goto fail; } while (0)
-
 static int obj_index(const char *tok, int n, int which)
 {
 	/* "v", "v/vt", "v//vn" or "v/vt/vn"; negative indices count from the end */
@@ -51,13 +49,13 @@ int mesh_read_obj(const char *path, struct mesh *m, char *err, size_t errlen)
 				cv = cv ? 2 * cv : 1024, m->xyz = xreallocarray(m->xyz, cv, 3 * sizeof(double));
 			if (sscanf(line + 2, "%lf %lf %lf", m->xyz + 3 * m->nv, m->xyz + 3 * m->nv + 1,
 			           m->xyz + 3 * m->nv + 2) != 3)
-				MERR("line %d: a vertex needs three coordinates", lineno);
+				ERRF_GOTO(fail, "line %d: a vertex needs three coordinates", lineno);
 			m->nv++;
 		} else if (!strncmp(line, "vt ", 3)) {
 			if (nvt == cvt)
 				cvt = cvt ? 2 * cvt : 1024, vt = xreallocarray(vt, cvt, 2 * sizeof(double));
 			if (sscanf(line + 3, "%lf %lf", vt + 2 * nvt, vt + 2 * nvt + 1) != 2)
-				MERR("line %d: a texture coordinate needs u and v", lineno);
+				ERRF_GOTO(fail, "line %d: a texture coordinate needs u and v", lineno);
 			nvt++;
 		} else if (!strncmp(line, "f ", 2)) {
 			int idx[256], tix[256], k = 0;
@@ -66,12 +64,12 @@ int mesh_read_obj(const char *path, struct mesh *m, char *err, size_t errlen)
 				idx[k] = obj_index(tok, m->nv, 0);
 				tix[k] = obj_index(tok, nvt, 1);
 				if (idx[k] < 0)
-					MERR("line %d: a face refers to a vertex that does not exist", lineno);
+					ERRF_GOTO(fail, "line %d: a face refers to a vertex that does not exist", lineno);
 				if (tix[k] == -3)
-					MERR("line %d: a face refers to a texture coordinate that does not exist", lineno);
+					ERRF_GOTO(fail, "line %d: a face refers to a texture coordinate that does not exist", lineno);
 			}
 			if (k < 3)
-				MERR("line %d: a face needs at least 3 vertices", lineno);
+				ERRF_GOTO(fail, "line %d: a face needs at least 3 vertices", lineno);
 			for (int i = 0; i < k; i++)
 				anyvt |= tix[i] >= 0;
 			for (int i = 1; i + 1 < k; i++) {
@@ -88,11 +86,11 @@ int mesh_read_obj(const char *path, struct mesh *m, char *err, size_t errlen)
 		}
 	}
 	if (ferror(fp))
-		MERR("read error");
+		ERRF_GOTO(fail, "read error");
 	fclose(fp);
 	fp = NULL;
 	if (m->nv == 0 || m->nf == 0)
-		MERR("no vertices or no faces");
+		ERRF_GOTO(fail, "no vertices or no faces");
 	if (anyvt) {
 		/* vertices may follow the faces in OBJ: (u, v) is resolved at the end */
 		m->uv = xmalloc((size_t)m->nv * 2 * sizeof(double));
@@ -105,13 +103,13 @@ int mesh_read_obj(const char *path, struct mesh *m, char *err, size_t errlen)
 				continue;
 			/* one (u, v) per vertex: routing needs a continuous map */
 			if (!isnan(u[0]) && (u[0] != vt[2 * t] || u[1] != vt[2 * t + 1]))
-				MERR("vertex %d has two texture coordinates (a seam); routing needs one (u, v) per vertex",
+				ERRF_GOTO(fail, "vertex %d has two texture coordinates (a seam); routing needs one (u, v) per vertex",
 				     m->tri[c] + 1);
 			u[0] = vt[2 * t], u[1] = vt[2 * t + 1];
 		}
 		for (int i = 0; i < m->nv; i++)
 			if (isnan(m->uv[2 * i]))
-				MERR("vertex %d has no texture coordinate while others do", i + 1);
+				ERRF_GOTO(fail, "vertex %d has no texture coordinate while others do", i + 1);
 	}
 	free(vt);
 	free(tvt);

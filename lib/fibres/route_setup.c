@@ -7,8 +7,6 @@
 #include "route.h"
 #include "util.h"
 
-#define RERR(...) do { snprintf(err, errlen, __VA_ARGS__); return -1; } while (0)
-
 static void rotation_to_z(const double a[3], double R[3][3])
 {
 	/* Rodrigues: the rotation taking unit a to +z about a x z */
@@ -269,7 +267,7 @@ static int path_rows(struct route_problem *p, const struct route_opts *o, double
 			double x[3];
 			rot(R, q->a, x);
 			if (route_trilinear(g, x, -1, r.idx, r.c) < 0)
-				RERR("relay point %d (%g, %g, %g) lies outside the grid", k + 1, q->a[0], q->a[1], q->a[2]);
+				ERRF("relay point %d (%g, %g, %g) lies outside the grid", k + 1, q->a[0], q->a[1], q->a[2]);
 			r.n = 8, r.op = ROW_EQ, r.field = q->field;
 			r.augment = q->field == FIELD_BOTH;
 			/* a one-field relay carries its value in value[0] */
@@ -300,7 +298,7 @@ static int path_rows(struct route_problem *p, const struct route_opts *o, double
 					count++;
 				}
 		if (!count)
-			RERR("wall %d holds no grid node", k + 1);
+			ERRF("wall %d holds no grid node", k + 1);
 	}
 	return 0;
 }
@@ -321,7 +319,7 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 		ax[(o->axis - 1) / 2] = (o->axis - 1) % 2 ? -1 : 1;
 	double l = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
 	if (!(l > 1e-9 * (1 + fabs(ax[0]) + fabs(ax[1]) + fabs(ax[2]))))
-		RERR("the surface faces no direction on average: choose the base with --axis");
+		ERRF("the surface faces no direction on average: choose the base with --axis");
 	for (int d = 0; d < 3; d++)
 		ax[d] /= l;
 	rotation_to_z(ax, R);
@@ -337,7 +335,7 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 		const double (*A)[3] = o->affine;
 		double det = A[0][1] * A[1][2] - A[0][2] * A[1][1], ul[2] = {INFINITY, INFINITY}, uh[2] = {-INFINITY, -INFINITY};
 		if (!(fabs(det) > 0))
-			RERR("--base-affine is singular: two fibres would share a base point");
+			ERRF("--base-affine is singular: two fibres would share a base point");
 		for (int i = 0; i < m->nv; i++)
 			for (int d = 0; d < 2; d++)
 				ul[d] = fmin(ul[d], m->uv[2 * i + d]), uh[d] = fmax(uh[d], m->uv[2 * i + d]);
@@ -354,7 +352,7 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 		lo[d] -= o->room, hi[d] += o->room;
 	double ext = fmax(hi[0] - lo[0], hi[1] - lo[1]);
 	if (!(ext > 0))
-		RERR("the surface has no extent across the base");
+		ERRF("the surface has no extent across the base");
 	/* the spacing: given, or the one whose grid has about o->voxels nodes */
 	double h = o->spacing, gap;
 	int M = o->margin;
@@ -376,16 +374,16 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 	if (o->has_base_z) {
 		zb = o->base_z, gap = lo[2] - zb;
 		if (gap < 2 * h)
-			RERR("the base at z = %g meets the surface (its lowest point is at z = %g; the base "
+			ERRF("the base at z = %g meets the surface (its lowest point is at z = %g; the base "
 			     "must be two voxels, %.3g mm, below it)", zb, lo[2], 2 * h);
 	}
 	if (gap < 2 * h)
-		RERR("the base is %.3g mm below the surface, closer than two voxels (%.3g mm): it would "
+		ERRF("the base is %.3g mm below the surface, closer than two voxels (%.3g mm): it would "
 		     "intersect the surface's cells", gap, 2 * h);
 	grid_for(&p->g, lo, hi, zb, h, M);
 	struct route_grid *g = &p->g;
 	if (g->nx < 8 || g->ny < 8 || g->nz < 8)
-		RERR("grid %d x %d x %d is too coarse (8 nodes a side at least): lower --spacing", g->nx, g->ny, g->nz);
+		ERRF("grid %d x %d x %d is too coarse (8 nodes a side at least): lower --spacing", g->nx, g->ny, g->nz);
 	double N = (double)g->nx * g->ny * g->nz;
 	/* before the rows exist: the supernodal factor's fill grows about as 10 N^1.5
 	 * doubles on these grids (8 to 9.3 N^1.5 measured at 10k and 45k voxels, plus
@@ -393,14 +391,14 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 	 * figure from the symbolic factor */
 	double need = 8.0 * 10 * pow(N, 1.5) + 8.0 * 63 * N + ROUTE_BASE_BYTES;
 	if (N > 2e8 || need > o->max_bytes)
-		RERR("a grid of %d x %d x %d = %.0f voxels needs about %.1f GiB (limit %.1f GiB): use a "
+		ERRF("a grid of %d x %d x %d = %.0f voxels needs about %.1f GiB (limit %.1f GiB): use a "
 		     "coarser --spacing", g->nx, g->ny, g->nz, N, need / (1 << 30), o->max_bytes / (1 << 30));
 	p->sample_sep = o->sample_sep;
 	p->energy = o->energy, p->wk = o->wk, p->ws = o->ws, p->layout = o->layout;
 	if (o->has_affine)
 		memcpy(p->affine, o->affine, sizeof p->affine);
 	else if (affine_fit(m, p->affine) < 0 && !o->layout)
-		RERR("the surface's (u, v) does not follow its position over the base: give --base-affine or --base-layout");
+		ERRF("the surface's (u, v) does not follow its position over the base: give --base-affine or --base-layout");
 	if (o->stretch_fit || mean_slopes(m, p->stretch) < 0)
 		for (int fl = 0; fl < 2; fl++)
 			p->stretch[fl][0] = p->affine[fl][1], p->stretch[fl][1] = p->affine[fl][2];

@@ -61,25 +61,23 @@ void pass_to_row(const struct pass *p, double *r)
 	r[9] = p->freq, r[10] = p->align_s, r[11] = p->cure_s;
 }
 
-#define CHK(c, ...) do { if (!(c)) { snprintf(err, errlen, __VA_ARGS__); return -1; } } while (0)
-
 int pass_from_row(const double *r, struct pass *p, char *err, unsigned long errlen)
 {
 	double ln, la;
 	p->kind = (int)r[0];
-	CHK(r[0] == p->kind && p->kind >= SCHED_RESET && p->kind <= SCHED_CURE, "unknown schedule %g", r[0]);
+	ERRF_UNLESS(r[0] == p->kind && p->kind >= SCHED_RESET && p->kind <= SCHED_CURE, "unknown schedule %g", r[0]);
 	memcpy(p->n, r + 1, 3 * sizeof *r);
 	p->intensity = r[4], p->tau = r[5];
 	memcpy(p->a, r + 6, 3 * sizeof *r);
 	p->freq = r[9], p->align_s = r[10], p->cure_s = r[11];
 	ln = sqrt(p->n[0] * p->n[0] + p->n[1] * p->n[1] + p->n[2] * p->n[2]);
 	la = sqrt(p->a[0] * p->a[0] + p->a[1] * p->a[1] + p->a[2] * p->a[2]);
-	CHK(p->kind == SCHED_CURE || (p->intensity > 0 && p->intensity <= 1), "intensity %g is outside (0, 1]", p->intensity);
-	CHK(p->tau >= 0 && p->tau <= 1, "tau %g is outside [0, 1]", p->tau);
-	CHK(p->kind == SCHED_CURE || p->kind == SCHED_RESET || fabs(ln - 1) < 1e-6, "the normal is not a unit vector");
-	CHK(p->kind != SCHED_LINE || fabs(la - 1) < 1e-6, "the tangent is not a unit vector");
-	CHK(p->kind == SCHED_CURE || (p->freq > 0 && p->freq <= 50), "frequency %g Hz is outside (0, 50]", p->freq);
-	CHK(p->align_s >= 0 && p->cure_s >= 0 && p->align_s + p->cure_s <= 3600, "times must be in [0, 3600] s");
+	ERRF_UNLESS(p->kind == SCHED_CURE || (p->intensity > 0 && p->intensity <= 1), "intensity %g is outside (0, 1]", p->intensity);
+	ERRF_UNLESS(p->tau >= 0 && p->tau <= 1, "tau %g is outside [0, 1]", p->tau);
+	ERRF_UNLESS(p->kind == SCHED_CURE || p->kind == SCHED_RESET || fabs(ln - 1) < 1e-6, "the normal is not a unit vector");
+	ERRF_UNLESS(p->kind != SCHED_LINE || fabs(la - 1) < 1e-6, "the tangent is not a unit vector");
+	ERRF_UNLESS(p->kind == SCHED_CURE || (p->freq > 0 && p->freq <= 50), "frequency %g Hz is outside (0, 50]", p->freq);
+	ERRF_UNLESS(p->align_s >= 0 && p->cure_s >= 0 && p->align_s + p->cure_s <= 3600, "times must be in [0, 3600] s");
 	return 0;
 }
 

@@ -15,7 +15,7 @@ void target_width_range(double tilt, double reach, int aniso, double *lo, double
 	*lo = K[LOBE_K_UNALIGNED] - K[LOBE_K_DROP] * reach + K[LOBE_K_TILT] * tilt;
 	*hi = *lo + K[LOBE_K_SPIRAL] * lobe_spiral_step(1);
 	if (aniso)
-		*lo += K[LOBE_K_SPIRAL] * lobe_spiral_step(LINE_MIN_TAU);
+		*lo += K[LOBE_K_SPIRAL] * lobe_spiral_step(LOBE_LINE_MIN_TAU);
 }
 
 /* The spiral threshold whose widening is s of the full spiral widening. */
@@ -23,7 +23,7 @@ static double tau_for_step(double s)
 {
 	double s0 = lobe_spiral_step(0), s1 = lobe_spiral_step(1), tau;
 	s = fmin(fmax(s, s0), s1);
-	tau = 0.3 + 0.03 * log(s / (1 - s));
+	tau = LOBE_SPIRAL_STEP_TAU + LOBE_SPIRAL_STEP_WIDTH * log(s / (1 - s));
 	return fmin(fmax(tau, 0), 1);
 }
 
@@ -48,7 +48,7 @@ int pass_for_target(const struct flake_target *t, double imax, double full_mt, s
 		 * tangent stays in the print plane, the only one measured (3.7.3) */
 		p->kind = SCHED_LINE;
 		target_width_range(tilt, reach, 0, &lo, &hi);
-		p->tau = fmax(LINE_MIN_TAU, tau_for_step((w - lo) / K[LOBE_K_SPIRAL]));
+		p->tau = fmax(LOBE_LINE_MIN_TAU, tau_for_step((w - lo) / K[LOBE_K_SPIRAL]));
 		memcpy(p->a, a, sizeof a);
 	} else if (w <= top) {
 		p->kind = SCHED_CIRCULAR;

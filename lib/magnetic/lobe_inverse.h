@@ -15,8 +15,6 @@ struct flake_target {
 	double phi;     /* radians, in the print plane */
 };
 
-/* The spiral before a line field: the thesis's logo (3.8, Figure 3.25) used tau = 0.45. */
-#define LINE_MIN_TAU 0.45
 /* The weakest alignment level used to widen a lobe: below it flakes barely align. */
 #define TARGET_MIN_INTENSITY 0.1
 

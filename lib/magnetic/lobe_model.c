@@ -18,12 +18,16 @@ void lobe_use(const struct lobe_constants *k) { in_use = *k; }
 
 /* The constants no swatch table fits here, named in every constants file so a user
  * sees what is still read off the thesis or assumed. */
-static const char *const still_assumed[][3] = {
-	{"full_alignment_mT", "9", "thesis 3.5.1 and 3.7.1: the field of the narrowest lobes; saturation above it unmeasured"},
-	{"spiral_step_tau", "0.3", "thesis 3.7.2: the transition; its width 0.03 assumed"},
-	{"rounding_radius_per_tilt", "0.2", "assumed, for the thesis's rounded fits at higher tilts"},
-	{"spiral_darkening", "0.7", "assumed (thesis 3.6.3: darker)"},
-	{"line_min_tau", "0.45", "thesis 3.8: the spiral before a line"}};
+static const struct {
+	const char *name;
+	double value;
+	const char *source;
+} still_assumed[] = {
+	{"full_alignment_mT", LOBE_B_FULL_MT, "thesis 3.5.1 and 3.7.1: the field of the narrowest lobes; saturation above it unmeasured"},
+	{"spiral_step_tau", LOBE_SPIRAL_STEP_TAU, "thesis 3.7.2: the transition; its width 0.03 assumed"},
+	{"rounding_radius_per_tilt", LOBE_ROUNDING_PER_TILT_DEG, "assumed, for the thesis's rounded fits at higher tilts"},
+	{"spiral_darkening", LOBE_SPIRAL_DARKENING, "assumed (thesis 3.6.3: darker)"},
+	{"line_min_tau", LOBE_LINE_MIN_TAU, "thesis 3.8: the spiral before a line"}};
 
 void lobe_constants_write(FILE *fp, const struct lobe_constants *k, int swatches, double rms_deg)
 {
@@ -37,7 +41,7 @@ void lobe_constants_write(FILE *fp, const struct lobe_constants *k, int swatches
 			fprintf(fp, "%s\t%.4f\tassumed: the thesis's reading (the swatches do not vary what it scales)\n",
 			        lobe_constant_name[i], k->v[i]);
 	for (i = 0; i < sizeof still_assumed / sizeof *still_assumed; i++)
-		fprintf(fp, "%s\t%s\tassumed: %s\n", still_assumed[i][0], still_assumed[i][1], still_assumed[i][2]);
+		fprintf(fp, "%s\t%g\tassumed: %s\n", still_assumed[i].name, still_assumed[i].value, still_assumed[i].source);
 }
 
 void lobe_constants_read(const char *path, struct lobe_constants *k)
@@ -64,7 +68,7 @@ void lobe_constants_read(const char *path, struct lobe_constants *k)
 			continue;
 		}
 		for (i = 0; i < sizeof still_assumed / sizeof *still_assumed; i++)
-			if (!strcmp(t.f[0], still_assumed[i][0]))
+			if (!strcmp(t.f[0], still_assumed[i].name))
 				break;
 		if (i == sizeof still_assumed / sizeof *still_assumed)
 			tsv_die(&t, "unknown constant %s", t.f[0]);
@@ -77,7 +81,7 @@ void lobe_constants_read(const char *path, struct lobe_constants *k)
 	tsv_close(&t);
 }
 
-double lobe_spiral_step(double tau) { return 1 / (1 + exp(-(tau - 0.3) / 0.03)); }
+double lobe_spiral_step(double tau) { return 1 / (1 + exp(-(tau - LOBE_SPIRAL_STEP_TAU) / LOBE_SPIRAL_STEP_WIDTH)); }
 
 double lobe_level(double intensity, double full_mt) { return fmin(1, intensity * full_mt / LOBE_B_FULL_MT); }
 
@@ -92,7 +96,7 @@ void lobe_from_pass(const struct pass *p, double full_mt, struct lobe *l)
 	l->width = in_use.v[LOBE_K_UNALIGNED] - in_use.v[LOBE_K_DROP] * lobe_level(p->intensity, full_mt) +
 	           in_use.v[LOBE_K_TILT] * tilt;
 	l->ratio = 1;
-	l->radius = 0.2 * tilt;
+	l->radius = LOBE_ROUNDING_PER_TILT_DEG * tilt;
 	if (p->kind == SCHED_SPIRAL || p->kind == SCHED_LINE) {
 		s = lobe_spiral_step(p->tau);
 		l->width += in_use.v[LOBE_K_SPIRAL] * s;
@@ -104,7 +108,7 @@ void lobe_from_pass(const struct pass *p, double full_mt, struct lobe *l)
 		 * half vector 22.5 degrees off) has axes 2.5 : 1. The lobe's widths take
 		 * the ratio that makes that plot's: along the tangent the lobe at X falls
 		 * by exp(-X / (R b)), across by exp(-X / b), and their quotient is P. */
-		double P = 1 + (in_use.v[LOBE_K_LINE_RATIO] - 1) * lobe_spiral_step(p->tau), r = 0.2 * tilt;
+		double P = 1 + (in_use.v[LOBE_K_LINE_RATIO] - 1) * lobe_spiral_step(p->tau), r = LOBE_ROUNDING_PER_TILT_DEG * tilt;
 		double X = sqrt(LOBE_POLAR_HALF_DEG * LOBE_POLAR_HALF_DEG + r * r) - r, q = 1 - l->width * log(P) / X;
 		l->ratio = q > 1 / LOBE_MAX_RATIO ? 1 / q : LOBE_MAX_RATIO;
 		memcpy(l->t, p->a, sizeof l->t);
@@ -112,7 +116,7 @@ void lobe_from_pass(const struct pass *p, double full_mt, struct lobe *l)
 	/* the same energy in a wider lobe is dimmer */
 	l->amplitude = 9.5 * 9.5 / (l->width * l->width * l->ratio);
 	if (p->kind == SCHED_SPIRAL || p->kind == SCHED_LINE)
-		l->amplitude *= 1 - 0.7 * lobe_spiral_step(p->tau);
+		l->amplitude *= 1 - LOBE_SPIRAL_DARKENING * lobe_spiral_step(p->tau);
 }
 
 double lobe_eval(const struct lobe *l, const double h[3])

@@ -14,6 +14,7 @@
 #include <stdio.h>
 
 #include "field_schedule.h"
+#include "magnet.h"
 
 struct lobe {
 	double n[3];       /* centre direction */
@@ -40,7 +41,17 @@ struct lobe {
 
 /* The field at which the thesis measured its narrowest lobes (3.7.1: 9.5 degrees at
  * its strongest field, 9 mT, 3.5.1): widths are keyed to millitesla through it. */
-#define LOBE_B_FULL_MT 9.0
+#define LOBE_B_FULL_MT THESIS_FULL_FIELD_MT
+
+/* The constants no swatch table fits (each constants file names them, with its
+ * source): the spiral's step in tau (thesis 3.7.2, its width assumed), the
+ * rounding of the lobe per degree of tilt, the spiral's darkening (3.6.3), and the
+ * least tau of a spiral before a line field (3.8: the logo, Figure 3.25, used 0.45). */
+#define LOBE_SPIRAL_STEP_TAU 0.3
+#define LOBE_SPIRAL_STEP_WIDTH 0.03
+#define LOBE_ROUNDING_PER_TILT_DEG 0.2
+#define LOBE_SPIRAL_DARKENING 0.7
+#define LOBE_LINE_MIN_TAU 0.45
 
 /* The constants the width model takes, in use: the thesis's reading above until
  * lobe_use gives others (lobe-fit's, from a user's own swatches). */

@@ -11,6 +11,7 @@
 #include "ofile.h"
 #include "tsv.h"
 #include "util.h"
+#include "vec3.h"
 
 /* The magnets of thesis 3.5.1: iron-core electromagnets, 40 mm across on x and z,
  * 50 mm on y, packed so the four side faces are 20 mm from the centre (the medium
@@ -39,7 +40,7 @@ void perpendicular_basis(const double n[3], double u[3], double v[3])
 	u[0] = t[0] - d * n[0], u[1] = t[1] - d * n[1], u[2] = t[2] - d * n[2];
 	l = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
 	u[0] /= l, u[1] /= l, u[2] /= l;
-	v[0] = n[1] * u[2] - n[2] * u[1], v[1] = n[2] * u[0] - n[0] * u[2], v[2] = n[0] * u[1] - n[1] * u[0];
+	vec3_cross(n, u, v);
 }
 
 /* B (T) at x (mm) of the cylinder magnetised at 1 A/m: two end discs of magnetic
@@ -104,12 +105,9 @@ void magnets_perturb(struct magnet_set *s, double pos_mm, double strength_frac, 
 	}
 }
 
-/* Thesis 3.5.1: after the uniform scaling that keeps every direction within the
- * current (about 40% of the field lost), "our final system achieves fields of 9000
- * uT". The strength per ampere is the one at which the full field of the nominal
- * magnets at their 0.7 A is that 9 mT; the x pair alone then makes more. */
-#define THESIS_FULL_FIELD_MT 9.0
-#define THESIS_IMAX_A 0.7
+/* The strength per ampere is the one at which the full field of the nominal
+ * magnets at THESIS_IMAX_A is THESIS_FULL_FIELD_MT (magnet.h); the x pair alone
+ * then makes more. */
 
 static void simulate_at(struct calibration *cal, const struct magnet_set *s, double mpa, double half, double step);
 
@@ -372,7 +370,7 @@ void field_normal_error(const struct calibration *eval, const struct field_fit *
 			double a[3], b[3], w[3], err;
 			field_at(eval, p, cu, a);
 			field_at(eval, p, cv, b);
-			w[0] = a[1] * b[2] - a[2] * b[1], w[1] = a[2] * b[0] - a[0] * b[2], w[2] = a[0] * b[1] - a[1] * b[0];
+			vec3_cross(a, b, w);
 			err = angle_deg(w, nn);
 			err = fmin(err, 180 - err);
 			sum += err;

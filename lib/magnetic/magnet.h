@@ -49,8 +49,14 @@ void magnets_perturb(struct magnet_set *s, double pos_mm, double strength_frac, 
 #define TOL_POSITION_MM 1.0
 #define TOL_STRENGTH_FRAC 0.05
 #define TOL_TILT_DEG 2.0
-/* Magnetisation per ampere of the nominal magnets (their full field at 0.7 A is the
- * thesis's 9 mT), for magnet_field. */
+/* Thesis 3.5.1: after the uniform scaling that keeps every direction within the
+ * current (about 40% of the field lost), "our final system achieves fields of 9000
+ * uT", at the thesis's 0.7 A. Defined here once: the lobe model keys its widths to
+ * the same field, and field-plan's --imax defaults to the same current. */
+#define THESIS_FULL_FIELD_MT 9.0
+#define THESIS_IMAX_A 0.7
+/* Magnetisation per ampere of the nominal magnets (their full field at
+ * THESIS_IMAX_A is THESIS_FULL_FIELD_MT), for magnet_field. */
 double magnet_strength_per_A(void);
 /* Magnet m of s at 1 A, at x (mm): B in mT. mpa: magnet_strength_per_A(). */
 void magnet_field(const struct magnet_set *s, int m, double mpa, const double x[3], double B_mT[3]);

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "brdf.h"
+#include "util.h"
 
 static const char *names[] = {"lambert", "ward", "phong", "ggx", "abc"};
 
@@ -29,27 +30,25 @@ double fresnel_dielectric(double c, double ior)
 	return 0.5 * a * a * (1 + b * b);
 }
 
-#define CHK(cond, ...) do { if (!(cond)) { snprintf(err, errlen, __VA_ARGS__); return -1; } } while (0)
-
 int brdf_check(const struct brdf *b, char *err, unsigned long errlen)
 {
 	int c;
 	for (c = 0; c < 3; c++) {
-		CHK(isfinite(b->kd[c]) && b->kd[c] >= 0, "kd must be finite and >= 0");
-		CHK(isfinite(b->ks[c]) && b->ks[c] >= 0, "ks must be finite and >= 0");
-		CHK(isfinite(b->f0[c]) && b->f0[c] >= 0 && b->f0[c] <= 1, "f0 must be in [0, 1]");
-		CHK(isfinite(b->A[c]) && b->A[c] >= 0, "A must be finite and >= 0");
+		ERRF_UNLESS(isfinite(b->kd[c]) && b->kd[c] >= 0, "kd must be finite and >= 0");
+		ERRF_UNLESS(isfinite(b->ks[c]) && b->ks[c] >= 0, "ks must be finite and >= 0");
+		ERRF_UNLESS(isfinite(b->f0[c]) && b->f0[c] >= 0 && b->f0[c] <= 1, "f0 must be in [0, 1]");
+		ERRF_UNLESS(isfinite(b->A[c]) && b->A[c] >= 0, "A must be finite and >= 0");
 	}
 	if (b->model == BRDF_WARD || b->model == BRDF_GGX)
-		CHK(isfinite(b->alpha) && b->alpha > 0, "roughness alpha must be finite and > 0 (got %g)", b->alpha);
+		ERRF_UNLESS(isfinite(b->alpha) && b->alpha > 0, "roughness alpha must be finite and > 0 (got %g)", b->alpha);
 	if (b->model == BRDF_PHONG)
-		CHK(isfinite(b->n) && b->n >= 0, "Phong exponent n must be finite and >= 0");
+		ERRF_UNLESS(isfinite(b->n) && b->n >= 0, "Phong exponent n must be finite and >= 0");
 	if (b->model == BRDF_ABC) {
-		CHK(isfinite(b->B) && b->B >= 0, "B must be finite and >= 0");
-		CHK(isfinite(b->C) && b->C > 0, "C must be finite and > 0");
+		ERRF_UNLESS(isfinite(b->B) && b->B >= 0, "B must be finite and >= 0");
+		ERRF_UNLESS(isfinite(b->C) && b->C > 0, "C must be finite and > 0");
 	}
 	if (b->model == BRDF_ABC || (b->model == BRDF_GGX && b->fresnel == FRESNEL_EXACT))
-		CHK(isfinite(b->ior) && b->ior > 1, "index of refraction must be > 1");
+		ERRF_UNLESS(isfinite(b->ior) && b->ior > 1, "index of refraction must be > 1");
 	return 0;
 }
 

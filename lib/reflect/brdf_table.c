@@ -39,8 +39,6 @@ static int num(const char *s, double *v)
 	return end != s && !*end && errno != ERANGE;
 }
 
-#define PERR(...) do { snprintf(err, errlen, __VA_ARGS__); return -1; } while (0)
-
 int brdf_set_param(struct brdf *b, const char *key, const char *value, char *err, unsigned long errlen)
 {
 	char base[16];
@@ -50,16 +48,16 @@ int brdf_set_param(struct brdf *b, const char *key, const char *value, char *err
 	if (!strcmp(key, "fresnel")) {
 		if (!strcmp(value, "schlick")) b->fresnel = FRESNEL_SCHLICK;
 		else if (!strcmp(value, "exact")) b->fresnel = FRESNEL_EXACT;
-		else PERR("fresnel must be schlick or exact, not '%s'", value);
+		else ERRF("fresnel must be schlick or exact, not '%s'", value);
 		return 0;
 	}
 	if (kl > 2 && kl < sizeof base && key[kl - 2] == '_' && strchr("rgb", key[kl - 1])) {
 		memcpy(base, key, kl - 2);
 		base[kl - 2] = '\0';
 		if (!(p = vec_param(b, base)))
-			PERR("unknown parameter '%s'", key);
+			ERRF("unknown parameter '%s'", key);
 		if (!num(value, &v[0]))
-			PERR("%s: '%s' is not a number", key, value);
+			ERRF("%s: '%s' is not a number", key, value);
 		p[strchr("rgb", key[kl - 1]) - "rgb"] = v[0];
 		return 0;
 	}
@@ -68,23 +66,23 @@ int brdf_set_param(struct brdf *b, const char *key, const char *value, char *err
 		for (t = strtok_r(copy, ",", &save); t && n < 4; t = strtok_r(NULL, ",", &save))
 			if (n == 3 || !num(t, &v[n++])) {
 				free(copy);
-				PERR("%s: '%s' is not one or three numbers", key, value);
+				ERRF("%s: '%s' is not one or three numbers", key, value);
 			}
 		free(copy);
 		if (n != 1 && n != 3)
-			PERR("%s: '%s' is not one or three numbers", key, value);
+			ERRF("%s: '%s' is not one or three numbers", key, value);
 		for (c = 0; c < 3; c++)
 			p[c] = v[n == 1 ? 0 : c];
 		return 0;
 	}
 	if (!num(value, &v[0]))
-		PERR("%s: '%s' is not a number", key, value);
+		ERRF("%s: '%s' is not a number", key, value);
 	if (!strcmp(key, "alpha")) b->alpha = v[0];
 	else if (!strcmp(key, "n")) b->n = v[0];
 	else if (!strcmp(key, "B")) b->B = v[0];
 	else if (!strcmp(key, "C")) b->C = v[0];
 	else if (!strcmp(key, "ior")) b->ior = v[0];
-	else PERR("unknown parameter '%s'", key);
+	else ERRF("unknown parameter '%s'", key);
 	return 0;
 }
 

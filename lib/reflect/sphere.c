@@ -9,6 +9,7 @@
 #include "latlong.h"
 #include "sphere.h"
 #include "util.h"
+#include "vec3.h"
 
 void camera_frame(const double v[3], double f[9])
 {
@@ -19,7 +20,7 @@ void camera_frame(const double v[3], double f[9])
 	u[0] = up[0] - d * v[0], u[1] = up[1] - d * v[1], u[2] = up[2] - d * v[2];
 	len = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
 	u[0] /= len, u[1] /= len, u[2] /= len;
-	r[0] = u[1] * v[2] - u[2] * v[1], r[1] = u[2] * v[0] - u[0] * v[2], r[2] = u[0] * v[1] - u[1] * v[0];
+	vec3_cross(u, v, r);
 	memcpy(f, r, sizeof r);
 	memcpy(f + 3, u, sizeof u);
 	memcpy(f + 6, v, 3 * sizeof *v);

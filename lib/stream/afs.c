@@ -394,8 +394,6 @@ static int split(char *s, char **fld, int max)
 	return s ? -1 : n;
 }
 
-#define PERR(...) do { snprintf(err, errlen, __VA_ARGS__); return -1; } while (0)
-
 static int parse_header(char *text, size_t len, struct afs_frame *f, char *err, size_t errlen)
 {
 	char *line = text, *nl, *fld[8];
@@ -405,9 +403,9 @@ static int parse_header(char *text, size_t len, struct afs_frame *f, char *err, 
 	memset(f, 0, sizeof *f);
 	f->type = -1;
 	if (len == 0 || text[len - 1] != '\n')
-		PERR("header text does not end in a newline");
+		ERRF("header text does not end in a newline");
 	if (memchr(text, '\0', len))
-		PERR("header text contains a NUL byte");
+		ERRF("header text contains a NUL byte");
 	while (line < text + len) {
 		nl = strchr(line, '\n');
 		*nl = '\0';
@@ -415,12 +413,12 @@ static int parse_header(char *text, size_t len, struct afs_frame *f, char *err, 
 		if (!strncmp(line, "meta ", 5)) {
 			char *key = line + 5, *eq = strchr(key, '='), *v, *o;
 			if (!eq)
-				PERR("header line %d: meta without '='", lineno);
+				ERRF("header line %d: meta without '='", lineno);
 			*eq = '\0';
 			if (!key_ok(key))
-				PERR("header line %d: bad meta key '%s'", lineno, key);
+				ERRF("header line %d: bad meta key '%s'", lineno, key);
 			if (afs_meta_get(f, key))
-				PERR("header line %d: meta key '%s' repeated", lineno, key);
+				ERRF("header line %d: meta key '%s' repeated", lineno, key);
 			for (v = o = eq + 1; *v; v++) {
 				if (*v != '\\') {
 					*o++ = *v;
@@ -432,7 +430,7 @@ static int parse_header(char *text, size_t len, struct afs_frame *f, char *err, 
 				else if (*v == 'n')
 					*o++ = '\n';
 				else
-					PERR("header line %d: bad escape in meta '%s'", lineno, key);
+					ERRF("header line %d: bad escape in meta '%s'", lineno, key);
 			}
 			*o = '\0';
 			afs_meta_set(f, key, eq + 1);
@@ -441,25 +439,25 @@ static int parse_header(char *text, size_t len, struct afs_frame *f, char *err, 
 			char *p = line + 7, *sp;
 			struct afs_axis *ax = NULL;
 			if (stage > 3 || stage < 2)
-				PERR("header line %d: labels out of order", lineno);
+				ERRF("header line %d: labels out of order", lineno);
 			sp = strchr(p, ' ');
 			if (!sp)
-				PERR("header line %d: labels without values", lineno);
+				ERRF("header line %d: labels without values", lineno);
 			*sp = '\0';
 			for (i = 0; i < f->naxes; i++)
 				if (!strcmp(f->axis[i].name, p))
 					ax = &f->axis[i];
 			if (!ax)
-				PERR("header line %d: labels for unknown axis '%s'", lineno, p);
+				ERRF("header line %d: labels for unknown axis '%s'", lineno, p);
 			if (ax->labels)
-				PERR("header line %d: labels for axis '%s' repeated", lineno, p);
+				ERRF("header line %d: labels for axis '%s' repeated", lineno, p);
 			ax->labels = xcalloc((size_t)ax->count, sizeof *ax->labels);
 			for (j = 0, p = sp + 1; j < ax->count; j++) {
 				sp = strchr(p, ' ');
 				if (sp)
 					*sp = '\0';
 				if (!label_ok(p))
-					PERR("header line %d: bad label '%.64s' on axis '%s'", lineno, p, ax->name);
+					ERRF("header line %d: bad label '%.64s' on axis '%s'", lineno, p, ax->name);
 				ax->labels[j] = xstrdup(p);
 				if (!sp) {
 					j++;
@@ -468,55 +466,55 @@ static int parse_header(char *text, size_t len, struct afs_frame *f, char *err, 
 				p = sp + 1;
 			}
 			if (j != ax->count || sp)
-				PERR("header line %d: axis '%s' has %lld entries but %s labels", lineno,
+				ERRF("header line %d: axis '%s' has %lld entries but %s labels", lineno,
 				     ax->name, (long long)ax->count, sp ? "more" : "fewer");
 			stage = 3;
 		} else {
 			n = split(line, fld, 6);
 			if (n < 0)
-				PERR("header line %d: too many fields", lineno);
+				ERRF("header line %d: too many fields", lineno);
 			if (!strcmp(fld[0], "kind") && n == 2 && stage == 0) {
 				if (!name_ok(fld[1], 1, 0))
-					PERR("header line %d: bad kind name '%s'", lineno, fld[1]);
+					ERRF("header line %d: bad kind name '%s'", lineno, fld[1]);
 				strcpy(f->kind, fld[1]);
 				stage = 1;
 			} else if (!strcmp(fld[0], "type") && n == 2 && stage == 1) {
 				if ((f->type = afs_type_parse(fld[1])) < 0)
-					PERR("header line %d: unknown element type '%s'", lineno, fld[1]);
+					ERRF("header line %d: unknown element type '%s'", lineno, fld[1]);
 				stage = 2;
 			} else if (!strcmp(fld[0], "axis") && (n == 3 || n == 6) && stage == 2) {
 				struct afs_axis *ax;
 				int64_t cnt;
 				if (f->naxes == AFS_MAX_AXES)
-					PERR("header line %d: more than %d axes", lineno, AFS_MAX_AXES);
+					ERRF("header line %d: more than %d axes", lineno, AFS_MAX_AXES);
 				if (!name_ok(fld[1], 0, 1))
-					PERR("header line %d: bad axis name '%s'", lineno, fld[1]);
+					ERRF("header line %d: bad axis name '%s'", lineno, fld[1]);
 				if (afs_axis_index(f, fld[1]) >= 0)
-					PERR("header line %d: axis '%s' repeated", lineno, fld[1]);
+					ERRF("header line %d: axis '%s' repeated", lineno, fld[1]);
 				if (!count_of(fld[2], &cnt))
-					PERR("header line %d: axis '%s': count '%s' is not in [1, 2^31-1]",
+					ERRF("header line %d: axis '%s': count '%s' is not in [1, 2^31-1]",
 					     lineno, fld[1], fld[2]);
 				ax = afs_add_axis(f, fld[1], cnt);
 				if (n == 6) {
 					for (i = 1; i < 4 && strcmp(fld[3], sampling_names[i]); i++)
 						;
 					if (i == 4)
-						PERR("header line %d: unknown sampling '%s'", lineno, fld[3]);
+						ERRF("header line %d: unknown sampling '%s'", lineno, fld[3]);
 					if (!number(fld[4], &ax->a) || !number(fld[5], &ax->b))
-						PERR("header line %d: axis '%s': sampling bounds are not finite numbers",
+						ERRF("header line %d: axis '%s': sampling bounds are not finite numbers",
 						     lineno, fld[1]);
 					if (i == AFS_REGULAR && !(ax->b > 0))
-						PERR("header line %d: axis '%s': regular step must be > 0", lineno, fld[1]);
+						ERRF("header line %d: axis '%s': regular step must be > 0", lineno, fld[1]);
 					ax->sampling = i;
 				}
 			} else {
-				PERR("header line %d: unexpected '%.40s'", lineno, fld[0]);
+				ERRF("header line %d: unexpected '%.40s'", lineno, fld[0]);
 			}
 		}
 		line = nl + 1;
 	}
 	if (stage < 2 || f->naxes == 0)
-		PERR("header lacks %s", stage == 0 ? "kind" : stage == 1 ? "type" : "axes");
+		ERRF("header lacks %s", stage == 0 ? "kind" : stage == 1 ? "type" : "axes");
 	return 0;
 }
 

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "afs.h"
+#include "util.h"
 
 #define T(x) (1u << (x))
 #define FLOATS (T(AFS_F32) | T(AFS_F64))
@@ -41,22 +42,20 @@ static const struct afs_kind *find(const char *name)
 	return NULL;
 }
 
-#define KERR(...) do { snprintf(err, errlen, __VA_ARGS__); return -1; } while (0)
-
 int afs_kind_check(const struct afs_frame *f, char *err, size_t errlen)
 {
 	const struct afs_kind *k = find(f->kind);
 	int i;
 	if (!k)
-		KERR("unknown kind '%s'", f->kind);
+		ERRF("unknown kind '%s'", f->kind);
 	if (f->type < 0 || f->type > AFS_U8 || !(k->types & T(f->type)))
-		KERR("kind %s does not allow element type %s", f->kind,
+		ERRF("kind %s does not allow element type %s", f->kind,
 		     f->type >= 0 && f->type <= AFS_U8 ? afs_type_name(f->type) : "?");
 	if (f->naxes != k->naxes)
-		KERR("kind %s needs %d axes, frame has %d", f->kind, k->naxes, f->naxes);
+		ERRF("kind %s needs %d axes, frame has %d", f->kind, k->naxes, f->naxes);
 	for (i = 0; i < k->naxes; i++)
 		if (strcmp(f->axis[i].name, k->axes[i]))
-			KERR("kind %s: axis %d is '%s', expected '%s'", f->kind, i + 1,
+			ERRF("kind %s: axis %d is '%s', expected '%s'", f->kind, i + 1,
 			     f->axis[i].name, k->axes[i]);
 	if (k->rules & ANGLE_THETA)
 		for (i = 0; i < k->naxes; i++) {
@@ -64,31 +63,31 @@ int afs_kind_check(const struct afs_frame *f, char *err, size_t errlen)
 			if (strncmp(ax->name, "theta_", 6))
 				continue;
 			if (ax->sampling != AFS_UNIFORM && ax->sampling != AFS_MIDPOINT)
-				KERR("kind %s: axis %s needs uniform or midpoint sampling", f->kind, ax->name);
+				ERRF("kind %s: axis %s needs uniform or midpoint sampling", f->kind, ax->name);
 			if (ax->a < 0 || ax->b > M_PI / 2 + 1e-12 || !(ax->a < ax->b))
-				KERR("kind %s: axis %s must sample within [0, pi/2]", f->kind, ax->name);
+				ERRF("kind %s: axis %s must sample within [0, pi/2]", f->kind, ax->name);
 		}
 	if (k->rules & RGB) {
 		const struct afs_axis *ax = &f->axis[2];
 		if (ax->count != 3 || !ax->labels || strcmp(ax->labels[0], "R") ||
 		    strcmp(ax->labels[1], "G") || strcmp(ax->labels[2], "B"))
-			KERR("kind %s: channel axis must be 3 labelled R G B", f->kind);
+			ERRF("kind %s: channel axis must be 3 labelled R G B", f->kind);
 	}
 	if ((k->rules & NEED_LABELS0) && !f->axis[0].labels)
-		KERR("kind %s: axis %s needs labels", f->kind, f->axis[0].name);
+		ERRF("kind %s: axis %s needs labels", f->kind, f->axis[0].name);
 	if (k->rules & REGULAR3)
 		for (i = 0; i < 3; i++)
 			if (f->axis[i].sampling != AFS_REGULAR)
-				KERR("kind %s: axis %s needs regular sampling (origin, step)", f->kind,
+				ERRF("kind %s: axis %s needs regular sampling (origin, step)", f->kind,
 				     f->axis[i].name);
 	if (k->rules & POLY) {
 		const struct afs_axis *ax = &f->axis[1];
 		static const char *need[] = {"line", "x", "y", "z"};
 		if (ax->count < 4 || !ax->labels)
-			KERR("kind polylines: channel axis needs labels line x y z ...");
+			ERRF("kind polylines: channel axis needs labels line x y z ...");
 		for (i = 0; i < 4; i++)
 			if (strcmp(ax->labels[i], need[i]))
-				KERR("kind polylines: channel %d is '%s', expected '%s'", i + 1,
+				ERRF("kind polylines: channel %d is '%s', expected '%s'", i + 1,
 				     ax->labels[i], need[i]);
 	}
 	return 0;
@@ -104,10 +103,10 @@ int afs_kind_check_values(const struct afs_frame *f, const void *buf, size_t n,
 	for (i = 0; i < n; i++) {
 		double v = f->type == AFS_F32 ? ((const float *)buf)[i] : ((const double *)buf)[i];
 		if (!isfinite(v))
-			KERR("%s in payload (kind %s allows only finite values)",
+			ERRF("%s in payload (kind %s allows only finite values)",
 			     isnan(v) ? "NaN" : "infinity", f->kind);
 		if ((k->rules & NONNEG) && v < 0)
-			KERR("negative value %g in payload (kind %s allows only values >= 0)", v, f->kind);
+			ERRF("negative value %g in payload (kind %s allows only values >= 0)", v, f->kind);
 	}
 	return 0;
 }

@@ -18,6 +18,14 @@ _Noreturn void usage_die(const char *fmt, ...) __attribute__((format(printf, 1, 
 /* A closed pipe downstream is not an error worth a message: leave quietly. */
 _Noreturn void die_io(const char *name, const char *what);
 
+/* Library functions report an error as -1 with its message in the caller's
+ * buffer (err, errlen in scope): ERRF formats it and returns, ERRF_UNLESS does so
+ * unless COND holds (a requirement, as assert states one), ERRF_GOTO formats it and
+ * jumps to LABEL to free what was taken. */
+#define ERRF(...) do { snprintf(err, errlen, __VA_ARGS__); return -1; } while (0)
+#define ERRF_UNLESS(cond, ...) do { if (!(cond)) ERRF(__VA_ARGS__); } while (0)
+#define ERRF_GOTO(label, ...) do { snprintf(err, errlen, __VA_ARGS__); goto label; } while (0)
+
 void *xmalloc(size_t n);
 void *xcalloc(size_t n, size_t size);
 void *xreallocarray(void *p, size_t n, size_t size);

@@ -48,7 +48,7 @@ START_TEST(target_round_trip)
 				if (ia) {
 					/* after its spiral: a polar plot of 2.5 : 1 facing up (tilted
 					 * lobes only near it), the tangent in the print plane */
-					ck_assert(p.tau >= LINE_MIN_TAU);
+					ck_assert(p.tau >= LOBE_LINE_MIN_TAU);
 					if (it == 0)
 						ck_assert_double_eq_tol(polar_ratio(&l), 2.5, 0.02);
 					ck_assert_double_eq_tol(p.a[0], cos(t.phi), 1e-12);
