@@ -48,6 +48,7 @@ static void read_profile(const char *path, struct env *e)
 
 int main(int argc, char **argv)
 {
+	char err[512];
 	static const struct option longopts[] = {
 		COMMON_LONGOPTS, {"env", required_argument, 0, O_ENV}, {"profile", required_argument, 0, O_PROFILE},
 		{"map", required_argument, 0, O_MAP}, {"axis", required_argument, 0, O_AXIS},
@@ -83,7 +84,9 @@ int main(int argc, char **argv)
 	if (optind < argc)
 		usage_die("unexpected argument '%s'", argv[optind]);
 	if (spectrum) {
-		float *rgb = latlong_read(spectrum, &w, &h);
+		float *rgb = latlong_read(spectrum, &w, &h, err, sizeof err);
+		if (!rgb)
+			die("%s", err);
 		double *en = xmalloc(((size_t)lmax + 1) * sizeof *en);
 		latlong_sh_energy(rgb, w, h, lmax, en);
 		printf("l\tenergy\tper_coefficient\n");
@@ -101,7 +104,9 @@ int main(int argc, char **argv)
 	else if (profile)
 		read_profile(profile, &e);
 	else {
-		float *rgb = latlong_read(map, &w, &h);
+		float *rgb = latlong_read(map, &w, &h, err, sizeof err);
+		if (!rgb)
+			die("%s", err);
 		int nb = 2 * h < 720 ? 2 * h : 720;
 		double *th = xmalloc((size_t)nb * sizeof *th), *v = xmalloc((size_t)nb * sizeof *v);
 		len = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);

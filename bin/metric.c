@@ -12,6 +12,7 @@
 #include "svbrdf.h"
 #include "correlation.h"
 #include "util.h"
+#include "vec3.h"
 
 enum { O_METRIC = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_P, O_CORRELATE, O_PIXELS };
 
@@ -196,7 +197,12 @@ int main(int argc, char **argv)
 
 	if (map) {
 		int npix;
-		double *R = sphere_matrix_map(map, view, size, &sa.f.axis[1], &npix);
+		char err[512];
+		if (!(vec3_norm(view) > 0))
+			usage_die("--view must not be zero");
+		double *R = sphere_matrix_map(map, view, size, &sa.f.axis[1], &npix, err, sizeof err);
+		if (!R)
+			die("%s", err);
 		metric_init_matrix(&m, kind, p, npix, &sa.f.axis[1], R);
 	} else {
 		metric_setup(&m, mname, p, angular, &sa.f.axis[1], argv[optind]);

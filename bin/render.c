@@ -18,6 +18,7 @@
 #include "sphere.h"
 #include "picture.h"
 #include "util.h"
+#include "vec3.h"
 
 enum { O_ENV = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_COLUMNS, O_EXPOSURE, O_TONEMAP, O_NOLABELS, O_SHAPE, O_ERRMAP };
 
@@ -178,7 +179,11 @@ int main(int argc, char **argv)
 	}
 
 	if (map) {
-		double *R = sphere_matrix_map(map, view, S, &f.axis[1], &npix);
+		if (!(vec3_norm(view) > 0))
+			usage_die("--view must not be zero");
+		double *R = sphere_matrix_map(map, view, S, &f.axis[1], &npix, err, sizeof err);
+		if (!R)
+			die("%s", err);
 		metric_init_matrix(&m, METRIC_THESIS, 4, npix, &f.axis[1], R);
 	} else {
 		/* the radially symmetric case renders theta_o rows, looked up per pixel */

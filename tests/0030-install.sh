@@ -118,6 +118,36 @@ ok $? "a program calling the gamut and routing functions links with pkg-config's
 is "$("$T/g" "$T/plane.obj" 2> "$T/g.log" | tr '\n' ' ')" "0.2500 0.7500 agree 0e+00 " \
 	"it finds the mixture of two inks and CHOLMOD and IPOPT agree on the plane's u"
 [ -s "$T/g.log" ] && sed 's/^/# /' "$T/g.log" | head -5
+# A library call given bad input returns an error and its caller goes on (the
+# library never ends the process): latlong_read on a square map, on a missing file,
+# and then on a good one.
+cat > "$T/l.c" <<'C'
+#include <stdio.h>
+#include <stdlib.h>
+#include <latlong.h>
+int main(int argc, char **argv)
+{
+	char err[256];
+	int w, h;
+	for (int i = 1; i < argc; i++) {
+		float *rgb = latlong_read(argv[i], &w, &h, err, sizeof err);
+		if (rgb)
+			printf("read %d x %d\n", w, h), free(rgb);
+		else
+			printf("refused: %s\n", err);
+	}
+	puts("went on");
+	return 0;
+}
+C
+$PY "$TOP/tests/mkmaps.py" exr "$T/square.exr" 2 2 none 0.5,0.3,0.1
+$PY "$TOP/tests/mkmaps.py" exr "$T/latlong.exr" 4 2 none 0.5,0.3,0.1
+cc -o "$T/l" "$T/l.c" $flags 2> "$T/cc.log" && "$T/l" "$T/square.exr" "$T/missing.exr" "$T/latlong.exr" > "$T/l.out" 2>&1
+ok $? "a program reading lat-long maps through the installed library runs to its end"
+is "$(sed -n 1p "$T/l.out")" "refused: $T/square.exr: 2 x 2 is not a lat-long map (width must be twice the height)" \
+	"a square map: an error returned, with the library's one-line message"
+like "$(sed -n 2p "$T/l.out")" "^refused: $T/missing.exr: " "a missing file: an error returned"
+is "$(sed -n '3,$p' "$T/l.out" | tr '\n' ' ')" "read 4 x 2 went on " "and the program goes on to read a good map"
 # OpenImageIO is opened on a program's first image, from the program's own tree
 # (lib/common/image_oiio_load.c); no program links it, so those that write no image
 # do not load its 260 libraries

@@ -264,4 +264,14 @@ done
 err=$(pbr-svbrdf --base-color "$T/ramp.png" --metallic 0 --roughness 0.5 --max-memory 1e-6 -o "$T/big.afs" 2>&1)
 is "$?:$(ls "$T" | grep -c '^big.afs')" "1:0" "--max-memory: exit 1 and no output"
 like "$err" "^pbr-svbrdf: $T/ramp.png: bands of 32 rows of 64 pixels over 8 basis materials need about [0-9.e-]+ GiB, above --max-memory 1e-06 GiB$" "and the message says how much"
+# A map that is no lat-long map: each program that reads one says so in one line
+$PY "$TOP/tests/mkmaps.py" exr "$T/sq.exr" 2 2 none 0.5,0.3,0.1
+rho-sample -q --model lambert --kd 0.5 -o "$T/lam1.afs"
+for cmd in "env-precompute --like $T/lam1.afs --map" "render -o $T/sq.png --map" "metric -o $T/sq.afs --map" "env-precompute --spectrum"; do
+	# shellcheck disable=SC2086
+	err=$($cmd "$T/sq.exr" $(case $cmd in env-precompute*) ;; *) echo "$T/lam1.afs" ;; esac) 2>&1 > /dev/null)
+	is "$?:$err" "1:${cmd%% *}: $T/sq.exr: 2 x 2 is not a lat-long map (width must be twice the height)" "${cmd%% *} refuses a square map"
+done
+err=$(render --map "$T/sq.exr" --view 0,0,0 -o "$T/sq.png" "$T/lam1.afs" 2>&1)
+is "$?:$(echo "$err" | head -1)" "2:render: --view must not be zero" "render --view 0,0,0 is a usage error"
 done_testing

@@ -2,11 +2,12 @@
  * zenith (+z), column x at azimuth 2 pi (x + 1/2) / W from +x towards +y. */
 #ifndef APPFAB_LATLONG_H
 #define APPFAB_LATLONG_H
+#include <stddef.h>
 
-/* Reads a lat-long EXR, dying with a one-line message when it is unreadable, not
- * 2:1, or holds NaN or infinities. Negative values (ringing from the map's filtering;
- * blender-data's maps have some) are set to 0. */
-float *latlong_read(const char *path, int *w, int *h);
+/* Reads a lat-long EXR; NULL, with "PATH: what is wrong" in err, when it is
+ * unreadable, not 2:1, or holds NaN or infinities. Negative values (ringing from the
+ * map's filtering; blender-data's maps have some) are set to 0. */
+float *latlong_read(const char *path, int *w, int *h, char *err, size_t errlen);
 void latlong_dir(int x, int y, int w, int h, double d[3]);
 double latlong_solid_angle(int y, int w, int h);
 /* Rec. 709 luminance of linear RGB. */

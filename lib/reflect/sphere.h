@@ -19,9 +19,9 @@ void sphere_normal(int S, int col, int row, const double frame[9], double n[3]);
 double *sphere_matrix_latlong(const float *rgb, int w, int h, int maxw, const double view[3],
                               int S, const struct afs_axis *theta_h, int *npix);
 
-/* The same from a lat-long EXR file, the view normalised in place (a zero view is a
- * usage error); dies with a one-line message when the map cannot be read. */
-double *sphere_matrix_map(const char *path, double view[3], int S, const struct afs_axis *theta_h,
-                          int *npix);
+/* The same from a lat-long EXR file, the view (not zero) normalised in place; NULL,
+ * with the message in err, when the map cannot be read. */
+double *sphere_matrix_map(const char *path, double view[3], int S, const struct afs_axis *theta_h, int *npix,
+                          char *err, size_t errlen);
 
 #endif
