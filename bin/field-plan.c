@@ -218,8 +218,8 @@ int main(int argc, char **argv)
 		memset(&p, 0, sizeof p);
 		p.kind = SCHED_CURE, p.cure_s = final, p.freq = freq;
 		pass_to_row(&p, plan + (size_t)(nt + 1) * PLAN_CHANNELS);
-		if (predicted)
-			plan_predict_picture(predicted, &im, label, plan, fit.scale);
+		if (predicted && plan_predict_picture(predicted, &im, label, plan, fit.scale, err, sizeof err) < 0)
+			die("%s", err);
 	}
 	afs_frame_init(&f, "field-plan", AFS_F64);
 	afs_add_axis(&f, "pass", np);

@@ -27,7 +27,7 @@ static size_t chunk(unsigned char *out, const char *type, const unsigned char *d
 	return n + 12;
 }
 
-unsigned char *png_encode(int w, int h, int nch, const unsigned char *px, size_t *len)
+unsigned char *png_encode(int w, int h, int nch, const unsigned char *px, size_t *len, char *err, size_t errlen)
 {
 	static const unsigned char sig[8] = {137, 'P', 'N', 'G', '\r', '\n', 26, '\n'};
 	static const unsigned char colour[5] = {0, 0, 4, 2, 6};
@@ -39,9 +39,10 @@ unsigned char *png_encode(int w, int h, int nch, const unsigned char *px, size_t
 		f[(row + 1) * y] = 0;
 		memcpy(f + (row + 1) * y + 1, px + row * y, row);
 	}
-	if (compress2(z, &zn, f, (uLong)raw, 6) != Z_OK)
-		die("png_encode: zlib failed on a %d x %d image", w, h);
+	int zr = compress2(z, &zn, f, (uLong)raw, 6);
 	free(f);
+	if (zr != Z_OK)
+		return free(z), snprintf(err, errlen, "png_encode: zlib failed on a %d x %d image", w, h), NULL;
 	be32(ihdr, (uint32_t)w), be32(ihdr + 4, (uint32_t)h);
 	ihdr[8] = 8, ihdr[9] = colour[nch], ihdr[10] = ihdr[11] = ihdr[12] = 0;
 	out = xmalloc(8 + 25 + zn + 12 + 12);

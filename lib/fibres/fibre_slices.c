@@ -114,7 +114,9 @@ static int emit(struct sink *k, int l, double z, int W, int H, const unsigned ch
 	size_t len;
 	for (size_t c = 0; c < n; c++)
 		memcpy(k->px + 4 * c, rgba[cls[c]], 4);
-	unsigned char *png = png_encode(W, H, 4, k->px, &len);
+	unsigned char *png = png_encode(W, H, 4, k->px, &len, err, errlen);
+	if (!png)
+		return -1;
 	snprintf(name, sizeof name, "layer_%d.png", l);
 	zip_add(&k->z, name, png, len);
 	free(png);

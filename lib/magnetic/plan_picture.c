@@ -10,13 +10,13 @@
 /* The planned print under point lights (elevations 30, 50, 70 degrees down the rows,
  * azimuths 0, 90, 180, 270 across), seen from above: a picture of the model of
  * lib/magnetic/lobe_model.h, fitted to reported figures, not a measurement. */
-void plan_predict_picture(const char *path, const struct target_image *im, const int *label, const double *plan,
-                          double full_mt)
+int plan_predict_picture(const char *path, const struct target_image *im, const int *label, const double *plan,
+                         double full_mt, char *err, size_t errlen)
 {
 	static const double elev[3] = {30, 50, 70}, azim[4] = {0, 90, 180, 270};
 	int W = im->w, H = im->h, pad = 4, GW = 4 * (W + pad) + pad, GH = 3 * (H + pad) + pad, i, j, x, y;
 	float *px = xcalloc((size_t)GW * GH * 3, sizeof *px);
-	char err[256];
+	char werr[256];
 	for (i = 0; i < 3; i++)
 		for (j = 0; j < 4; j++) {
 			double e = elev[i] * M_PI / 180, a = azim[j] * M_PI / 180;
@@ -34,7 +34,9 @@ void plan_predict_picture(const char *path, const struct target_image *im, const
 					o[0] = o[1] = o[2] = (float)(0.03 + 0.9 * lobe_eval(&lb, h));
 				}
 		}
-	if (image_write_atomic(path, GW, GH, 3, px, 8, err, sizeof err) < 0)
-		die("%s: %s", path, err);
+	int rc = image_write_atomic(path, GW, GH, 3, px, 8, werr, sizeof werr);
+	if (rc < 0)
+		snprintf(err, errlen, "%s: %s", path, werr);
 	free(px);
+	return rc < 0 ? -1 : 0;
 }
