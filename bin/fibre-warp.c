@@ -72,8 +72,12 @@ int main(int argc, char **argv)
 	eafs_next(&r, &f, "table");
 	if (!afs_meta_get(&f, "table") || strcmp(afs_meta_get(&f, "table"), "fibres"))
 		afs_die(&r, "expected mesh-fibers' fibres table");
-	int cc = fibre_table_column(&r, &f, "printed"), cb = fibre_table_column(&r, &f, "base_x"), cu = fibre_table_column(&r, &f, "u"), ct = fibre_table_column(&r, &f, "transmission"),
-	    ch = fibre_table_column(&r, &f, "hex0_x"), nc = (int)f.axis[1].count;
+	static const char *const need[5] = {"printed", "base_x", "u", "transmission", "hex0_x"};
+	int col[5];
+	for (int k = 0; k < 5; k++)
+		if ((col[k] = fibre_table_column(&f, need[k])) < 0)
+			afs_die(&r, "the fibres table has no column %s (mesh-fibers --lattice hex writes it)", need[k]);
+	int cc = col[0], cb = col[1], cu = col[2], ct = col[3], ch = col[4], nc = (int)f.axis[1].count;
 	size_t nall;
 	double *t = eafs_read_all_f64(&r, &f, &nall);
 	int rows = (int)f.axis[0].count, n = 0;

@@ -290,8 +290,8 @@ void fibre_tables_write(struct afs_writer *w, const struct fibre *fib, int nf,
                         const double bundle[2][FIBRE_BUNDLE_NCOLS], int argc, char **argv);
 /* The bundle table as TSV (mesh-fibers --stats). */
 void fibre_bundle_tsv(FILE *fp, const double bundle[2][FIBRE_BUNDLE_NCOLS]);
-/* The index of column NAME of a fibres table frame; dies naming it when missing. */
-int fibre_table_column(const struct afs_reader *r, const struct afs_frame *f, const char *name);
+/* The index of column NAME of a fibres table frame; -1 when it has none. */
+int fibre_table_column(const struct afs_frame *f, const char *name);
 
 /* The printable bundle (lib/fibres/fibre_print.c). */
 struct fibre_print_opts {

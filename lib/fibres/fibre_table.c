@@ -95,10 +95,10 @@ void fibre_bundle_tsv(FILE *fp, const double bundle[2][FIBRE_BUNDLE_NCOLS])
 	}
 }
 
-int fibre_table_column(const struct afs_reader *r, const struct afs_frame *f, const char *name)
+int fibre_table_column(const struct afs_frame *f, const char *name)
 {
 	for (int64_t k = 0; f->axis[1].labels && k < f->axis[1].count; k++)
 		if (!strcmp(f->axis[1].labels[k], name))
 			return (int)k;
-	afs_die(r, "the fibres table has no column %s (mesh-fibers --lattice hex writes it)", name);
+	return -1;
 }
