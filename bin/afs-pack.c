@@ -92,6 +92,7 @@ int main(int argc, char **argv)
 	const char *labspec[AFS_MAX_AXES + 8];
 	int c, nlab = 0, n, k, lead, i;
 	struct tsv t;
+	char err[1024];
 	struct afs_frame f;
 	struct afs_writer w;
 	struct afs_axis *last;
@@ -132,10 +133,9 @@ int main(int argc, char **argv)
 		parse_labels(&f, labspec[i]);
 	if (argc - optind > 1)
 		usage_die("one input at most");
-	if (optind < argc && strcmp(argv[optind], "-"))
-		tsv_open(&t, argv[optind]);
-	else
-		tsv_init(&t, stdin, "<stdin>");
+	if ((optind < argc && strcmp(argv[optind], "-") ? tsv_open(&t, argv[optind], err, sizeof err)
+	                                                : tsv_init(&t, stdin, "<stdin>", err, sizeof err)) < 0)
+		die("%s", err);
 	t.every_line = 1;
 	for (i = 0; i < f.naxes - 1; i++)
 		if (!f.axis[i].count)
@@ -176,7 +176,8 @@ int main(int argc, char **argv)
 	rows = afs_frame_elements(&f) / (uint64_t)last->count;
 	buf = xcalloc((size_t)last->count, 8);
 	for (row = 0; row < rows; row++) {
-		n = tsv_row(&t);
+		if ((n = tsv_row(&t)) < 0)
+			die("%s", err);
 		if (n == 0)
 			t.lineno++;     /* the line that is missing */
 		if (n == 0 || (n == 1 && !t.f[0][0]))
@@ -197,9 +198,11 @@ int main(int argc, char **argv)
 		for (k = lead - 1; k >= 0 && ++idx[k] == f.axis[k].count; k--)
 			idx[k] = 0;
 	}
-	while (tsv_row(&t))
+	while ((n = tsv_row(&t)) > 0)
 		if (t.f[0][strspn(t.f[0], " ")] || t.nf > 1)
 			tsv_die(&t, "more rows than the shape holds (%" PRIu64 ")", rows);
+	if (n < 0)
+		die("%s", err);
 	afs_close_output(&w);
 	free(buf);
 	tsv_close(&t);

@@ -11,6 +11,9 @@
 #include "svbrdf_map.h"
 #include "util.h"
 
+/* the message of a library call that failed */
+static char emsg[1024];
+
 enum { O_K = 256, O_SPATIAL, O_SEED, O_METRIC, O_ANGULAR };
 
 int main(int argc, char **argv)
@@ -20,7 +23,7 @@ int main(int argc, char **argv)
 		{"seed", required_argument, 0, O_SEED}, {"metric", required_argument, 0, O_METRIC},
 		{"angular", required_argument, 0, O_ANGULAR}, {0}};
 	const char *output = NULL, *mname = "thesis", *angular = NULL;
-	int c, k = 25, i, j, ne, *edges, *border, M;
+	int got, c, k = 25, i, j, ne, *edges, *border, M;
 	double spatial = 50, *meanw, *count, *row;
 	unsigned long long seed = 1;
 	struct afs_reader r;
@@ -46,8 +49,9 @@ int main(int argc, char **argv)
 	if (argc - optind > 1)
 		usage_die("one input at most");
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
-	curves_read(&r, &sv.basis);
-	if (!svbrdf_read_weights(&r, &sv))
+	if (curves_read(&r, &sv.basis, emsg, sizeof emsg) < 0 || (got = svbrdf_read_weights(&r, &sv, emsg, sizeof emsg)) < 0)
+		die("%s", emsg);
+	if (!got)
 		die("%s: frame 2: missing (expected the weights of an svBRDF)", r.name);
 	metric_setup(&m, mname, 4, angular, &sv.basis.f.axis[1], r.name);
 	if (m.kind != METRIC_THESIS && m.kind != METRIC_RGB)

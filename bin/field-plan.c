@@ -74,7 +74,7 @@ int main(int argc, char **argv)
 	struct afs_writer w;
 	static struct flake_target tg[256];
 	int *label;
-	char err[256];
+	char err[1024];
 
 	args_init(argc, argv);
 	while ((c = getopt_long(argc, argv, COMMON_SHORTOPTS, longopts, NULL)) != -1) {
@@ -134,12 +134,14 @@ int main(int argc, char **argv)
 		usage_die("--spread, --tangent and --dither go with --height or --normals (a target table holds its own)");
 	if (lobes) {
 		struct lobe_constants lk;
-		lobe_constants_read(lobes, &lk);
+		if (lobe_constants_read(lobes, &lk, err, sizeof err) < 0)
+			die("%s", err);
 		lobe_use(&lk);
 	}
-	if (calpath)
-		calibration_read(calpath, &cal);
-	else
+	if (calpath) {
+		if (calibration_read(calpath, &cal, err, sizeof err) < 0)
+			die("%s", err);
+	} else
 		calibration_simulate(&cal);
 	if (wcal) {
 		FILE *fp = ofile_open(wcal);
@@ -160,13 +162,17 @@ int main(int argc, char **argv)
 		usage_die("give one target: --height IMG (a bump map), --normals IMG, or --labels IMG with --targets TSV");
 	}
 	if (labels) {
-		nt = target_labels_read(labels, targets, max_tilt, lobe_level(intensity, fit.scale), &im, &label, tg);
+		if ((nt = target_labels_read(labels, targets, max_tilt, lobe_level(intensity, fit.scale), &im, &label, tg,
+		                             err, sizeof err)) < 0)
+			die("%s", err);
 		labels_detail(label, im.w, im.h, cell, &cd);
 		if (cd.detailed)
 			note("%s: %ld pixels lie in regions narrower than the printable %g um (the first at pixel (%d, "
 			     "%d)): they blur (--resolution)", labels, cd.detailed, resolution, cd.x, cd.y);
 	} else {
-		target_maps_read(height, normals, spread, tangent, bump, max_tilt, lobe_level(intensity, fit.scale), &im);
+		struct target_maps_opts tm = {height, normals, spread, tangent, bump, max_tilt, lobe_level(intensity, fit.scale)};
+		if (target_maps_read(&tm, &im, err, sizeof err) < 0)
+			die("%s", err);
 		label = xmalloc((size_t)im.w * im.h * sizeof *label);
 		/* one pass per printable cell */
 		nt = target_cells_plan(&im, cell, levels, dither, lobe_level(intensity, fit.scale), label, tg, &cd);

@@ -14,6 +14,7 @@ int main(int argc, char **argv)
 	struct lobe_constants k;
 	struct lobe_fit_stats st;
 	FILE *fp;
+	char err[1024];
 	int c, i;
 
 	args_init(argc, argv);
@@ -21,7 +22,8 @@ int main(int argc, char **argv)
 		args_common(c, &out);
 	if (argc - optind != 1)
 		usage_die("one swatch table");
-	lobe_fit(argv[optind], &k, &st);
+	if (lobe_fit(argv[optind], &k, &st, err, sizeof err) < 0)
+		die("%s", err);
 	fp = ofile_open(out);
 	lobe_constants_write(fp, &k, st.swatches, st.width_rms_deg);
 	ofile_close(fp);

@@ -84,6 +84,7 @@ int main(int argc, char **argv)
 	struct magnet_fit_stats st;
 	struct calibration cal;
 	FILE *fp;
+	char err[1024];
 
 	args_init(argc, argv);
 	while ((c = getopt_long(argc, argv, COMMON_SHORTOPTS, longopts, NULL)) != -1) {
@@ -118,7 +119,8 @@ int main(int argc, char **argv)
 	}
 	if (argc - optind != 1)
 		usage_die("one reading table");
-	hall_read(argv[optind], &h);
+	if (hall_read(argv[optind], &h, err, sizeof err) < 0)
+		die("%s", err);
 	magnets_nominal(&s);
 	magnets_fit(&h, &s, &st);
 	for (m = 0; m < NMAG; m++)

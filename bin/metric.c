@@ -14,6 +14,9 @@
 #include "util.h"
 #include "vec3.h"
 
+/* the message of a library call that failed */
+static char emsg[1024];
+
 enum { O_METRIC = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_P, O_CORRELATE, O_PIXELS };
 
 struct set {
@@ -171,15 +174,18 @@ int main(int argc, char **argv)
 	if (px) {
 		struct afs_reader ra, rb;
 		struct svbrdf a = {0}, bb = {0};
+		int got;
 		if (argc - optind != 2 || map || kind >= METRIC_L2TH)
 			usage_die("--pixels needs two svBRDFs and a rendered metric (thesis, point or rgb), no --map");
 		afs_open_input(&ra, argv[optind]);
-		curves_read(&ra, &a.basis);
-		if (!svbrdf_read_weights(&ra, &a))
+		if (curves_read(&ra, &a.basis, emsg, sizeof emsg) < 0 || (got = svbrdf_read_weights(&ra, &a, emsg, sizeof emsg)) < 0)
+			die("%s", emsg);
+		if (!got)
 			die("%s: frame 2: missing (expected the weights of an svBRDF)", ra.name);
 		afs_open_input(&rb, argv[optind + 1]);
-		curves_read(&rb, &bb.basis);
-		if (!svbrdf_read_weights(&rb, &bb))
+		if (curves_read(&rb, &bb.basis, emsg, sizeof emsg) < 0 || (got = svbrdf_read_weights(&rb, &bb, emsg, sizeof emsg)) < 0)
+			die("%s", emsg);
+		if (!got)
 			die("%s: frame 2: missing (expected the weights of an svBRDF)", rb.name);
 		if (!afs_axis_same(&a.basis.f.axis[1], &bb.basis.f.axis[1]))
 			die("%s: frame 1: theta_h axis does not match %s's", rb.name, ra.name);

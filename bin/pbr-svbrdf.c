@@ -13,6 +13,9 @@
 #include "svbrdf_tile.h"
 #include "util.h"
 
+/* the message of a library call that failed */
+static char emsg[1024];
+
 enum { O_BASE = 256, O_METAL, O_ROUGH, O_DIFF, O_SPEC, O_GLOSS, O_ENC, O_LEVELS, O_SAMPLES, O_RED, O_MAXMEM, O_REGION, O_HALO, O_BASIS, O_BASISONLY, O_MAPS, O_MATERIAL, O_LIST };
 
 int main(int argc, char **argv)
@@ -144,7 +147,8 @@ int main(int argc, char **argv)
 	if (basisfile) {
 		struct afs_reader rb;
 		afs_open_input(&rb, basisfile);
-		curves_read(&rb, &basis);
+		if (curves_read(&rb, &basis, emsg, sizeof emsg) < 0)
+			die("%s", emsg);
 		if (pbr_basis_from_curves(&basis, &pb, err, sizeof err) < 0)
 			afs_die(&rb, "%s", err);
 		if (basis.nh != samples)
@@ -161,7 +165,8 @@ int main(int argc, char **argv)
 	}
 	afs_open_output(&w, output);
 	if (basis_only) {
-		curves_write(&w, &basis, argc, argv);
+		if (curves_write(&w, &basis, argc, argv) < 0)
+			afs_write_die(&w);
 		afs_close_output(&w);
 		if (maps && !quiet)
 			pbr_found_say(&found, role, maps);
@@ -171,7 +176,8 @@ int main(int argc, char **argv)
 	afs_frame_init(&meta, "image", AFS_F32);
 	if (region)
 		tile_meta_set(&meta, &t);
-	svbrdf_write_head(&w, &basis, t.win.h, t.win.w, argc, argv, NULL, &meta);
+	if (svbrdf_write_head(&w, &basis, t.win.h, t.win.w, argc, argv, NULL, &meta) < 0)
+		afs_write_die(&w);
 	/* a band at a time: the weights of a map of any size are never held */
 	for (y = t.win.y; y < t.win.y + t.win.h; y += PBR_BAND) {
 		struct pbr_params p;

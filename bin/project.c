@@ -13,6 +13,9 @@
 #include "svbrdf_map.h"
 #include "util.h"
 
+/* the message of a library call that failed */
+static char emsg[1024];
+
 enum { O_INKS = 256, O_METRIC, O_ANGULAR, O_METHOD, O_ALPHA, O_K, O_SPATIAL, O_NEIGH, O_QUANT, O_SEED,
        O_EXR, O_TOL, O_MAXMEM, O_START };
 
@@ -76,7 +79,7 @@ int main(int argc, char **argv)
 	const char *output = NULL, *inkpath = NULL, *mname = "thesis", *angular = NULL, *exr = NULL;
 	struct svmap_opts o = {SV_CLIP, 1, 25, 50, 4, 0, 1, 0};
 	double tol = 0.5, max_bytes = 8.0 * (1 << 30);
-	int c;
+	int c, got;
 	struct afs_reader ri, r;
 	struct afs_writer w;
 	struct curves inks;
@@ -118,20 +121,24 @@ int main(int argc, char **argv)
 	if (argc - optind > 1)
 		usage_die("one input at most");
 	afs_open_input(&ri, inkpath);
-	curves_read(&ri, &inks);
+	if (curves_read(&ri, &inks, emsg, sizeof emsg) < 0)
+		die("%s", emsg);
 	if (!inks.f.axis[0].labels)
 		afs_die(&ri, "the inks need names (axis labels)");
 	if (inks.n > 256)
 		afs_die(&ri, "%d inks: at most 256", inks.n);
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
-	curves_read(&r, &sv.basis);
+	if (curves_read(&r, &sv.basis, emsg, sizeof emsg) < 0)
+		die("%s", emsg);
 	same_theta(&inks, &sv.basis, inkpath, r.name);
 	metric_setup(&m, mname, 4, angular, &inks.f.axis[1], inkpath);
 	gamut_init(&g, &m, inks.n, inks.rho);
 
 	/* per pixel beside the weights: the ink weights, the error, and the methods'
 	 * labels and warm starts (the EXR holds the ink weights again) */
-	if (!svbrdf_read_weights_max(&r, &sv, 4.0 * inks.n * (exr ? 2 : 1) + 16, max_bytes)) {
+	if ((got = svbrdf_read_weights_max(&r, &sv, 4.0 * inks.n * (exr ? 2 : 1) + 16, max_bytes, emsg, sizeof emsg)) < 0)
+		die("%s", emsg);
+	if (!got) {
 		afs_open_output(&w, output);
 		project_curves(&g, &inks, &sv.basis, tol, &w, argc, argv);
 		afs_close_output(&w);
@@ -144,9 +151,9 @@ int main(int argc, char **argv)
 		long its = svmap_run(&g, &sv, &o, X, err);
 		afs_open_output(&w, output);
 		/* a tile stays a tile: its place in the image goes with the print */
-		svbrdf_write_head(&w, &inks, sv.rows, sv.cols, argc, argv, names[o.method + 1], &sv.wf);
-		eafs_write_raw(&w, X, n * inks.n);
-		svbrdf_write_error(&w, sv.rows, sv.cols, err, its, argc, argv);
+		if (svbrdf_write_head(&w, &inks, sv.rows, sv.cols, argc, argv, names[o.method + 1], &sv.wf) < 0 ||
+		    afs_write_raw(&w, X, n * inks.n) < 0 || svbrdf_write_error(&w, sv.rows, sv.cols, err, its, argc, argv) < 0)
+			afs_write_die(&w);
 		if (exr) {
 			char e2[256];
 			if (exr_write_channels(ofile_path(exr), sv.cols, sv.rows, inks.n,

@@ -20,6 +20,9 @@
 #include "util.h"
 #include "vec3.h"
 
+/* the message of a library call that failed */
+static char emsg[1024];
+
 enum { O_ENV = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_COLUMNS, O_EXPOSURE, O_TONEMAP, O_NOLABELS, O_SHAPE, O_ERRMAP };
 
 /* An svBRDF as a flat print seen from the front, or wrapped on a cylinder whose axis
@@ -68,7 +71,7 @@ int main(int argc, char **argv)
 		{"error-map", no_argument, 0, O_ERRMAP}, {0}};
 	const char *output = NULL, *envname = NULL, *angular = NULL, *map = NULL;
 	double view[3] = {1, 0, 0}, exposure = 0, *rho, *I, frame[9];
-	int errmap = 0, c, S = 128, cols = 0, labels = 1, tm = TONEMAP_CLAMP, i, s, n, npix, rows, W, H, pad, lab, cyl = 1;
+	int got, errmap = 0, c, S = 128, cols = 0, labels = 1, tm = TONEMAP_CLAMP, i, s, n, npix, rows, W, H, pad, lab, cyl = 1;
 	struct afs_reader r;
 	struct afs_frame f;
 	struct metric m = {0};
@@ -116,11 +119,12 @@ int main(int argc, char **argv)
 	/* every input is read one way: curves, then weights when it is an svBRDF */
 	struct svbrdf sv = {0};
 	struct afs_reader r2s;
-	curves_read(&r, &sv.basis);
+	if (curves_read(&r, &sv.basis, emsg, sizeof emsg) < 0 || (got = svbrdf_read_weights(&r, &sv, emsg, sizeof emsg)) < 0)
+		die("%s", emsg);
 	f = sv.basis.f, rho = sv.basis.rho, n = sv.basis.n;
 	{
 		/* svBRDFs (curves then weights): side by side, one panel per input */
-		if (svbrdf_read_weights(&r, &sv)) {
+		if (got) {
 			int ninp = argc - optind > 0 ? argc - optind : 1, pw, ph = S, k2, ypad = labels ? 14 : 0;
 			float **errs = xcalloc((size_t)ninp, sizeof *errs), emax = 0;
 			int *erows = xcalloc((size_t)ninp, sizeof *erows), *ecols = xcalloc((size_t)ninp, sizeof *ecols);
@@ -139,8 +143,10 @@ int main(int argc, char **argv)
 				if (k2 > 0) {
 					struct svbrdf s2 = {0};
 					afs_open_input(&r2s, argv[optind + k2]);
-					curves_read(&r2s, &s2.basis);
-					if (!svbrdf_read_weights(&r2s, &s2))
+					if (curves_read(&r2s, &s2.basis, emsg, sizeof emsg) < 0 ||
+					    (got = svbrdf_read_weights(&r2s, &s2, emsg, sizeof emsg)) < 0)
+						die("%s", emsg);
+					if (!got)
 						die("%s: frame 2: missing (expected weights)", r2s.name);
 					sv = s2;
 				}
@@ -152,7 +158,8 @@ int main(int argc, char **argv)
 						  meth ? meth : "target", white);
 				metric_free(&m);
 				if (errmap && meth) {
-					errs[k2] = svbrdf_read_error(k2 ? &r2s : &r, &sv);
+					if (!(errs[k2] = svbrdf_read_error(k2 ? &r2s : &r, &sv, emsg, sizeof emsg)))
+						die("%s", emsg);
 					erows[k2] = sv.rows, ecols[k2] = sv.cols;
 					for (size_t q = 0; q < (size_t)sv.rows * sv.cols; q++)
 						emax = fmaxf(emax, errs[k2][q]);

@@ -41,7 +41,7 @@ int main(int argc, char **argv)
 	struct brdf one;
 	struct brdf_set set = {0};
 	struct rho_tab tab = {0};
-	char err[256], redname[64];
+	char err[1024], redname[64];
 	double *th, *rho;
 	struct afs_frame f;
 	struct afs_writer w;
@@ -113,10 +113,9 @@ int main(int argc, char **argv)
 	} else if (write_merl) {
 		usage_die("--write-merl needs --model with parameters");
 	}
-	if (table)
-		brdf_table_read(table, model, &set);
-	if (tabulated)
-		rho_tab_read(tabulated, &tab);
+	if ((table && brdf_table_read(table, model, &set, err, sizeof err) < 0) ||
+	    (tabulated && rho_tab_read(tabulated, &tab, err, sizeof err) < 0))
+		die("%s", err);
 
 	afs_frame_init(&f, kind, type);
 	ax = afs_add_axis(&f, "material", tabulated ? tab.n : nmerl ? nmerl : set.n);

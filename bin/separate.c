@@ -15,6 +15,9 @@
 #include "svbrdf_tile.h"
 #include "util.h"
 
+/* the message of a library call that failed */
+static char emsg[1024];
+
 enum { O_PREFIX = 256, O_NOHALFTONE, O_EXR, O_BASIS, O_PRINT, O_DPI };
 
 static void out_row(struct image_out *o, const float *row, const char *path)
@@ -69,11 +72,14 @@ int main(int argc, char **argv)
 		struct afs_reader rb;
 		struct curves b;
 		afs_open_input(&rb, basis);
-		curves_read(&rb, &b);
+		if (curves_read(&rb, &b, emsg, sizeof emsg) < 0)
+			die("%s", emsg);
 		expect = tile_basis_crc(&b);
 	}
-	st = optind < argc ? stitch_open(argv + optind, argc - optind, expect, &W, &H, &inks)
-	                   : stitch_open(stdin_only, 1, expect, &W, &H, &inks);
+	st = optind < argc ? stitch_open(argv + optind, argc - optind, expect, &W, &H, &inks, emsg, sizeof emsg)
+	                   : stitch_open(stdin_only, 1, expect, &W, &H, &inks, emsg, sizeof emsg);
+	if (!st)
+		die("%s", emsg);
 	K = inks.n;
 	sep = xcalloc((size_t)K, sizeof *sep);
 	path = xcalloc(2 * (size_t)K, sizeof *path);
@@ -95,7 +101,8 @@ int main(int argc, char **argv)
 	if (print) {
 		/* the stitched print as a stream: the inks, then the weights, row by row */
 		afs_open_output(&pw, print);
-		svbrdf_write_head(&pw, &inks, H, W, argc, argv, "stitched", NULL);
+		if (svbrdf_write_head(&pw, &inks, H, W, argc, argv, "stitched", NULL) < 0)
+			afs_write_die(&pw);
 	}
 	w = xmalloc((size_t)W * K * sizeof *w);
 	plane = xmalloc((size_t)W * sizeof *plane);
@@ -107,7 +114,8 @@ int main(int argc, char **argv)
 		unsigned char *dot = xmalloc((size_t)W);
 		for (y = 0; y < H; y++) {
 			int serp = y & 1;
-			stitch_row(st, y, w);
+			if (stitch_row(st, y, w) < 0)
+				die("%s", emsg);
 			for (int xi = 0; xi < W && halftone; xi++) {
 				int x0 = serp ? W - 1 - xi : xi, best = 0, dir = serp ? -1 : 1;
 				float *cur = err0 + (size_t)(x0 + 1) * K, v[256];
@@ -146,7 +154,8 @@ int main(int argc, char **argv)
 		progress_end();
 		free(dot);
 	}
-	stitch_close(st);
+	if (stitch_close(st) < 0)
+		die("%s", emsg);
 	for (i = 0; i < K; i++) {
 		if (image_out_close(sep[i], e, sizeof e) < 0)
 			die("%s: %s", path[i], e);

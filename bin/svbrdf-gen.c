@@ -13,6 +13,9 @@
 #include "svbrdf.h"
 #include "util.h"
 
+/* the message of a library call that failed */
+static char emsg[1024];
+
 enum { O_CASE = 256, O_SIZE, O_SEED, O_IMAGE, O_NOISE };
 
 static double uniform01(unsigned long long *s)
@@ -59,7 +62,8 @@ int main(int argc, char **argv)
 	if (argc - optind > 1)
 		usage_die("one basis at most");
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
-	curves_read(&r, &basis);
+	if (curves_read(&r, &basis, emsg, sizeof emsg) < 0)
+		die("%s", emsg);
 	M = basis.n;
 	if (M < 2 || (strcmp(cs, "photo") && M != 2) || M > 3)
 		die("%s: frame 1: %d basis materials; the %s case takes %s", r.name, M, cs,
@@ -96,7 +100,8 @@ int main(int argc, char **argv)
 				p[j] = 0;
 		}
 	afs_open_output(&wr, output);
-	svbrdf_write(&wr, &basis, H, W, w, argc, argv, NULL);
+	if (svbrdf_write(&wr, &basis, H, W, w, argc, argv, NULL) < 0)
+		afs_write_die(&wr);
 	afs_close_output(&wr);
 	return EXIT_OK;
 }

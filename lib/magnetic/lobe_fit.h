@@ -7,6 +7,8 @@
 #ifndef APPFAB_LOBE_FIT_H
 #define APPFAB_LOBE_FIT_H
 
+#include <stddef.h>
+
 #include "lobe_model.h"
 
 struct lobe_fit_stats {
@@ -14,8 +16,8 @@ struct lobe_fit_stats {
 	double width_rms_deg, ratio_rms;
 };
 
-/* Reads the swatch TSV and fits; dies naming file and line for a malformed row, and
- * naming the file when too few swatches or nothing fits. */
-void lobe_fit(const char *path, struct lobe_constants *k, struct lobe_fit_stats *st);
+/* Reads the swatch TSV and fits; 0, or -1 with a message in err naming file and
+ * line for a malformed row, and the file when too few swatches or nothing fits. */
+int lobe_fit(const char *path, struct lobe_constants *k, struct lobe_fit_stats *st, char *err, size_t errlen);
 
 #endif

@@ -44,41 +44,53 @@ void lobe_constants_write(FILE *fp, const struct lobe_constants *k, int swatches
 		fprintf(fp, "%s\t%g\tassumed: %s\n", still_assumed[i].name, still_assumed[i].value, still_assumed[i].source);
 }
 
-void lobe_constants_read(const char *path, struct lobe_constants *k)
+/* One row: a constant of the model into k, or one still assumed (ignored). */
+static int read_constant(struct tsv *t, struct lobe_constants *k, int *seen)
 {
-	struct tsv t;
 	size_t i;
-	int seen[LOBE_K_COUNT] = {0};
-	*k = lobe_thesis;
-	tsv_open(&t, path);
-	static const char *const head[3] = {"constant", "value", "source"};
-	if (!tsv_header_is(&t, head, 3))
-		tsv_die(&t, "not a lobe constants table (header constant value source)");
-	while (tsv_row(&t)) {
-		if (t.nf != 3)
-			tsv_die(&t, "%d fields, a constant has 3", t.nf);
-		for (i = 0; i < LOBE_K_COUNT; i++)
-			if (!strcmp(t.f[0], lobe_constant_name[i]))
-				break;
-		if (i < LOBE_K_COUNT) {
-			double v = tsv_num(&t, 1, 0);
-			if (!(i == LOBE_K_LINE_RATIO ? v >= 1 && v <= LOBE_MAX_RATIO : i == LOBE_K_TILT ? v >= 0 && v <= 1 : v >= 0 && v <= 60))
-				tsv_die(&t, "%s %g is out of range", t.f[0], v);
-			k->v[i] = v, k->fitted[i] = !strncmp(t.f[2], "fitted", 6), seen[i] = 1;
-			continue;
-		}
-		for (i = 0; i < sizeof still_assumed / sizeof *still_assumed; i++)
-			if (!strcmp(t.f[0], still_assumed[i].name))
-				break;
-		if (i == sizeof still_assumed / sizeof *still_assumed)
-			tsv_die(&t, "unknown constant %s", t.f[0]);
-	}
+	double v;
+	if (t->nf != 3)
+		return tsv_fail(t, "%d fields, a constant has 3", t->nf);
 	for (i = 0; i < LOBE_K_COUNT; i++)
+		if (!strcmp(t->f[0], lobe_constant_name[i]))
+			break;
+	if (i < LOBE_K_COUNT) {
+		if (tsv_num(t, 1, 0, &v) < 0)
+			return -1;
+		if (!(i == LOBE_K_LINE_RATIO ? v >= 1 && v <= LOBE_MAX_RATIO : i == LOBE_K_TILT ? v >= 0 && v <= 1 : v >= 0 && v <= 60))
+			return tsv_fail(t, "%s %g is out of range", t->f[0], v);
+		k->v[i] = v, k->fitted[i] = !strncmp(t->f[2], "fitted", 6), seen[i] = 1;
+		return 0;
+	}
+	for (i = 0; i < sizeof still_assumed / sizeof *still_assumed; i++)
+		if (!strcmp(t->f[0], still_assumed[i].name))
+			return 0;
+	return tsv_fail(t, "unknown constant %s", t->f[0]);
+}
+
+int lobe_constants_read(const char *path, struct lobe_constants *k, char *err, size_t errlen)
+{
+	static const char *const head[3] = {"constant", "value", "source"};
+	struct tsv t;
+	int seen[LOBE_K_COUNT] = {0}, got;
+	*k = lobe_thesis;
+	if (tsv_open(&t, path, err, errlen) < 0)
+		return -1;
+	if (!tsv_header_is(&t, head, 3))
+		return tsv_fail(&t, "not a lobe constants table (header constant value source)");
+	while ((got = tsv_row(&t)) > 0)
+		if (read_constant(&t, k, seen) < 0)
+			return -1;
+	if (got < 0)
+		return -1;
+	for (size_t i = 0; i < LOBE_K_COUNT; i++)
 		if (!seen[i])
-			tsv_die(&t, "no %s", lobe_constant_name[i]);
+			return tsv_fail(&t, "no %s", lobe_constant_name[i]);
 	if (!(k->v[LOBE_K_DROP] < k->v[LOBE_K_UNALIGNED]))
-		tsv_die(&t, "width_drop_deg %g leaves no lobe (width_unaligned_deg %g)", k->v[LOBE_K_DROP], k->v[LOBE_K_UNALIGNED]);
+		return tsv_fail(&t, "width_drop_deg %g leaves no lobe (width_unaligned_deg %g)", k->v[LOBE_K_DROP],
+		                k->v[LOBE_K_UNALIGNED]);
 	tsv_close(&t);
+	return 0;
 }
 
 double lobe_spiral_step(double tau) { return 1 / (1 + exp(-(tau - LOBE_SPIRAL_STEP_TAU) / LOBE_SPIRAL_STEP_WIDTH)); }

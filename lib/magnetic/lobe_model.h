@@ -65,8 +65,8 @@ extern const char *const lobe_constant_name[LOBE_K_COUNT];
 const struct lobe_constants *lobe_k(void);
 void lobe_use(const struct lobe_constants *k);
 /* The constants TSV (formats/field-plan.md, Lobe constants): "constant value source"
- * rows; read dies naming file and line. */
-void lobe_constants_read(const char *path, struct lobe_constants *k);
+ * rows; read returns -1 with the file and line in err. */
+int lobe_constants_read(const char *path, struct lobe_constants *k, char *err, size_t errlen);
 void lobe_constants_write(FILE *fp, const struct lobe_constants *k, int swatches, double rms_deg);
 
 /* How aligned a field leaves the flakes, 0..1: the field (intensity times the

@@ -193,22 +193,24 @@ void calibration_write(FILE *fp, const struct calibration *cal)
 	}
 }
 
-void calibration_read(const char *path, struct calibration *cal)
+int calibration_read(const char *path, struct calibration *cal, char *err, size_t errlen)
 {
 	struct tsv t;
-	int k;
-	tsv_open(&t, path);
-	if (t.nhead < 3 || strcmp(t.head[0], "x_mm") || strcmp(t.head[1], "y_mm") || strcmp(t.head[2], "z_mm"))
-		tsv_die(&t, "not a calibration table (header x_mm y_mm z_mm m0_bx ...)");
+	int k, got;
 	cal->np = 0;
 	cal->pos = NULL;
 	cal->R = NULL;
-	while (tsv_row(&t)) {
+	if (tsv_open(&t, path, err, errlen) < 0)
+		return -1;
+	if (t.nhead < 3 || strcmp(t.head[0], "x_mm") || strcmp(t.head[1], "y_mm") || strcmp(t.head[2], "z_mm"))
+		return tsv_fail(&t, "not a calibration table (header x_mm y_mm z_mm m0_bx ...)");
+	while ((got = tsv_row(&t)) > 0) {
 		double v[3 + 3 * NMAG];
 		for (k = 0; k < 3 + 3 * NMAG; k++)
-			v[k] = tsv_num(&t, k, 0);
+			if (tsv_num(&t, k, 0, &v[k]) < 0)
+				return -1;
 		if (t.nf > 3 + 3 * NMAG)
-			tsv_die(&t, "more than %d fields", 3 + 3 * NMAG);
+			return tsv_fail(&t, "more than %d fields", 3 + 3 * NMAG);
 		cal->pos = xreallocarray(cal->pos, (size_t)cal->np + 1, 3 * sizeof *cal->pos);
 		cal->R = xreallocarray(cal->R, (size_t)cal->np + 1, NMAG * 3 * sizeof *cal->R);
 		memcpy(cal->pos + 3 * cal->np, v, 3 * sizeof *v);
@@ -216,8 +218,11 @@ void calibration_read(const char *path, struct calibration *cal)
 		cal->np++;
 	}
 	tsv_close(&t);
-	if (cal->np < 2)
-		die("%s: %d positions: at least 2 are needed to solve 5 currents (3 equations each)", path, cal->np);
+	if (got < 0)
+		return -1;
+	ERRF_UNLESS(cal->np >= 2, "%s: %d positions: at least 2 are needed to solve 5 currents (3 equations each)", path,
+	            cal->np);
+	return 0;
 }
 
 int currents_solve(const struct calibration *cal, const double d[3], double cur[NMAG])

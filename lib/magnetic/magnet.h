@@ -65,8 +65,9 @@ void calibration_simulate_set(struct calibration *cal, const struct magnet_set *
 void calibration_simulate_grid(struct calibration *cal, double half, double step);
 void calibration_simulate(struct calibration *cal);
 void calibration_free(struct calibration *cal);
-/* Reads or writes the TSV form (formats/field-plan.md); read dies with file and line. */
-void calibration_read(const char *path, struct calibration *cal);
+/* Reads or writes the TSV form (formats/field-plan.md); read returns -1 with the
+ * file and line in err (calibration_free frees what was read). */
+int calibration_read(const char *path, struct calibration *cal, char *err, size_t errlen);
 void calibration_write(FILE *fp, const struct calibration *cal);
 /* Least-squares currents for a unit field direction d over all positions; returns
  * -1 when the response is singular. */

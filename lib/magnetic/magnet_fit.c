@@ -19,46 +19,43 @@ static const char *const hall_head[8] = {"x_mm", "y_mm", "z_mm", "magnet", "curr
 #define MAX_CURRENT_A 5.0
 #define MIN_CURRENT_A 0.01
 
-void hall_read(const char *path, struct hall_readings *h)
+/* One row into *r; 0, or -1 with the reader closed. */
+static int read_reading(struct tsv *t, struct hall_reading *r)
 {
-	struct tsv t;
+	double v[8], b;
+	int k;
+	if (t->nf != 8)
+		return tsv_fail(t, "%d fields, a reading has 8", t->nf);
+	for (k = 0; k < 8; k++)
+		if (tsv_num(t, k, 0, &v[k]) < 0)
+			return -1;
+	if (v[3] != floor(v[3]) || v[3] < 0 || v[3] >= NMAG)
+		return tsv_fail(t, "magnet %g is not one of 0 to %d", v[3], NMAG - 1);
+	if (!(fabs(v[4]) >= MIN_CURRENT_A && fabs(v[4]) <= MAX_CURRENT_A))
+		return tsv_fail(t, "current %g A is outside %g to %g A (either sign)", v[4], MIN_CURRENT_A, MAX_CURRENT_A);
+	for (k = 0; k < 3; k++)
+		if (fabs(v[k]) > MAX_POSITION_MM)
+			return tsv_fail(t, "position %g mm is more than %g mm from the centre", v[k], MAX_POSITION_MM);
+	b = sqrt(v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
+	if (b > MAX_FIELD_MT)
+		return tsv_fail(t, "field %g mT is beyond what these magnets make (%g mT): not millitesla?", b, MAX_FIELD_MT);
+	memcpy(r->x_mm, v, sizeof r->x_mm);
+	r->magnet = (int)v[3], r->current_A = v[4];
+	memcpy(r->B_mT, v + 5, sizeof r->B_mT);
+	r->line = t->lineno;
+	return 0;
+}
+
+/* Enough readings of each magnet, and a point read twice reads alike. */
+static int check_readings(const char *path, const struct hall_readings *h, char *err, size_t errlen)
+{
 	int k, count[NMAG] = {0}, i, j;
-	tsv_open(&t, path);
-	if (!tsv_header_is(&t, hall_head, 8))
-		tsv_die(&t, "not a Hall-probe reading table (header x_mm y_mm z_mm magnet current_A bx_mT by_mT bz_mT)");
-	h->n = 0, h->r = NULL;
-	while (tsv_row(&t)) {
-		struct hall_reading r;
-		double v[8], b;
-		if (t.nf != 8)
-			tsv_die(&t, "%d fields, a reading has 8", t.nf);
-		for (k = 0; k < 8; k++)
-			v[k] = tsv_num(&t, k, 0);
-		if (v[3] != floor(v[3]) || v[3] < 0 || v[3] >= NMAG)
-			tsv_die(&t, "magnet %g is not one of 0 to %d", v[3], NMAG - 1);
-		if (!(fabs(v[4]) >= MIN_CURRENT_A && fabs(v[4]) <= MAX_CURRENT_A))
-			tsv_die(&t, "current %g A is outside %g to %g A (either sign)", v[4], MIN_CURRENT_A, MAX_CURRENT_A);
-		for (k = 0; k < 3; k++)
-			if (fabs(v[k]) > MAX_POSITION_MM)
-				tsv_die(&t, "position %g mm is more than %g mm from the centre", v[k], MAX_POSITION_MM);
-		b = sqrt(v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
-		if (b > MAX_FIELD_MT)
-			tsv_die(&t, "field %g mT is beyond what these magnets make (%g mT): not millitesla?", b, MAX_FIELD_MT);
-		memcpy(r.x_mm, v, sizeof r.x_mm);
-		r.magnet = (int)v[3], r.current_A = v[4];
-		memcpy(r.B_mT, v + 5, sizeof r.B_mT);
-		r.line = t.lineno;
-		h->r = xreallocarray(h->r, (size_t)h->n + 1, sizeof *h->r);
-		h->r[h->n++] = r;
-		count[r.magnet]++;
-	}
-	tsv_close(&t);
-	if (h->n == 0)
-		die("%s: no readings", path);
+	for (i = 0; i < h->n; i++)
+		count[h->r[i].magnet]++;
 	for (k = 0; k < NMAG; k++)
-		if (count[k] < HALL_PARAMS)
-			die("%s: magnet %d has %d readings: at least %d are needed to fit its %d parameters", path, k, count[k],
-			    HALL_PARAMS, HALL_PARAMS);
+		ERRF_UNLESS(count[k] >= HALL_PARAMS,
+		            "%s: magnet %d has %d readings: at least %d are needed to fit its %d parameters", path, k,
+		            count[k], HALL_PARAMS, HALL_PARAMS);
 	for (i = 0; i < h->n; i++)
 		for (j = i + 1; j < h->n; j++) {
 			const struct hall_reading *a = &h->r[i], *c = &h->r[j];
@@ -70,10 +67,33 @@ void hall_read(const char *path, struct hall_readings *h)
 				double pa = a->B_mT[k] / a->current_A, pc = c->B_mT[k] / c->current_A;
 				d = fmax(d, fabs(pa - pc)), big = fmax(big, fmax(fabs(pa), fabs(pc)));
 			}
-			if (d > AGREE_MT_PER_A + AGREE_FRAC * big)
-				die("%s: lines %ld and %ld: magnet %d reads %.3g mT/A apart at the same point: the readings are "
-				    "inconsistent", path, a->line, c->line, a->magnet, d);
+			ERRF_UNLESS(d <= AGREE_MT_PER_A + AGREE_FRAC * big,
+			            "%s: lines %ld and %ld: magnet %d reads %.3g mT/A apart at the same point: the readings "
+			            "are inconsistent", path, a->line, c->line, a->magnet, d);
 		}
+	return 0;
+}
+
+int hall_read(const char *path, struct hall_readings *h, char *err, size_t errlen)
+{
+	struct tsv t;
+	int got;
+	h->n = 0, h->r = NULL;
+	if (tsv_open(&t, path, err, errlen) < 0)
+		return -1;
+	if (!tsv_header_is(&t, hall_head, 8))
+		return tsv_fail(&t, "not a Hall-probe reading table (header x_mm y_mm z_mm magnet current_A bx_mT by_mT bz_mT)");
+	while ((got = tsv_row(&t)) > 0) {
+		h->r = xreallocarray(h->r, (size_t)h->n + 1, sizeof *h->r);
+		if (read_reading(&t, &h->r[h->n]) < 0)
+			break;
+		h->n++;
+	}
+	tsv_close(&t);
+	if (got != 0)
+		return -1;
+	ERRF_UNLESS(h->n, "%s: no readings", path);
+	return check_readings(path, h, err, errlen);
 }
 
 void hall_write(FILE *fp, const struct hall_readings *h)

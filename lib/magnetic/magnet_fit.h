@@ -23,9 +23,10 @@ struct hall_readings {
 	struct hall_reading *r;
 };
 
-/* Reads the TSV; dies naming file and line for a malformed row, a value out of range,
- * too few readings of a magnet, or two readings of one point that disagree. */
-void hall_read(const char *path, struct hall_readings *h);
+/* Reads the TSV; 0, or -1 with a message in err naming file and line for a
+ * malformed row, a value out of range, too few readings of a magnet, or two
+ * readings of one point that disagree (hall_free then frees what was read). */
+int hall_read(const char *path, struct hall_readings *h, char *err, size_t errlen);
 void hall_write(FILE *fp, const struct hall_readings *h);
 void hall_free(struct hall_readings *h);
 /* What a probe reads of build s on the square grid (half, step mm) at z = 0, each

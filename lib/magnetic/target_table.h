@@ -3,6 +3,8 @@
 #ifndef APPFAB_FLAKE_TARGETS_H
 #define APPFAB_FLAKE_TARGETS_H
 
+#include <stddef.h>
+
 #include "lobe_inverse.h"
 
 /* unit normal (3), the width above the narrowest reachable at the normal's tilt in
@@ -15,9 +17,11 @@ struct target_table {
 	struct flake_target t[256];
 };
 
-/* Reads the table; dies with file and line on a malformed row, a tilt beyond
- * max_tilt or a width out of reach at alignment levels up to reach (lobe_level). */
-void target_table_read(const char *path, double max_tilt, double reach, struct target_table *tab);
+/* Reads the table; 0, or -1 with file and line in err on a malformed row, a tilt
+ * beyond max_tilt or a width out of reach at alignment levels up to reach
+ * (lobe_level). */
+int target_table_read(const char *path, double max_tilt, double reach, struct target_table *tab, char *err,
+                      size_t errlen);
 void target_feature(const struct flake_target *t, double reach, double *f);
 void target_from_feature(const double *f, double reach, struct flake_target *t);
 
@@ -26,17 +30,24 @@ struct target_image {
 	int w, h;
 	double *f;   /* w x h x TARGET_FEATURES */
 };
+/* The maps a target comes from: a bump map (height) or a normal map, and
+ * optionally a spread and a tangent map. */
+struct target_maps_opts {
+	const char *height, *normals, *spread, *tangent;
+	double bump;       /* the bump map's range in pixels */
+	double max_tilt;   /* degrees */
+	double reach;      /* the alignment level reached (lobe_level) */
+};
 /* Per-pixel targets from a bump map (central differences of channel 0, bump = its
  * range in pixels) or a normal map (RGB = (n + 1) / 2), a spread map (0 the
  * narrowest lobe, 1 the widest the model reaches at the pixel's tilt) and a tangent
- * map (RG = (t + 1) / 2; shorter than 0.25: no anisotropy). Dies naming the image
- * and pixel of a target out of reach. */
-void target_maps_read(const char *height, const char *normals, const char *spread, const char *tangent,
-                      double bump, double max_tilt, double reach, struct target_image *im);
+ * map (RG = (t + 1) / 2; shorter than 0.25: no anisotropy). 0, or -1 naming the
+ * image and pixel of a target out of reach. */
+int target_maps_read(const struct target_maps_opts *o, struct target_image *im, char *err, size_t errlen);
 /* A label image (grey levels k / 255 name the table's labels) and its table: one
  * target per label used, in the table's order, into tg; label gets each pixel's.
- * Returns their number. */
+ * Returns their number, or -1 with the message in err. */
 int target_labels_read(const char *labels, const char *table, double max_tilt, double reach,
-                       struct target_image *im, int **label, struct flake_target *tg);
+                       struct target_image *im, int **label, struct flake_target *tg, char *err, size_t errlen);
 
 #endif

@@ -107,38 +107,46 @@ void brdf_set_add(struct brdf_set *set, const struct brdf *b, const char *name)
 	set->n++;
 }
 
-void brdf_table_read(const char *path, int model_default, struct brdf_set *set)
+/* One row's material, with the model of its model column or model_default. */
+static int read_material(struct tsv *t, int model_col, int name_col, int model_default, struct brdf_set *set)
+{
+	char err[256], name[32];
+	struct brdf b;
+	int model = model_default;
+	if (t->nf != t->nhead)
+		return tsv_fail(t, "%d fields, the header has %d", t->nf, t->nhead);
+	if (model_col >= 0 && (model = brdf_model_parse(t->f[model_col])) < 0)
+		return tsv_fail(t, "unknown model '%s'", t->f[model_col]);
+	brdf_defaults(&b, model);
+	for (int i = 0; i < t->nhead; i++)
+		if (i != model_col && i != name_col && brdf_set_param(&b, t->head[i], t->f[i], err, sizeof err) < 0)
+			return tsv_fail(t, "%s", err);
+	if (brdf_check(&b, err, sizeof err) < 0)
+		return tsv_fail(t, "%s", err);
+	snprintf(name, sizeof name, "m%d", set->n);
+	brdf_set_add(set, &b, name_col >= 0 ? t->f[name_col] : name);
+	return 0;
+}
+
+int brdf_table_read(const char *path, int model_default, struct brdf_set *set, char *err, size_t errlen)
 {
 	struct tsv t;
-	char err[256];
-	int i, model_col, name_col;
-	tsv_open(&t, path);
-	if (!t.nhead)
-		die("%s: empty input", path);
+	int model_col, name_col, got;
+	if (tsv_open(&t, path, err, errlen) < 0)
+		return -1;
+	if (!t.nhead) {
+		tsv_close(&t);
+		ERRF("%s: empty input", path);
+	}
 	model_col = tsv_col(&t, "model"), name_col = tsv_col(&t, "name");
 	if (model_col < 0 && model_default < 0)
-		tsv_die(&t, "no 'model' column and no --model given");
-	while (tsv_row(&t)) {
-		struct brdf b;
-		int model = model_default;
-		char name[32];
-		if (t.nf != t.nhead)
-			tsv_die(&t, "%d fields, the header has %d", t.nf, t.nhead);
-		if (model_col >= 0 && (model = brdf_model_parse(t.f[model_col])) < 0)
-			tsv_die(&t, "unknown model '%s'", t.f[model_col]);
-		brdf_defaults(&b, model);
-		for (i = 0; i < t.nhead; i++) {
-			if (i == model_col || i == name_col)
-				continue;
-			if (brdf_set_param(&b, t.head[i], t.f[i], err, sizeof err) < 0)
-				tsv_die(&t, "%s", err);
-		}
-		if (brdf_check(&b, err, sizeof err) < 0)
-			tsv_die(&t, "%s", err);
-		snprintf(name, sizeof name, "m%d", set->n);
-		brdf_set_add(set, &b, name_col >= 0 ? t.f[name_col] : name);
-	}
+		return tsv_fail(&t, "no 'model' column and no --model given");
+	while ((got = tsv_row(&t)) > 0)
+		if (read_material(&t, model_col, name_col, model_default, set) < 0)
+			return -1;
 	tsv_close(&t);
-	if (!set->n)
-		die("%s: no materials in the table", path);
+	if (got < 0)
+		return -1;
+	ERRF_UNLESS(set->n, "%s: no materials in the table", path);
+	return 0;
 }

@@ -102,27 +102,33 @@ struct piece {
 struct stitch {
 	struct piece *p;
 	int n, K, W, H, next;   /* next: the first piece (in row order) not yet opened */
+	char *err;              /* the caller's message buffer */
+	size_t errlen;
 };
 
-/* Reads a print's inks and the head of its weights; the reader is left at the
- * first weight. */
-static void piece_head(struct piece *pc, struct curves *inks, int *is_tile)
+/* Opens a print and reads its inks and the head of its weights; the reader is left
+ * at the first weight. */
+static int piece_head(struct piece *pc, struct curves *inks, int *is_tile, char *err, size_t errlen)
 {
 	struct afs_frame *f = &pc->wf;
-	char err[256];
-	curves_read(&pc->r, inks);
+	char why[256];
+	int got;
+	if (afs_open(&pc->r, pc->path, err, errlen) < 0 || curves_read(&pc->r, inks, err, errlen) < 0)
+		return -1;
 	if (!inks->f.axis[0].labels)
-		afs_die(&pc->r, "the inks need names");
-	if (!eafs_read_header(&pc->r, f))
-		die("%s: frame 2: missing (expected the ink weights)", pc->r.name);
-	svbrdf_check_head(&pc->r, f, inks);
-	*is_tile = tile_meta_get(f, &pc->t, err, sizeof err);
-	if (*is_tile < 0)
-		afs_die(&pc->r, "%s", err);
+		return afs_errf(&pc->r, err, errlen, "the inks need names");
+	if ((got = afs_read_header(&pc->r, f)) < 0)
+		return afs_errf(&pc->r, err, errlen, "%s", pc->r.err);
+	ERRF_UNLESS(got, "%s: frame 2: missing (expected the ink weights)", pc->r.name);
+	if (svbrdf_check_head(&pc->r, f, inks, err, errlen) < 0)
+		return -1;
+	if ((*is_tile = tile_meta_get(f, &pc->t, why, sizeof why)) < 0)
+		return afs_errf(&pc->r, err, errlen, "%s", why);
 	if (!*is_tile) {
 		pc->t.own = pc->t.win = (struct rect){0, 0, (int)f->axis[1].count, (int)f->axis[0].count};
 		pc->t.W = pc->t.own.w, pc->t.H = pc->t.own.h;
 	}
+	return 0;
 }
 
 static int same_inks(const struct curves *a, const struct curves *b)
@@ -174,22 +180,31 @@ static int edge_index(const int *e, int n, int v)
 	return lo;
 }
 
-/* Every pixel owned once: no two tiles overlap, and the cells between the tiles'
- * edges that no tile owns are named. */
-static void check_cover(const struct stitch *s)
+/* No two tiles own one pixel. */
+static int check_overlap(const struct stitch *s, char *err, size_t errlen)
 {
-	int i, j, nx = 0, ny = 0, *ex = xmalloc((2 * (size_t)s->n + 2) * sizeof *ex), *ey = xmalloc((2 * (size_t)s->n + 2) * sizeof *ey);
-	unsigned char *cell;
-	char a[96], b[96];
-	for (i = 0; i < s->n; i++)
-		for (j = i + 1; j < s->n; j++) {
+	char a[96];
+	for (int i = 0; i < s->n; i++)
+		for (int j = i + 1; j < s->n; j++) {
 			struct rect p = s->p[i].t.own, q = s->p[j].t.own;
 			int x0 = p.x > q.x ? p.x : q.x, y0 = p.y > q.y ? p.y : q.y;
 			int x1 = p.x + p.w < q.x + q.w ? p.x + p.w : q.x + q.w, y1 = p.y + p.h < q.y + q.h ? p.y + p.h : q.y + q.h;
-			if (x0 < x1 && y0 < y1)
-				die("%s and %s: both own %s: tiles must not overlap (their halos may)", s->p[i].path, s->p[j].path,
-				    rect_name((struct rect){x0, y0, x1 - x0, y1 - y0}, a, sizeof a));
+			ERRF_UNLESS(!(x0 < x1 && y0 < y1), "%s and %s: both own %s: tiles must not overlap (their halos may)",
+			            s->p[i].path, s->p[j].path, rect_name((struct rect){x0, y0, x1 - x0, y1 - y0}, a, sizeof a));
 		}
+	return 0;
+}
+
+/* Every pixel owned once: no two tiles overlap, and the cells between the tiles'
+ * edges that no tile owns are named. */
+static int check_cover(const struct stitch *s, char *err, size_t errlen)
+{
+	int i, nx = 0, ny = 0, *ex, *ey, rc = 0;
+	unsigned char *cell;
+	char b[96];
+	if (check_overlap(s, err, errlen) < 0)
+		return -1;
+	ex = xmalloc((2 * (size_t)s->n + 2) * sizeof *ex), ey = xmalloc((2 * (size_t)s->n + 2) * sizeof *ey);
 	ex[nx++] = 0, ex[nx++] = s->W, ey[ny++] = 0, ey[ny++] = s->H;
 	for (i = 0; i < s->n; i++) {
 		ex[nx++] = s->p[i].t.own.x, ex[nx++] = s->p[i].t.own.x + s->p[i].t.own.w;
@@ -231,114 +246,148 @@ static void check_cover(const struct stitch *s)
 					break;
 			}
 			in_rect = (long)(ex[lx + 1] - ex[fx]) * (ey[ly + 1] - ey[fy]);
-			die("the %d tiles do not cover the %d x %d image: no tile owns %s%s (%ld pixels in all): a tile is "
-			    "missing or failed", s->n, s->W, s->H,
-			    rect_name((struct rect){ex[fx], ey[fy], ex[lx + 1] - ex[fx], ey[ly + 1] - ey[fy]}, b, sizeof b),
-			    in_rect < area ? " and other places" : "", area);
+			snprintf(err, errlen, "the %d tiles do not cover the %d x %d image: no tile owns %s%s (%ld pixels in "
+			         "all): a tile is missing or failed", s->n, s->W, s->H,
+			         rect_name((struct rect){ex[fx], ey[fy], ex[lx + 1] - ex[fx], ey[ly + 1] - ey[fy]}, b, sizeof b),
+			         in_rect < area ? " and other places" : "", area);
+			rc = -1;
 		}
 #undef MISSING
 	}
 	free(cell);
 	free(ex);
 	free(ey);
+	return rc;
 }
 
-struct stitch *stitch_open(char **paths, int n, uint32_t expect, int *W, int *H, struct curves *inks)
+static void piece_close(struct piece *pc)
+{
+	if (pc->r.fp && pc->r.fp != stdin)
+		fclose(pc->r.fp);
+	pc->r.fp = NULL;
+	afs_frame_free(&pc->wf);
+	free(pc->buf);
+	pc->buf = NULL;
+	pc->open = 0;
+}
+
+/* Piece i against the first: the same inks, image and basis, and a tile when
+ * there are several. */
+static int piece_check(struct stitch *s, int i, uint32_t expect, struct curves *inks, char *err, size_t errlen)
+{
+	struct piece *pc = &s->p[i];
+	const char *first = s->p[0].path;
+	struct curves c;
+	int is_tile;
+	if (piece_head(pc, i ? &c : inks, &is_tile, err, errlen) < 0)
+		return -1;
+	if (i) {
+		int same = same_inks(inks, &c);
+		curves_free(&c);
+		ERRF_UNLESS(same, "%s: a print over other inks than %s", pc->path, first);
+	}
+	ERRF_UNLESS(s->n == 1 || is_tile, "%s: not a tile (no meta tile): give one whole print, or tiles of one image",
+	            pc->path);
+	ERRF_UNLESS(!i || (pc->t.W == s->p[0].t.W && pc->t.H == s->p[0].t.H), "%s: a tile of a %d x %d image, but %s "
+	            "is of %d x %d", pc->path, pc->t.W, pc->t.H, first, s->p[0].t.W, s->p[0].t.H);
+	ERRF_UNLESS(!is_tile || !expect || pc->t.basis == expect, "%s: made over basis %08x, not this job's %08x: a "
+	            "stale tile (from other maps or an earlier run); make it again", pc->path, (unsigned)pc->t.basis,
+	            (unsigned)expect);
+	ERRF_UNLESS(!i || pc->t.basis == s->p[0].t.basis, "%s and %s: tiles over different bases (%08x, %08x): one of "
+	            "them is stale; make it again", first, pc->path, (unsigned)s->p[0].t.basis, (unsigned)pc->t.basis);
+	if (s->n == 1) {
+		pc->open = 1;
+		return 0;
+	}
+	ERRF_UNLESS(pc->r.fp != stdin, "<stdin>: tiles are files, read twice");
+	piece_close(pc);
+	return 0;
+}
+
+struct stitch *stitch_open(char **paths, int n, uint32_t expect, int *W, int *H, struct curves *inks, char *err,
+                           size_t errlen)
 {
 	struct stitch *s = xcalloc(1, sizeof *s);
-	int i, is_tile;
+	int i;
 	s->n = n;
 	s->p = xcalloc((size_t)n, sizeof *s->p);
+	s->err = err, s->errlen = errlen;
 	for (i = 0; i < n; i++) {
-		struct piece *pc = &s->p[i];
-		struct curves c;
-		pc->path = paths[i];
-		afs_open_input(&pc->r, paths[i]);
-		piece_head(pc, i ? &c : inks, &is_tile);
-		if (i && !same_inks(inks, &c))
-			die("%s: a print over other inks than %s", paths[i], paths[0]);
-		if (i)
-			curves_free(&c);
-		if (n > 1 && !is_tile)
-			die("%s: not a tile (no meta tile): give one whole print, or tiles of one image", paths[i]);
-		if (i && (pc->t.W != s->p[0].t.W || pc->t.H != s->p[0].t.H))
-			die("%s: a tile of a %d x %d image, but %s is of %d x %d", paths[i], pc->t.W, pc->t.H, paths[0],
-			    s->p[0].t.W, s->p[0].t.H);
-		if (is_tile && expect && pc->t.basis != expect)
-			die("%s: made over basis %08x, not this job's %08x: a stale tile (from other maps or an earlier run); "
-			    "make it again", paths[i], (unsigned)pc->t.basis, (unsigned)expect);
-		if (i && pc->t.basis != s->p[0].t.basis)
-			die("%s and %s: tiles over different bases (%08x, %08x): one of them is stale; make it again", paths[0],
-			    paths[i], (unsigned)s->p[0].t.basis, (unsigned)pc->t.basis);
-		if (n > 1) {
-			afs_frame_free(&pc->wf);
-			if (pc->r.fp != stdin)
-				fclose(pc->r.fp);
-			else
-				die("<stdin>: tiles are files, read twice");
-		} else {
-			pc->open = 1;
-		}
+		s->p[i].path = paths[i];
+		if (piece_check(s, i, expect, inks, err, errlen) < 0)
+			goto fail;
 	}
 	s->W = *W = s->p[0].t.W, s->H = *H = s->p[0].t.H, s->K = inks->n;
-	check_cover(s);
+	if (check_cover(s, err, errlen) < 0)
+		goto fail;
 	if (n > 1)
 		qsort(s->p, (size_t)n, sizeof *s->p, by_row);
 	return s;
+fail:
+	stitch_close(s);
+	return NULL;
 }
 
-static void piece_start(struct stitch *s, struct piece *pc)
+static int piece_start(struct stitch *s, struct piece *pc)
 {
 	struct curves c;
 	int is_tile;
 	size_t skip = (size_t)(pc->t.own.y - pc->t.win.y) * pc->t.win.w * s->K, k;
 	if (!pc->open) {
-		afs_open_input(&pc->r, pc->path);
-		piece_head(pc, &c, &is_tile);
+		if (piece_head(pc, &c, &is_tile, s->err, s->errlen) < 0)
+			return -1;
 		curves_free(&c);
 		pc->open = 1;
 	}
 	pc->buf = xmalloc((size_t)pc->t.win.w * s->K * sizeof *pc->buf);
 	/* the halo above the tile */
 	for (k = 0; k < skip; k += (size_t)pc->t.win.w * s->K)
-		eafs_read_f64(&pc->r, pc->buf, (size_t)pc->t.win.w * s->K);
+		if (afs_read_f64(&pc->r, pc->buf, (size_t)pc->t.win.w * s->K) < 0)
+			return afs_errf(&pc->r, s->err, s->errlen, "%s", pc->r.err);
+	return 0;
 }
 
-static void piece_end(struct piece *pc)
+static int piece_end(struct stitch *s, struct piece *pc)
 {
 	/* the halo below is read too: the frame's checksum covers it */
-	if (afs_skip_payload(&pc->r) < 0)
-		die("%s: %s", pc->r.name, pc->r.err);
-	if (pc->r.fp != stdin)
-		fclose(pc->r.fp);
-	afs_frame_free(&pc->wf);
-	free(pc->buf);
-	pc->open = 0;
+	int rc = afs_skip_payload(&pc->r);
+	if (rc < 0)
+		snprintf(s->err, s->errlen, "%s: %s", pc->r.name, pc->r.err);
+	piece_close(pc);
+	return rc;
 }
 
-void stitch_row(struct stitch *s, int y, float *row)
+int stitch_row(struct stitch *s, int y, float *row)
 {
 	int i, K = s->K;
 	while (s->next < s->n && s->p[s->next].t.own.y == y)
-		piece_start(s, &s->p[s->next++]);
+		if (piece_start(s, &s->p[s->next++]) < 0)
+			return -1;
 	for (i = 0; i < s->next; i++) {
 		struct piece *pc = &s->p[i];
 		if (!pc->buf || y < pc->t.own.y || y >= pc->t.own.y + pc->t.own.h)
 			continue;
-		eafs_read_f64(&pc->r, pc->buf, (size_t)pc->t.win.w * K);
+		if (afs_read_f64(&pc->r, pc->buf, (size_t)pc->t.win.w * K) < 0)
+			return afs_errf(&pc->r, s->err, s->errlen, "%s", pc->r.err);
 		/* the tile's own columns; pixels named in the image's coordinates */
-		svbrdf_check_row(&pc->r, pc->buf + (size_t)(pc->t.own.x - pc->t.win.x) * K, pc->t.own.w, K, y,
-		                 pc->t.own.x, row + (size_t)pc->t.own.x * K);
-		if (y == pc->t.own.y + pc->t.own.h - 1)
-			piece_end(pc);
+		if (svbrdf_check_row(&pc->r, pc->buf + (size_t)(pc->t.own.x - pc->t.win.x) * K, pc->t.own.w, K, y,
+		                     pc->t.own.x, row + (size_t)pc->t.own.x * K, s->err, s->errlen) < 0)
+			return -1;
+		if (y == pc->t.own.y + pc->t.own.h - 1 && piece_end(s, pc) < 0)
+			return -1;
 	}
+	return 0;
 }
 
-void stitch_close(struct stitch *s)
+int stitch_close(struct stitch *s)
 {
+	int rc = 0;
 	for (int i = 0; i < s->n; i++)
-		if (s->p[i].open && s->p[i].buf)
-			piece_end(&s->p[i]);
+		if (s->p[i].open && s->p[i].buf && piece_end(s, &s->p[i]) < 0)
+			rc = -1;
+		else
+			piece_close(&s->p[i]);
 	free(s->p);
 	free(s);
+	return rc;
 }

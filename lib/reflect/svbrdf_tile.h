@@ -38,11 +38,15 @@ const char *rect_name(struct rect r, char *s, size_t n);
  * print, read a row of the image at a time. Open checks everything first, before
  * any output exists: every file a print over the same inks, tiles of one image over
  * one basis (expect, when not 0, is the basis they must have), each pixel owned by
- * exactly one tile; it dies naming the files or the pixels. */
+ * exactly one tile; else it returns NULL with err naming the files or the pixels.
+ * Later errors of the stitch go into the same buffer. */
 struct stitch;
-struct stitch *stitch_open(char **paths, int n, uint32_t expect, int *W, int *H, struct curves *inks);
-/* The ink weights of image row y (W x K floats), rows in order. */
-void stitch_row(struct stitch *s, int y, float *row);
-void stitch_close(struct stitch *s);
+struct stitch *stitch_open(char **paths, int n, uint32_t expect, int *W, int *H, struct curves *inks, char *err,
+                           size_t errlen);
+/* The ink weights of image row y (W x K floats), rows in order; 0, or -1 (a read
+ * error, a bad pixel). */
+int stitch_row(struct stitch *s, int y, float *row);
+/* Frees the stitch; -1 when a piece read to its end does not check. */
+int stitch_close(struct stitch *s);
 
 #endif

@@ -520,6 +520,61 @@ static int parse_header(char *text, size_t len, struct afs_frame *f, char *err, 
 
 /* ---- reading ---- */
 
+int afs_open(struct afs_reader *r, const char *path, char *err, size_t errlen)
+{
+	FILE *fp = stdin;
+	if (path && strcmp(path, "-") && !(fp = fopen(path, "rb")))
+		ERRF("%s: cannot open: %s", path, strerror(errno));
+	afs_reader_init(r, fp, fp == stdin ? "<stdin>" : path);
+	return 0;
+}
+
+int afs_errf(const struct afs_reader *r, char *err, size_t errlen, const char *fmt, ...)
+{
+	char msg[512];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof msg, fmt, ap);
+	va_end(ap);
+	if (r->frameno)
+		snprintf(err, errlen, "%s: frame %d: %s", r->name, r->frameno, msg);
+	else
+		snprintf(err, errlen, "%s: %s", r->name, msg);
+	return -1;
+}
+
+int afs_next(struct afs_reader *r, struct afs_frame *f, const char *kind, char *err, size_t errlen)
+{
+	int got = afs_read_header(r, f);
+	if (got < 0)
+		return afs_errf(r, err, errlen, "%s", r->err);
+	if (!got && r->frameno == 0)
+		ERRF("%s: empty input", r->name);
+	if (!got)
+		ERRF("%s: frame %d: missing (expected a %s frame)", r->name, r->frameno + 1, kind);
+	if (kind && strcmp(f->kind, kind))
+		return afs_errf(r, err, errlen, "kind %s, expected %s", f->kind, kind);
+	return 0;
+}
+
+double *afs_read_all_f64(struct afs_reader *r, const struct afs_frame *f, size_t *n, char *err, size_t errlen)
+{
+	uint64_t e = afs_frame_elements(f);
+	double *x;
+	if (e > SIZE_MAX / sizeof(double)) {
+		afs_errf(r, err, errlen, "frame too large to hold in memory");
+		return NULL;
+	}
+	x = xmalloc((size_t)e * sizeof *x);
+	if (afs_read_f64(r, x, (size_t)e) < 0) {
+		afs_errf(r, err, errlen, "%s", r->err);
+		free(x);
+		return NULL;
+	}
+	*n = (size_t)e;
+	return x;
+}
+
 void afs_reader_init(struct afs_reader *r, FILE *fp, const char *name)
 {
 	const char *lim = getenv("AFS_MAX_PAYLOAD");

@@ -90,6 +90,8 @@ int afs_kind_check_values(const struct afs_frame *f, const void *buf, size_t nel
 
 /* Reading */
 void afs_reader_init(struct afs_reader *r, FILE *fp, const char *name);
+/* Opens PATH ("-" or NULL: stdin) and inits r on it; -1 with the message in err. */
+int afs_open(struct afs_reader *r, const char *path, char *err, size_t errlen);
 /* 1: a frame header was read into f; 0: clean end of stream; -1: error.
  * The previous frame's payload, if unread, is skipped (and checked). */
 int afs_read_header(struct afs_reader *r, struct afs_frame *f);
@@ -99,6 +101,17 @@ int afs_read_raw(struct afs_reader *r, void *buf, size_t n);
 /* Reads n elements converted to double. */
 int afs_read_f64(struct afs_reader *r, double *out, size_t n);
 int afs_skip_payload(struct afs_reader *r);
+/* The one-line message "NAME: frame N: what" ("NAME: what" before the first frame)
+ * into err; returns -1. Library readers of stream kinds report through it, so that a
+ * program's message names the input and frame however deep the check. */
+int afs_errf(const struct afs_reader *r, char *err, size_t errlen, const char *fmt, ...)
+	__attribute__((format(printf, 4, 5)));
+/* The next frame, which must exist and be of KIND (any, if NULL); 0, or -1 with the
+ * message in err ("empty input", "frame N: missing", a wrong kind, a read error). */
+int afs_next(struct afs_reader *r, struct afs_frame *f, const char *kind, char *err, size_t errlen);
+/* The current frame's whole payload as doubles (for small frames), *n of them; NULL
+ * with the message in err. */
+double *afs_read_all_f64(struct afs_reader *r, const struct afs_frame *f, size_t *n, char *err, size_t errlen);
 
 /* Writing */
 void afs_writer_init(struct afs_writer *w, FILE *fp, const char *name);

@@ -11,13 +11,9 @@
 
 void afs_open_input(struct afs_reader *r, const char *path)
 {
-	FILE *fp = stdin;
-	if (path && strcmp(path, "-")) {
-		fp = fopen(path, "rb");
-		if (!fp)
-			die("%s: cannot open: %s", path, strerror(errno));
-	}
-	afs_reader_init(r, fp, fp == stdin ? "<stdin>" : path);
+	char err[1024];
+	if (afs_open(r, path, err, sizeof err) < 0)
+		die("%s", err);
 }
 
 void afs_check_output(const char *path)
@@ -43,14 +39,13 @@ void afs_close_output(struct afs_writer *w)
 
 void afs_die(const struct afs_reader *r, const char *fmt, ...)
 {
-	char msg[512];
+	char msg[512], out[1024];
 	va_list ap;
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof msg, fmt, ap);
 	va_end(ap);
-	if (r->frameno)
-		die("%s: frame %d: %s", r->name, r->frameno, msg);
-	die("%s: %s", r->name, msg);
+	afs_errf(r, out, sizeof out, "%s", msg);
+	die("%s", out);
 }
 
 int eafs_read_header(struct afs_reader *r, struct afs_frame *f)
@@ -63,13 +58,9 @@ int eafs_read_header(struct afs_reader *r, struct afs_frame *f)
 
 void eafs_next(struct afs_reader *r, struct afs_frame *f, const char *kind)
 {
-	if (!eafs_read_header(r, f)) {
-		if (r->frameno == 0)
-			die("%s: empty input", r->name);
-		die("%s: frame %d: missing (expected a %s frame)", r->name, r->frameno + 1, kind);
-	}
-	if (kind && strcmp(f->kind, kind))
-		afs_die(r, "kind %s, expected %s", f->kind, kind);
+	char err[1024];
+	if (afs_next(r, f, kind, err, sizeof err) < 0)
+		die("%s", err);
 }
 
 void eafs_read_raw(struct afs_reader *r, void *buf, size_t n)
@@ -86,17 +77,14 @@ void eafs_read_f64(struct afs_reader *r, double *out, size_t n)
 
 double *eafs_read_all_f64(struct afs_reader *r, const struct afs_frame *f, size_t *n)
 {
-	uint64_t e = afs_frame_elements(f);
-	double *x;
-	if (e > SIZE_MAX / sizeof(double))
-		afs_die(r, "frame too large to hold in memory");
-	x = xmalloc((size_t)e * sizeof *x);
-	eafs_read_f64(r, x, (size_t)e);
-	*n = (size_t)e;
+	char err[1024];
+	double *x = afs_read_all_f64(r, f, n, err, sizeof err);
+	if (!x)
+		die("%s", err);
 	return x;
 }
 
-static _Noreturn void wdie(const struct afs_writer *w)
+void afs_write_die(const struct afs_writer *w)
 {
 	if (errno == EPIPE)
 		die_io(w->name, "write error");
@@ -107,19 +95,19 @@ void eafs_write_header(struct afs_writer *w, const struct afs_frame *f)
 {
 	errno = 0;
 	if (afs_write_header(w, f) < 0)
-		wdie(w);
+		afs_write_die(w);
 }
 
 void eafs_write_raw(struct afs_writer *w, const void *buf, size_t n)
 {
 	errno = 0;
 	if (afs_write_raw(w, buf, n) < 0)
-		wdie(w);
+		afs_write_die(w);
 }
 
 void eafs_write_f64(struct afs_writer *w, const double *x, size_t n)
 {
 	errno = 0;
 	if (afs_write_f64(w, x, n) < 0)
-		wdie(w);
+		afs_write_die(w);
 }

@@ -23,6 +23,8 @@ void eafs_read_raw(struct afs_reader *r, void *buf, size_t n);
 void eafs_read_f64(struct afs_reader *r, double *out, size_t n);
 /* The whole payload of the current frame as doubles (for small frames). */
 double *eafs_read_all_f64(struct afs_reader *r, const struct afs_frame *f, size_t *n);
+/* Ends the program for a writer that returned -1: quietly on a closed pipe. */
+_Noreturn void afs_write_die(const struct afs_writer *w);
 void eafs_write_header(struct afs_writer *w, const struct afs_frame *f);
 void eafs_write_raw(struct afs_writer *w, const void *buf, size_t n);
 void eafs_write_f64(struct afs_writer *w, const double *x, size_t n);

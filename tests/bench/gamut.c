@@ -10,13 +10,16 @@
 #include "gamut.h"
 #include "../nlopt_gamut.h"
 #include "rho.h"
+#include "util.h"
 
 static void load(const char *path, int model, struct afs_axis *th, double **rho, int *n)
 {
 	struct brdf_set set = {0};
 	struct reduction red = {REDUCE_MEAN, 45 * M_PI / 180};
 	int i, bad;
-	brdf_table_read(path, model, &set);
+	char err[1024];
+	if (brdf_table_read(path, model, &set, err, sizeof err) < 0)
+		die("%s", err);
 	*n = set.n;
 	*rho = malloc((size_t)set.n * 270 * sizeof **rho);
 	for (i = 0; i < set.n; i++)
