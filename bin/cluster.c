@@ -23,7 +23,7 @@ int main(int argc, char **argv)
 		{"seed", required_argument, 0, O_SEED}, {"metric", required_argument, 0, O_METRIC},
 		{"angular", required_argument, 0, O_ANGULAR}, {0}};
 	const char *output = NULL, *mname = "thesis", *angular = NULL;
-	int got, c, k = 25, i, j, ne, *edges, *border, M;
+	int got, rc, c, k = 25, i, j, ne, *edges, *border, M;
 	double spatial = 50, *meanw, *count, *row;
 	unsigned long long seed = 1;
 	struct afs_reader r;
@@ -53,7 +53,8 @@ int main(int argc, char **argv)
 		die("%s", emsg);
 	if (!got)
 		die("%s: frame 2: missing (expected the weights of an svBRDF)", r.name);
-	metric_setup(&m, mname, 4, angular, &sv.basis.f.axis[1], r.name);
+	if ((rc = metric_setup(&m, mname, 4, angular, &sv.basis.f.axis[1], r.name, emsg, sizeof emsg)) < 0)
+		die_status(rc, emsg);
 	if (m.kind != METRIC_THESIS && m.kind != METRIC_RGB)
 		usage_die("--metric %s: clustering needs a rendered metric (thesis, point or rgb)", mname);
 	n = (size_t)sv.rows * sv.cols;
@@ -61,7 +62,13 @@ int main(int argc, char **argv)
 	label = xmalloc(n * sizeof *label);
 	meanw = xmalloc((size_t)k * M * sizeof *meanw);
 	count = xmalloc((size_t)k * sizeof *count);
-	svbrdf_cluster(&m, &sv, k, spatial, seed, label, meanw, count, &edges, &border, &ne);
+	{
+		struct cluster_opts co = {k, spatial, seed};
+		struct cluster_result cr = {label, meanw, count, NULL, NULL, 0};
+		if (svbrdf_cluster(&m, &sv, &co, &cr, emsg, sizeof emsg) < 0)
+			die("%s", emsg);
+		edges = cr.edges, border = cr.border, ne = cr.nedges;
+	}
 
 	afs_open_output(&w, output);
 	afs_frame_init(&f, "image", AFS_I32);

@@ -99,8 +99,11 @@ int main(int argc, char **argv)
 	}
 	if (!!envname + !!profile + !!map != 1)
 		usage_die("give one environment: --env 1/f|point, --profile FILE or --map FILE.exr");
-	if (envname)
-		env_setup(&e, envname);
+	if (envname) {
+		int rc = env_setup(&e, envname, err, sizeof err);
+		if (rc < 0)
+			die_status(rc, err);
+	}
 	else if (profile)
 		read_profile(profile, &e);
 	else {

@@ -130,7 +130,7 @@ int main(int argc, char **argv)
 		{"correlate", no_argument, 0, O_CORRELATE}, {"pixels", no_argument, 0, O_PIXELS}, {0}};
 	const char *output = NULL, *mname = "thesis", *angular = NULL, *map = NULL;
 	double view[3] = {1, 0, 0}, p = 4, *fa, *fb, *D;
-	int c, kind, size = 48, corr = 0, i, j, point, px = 0;
+	int c, rc, kind, size = 48, corr = 0, i, j, point, px = 0;
 	struct set sa = {0}, sb = {0}, *b = &sa;
 	struct metric m;
 	struct afs_frame out;
@@ -189,7 +189,8 @@ int main(int argc, char **argv)
 			die("%s: frame 2: missing (expected the weights of an svBRDF)", rb.name);
 		if (!afs_axis_same(&a.basis.f.axis[1], &bb.basis.f.axis[1]))
 			die("%s: frame 1: theta_h axis does not match %s's", rb.name, ra.name);
-		metric_setup(&m, mname, p, angular, &a.basis.f.axis[1], argv[optind]);
+		if ((rc = metric_setup(&m, mname, p, angular, &a.basis.f.axis[1], argv[optind], emsg, sizeof emsg)) < 0)
+			die_status(rc, emsg);
 		pixels(&m, &a, &bb, argv[optind], argv[optind + 1], output, argc, argv);
 		return EXIT_OK;
 	}
@@ -211,7 +212,8 @@ int main(int argc, char **argv)
 			die("%s", err);
 		metric_init_matrix(&m, kind, p, npix, &sa.f.axis[1], R);
 	} else {
-		metric_setup(&m, mname, p, angular, &sa.f.axis[1], argv[optind]);
+		if ((rc = metric_setup(&m, mname, p, angular, &sa.f.axis[1], argv[optind], emsg, sizeof emsg)) < 0)
+			die_status(rc, emsg);
 	}
 
 	fa = xmalloc((size_t)sa.n * m.ns * 3 * sizeof *fa);

@@ -79,7 +79,7 @@ int main(int argc, char **argv)
 	const char *output = NULL, *inkpath = NULL, *mname = "thesis", *angular = NULL, *exr = NULL;
 	struct svmap_opts o = {SV_CLIP, 1, 25, 50, 4, 0, 1, 0};
 	double tol = 0.5, max_bytes = 8.0 * (1 << 30);
-	int c, got;
+	int c, got, rc;
 	struct afs_reader ri, r;
 	struct afs_writer w;
 	struct curves inks;
@@ -131,7 +131,8 @@ int main(int argc, char **argv)
 	if (curves_read(&r, &sv.basis, emsg, sizeof emsg) < 0)
 		die("%s", emsg);
 	same_theta(&inks, &sv.basis, inkpath, r.name);
-	metric_setup(&m, mname, 4, angular, &inks.f.axis[1], inkpath);
+	if ((rc = metric_setup(&m, mname, 4, angular, &inks.f.axis[1], inkpath, emsg, sizeof emsg)) < 0)
+		die_status(rc, emsg);
 	gamut_init(&g, &m, inks.n, inks.rho);
 
 	/* per pixel beside the weights: the ink weights, the error, and the methods'
@@ -148,7 +149,9 @@ int main(int argc, char **argv)
 		size_t n = (size_t)sv.rows * sv.cols;
 		float *X = xmalloc(n * inks.n * sizeof *X), *err = xmalloc(n * sizeof *err);
 		const char *names[] = {"ink-weights", "clip", "convex", "gradient", "cluster"};
-		long its = svmap_run(&g, &sv, &o, X, err);
+		long its = svmap_run(&g, &sv, &o, X, err, emsg, sizeof emsg);
+		if (its < 0)
+			die("%s", emsg);
 		afs_open_output(&w, output);
 		/* a tile stays a tile: its place in the image goes with the print */
 		if (svbrdf_write_head(&w, &inks, sv.rows, sv.cols, argc, argv, names[o.method + 1], &sv.wf) < 0 ||

@@ -71,7 +71,7 @@ int main(int argc, char **argv)
 		{"error-map", no_argument, 0, O_ERRMAP}, {0}};
 	const char *output = NULL, *envname = NULL, *angular = NULL, *map = NULL;
 	double view[3] = {1, 0, 0}, exposure = 0, *rho, *I, frame[9];
-	int got, errmap = 0, c, S = 128, cols = 0, labels = 1, tm = TONEMAP_CLAMP, i, s, n, npix, rows, W, H, pad, lab, cyl = 1;
+	int got, rc, errmap = 0, c, S = 128, cols = 0, labels = 1, tm = TONEMAP_CLAMP, i, s, n, npix, rows, W, H, pad, lab, cyl = 1;
 	struct afs_reader r;
 	struct afs_frame f;
 	struct metric m = {0};
@@ -112,7 +112,9 @@ int main(int argc, char **argv)
 		usage_die("give one of --env, --angular, --map");
 	{
 		struct env e;
-		env_setup(&e, envname);         /* a name --env cannot take is refused here */
+		/* a name --env cannot take is refused here, before any work */
+		if ((rc = env_setup(&e, envname, emsg, sizeof emsg)) < 0)
+			die_status(rc, emsg);
 	}
 	const char *envname_metric = envname && !strcmp(envname, "point") ? "point" : "thesis";
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
@@ -150,7 +152,8 @@ int main(int argc, char **argv)
 						die("%s: frame 2: missing (expected weights)", r2s.name);
 					sv = s2;
 				}
-				metric_setup(&m, envname_metric, 4, angular, &sv.basis.f.axis[1], "the svBRDF");
+				if ((rc = metric_setup(&m, envname_metric, 4, angular, &sv.basis.f.axis[1], "the svBRDF", emsg, sizeof emsg)) < 0)
+					die_status(rc, emsg);
 				render_svbrdf(&m, &sv, cyl, pow(2, exposure), img, W, pad + k2 * (pw + pad), pad, pw, ph);
 				meth = afs_meta_get(&sv.wf, "method");
 				if (labels)
@@ -195,7 +198,10 @@ int main(int argc, char **argv)
 	} else {
 		/* the radially symmetric case renders theta_o rows, looked up per pixel */
 		struct afs_frame af;
-		double *A = angular_setup(&af, envname, angular, 256, &f.axis[1], "the curves");
+		struct angular_opts ao = {envname, angular, 256, "the curves"};
+		double *A = angular_setup(&af, &ao, &f.axis[1], &rc, emsg, sizeof emsg);
+		if (!A)
+			die_status(rc, emsg);
 		metric_init_angular(&m, METRIC_THESIS, 4, &af.axis[0], &af.axis[1], A);
 		free(A);
 	}

@@ -11,6 +11,11 @@
 #include "svbrdf_tile.h"
 #include "util.h"
 
+/* The per-pixel buffers' size: a metric of more samples is refused. */
+#define MAP_MAX_SAMPLES 512
+/* The gradient method's joint solve grows as the square of the pixels. */
+#define GRADIENT_MAX_PIXELS 65536
+
 int svmap_method_parse(const char *s)
 {
 	if (!strcmp(s, "clip")) return SV_CLIP;
@@ -24,7 +29,7 @@ struct ctx {
 	const struct gamut *g;
 	const struct svbrdf *sv;
 	double *BI;          /* M x ns x 3: the basis materials rendered */
-	double sw[512];      /* sqrt of the metric's sample weights */
+	double sw[MAP_MAX_SAMPLES];      /* sqrt of the metric's sample weights */
 	int ns;
 	double spatial;
 	/* cluster: per-cluster displacement images and pixel-to-cluster interpolation */
@@ -35,8 +40,6 @@ struct ctx {
 static void ctx_init(struct ctx *c, const struct gamut *g, const struct svbrdf *sv)
 {
 	int j, n3 = 3 * g->m->ns;
-	if (g->m->ns > 512)
-		die("the metric has %d samples; svBRDF mapping takes at most 512", g->m->ns);
 	c->g = g, c->sv = sv, c->ns = g->m->ns;
 	for (j = 0; j < c->ns; j++)
 		c->sw[j] = sqrt(g->m->w[j]);
@@ -62,7 +65,7 @@ static void pixel_image(const struct ctx *c, size_t p, double *I)
 static void pixel_feature(const void *vc, size_t p, double *f)
 {
 	const struct ctx *c = vc;
-	double I[3 * 512];
+	double I[3 * MAP_MAX_SAMPLES];
 	int s, cols = c->sv->cols, n = 3 * c->ns;
 	double L = c->sv->cols > c->sv->rows ? c->sv->cols : c->sv->rows;
 	pixel_image(c, p, I);
@@ -82,7 +85,7 @@ static void pixel_feature(const void *vc, size_t p, double *f)
 static void displaced_feature(const struct ctx *c, size_t p, double *I, double *f, double *x0)
 {
 	int n = 3 * c->ns, q, s, best[16];
-	double bd[16], wsum = 0, Y[3 * 512];
+	double bd[16], wsum = 0, Y[3 * MAP_MAX_SAMPLES];
 	pixel_image(c, p, Y);
 	gamut_target(c->g, Y, I);
 	for (s = 0; s < n; s++)
@@ -203,7 +206,7 @@ static long clip_unique(const struct ctx *c, int displaced, float *X)
 #define SV_BLOCK 8
 
 struct block_work {
-	double I[3 * 512], Y[3 * 512];
+	double I[3 * MAP_MAX_SAMPLES], Y[3 * MAP_MAX_SAMPLES];
 	double x[SV_BLOCK * SV_BLOCK][256];
 	size_t at[SV_BLOCK * SV_BLOCK]; /* the pixel at each place, or SIZE_MAX */
 };
@@ -288,7 +291,7 @@ static void target_feature(const void *vq, size_t p, double *f)
 {
 	const struct qctx *q = vq;
 	int n = 3 * q->c->ns, s;
-	double I[3 * 512], tmp[3 * 512 + 2];
+	double I[3 * MAP_MAX_SAMPLES], tmp[3 * MAP_MAX_SAMPLES + 2];
 	if (q->displaced) {
 		displaced_feature(q->c, p, f, tmp, NULL);
 	} else {
@@ -310,7 +313,7 @@ static long clip_quantised(const struct ctx *c, int displaced, int N, unsigned l
 	kmeans(target_feature, &q, n, d, N, seed, 20, 20000, label, centre);
 	#pragma omp parallel for schedule(dynamic) reduction(+:total)
 	for (j = 0; j < N; j++) {
-		double Y[3 * 512], F;
+		double Y[3 * MAP_MAX_SAMPLES], F;
 		for (s = 0; s < d; s++)
 			Y[s] = centre[(size_t)j * d + s] / c->sw[s / 3];
 		gamut_start(c->g, Y, Xc + (size_t)j * K);
@@ -328,7 +331,7 @@ static long clip_quantised(const struct ctx *c, int displaced, int N, unsigned l
 static long convex(const struct ctx *c, float *X)
 {
 	int M = c->sv->M, K = c->g->K, j, i, n3 = 3 * c->ns;
-	double *Xb = xmalloc((size_t)M * K * sizeof *Xb), Y[3 * 512], F;
+	double *Xb = xmalloc((size_t)M * K * sizeof *Xb), Y[3 * MAP_MAX_SAMPLES], F;
 	size_t p, n = (size_t)c->sv->rows * c->sv->cols;
 	long total = 0;
 	/* map the basis; every pixel keeps its combination of it */
@@ -356,8 +359,6 @@ static long gradient(const struct ctx *c, double alpha, float *X)
 	int *edges = xmalloc(4 * n * sizeof *edges);
 	struct joint jt;
 	long total;
-	if (n > 65536)
-		die("the gradient method takes at most 65536 pixels (%d x %d given); use cluster", cols, rows);
 	for (p = 0; p < n; p++) {
 		pixel_image(c, p, I);
 		gamut_target(c->g, I, Y + p * n3);
@@ -426,24 +427,28 @@ static void cluster_regions(struct ctx *c, int k, unsigned long long seed, int *
 	free(touch);
 }
 
-void svbrdf_cluster(const struct metric *m, const struct svbrdf *sv, int k, double spatial,
-                    unsigned long long seed, int *label, double *meanw, double *count, int **edges,
-                    int **border, int *nedges)
+int svbrdf_cluster(const struct metric *m, const struct svbrdf *sv, const struct cluster_opts *o,
+                   struct cluster_result *res, char *err, size_t errlen)
 {
+	int k = o->k;
 	struct gamut g = {0};
 	struct ctx c = {0};
 	int n3 = 3 * m->ns;
 	g.m = m;
-	if ((size_t)k > (size_t)sv->rows * sv->cols)
-		die("k = %d clusters is more than the %zu pixels", k, (size_t)sv->rows * sv->cols);
+	ERRF_UNLESS((size_t)k <= (size_t)sv->rows * sv->cols, "k = %d clusters is more than the %zu pixels", k,
+	            (size_t)sv->rows * sv->cols);
+	ERRF_UNLESS(m->ns <= MAP_MAX_SAMPLES, "the metric has %d samples; svBRDF mapping takes at most %d", m->ns,
+	            MAP_MAX_SAMPLES);
 	ctx_init(&c, &g, sv);
-	c.spatial = spatial;
+	c.spatial = o->spatial;
 	{
 		double *centre = xmalloc((size_t)k * (n3 + 2) * sizeof *centre);
-		cluster_regions(&c, k, seed, label, centre, meanw, count, edges, border, nedges);
+		cluster_regions(&c, k, o->seed, res->label, centre, res->meanw, res->count, &res->edges, &res->border,
+		                &res->nedges);
 		free(centre);
 	}
 	free(c.BI);
+	return 0;
 }
 
 static long cluster(struct ctx *c, const struct svmap_opts *o, float *X)
@@ -456,8 +461,6 @@ static long cluster(struct ctx *c, const struct svmap_opts *o, float *X)
 	double *Ik = xcalloc((size_t)k * n3, sizeof *Ik), *Xk = xmalloc((size_t)k * K * sizeof *Xk), F;
 	struct joint jt;
 	long total = 0;
-	if ((size_t)k > n)
-		die("k = %d clusters is more than the %zu pixels", k, n);
 	c->spatial = o->spatial;
 	cluster_regions(c, k, o->seed, label, centre, wm, cnt, &edges, &border, &e);
 	/* cluster means in weight space (so each mean is a BRDF), and their images */
@@ -480,7 +483,7 @@ static long cluster(struct ctx *c, const struct svmap_opts *o, float *X)
 	c->K = K, c->Xk = Xk;
 	c->disp = xmalloc((size_t)k * n3 * sizeof *c->disp);
 	for (j = 0; j < k; j++) {
-		double Ip[3 * 512];
+		double Ip[3 * MAP_MAX_SAMPLES];
 		gamut_render(c->g, Xk + (size_t)j * K, Ip);
 		gamut_target(c->g, Ip, c->disp + (size_t)j * n3);
 		for (s = 0; s < n3; s++)
@@ -500,12 +503,28 @@ static long cluster(struct ctx *c, const struct svmap_opts *o, float *X)
 	return total;
 }
 
-long svmap_run(const struct gamut *g, const struct svbrdf *sv, const struct svmap_opts *o,
-               float *X, float *err)
+/* What a method takes, checked before any work. */
+static int map_check(const struct gamut *g, const struct svbrdf *sv, const struct svmap_opts *o, char *err,
+                     size_t errlen)
+{
+	size_t n = (size_t)sv->rows * sv->cols;
+	ERRF_UNLESS(g->m->ns <= MAP_MAX_SAMPLES, "the metric has %d samples; svBRDF mapping takes at most %d", g->m->ns,
+	            MAP_MAX_SAMPLES);
+	ERRF_UNLESS(o->method != SV_GRADIENT || n <= GRADIENT_MAX_PIXELS,
+	            "the gradient method takes at most %d pixels (%d x %d given); use cluster", GRADIENT_MAX_PIXELS,
+	            sv->cols, sv->rows);
+	ERRF_UNLESS(o->method != SV_CLUSTER || (size_t)o->k <= n, "k = %d clusters is more than the %zu pixels", o->k, n);
+	return 0;
+}
+
+long svmap_run(const struct gamut *g, const struct svbrdf *sv, const struct svmap_opts *o, float *X, float *delta_e,
+               char *err, size_t errlen)
 {
 	struct ctx c = {0};
 	size_t p, n = (size_t)sv->rows * sv->cols;
 	long total = 0;
+	if (map_check(g, sv, o, err, errlen) < 0)
+		return -1;
 	ctx_init(&c, g, sv);
 	switch (o->method) {
 	case SV_CLIP: total = o->quantise ? clip_quantised(&c, 0, o->quantise, o->seed, X) : clip_blocks(&c, o->cold, X); break;
@@ -516,13 +535,13 @@ long svmap_run(const struct gamut *g, const struct svbrdf *sv, const struct svma
 	/* the error map: each printed pixel against its original target */
 	#pragma omp parallel for schedule(static)
 	for (p = 0; p < n; p++) {
-		double I[3 * 512], Y[3 * 512], x[256];
+		double I[3 * MAP_MAX_SAMPLES], Y[3 * MAP_MAX_SAMPLES], x[256];
 		int i;
 		pixel_image(&c, p, I);
 		gamut_target(g, I, Y);
 		for (i = 0; i < g->K; i++)
 			x[i] = X[p * g->K + i];
-		err[p] = (float)pow(gamut_objective(g, x, Y, NULL), 1 / g->m->p);
+		delta_e[p] = (float)pow(gamut_objective(g, x, Y, NULL), 1 / g->m->p);
 	}
 	free(c.BI);
 	return total;

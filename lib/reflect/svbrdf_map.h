@@ -18,16 +18,29 @@ struct svmap_opts {
 	int cold;            /* clip: every pixel from its nearest ink, not its neighbour's answer */
 };
 
-/* X (pixels x K ink weights) and err (pixels: the metric from the printed to the
- * target pixel). Returns the number of projections run. */
-long svmap_run(const struct gamut *g, const struct svbrdf *sv, const struct svmap_opts *o,
-               float *X, float *err);
+/* X (pixels x K ink weights) and delta_e (pixels: the metric from the printed to
+ * the target pixel). Returns the number of projections run, or -1 with err when
+ * the method cannot take the problem (a metric of over 512 samples, the gradient
+ * method over 65536 pixels, more clusters than pixels). */
+long svmap_run(const struct gamut *g, const struct svbrdf *sv, const struct svmap_opts *o, float *X, float *delta_e,
+               char *err, size_t errlen);
 int svmap_method_parse(const char *s);
-/* The clustering alone (cluster(1)): label per pixel, mean basis weights (k x M) and
- * member count per cluster, and the pairs of touching clusters with the length of
- * their boundary in pixel pairs. */
-void svbrdf_cluster(const struct metric *m, const struct svbrdf *sv, int k, double spatial,
-                    unsigned long long seed, int *label, double *meanw, double *count, int **edges,
-                    int **border, int *nedges);
+struct cluster_opts {
+	int k;               /* clusters */
+	double spatial;      /* weight of the image position in the features */
+	unsigned long long seed;
+};
+/* Filled by svbrdf_cluster: label (a pixel each), meanw (k x M) and count (k) are
+ * the caller's; edges and border are allocated: nedges pairs of touching clusters
+ * and the length of their boundary in pixel pairs. */
+struct cluster_result {
+	int *label;
+	double *meanw, *count;
+	int *edges, *border, nedges;
+};
+/* The clustering alone (cluster(1)); 0, or -1 with err (more clusters than pixels,
+ * a metric of over 512 samples). */
+int svbrdf_cluster(const struct metric *m, const struct svbrdf *sv, const struct cluster_opts *o,
+                   struct cluster_result *res, char *err, size_t errlen);
 
 #endif

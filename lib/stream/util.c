@@ -59,6 +59,13 @@ void usage_die(const char *fmt, ...)
 	exit(EXIT_USAGE);
 }
 
+void die_status(int rc, const char *msg)
+{
+	if (rc == ERR_USAGE)
+		usage_die("%s", msg);
+	die("%s", msg);
+}
+
 void die_io(const char *name, const char *what)
 {
 	if (errno == EPIPE) {

@@ -23,6 +23,12 @@ _Noreturn void die_io(const char *name, const char *what);
  * unless COND holds (a requirement, as assert states one), ERRF_GOTO formats it and
  * jumps to LABEL to free what was taken. */
 #define ERRF(...) do { snprintf(err, errlen, __VA_ARGS__); return -1; } while (0)
+/* When the fault is in a name or number a person gave on the command line, a
+ * library function returns ERR_USAGE instead of -1, and die_status ends the
+ * program as a usage error (exit 2, the synopsis); any other rc < 0 exits 1. */
+#define ERR_USAGE (-2)
+#define USAGEF(...) do { snprintf(err, errlen, __VA_ARGS__); return ERR_USAGE; } while (0)
+_Noreturn void die_status(int rc, const char *msg);
 #define ERRF_UNLESS(cond, ...) do { if (!(cond)) ERRF(__VA_ARGS__); } while (0)
 #define ERRF_GOTO(label, ...) do { snprintf(err, errlen, __VA_ARGS__); goto label; } while (0)
 

@@ -281,8 +281,9 @@ static double target(const struct fig *f, int a, int b)
 static double run(struct fig *f, int method, double alpha, int k, float *X)
 {
 	struct svmap_opts o = {method, alpha, k, 50, 4, 0, 1, 0};
+	char msg[256];
 	float *err = malloc(sizeof(float) * f->sv.rows * f->sv.cols);
-	svmap_run(&f->g, &f->sv, &o, X, err);
+	ck_assert_int_ge(svmap_run(&f->g, &f->sv, &o, X, err, msg, sizeof msg), 0);
 	free(err);
 	return 0;
 }
