@@ -420,7 +420,8 @@ static void write_outputs(const struct mf_opts *o, const struct fibre_field *F, 
 			eafs_write_f64(&w, row, 6);
 		}
 	afs_frame_free(&f);
-	fibre_tables_write(&w, fib, nf, bundle, argc, argv);
+	if (fibre_tables_write(&w, fib, nf, bundle, argc, argv) < 0)
+		afs_write_die(&w);
 	if (sfp)
 		fibre_bundle_tsv(sfp, bundle);
 	if (o->cores)
@@ -490,11 +491,12 @@ int main(int argc, char **argv)
 	struct fibre_print pr = {0};
 	struct uv_index uvix;
 	struct timespec m0, m1;
-	char err[256], why[256] = "";
+	char err[256], why[256] = "", msg[1024];
 
 	mf_options(argc, argv, &o);
 	afs_open_input(&r, optind < argc ? argv[optind] : "-");
-	fibre_field_read(&r, &F);
+	if (fibre_field_read(&r, &F, msg, sizeof msg) < 0)
+		die("%s", msg);
 	if (mesh_check_geometry(&F.m, err, sizeof err) < 0)
 		afs_die(&r, "the surface: %s", err);
 	fibre_field_gradients(&F);

@@ -198,7 +198,8 @@ int main(int argc, char **argv)
 
 	struct afs_writer w;
 	afs_open_output(&w, output);
-	route_write(&w, &p, &o, &rep, &m, nrm, x, (const double (*)[3])R, argc, argv);
+	if (route_write(&w, &p, &o, &rep, &m, nrm, x, (const double (*)[3])R, argc, argv) < 0)
+		afs_write_die(&w);
 	afs_close_output(&w);
 	/* a mesh read as millimetres that no printer would make at that size was most
 	 * likely modelled in metres, inches or unit size (said after the output, so

@@ -55,10 +55,10 @@ static inline int fibre_crossing_loser(const struct fibre *fib, int i, int j)
 	return fib[i].moves && !fib[j].moves ? i : fib[j].moves && !fib[i].moves ? j : i > j ? i : j;
 }
 
-/* Reads route's frames (lib/fibres/route_stream.c), dying with the stream's message on a
- * defect. */
+/* Reads route's frames (lib/fibres/route_stream.c); 0, or -1 with the message
+ * (input, frame, defect) in err. */
 struct afs_reader;
-void fibre_field_read(struct afs_reader *r, struct fibre_field *F);
+int fibre_field_read(struct afs_reader *r, struct fibre_field *F, char *err, size_t errlen);
 /* Central-difference gradients at the nodes (one-sided at the grid's faces). */
 void fibre_field_gradients(struct fibre_field *F);
 /* Trilinear u, v and gradients at p: -1 outside the grid. */
@@ -286,8 +286,8 @@ struct afs_frame;
 /* Median and max over the connected fibres of each bundle column. */
 void fibre_bundle(const struct fibre *fib, int nf, double bundle[2][FIBRE_BUNDLE_NCOLS]);
 /* The fibres table and the bundle table, after the polylines frame. */
-void fibre_tables_write(struct afs_writer *w, const struct fibre *fib, int nf,
-                        const double bundle[2][FIBRE_BUNDLE_NCOLS], int argc, char **argv);
+int fibre_tables_write(struct afs_writer *w, const struct fibre *fib, int nf,
+                       const double bundle[2][FIBRE_BUNDLE_NCOLS], int argc, char **argv);
 /* The bundle table as TSV (mesh-fibers --stats). */
 void fibre_bundle_tsv(FILE *fp, const double bundle[2][FIBRE_BUNDLE_NCOLS]);
 /* The index of column NAME of a fibres table frame; -1 when it has none. */

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "afs_io.h"
+#include "afs.h"
 #include "correlation.h"
 #include "fibre.h"
 #include "util.h"
@@ -40,18 +40,19 @@ void fibre_bundle(const struct fibre *fib, int nf, double bundle[2][FIBRE_BUNDLE
 	free(col);
 }
 
-void fibre_tables_write(struct afs_writer *w, const struct fibre *fib, int nf,
-                        const double bundle[2][FIBRE_BUNDLE_NCOLS], int argc, char **argv)
+int fibre_tables_write(struct afs_writer *w, const struct fibre *fib, int nf,
+                       const double bundle[2][FIBRE_BUNDLE_NCOLS], int argc, char **argv)
 {
 	static const char *brows[] = {"median", "max", NULL};
 	struct afs_frame f;
+	int rc;
 	afs_frame_init(&f, "table", AFS_F64);
 	afs_add_axis(&f, "row", nf);
 	afs_axis_labels(afs_add_axis(&f, "col", FIBRE_TABLE_NCOLS), (char **)fibre_table_cols);
 	afs_meta_set(&f, "table", "fibres");
 	afs_meta_provenance(&f, argc, argv);
-	eafs_write_header(w, &f);
-	for (int i = 0; i < nf; i++) {
+	rc = afs_write_header(w, &f);
+	for (int i = 0; i < nf && rc == 0; i++) {
 		const struct fibre *q = &fib[i];
 		/* an unconnected fibre has no hit: its hit and drift are written as -1 */
 		double row[FIBRE_TABLE_NCOLS] = {q->base[0], q->base[1], q->uv[0], q->uv[1], q->target[0], q->target[1],
@@ -68,17 +69,19 @@ void fibre_tables_write(struct afs_writer *w, const struct fibre *fib, int nf,
 		for (int k = 0; k < FIBRE_TABLE_NCOLS; k++)
 			if (!isfinite(row[k]))
 				row[k] = -1;
-		eafs_write_f64(w, row, FIBRE_TABLE_NCOLS);
+		rc = afs_write_f64(w, row, FIBRE_TABLE_NCOLS);
 	}
 	afs_frame_free(&f);
+	if (rc < 0)
+		return -1;
 	afs_frame_init(&f, "table", AFS_F64);
 	afs_axis_labels(afs_add_axis(&f, "row", 2), (char **)brows);
 	afs_axis_labels(afs_add_axis(&f, "col", FIBRE_BUNDLE_NCOLS), (char **)fibre_bundle_cols);
 	afs_meta_set(&f, "table", "bundle");
 	afs_meta_provenance(&f, argc, argv);
-	eafs_write_header(w, &f);
-	eafs_write_f64(w, &bundle[0][0], 2 * FIBRE_BUNDLE_NCOLS);
+	rc = afs_write_header(w, &f) < 0 || afs_write_f64(w, &bundle[0][0], 2 * FIBRE_BUNDLE_NCOLS) < 0 ? -1 : 0;
 	afs_frame_free(&f);
+	return rc;
 }
 
 void fibre_bundle_tsv(FILE *fp, const double bundle[2][FIBRE_BUNDLE_NCOLS])

@@ -145,7 +145,8 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 /* route's output (formats/route.md): the grid of u and v, the base table, the
  * surface's vertices and faces (lib/fibres/route_stream.c, beside its reader). */
 struct afs_writer;
-void route_write(struct afs_writer *w, const struct route_problem *p, const struct route_opts *o,
+/* 0, or -1 with the reason in w->err (afs_write_die in programs). */
+int route_write(struct afs_writer *w, const struct route_problem *p, const struct route_opts *o,
                  const struct route_report *rep, const struct mesh *m, const double *nrm, const double *x,
                  const double R[3][3], int argc, char **argv);
 /* The surface's mean parameter density |d(u,v)/dA| (the compression normaliser). */

@@ -131,6 +131,7 @@ static void solveK(const struct ctx *c, double *b)
 	cholmod_dense B = {0};
 	B.nrow = nv, B.ncol = 2, B.nzmax = 2 * nv, B.d = nv, B.x = b, B.xtype = CHOLMOD_REAL, B.dtype = CHOLMOD_DOUBLE;
 	cholmod_dense *X = cholmod_solve(CHOLMOD_A, c->L, &B, c->cc);
+	/* with the factor made, a solve fails only out of memory: ended as xmalloc ends */
 	if (!X)
 		die("CHOLMOD solve failed (status %d)", c->cc->status);
 	memcpy(b, X->x, 2 * nv * sizeof *b);

@@ -106,6 +106,9 @@ int afs_skip_payload(struct afs_reader *r);
  * program's message names the input and frame however deep the check. */
 int afs_errf(const struct afs_reader *r, char *err, size_t errlen, const char *fmt, ...)
 	__attribute__((format(printf, 4, 5)));
+/* afs_errf's message into err (in scope with errlen), then to LABEL to free what
+ * was taken. */
+#define AFS_ERRF_GOTO(r, label, ...) do { afs_errf(r, err, errlen, __VA_ARGS__); goto label; } while (0)
 /* The next frame, which must exist and be of KIND (any, if NULL); 0, or -1 with the
  * message in err ("empty input", "frame N: missing", a wrong kind, a read error). */
 int afs_next(struct afs_reader *r, struct afs_frame *f, const char *kind, char *err, size_t errlen);
