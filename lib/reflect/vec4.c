@@ -18,5 +18,8 @@ __attribute__((constructor)) static void simd_cap_init(void)
 			simd_cap = i;
 			return;
 		}
-	die("APPFAB_SIMD: '%s' is not any, fma or avx512", s);
+	/* a library does not end the program that loads it: the plainest variant runs,
+	 * which every machine has, and the figures say so */
+	simd_cap = SIMD_ANY;
+	warn("APPFAB_SIMD: '%s' is not any, fma or avx512: the plain variant (any) is used", s);
 }
