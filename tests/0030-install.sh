@@ -148,6 +148,42 @@ is "$(sed -n 1p "$T/l.out")" "refused: $T/square.exr: 2 x 2 is not a lat-long ma
 	"a square map: an error returned, with the library's one-line message"
 like "$(sed -n 2p "$T/l.out")" "^refused: $T/missing.exr: " "a missing file: an error returned"
 is "$(sed -n '3,$p' "$T/l.out" | tr '\n' ' ')" "read 4 x 2 went on " "and the program goes on to read a good map"
+# the same for the table and stream readers: brdf_table_read on a row that is no
+# number, curves_read on a stream cut short, then both on good input
+cat > "$T/t.c" <<'C'
+#include <stdio.h>
+#include <brdf_table.h>
+#include <svbrdf.h>
+int main(int argc, char **argv)
+{
+	char err[1024];
+	for (int i = 1; i < argc; i++) {
+		struct brdf_set set = {0};
+		struct afs_reader r;
+		struct curves c;
+		if (i % 2 && brdf_table_read(argv[i], -1, &set, err, sizeof err) < 0)
+			printf("refused: %s\n", err);
+		else if (i % 2)
+			printf("%d materials\n", set.n);
+		else if (afs_open(&r, argv[i], err, sizeof err) < 0 || curves_read(&r, &c, err, sizeof err) < 0)
+			printf("refused: %s\n", err);
+		else
+			printf("%d curves\n", c.n);
+	}
+	puts("went on");
+	return 0;
+}
+C
+printf 'name\tmodel\tkd\nred\tlambert\tlots\n' > "$T/bad.tsv"
+printf 'name\tmodel\tkd\nred\tlambert\t0.5\nblue\tlambert\t0.2\n' > "$T/good.tsv"
+"$d/usr/bin/rho-sample" --table "$T/good.tsv" -o "$T/good.afs" && head -c 300 "$T/good.afs" > "$T/cut.afs"
+cc -o "$T/t" "$T/t.c" $flags 2> "$T/cc.log" && "$T/t" "$T/bad.tsv" "$T/cut.afs" "$T/good.tsv" "$T/good.afs" > "$T/t.out" 2>&1
+ok $? "a program reading tables and streams through the installed library runs to its end"
+is "$(sed -n 1p "$T/t.out")" "refused: $T/bad.tsv: line 2: kd: 'lots' is not one or three numbers" \
+	"a table with a bad number: an error returned naming file and line"
+is "$(sed -n 2p "$T/t.out")" "refused: $T/cut.afs: frame 1: truncated payload" \
+	"a stream cut short: an error returned naming file and frame"
+is "$(sed -n '3,$p' "$T/t.out" | tr '\n' ' ')" "2 materials 2 curves went on " "and the program goes on to read good ones"
 # OpenImageIO is opened on a program's first image, from the program's own tree
 # (lib/common/image_oiio_load.c); no program links it, so those that write no image
 # do not load its 260 libraries
