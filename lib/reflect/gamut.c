@@ -848,106 +848,152 @@ static double image_eval(const struct gamut *g, const double *I, const double *Y
  * iterations than first-order methods when inks are nearly collinear. Each point's
  * image is rendered once: the line search's image of the accepted point is the next
  * step's. */
+/* The projection's Newton iteration: an Armijo backtracking line search from the
+ * full step (sufficient decrease ARMIJO_C, halving down to STEP_MIN_T), and a
+ * Levenberg damping of the Hessian that grows when the search fails and shrinks
+ * after each accepted step. */
+#define PROJ_MAX_ITER 200
+#define ARMIJO_C 1e-4
+#define STEP_SHRINK 0.5
+#define STEP_MIN_T 1e-10
+#define DAMP_START 1e-9
+#define DAMP_GROW 100.0
+#define DAMP_MAX 1e3
+#define DAMP_SHRINK 0.1
+#define DAMP_MIN 1e-12
+/* converged: F moved by less than this, relative (2.5e-10 in the distance), or no
+ * ink moved by more than STEP_TOL */
+#define F_REL_TOL 1e-9
+#define STEP_TOL 1e-9
+
+struct proj_work {
+	double *I, *In, *Ie, *fe, *fs, *gs, *J, *grad, *d, *xn, *xe;
+};
+
+static void proj_work_init(struct proj_work *w, int K, int ns)
+{
+	w->I = xmalloc((size_t)ns * 3 * sizeof *w->I), w->In = xmalloc((size_t)ns * 3 * sizeof *w->In);
+	w->Ie = xmalloc((size_t)ns * 3 * sizeof *w->Ie), w->fe = xmalloc((size_t)ns * 3 * sizeof *w->fe);
+	w->fs = xmalloc((size_t)ns * 3 * sizeof *w->fs), w->gs = xmalloc((size_t)ns * 3 * sizeof *w->gs);
+	w->J = xmalloc((size_t)ns * 9 * sizeof *w->J), w->grad = xmalloc((size_t)K * sizeof *w->grad);
+	w->d = xmalloc((size_t)K * sizeof *w->d), w->xn = xmalloc((size_t)K * sizeof *w->xn);
+	w->xe = xmalloc((size_t)K * sizeof *w->xe);
+}
+
+static void proj_work_free(struct proj_work *w)
+{
+	free(w->I), free(w->In), free(w->Ie), free(w->fe), free(w->fs), free(w->gs), free(w->J);
+	free(w->grad), free(w->d), free(w->xn), free(w->xe);
+}
+
+/* Backtracks from x along d (slope gd) to xn, its image In and objective *Fn;
+ * returns the step length t, below STEP_MIN_T when no step decreased F enough. */
+static double line_search(const struct gamut *g, const double *Y, const double *x, double F, double gd,
+                          struct proj_work *w, double *Fn)
+{
+	double t = 1;
+	for (;;) {
+		for (int i = 0; i < g->K; i++) {
+			double v = x[i] + t * w->d[i];
+			w->xn[i] = v > 0 ? v : 0;       /* fmax's call cost more than the loop */
+		}
+		gamut_render(g, w->xn, w->In);
+		*Fn = image_term(g, w->In, Y, w->fs, NULL, NULL);
+		if (*Fn <= F + ARMIJO_C * t * gd || t < STEP_MIN_T)
+			return t;
+		t *= STEP_SHRINK;
+	}
+}
+
+/* Near a target the gamut can reach, |e|^p is flat to order p, and the Newton
+ * step falls short by the factor p - 1 exactly (the distance would shrink only
+ * by (p-2)/(p-1) per step): try the step stretched by that factor, projected
+ * back onto the simplex, and keep it in xn when it does better. */
+static void stretched_step(const struct gamut *g, const double *Y, const double *x, struct proj_work *w, double *Fn)
+{
+	int K = g->K;
+	double Fe, lo = 0, sum = 0, p = g->m->p;
+	for (int i = 0; i < K; i++) {
+		w->xe[i] = x[i] + (p - 1) * w->d[i];
+		lo = w->xe[i] < lo ? w->xe[i] : lo, sum += w->xe[i];
+	}
+	/* Already on the simplex but for rounding: projecting would lift every
+	 * ink at zero to about 1e-18 when the sum falls short by an ulp, and
+	 * the next step would then carry all K inks. */
+	if (lo < 0)
+		simplex_project(w->xe, K);
+	else
+		for (int i = 0; i < K; i++)
+			w->xe[i] /= sum;
+	gamut_render(g, w->xe, w->Ie);
+	Fe = image_term(g, w->Ie, Y, w->fs, NULL, NULL);
+	if (Fe < *Fn) {
+		memcpy(w->xn, w->xe, (size_t)K * sizeof *w->xn);
+		SWAP(w->In, w->Ie);
+		*Fn = Fe;
+	}
+}
+
+/* Converged when the objective stops moving, the step is below any printable
+ * amount, or the distance gained is below the caller's Delta E. */
+static int converged(const struct gamut *g, const struct proj_opts *o, double F, double Fn, double t, const double *d)
+{
+	double step = 0, p = g->m->p;
+	for (int i = 0; i < g->K; i++) {
+		double v = fabs(t * d[i]);
+		step = v > step ? v : step;
+	}
+	return F - Fn <= F_REL_TOL * F + 1e-300 || step < STEP_TOL ||
+	       (o && o->de_tol > 0 && pow(F, 1 / p) - pow(Fn, 1 / p) < o->de_tol);
+}
+
 int gamut_project(const struct gamut *g, const double *Y, double *x, const struct proj_opts *o, double *f)
 {
-	int K = g->K, ns = g->m->ns, it, i, max_iter = o && o->max_iter ? o->max_iter : 200;
-	const double p = g->m->p;
-	double *I = xmalloc((size_t)ns * 3 * sizeof *I), *In = xmalloc((size_t)ns * 3 * sizeof *In);
-	double *Ie = xmalloc((size_t)ns * 3 * sizeof *Ie), *fe = xmalloc((size_t)ns * 3 * sizeof *fe);
-	double *fs = xmalloc((size_t)ns * 3 * sizeof *fs), *gs = xmalloc((size_t)ns * 3 * sizeof *gs);
-	double *J = xmalloc((size_t)ns * 9 * sizeof *J), *grad = xmalloc((size_t)K * sizeof *grad);
-	double *d = xmalloc((size_t)K * sizeof *d), *xn = xmalloc((size_t)K * sizeof *xn);
-	double *xe = xmalloc((size_t)K * sizeof *xe), F, Fn = 0, damp = 1e-9;
+	int K = g->K, it, i, max_iter = o && o->max_iter ? o->max_iter : PROJ_MAX_ITER;
+	double F, Fn = 0, damp = DAMP_START, sum = 0;
+	struct proj_work w;
 	struct newton nw;
+	proj_work_init(&w, K, g->m->ns);
 	newton_init(&nw, K, g->nsp, g->rp);
-	gamut_render(g, x, I);
-	F = image_eval(g, I, Y, fe, J, gs, grad);
+	gamut_render(g, x, w.I);
+	F = image_eval(g, w.I, Y, w.fe, w.J, w.gs, w.grad);
 	for (it = 0; it < max_iter; it++) {
-		double t = 1, gd = 0;
-		FMA_PICK(newton_weights)(g, &nw, fe, Y, J);
-		if (newton_step(g, &nw, x, grad, damp, d) < 0)
+		double t, gd = 0;
+		FMA_PICK(newton_weights)(g, &nw, w.fe, Y, w.J);
+		if (newton_step(g, &nw, x, w.grad, damp, w.d) < 0)
 			break;
 		for (i = 0; i < K; i++)
-			gd += grad[i] * d[i];
+			gd += w.grad[i] * w.d[i];
 		if (gd >= 0)
 			break;
-		for (;;) {
-			for (i = 0; i < K; i++) {
-				double v = x[i] + t * d[i];
-				xn[i] = v > 0 ? v : 0;       /* fmax's call cost more than the loop */
-			}
-			gamut_render(g, xn, In);
-			Fn = image_term(g, In, Y, fs, NULL, NULL);
-			if (Fn <= F + 1e-4 * t * gd || t < 1e-10)
-				break;
-			t *= 0.5;
-		}
-		if (t < 1e-10) {
-			damp *= 100;
-			if (damp > 1e3)
+		t = line_search(g, Y, x, F, gd, &w, &Fn);
+		if (t < STEP_MIN_T) {
+			damp *= DAMP_GROW;
+			if (damp > DAMP_MAX)
 				break;
 			continue;
 		}
-		damp = fmax(1e-12, damp * 0.1);
-		/* Near a target the gamut can reach, |e|^p is flat to order p, and the Newton
-		 * step falls short by the factor p - 1 exactly (the distance would shrink only
-		 * by (p-2)/(p-1) per step): try the step stretched by that factor, projected
-		 * back onto the simplex. */
-		if (t == 1 && p > 2) {
-			double Fe, lo = 0, sum = 0;
-			for (i = 0; i < K; i++) {
-				xe[i] = x[i] + (p - 1) * d[i];
-				lo = xe[i] < lo ? xe[i] : lo, sum += xe[i];
-			}
-			/* Already on the simplex but for rounding: projecting would lift every
-			 * ink at zero to about 1e-18 when the sum falls short by an ulp, and
-			 * the next step would then carry all K inks. */
-			if (lo < 0)
-				simplex_project(xe, K);
-			else
-				for (i = 0; i < K; i++)
-					xe[i] /= sum;
-			gamut_render(g, xe, Ie);
-			Fe = image_term(g, Ie, Y, fs, NULL, NULL);
-			if (Fe < Fn) {
-				memcpy(xn, xe, (size_t)K * sizeof *xn);
-				SWAP(In, Ie);
-				Fn = Fe;
-			}
+		damp = fmax(DAMP_MIN, damp * DAMP_SHRINK);
+		if (t == 1 && g->m->p > 2)
+			stretched_step(g, Y, x, &w, &Fn);
+		memcpy(x, w.xn, (size_t)K * sizeof *x);
+		if (converged(g, o, F, Fn, t, w.d)) {
+			F = Fn;
+			break;
 		}
-		memcpy(x, xn, (size_t)K * sizeof *x);
-		/* converged when the objective stops moving (a relative 1e-9 in F is
-		 * 2.5e-10 in the distance), the step is below any printable amount, or
-		 * the distance gained is below the caller's Delta E */
-		{
-			double step = 0;
-			for (i = 0; i < K; i++) {
-				double v = fabs(t * d[i]);
-				step = v > step ? v : step;
-			}
-			if (F - Fn <= 1e-9 * F + 1e-300 || step < 1e-9 ||
-			    (o && o->de_tol > 0 && pow(F, 1 / p) - pow(Fn, 1 / p) < o->de_tol)) {
-				F = Fn;
-				break;
-			}
-		}
-		SWAP(I, In);
-		F = image_eval(g, I, Y, fe, J, gs, grad);
+		SWAP(w.I, w.In);
+		F = image_eval(g, w.I, Y, w.fe, w.J, w.gs, w.grad);
 	}
-	{
-		/* the clamp above keeps x >= 0; renormalise away rounding. F is x's before
-		 * this, which moves F by rounding alone: evaluating it again cost one render
-		 * and conversion of about a dozen a projection */
-		double sum = 0;
-		for (i = 0; i < K; i++)
-			sum += x[i];
-		for (i = 0; i < K; i++)
-			x[i] /= sum;
-	}
+	/* the clamp keeps x >= 0; renormalise away rounding. F is x's before this,
+	 * which moves F by rounding alone: evaluating it again cost one render and
+	 * conversion of about a dozen a projection */
+	for (i = 0; i < K; i++)
+		sum += x[i];
+	for (i = 0; i < K; i++)
+		x[i] /= sum;
 	*f = F;
 	newton_free(&nw);
-	free(I), free(In), free(Ie), free(fe), free(fs), free(gs), free(J);
-	free(grad), free(d), free(xn), free(xe);
+	proj_work_free(&w);
 	return it + 1;
 }
 
