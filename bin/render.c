@@ -60,7 +60,13 @@ static void render_svbrdf(const struct metric *m, const struct svbrdf *sv, int c
 	free(BI);
 }
 
-int main(int argc, char **argv)
+struct rd_opts {
+	const char *output, *envname, *angular, *map;
+	double view[3], exposure;
+	int size_px, cols, labels, tonemap, errmap, cylinder;
+};
+
+static void rd_options(int argc, char **argv, struct rd_opts *o)
 {
 	static const struct option longopts[] = {
 		COMMON_LONGOPTS, {"env", required_argument, 0, O_ENV}, {"angular", required_argument, 0, O_ANGULAR},
@@ -69,193 +75,225 @@ int main(int argc, char **argv)
 		{"exposure", required_argument, 0, O_EXPOSURE}, {"tonemap", required_argument, 0, O_TONEMAP},
 		{"no-labels", no_argument, 0, O_NOLABELS}, {"shape", required_argument, 0, O_SHAPE},
 		{"error-map", no_argument, 0, O_ERRMAP}, {0}};
-	const char *output = NULL, *envname = NULL, *angular = NULL, *map = NULL;
-	double view[3] = {1, 0, 0}, exposure = 0, *rho, *I, frame[9];
-	int got, rc, errmap = 0, c, S = 128, cols = 0, labels = 1, tm = TONEMAP_CLAMP, i, s, n, npix, rows, W, H, pad, lab, cyl = 1;
-	struct afs_reader r;
-	struct afs_frame f;
-	struct metric m = {0};
-	float *img, white[3] = {0.9f, 0.9f, 0.9f};
-	int *cr;
-	char err[256];
-
-	args_init(argc, argv);
+	struct env e;
+	int c, rc;
+	*o = (struct rd_opts){.view = {1, 0, 0}, .size_px = 128, .labels = 1, .tonemap = TONEMAP_CLAMP, .cylinder = 1};
 	while ((c = getopt_long(argc, argv, COMMON_SHORTOPTS, longopts, NULL)) != -1) {
 		switch (c) {
-		case O_ENV: envname = optarg; break;
-		case O_ANGULAR: angular = optarg; break;
-		case O_MAP: map = optarg; break;
+		case O_ENV: o->envname = optarg; break;
+		case O_ANGULAR: o->angular = optarg; break;
+		case O_MAP: o->map = optarg; break;
 		case O_VIEW:
-			if (parse_doubles(optarg, view, 3, "--view") != 3)
+			if (parse_doubles(optarg, o->view, 3, "--view") != 3)
 				usage_die("--view needs x,y,z");
 			break;
-		case O_SIZE: S = (int)parse_long(optarg, 8, 4096, "--size"); break;
-		case O_COLUMNS: cols = (int)parse_long(optarg, 1, 1000, "--columns"); break;
-		case O_EXPOSURE: exposure = parse_double(optarg, "--exposure"); break;
+		case O_SIZE: o->size_px = (int)parse_long(optarg, 8, 4096, "--size"); break;
+		case O_COLUMNS: o->cols = (int)parse_long(optarg, 1, 1000, "--columns"); break;
+		case O_EXPOSURE: o->exposure = parse_double(optarg, "--exposure"); break;
 		case O_TONEMAP:
-			if ((tm = tonemap_parse(optarg)) < 0)
+			if ((o->tonemap = tonemap_parse(optarg)) < 0)
 				usage_die("--tonemap: '%s' is not clamp, reinhard or filmic", optarg);
 			break;
-		case O_NOLABELS: labels = 0; break;
-		case O_ERRMAP: errmap = 1; break;
+		case O_NOLABELS: o->labels = 0; break;
+		case O_ERRMAP: o->errmap = 1; break;
 		case O_SHAPE:
 			if (strcmp(optarg, "cylinder") && strcmp(optarg, "flat"))
 				usage_die("--shape: cylinder or flat, not '%s'", optarg);
-			cyl = !strcmp(optarg, "cylinder");
+			o->cylinder = !strcmp(optarg, "cylinder");
 			break;
-		default: args_common(c, &output);
+		default: args_common(c, &o->output);
 		}
 	}
-	if (!output)
+	if (!o->output)
 		usage_die("-o FILE is needed (the format follows its extension: png, exr, tif, ...)");
-	if (!!envname + !!angular + !!map > 1)
+	if (!!o->envname + !!o->angular + !!o->map > 1)
 		usage_die("give one of --env, --angular, --map");
-	{
-		struct env e;
-		/* a name --env cannot take is refused here, before any work */
-		if ((rc = env_setup(&e, envname, emsg, sizeof emsg)) < 0)
-			die_status(rc, emsg);
-	}
-	const char *envname_metric = envname && !strcmp(envname, "point") ? "point" : "thesis";
-	afs_open_input(&r, optind < argc ? argv[optind] : "-");
-	/* every input is read one way: curves, then weights when it is an svBRDF */
-	struct svbrdf sv = {0};
-	struct afs_reader r2s;
-	if (curves_read(&r, &sv.basis, emsg, sizeof emsg) < 0 || (got = svbrdf_read_weights(&r, &sv, emsg, sizeof emsg)) < 0)
-		die("%s", emsg);
-	f = sv.basis.f, rho = sv.basis.rho, n = sv.basis.n;
-	{
-		/* svBRDFs (curves then weights): side by side, one panel per input */
-		if (got) {
-			int ninp = argc - optind > 0 ? argc - optind : 1, pw, ph = S, k2, ypad = labels ? 14 : 0;
-			float **errs = xcalloc((size_t)ninp, sizeof *errs), emax = 0;
-			int *erows = xcalloc((size_t)ninp, sizeof *erows), *ecols = xcalloc((size_t)ninp, sizeof *ecols);
-			if (map)
-				usage_die("svBRDFs render under radially symmetric environments (--env, --angular)");
-			pw = (int)lround((double)S * sv.cols / sv.rows * (cyl ? 2 / M_PI : 1));
-			pad = 8;
-			W = ninp * (pw + pad) + pad;
-			/* --error-map: a second row, each print's error under it */
-			H = (errmap ? 2 : 1) * (ph + pad + ypad) + pad;
-			img = xcalloc((size_t)W * H * 3, sizeof *img);
-			for (size_t q = 0; q < (size_t)W * H * 3; q++)
-				img[q] = 0.02f;
-			for (k2 = 0; k2 < ninp; k2++) {
-				const char *meth;
-				if (k2 > 0) {
-					struct svbrdf s2 = {0};
-					afs_open_input(&r2s, argv[optind + k2]);
-					if (curves_read(&r2s, &s2.basis, emsg, sizeof emsg) < 0 ||
-					    (got = svbrdf_read_weights(&r2s, &s2, emsg, sizeof emsg)) < 0)
-						die("%s", emsg);
-					if (!got)
-						die("%s: frame 2: missing (expected weights)", r2s.name);
-					sv = s2;
-				}
-				if ((rc = metric_setup(&m, envname_metric, 4, angular, &sv.basis.f.axis[1], "the svBRDF", emsg, sizeof emsg)) < 0)
-					die_status(rc, emsg);
-				render_svbrdf(&m, &sv, cyl, pow(2, exposure), img, W, pad + k2 * (pw + pad), pad, pw, ph);
-				meth = afs_meta_get(&sv.wf, "method");
-				if (labels)
-					font_draw(img, W, H, 3, pad + k2 * (pw + pad), pad + ph + 4, 2,
-						  meth ? meth : "target", white);
-				metric_free(&m);
-				if (errmap && meth) {
-					if (!(errs[k2] = svbrdf_read_error(k2 ? &r2s : &r, &sv, emsg, sizeof emsg)))
-						die("%s", emsg);
-					erows[k2] = sv.rows, ecols[k2] = sv.cols;
-					for (size_t q = 0; q < (size_t)sv.rows * sv.cols; q++)
-						emax = fmaxf(emax, errs[k2][q]);
-				}
-			}
-			for (k2 = 0; k2 < ninp; k2++) {
-				char t[64];
-				int y0 = 2 * pad + ph + ypad;
-				if (!errs[k2])
-					continue;
-				heat_panel(img, W, pad + k2 * (pw + pad), y0, pw, ph, errs[k2], erows[k2], ecols[k2], emax);
-				snprintf(t, sizeof t, "dE 0-%.0f", emax);
-				if (labels)
-					font_draw(img, W, H, 3, pad + k2 * (pw + pad), y0 + ph + 4, 2, t, white);
-				free(errs[k2]);
-			}
-			free(errs), free(erows), free(ecols);
-			if (image_write_tonemapped(output, img, W, H, tm, err, sizeof err) < 0)
-				die("%s: %s", output, err);
-			return EXIT_OK;
-		}
-		if (argc - optind > 1)
-			usage_die("one input at most (several only for svBRDFs)");
-	}
+	/* a name --env cannot take is refused here, before any work */
+	if ((rc = env_setup(&e, o->envname, emsg, sizeof emsg)) < 0)
+		die_status(rc, emsg);
+}
 
-	if (map) {
-		if (!(vec3_norm(view) > 0))
+/* A picture on a dark ground. */
+static float *ground(int W, int H)
+{
+	float *img = xcalloc((size_t)W * H * 3, sizeof *img);
+	for (size_t q = 0; q < (size_t)W * H * 3; q++)
+		img[q] = 0.02f;
+	return img;
+}
+
+/* Input k2 (0: the one already read) as an svBRDF. */
+static void next_svbrdf(char **paths, int k2, struct afs_reader *r2s, struct svbrdf *sv)
+{
+	struct svbrdf s2 = {0};
+	int got;
+	afs_open_input(r2s, paths[k2]);
+	if (curves_read(r2s, &s2.basis, emsg, sizeof emsg) < 0 || (got = svbrdf_read_weights(r2s, &s2, emsg, sizeof emsg)) < 0)
+		die("%s", emsg);
+	if (!got)
+		die("%s: frame 2: missing (expected weights)", r2s->name);
+	*sv = s2;
+}
+
+/* svBRDFs (curves then weights) side by side, one panel per input, labelled with
+ * their method; with --error-map a second row, each print's error under it. */
+static void render_prints(const struct rd_opts *o, struct afs_reader *r, struct svbrdf *sv, char **paths, int ninp)
+{
+	const char *envname_metric = o->envname && !strcmp(o->envname, "point") ? "point" : "thesis";
+	int pw, ph = o->size_px, k2, ypad = o->labels ? 14 : 0, pad = 8, W, H, rc;
+	float **errs = xcalloc((size_t)ninp, sizeof *errs), emax = 0, *img, white[3] = {0.9f, 0.9f, 0.9f};
+	int *erows = xcalloc((size_t)ninp, sizeof *erows), *ecols = xcalloc((size_t)ninp, sizeof *ecols);
+	struct afs_reader r2s;
+	struct metric m = {0};
+	char err[256];
+	if (o->map)
+		usage_die("svBRDFs render under radially symmetric environments (--env, --angular)");
+	pw = (int)lround((double)o->size_px * sv->cols / sv->rows * (o->cylinder ? 2 / M_PI : 1));
+	W = ninp * (pw + pad) + pad;
+	H = (o->errmap ? 2 : 1) * (ph + pad + ypad) + pad;
+	img = ground(W, H);
+	for (k2 = 0; k2 < ninp; k2++) {
+		const char *meth;
+		if (k2 > 0)
+			next_svbrdf(paths, k2, &r2s, sv);
+		if ((rc = metric_setup(&m, envname_metric, 4, o->angular, &sv->basis.f.axis[1], "the svBRDF", emsg,
+		                       sizeof emsg)) < 0)
+			die_status(rc, emsg);
+		render_svbrdf(&m, sv, o->cylinder, pow(2, o->exposure), img, W, pad + k2 * (pw + pad), pad, pw, ph);
+		meth = afs_meta_get(&sv->wf, "method");
+		if (o->labels)
+			font_draw(img, W, H, 3, pad + k2 * (pw + pad), pad + ph + 4, 2, meth ? meth : "target", white);
+		metric_free(&m);
+		if (o->errmap && meth) {
+			if (!(errs[k2] = svbrdf_read_error(k2 ? &r2s : r, sv, emsg, sizeof emsg)))
+				die("%s", emsg);
+			erows[k2] = sv->rows, ecols[k2] = sv->cols;
+			for (size_t q = 0; q < (size_t)sv->rows * sv->cols; q++)
+				emax = fmaxf(emax, errs[k2][q]);
+		}
+	}
+	for (k2 = 0; k2 < ninp; k2++) {
+		char t[64];
+		int y0 = 2 * pad + ph + ypad;
+		if (!errs[k2])
+			continue;
+		heat_panel(img, W, pad + k2 * (pw + pad), y0, pw, ph, errs[k2], erows[k2], ecols[k2], emax);
+		snprintf(t, sizeof t, "dE 0-%.0f", emax);
+		if (o->labels)
+			font_draw(img, W, H, 3, pad + k2 * (pw + pad), y0 + ph + 4, 2, t, white);
+		free(errs[k2]);
+	}
+	free(errs), free(erows), free(ecols);
+	if (image_write_tonemapped(o->output, img, W, H, o->tonemap, err, sizeof err) < 0)
+		die("%s: %s", o->output, err);
+}
+
+/* The metric the spheres render by: a lat-long map's per-pixel matrix, or the
+ * radially symmetric rows looked up per pixel. */
+static void sphere_metric(const struct rd_opts *o, const struct afs_axis *theta_h, struct metric *m)
+{
+	char err[256];
+	int npix, rc;
+	if (o->map) {
+		if (!(vec3_norm(o->view) > 0))
 			usage_die("--view must not be zero");
-		double *R = sphere_matrix_map(map, view, S, &f.axis[1], &npix, err, sizeof err);
+		double view[3] = {o->view[0], o->view[1], o->view[2]};
+		double *R = sphere_matrix_map(o->map, view, o->size_px, theta_h, &npix, err, sizeof err);
 		if (!R)
 			die("%s", err);
-		metric_init_matrix(&m, METRIC_THESIS, 4, npix, &f.axis[1], R);
+		metric_init_matrix(m, METRIC_THESIS, 4, npix, theta_h, R);
 	} else {
-		/* the radially symmetric case renders theta_o rows, looked up per pixel */
 		struct afs_frame af;
-		struct angular_opts ao = {envname, angular, 256, "the curves"};
-		double *A = angular_setup(&af, &ao, &f.axis[1], &rc, emsg, sizeof emsg);
+		struct angular_opts ao = {o->envname, o->angular, 256, "the curves"};
+		double *A = angular_setup(&af, &ao, theta_h, &rc, emsg, sizeof emsg);
 		if (!A)
 			die_status(rc, emsg);
-		metric_init_angular(&m, METRIC_THESIS, 4, &af.axis[0], &af.axis[1], A);
+		metric_init_angular(m, METRIC_THESIS, 4, &af.axis[0], &af.axis[1], A);
 		free(A);
 	}
+}
 
-	if (!cols)
-		cols = n < 8 ? n : 8;
-	rows = (n + cols - 1) / cols;
-	pad = S / 8;
-	lab = labels ? 5 * (S >= 96 ? 2 : 1) + pad : 0;
-	W = cols * (S + pad) + pad;
-	H = rows * (S + pad + lab) + pad;
-	img = xcalloc((size_t)W * H * 3, sizeof *img);
-	for (size_t k = 0; k < (size_t)W * H * 3; k++)
-		img[k] = 0.02f;
+/* One sphere's pixels at (x0, y0). */
+static void draw_sphere(const struct rd_opts *o, const struct metric *m, const double *I, const int *cr, int npix,
+                        const double *frame, float *img, int W, int x0, int y0)
+{
+	int S = o->size_px;
+	for (int s = 0; s < npix; s++) {
+		double px[3];
+		float *q = img + 3 * ((size_t)(y0 + cr[2 * s + 1]) * W + x0 + cr[2 * s]);
+		if (o->map) {
+			memcpy(px, I + 3 * s, sizeof px);
+		} else {
+			double nrm[3], to, x;
+			int k;
+			sphere_normal(S, cr[2 * s], cr[2 * s + 1], frame, nrm);
+			to = acos(fmin(1, nrm[0] * o->view[0] + nrm[1] * o->view[1] + nrm[2] * o->view[2]));
+			x = to / (M_PI / 2) * m->ns - 0.5;
+			k = x < 0 ? 0 : (int)x;
+			if (k >= m->ns - 1)
+				k = m->ns - 2;
+			x = fmin(1, fmax(0, x - k));
+			for (int ch = 0; ch < 3; ch++)
+				px[ch] = (1 - x) * I[3 * k + ch] + x * I[3 * (k + 1) + ch];
+		}
+		for (int ch = 0; ch < 3; ch++)
+			q[ch] = (float)(px[ch] * pow(2, o->exposure));
+	}
+}
+
+/* Each material of the curves as a sphere, in a grid, labelled with its name. */
+static void render_spheres(const struct rd_opts *o, const struct curves *c)
+{
+	int S = o->size_px, n = c->n, cols = o->cols ? o->cols : n < 8 ? n : 8, rows = (n + cols - 1) / cols;
+	int pad = S / 8, lab = o->labels ? 5 * (S >= 96 ? 2 : 1) + pad : 0, W = cols * (S + pad) + pad;
+	int H = rows * (S + pad + lab) + pad, npix, *cr;
+	float *img = ground(W, H), white[3] = {0.9f, 0.9f, 0.9f};
+	double *I, frame[9];
+	struct metric m = {0};
+	char err[256];
+	sphere_metric(o, &c->f.axis[1], &m);
 	I = xmalloc((size_t)m.ns * 3 * sizeof *I);
 	npix = sphere_pixels(S, NULL);
 	cr = xmalloc(2 * (size_t)npix * sizeof *cr);
 	sphere_pixels(S, cr);
-	camera_frame(view, frame);
-	for (i = 0; i < n; i++) {
+	camera_frame(o->view, frame);
+	for (int i = 0; i < n; i++) {
 		int x0 = pad + (i % cols) * (S + pad), y0 = pad + (i / cols) * (S + pad + lab);
-		metric_render(&m, rho + (size_t)i * m.nh * 3, I);
-		for (s = 0; s < npix; s++) {
-			double px[3];
-			float *o = img + 3 * ((size_t)(y0 + cr[2 * s + 1]) * W + x0 + cr[2 * s]);
-			if (map) {
-				memcpy(px, I + 3 * s, sizeof px);
-			} else {
-				double nrm[3], to, x;
-				int k;
-				sphere_normal(S, cr[2 * s], cr[2 * s + 1], frame, nrm);
-				to = acos(fmin(1, nrm[0] * view[0] + nrm[1] * view[1] + nrm[2] * view[2]));
-				x = to / (M_PI / 2) * m.ns - 0.5;
-				k = x < 0 ? 0 : (int)x;
-				if (k >= m.ns - 1)
-					k = m.ns - 2;
-				x = fmin(1, fmax(0, x - k));
-				for (int ch = 0; ch < 3; ch++)
-					px[ch] = (1 - x) * I[3 * k + ch] + x * I[3 * (k + 1) + ch];
-			}
-			for (int ch = 0; ch < 3; ch++)
-				o[ch] = (float)(px[ch] * pow(2, exposure));
-		}
-		if (labels) {
+		metric_render(&m, c->rho + (size_t)i * m.nh * 3, I);
+		draw_sphere(o, &m, I, cr, npix, frame, img, W, x0, y0);
+		if (o->labels) {
 			int sc = S >= 96 ? 2 : 1, fit = (S + pad) / (4 * sc);
 			char t[AFS_LABEL_MAX + 1];
 			/* cut long names to the cell, so neighbours stay readable */
-			snprintf(t, sizeof t, "%.*s", fit, f.axis[0].labels ? f.axis[0].labels[i] : "");
+			snprintf(t, sizeof t, "%.*s", fit, c->f.axis[0].labels ? c->f.axis[0].labels[i] : "");
 			font_draw(img, W, H, 3, x0 + (S - font_width(t, sc)) / 2, y0 + S + pad / 2, sc, t, white);
 		}
 		progress("rendering", i + 1, n);
 	}
 	progress_end();
-	if (image_write_tonemapped(output, img, W, H, tm, err, sizeof err) < 0)
-		die("%s: %s", output, err);
+	if (image_write_tonemapped(o->output, img, W, H, o->tonemap, err, sizeof err) < 0)
+		die("%s: %s", o->output, err);
+}
+
+int main(int argc, char **argv)
+{
+	struct rd_opts o;
+	struct afs_reader r;
+	struct svbrdf sv = {0};
+	int got;
+
+	args_init(argc, argv);
+	rd_options(argc, argv, &o);
+	afs_open_input(&r, optind < argc ? argv[optind] : "-");
+	/* every input is read one way: curves, then weights when it is an svBRDF */
+	if (curves_read(&r, &sv.basis, emsg, sizeof emsg) < 0 || (got = svbrdf_read_weights(&r, &sv, emsg, sizeof emsg)) < 0)
+		die("%s", emsg);
+	if (got) {
+		render_prints(&o, &r, &sv, argv + optind, argc - optind > 0 ? argc - optind : 1);
+		return EXIT_OK;
+	}
+	if (argc - optind > 1)
+		usage_die("one input at most (several only for svBRDFs)");
+	render_spheres(&o, &sv.basis);
 	return EXIT_OK;
 }
