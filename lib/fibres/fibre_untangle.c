@@ -15,6 +15,10 @@
 #include "vec3.h"
 
 #define MAXPAIRS 200000
+/* thinning: each round shrinks the crossing sections to this fraction, for at most
+ * THIN_ROUNDS rounds a mesh */
+#define SHRINK_A_ROUND 0.8
+#define THIN_ROUNDS 12
 
 /* The fibre a face of the joined mesh belongs to, and its two sections. */
 static int face_owner(const long *fo, int nc, long face, const int *const *keep, const int *nk, int *s0, int *s1)
@@ -355,120 +359,180 @@ static long candidates(const int *nb, const int *idx, int nc, int nf, int **out)
 	return n;
 }
 
-/* The printed fibres' cores as one mesh (ends pushed ext mm out), with the
- * sections shrunk by `shrink` a round where tubes cross, until none do or `rounds`
- * pass. Sections to keep come from fibre_core_sections once. ver[i] counts the
- * times fibre i's sections changed, clean[i] the count at which its tube in this
- * mesh last had no crossing with any of its candidates: pairs of two such tubes
- * are not tested again. Returns the crossings left; *shrunk adds the sections
- * shrunk (each once); where a crossing is left, *fa, *fb name two fibres and at[3]
- * a point, and out (when not NULL) flags one fibre of every pair still crossing. */
-static long untangled(struct fibre *fib, int nf, const int *nb, double tol, double max_seg, double ext, double shrink,
-                      int rounds, unsigned *ver, unsigned *clean, struct tube_memo *memo, struct trimesh *m,
-                      long *shrunk, int *fa, int *fb, double at[3], unsigned char *out)
-{
-	int nc = 0, *idx = xmalloc((size_t)(nf > 0 ? nf : 1) * sizeof *idx), *nk, **keep;
-	long *fo, *vo, left = 0;
-	int *pairs = xmalloc(2 * (size_t)MAXPAIRS * sizeof *pairs);
+/* What untangled works on: the fibres and their lattice neighbours, the tolerance
+ * and longest segment fibre_core_sections keeps sections by, each fibre's version
+ * (ver[i] counts the times its sections changed) and, when not NULL, out, which
+ * flags one fibre of every pair still crossing. */
+struct untangle_job {
+	struct fibre *fib;
+	int nf;
+	const int *nb;
+	double tol, max_seg;
+	unsigned *ver;
+	unsigned char *out;
+};
+/* One mesh of the cores: ends pushed ext mm out, sections shrunk by shrink a round
+ * for at most rounds; clean[i] is the version at which fibre i's tube in this mesh
+ * last had no crossing with any of its candidates (pairs of two such tubes are not
+ * tested again). */
+struct untangle_mesh {
+	double ext, shrink;
+	int rounds;
+	unsigned *clean;
+	struct tube_memo *memo;
+	struct trimesh *m;
+};
+/* A crossing left: two fibres and a point on it; shrunk adds the sections shrunk. */
+struct crossing_left {
+	long *shrunk;
+	int fa, fb;
+	double at[3];
+};
+
+/* The tubes of the printed fibres (nc of them, idx[c] the fibre of tube c), with
+ * the sections each keeps, their marks, and each tube's first face and vertex. */
+struct tubes {
+	int nc, *idx, *nk, **keep;
 	unsigned char **mark;
-	for (int i = 0; i < nf; i++)
-		if (fibre_printed(&fib[i]) && fib[i].n >= 2)
-			idx[nc++] = i;
-	nk = xmalloc((size_t)(nc > 0 ? nc : 1) * sizeof *nk);
-	keep = xmalloc((size_t)(nc > 0 ? nc : 1) * sizeof *keep);
-	mark = xmalloc((size_t)(nc > 0 ? nc : 1) * sizeof *mark);
-	fo = xmalloc((size_t)(nc + 1) * sizeof *fo);
-	vo = xmalloc((size_t)(nc + 1) * sizeof *vo);
+	long *fo, *vo;
+};
+
+static void tubes_build(const struct untangle_job *j, const struct untangle_mesh *u, struct tubes *t)
+{
+	struct trimesh *m = u->m;
+	int n1 = j->nf > 0 ? j->nf : 1, nc = 0;
+	t->idx = xmalloc((size_t)n1 * sizeof *t->idx);
+	for (int i = 0; i < j->nf; i++)
+		if (fibre_printed(&j->fib[i]) && j->fib[i].n >= 2)
+			t->idx[nc++] = i;
+	t->nc = nc;
+	t->nk = xmalloc((size_t)(nc > 0 ? nc : 1) * sizeof *t->nk);
+	t->keep = xmalloc((size_t)(nc > 0 ? nc : 1) * sizeof *t->keep);
+	t->mark = xmalloc((size_t)(nc > 0 ? nc : 1) * sizeof *t->mark);
+	t->fo = xmalloc((size_t)(nc + 1) * sizeof *t->fo);
+	t->vo = xmalloc((size_t)(nc + 1) * sizeof *t->vo);
 	for (int c = 0; c < nc; c++) {
-		keep[c] = xmalloc((size_t)fib[idx[c]].n * sizeof **keep);
-		nk[c] = fibre_core_sections(&fib[idx[c]], tol, max_seg, keep[c]);
-		mark[c] = xcalloc((size_t)fib[idx[c]].n, 1);
+		const struct fibre *q = &j->fib[t->idx[c]];
+		t->keep[c] = xmalloc((size_t)q->n * sizeof **t->keep);
+		t->nk[c] = fibre_core_sections(q, j->tol, j->max_seg, t->keep[c]);
+		t->mark[c] = xcalloc((size_t)q->n, 1);
 	}
-	int *cand;
-	long ncand = candidates(nb, idx, nc, nf, &cand);
 	memset(m, 0, sizeof *m);
 	for (int c = 0; c < nc; c++) {
-		fo[c] = m->nf, vo[c] = m->nv;
-		fibre_core_mesh(&fib[idx[c]], keep[c], nk[c], ext, m);
+		t->fo[c] = m->nf, t->vo[c] = m->nv;
+		fibre_core_mesh(&j->fib[t->idx[c]], t->keep[c], t->nk[c], u->ext, m);
 	}
-	fo[nc] = m->nf, vo[nc] = m->nv;
+	t->fo[nc] = m->nf, t->vo[nc] = m->nv;
+}
+
+/* The tube that owns face f, and two sections about it. */
+static int tubes_owner(const struct tubes *t, int f, int *s0, int *s1)
+{
+	return face_owner(t->fo, t->nc, f, (const int *const *)t->keep, t->nk, s0, s1);
+}
+
+/* One round of thinning: the sections at every crossing pair shrunk and their
+ * tubes meshed again in place. Returns the sections shrunk for the first time. */
+static long thin_round(const struct untangle_job *j, const struct untangle_mesh *u, const struct tubes *t,
+                       const int *pairs, long left, unsigned char *dirty, int every)
+{
+	long more = 0;
+	for (long k = 0; k < left && k < MAXPAIRS; k++)
+		for (int e = 0; e < 2; e++) {
+			int s0, s1, c = tubes_owner(t, pairs[2 * k + e], &s0, &s1);
+			t->mark[c][s0] |= 1, t->mark[c][s1] |= 1;
+		}
+	#pragma omp parallel for schedule(dynamic, 32) reduction(+ : more)
+	for (int c = 0; c < t->nc; c++) {
+		struct fibre *q = &j->fib[t->idx[c]];
+		dirty[c] = 0;
+		for (int i = 0; i < q->n; i++)
+			if (t->mark[c][i] & 1) {
+				/* bit 1: shrunk before, counted once */
+				shrink_section(q, i, u->shrink);
+				more += !(t->mark[c][i] & 2);
+				t->mark[c][i] = 2;
+				dirty[c] = 1;
+			}
+		j->ver[t->idx[c]] += dirty[c];
+		dirty[c] |= every;
+		if (dirty[c]) {
+			/* the same faces: only the tube's vertices move */
+			struct trimesh tm = {0};
+			fibre_core_mesh(q, t->keep[c], t->nk[c], u->ext, &tm);
+			memcpy(u->m->v + 3 * t->vo[c], tm.v, 3 * (size_t)tm.nv * sizeof *tm.v);
+			trimesh_free(&tm);
+		}
+	}
+	return more;
+}
+
+/* Where a crossing is left: two fibres and a face's centre; and one fibre of each
+ * pair still crossing flagged in out: one that moved off the walls (its sections
+ * know only its lattice neighbours, not the fibres it came near), else the later. */
+static void name_crossing(const struct untangle_job *j, const struct trimesh *m, const struct tubes *t,
+                          const int *pairs, long left, struct crossing_left *cl)
+{
+	int s0, s1, a = tubes_owner(t, pairs[0], &s0, &s1), b = tubes_owner(t, pairs[1], &s0, &s1);
+	const int *f = m->f + 3 * (size_t)pairs[0];
+	cl->fa = t->idx[a], cl->fb = t->idx[b];
+	for (int c = 0; c < 3; c++)
+		cl->at[c] = (m->v[3 * f[0] + c] + m->v[3 * f[1] + c] + m->v[3 * f[2] + c]) / 3;
+	for (long k = 0; j->out && k < left && k < MAXPAIRS; k++) {
+		int p = t->idx[tubes_owner(t, pairs[2 * k], &s0, &s1)];
+		int q = t->idx[tubes_owner(t, pairs[2 * k + 1], &s0, &s1)];
+		j->out[fibre_crossing_loser(j->fib, p, q)] = 1;
+	}
+}
+
+/* The printed fibres' cores as one mesh, their sections shrunk where tubes cross
+ * until none do or the rounds pass. Sections to keep come from fibre_core_sections
+ * once. Returns the crossings left, named in cl. */
+static long untangled(const struct untangle_job *j, const struct untangle_mesh *u, struct crossing_left *cl)
+{
+	struct trimesh *m = u->m;
+	struct tubes t;
 	struct tube_boxes tb;
-	unsigned char *dirty = xmalloc((size_t)(nc > 0 ? nc : 1));
+	long left = 0;
+	int *pairs = xmalloc(2 * (size_t)MAXPAIRS * sizeof *pairs), *cand, nc;
+	unsigned char *same = NULL, *dirty;
 	/* the tests' check on what is not tested again: with this set, everything is */
 	int every = getenv("APPFAB_THIN_EVERY_PAIR") != NULL;
+	tubes_build(j, u, &t);
+	nc = t.nc;
+	long ncand = candidates(j->nb, t.idx, nc, j->nf, &cand);
+	dirty = xmalloc((size_t)(nc > 0 ? nc : 1));
 	for (int c = 0; c < nc; c++)
-		dirty[c] = every || clean[idx[c]] != ver[idx[c]];
+		dirty[c] = every || u->clean[t.idx[c]] != j->ver[t.idx[c]];
 	tb.co = xmalloc((size_t)(nc + 1) * sizeof *tb.co);
 	tb.co[0] = 0;
 	for (int c = 0; c < nc; c++)
-		tb.co[c + 1] = tb.co[c] + nk[c] + 1;
+		tb.co[c + 1] = tb.co[c] + t.nk[c] + 1;
 	tb.ch = xmalloc((size_t)(tb.co[nc] > 0 ? tb.co[nc] : 1) * sizeof *tb.ch);
 	tb.box = xmalloc((size_t)(m->nf > 0 ? m->nf : 1) * 6 * sizeof *tb.box);
-	unsigned char *same = NULL;
-	if (memo->on && !every) {
+	if (u->memo->on && !every) {
 		same = xmalloc((size_t)(nc > 0 ? nc : 1));
 		#pragma omp parallel for schedule(dynamic, 64)
 		for (int c = 0; c < nc; c++)
-			same[c] = memo_same(memo, m, vo[c], nk[c], idx[c]);
+			same[c] = memo_same(u->memo, m, t.vo[c], t.nk[c], t.idx[c]);
 	}
 	for (int round = 0;; round++) {
 		/* the memo is of a round 0, before any thinning of this call */
-		left = crossings(m, fo, vo, nk, nc, cand, ncand, idx, dirty, round ? NULL : same, round ? NULL : memo, &tb,
-		                 pairs, MAXPAIRS);
-		if (!left || round == rounds)
+		left = crossings(m, t.fo, t.vo, t.nk, nc, cand, ncand, t.idx, dirty, round ? NULL : same,
+		                 round ? NULL : u->memo, &tb, pairs, MAXPAIRS);
+		if (!left || round == u->rounds)
 			break;
-		for (long k = 0; k < left && k < MAXPAIRS; k++)
-			for (int e = 0; e < 2; e++) {
-				int s0, s1, c = face_owner(fo, nc, pairs[2 * k + e], (const int *const *)keep, nk, &s0, &s1);
-				mark[c][s0] |= 1, mark[c][s1] |= 1;
-			}
-		long more = 0;
-		#pragma omp parallel for schedule(dynamic, 32) reduction(+ : more)
-		for (int c = 0; c < nc; c++) {
-			dirty[c] = 0;
-			for (int j = 0; j < fib[idx[c]].n; j++)
-				if (mark[c][j] & 1) {
-					/* bit 1: shrunk before, counted once */
-					shrink_section(&fib[idx[c]], j, shrink);
-					more += !(mark[c][j] & 2);
-					mark[c][j] = 2;
-					dirty[c] = 1;
-				}
-			ver[idx[c]] += dirty[c];
-			dirty[c] |= every;
-			if (dirty[c]) {
-				/* the same faces: only the tube's vertices move */
-				struct trimesh t = {0};
-				fibre_core_mesh(&fib[idx[c]], keep[c], nk[c], ext, &t);
-				memcpy(m->v + 3 * vo[c], t.v, 3 * (size_t)t.nv * sizeof *t.v);
-				trimesh_free(&t);
-			}
-		}
-		*shrunk += more;
+		*cl->shrunk += thin_round(j, u, &t, pairs, left, dirty, every);
 	}
 	for (int c = 0; !left && c < nc; c++)
-		clean[idx[c]] = ver[idx[c]];
+		u->clean[t.idx[c]] = j->ver[t.idx[c]];
 	free(dirty), free(same), free(tb.co), free(tb.ch), free(tb.box);
-	if (left) {
-		int s0, s1, a = face_owner(fo, nc, pairs[0], (const int *const *)keep, nk, &s0, &s1);
-		int b = face_owner(fo, nc, pairs[1], (const int *const *)keep, nk, &s0, &s1);
-		const int *f = m->f + 3 * (size_t)pairs[0];
-		*fa = idx[a], *fb = idx[b];
-		for (int c = 0; c < 3; c++)
-			at[c] = (m->v[3 * f[0] + c] + m->v[3 * f[1] + c] + m->v[3 * f[2] + c]) / 3;
-		/* one fibre of each pair still crossing: one that moved off the walls
-		 * (its sections know only its lattice neighbours, not the fibres it came
-		 * near), else the later */
-		for (long k = 0; out && k < left && k < MAXPAIRS; k++) {
-			int i = idx[face_owner(fo, nc, pairs[2 * k], (const int *const *)keep, nk, &s0, &s1)];
-			int j = idx[face_owner(fo, nc, pairs[2 * k + 1], (const int *const *)keep, nk, &s0, &s1)];
-			out[fibre_crossing_loser(fib, i, j)] = 1;
-		}
-	}
+	if (left)
+		name_crossing(j, m, &t, pairs, left, cl);
 	for (int c = 0; c < nc; c++)
-		free(keep[c]), free(mark[c]);
-	m->ntubes = nc, m->tube_nk = nk;
-	free(keep), free(mark), free(fo), free(vo), free(idx), free(pairs), free(cand);
+		free(t.keep[c]), free(t.mark[c]);
+	m->ntubes = nc, m->tube_nk = t.nk;
+	free(t.keep), free(t.mark), free(t.fo), free(t.vo), free(t.idx), free(pairs), free(cand);
 	return left;
 }
 
@@ -486,14 +550,14 @@ int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, do
                         struct thin_memo *memo, struct trimesh *cores, struct trimesh *pushed, long *shrunk,
                         unsigned char *out, char *err, size_t errlen)
 {
-	int fa = 0, fb = 0, rounds = thin ? 12 : 0, rc = -1;
-	/* refused by --no-thin: nothing is left out for it */
-	out = thin ? out : NULL;
-	double at[3] = {0, 0, 0};
+	int rounds = thin ? THIN_ROUNDS : 0, rc = -1;
 	char who[128];
 	long left;
 	/* versions start at 0, and no tube is clean yet in either mesh */
 	unsigned *ver = xcalloc((size_t)(nf > 0 ? nf : 1), 3 * sizeof *ver), *clean[2] = {ver + nf, ver + 2 * nf};
+	/* refused by --no-thin: nothing is left out for it */
+	struct untangle_job job = {fib, nf, nb, tol, max_seg, ver, thin ? out : NULL};
+	struct crossing_left cl = {shrunk, 0, 0, {0, 0, 0}};
 	for (int i = 0; i < 2 * nf; i++)
 		ver[nf + i] = UINT_MAX;
 	for (int pass = 0;; pass++) {
@@ -501,24 +565,25 @@ int fibre_cores_thinned(struct fibre *fib, int nf, const int *nb, double tol, do
 		if (ext >= 0) {
 			trimesh_free(pushed);
 			/* after three passes the sections are left as they are */
-			left = untangled(fib, nf, nb, tol, max_seg, ext, 0.8, pass < 3 ? rounds : 0, ver, clean[0],
-			                 &memo->kind[0], pushed, shrunk, &fa, &fb, at, out);
+			struct untangle_mesh um = {ext, SHRINK_A_ROUND, pass < 3 ? rounds : 0, clean[0], &memo->kind[0], pushed};
+			left = untangled(&job, &um, &cl);
 			if (left) {
-				crossing_cores(who, sizeof who, fa, fb, thin);
+				crossing_cores(who, sizeof who, cl.fa, cl.fb, thin);
 				snprintf(err, errlen, "the cladding: %s near (%.2f, %.2f, %.2f), %ld crossing faces: no boolean on them",
-				         who, at[0], at[1], at[2], left);
-				rc = out ? -2 : -1;
+				         who, cl.at[0], cl.at[1], cl.at[2], left);
+				rc = job.out ? -2 : -1;
 				break;
 			}
 		}
 		before = *shrunk;
 		trimesh_free(cores);
-		left = untangled(fib, nf, nb, tol, max_seg, 0, 0.8, rounds, ver, clean[1], &memo->kind[1], cores, shrunk, &fa,
-		                 &fb, at, out);
+		struct untangle_mesh uc = {0, SHRINK_A_ROUND, rounds, clean[1], &memo->kind[1], cores};
+		left = untangled(&job, &uc, &cl);
 		if (left) {
-			crossing_cores(who, sizeof who, fa, fb, thin);
-			snprintf(err, errlen, "%s near (%.2f, %.2f, %.2f), %ld crossing faces", who, at[0], at[1], at[2], left);
-			rc = out ? -2 : -1;
+			crossing_cores(who, sizeof who, cl.fa, cl.fb, thin);
+			snprintf(err, errlen, "%s near (%.2f, %.2f, %.2f), %ld crossing faces", who, cl.at[0], cl.at[1], cl.at[2],
+			         left);
+			rc = job.out ? -2 : -1;
 			break;
 		}
 		/* nothing thinned since the pushed-out copy was built: it is current */
