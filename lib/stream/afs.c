@@ -394,12 +394,137 @@ static int split(char *s, char **fld, int max)
 	return s ? -1 : n;
 }
 
+/* The header's order: kind, type, the axes, their labels, then meta. */
+enum { HEAD_START, HEAD_KIND, HEAD_TYPE, HEAD_LABELS, HEAD_META };
+
+/* "meta KEY=VALUE", VALUE with \\ and \n escapes. */
+static int meta_line(char *line, struct afs_frame *f, int lineno, char *err, size_t errlen)
+{
+	char *key = line + 5, *eq = strchr(key, '='), *v, *o;
+	if (!eq)
+		ERRF("header line %d: meta without '='", lineno);
+	*eq = '\0';
+	if (!key_ok(key))
+		ERRF("header line %d: bad meta key '%s'", lineno, key);
+	if (afs_meta_get(f, key))
+		ERRF("header line %d: meta key '%s' repeated", lineno, key);
+	for (v = o = eq + 1; *v; v++) {
+		if (*v != '\\') {
+			*o++ = *v;
+			continue;
+		}
+		v++;
+		if (*v == '\\')
+			*o++ = '\\';
+		else if (*v == 'n')
+			*o++ = '\n';
+		else
+			ERRF("header line %d: bad escape in meta '%s'", lineno, key);
+	}
+	*o = '\0';
+	afs_meta_set(f, key, eq + 1);
+	return 0;
+}
+
+/* "labels AXIS L1 L2 ...": one label per entry of a known axis, once. */
+static int labels_line(char *line, struct afs_frame *f, int lineno, char *err, size_t errlen)
+{
+	char *p = line + 7, *sp = strchr(p, ' ');
+	struct afs_axis *ax = NULL;
+	int64_t j;
+	if (!sp)
+		ERRF("header line %d: labels without values", lineno);
+	*sp = '\0';
+	for (int i = 0; i < f->naxes; i++)
+		if (!strcmp(f->axis[i].name, p))
+			ax = &f->axis[i];
+	if (!ax)
+		ERRF("header line %d: labels for unknown axis '%s'", lineno, p);
+	if (ax->labels)
+		ERRF("header line %d: labels for axis '%s' repeated", lineno, p);
+	ax->labels = xcalloc((size_t)ax->count, sizeof *ax->labels);
+	for (j = 0, p = sp + 1; j < ax->count; j++) {
+		sp = strchr(p, ' ');
+		if (sp)
+			*sp = '\0';
+		if (!label_ok(p))
+			ERRF("header line %d: bad label '%.64s' on axis '%s'", lineno, p, ax->name);
+		ax->labels[j] = xstrdup(p);
+		if (!sp) {
+			j++;
+			break;
+		}
+		p = sp + 1;
+	}
+	if (j != ax->count || sp)
+		ERRF("header line %d: axis '%s' has %lld entries but %s labels", lineno, ax->name, (long long)ax->count,
+		     sp ? "more" : "fewer");
+	return 0;
+}
+
+/* "axis NAME COUNT [SAMPLING A B]" */
+static int axis_line(char **fld, int n, struct afs_frame *f, int lineno, char *err, size_t errlen)
+{
+	struct afs_axis *ax;
+	int64_t cnt;
+	int i;
+	if (f->naxes == AFS_MAX_AXES)
+		ERRF("header line %d: more than %d axes", lineno, AFS_MAX_AXES);
+	if (!name_ok(fld[1], 0, 1))
+		ERRF("header line %d: bad axis name '%s'", lineno, fld[1]);
+	if (afs_axis_index(f, fld[1]) >= 0)
+		ERRF("header line %d: axis '%s' repeated", lineno, fld[1]);
+	if (!count_of(fld[2], &cnt))
+		ERRF("header line %d: axis '%s': count '%s' is not in [1, 2^31-1]", lineno, fld[1], fld[2]);
+	ax = afs_add_axis(f, fld[1], cnt);
+	if (n != 6)
+		return 0;
+	for (i = 1; i < 4 && strcmp(fld[3], sampling_names[i]); i++)
+		;
+	if (i == 4)
+		ERRF("header line %d: unknown sampling '%s'", lineno, fld[3]);
+	if (!number(fld[4], &ax->a) || !number(fld[5], &ax->b))
+		ERRF("header line %d: axis '%s': sampling bounds are not finite numbers", lineno, fld[1]);
+	if (i == AFS_REGULAR && !(ax->b > 0))
+		ERRF("header line %d: axis '%s': regular step must be > 0", lineno, fld[1]);
+	ax->sampling = i;
+	return 0;
+}
+
+/* One line; returns the stage it leaves the header in, or -1. */
+static int header_line(char *line, struct afs_frame *f, int lineno, int stage, char *err, size_t errlen)
+{
+	char *fld[8];
+	int n;
+	if (!strncmp(line, "meta ", 5))
+		return meta_line(line, f, lineno, err, errlen) < 0 ? -1 : HEAD_META;
+	if (!strncmp(line, "labels ", 7)) {
+		if (stage > HEAD_LABELS || stage < HEAD_TYPE)
+			ERRF("header line %d: labels out of order", lineno);
+		return labels_line(line, f, lineno, err, errlen) < 0 ? -1 : HEAD_LABELS;
+	}
+	if ((n = split(line, fld, 6)) < 0)
+		ERRF("header line %d: too many fields", lineno);
+	if (!strcmp(fld[0], "kind") && n == 2 && stage == HEAD_START) {
+		if (!name_ok(fld[1], 1, 0))
+			ERRF("header line %d: bad kind name '%s'", lineno, fld[1]);
+		strcpy(f->kind, fld[1]);
+		return HEAD_KIND;
+	}
+	if (!strcmp(fld[0], "type") && n == 2 && stage == HEAD_KIND) {
+		if ((f->type = afs_type_parse(fld[1])) < 0)
+			ERRF("header line %d: unknown element type '%s'", lineno, fld[1]);
+		return HEAD_TYPE;
+	}
+	if (!strcmp(fld[0], "axis") && (n == 3 || n == 6) && stage == HEAD_TYPE)
+		return axis_line(fld, n, f, lineno, err, errlen) < 0 ? -1 : HEAD_TYPE;
+	ERRF("header line %d: unexpected '%.40s'", lineno, fld[0]);
+}
+
 static int parse_header(char *text, size_t len, struct afs_frame *f, char *err, size_t errlen)
 {
-	char *line = text, *nl, *fld[8];
-	int lineno = 0, stage = 0, n, i;
-	int64_t j;
-
+	char *line = text, *nl;
+	int lineno = 0, stage = HEAD_START;
 	memset(f, 0, sizeof *f);
 	f->type = -1;
 	if (len == 0 || text[len - 1] != '\n')
@@ -409,112 +534,12 @@ static int parse_header(char *text, size_t len, struct afs_frame *f, char *err, 
 	while (line < text + len) {
 		nl = strchr(line, '\n');
 		*nl = '\0';
-		lineno++;
-		if (!strncmp(line, "meta ", 5)) {
-			char *key = line + 5, *eq = strchr(key, '='), *v, *o;
-			if (!eq)
-				ERRF("header line %d: meta without '='", lineno);
-			*eq = '\0';
-			if (!key_ok(key))
-				ERRF("header line %d: bad meta key '%s'", lineno, key);
-			if (afs_meta_get(f, key))
-				ERRF("header line %d: meta key '%s' repeated", lineno, key);
-			for (v = o = eq + 1; *v; v++) {
-				if (*v != '\\') {
-					*o++ = *v;
-					continue;
-				}
-				v++;
-				if (*v == '\\')
-					*o++ = '\\';
-				else if (*v == 'n')
-					*o++ = '\n';
-				else
-					ERRF("header line %d: bad escape in meta '%s'", lineno, key);
-			}
-			*o = '\0';
-			afs_meta_set(f, key, eq + 1);
-			stage = 4;
-		} else if (!strncmp(line, "labels ", 7)) {
-			char *p = line + 7, *sp;
-			struct afs_axis *ax = NULL;
-			if (stage > 3 || stage < 2)
-				ERRF("header line %d: labels out of order", lineno);
-			sp = strchr(p, ' ');
-			if (!sp)
-				ERRF("header line %d: labels without values", lineno);
-			*sp = '\0';
-			for (i = 0; i < f->naxes; i++)
-				if (!strcmp(f->axis[i].name, p))
-					ax = &f->axis[i];
-			if (!ax)
-				ERRF("header line %d: labels for unknown axis '%s'", lineno, p);
-			if (ax->labels)
-				ERRF("header line %d: labels for axis '%s' repeated", lineno, p);
-			ax->labels = xcalloc((size_t)ax->count, sizeof *ax->labels);
-			for (j = 0, p = sp + 1; j < ax->count; j++) {
-				sp = strchr(p, ' ');
-				if (sp)
-					*sp = '\0';
-				if (!label_ok(p))
-					ERRF("header line %d: bad label '%.64s' on axis '%s'", lineno, p, ax->name);
-				ax->labels[j] = xstrdup(p);
-				if (!sp) {
-					j++;
-					break;
-				}
-				p = sp + 1;
-			}
-			if (j != ax->count || sp)
-				ERRF("header line %d: axis '%s' has %lld entries but %s labels", lineno,
-				     ax->name, (long long)ax->count, sp ? "more" : "fewer");
-			stage = 3;
-		} else {
-			n = split(line, fld, 6);
-			if (n < 0)
-				ERRF("header line %d: too many fields", lineno);
-			if (!strcmp(fld[0], "kind") && n == 2 && stage == 0) {
-				if (!name_ok(fld[1], 1, 0))
-					ERRF("header line %d: bad kind name '%s'", lineno, fld[1]);
-				strcpy(f->kind, fld[1]);
-				stage = 1;
-			} else if (!strcmp(fld[0], "type") && n == 2 && stage == 1) {
-				if ((f->type = afs_type_parse(fld[1])) < 0)
-					ERRF("header line %d: unknown element type '%s'", lineno, fld[1]);
-				stage = 2;
-			} else if (!strcmp(fld[0], "axis") && (n == 3 || n == 6) && stage == 2) {
-				struct afs_axis *ax;
-				int64_t cnt;
-				if (f->naxes == AFS_MAX_AXES)
-					ERRF("header line %d: more than %d axes", lineno, AFS_MAX_AXES);
-				if (!name_ok(fld[1], 0, 1))
-					ERRF("header line %d: bad axis name '%s'", lineno, fld[1]);
-				if (afs_axis_index(f, fld[1]) >= 0)
-					ERRF("header line %d: axis '%s' repeated", lineno, fld[1]);
-				if (!count_of(fld[2], &cnt))
-					ERRF("header line %d: axis '%s': count '%s' is not in [1, 2^31-1]",
-					     lineno, fld[1], fld[2]);
-				ax = afs_add_axis(f, fld[1], cnt);
-				if (n == 6) {
-					for (i = 1; i < 4 && strcmp(fld[3], sampling_names[i]); i++)
-						;
-					if (i == 4)
-						ERRF("header line %d: unknown sampling '%s'", lineno, fld[3]);
-					if (!number(fld[4], &ax->a) || !number(fld[5], &ax->b))
-						ERRF("header line %d: axis '%s': sampling bounds are not finite numbers",
-						     lineno, fld[1]);
-					if (i == AFS_REGULAR && !(ax->b > 0))
-						ERRF("header line %d: axis '%s': regular step must be > 0", lineno, fld[1]);
-					ax->sampling = i;
-				}
-			} else {
-				ERRF("header line %d: unexpected '%.40s'", lineno, fld[0]);
-			}
-		}
+		if ((stage = header_line(line, f, ++lineno, stage, err, errlen)) < 0)
+			return -1;
 		line = nl + 1;
 	}
-	if (stage < 2 || f->naxes == 0)
-		ERRF("header lacks %s", stage == 0 ? "kind" : stage == 1 ? "type" : "axes");
+	if (stage < HEAD_TYPE || f->naxes == 0)
+		ERRF("header lacks %s", stage == HEAD_START ? "kind" : stage == HEAD_KIND ? "type" : "axes");
 	return 0;
 }
 
