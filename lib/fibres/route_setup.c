@@ -303,11 +303,12 @@ static int path_rows(struct route_problem *p, const struct route_opts *o, double
 	return 0;
 }
 
-int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct route_opts *o,
-                double R[3][3], char *err, size_t errlen)
+/* The base's direction: given (--axis), or the surface's area-weighted mean
+ * normal; m and its normals n rotated so that it is +z, lo and hi their box. */
+static int frame_to_base(struct mesh *m, double *n, const struct route_opts *o, double R[3][3], double lo[3],
+                         double hi[3], char *err, size_t errlen)
 {
-	double ax[3] = {0, 0, 0}, lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-	memset(p, 0, sizeof *p);
+	double ax[3] = {0, 0, 0}, l;
 	if (o->axis == 0) {
 		for (int f = 0; f < m->nf; f++) {
 			double fn[3], a = mesh_face_area(m, f);
@@ -317,52 +318,61 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 		}
 	} else
 		ax[(o->axis - 1) / 2] = (o->axis - 1) % 2 ? -1 : 1;
-	double l = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
+	l = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
 	if (!(l > 1e-9 * (1 + fabs(ax[0]) + fabs(ax[1]) + fabs(ax[2]))))
 		ERRF("the surface faces no direction on average: choose the base with --axis");
 	for (int d = 0; d < 3; d++)
 		ax[d] /= l;
 	rotation_to_z(ax, R);
+	for (int d = 0; d < 3; d++)
+		lo[d] = INFINITY, hi[d] = -INFINITY;
 	for (int i = 0; i < m->nv; i++) {
 		rot(R, m->xyz + 3 * i, m->xyz + 3 * i);
 		rot(R, n + 3 * i, n + 3 * i);
 		for (int d = 0; d < 3; d++)
 			lo[d] = fmin(lo[d], m->xyz[3 * i + d]), hi[d] = fmax(hi[d], m->xyz[3 * i + d]);
 	}
-	if (o->has_affine) {
-		/* a given base map: the grid must also hold the base region it names,
-		 * the preimage of the surface's (u, v) box */
-		const double (*A)[3] = o->affine;
-		double det = A[0][1] * A[1][2] - A[0][2] * A[1][1], ul[2] = {INFINITY, INFINITY}, uh[2] = {-INFINITY, -INFINITY};
-		if (!(fabs(det) > 0))
-			ERRF("--base-affine is singular: two fibres would share a base point");
-		for (int i = 0; i < m->nv; i++)
-			for (int d = 0; d < 2; d++)
-				ul[d] = fmin(ul[d], m->uv[2 * i + d]), uh[d] = fmax(uh[d], m->uv[2 * i + d]);
-		for (int c = 0; c < 4; c++) {
-			double du = (c & 1 ? uh[0] : ul[0]) - A[0][0], dv = (c & 2 ? uh[1] : ul[1]) - A[1][0];
-			double x = (A[1][2] * du - A[0][2] * dv) / det, y = (-A[1][1] * du + A[0][1] * dv) / det;
-			lo[0] = fmin(lo[0], x), hi[0] = fmax(hi[0], x), lo[1] = fmin(lo[1], y), hi[1] = fmax(hi[1], y);
-		}
+	return 0;
+}
+
+/* A given base map: the grid must also hold the base region it names, the
+ * preimage of the surface's (u, v) box. */
+static int affine_region(const struct mesh *m, const double (*A)[3], double lo[3], double hi[3], char *err,
+                         size_t errlen)
+{
+	double det = A[0][1] * A[1][2] - A[0][2] * A[1][1], ul[2] = {INFINITY, INFINITY}, uh[2] = {-INFINITY, -INFINITY};
+	if (!(fabs(det) > 0))
+		ERRF("--base-affine is singular: two fibres would share a base point");
+	for (int i = 0; i < m->nv; i++)
+		for (int d = 0; d < 2; d++)
+			ul[d] = fmin(ul[d], m->uv[2 * i + d]), uh[d] = fmax(uh[d], m->uv[2 * i + d]);
+	for (int c = 0; c < 4; c++) {
+		double du = (c & 1 ? uh[0] : ul[0]) - A[0][0], dv = (c & 2 ? uh[1] : ul[1]) - A[1][0];
+		double x = (A[1][2] * du - A[0][2] * dv) / det, y = (-A[1][1] * du + A[0][1] * dv) / det;
+		lo[0] = fmin(lo[0], x), hi[0] = fmax(hi[0], x), lo[1] = fmin(lo[1], y), hi[1] = fmax(hi[1], y);
 	}
-	/* the unit of length the weights are for, before any room is added: a 32nd
-	 * of the surface's extent, about the voxel of the thesis's grids */
-	p->length = fmax(hi[0] - lo[0], hi[1] - lo[1]) / ROUTE_UNIT_DIVISOR;
-	for (int d = 0; d < 2; d++)
-		lo[d] -= o->room, hi[d] += o->room;
-	double ext = fmax(hi[0] - lo[0], hi[1] - lo[1]);
+	return 0;
+}
+
+/* The grid over lo..hi with the base below: its spacing given, or the one whose
+ * grid has about o->voxels nodes; the base's gap given, placed at --base-z, or a
+ * quarter of the extent and at least the margin; refused when it would meet the
+ * surface, or the grid is too coarse or too big. */
+static int grid_setup(struct route_problem *p, const struct route_opts *o, const double lo[3], const double hi[3],
+                      char *err, size_t errlen)
+{
+	double ext = fmax(hi[0] - lo[0], hi[1] - lo[1]), h = o->spacing, gap, zb, N, need;
+	int M = o->margin;
+	struct route_grid *g = &p->g;
 	if (!(ext > 0))
 		ERRF("the surface has no extent across the base");
-	/* the spacing: given, or the one whose grid has about o->voxels nodes */
-	double h = o->spacing, gap;
-	int M = o->margin;
 	if (!(h > 0)) {
 		double a = ext * 1e-4, b = ext;
 		for (int it = 0; it < 100; it++) {
 			double mid = sqrt(a * b);
 			gap = o->base_gap > 0 ? o->base_gap : fmax(0.25 * ext, (M + 1) * mid);
-			grid_for(&p->g, lo, hi, o->has_base_z ? fmin(o->base_z, lo[2]) : lo[2] - gap, mid, M);
-			if ((double)route_nodes(&p->g) > o->voxels)
+			grid_for(g, lo, hi, o->has_base_z ? fmin(o->base_z, lo[2]) : lo[2] - gap, mid, M);
+			if ((double)route_nodes(g) > o->voxels)
 				a = mid;
 			else
 				b = mid;
@@ -370,7 +380,7 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 		h = b;
 	}
 	gap = o->base_gap > 0 ? o->base_gap : fmax(0.25 * ext, (M + 1) * h);
-	double zb = lo[2] - gap;
+	zb = lo[2] - gap;
 	if (o->has_base_z) {
 		zb = o->base_z, gap = lo[2] - zb;
 		if (gap < 2 * h)
@@ -380,19 +390,37 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 	if (gap < 2 * h)
 		ERRF("the base is %.3g mm below the surface, closer than two voxels (%.3g mm): it would "
 		     "intersect the surface's cells", gap, 2 * h);
-	grid_for(&p->g, lo, hi, zb, h, M);
-	struct route_grid *g = &p->g;
+	grid_for(g, lo, hi, zb, h, M);
 	if (g->nx < 8 || g->ny < 8 || g->nz < 8)
 		ERRF("grid %d x %d x %d is too coarse (8 nodes a side at least): lower --spacing", g->nx, g->ny, g->nz);
-	double N = (double)g->nx * g->ny * g->nz;
+	N = (double)g->nx * g->ny * g->nz;
 	/* before the rows exist: the supernodal factor's fill grows about as 10 N^1.5
 	 * doubles on these grids (8 to 9.3 N^1.5 measured at 10k and 45k voxels, plus
 	 * CHOLMOD's update block), then the energy rows; route_solve checks the exact
 	 * figure from the symbolic factor */
-	double need = 8.0 * 10 * pow(N, 1.5) + 8.0 * 63 * N + ROUTE_BASE_BYTES;
+	need = 8.0 * 10 * pow(N, 1.5) + 8.0 * 63 * N + ROUTE_BASE_BYTES;
 	if (N > 2e8 || need > o->max_bytes)
 		ERRF("a grid of %d x %d x %d = %.0f voxels needs about %.1f GiB (limit %.1f GiB): use a "
 		     "coarser --spacing", g->nx, g->ny, g->nz, N, need / (1 << 30), o->max_bytes / (1 << 30));
+	return 0;
+}
+
+int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct route_opts *o,
+                double R[3][3], char *err, size_t errlen)
+{
+	double lo[3], hi[3];
+	const struct route_grid *g = &p->g;
+	memset(p, 0, sizeof *p);
+	if (frame_to_base(m, n, o, R, lo, hi, err, errlen) < 0 ||
+	    (o->has_affine && affine_region(m, o->affine, lo, hi, err, errlen) < 0))
+		return -1;
+	/* the unit of length the weights are for, before any room is added: a 32nd
+	 * of the surface's extent, about the voxel of the thesis's grids */
+	p->length = fmax(hi[0] - lo[0], hi[1] - lo[1]) / ROUTE_UNIT_DIVISOR;
+	for (int d = 0; d < 2; d++)
+		lo[d] -= o->room, hi[d] += o->room;
+	if (grid_setup(p, o, lo, hi, err, errlen) < 0)
+		return -1;
 	p->sample_sep = o->sample_sep;
 	p->energy = o->energy, p->wk = o->wk, p->ws = o->ws, p->layout = o->layout;
 	if (o->has_affine)
@@ -402,7 +430,7 @@ int route_setup(struct route_problem *p, struct mesh *m, double *n, const struct
 	if (o->stretch_fit || mean_slopes(m, p->stretch) < 0)
 		for (int fl = 0; fl < 2; fl++)
 			p->stretch[fl][0] = p->affine[fl][1], p->stretch[fl][1] = p->affine[fl][2];
-	double blo[2] = {g->o[0], g->o[1]}, bhi[2] = {g->o[0] + (g->nx - 1) * h, g->o[1] + (g->ny - 1) * h};
+	double blo[2] = {g->o[0], g->o[1]}, bhi[2] = {g->o[0] + (g->nx - 1) * g->h, g->o[1] + (g->ny - 1) * g->h};
 	tps_init(&p->tps, blo, bhi);
 	p->nvar = route_nodes(g) + (o->layout ? TPS_COEF : 0);
 	surface_rows(p, m, n);
