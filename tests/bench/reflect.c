@@ -11,7 +11,7 @@
 #include "rho.h"
 #include "util.h"
 
-static char err[1024];
+static char table_err[1024];
 
 int main(void)
 {
@@ -33,8 +33,8 @@ int main(void)
 	BENCH(5, t, env_matrix(&e, &to, &th, A));
 	printf("angular_matrix_1f_90x90 %.3f s\n", t);
 
-	if (brdf_table_read("examples/merl/merl-abc.tsv", BRDF_ABC, &set, err, sizeof err) < 0)
-		die("%s", err);
+	if (brdf_table_read("examples/merl/merl-abc.tsv", BRDF_ABC, &set, table_err, sizeof table_err) < 0)
+		die("%s", table_err);
 	for (i = 0; i < set.n && i < 100; i++)
 		rho_from_brdf(&set.b[i], &red, &th, rho[i], &bad);
 	metric_init_angular(&m, METRIC_THESIS, 4, &to, &th, A);

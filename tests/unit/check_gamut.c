@@ -17,7 +17,7 @@
 #include "util.h"
 
 /* brdf_table_read's message, should a table fail */
-static char err[1024];
+static char table_err[1024];
 
 static struct afs_axis th, to;
 static struct metric m;
@@ -71,10 +71,10 @@ START_TEST(projection_agrees_with_slsqp)
 	double *W, rho[270], I[270], Y[270], x[12], xs[12], F, Fs;
 	int i, q, bad, worse = 0, peer_off = 0;
 	setup();
-	if (brdf_table_read("examples/inks/inks-12.tsv", -1, &inks, err, sizeof err) < 0)
-		die("%s", err);
-	if (brdf_table_read("examples/merl/merl-abc.tsv", BRDF_ABC, &merl, err, sizeof err) < 0)
-		die("%s", err);
+	if (brdf_table_read("examples/inks/inks-12.tsv", -1, &inks, table_err, sizeof table_err) < 0)
+		die("%s", table_err);
+	if (brdf_table_read("examples/merl/merl-abc.tsv", BRDF_ABC, &merl, table_err, sizeof table_err) < 0)
+		die("%s", table_err);
 	W = malloc(12 * 270 * sizeof *W);
 	for (i = 0; i < 12; i++)
 		rho_from_brdf(&inks.b[i], &red, &th, W + i * 270, &bad);
@@ -149,10 +149,10 @@ START_TEST(span_form_agrees_with_direct)
 	double *W, rho[270], I[270], Y[270], x[57], F[2], worst = 0, big = 0;
 	int i, k, bad, r, steps[2] = {0, 0};
 	setup();
-	if (brdf_table_read("examples/inks/inks-57.tsv", -1, &inks, err, sizeof err) < 0)
-		die("%s", err);
-	if (brdf_table_read("examples/merl/merl-abc.tsv", BRDF_ABC, &merl, err, sizeof err) < 0)
-		die("%s", err);
+	if (brdf_table_read("examples/inks/inks-57.tsv", -1, &inks, table_err, sizeof table_err) < 0)
+		die("%s", table_err);
+	if (brdf_table_read("examples/merl/merl-abc.tsv", BRDF_ABC, &merl, table_err, sizeof table_err) < 0)
+		die("%s", table_err);
 	ck_assert_int_eq(inks.n, 57);
 	W = malloc(57 * 270 * sizeof *W);
 	for (i = 0; i < 57; i++)
@@ -198,10 +198,10 @@ START_TEST(instruction_set_variants_agree)
 	double W[12 * 270], rho[270], I[270], Y[270], f[3][270], x[3][12], F[3];
 	int i, q, c, bad, cap = simd_cap;
 	setup();
-	if (brdf_table_read("examples/inks/inks-12.tsv", -1, &inks, err, sizeof err) < 0)
-		die("%s", err);
-	if (brdf_table_read("examples/merl/merl-abc.tsv", BRDF_ABC, &merl, err, sizeof err) < 0)
-		die("%s", err);
+	if (brdf_table_read("examples/inks/inks-12.tsv", -1, &inks, table_err, sizeof table_err) < 0)
+		die("%s", table_err);
+	if (brdf_table_read("examples/merl/merl-abc.tsv", BRDF_ABC, &merl, table_err, sizeof table_err) < 0)
+		die("%s", table_err);
 	for (i = 0; i < 12; i++)
 		rho_from_brdf(&inks.b[i], &red, &th, W + i * 270, &bad);
 	gamut_init(&g, &m, 12, W);
