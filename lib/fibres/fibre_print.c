@@ -53,11 +53,11 @@ enum { PASSES = 5, MAX_PASSES = 40 };
 
 /* Fibres with a section narrower than res left out (left_out CODE), each unless a
  * lattice neighbour went out in this call: of a crammed pair one goes, and the
- * other gets its room when the sections are made again. Returns how many. */
-static int leave_out_narrow(struct fibre *fib, int nf, const int *nb, double res, int code, int *count,
-                            double first_at[3])
+ * other gets its room when the sections are made again. *count adds them;
+ * first_at gets the first one's place. */
+static void leave_out_narrow(struct fibre *fib, int nf, const int *nb, double res, int code, int *count,
+                             double first_at[3])
 {
-	int n = 0;
 	for (int i = 0; i < nf; i++) {
 		int narrow = 0, near_out = 0;
 		for (int k = 0; fibre_printed(&fib[i]) && k < fib[i].n && !narrow; k++)
@@ -70,11 +70,10 @@ static int leave_out_narrow(struct fibre *fib, int nf, const int *nb, double res
 			continue;
 		if ((*count)++ == 0)
 			memcpy(first_at, fib[i].hit, 3 * sizeof *first_at);
-		fib[i].left_out = -code, n++;
+		fib[i].left_out = -code;
 	}
 	for (int i = 0; i < nf; i++)
 		fib[i].left_out = abs(fib[i].left_out);
-	return n;
 }
 
 /* 1 when no two of the pushed-out tubes meet; else 0, one fibre of each pair
