@@ -214,17 +214,16 @@ static int set(struct pbr_found *f, const struct folder *fo, int role, int at, i
 	return 0;
 }
 
-static int from_folder(const char *dir, const char *const given[PBR_R_COUNT], struct pbr_found *f, char *err,
-                       size_t errlen)
+/* The folder's image files (those OpenImageIO reads), in name order so that the
+ * same folder gives the same choice and message, each split into its tokens. */
+static int list_folder(const char *dir, struct name **names, int *count, char *err, size_t errlen)
 {
 	DIR *d = opendir(dir);
 	struct dirent *e;
 	struct name *nm = NULL;
-	int n = 0, cap = 0, from = 0, i, rc = -1, at[S_SLOTS], two[S_SLOTS], *slot = NULL, specular, bad = 0;
-	if (!d) {
-		snprintf(err, errlen, "%s: cannot read the folder", dir);
-		return -1;
-	}
+	int n = 0, cap = 0;
+	if (!d)
+		ERRF("%s: cannot read the folder", dir);
 	while ((e = readdir(d))) {
 		const char *dot = strrchr(e->d_name, '.');
 		char *p;
@@ -241,22 +240,109 @@ static int from_folder(const char *dir, const char *const given[PBR_R_COUNT], st
 		free(p);
 	}
 	closedir(d);
-	/* in name order, so that the same folder gives the same choice and message */
-	for (i = 1; i < n; i++)
+	for (int i = 1; i < n; i++)
 		for (int j = i; j > 0 && strcmp(nm[j - 1].file, nm[j].file) > 0; j--) {
 			struct name t = nm[j];
 			nm[j] = nm[j - 1], nm[j - 1] = t;
 		}
-	for (i = 0; i < n; i++)
+	for (int i = 0; i < n; i++)
 		tokens(nm[i].file, &nm[i]);
-	/* the tokens all names start with are the material's name */
-	if (n > 1)
-		for (from = 0;; from++) {
-			for (i = 0; i < n && from < nm[i].n && !strcmp(nm[i].tok[from], nm[0].tok[from]); i++)
-				;
-			if (i < n)
-				break;
-		}
+	*names = nm, *count = n;
+	return 0;
+}
+
+/* How many tokens all names start with: the material's name. */
+static int common_tokens(const struct name *nm, int n)
+{
+	int from = 0, i;
+	if (n < 2)
+		return 0;
+	for (;; from++) {
+		for (i = 0; i < n && from < nm[i].n && !strcmp(nm[i].tok[from], nm[0].tok[from]); i++)
+			;
+		if (i < n)
+			return from;
+	}
+}
+
+/* The colour maps of the convention: diffuse and specular, or base colour and
+ * metallic (a packed or mask map's channel, or none: a dielectric). */
+static int colour_roles(struct pbr_found *f, const struct folder *fo, const int *at, const char *const *given,
+                        int specular)
+{
+	int bad = 0;
+	if (specular) {
+		if (!given[PBR_R_DIFFUSE] && at[S_BASE] >= 0)
+			bad |= set(f, fo, PBR_R_DIFFUSE, at[S_BASE], S_BASE, "", "diffuse colour");
+		if (!given[PBR_R_SPECULAR] && at[S_SPEC] >= 0)
+			bad |= set(f, fo, PBR_R_SPECULAR, at[S_SPEC], S_SPEC, "", "specular colour");
+		else if (!given[PBR_R_SPECULAR] && at[S_SPECGLOSS] >= 0)
+			bad |= set(f, fo, PBR_R_SPECULAR, at[S_SPECGLOSS], S_SPECGLOSS, "", "packed specular-glossiness: rgb");
+		return bad;
+	}
+	if (!given[PBR_R_BASE] && at[S_BASE] >= 0)
+		bad |= set(f, fo, PBR_R_BASE, at[S_BASE], S_BASE, "", "base colour");
+	if (given[PBR_R_METAL])
+		return bad;
+	if (at[S_METAL] >= 0)
+		bad |= set(f, fo, PBR_R_METAL, at[S_METAL], S_METAL, "", "metallic");
+	else if (at[S_ORM] >= 0)
+		bad |= set(f, fo, PBR_R_METAL, at[S_ORM], S_ORM, ":b", "packed metallic-roughness: blue");
+	else if (at[S_MASK] >= 0)
+		bad |= set(f, fo, PBR_R_METAL, at[S_MASK], S_MASK, ":r", "Unity's mask map: red");
+	else {
+		f->role[PBR_R_METAL] = xstrdup("0");
+		snprintf(f->how[PBR_R_METAL], sizeof f->how[PBR_R_METAL], "no metallic map: a dielectric");
+	}
+	return bad;
+}
+
+/* Roughness or glossiness: its own map, else a packed or mask map's channel. */
+static int rough_role(struct pbr_found *f, const struct folder *fo, const int *at, int specular)
+{
+	if (at[S_ROUGH] >= 0)
+		return set(f, fo, PBR_R_ROUGH, at[S_ROUGH], S_ROUGH, "", "roughness");
+	if (at[S_GLOSS] >= 0)
+		return set(f, fo, PBR_R_GLOSS, at[S_GLOSS], S_GLOSS, "", "glossiness");
+	if (!specular && at[S_ORM] >= 0)
+		return set(f, fo, PBR_R_ROUGH, at[S_ORM], S_ORM, ":g", "packed metallic-roughness: green");
+	if (!specular && at[S_MASK] >= 0)
+		return set(f, fo, PBR_R_GLOSS, at[S_MASK], S_MASK, ":a", "Unity's mask map: smoothness in alpha");
+	if (specular && at[S_SPECGLOSS] >= 0)
+		return set(f, fo, PBR_R_GLOSS, at[S_SPECGLOSS], S_SPECGLOSS, ":a", "packed specular-glossiness: alpha");
+	return 0;
+}
+
+/* Every role the convention needs, found or given. */
+static int roles_complete(const char *dir, const struct pbr_found *f, const char *const *given, int specular,
+                          char *err, size_t errlen)
+{
+	int colour = specular ? PBR_R_DIFFUSE : PBR_R_BASE;
+	char list[160], g[96];
+	if (!given[colour] && !f->role[colour]) {
+		tag_list(S_BASE, list, sizeof list);
+		ERRF("%s: no %s map (a file whose name carries %s, in a format OpenImageIO reads); name it with %s", dir,
+		     pbr_role_name[colour], list, pbr_role_option[colour]);
+	}
+	ERRF_UNLESS(!specular || given[PBR_R_SPECULAR] || f->role[PBR_R_SPECULAR], "%s: no specular map; name it with "
+	            "--specular", dir);
+	if (!given[PBR_R_ROUGH] && !given[PBR_R_GLOSS] && !f->role[PBR_R_ROUGH] && !f->role[PBR_R_GLOSS]) {
+		tag_list(S_ROUGH, list, sizeof list);
+		tag_list(S_GLOSS, g, sizeof g);
+		ERRF("%s: no roughness map (a name carrying %s; or glossiness: %s; or a packed orm, arm or "
+		     "metallicRoughness map); name it with --roughness or --glossiness", dir, list, g);
+	}
+	return 0;
+}
+
+static int from_folder(const char *dir, const char *const given[PBR_R_COUNT], struct pbr_found *f, char *err,
+                       size_t errlen)
+{
+	struct name *nm = NULL;
+	int n = 0, from, i, rc = -1, at[S_SLOTS], two[S_SLOTS], *slot, specular, bad;
+	if (list_folder(dir, &nm, &n, err, errlen) < 0)
+		return -1;
+	from = common_tokens(nm, n);
 	struct folder fo = {dir, nm, two, err, errlen};
 	err[0] = 0;
 	slot = xcalloc(n ? (size_t)n : 1, sizeof *slot);
@@ -269,67 +355,11 @@ static int from_folder(const char *dir, const char *const given[PBR_R_COUNT], st
 	specular = given[PBR_R_DIFFUSE] || given[PBR_R_SPECULAR] ||
 	           (!given[PBR_R_BASE] && !given[PBR_R_METAL] && at[S_METAL] < 0 && at[S_ORM] < 0 && at[S_MASK] < 0 &&
 	            (at[S_SPEC] >= 0 || at[S_SPECGLOSS] >= 0));
-	if (specular) {
-		if (!given[PBR_R_DIFFUSE] && at[S_BASE] >= 0)
-			bad |= set(f, &fo, PBR_R_DIFFUSE, at[S_BASE], S_BASE, "", "diffuse colour");
-		if (!given[PBR_R_SPECULAR] && at[S_SPEC] >= 0)
-			bad |= set(f, &fo, PBR_R_SPECULAR, at[S_SPEC], S_SPEC, "", "specular colour");
-		else if (!given[PBR_R_SPECULAR] && at[S_SPECGLOSS] >= 0)
-			bad |= set(f, &fo, PBR_R_SPECULAR, at[S_SPECGLOSS], S_SPECGLOSS, "", "packed specular-glossiness: rgb");
-	} else {
-		if (!given[PBR_R_BASE] && at[S_BASE] >= 0)
-			bad |= set(f, &fo, PBR_R_BASE, at[S_BASE], S_BASE, "", "base colour");
-		if (!given[PBR_R_METAL]) {
-			if (at[S_METAL] >= 0)
-				bad |= set(f, &fo, PBR_R_METAL, at[S_METAL], S_METAL, "", "metallic");
-			else if (at[S_ORM] >= 0)
-				bad |= set(f, &fo, PBR_R_METAL, at[S_ORM], S_ORM, ":b", "packed metallic-roughness: blue");
-			else if (at[S_MASK] >= 0)
-				bad |= set(f, &fo, PBR_R_METAL, at[S_MASK], S_MASK, ":r", "Unity's mask map: red");
-			else {
-				f->role[PBR_R_METAL] = xstrdup("0");
-				snprintf(f->how[PBR_R_METAL], sizeof f->how[PBR_R_METAL], "no metallic map: a dielectric");
-			}
-		}
-	}
-	if (!bad && !given[PBR_R_ROUGH] && !given[PBR_R_GLOSS]) {
-		if (at[S_ROUGH] >= 0)
-			bad |= set(f, &fo, PBR_R_ROUGH, at[S_ROUGH], S_ROUGH, "", "roughness");
-		else if (at[S_GLOSS] >= 0)
-			bad |= set(f, &fo, PBR_R_GLOSS, at[S_GLOSS], S_GLOSS, "", "glossiness");
-		else if (!specular && at[S_ORM] >= 0)
-			bad |= set(f, &fo, PBR_R_ROUGH, at[S_ORM], S_ORM, ":g", "packed metallic-roughness: green");
-		else if (!specular && at[S_MASK] >= 0)
-			bad |= set(f, &fo, PBR_R_GLOSS, at[S_MASK], S_MASK, ":a", "Unity's mask map: smoothness in alpha");
-		else if (specular && at[S_SPECGLOSS] >= 0)
-			bad |= set(f, &fo, PBR_R_GLOSS, at[S_SPECGLOSS], S_SPECGLOSS, ":a", "packed specular-glossiness: alpha");
-	}
-	if (bad)
-		goto out;
-	{
-		int colour = specular ? PBR_R_DIFFUSE : PBR_R_BASE;
-		char list[160];
-		if (!given[colour] && !f->role[colour]) {
-			tag_list(S_BASE, list, sizeof list);
-			snprintf(err, errlen, "%s: no %s map (a file whose name carries %s, in a format OpenImageIO reads); "
-			         "name it with %s", dir, pbr_role_name[colour], list, pbr_role_option[colour]);
-			goto out;
-		}
-		if (specular && !given[PBR_R_SPECULAR] && !f->role[PBR_R_SPECULAR]) {
-			snprintf(err, errlen, "%s: no specular map; name it with --specular", dir);
-			goto out;
-		}
-		if (!given[PBR_R_ROUGH] && !given[PBR_R_GLOSS] && !f->role[PBR_R_ROUGH] && !f->role[PBR_R_GLOSS]) {
-			char g[96];
-			tag_list(S_ROUGH, list, sizeof list);
-			tag_list(S_GLOSS, g, sizeof g);
-			snprintf(err, errlen, "%s: no roughness map (a name carrying %s; or glossiness: %s; or a packed orm, "
-			         "arm or metallicRoughness map); name it with --roughness or --glossiness", dir, list, g);
-			goto out;
-		}
-	}
-	rc = 0;
-out:
+	bad = colour_roles(f, &fo, at, given, specular);
+	if (!bad && !given[PBR_R_ROUGH] && !given[PBR_R_GLOSS])
+		bad |= rough_role(f, &fo, at, specular);
+	if (!bad)
+		rc = roles_complete(dir, f, given, specular, err, errlen);
 	for (i = 0; i < n; i++) {
 		free(nm[i].file);
 		for (int t = 0; t < nm[i].n; t++)
