@@ -156,10 +156,16 @@ static int fp_calibration(const struct fp_opts *o, struct calibration *cal, stru
 	if (field_fit(cal, o->imax_a, fit) < 0)
 		die("%s: the magnets' response is singular: no currents make every field",
 		    o->calpath ? o->calpath : "simulated calibration");
-	if (o->report)
-		field_report_write(o->report, cal, !o->calpath, o->imax_a, o->max_tilt_deg, fit);
-	if (o->header)
-		field_fit_write_header(o->header, fit);
+	if (o->report) {
+		FILE *fp = ofile_open(o->report);
+		field_report_write(fp, cal, !o->calpath, o->imax_a, o->max_tilt_deg, fit);
+		ofile_close(fp);
+	}
+	if (o->header) {
+		FILE *fp = ofile_open(o->header);
+		field_fit_write_header(fp, fit);
+		ofile_close(fp);
+	}
 	if (!!o->height + !!o->normals + !!o->labels != 1) {
 		if ((o->report || o->header) && !o->height && !o->normals && !o->labels)
 			return 1;

@@ -393,6 +393,14 @@ static void set_meta(struct afs_frame *f, const struct mf_opts *o, const struct 
 
 /* The stream (the polylines, then the fibres tables), the statistics, the meshes,
  * 3MF, picture, slices and .gcvf: each a temporary until all are whole (ofile.h). */
+/* An STL staged with the program's other outputs. */
+static void write_stl(const char *path, const struct trimesh *m, const char *what)
+{
+	FILE *fp = ofile_open(path);
+	stl_write(fp, path, m, what);
+	ofile_close(fp);
+}
+
 static void write_outputs(const struct mf_opts *o, const struct fibre_field *F, const struct grown *g,
                           const struct base_check *bc, const struct fibre_print *pr,
                           const double bundle[2][FIBRE_BUNDLE_NCOLS], const int peak[2][3], int argc, char **argv)
@@ -425,9 +433,9 @@ static void write_outputs(const struct mf_opts *o, const struct fibre_field *F, 
 	if (sfp)
 		fibre_bundle_tsv(sfp, bundle);
 	if (o->cores)
-		stl_write(o->cores, &pr->cores, "appfab mesh-fibers: fibre cores, mm");
+		write_stl(o->cores, &pr->cores, "appfab mesh-fibers: fibre cores, mm");
 	if (o->clad)
-		stl_write(o->clad, &pr->cladding, "appfab mesh-fibers: cladding, mm");
+		write_stl(o->clad, &pr->cladding, "appfab mesh-fibers: cladding, mm");
 	if (o->tmf) {
 		struct threemf_object ob[2] = {{"fibre cores", "VeroClear (core)", &pr->cores, {225, 235, 255}, 1},
 		                               {"cladding", "Support (cladding)", &pr->cladding, {110, 110, 110}, 2}};

@@ -49,8 +49,11 @@ int image_write_atomic(const char *path, int w, int h, int nch, const float *img
 {
 	/* staged with the program's other outputs (ofile.h); the temporary keeps the
 	 * extension, by which the library picks the format */
-	const char *tmp = ofile_path(path);
-	int rc = image_write(tmp, w, h, nch, img, bits, err, errlen);
+	const char *tmp = ofile_path_try(path, err, errlen);
+	int rc;
+	if (!tmp)
+		return -1;
+	rc = image_write(tmp, w, h, nch, img, bits, err, errlen);
 	if (rc)
 		ofile_drop(tmp);
 	return rc;

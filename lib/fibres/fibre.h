@@ -148,10 +148,11 @@ void trimesh_canonical(struct trimesh *m);
 long trimesh_drop_slivers(struct trimesh *m, double min_volume);
 /* The volume a closed, outward-facing mesh encloses. */
 double trimesh_volume(const struct trimesh *m);
-/* Binary STL through a temporary (lib/fibres/stl.c); `what` fills the 80-byte header. */
-/* An STL past this many bytes gets a warning naming its size. */
+/* Binary STL on fp, the file the program stages as name (lib/fibres/stl.c); `what`
+ * fills the 80-byte header. An STL past STL_LARGE_BYTES gets a warning naming its
+ * size. */
 #define STL_LARGE_BYTES (256.0 * (1 << 20))
-void stl_write(const char *path, const struct trimesh *m, const char *what);
+void stl_write(FILE *fp, const char *name, const struct trimesh *m, const char *what);
 
 /* 3MF bodies: a mesh, its name, and an object-level base material. */
 struct threemf_object {

@@ -250,8 +250,13 @@ int fibre_slices(const struct fibre_field *F, const struct fibre *fib, int nf, c
 		progress("slicing", l + 1, nl);
 	}
 	progress_end();
-	if (k.man)
-		fshut(k.man, k.path);
+	if (k.man) {
+		/* a manifest that did not reach the disk fails the slices */
+		int bad = fflush(k.man) != 0 || ferror(k.man), saved = errno;
+		bad |= fclose(k.man) != 0;
+		if (bad && rc == 0)
+			rc = -1, snprintf(err, errlen, "%s: write error: %s", k.path, strerror(saved ? saved : errno));
+	}
 	/* the public .gcvf builders write VoxelCount as a 32-bit int: a 100 mm display
 	 * at 27 um holds some 3.6e9 voxels, a count the printer's software would
 	 * misread (GCVF_MAX_VOXELS can lower the limit, for tests) */

@@ -6,7 +6,6 @@
 #include <string.h>
 
 #include "fibre.h"
-#include "ofile.h"
 #include "util.h"
 
 static void put32(FILE *fp, uint32_t v)
@@ -23,9 +22,8 @@ static void putf(FILE *fp, double x)
 	put32(fp, u);
 }
 
-void stl_write(const char *path, const struct trimesh *m, const char *what)
+void stl_write(FILE *fp, const char *name, const struct trimesh *m, const char *what)
 {
-	FILE *fp = ofile_open(path);
 	char head[80];
 	memset(head, ' ', sizeof head);
 	memcpy(head, what, strlen(what) < 80 ? strlen(what) : 80);
@@ -46,12 +44,11 @@ void stl_write(const char *path, const struct trimesh *m, const char *what)
 			putf(fp, c[k]);
 		fputc(0, fp), fputc(0, fp);
 	}
-	ofile_close(fp);
 	/* binary STL holds 50 bytes a triangle, uncompressed: 160,000 fibres run to
 	 * gigabytes, and a slicer takes many minutes over a file that size (PrusaSlicer
 	 * did not finish the demo dome's 1,500 fibres in 10) */
 	double bytes = 84.0 + 50.0 * m->nf;
 	if (bytes > STL_LARGE_BYTES)
 		warn("%s: %.0f MiB of STL (%d triangles): slicers may take many minutes over it; the 3MF (--3mf) holds the "
-		     "same triangles deflated", path, bytes / (1 << 20), m->nf);
+		     "same triangles deflated", name, bytes / (1 << 20), m->nf);
 }

@@ -73,11 +73,13 @@ extern "C" int threemf_write(const char *path, const struct threemf_object *obj,
 	PLib3MFModelAttachment *att = nullptr;
 	DWORD matid = 0, objid = 0;
 	int rc = -1;
-	const char *tmp = ofile_path(path);     /* staged with the program's other outputs */
+	const char *tmp = ofile_path_try(path, err, errlen);     /* staged with the program's other outputs */
 	std::vector<MODELMESHVERTEX> v;
 	std::vector<MODELMESHTRIANGLE> t;
 	std::vector<DWORD> tmat, tgrp;
 	std::string config;
+	if (!tmp)
+		return -1;
 	/* one object, the bodies' triangles one after the other, each triangle with its
 	 * body's material: a slicer keeps the bodies together and in register */
 	TRY(lib3mf_createmodel(&model), "creating a model");

@@ -77,9 +77,9 @@ void currents_naive(const struct calibration *cal, const double d[3], double cur
 /* The least-squares map from direction to currents, scaled so that no unit
  * direction asks more than imax of any magnet; -1 if singular. */
 int field_fit(const struct calibration *cal, double imax, struct field_fit *fit);
-/* The map as a C header for the firmware (FIELD_SCALE_MT, FIELD_PLAN_IMAX_MA, field_matrix),
- * staged like every output (ofile.h). */
-void field_fit_write_header(const char *path, const struct field_fit *fit);
+/* The map as a C header for the firmware (FIELD_SCALE_MT, FIELD_PLAN_IMAX_MA, field_matrix)
+ * on fp (the program stages the file, ofile.h). */
+void field_fit_write_header(FILE *fp, const struct field_fit *fit);
 /* The currents for unit direction d at full intensity. */
 /* The field (mT) the magnets make at calibration position p for currents cur (A). */
 void field_at(const struct calibration *cal, int p, const double cur[NMAG], double B[3]);
@@ -108,8 +108,9 @@ extern const double field_protocol_targets[5][3];
 /* field-plan --report: the angle errors in sample, out of sample (a dense grid of the
  * simulated magnets, or leave-one-out for a measured calibration), on the thesis's
  * protocol of 3.5.1 (5 targets at 4 positions of the 8 x 8 mm square), and in the
- * perceived normal of circular fields up to max_tilt; staged like every output. */
-void field_report_write(const char *path, const struct calibration *cal, int simulated, double imax, double max_tilt,
+ * perceived normal of circular fields up to max_tilt; on fp (the program stages the
+ * file). */
+void field_report_write(FILE *fp, const struct calibration *cal, int simulated, double imax, double max_tilt,
                         const struct field_fit *fit);
 
 #endif

@@ -5,7 +5,6 @@
 #include <string.h>
 
 #include "magnet.h"
-#include "ofile.h"
 
 /* The thesis's validation: x, y, z and 45 degrees between z and each of x, y. */
 const double field_protocol_targets[5][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {M_SQRT1_2, 0, M_SQRT1_2}, {0, M_SQRT1_2, M_SQRT1_2}};
@@ -66,10 +65,9 @@ static void tolerance_print(FILE *fp, const char *name, const struct tolerance_e
 	        name, t->max_worst);
 }
 
-void field_report_write(const char *path, const struct calibration *cal, int simulated, double imax, double max_tilt,
+void field_report_write(FILE *fp, const struct calibration *cal, int simulated, double imax, double max_tilt,
                         const struct field_fit *fit)
 {
-	FILE *fp = ofile_open(path);
 	struct field_error e, en;
 	fprintf(fp, "key\tvalue\n");
 	fprintf(fp, "solve_positions\t%d\nfull_field_mT\t%.3f\nimax_A\t%.3f\n", cal->np, fit->scale, imax);
@@ -136,5 +134,4 @@ void field_report_write(const char *path, const struct calibration *cal, int sim
 	} else if (field_error_leave_one_out(cal, imax, &e) == 0) {
 		fprintf(fp, "leave_one_out_angle_error_mean_deg\t%.2f\nleave_one_out_angle_error_max_deg\t%.2f\n", e.mean, e.max);
 	}
-	ofile_close(fp);
 }

@@ -48,7 +48,8 @@ static void at_exit(int status, void *arg)
 	}
 }
 
-static struct staged *slot(const char *path)
+/* A new output's slot, or NULL with why in err (the caller names the path). */
+static struct staged *slot_try(const char *path, char *err, size_t errlen)
 {
 	int i;
 	if (!hooked) {
@@ -56,15 +57,30 @@ static struct staged *slot(const char *path)
 		hooked = 1;
 	}
 	for (i = 0; i < nstaged; i++)
-		if (staged[i].state != FREE && staged[i].final && !strcmp(staged[i].final, path))
-			die("%s: named twice as an output", path);
-	if (nstaged == MAXSTAGED)
-		die("%s: more than %d outputs", path, MAXSTAGED);
-	if (strlen(path) + 32 > sizeof staged[0].tmp)
-		die("%s: path too long", path);
+		if (staged[i].state != FREE && staged[i].final && !strcmp(staged[i].final, path)) {
+			snprintf(err, errlen, "named twice as an output");
+			return NULL;
+		}
+	if (nstaged == MAXSTAGED) {
+		snprintf(err, errlen, "more than %d outputs", MAXSTAGED);
+		return NULL;
+	}
+	if (strlen(path) + 32 > sizeof staged[0].tmp) {
+		snprintf(err, errlen, "path too long");
+		return NULL;
+	}
 	staged[nstaged].final = xstrdup(path);
 	staged[nstaged].dirfd = -1;
 	return &staged[nstaged++];
+}
+
+static struct staged *slot(const char *path)
+{
+	char err[128];
+	struct staged *p = slot_try(path, err, sizeof err);
+	if (!p)
+		die("%s: %s", path, err);
+	return p;
 }
 
 /* The temporary: PATH's directory, ".NAME.tmpXXXXXX" and PATH's extension (kept when
@@ -134,21 +150,36 @@ void ofile_close(FILE *fp)
 	fshut(fp, "<stdout>");
 }
 
-const char *ofile_path(const char *path)
+const char *ofile_path_try(const char *path, char *err, size_t errlen)
 {
-	struct staged *p = slot(path);
+	struct staged *p = slot_try(path, err, errlen);
 	int fd;
+	if (!p)
+		return NULL;
 	if (is_special(path)) {
 		p->state = DIRECT;
 		return p->final;
 	}
 	fd = mkstemps(p->tmp, tmpname(p->tmp, sizeof p->tmp, path, 1));
-	if (fd < 0)
-		die("%s: cannot create: %s", path, strerror(errno));
+	if (fd < 0) {
+		snprintf(err, errlen, "cannot create: %s", strerror(errno));
+		/* the slot goes unused: a later run of the same path may take it */
+		free(p->final), p->final = NULL, p->state = FREE;
+		return NULL;
+	}
 	p->state = STAGED;
 	set_mode(fd, 0666);
 	close(fd);
 	return p->tmp;
+}
+
+const char *ofile_path(const char *path)
+{
+	char err[256];
+	const char *tmp = ofile_path_try(path, err, sizeof err);
+	if (!tmp)
+		die("%s: %s", path, err);
+	return tmp;
 }
 
 void ofile_drop(const char *tmp)

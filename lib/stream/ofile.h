@@ -22,6 +22,8 @@ void ofile_close(FILE *fp);
  * lib3mf): it keeps PATH's extension, which such libraries go by. A device or FIFO
  * is returned as it is. Dies on failure. */
 const char *ofile_path(const char *path);
+/* The same for a library's writers: NULL with why in err (not naming the path). */
+const char *ofile_path_try(const char *path, char *err, size_t errlen);
 /* Forgets and removes a temporary from ofile_path after its writer failed. */
 void ofile_drop(const char *tmp);
 /* A staged temporary directory for PATH, whose files the caller writes directly
