@@ -254,6 +254,26 @@ lt "$spread" 0.03; ok $? "compensation evens out the transmission (spread $sprea
 fibre-warp --texture "$T/white.ppm" --base $rect --size 800x800 -o "$T/flat.ppm" "$T/df.afs"
 $F pixels "$T/flat.ppm" "$T/df.afs" -40 -40 40 40 12 > "$T/px2"
 is "$(awk '$1 < 0.999' "$T/px2" | wc -l | tr -d ' ')" 0 "without compensation every core is lit fully"
+# a fibres table without a column fibre-warp needs (its label renamed, the header's
+# CRC made again) is refused naming the column, before any output
+$PY - "$T/df.afs" "$T/nocol.afs" <<'PY'
+import struct, sys, zlib
+b, out, off, n = open(sys.argv[1], "rb").read(), bytearray(), 0, 0
+while off < len(b):
+    fixed = b[off:off + 24]
+    hlen, plen = struct.unpack("<IQ", fixed[12:])
+    text, rest = b[off + 24:off + 24 + hlen], b[off + 28 + hlen:off + 32 + hlen + plen]
+    n += 1
+    if n == 2:
+        text = text.replace(b" hex0_x ", b" hex0_q ")
+    out += fixed + text + struct.pack("<I", zlib.crc32(fixed + text)) + rest
+    off += 32 + hlen + plen
+open(sys.argv[2], "wb").write(out)
+PY
+is "$(fibre-warp --texture "$T/white.ppm" -o "$T/nocol.ppm" "$T/nocol.afs" 2>&1; echo "rc=$?")" \
+	"fibre-warp: $T/nocol.afs: frame 2: the fibres table has no column hex0_x (mesh-fibers --lattice hex writes it)
+rc=1" "a fibres table without hex0_x: refused naming the column"
+[ ! -e "$T/nocol.ppm" ]; ok $? "and no picture written"
 
 # a texture with an ICC profile is shown in sRGB: Display P3 (0.8, 0.6, 0.3) is
 # sRGB (213, 150, 58) by the published P3-to-sRGB matrix (tests/0040 checks the
