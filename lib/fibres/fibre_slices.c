@@ -152,136 +152,190 @@ static void gcvf_config(struct sink *k, int W, int H, int nl, const long *count)
 	free(x);
 }
 
-int fibre_slices(const struct fibre_field *F, const struct fibre *fib, int nf, const int *ij, const double lat[4],
-                 const struct slice_opts *o, long counts[4], char *err, size_t errlen)
+/* The lattice's cells, each with the printed fibre there (a fibre left out is
+ * cladding here too) at its place, or its centre. */
+static void lattice_build(struct lattice *L, const struct fibre *fib, int nf, const int *ij)
 {
-	struct lattice L = {lat[0], lat[1], lat[2], lat[3], 0, 0, NULL, NULL};
-	double lo[3] = {INFINITY, INFINITY, F->zb}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, gap = o->gap;
-	long count[4] = {0, 0, 0, 0};
-	struct sink k = {o, NULL, {0}, NULL, NULL, 0};
 	for (int a = 0; a < nf; a++)
-		L.mi = ij[2 * a] > L.mi ? ij[2 * a] : L.mi, L.mj = ij[2 * a + 1] > L.mj ? ij[2 * a + 1] : L.mj;
-	L.at = xmalloc((size_t)(L.mi + 1) * (L.mj + 1) * sizeof *L.at);
-	L.uv = xmalloc((size_t)(L.mi + 1) * (L.mj + 1) * 2 * sizeof *L.uv);
-	for (int j = 0; j <= L.mj; j++)
-		for (int i = 0; i <= L.mi; i++) {
-			L.at[(size_t)j * (L.mi + 1) + i] = -1;
-			lattice_point(&L, i, j, L.uv + 2 * ((size_t)j * (L.mi + 1) + i));
+		L->mi = ij[2 * a] > L->mi ? ij[2 * a] : L->mi, L->mj = ij[2 * a + 1] > L->mj ? ij[2 * a + 1] : L->mj;
+	L->at = xmalloc((size_t)(L->mi + 1) * (L->mj + 1) * sizeof *L->at);
+	L->uv = xmalloc((size_t)(L->mi + 1) * (L->mj + 1) * 2 * sizeof *L->uv);
+	for (int j = 0; j <= L->mj; j++)
+		for (int i = 0; i <= L->mi; i++) {
+			L->at[(size_t)j * (L->mi + 1) + i] = -1;
+			lattice_point(L, i, j, L->uv + 2 * ((size_t)j * (L->mi + 1) + i));
 		}
-	/* the fibres the mesh prints, where they are: one left out is cladding here too */
 	for (int a = 0; a < nf; a++)
 		if (fibre_printed(&fib[a])) {
-			size_t c = (size_t)ij[2 * a + 1] * (L.mi + 1) + ij[2 * a];
-			L.at[c] = a;
-			L.uv[2 * c] = fib[a].uv[0], L.uv[2 * c + 1] = fib[a].uv[1];
+			size_t c = (size_t)ij[2 * a + 1] * (L->mi + 1) + ij[2 * a];
+			L->at[c] = a;
+			L->uv[2 * c] = fib[a].uv[0], L->uv[2 * c + 1] = fib[a].uv[1];
 		}
-	for (int i = 0; i < F->m.nv; i++)
-		for (int d = 0; d < 3; d++)
-			lo[d] = d < 2 ? fmin(lo[d], F->m.xyz[3 * i + d]) : lo[d], hi[d] = fmax(hi[d], F->m.xyz[3 * i + d]);
-	double px = 25.4 / o->dpi_x, py = 25.4 / o->dpi_y;
-	int W = (int)ceil((hi[0] - lo[0]) / px), H = (int)ceil((hi[1] - lo[1]) / py), nl = (int)ceil((hi[2] - lo[2]) / o->layer);
-	if ((double)W * H * nl > 2e10) {
-		snprintf(err, errlen, "%d x %d pixels x %d layers is too many voxels", W, H, nl);
-		free(L.at), free(L.uv);
-		return -1;
-	}
-	/* every column's crossings of the surface, once: inside is below an odd
-	 * number of them; and the columns within half a gap of the display's walls,
-	 * where core would stand in the wall's skin of cladding */
-	const int MAXH = 16;
-	double *zs = xmalloc((size_t)W * H * MAXH * sizeof *zs), *poly = NULL;
-	int *nz = xmalloc((size_t)W * H * sizeof *nz), npoly = 0;
-	unsigned char *skin = xcalloc((size_t)W * H, 1), *cls = xmalloc((size_t)W * H);
+}
+
+/* The slices' grid: W x H pixels from (lo[0], hi[1]) down, nl layers up from lo[2]. */
+struct slice_grid {
+	double lo[3], hi[3], px, py, layer_mm;
+	int W, H, nl;
+};
+
+/* Every column's crossings of the surface, once (inside is below an odd number
+ * of them), and the columns within half a gap of the display's walls, where core
+ * would stand in the wall's skin of cladding. */
+struct columns {
+	double *zs;
+	int *nz;
+	unsigned char *skin;
+};
+enum { MAXHITS = 16 };
+
+static void columns_build(const struct fibre_field *F, const struct slice_grid *sg, double gap, struct columns *cl)
+{
+	size_t n = (size_t)sg->W * sg->H;
+	double *poly = NULL;
+	int npoly = 0;
 	struct trimesh solid = {0};
 	char e2[256];
+	cl->zs = xmalloc(n * MAXHITS * sizeof *cl->zs);
+	cl->nz = xmalloc(n * sizeof *cl->nz);
+	cl->skin = xcalloc(n, 1);
 	if (display_solid(&F->m, F->zb, &solid, &poly, &npoly, e2, sizeof e2) < 0)
 		warn("voxel slices: no skin of cladding at the walls: the display solid: %s", e2);
 	trimesh_free(&solid);
 	#pragma omp parallel for schedule(dynamic, 4)
-	for (int y = 0; y < H; y++)
-		for (int x = 0; x < W; x++) {
-			double cx = lo[0] + (x + 0.5) * px, cy = hi[1] - (y + 0.5) * py;
-			nz[(size_t)y * W + x] = mesh_tree_vertical_hits(F->tree, cx, cy, F->zb, zs + ((size_t)y * W + x) * MAXH, MAXH);
-			skin[(size_t)y * W + x] = npoly > 0 && polygon_edge_distance(poly, npoly, cx, cy) < 0.5 * gap;
+	for (int y = 0; y < sg->H; y++)
+		for (int x = 0; x < sg->W; x++) {
+			double cx = sg->lo[0] + (x + 0.5) * sg->px, cy = sg->hi[1] - (y + 0.5) * sg->py;
+			size_t c = (size_t)y * sg->W + x;
+			cl->nz[c] = mesh_tree_vertical_hits(F->tree, cx, cy, F->zb, cl->zs + c * MAXHITS, MAXHITS);
+			cl->skin[c] = npoly > 0 && polygon_edge_distance(poly, npoly, cx, cy) < 0.5 * gap;
 		}
 	free(poly);
-	int rc = 0;
-	if (o->dir) {
-		k.pathlen = strlen(o->dir) + 64;
-		k.path = xmalloc(k.pathlen);
-		snprintf(k.path, k.pathlen, "%s/manifest.tsv", o->dir);
-		/* DIR is staged whole by the caller (ofile_dir): its files are written directly */
-		k.man = fopen(k.path, "w");
-		if (!k.man) {
-			snprintf(err, errlen, "%s: cannot create: %s", k.path, strerror(errno));
-			rc = -1;
-		} else {
-			fprintf(k.man, "# appfab voxel slices: grey 255 core (%s), 128 cladding (%s), 0 empty\n", o->material[0],
-			        o->material[1]);
-			fprintf(k.man, "# %d x %d pixels at %g x %g dpi, x from %.6f mm, y down from %.6f mm (routing frame)\n", W, H,
-			        o->dpi_x, o->dpi_y, lo[0], hi[1]);
-			fprintf(k.man, "layer\tz_mm\tfile\n");
-		}
-	} else {
-		zip_begin(&k.z, o->gcvf, o->gcvf_name);
-		k.px = xmalloc((size_t)W * H * 4);
+}
+
+/* Where the slices go: a folder of PNGs with a manifest, or a .gcvf (a zip). */
+static int sink_open(struct sink *k, const struct slice_grid *sg, char *err, size_t errlen)
+{
+	const struct slice_opts *o = k->o;
+	if (!o->dir) {
+		zip_begin(&k->z, o->gcvf, o->gcvf_name);
+		k->px = xmalloc((size_t)sg->W * sg->H * 4);
+		return 0;
 	}
-	for (int l = 0; l < nl && rc == 0; l++) {
-		double z = lo[2] + (l + 0.5) * o->layer;
-		long c0 = 0, c1 = 0, c2 = 0, c3 = 0;
-		#pragma omp parallel for schedule(dynamic, 4) reduction(+ : c0, c1, c2, c3)
-		for (int y = 0; y < H; y++)
-			for (int x = 0; x < W; x++) {
-				size_t c = (size_t)y * W + x;
-				int above = 0, m = 0;
-				for (int q = 0; q < nz[c]; q++)
-					above += zs[c * MAXH + q] > z;
-				if (above & 1) {
-					double p[3] = {lo[0] + (x + 0.5) * px, hi[1] - (y + 0.5) * py, z};
-					m = classify(F, &L, p, gap);
-					if (m == 2 && skin[c])
-						m = 1, c3++;
-				}
-				cls[c] = (unsigned char)m;
-				c0 += m == 0, c1 += m == 1, c2 += m == 2;
+	k->pathlen = strlen(o->dir) + 64;
+	k->path = xmalloc(k->pathlen);
+	snprintf(k->path, k->pathlen, "%s/manifest.tsv", o->dir);
+	/* DIR is staged whole by the caller (ofile_dir): its files are written directly */
+	if (!(k->man = fopen(k->path, "w")))
+		return snprintf(err, errlen, "%s: cannot create: %s", k->path, strerror(errno)), -1;
+	fprintf(k->man, "# appfab voxel slices: grey 255 core (%s), 128 cladding (%s), 0 empty\n", o->material[0],
+	        o->material[1]);
+	fprintf(k->man, "# %d x %d pixels at %g x %g dpi, x from %.6f mm, y down from %.6f mm (routing frame)\n", sg->W,
+	        sg->H, o->dpi_x, o->dpi_y, sg->lo[0], sg->hi[1]);
+	fprintf(k->man, "layer\tz_mm\tfile\n");
+	return 0;
+}
+
+/* Layer l's pixels classified (0 empty, 1 cladding, 2 core), counted into count
+ * (count[3]: core turned cladding in the walls' skin). */
+static void slice_layer(const struct fibre_field *F, const struct lattice *L, const struct slice_grid *sg,
+                        const struct columns *cl, double gap, int l, unsigned char *cls, long count[4])
+{
+	double z = sg->lo[2] + (l + 0.5) * sg->layer_mm;
+	long c0 = 0, c1 = 0, c2 = 0, c3 = 0;
+	#pragma omp parallel for schedule(dynamic, 4) reduction(+ : c0, c1, c2, c3)
+	for (int y = 0; y < sg->H; y++)
+		for (int x = 0; x < sg->W; x++) {
+			size_t c = (size_t)y * sg->W + x;
+			int above = 0, m = 0;
+			for (int q = 0; q < cl->nz[c]; q++)
+				above += cl->zs[c * MAXHITS + q] > z;
+			if (above & 1) {
+				double p[3] = {sg->lo[0] + (x + 0.5) * sg->px, sg->hi[1] - (y + 0.5) * sg->py, z};
+				m = classify(F, L, p, gap);
+				if (m == 2 && cl->skin[c])
+					m = 1, c3++;
 			}
-		count[0] += c0, count[1] += c1, count[2] += c2, count[3] += c3;
-		rc = emit(&k, l, z, W, H, cls, err, errlen);
-		progress("slicing", l + 1, nl);
+			cls[c] = (unsigned char)m;
+			c0 += m == 0, c1 += m == 1, c2 += m == 2;
+		}
+	count[0] += c0, count[1] += c1, count[2] += c2, count[3] += c3;
+}
+
+/* The public .gcvf builders write VoxelCount as a 32-bit int: a 100 mm display at
+ * 27 um holds some 3.6e9 voxels, a count the printer's software would misread
+ * (GCVF_MAX_VOXELS can lower the limit, for tests). */
+static int gcvf_counts_fit(const struct slice_opts *o, const long count[4], char *err, size_t errlen)
+{
+	const char *lim = getenv("GCVF_MAX_VOXELS");
+	long max = lim && *lim ? atol(lim) : 2147483647L;
+	for (int c = 1; c <= 2; c++)
+		if (count[c] > max)
+			return snprintf(err, errlen, "%ld %s voxels: a .gcvf's VoxelCount holds at most %ld (a 32-bit number in "
+			                "the public builders), so the job is not written%s", count[c], c == 2 ? "core" : "cladding",
+			                max, o->layer < 0.02 ? "; --layer 0.027 halves the count" : ""), -1;
+	return 0;
+}
+
+/* The manifest closed, or the .gcvf's config and zip written (or abandoned when rc
+ * is already an error); returns the slices' result. */
+static int sink_close(struct sink *k, const struct slice_grid *sg, const long count[4], int rc, char *err,
+                      size_t errlen)
+{
+	if (k->man) {
+		/* a manifest that did not reach the disk fails the slices */
+		int bad = fflush(k->man) != 0 || ferror(k->man), saved = errno;
+		bad |= fclose(k->man) != 0;
+		if (bad && rc == 0)
+			rc = -1, snprintf(err, errlen, "%s: write error: %s", k->path, strerror(saved ? saved : errno));
+	}
+	if (k->o->dir)
+		return rc;
+	if (rc == 0)
+		rc = gcvf_counts_fit(k->o, count, err, errlen);
+	if (rc == 0) {
+		gcvf_config(k, sg->W, sg->H, sg->nl, count);
+		return zip_end(&k->z, err, errlen);
+	}
+	char e3[64];
+	zip_end(&k->z, e3, sizeof e3);
+	return rc;
+}
+
+int fibre_slices(const struct fibre_field *F, const struct fibre *fib, int nf, const int *ij, const double lat[4],
+                 const struct slice_opts *o, long counts[4], char *err, size_t errlen)
+{
+	struct lattice L = {lat[0], lat[1], lat[2], lat[3], 0, 0, NULL, NULL};
+	struct slice_grid sg = {{INFINITY, INFINITY, F->zb}, {-INFINITY, -INFINITY, -INFINITY}, 25.4 / o->dpi_x,
+	                        25.4 / o->dpi_y, o->layer, 0, 0, 0};
+	struct columns cl;
+	long count[4] = {0, 0, 0, 0};
+	struct sink k = {o, NULL, {0}, NULL, NULL, 0};
+	unsigned char *cls;
+	int rc;
+	lattice_build(&L, fib, nf, ij);
+	for (int i = 0; i < F->m.nv; i++)
+		for (int d = 0; d < 3; d++)
+			sg.lo[d] = d < 2 ? fmin(sg.lo[d], F->m.xyz[3 * i + d]) : sg.lo[d], sg.hi[d] = fmax(sg.hi[d], F->m.xyz[3 * i + d]);
+	sg.W = (int)ceil((sg.hi[0] - sg.lo[0]) / sg.px), sg.H = (int)ceil((sg.hi[1] - sg.lo[1]) / sg.py);
+	sg.nl = (int)ceil((sg.hi[2] - sg.lo[2]) / o->layer);
+	if ((double)sg.W * sg.H * sg.nl > 2e10) {
+		snprintf(err, errlen, "%d x %d pixels x %d layers is too many voxels", sg.W, sg.H, sg.nl);
+		free(L.at), free(L.uv);
+		return -1;
+	}
+	columns_build(F, &sg, o->gap, &cl);
+	cls = xmalloc((size_t)sg.W * sg.H);
+	rc = sink_open(&k, &sg, err, errlen);
+	for (int l = 0; l < sg.nl && rc == 0; l++) {
+		slice_layer(F, &L, &sg, &cl, o->gap, l, cls, count);
+		rc = emit(&k, l, sg.lo[2] + (l + 0.5) * o->layer, sg.W, sg.H, cls, err, errlen);
+		progress("slicing", l + 1, sg.nl);
 	}
 	progress_end();
-	if (k.man) {
-		/* a manifest that did not reach the disk fails the slices */
-		int bad = fflush(k.man) != 0 || ferror(k.man), saved = errno;
-		bad |= fclose(k.man) != 0;
-		if (bad && rc == 0)
-			rc = -1, snprintf(err, errlen, "%s: write error: %s", k.path, strerror(saved ? saved : errno));
-	}
-	/* the public .gcvf builders write VoxelCount as a 32-bit int: a 100 mm display
-	 * at 27 um holds some 3.6e9 voxels, a count the printer's software would
-	 * misread (GCVF_MAX_VOXELS can lower the limit, for tests) */
-	if (!o->dir && rc == 0) {
-		const char *lim = getenv("GCVF_MAX_VOXELS");
-		long max = lim && *lim ? atol(lim) : 2147483647L;
-		for (int c = 1; c <= 2 && rc == 0; c++)
-			if (count[c] > max) {
-				snprintf(err, errlen, "%ld %s voxels: a .gcvf's VoxelCount holds at most %ld (a 32-bit number in the "
-				         "public builders), so the job is not written%s", count[c], c == 2 ? "core" : "cladding", max,
-				         o->layer < 0.02 ? "; --layer 0.027 halves the count" : "");
-				rc = -1;
-			}
-	}
-	if (!o->dir) {
-		if (rc == 0) {
-			gcvf_config(&k, W, H, nl, count);
-			rc = zip_end(&k.z, err, errlen);
-		} else {
-			char e3[64];
-			zip_end(&k.z, e3, sizeof e3);
-		}
-	}
+	rc = sink_close(&k, &sg, count, rc, err, errlen);
 	if (counts)
 		memcpy(counts, count, sizeof count);
-	free(k.px), free(k.path), free(cls), free(skin), free(zs), free(nz), free(L.at), free(L.uv);
+	free(k.px), free(k.path), free(cls), free(cl.skin), free(cl.zs), free(cl.nz), free(L.at), free(L.uv);
 	return rc;
 }
