@@ -106,26 +106,38 @@ $(BUILD)/tests/unit: $(UNITSRC) $(BUILD)/libappfab.a
 		$(UNITLIBS)
 
 # make test: unit tests (Check, as TAP) and program tests (numbered shell scripts,
-# TAP), run by prove, first on the plain build and then on the sanitizer build.
-# The sanitizer pass is for memory and undefined behaviour in the programs: it
-# leaves out the tests that check files and docs (0002, 0005, and 0006, whose
-# jobs' programs run under the sanitizer in the tests of each wing), the install
-# (0030, which links the plain library), the firmware (0090: its controller is
-# compiled with cc and avr-gcc, not the sanitizer), the walk over the demo meshes
-# (0105: outcomes, of programs 0100 and 0110 run under the sanitizer) and the
-# bench scripts' smoke run (0120).
-# The longest tests start first, so neither of prove's two jobs idles at the end.
-# Two tests run at once on the machine's cores, each program with its OpenMP team:
-# a team's idle threads would spin at every barrier and hold a core the other test
-# needs (tests/0075's cluster tiles: 5 s passive against 9 to 80 s), so they sleep.
-SLOW = $(wildcard tests/0110-*.sh tests/0100-*.sh tests/0020-*.sh tests/0105-*.sh tests/0120-*.sh tests/0075-*.sh)
-TESTS = $(SLOW) $(filter-out $(SLOW),$(sort $(wildcard tests/[0-9]*.sh)))
+# TAP), run by one prove over two passes: the plain build (tests/NNNN-*.sh) and the
+# sanitizer build (build/san/tests/NNNN-*.sh, each a line that runs the same script
+# on build/san's programs). The sanitizer pass is for memory and undefined
+# behaviour in the programs: it leaves out the tests that check files and docs
+# (0002, 0005, and 0006, whose jobs' programs run under the sanitizer in the tests
+# of each wing), the install (0030, which links the plain library), the firmware
+# (0090: its controller is compiled with cc and avr-gcc, not the sanitizer), the
+# walk over the demo meshes (0105: outcomes, of programs 0100 and 0110 run under the
+# sanitizer) and the bench scripts' smoke run (0120).
+# Most tests are a chain of programs, one at a time, so two jobs left a core idle
+# much of the time (the passes one after the other: 1,199 s of tests for 1,592 s of
+# CPU on 2 cores); four at once keep both busy. The longest start first, so no job
+# idles at the end.
+# A program's OpenMP team shares the cores with the other tests: a team's idle
+# threads would spin at every barrier and hold a core another test needs (tests/0075's
+# cluster tiles: 5 s passive against 9 to 80 s), so they sleep.
 SANSKIP = tests/0002-% tests/0005-% tests/0006-% tests/0030-% tests/0090-% tests/0105-% tests/0120-%
-SANTESTS = $(filter-out $(SANSKIP),$(TESTS))
-test: all $(BUILD)/tests/unit san data $(BENCHES)
-	OMP_WAIT_POLICY=passive APPFAB_BIN=$(CURDIR)/$(OUT) APPFAB_BUILD=$(CURDIR)/$(BUILD) prove --timer -j2 $(TESTS)
-	OMP_WAIT_POLICY=passive APPFAB_BIN=$(CURDIR)/build/san/bin APPFAB_BUILD=$(CURDIR)/build/san \
-		ASAN_OPTIONS=detect_leaks=0 prove --timer -j2 $(SANTESTS)
+ALLTESTS = $(sort $(wildcard tests/[0-9]*.sh))
+SANTESTS = $(patsubst tests/%,build/san/tests/%,$(filter-out $(SANSKIP),$(ALLTESTS)))
+# the longest first, by their wall time in a make test (both passes side by side)
+SLOW = build/san/tests/0110-fibre-print.sh tests/0110-fibre-print.sh build/san/tests/0075-tiles.sh \
+	build/san/tests/0100-route.sh build/san/tests/0020-badinput.sh tests/0120-bench.sh \
+	build/san/tests/0040-reflectance.sh build/san/tests/0080-magnetic.sh build/san/tests/0072-maps.sh \
+	build/san/tests/0050-study.sh tests/0080-magnetic.sh tests/0100-route.sh tests/0020-badinput.sh \
+	build/san/tests/0025-outputs.sh tests/0075-tiles.sh tests/0072-maps.sh tests/0040-reflectance.sh tests/0105-meshes.sh
+TESTS = $(SLOW) $(filter-out $(SLOW),$(ALLTESTS) $(SANTESTS))
+$(SANTESTS): build/san/tests/%: tests/% Makefile
+	@mkdir -p $(@D)
+	printf '#!/bin/sh\n# %s on the sanitizer build (written by make test)\nAPPFAB_BIN=%s APPFAB_BUILD=%s ASAN_OPTIONS=detect_leaks=0 exec sh %s\n' \
+		'$<' '$(CURDIR)/build/san/bin' '$(CURDIR)/build/san' '$(CURDIR)/$<' > $@
+test: all $(BUILD)/tests/unit san data $(BENCHES) $(SANTESTS)
+	OMP_WAIT_POLICY=passive APPFAB_BIN=$(CURDIR)/$(OUT) APPFAB_BUILD=$(CURDIR)/$(BUILD) prove --timer -j4 $(TESTS)
 
 BENCHSRC = $(sort $(wildcard tests/bench/*.c))
 BENCHES = $(BENCHSRC:tests/bench/%.c=$(BUILD)/bench/%)

@@ -196,9 +196,21 @@ struct wall_moves {
 	double moved_max;       /* the largest move, mm on the surface */
 	double left_at[3];      /* where the first fibre left out meets the surface */
 };
-long fibre_moved_from_walls(const struct fibre_field *F, struct fibre *fib, int nf, const int *nb, const double *poly,
-                            int n, double gap, double res, const struct fibre_growth *g, const struct uv_index *ix,
-                            double spacing, const double *t0, int shadow, struct wall_moves *wm);
+struct wall_job {
+	const struct fibre_field *F;
+	struct fibre *fib;
+	int nf;
+	const int *nb;                  /* the lattice's six neighbours of each fibre, -1 for none */
+	const double *poly_mm;          /* the walls' shadow polygon in (x, y), npoly corners */
+	int npoly;
+	double gap_mm, res_mm;          /* the cladding gap, the printer's resolution */
+	const struct fibre_growth *g;
+	const struct uv_index *ix;
+	double spacing;                 /* the lattice's, in (u, v) */
+	const double *t0;
+	int shadow;
+};
+long fibre_moved_from_walls(const struct wall_job *j, struct wall_moves *wm);
 /* Do triangles a and b (9 coordinates each) meet? Exact predicates; degenerate
  * triangles meet nothing (lib/fibres/crossing_cgal.cc). */
 int triangles_intersect(const double *a, const double *b);

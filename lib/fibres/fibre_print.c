@@ -140,9 +140,11 @@ static void pass_sections(struct meshing *ms, int pass)
 		pr->thinned = 0;
 	}
 	if (ms->have_solid && o->growth && o->uvix)
-		pr->inside_walls = fibre_moved_from_walls(ms->F, fib, ms->nf, ms->nb, ms->capp, ms->ncap, o->gap,
-		                                          o->resolution, o->growth, o->uvix, o->spacing, ms->t0, o->cladding,
-		                                          &pr->walls);
+		pr->inside_walls = fibre_moved_from_walls(&(struct wall_job){.F = ms->F, .fib = fib, .nf = ms->nf,
+		                                          .nb = ms->nb, .poly_mm = ms->capp, .npoly = ms->ncap,
+		                                          .gap_mm = o->gap, .res_mm = o->resolution, .g = o->growth,
+		                                          .ix = o->uvix, .spacing = o->spacing, .t0 = ms->t0,
+		                                          .shadow = o->cladding}, &pr->walls);
 	else if (ms->have_solid)
 		pr->inside_walls = fibre_sections_inside(fib, ms->nf, ms->capp, ms->ncap, o->gap / 2, o->resolution, 0, NULL,
 		                                         NULL, NULL);

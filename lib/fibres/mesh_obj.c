@@ -31,94 +31,120 @@ static int obj_index(const char *tok, int n, int which)
 	return k >= 1 && k <= n ? (int)k - 1 : -3;
 }
 
+/* What the reader gathers besides the mesh: the texture coordinates and each
+ * face corner's, resolved at the end (vertices may follow the faces in OBJ) */
+struct obj_read {
+	struct mesh *m;
+	double *vt;
+	int nvt, cvt, cv, cf, anyvt, *tvt;
+};
+
+/* "f a b c ...": a fan of triangles */
+static int obj_face(struct obj_read *o, char *line, int lineno, char *err, size_t errlen)
+{
+	struct mesh *m = o->m;
+	int idx[256], tix[256], k = 0;
+	char *save, *tok = strtok_r(line + 2, " \t\r\n", &save);
+	for (; tok && k < 256; tok = strtok_r(NULL, " \t\r\n", &save), k++) {
+		idx[k] = obj_index(tok, m->nv, 0);
+		tix[k] = obj_index(tok, o->nvt, 1);
+		if (idx[k] < 0)
+			ERRF("line %d: a face refers to a vertex that does not exist", lineno);
+		if (tix[k] == -3)
+			ERRF("line %d: a face refers to a texture coordinate that does not exist", lineno);
+	}
+	if (k < 3)
+		ERRF("line %d: a face needs at least 3 vertices", lineno);
+	for (int i = 0; i < k; i++)
+		o->anyvt |= tix[i] >= 0;
+	for (int i = 1; i + 1 < k; i++) {
+		if (m->nf == o->cf) {
+			o->cf = o->cf ? 2 * o->cf : 1024;
+			m->tri = xreallocarray(m->tri, o->cf, 3 * sizeof(int));
+			o->tvt = xreallocarray(o->tvt, o->cf, 3 * sizeof(int));
+		}
+		int c[3] = {0, i, i + 1};
+		for (int q = 0; q < 3; q++)
+			m->tri[3 * m->nf + q] = idx[c[q]], o->tvt[3 * m->nf + q] = tix[c[q]];
+		m->nf++;
+	}
+	return 0;
+}
+
+static int obj_line(struct obj_read *o, char *line, int lineno, char *err, size_t errlen)
+{
+	struct mesh *m = o->m;
+	if (!strncmp(line, "v ", 2)) {
+		if (m->nv == o->cv)
+			o->cv = o->cv ? 2 * o->cv : 1024, m->xyz = xreallocarray(m->xyz, o->cv, 3 * sizeof(double));
+		if (sscanf(line + 2, "%lf %lf %lf", m->xyz + 3 * m->nv, m->xyz + 3 * m->nv + 1, m->xyz + 3 * m->nv + 2) != 3)
+			ERRF("line %d: a vertex needs three coordinates", lineno);
+		m->nv++;
+	} else if (!strncmp(line, "vt ", 3)) {
+		if (o->nvt == o->cvt)
+			o->cvt = o->cvt ? 2 * o->cvt : 1024, o->vt = xreallocarray(o->vt, o->cvt, 2 * sizeof(double));
+		if (sscanf(line + 3, "%lf %lf", o->vt + 2 * o->nvt, o->vt + 2 * o->nvt + 1) != 2)
+			ERRF("line %d: a texture coordinate needs u and v", lineno);
+		o->nvt++;
+	} else if (!strncmp(line, "f ", 2)) {
+		return obj_face(o, line, lineno, err, errlen);
+	}
+	return 0;
+}
+
+/* one (u, v) per vertex, from its corners': routing needs a continuous map */
+static int obj_uv(struct obj_read *o, char *err, size_t errlen)
+{
+	struct mesh *m = o->m;
+	m->uv = xmalloc((size_t)m->nv * 2 * sizeof(double));
+	for (int j = 0; j < 2 * m->nv; j++)
+		m->uv[j] = NAN;
+	for (int c = 0; c < 3 * m->nf; c++) {
+		double *u = m->uv + 2 * m->tri[c];
+		int t = o->tvt[c];
+		if (t < 0)
+			continue;
+		if (!isnan(u[0]) && (u[0] != o->vt[2 * t] || u[1] != o->vt[2 * t + 1]))
+			ERRF("vertex %d has two texture coordinates (a seam); routing needs one (u, v) per vertex",
+			     m->tri[c] + 1);
+		u[0] = o->vt[2 * t], u[1] = o->vt[2 * t + 1];
+	}
+	for (int i = 0; i < m->nv; i++)
+		if (isnan(m->uv[2 * i]))
+			ERRF("vertex %d has no texture coordinate while others do", i + 1);
+	return 0;
+}
+
 int mesh_read_obj(const char *path, struct mesh *m, char *err, size_t errlen)
 {
 	FILE *fp = fopen(path, "r");
 	char line[4096];
-	double *vt = NULL;
-	int nvt = 0, cvt = 0, cv = 0, cf = 0, lineno = 0, anyvt = 0, *tvt = NULL;
+	struct obj_read o = {.m = m};
+	int lineno = 0;
 	memset(m, 0, sizeof *m);
 	if (!fp) {
 		snprintf(err, errlen, "cannot open: %s", strerror(errno));
 		return -1;
 	}
-	while (fgets(line, sizeof line, fp)) {
-		lineno++;
-		if (!strncmp(line, "v ", 2)) {
-			if (m->nv == cv)
-				cv = cv ? 2 * cv : 1024, m->xyz = xreallocarray(m->xyz, cv, 3 * sizeof(double));
-			if (sscanf(line + 2, "%lf %lf %lf", m->xyz + 3 * m->nv, m->xyz + 3 * m->nv + 1,
-			           m->xyz + 3 * m->nv + 2) != 3)
-				ERRF_GOTO(fail, "line %d: a vertex needs three coordinates", lineno);
-			m->nv++;
-		} else if (!strncmp(line, "vt ", 3)) {
-			if (nvt == cvt)
-				cvt = cvt ? 2 * cvt : 1024, vt = xreallocarray(vt, cvt, 2 * sizeof(double));
-			if (sscanf(line + 3, "%lf %lf", vt + 2 * nvt, vt + 2 * nvt + 1) != 2)
-				ERRF_GOTO(fail, "line %d: a texture coordinate needs u and v", lineno);
-			nvt++;
-		} else if (!strncmp(line, "f ", 2)) {
-			int idx[256], tix[256], k = 0;
-			char *save, *tok = strtok_r(line + 2, " \t\r\n", &save);
-			for (; tok && k < 256; tok = strtok_r(NULL, " \t\r\n", &save), k++) {
-				idx[k] = obj_index(tok, m->nv, 0);
-				tix[k] = obj_index(tok, nvt, 1);
-				if (idx[k] < 0)
-					ERRF_GOTO(fail, "line %d: a face refers to a vertex that does not exist", lineno);
-				if (tix[k] == -3)
-					ERRF_GOTO(fail, "line %d: a face refers to a texture coordinate that does not exist", lineno);
-			}
-			if (k < 3)
-				ERRF_GOTO(fail, "line %d: a face needs at least 3 vertices", lineno);
-			for (int i = 0; i < k; i++)
-				anyvt |= tix[i] >= 0;
-			for (int i = 1; i + 1 < k; i++) {
-				if (m->nf == cf) {
-					cf = cf ? 2 * cf : 1024;
-					m->tri = xreallocarray(m->tri, cf, 3 * sizeof(int));
-					tvt = xreallocarray(tvt, cf, 3 * sizeof(int));
-				}
-				int c[3] = {0, i, i + 1};
-				for (int q = 0; q < 3; q++)
-					m->tri[3 * m->nf + q] = idx[c[q]], tvt[3 * m->nf + q] = tix[c[q]];
-				m->nf++;
-			}
-		}
-	}
+	while (fgets(line, sizeof line, fp))
+		if (obj_line(&o, line, ++lineno, err, errlen) < 0)
+			goto fail;
 	if (ferror(fp))
 		ERRF_GOTO(fail, "read error");
 	fclose(fp);
 	fp = NULL;
 	if (m->nv == 0 || m->nf == 0)
 		ERRF_GOTO(fail, "no vertices or no faces");
-	if (anyvt) {
-		/* vertices may follow the faces in OBJ: (u, v) is resolved at the end */
-		m->uv = xmalloc((size_t)m->nv * 2 * sizeof(double));
-		for (int j = 0; j < 2 * m->nv; j++)
-			m->uv[j] = NAN;
-		for (int c = 0; c < 3 * m->nf; c++) {
-			double *u = m->uv + 2 * m->tri[c];
-			int t = tvt[c];
-			if (t < 0)
-				continue;
-			/* one (u, v) per vertex: routing needs a continuous map */
-			if (!isnan(u[0]) && (u[0] != vt[2 * t] || u[1] != vt[2 * t + 1]))
-				ERRF_GOTO(fail, "vertex %d has two texture coordinates (a seam); routing needs one (u, v) per vertex",
-				     m->tri[c] + 1);
-			u[0] = vt[2 * t], u[1] = vt[2 * t + 1];
-		}
-		for (int i = 0; i < m->nv; i++)
-			if (isnan(m->uv[2 * i]))
-				ERRF_GOTO(fail, "vertex %d has no texture coordinate while others do", i + 1);
-	}
-	free(vt);
-	free(tvt);
+	if (o.anyvt && obj_uv(&o, err, errlen) < 0)
+		goto fail;
+	free(o.vt);
+	free(o.tvt);
 	return 0;
 fail:
 	if (fp)
 		fclose(fp);
-	free(vt);
-	free(tvt);
+	free(o.vt);
+	free(o.tvt);
 	mesh_free(m);
 	return -1;
 }

@@ -164,17 +164,405 @@ struct crossing {
 	long id, from;
 };
 
-/* The ends the cut cannot take (a wall edge that leaves a and comes back, a corner
- * on its surface), and whole tubes whose middle comes near a, by CGAL's
- * corefinement: F (the cut so far) closed by a fan across each cut end's inner
- * ring, minus those ends closed the same way, into F without the fans. False
- * where either body or the result is not closed and clean. */
-bool cut_bad(const struct trimesh *b, const std::vector<tube> &tu, const std::vector<int> &z0,
-             const std::vector<int> &z1, const std::vector<char> &whole, const std::vector<char> &bad, soup &S,
-             std::vector<long> &F)
+/* an end's cut, into its own buffers: kept only when all its walls cut */
+struct tube_cut {
+	std::vector<std::pair<long, cedge>> fc;
+	std::vector<std::pair<uint64_t, crossing>> onedge;
+	std::vector<long> kept;
+};
+
+/* One cut of a by the tubes of b, its stages in the order cut_openings runs them. */
+struct openings {
+	const struct trimesh *a, *b;
+	const std::vector<tube> &tu;
+	soup S;
+	long ob;      // b's vertex i is ob + i
+	/* each end's zone: the segments from that end on whose walls meet a; between
+	 * the zones no segment may */
+	std::vector<int> z0, z1;
+	/* left to the corefinement: an end (2 c + e) or the whole tube */
+	std::vector<char> bad, whole;
+	std::unordered_map<uint64_t, long> across;      // directed edge of a -> its face
+	/* the zones' wall triangles and caps (faces of b), where each end's begin, the end of each */
+	std::vector<long> wf, wc, wt;
+	std::vector<std::pair<long, long>> meet;      // (w, face of a), sorted
+	std::vector<size_t> m0;                       // wall w's meetings: m0[w] .. m0[w + 1] - 1
+	std::vector<signed char> side;                // a zone corner of b inside a (1), outside (0)
+	std::unordered_map<uint64_t, std::pair<long, long>> cut;      // edge of b -> point, face of a
+	std::vector<std::vector<cedge>> fc;                           // each cut face's constraints
+	std::unordered_map<uint64_t, std::vector<crossing>> onedge;   // edge of a -> its crossings
+	std::vector<long> kept;                                       // the end walls' kept parts
+	std::vector<char> cutf, gone;      // a's faces cut, and swallowed by an opening
+	std::unordered_map<uint64_t, int> inner;      // an uncrossed edge of a cut face: is the cladding on its inner side?
+
+	openings(const struct trimesh *a_, const struct trimesh *b_, const std::vector<tube> &tu_)
+	    : a(a_), b(b_), tu(tu_), ob(a_->nv), z0(tu_.size()), z1(tu_.size()), bad(2 * tu_.size(), 0),
+	      whole(tu_.size(), 0), fc(a_->nf), cutf(a_->nf, 0), gone(a_->nf, 0)
+	{
+		S.v.assign(a->v, a->v + 3L * a->nv);
+		S.v.insert(S.v.end(), b->v, b->v + 3L * b->nv);
+		S.nb0 = ob;
+	}
+	EK::Triangle_3 atri(long f) const
+	{
+		return EK::Triangle_3(S.p(a->f[3 * f]), S.p(a->f[3 * f + 1]), S.p(a->f[3 * f + 2]));
+	}
+	EK::Triangle_3 wtri(long w) const
+	{
+		const int *g = b->f + 3 * wf[w];
+		return EK::Triangle_3(S.p(ob + g[0]), S.p(ob + g[1]), S.p(ob + g[2]));
+	}
+	/* the face across the directed edge u, v */
+	long beyond(long u, long v) const
+	{
+		auto it = across.find((uint64_t)v << 32 | (uint64_t)u);
+		return it == across.end() ? -1L : it->second;
+	}
+
+	void zones(const std::vector<char> &near);
+	bool index_a();
+	void end_walls();
+	void meetings();
+	bool corner_sides();
+	bool wall_edges(size_t w, bool in[3], int *io, int *oi);
+	bool wall_polyline(size_t w, int io, int oi, tube_cut &L, std::vector<long> &pl, std::vector<long> &faces);
+	bool wall(size_t w, tube_cut &L);
+	void cut_walls();
+	bool cut_face(long f, std::vector<long> &atris);
+	bool swallow();
+	void bad_bodies(std::vector<long> &faces, std::vector<long> &closed, std::unordered_map<long, long> &fan);
+	bool cut_bad(std::vector<long> &F);
+	bool emit(const std::vector<long> &F, struct trimesh *out) const;
+};
+
+void openings::zones(const std::vector<char> &near)
 {
-	std::vector<long> faces, closed(F);
-	std::unordered_map<long, long> fan;      // a point on a closing fan -> that fan
+	long seg = 0;
+	for (size_t c = 0; c < tu.size(); c++) {
+		const tube &t = tu[c];
+		int s0 = 0, s1 = t.nk - 2;
+		while (s0 < s1 && near[seg + s0])
+			s0++;
+		while (s1 >= s0 && near[seg + s1])
+			s1--;
+		/* segments 0 .. s0 - 1 and s1 + 1 .. nk - 2 are the zones; a fan must be
+		 * able to close each at its inner ring */
+		while (s0 <= s1 && !convex_ring(b, t.v0 + 6L * s0))
+			s0++;
+		while (s1 >= s0 && !convex_ring(b, t.v0 + 6L * (s1 + 1)))
+			s1--;
+		whole[c] = bad[2 * c] = bad[2 * c + 1] = s0 == 0 || s1 == t.nk - 2 || s0 > s1;
+		z0[c] = s0, z1[c] = s1;
+		seg += t.nk - 1;
+	}
+}
+
+/* false where a has a directed edge twice: not a manifold to walk */
+bool openings::index_a()
+{
+	for (long f = 0; f < a->nf; f++)
+		for (int k = 0; k < 3; k++) {
+			uint64_t u = (uint32_t)a->f[3 * f + k], v = (uint32_t)a->f[3 * f + (k + 1) % 3];
+			if (!across.emplace(u << 32 | v, f).second)
+				return false;
+		}
+	return true;
+}
+
+void openings::end_walls()
+{
+	wc.assign(2 * tu.size() + 1, 0);
+	for (size_t c = 0; c < tu.size(); c++) {
+		const tube &t = tu[c];
+		for (int e = 0; e < 2; wt.resize(wf.size(), (long)(2 * c + e)), wc[2 * c + e + 1] = (long)wf.size(), e++) {
+			if (bad[2 * c + e])
+				continue;
+			for (long f = t.f0 + 12L * (e ? z1[c] + 1 : 0); f < t.f0 + 12L * (e ? t.nk - 1 : z0[c]); f++)
+				wf.push_back(f);
+			for (int j = 0; j < 6; j++)
+				wf.push_back(t.f0 + 12L * (t.nk - 1) + 2 * j + e);
+		}
+	}
+}
+
+/* the faces of a each wall meets */
+void openings::meetings()
+{
+	std::vector<IBox> wbox, abox;
+	for (size_t w = 0; w < wf.size(); w++) {
+		CGAL::Bbox_3 box;
+		for (int k = 0; k < 3; k++)
+			box += S.p(ob + b->f[3 * wf[w] + k]).bbox();
+		wbox.push_back(IBox(box, (long)w));
+	}
+	for (long f = 0; f < a->nf; f++)
+		abox.push_back(IBox(atri(f).bbox(), f));
+	CGAL::box_intersection_d(wbox.begin(), wbox.end(), abox.begin(), abox.end(), [&](const IBox &w, const IBox &f) {
+		if (CGAL::do_intersect(wtri(w.info()), atri(f.info())))
+			meet.push_back({w.info(), f.info()});
+	});
+	std::sort(meet.begin(), meet.end());
+	m0.assign(wf.size() + 1, 0);
+	for (const auto &m : meet)
+		m0[m.first + 1]++;
+	for (size_t w = 0; w < wf.size(); w++)
+		m0[w + 1] += m0[w];
+}
+
+/* which of the zones' corners lie inside a: exact ray casts; an end with a corner
+ * on a's surface goes to the corefinement */
+bool openings::corner_sides()
+{
+	ESM am;
+	std::vector<ESM::Vertex_index> v(a->nv);
+	for (long i = 0; i < a->nv; i++)
+		v[i] = am.add_vertex(S.p(i));
+	for (long f = 0; f < a->nf; f++)
+		if (am.add_face(v[a->f[3 * f]], v[a->f[3 * f + 1]], v[a->f[3 * f + 2]]) == ESM::null_face())
+			return false;
+	CGAL::Side_of_triangle_mesh<ESM, EK> inside(am);
+	side.assign(b->nv, -1);
+	for (size_t w = 0; w < wf.size(); w++)
+		for (int k = 0; k < 3; k++) {
+			long i = b->f[3 * wf[w] + k];
+			if (side[i] < 0) {
+				CGAL::Bounded_side bs = inside(S.p(ob + i));
+				bad[wt[w]] |= bs == CGAL::ON_BOUNDARY;
+				side[i] = bs == CGAL::ON_BOUNDED_SIDE;
+			}
+		}
+	return true;
+}
+
+/* Wall w's edges: one with both ends on one side stays clear of a, one that joins
+ * inside to outside crosses a once (its point into cut). io, oi: the edge that
+ * leaves a, the one that comes back (-1: none). */
+bool openings::wall_edges(size_t w, bool in[3], int *io, int *oi)
+{
+	const int *g = b->f + 3 * wf[w];
+	for (int k = 0; k < 3; k++)
+		in[k] = side[g[k]];
+	*io = *oi = -1;
+	for (int k = 0; k < 3; k++) {
+		long p = g[k], q = g[(k + 1) % 3];
+		EK::Segment_3 s(S.p(ob + p), S.p(ob + q));
+		if (in[k] == in[(k + 1) % 3]) {
+			for (size_t m = m0[w]; m < m0[w + 1]; m++)
+				if (CGAL::do_intersect(s, atri(meet[m].second)))
+					return false;
+			continue;
+		}
+		*(in[k] ? io : oi) = k;
+		uint64_t key = ekey(p, q);
+		if (cut.count(key))
+			continue;
+		long hit = -1;
+		for (size_t m = m0[w]; m < m0[w + 1]; m++)
+			if (CGAL::do_intersect(s, atri(meet[m].second))) {
+				if (hit >= 0)
+					return false;
+				hit = meet[m].second;
+			}
+		if (hit < 0)
+			return false;
+		auto x = CGAL::intersection(s, atri(hit));
+		const EK::Point_3 *pt = x ? boost::get<EK::Point_3>(&*x) : NULL;
+		if (!pt)
+			return false;
+		long fv[3] = {a->f[3 * hit], a->f[3 * hit + 1], a->f[3 * hit + 2]};
+		cut[key] = {S.add_on(*pt, fv, 3), hit};
+	}
+	return true;
+}
+
+/* the polyline from where wall w goes out (E1) to where it comes back (E2), and
+ * the faces of a it crosses, walked edge to edge */
+bool openings::wall_polyline(size_t w, int io, int oi, tube_cut &L, std::vector<long> &pl, std::vector<long> &faces)
+{
+	const int *g = b->f + 3 * wf[w];
+	auto E1 = cut[ekey(g[io], g[(io + 1) % 3])], E2 = cut[ekey(g[oi], g[(oi + 1) % 3])];
+	pl = {E1.first}, faces = {E1.second};
+	EK::Triangle_3 W = wtri(w);
+	uint64_t came = UINT64_MAX;
+	for (long cur = E1.second; cur != E2.second;) {
+		if (faces.size() > 64)
+			return false;
+		int ex = -1;
+		for (int k = 0; k < 3; k++) {
+			long u = a->f[3 * cur + k], v = a->f[3 * cur + (k + 1) % 3];
+			if (ekey(u, v) != came && CGAL::do_intersect(EK::Segment_3(S.p(u), S.p(v)), W)) {
+				if (ex >= 0)
+					return false;
+				ex = k;
+			}
+		}
+		if (ex < 0)
+			return false;
+		long u = a->f[3 * cur + ex], v = a->f[3 * cur + (ex + 1) % 3];
+		auto nx = across.find((uint64_t)v << 32 | (uint64_t)u);
+		EK::Segment_3 s(S.p(u), S.p(v));
+		auto x = CGAL::intersection(s, W);
+		const EK::Point_3 *pt = x ? boost::get<EK::Point_3>(&*x) : NULL;
+		if (!pt || nx == across.end())
+			return false;
+		long ev[2] = {u, v}, id = S.add_on(*pt, ev, 2), lo = std::min(u, v), hi = std::max(u, v);
+		double t2 = 0, num = 0;
+		for (int d = 0; d < 3; d++) {
+			double dd = S.v[3 * hi + d] - S.v[3 * lo + d];
+			num += (S.v[3 * id + d] - S.v[3 * lo + d]) * dd, t2 += dd * dd;
+		}
+		came = ekey(u, v);
+		L.onedge.push_back({came, {num / t2, id, cur}});
+		pl.push_back(id);
+		cur = nx->second;
+		faces.push_back(cur);
+	}
+	pl.push_back(E2.first);
+	return true;
+}
+
+bool openings::wall(size_t w, tube_cut &L)
+{
+	const int *g = b->f + 3 * wf[w];
+	bool in[3];
+	int io, oi;
+	if (!wall_edges(w, in, &io, &oi))
+		return false;
+	if (io < 0 && oi < 0) {
+		/* wholly inside, kept as it is, or outside; either way clear of a */
+		if (m0[w + 1] > m0[w])
+			return false;
+		if (in[0])
+			L.kept.insert(L.kept.end(), {ob + g[0], ob + g[1], ob + g[2]});
+		return true;
+	}
+	std::vector<long> pl, faces;
+	if (io < 0 || oi < 0 || !wall_polyline(w, io, oi, L, pl, faces))
+		return false;
+	/* the wall meets a only along its polyline */
+	std::vector<long> fs(faces);
+	std::sort(fs.begin(), fs.end());
+	if (std::unique(fs.begin(), fs.end()) != fs.end() || fs.size() != m0[w + 1] - m0[w])
+		return false;
+	for (size_t k = 0; k < fs.size(); k++)
+		if (fs[k] != meet[m0[w] + k].second)
+			return false;
+	/* the opening keeps the cladding on its left, seen from outside a */
+	for (size_t k = 0; k + 1 < pl.size(); k++)
+		L.fc.push_back({faces[k], {pl[k], pl[k + 1], 1}});
+	/* the wall's kept part: its ring corners from E2 round to E1, then the polyline */
+	std::vector<cedge> ce;
+	std::vector<long> cyc;
+	for (int k = (oi + 1) % 3;; k = (k + 1) % 3) {
+		cyc.push_back(ob + g[k]);
+		if (k == io)
+			break;
+	}
+	cyc.insert(cyc.end(), pl.begin(), pl.end());
+	for (size_t k = 0; k < cyc.size(); k++)
+		ce.push_back({cyc[k], cyc[(k + 1) % cyc.size()], 1});
+	double n[3];
+	normal(S, ob + g[0], ob + g[1], ob + g[2], n);
+	return triangulate(S, n, ce, L.kept);
+}
+
+/* every clean end's walls cut, and what the ends that cut whole leave in fc,
+ * onedge and kept */
+void openings::cut_walls()
+{
+	std::vector<tube_cut> cuts(bad.size());
+	for (size_t q = 0; q < bad.size(); q++)
+		for (long w = wc[q]; !bad[q] && w < wc[q + 1]; w++)
+			bad[q] = !wall((size_t)w, cuts[q]);
+	for (size_t q = 0; q < bad.size(); q++) {
+		if (bad[q])
+			continue;
+		for (auto &x : cuts[q].fc)
+			fc[x.first].push_back(x.second);
+		for (auto &x : cuts[q].onedge)
+			onedge[x.first].push_back(x.second);
+		kept.insert(kept.end(), cuts[q].kept.begin(), cuts[q].kept.end());
+	}
+}
+
+/* a's cut face f: its edges split where openings cross them; a stretch of edge
+ * between a crossing that leaves the face and one that enters lies in an opening */
+bool openings::cut_face(long f, std::vector<long> &atris)
+{
+	cutf[f] = 1;
+	for (int k = 0; k < 3; k++) {
+		long u = a->f[3 * f + k], v = a->f[3 * f + (k + 1) % 3];
+		auto it = onedge.find(ekey(u, v));
+		if (it == onedge.end()) {
+			fc[f].push_back({u, v, -1});
+			continue;
+		}
+		std::vector<crossing> x = it->second;
+		std::sort(x.begin(), x.end(), [](const crossing &p, const crossing &q) { return p.t < q.t; });
+		if (u > v)
+			std::reverse(x.begin(), x.end());
+		long prev = u;
+		/* before the first crossing: in an opening when that crossing leaves f */
+		int open = x[0].from == f;
+		for (size_t i = 0; i <= x.size(); i++) {
+			long next = i < x.size() ? x[i].id : v;
+			fc[f].push_back({prev, next, open ? 0 : 1});
+			if (i < x.size()) {
+				if ((x[i].from == f) != (bool)open || (i && x[i].t == x[i - 1].t))
+					return false;
+				open = !open;
+			}
+			prev = next;
+		}
+	}
+	double n[3];
+	std::vector<int> sd;
+	normal(S, a->f[3 * f], a->f[3 * f + 1], a->f[3 * f + 2], n);
+	if (!triangulate(S, n, fc[f], atris, &sd))
+		return false;
+	for (size_t i = 0, j = 0; i < fc[f].size(); i++)
+		if (fc[f][i].known < 0)
+			inner[(uint64_t)fc[f][i].a << 32 | (uint64_t)fc[f][i].b] = sd[j++];
+	return true;
+}
+
+/* faces of a that an opening swallows whole: from each edge of a cut face that
+ * lies in an opening, the uncut faces beyond, up to cut faces that agree */
+bool openings::swallow()
+{
+	std::vector<long> todo;
+	for (const auto &x : inner)
+		if (x.second == 0) {
+			long g = beyond((long)(x.first >> 32), (long)(x.first & 0xffffffffu));
+			if (g < 0)
+				return false;
+			if (!cutf[g] && !gone[g])
+				gone[g] = 1, todo.push_back(g);
+		}
+	while (!todo.empty()) {
+		long g = todo.back();
+		todo.pop_back();
+		for (int k = 0; k < 3; k++) {
+			long u = a->f[3 * g + k], v = a->f[3 * g + (k + 1) % 3], h = beyond(u, v);
+			if (h < 0)
+				return false;
+			if (cutf[h]) {
+				auto it = inner.find((uint64_t)v << 32 | (uint64_t)u);
+				if (it == inner.end() || it->second != 0)
+					return false;
+			} else if (!gone[h])
+				gone[h] = 1, todo.push_back(h);
+		}
+	}
+	return true;
+}
+
+/* What goes to the corefinement: faces, the ends left to it (their zones and caps,
+ * each closed by a fan facing out across its inner ring) and whole tubes, in b's
+ * vertex numbers; closed, the cut so far closed by a fan facing in across each cut
+ * end's inner ring; fan, a point on a closing fan -> that fan. */
+void openings::bad_bodies(std::vector<long> &faces, std::vector<long> &closed, std::unordered_map<long, long> &fan)
+{
 	for (size_t c = 0; c < tu.size(); c++) {
 		const tube &t = tu[c];
 		for (long f = t.f0; whole[c] && f < t.f0 + 12L * t.nk; f++)
@@ -184,12 +572,10 @@ bool cut_bad(const struct trimesh *b, const std::vector<tube> &tu, const std::ve
 			for (int k = 0; k < 6; k++)
 				fan[r + k + S.nb0] = (long)(2 * c + e);
 			if (!bad[2 * c + e]) {
-				/* a cut end: the cut so far closed across its zone's inner ring, facing in */
 				for (int k = 1; k < 5; k++)
 					closed.insert(closed.end(), {S.nb0 + r, S.nb0 + r + k + 1 - e, S.nb0 + r + k + e});
 				continue;
 			}
-			/* an end left to the corefinement: its zone and cap, and that fan facing out */
 			for (long f = t.f0 + 12L * (e ? z1[c] + 1 : 0); f < t.f0 + 12L * (e ? t.nk - 1 : z0[c]); f++)
 				faces.insert(faces.end(), b->f + 3 * f, b->f + 3 * f + 3);
 			for (int j = 0; j < 6; j++) {
@@ -200,22 +586,14 @@ bool cut_bad(const struct trimesh *b, const std::vector<tube> &tu, const std::ve
 				faces.insert(faces.end(), {r, r + k + e, r + k + 1 - e});
 		}
 	}
-	ESM A, B, R;
-	{
-		std::unordered_map<long, ESM::Vertex_index> vi;
-		for (size_t i = 0; i < closed.size(); i++)
-			if (!vi.count(closed[i]))
-				vi[closed[i]] = A.add_vertex(S.p(closed[i]));
-		for (size_t i = 0; i < closed.size(); i += 3)
-			if (A.add_face(vi[closed[i]], vi[closed[i + 1]], vi[closed[i + 2]]) == ESM::null_face())
-				return false;
-	}
-	faces_sm(b, faces, B);
-	/* the cut so far checked beside the corefinement (which changes its input:
-	 * a copy), then R where it differs: its new faces and those they come near */
+}
+
+/* A and B's difference R, beside A's own check (the corefinement changes its
+ * input: a copy); old, A's faces by their corners */
+bool corefine_checked(ESM &A, ESM &B, ESM &R, std::unordered_map<fkey, char, fkey_hash> &old)
+{
 	ESM A2(A);
 	bool clean = false, cut = false;
-	std::unordered_map<fkey, char, fkey_hash> old;
 	#pragma omp parallel sections num_threads(2)
 	{
 		#pragma omp section
@@ -234,8 +612,13 @@ bool cut_bad(const struct trimesh *b, const std::vector<tube> &tu, const std::ve
 			}
 		}
 	}
-	if (!clean || !cut)
-		return false;
+	return clean && cut;
+}
+
+/* R free of self-intersections where it differs from old: its new faces and
+ * those they come near */
+bool fresh_clean(const ESM &R, const std::unordered_map<fkey, char, fkey_hash> &old)
+{
 	std::vector<IBox> fresh, all;
 	for (auto f : R.faces()) {
 		auto h = R.halfedge(f);
@@ -252,11 +635,34 @@ bool cut_bad(const struct trimesh *b, const std::vector<tube> &tu, const std::ve
 			in[o.info()] = 1, range.push_back(ESM::Face_index((ESM::size_type)o.info()));
 	});
 	try {
-		if (PMP::does_self_intersect(range, R))
-			return false;
+		return !PMP::does_self_intersect(range, R);
 	} catch (...) {
 		return false;
 	}
+}
+
+/* The ends the cut cannot take (a wall edge that leaves a and comes back, a corner
+ * on its surface), and whole tubes whose middle comes near a, by CGAL's
+ * corefinement: F (the cut so far) closed by a fan across each cut end's inner
+ * ring, minus those ends closed the same way, into F without the fans. False
+ * where either body or the result is not closed and clean. */
+bool openings::cut_bad(std::vector<long> &F)
+{
+	std::vector<long> faces, closed(F);
+	std::unordered_map<long, long> fan;
+	bad_bodies(faces, closed, fan);
+	ESM A, B, R;
+	std::unordered_map<long, ESM::Vertex_index> vi;
+	for (size_t i = 0; i < closed.size(); i++)
+		if (!vi.count(closed[i]))
+			vi[closed[i]] = A.add_vertex(S.p(closed[i]));
+	for (size_t i = 0; i < closed.size(); i += 3)
+		if (A.add_face(vi[closed[i]], vi[closed[i + 1]], vi[closed[i + 2]]) == ESM::null_face())
+			return false;
+	faces_sm(b, faces, B);
+	std::unordered_map<fkey, char, fkey_hash> old;
+	if (!corefine_checked(A, B, R, old) || !fresh_clean(R, old))
+		return false;
 	/* the points R shares with the cut so far or the tubes are theirs, the rest new */
 	std::unordered_map<fkey, long, fkey_hash> at;      // a point in a key's first three
 	auto pkey = [](const double *p) {
@@ -288,354 +694,22 @@ bool cut_bad(const struct trimesh *b, const std::vector<tube> &tu, const std::ve
 	return true;
 }
 
-} // namespace
-
-int cut_openings(const struct trimesh *a, const struct trimesh *b, const std::vector<tube> &tu,
-                 const std::vector<char> &near, struct trimesh *out, int *corefined)
+/* the faces F (soup numbers) as out, its vertices renumbered in first use; false
+ * where they do not fit a trimesh or do not close */
+bool openings::emit(const std::vector<long> &F, struct trimesh *out) const
 {
-	/* each end's zone: the segments from that end on whose walls meet a; between
-	 * the zones no segment may */
-	std::vector<int> z0(tu.size()), z1(tu.size());
-	/* left to the corefinement: an end (2 c + e) or the whole tube */
-	std::vector<char> bad(2 * tu.size(), 0), whole(tu.size(), 0);
-	long seg = 0;
-	for (size_t c = 0; c < tu.size(); c++) {
-		const tube &t = tu[c];
-		int s0 = 0, s1 = t.nk - 2;
-		while (s0 < s1 && near[seg + s0])
-			s0++;
-		while (s1 >= s0 && near[seg + s1])
-			s1--;
-		/* segments 0 .. s0 - 1 and s1 + 1 .. nk - 2 are the zones; a fan must be
-		 * able to close each at its inner ring */
-		while (s0 <= s1 && !convex_ring(b, t.v0 + 6L * s0))
-			s0++;
-		while (s1 >= s0 && !convex_ring(b, t.v0 + 6L * (s1 + 1)))
-			s1--;
-		whole[c] = bad[2 * c] = bad[2 * c + 1] = s0 == 0 || s1 == t.nk - 2 || s0 > s1;
-		z0[c] = s0, z1[c] = s1;
-		seg += t.nk - 1;
-	}
-	soup S;
-	S.v.assign(a->v, a->v + 3L * a->nv);
-	S.v.insert(S.v.end(), b->v, b->v + 3L * b->nv);
-	const long ob = a->nv;      // b's vertex i is ob + i
-	S.nb0 = ob;
-	std::unordered_map<uint64_t, long> across;      // directed edge of a -> its face
-	for (long f = 0; f < a->nf; f++)
-		for (int k = 0; k < 3; k++) {
-			uint64_t u = (uint32_t)a->f[3 * f + k], v = (uint32_t)a->f[3 * f + (k + 1) % 3];
-			if (!across.emplace(u << 32 | v, f).second)
-				return -1;
-		}
-	auto atri = [&](long f) { return EK::Triangle_3(S.p(a->f[3 * f]), S.p(a->f[3 * f + 1]), S.p(a->f[3 * f + 2])); };
-	/* the zones' wall triangles and caps, and the faces of a each meets */
-	std::vector<long> wf, wc(2 * tu.size() + 1, 0), wt;      // walls by end, and their end
-	std::vector<IBox> wbox, abox;
-	for (size_t c = 0; c < tu.size(); c++) {
-		const tube &t = tu[c];
-		for (int e = 0; e < 2; wt.resize(wf.size(), (long)(2 * c + e)), wc[2 * c + e + 1] = (long)wf.size(), e++) {
-			if (bad[2 * c + e])
-				continue;
-			for (long f = t.f0 + 12L * (e ? z1[c] + 1 : 0); f < t.f0 + 12L * (e ? t.nk - 1 : z0[c]); f++)
-				wf.push_back(f);
-			for (int j = 0; j < 6; j++)
-				wf.push_back(t.f0 + 12L * (t.nk - 1) + 2 * j + e);
-		}
-	}
-	for (size_t w = 0; w < wf.size(); w++) {
-		CGAL::Bbox_3 box;
-		for (int k = 0; k < 3; k++)
-			box += S.p(ob + b->f[3 * wf[w] + k]).bbox();
-		wbox.push_back(IBox(box, (long)w));
-	}
-	for (long f = 0; f < a->nf; f++)
-		abox.push_back(IBox(atri(f).bbox(), f));
-	auto wtri = [&](long w) {
-		const int *g = b->f + 3 * wf[w];
-		return EK::Triangle_3(S.p(ob + g[0]), S.p(ob + g[1]), S.p(ob + g[2]));
-	};
-	std::vector<std::pair<long, long>> meet;      // (w, face of a)
-	CGAL::box_intersection_d(wbox.begin(), wbox.end(), abox.begin(), abox.end(), [&](const IBox &w, const IBox &f) {
-		if (CGAL::do_intersect(wtri(w.info()), atri(f.info())))
-			meet.push_back({w.info(), f.info()});
-	});
-	std::sort(meet.begin(), meet.end());
-	std::vector<size_t> m0(wf.size() + 1, 0);
-	for (const auto &m : meet)
-		m0[m.first + 1]++;
-	for (size_t w = 0; w < wf.size(); w++)
-		m0[w + 1] += m0[w];
-	/* which of the zones' corners lie inside a: exact ray casts */
-	ESM am;
-	{
-		std::vector<ESM::Vertex_index> v(a->nv);
-		for (long i = 0; i < a->nv; i++)
-			v[i] = am.add_vertex(S.p(i));
-		for (long f = 0; f < a->nf; f++)
-			if (am.add_face(v[a->f[3 * f]], v[a->f[3 * f + 1]], v[a->f[3 * f + 2]]) == ESM::null_face())
-				return -1;
-	}
-	CGAL::Side_of_triangle_mesh<ESM, EK> inside(am);
-	std::vector<signed char> side(b->nv, -1);
-	for (size_t w = 0; w < wf.size(); w++)
-		for (int k = 0; k < 3; k++) {
-			long i = b->f[3 * wf[w] + k];
-			if (side[i] < 0) {
-				CGAL::Bounded_side bs = inside(S.p(ob + i));
-				bad[wt[w]] |= bs == CGAL::ON_BOUNDARY;
-				side[i] = bs == CGAL::ON_BOUNDED_SIDE;
-			}
-		}
-
-	std::unordered_map<uint64_t, std::pair<long, long>> cut;      // edge of b -> point, face of a
-	std::unordered_map<uint64_t, std::vector<crossing>> onedge;    // edge of a -> its crossings
-	std::vector<std::vector<cedge>> fc(a->nf);                     // each cut face's constraints
-	std::vector<long> kept;                                       // the end walls' kept parts
-	/* an end's cut, into its own buffers: kept only when all its walls cut */
-	struct tube_cut {
-		std::vector<std::pair<long, cedge>> fc;
-		std::vector<std::pair<uint64_t, crossing>> onedge;
-		std::vector<long> kept;
-	};
-	auto wall = [&](size_t w, tube_cut &L) {
-		const int *g = b->f + 3 * wf[w];
-		bool in[3];
-		for (int k = 0; k < 3; k++)
-			in[k] = side[g[k]];
-		int io = -1, oi = -1;
-		for (int k = 0; k < 3; k++) {
-			long p = g[k], q = g[(k + 1) % 3];
-			EK::Segment_3 s(S.p(ob + p), S.p(ob + q));
-			if (in[k] == in[(k + 1) % 3]) {
-				/* an edge with both ends on one side stays clear of a */
-				for (size_t m = m0[w]; m < m0[w + 1]; m++)
-					if (CGAL::do_intersect(s, atri(meet[m].second)))
-						return false;
-				continue;
-			}
-			(in[k] ? io : oi) = k;
-			uint64_t key = ekey(p, q);
-			if (cut.count(key))
-				continue;
-			long hit = -1;
-			for (size_t m = m0[w]; m < m0[w + 1]; m++)
-				if (CGAL::do_intersect(s, atri(meet[m].second))) {
-					if (hit >= 0)
-						return false;
-					hit = meet[m].second;
-				}
-			if (hit < 0)
-				return false;
-			auto x = CGAL::intersection(s, atri(hit));
-			const EK::Point_3 *pt = x ? boost::get<EK::Point_3>(&*x) : NULL;
-			if (!pt)
-				return false;
-			long fv[3] = {a->f[3 * hit], a->f[3 * hit + 1], a->f[3 * hit + 2]};
-			cut[key] = {S.add_on(*pt, fv, 3), hit};
-		}
-		if (io < 0 && oi < 0) {
-			/* wholly inside, kept as it is, or outside; either way clear of a */
-			if (m0[w + 1] > m0[w])
-				return false;
-			if (in[0])
-				L.kept.insert(L.kept.end(), {ob + g[0], ob + g[1], ob + g[2]});
-			return true;
-		}
-		if (io < 0 || oi < 0)
-			return false;
-		/* the polyline from where the wall goes out (E1) to where it comes back (E2) */
-		auto E1 = cut[ekey(g[io], g[(io + 1) % 3])], E2 = cut[ekey(g[oi], g[(oi + 1) % 3])];
-		std::vector<long> pl = {E1.first}, faces = {E1.second};
-		EK::Triangle_3 W = wtri(w);
-		uint64_t came = UINT64_MAX;
-		for (long cur = E1.second; cur != E2.second;) {
-			if (faces.size() > 64)
-				return false;
-			int ex = -1;
-			for (int k = 0; k < 3; k++) {
-				long u = a->f[3 * cur + k], v = a->f[3 * cur + (k + 1) % 3];
-				if (ekey(u, v) != came && CGAL::do_intersect(EK::Segment_3(S.p(u), S.p(v)), W)) {
-					if (ex >= 0)
-						return false;
-					ex = k;
-				}
-			}
-			if (ex < 0)
-				return false;
-			long u = a->f[3 * cur + ex], v = a->f[3 * cur + (ex + 1) % 3];
-			auto nx = across.find((uint64_t)v << 32 | (uint64_t)u);
-			EK::Segment_3 s(S.p(u), S.p(v));
-			auto x = CGAL::intersection(s, W);
-			const EK::Point_3 *pt = x ? boost::get<EK::Point_3>(&*x) : NULL;
-			if (!pt || nx == across.end())
-				return false;
-			long ev[2] = {u, v}, id = S.add_on(*pt, ev, 2), lo = std::min(u, v), hi = std::max(u, v);
-			double t2 = 0, num = 0;
-			for (int d = 0; d < 3; d++) {
-				double dd = S.v[3 * hi + d] - S.v[3 * lo + d];
-				num += (S.v[3 * id + d] - S.v[3 * lo + d]) * dd, t2 += dd * dd;
-			}
-			came = ekey(u, v);
-			L.onedge.push_back({came, {num / t2, id, cur}});
-			pl.push_back(id);
-			cur = nx->second;
-			faces.push_back(cur);
-		}
-		pl.push_back(E2.first);
-		/* the wall meets a only along its polyline */
-		std::vector<long> fs(faces);
-		std::sort(fs.begin(), fs.end());
-		if (std::unique(fs.begin(), fs.end()) != fs.end() || fs.size() != m0[w + 1] - m0[w])
-			return false;
-		for (size_t k = 0; k < fs.size(); k++)
-			if (fs[k] != meet[m0[w] + k].second)
-				return false;
-		/* the opening keeps the cladding on its left, seen from outside a */
-		for (size_t k = 0; k + 1 < pl.size(); k++)
-			L.fc.push_back({faces[k], {pl[k], pl[k + 1], 1}});
-		/* the wall's kept part: its ring corners from E2 round to E1, then the polyline */
-		std::vector<cedge> ce;
-		std::vector<long> cyc;
-		for (int k = (oi + 1) % 3;; k = (k + 1) % 3) {
-			cyc.push_back(ob + g[k]);
-			if (k == io)
-				break;
-		}
-		cyc.insert(cyc.end(), pl.begin(), pl.end());
-		for (size_t k = 0; k < cyc.size(); k++)
-			ce.push_back({cyc[k], cyc[(k + 1) % cyc.size()], 1});
-		double n[3];
-		normal(S, ob + g[0], ob + g[1], ob + g[2], n);
-		return triangulate(S, n, ce, L.kept);
-	};
-	std::vector<tube_cut> cuts(bad.size());
-	for (size_t q = 0; q < bad.size(); q++)
-		for (long w = wc[q]; !bad[q] && w < wc[q + 1]; w++)
-			bad[q] = !wall((size_t)w, cuts[q]);
-	std::vector<long> atris, F;
-	std::vector<char> cutf(a->nf, 0), gone(a->nf, 0);
-	std::unordered_map<uint64_t, int> inner;      // an uncrossed edge of a cut face: is the cladding on its inner side?
-	for (size_t q = 0; q < bad.size(); q++) {
-		if (bad[q])
-			continue;
-		for (auto &x : cuts[q].fc)
-			fc[x.first].push_back(x.second);
-		for (auto &x : cuts[q].onedge)
-			onedge[x.first].push_back(x.second);
-		kept.insert(kept.end(), cuts[q].kept.begin(), cuts[q].kept.end());
-	}
-	/* a's cut faces: their edges split where openings cross them; a stretch of edge
-	 * between a crossing that leaves the face and one that enters lies in an opening */
-	for (long f = 0; f < a->nf; f++) {
-		if (fc[f].empty())
-			continue;
-		cutf[f] = 1;
-		for (int k = 0; k < 3; k++) {
-			long u = a->f[3 * f + k], v = a->f[3 * f + (k + 1) % 3];
-			auto it = onedge.find(ekey(u, v));
-			if (it == onedge.end()) {
-				fc[f].push_back({u, v, -1});
-				continue;
-			}
-			std::vector<crossing> x = it->second;
-			std::sort(x.begin(), x.end(), [](const crossing &p, const crossing &q) { return p.t < q.t; });
-			if (u > v)
-				std::reverse(x.begin(), x.end());
-			long prev = u;
-			/* before the first crossing: in an opening when that crossing leaves f */
-			int open = x[0].from == f;
-			for (size_t i = 0; i <= x.size(); i++) {
-				long next = i < x.size() ? x[i].id : v;
-				fc[f].push_back({prev, next, open ? 0 : 1});
-				if (i < x.size()) {
-					if ((x[i].from == f) != (bool)open || (i && x[i].t == x[i - 1].t))
-						return -1;
-					open = !open;
-				}
-				prev = next;
-			}
-		}
-		double n[3];
-		std::vector<int> side;
-		normal(S, a->f[3 * f], a->f[3 * f + 1], a->f[3 * f + 2], n);
-		if (!triangulate(S, n, fc[f], atris, &side))
-			return -1;
-		for (size_t i = 0, j = 0; i < fc[f].size(); i++)
-			if (fc[f][i].known < 0)
-				inner[(uint64_t)fc[f][i].a << 32 | (uint64_t)fc[f][i].b] = side[j++];
-	}
-	/* faces of a that an opening swallows whole: from each edge of a cut face that
-	 * lies in an opening, the uncut faces beyond, up to cut faces that agree */
-	std::vector<long> todo;
-	auto beyond = [&](long u, long v) {      // the face across the directed edge u, v
-		auto it = across.find((uint64_t)v << 32 | (uint64_t)u);
-		return it == across.end() ? -1L : it->second;
-	};
-	for (const auto &x : inner)
-		if (x.second == 0) {
-			long g = beyond((long)(x.first >> 32), (long)(x.first & 0xffffffffu));
-			if (g < 0)
-				return -1;
-			if (!cutf[g] && !gone[g])
-				gone[g] = 1, todo.push_back(g);
-		}
-	while (!todo.empty()) {
-		long g = todo.back();
-		todo.pop_back();
-		for (int k = 0; k < 3; k++) {
-			long u = a->f[3 * g + k], v = a->f[3 * g + (k + 1) % 3], h = beyond(u, v);
-			if (h < 0)
-				return -1;
-			if (cutf[h]) {
-				auto it = inner.find((uint64_t)v << 32 | (uint64_t)u);
-				if (it == inner.end() || it->second != 0)
-					return -1;
-			} else if (!gone[h])
-				gone[h] = 1, todo.push_back(h);
-		}
-	}
-	/* the cladding: a's uncut faces and its cut ones, the end walls' kept parts
-	 * reversed to face into the openings, checked for self-intersections before
-	 * the tubes' middles join them (those meet no face of a and were checked
-	 * against every tube) */
-	for (long f = 0; f < a->nf; f++)
-		if (!cutf[f] && !gone[f])
-			F.insert(F.end(), a->f + 3 * f, a->f + 3 * f + 3);
-	F.insert(F.end(), atris.begin(), atris.end());
-	for (size_t i = 0; i < kept.size(); i += 3)
-		F.push_back(kept[i]), F.push_back(kept[i + 2]), F.push_back(kept[i + 1]);
-	if (std::count(bad.begin(), bad.end(), 1)) {
-		if (!cut_bad(b, tu, z0, z1, whole, bad, S, F))
-			return -1;
-	} else {
-		ESM cut_m;
-		std::unordered_map<long, ESM::Vertex_index> vi;
-		auto vx = [&](long i) {
-			auto it = vi.find(i);
-			return it != vi.end() ? it->second : (vi[i] = cut_m.add_vertex(S.p(i)));
-		};
-		for (size_t i = 0; i < F.size(); i += 3)
-			if (cut_m.add_face(vx(F[i]), vx(F[i + 1]), vx(F[i + 2])) == ESM::null_face())
-				return -1;
-		if (PMP::does_self_intersect(cut_m))
-			return -1;
-	}
-	for (size_t c = 0; c < tu.size(); c++)
-		for (long f = tu[c].f0 + 12L * z0[c]; !whole[c] && f < tu[c].f0 + 12L * (z1[c] + 1); f++)
-			F.push_back(ob + b->f[3 * f]), F.push_back(ob + b->f[3 * f + 2]), F.push_back(ob + b->f[3 * f + 1]);
 	std::vector<long> id(S.v.size() / 3, -1);
 	long nv = 0;
 	for (long i : F)
 		if (id[i] < 0)
 			id[i] = nv++;
 	if (nv > INT32_MAX || (long)(F.size() / 3) > INT32_MAX)
-		return -1;
+		return false;
 	memset(out, 0, sizeof *out);
 	out->v = (double *)malloc(sizeof(double) * 3 * (nv + 1));
 	out->f = (int *)malloc(sizeof(int) * (F.size() + 3));
 	if (!out->v || !out->f)
-		return free(out->v), free(out->f), memset(out, 0, sizeof *out), -1;
+		return free(out->v), free(out->f), memset(out, 0, sizeof *out), false;
 	for (size_t i = 0; i < id.size(); i++)
 		if (id[i] >= 0)
 			memcpy(out->v + 3 * id[i], &S.v[3 * i], 3 * sizeof(double));
@@ -643,7 +717,61 @@ int cut_openings(const struct trimesh *a, const struct trimesh *b, const std::ve
 		out->f[i] = (int)id[F[i]];
 	out->nv = out->capv = (int)nv, out->nf = out->capf = (int)(F.size() / 3);
 	if (!trimesh_closed(out))
-		return trimesh_free(out), -1;
-	*corefined = (int)std::count(bad.begin(), bad.end(), 1);
+		return trimesh_free(out), false;
+	return true;
+}
+
+bool self_intersects(const soup &S, const std::vector<long> &F)
+{
+	ESM m;
+	std::unordered_map<long, ESM::Vertex_index> vi;
+	auto vx = [&](long i) {
+		auto it = vi.find(i);
+		return it != vi.end() ? it->second : (vi[i] = m.add_vertex(S.p(i)));
+	};
+	for (size_t i = 0; i < F.size(); i += 3)
+		if (m.add_face(vx(F[i]), vx(F[i + 1]), vx(F[i + 2])) == ESM::null_face())
+			return true;
+	return PMP::does_self_intersect(m);
+}
+
+} // namespace
+
+int cut_openings(const struct trimesh *a, const struct trimesh *b, const std::vector<tube> &tu,
+                 const std::vector<char> &near, struct trimesh *out, int *corefined)
+{
+	openings O(a, b, tu);
+	O.zones(near);
+	if (!O.index_a())
+		return -1;
+	O.end_walls();
+	O.meetings();
+	if (!O.corner_sides())
+		return -1;
+	O.cut_walls();
+	std::vector<long> atris, F;
+	for (long f = 0; f < a->nf; f++)
+		if (!O.fc[f].empty() && !O.cut_face(f, atris))
+			return -1;
+	if (!O.swallow())
+		return -1;
+	/* the cladding: a's uncut faces and its cut ones, the end walls' kept parts
+	 * reversed to face into the openings, checked for self-intersections before
+	 * the tubes' middles join them (those meet no face of a and were checked
+	 * against every tube) */
+	for (long f = 0; f < a->nf; f++)
+		if (!O.cutf[f] && !O.gone[f])
+			F.insert(F.end(), a->f + 3 * f, a->f + 3 * f + 3);
+	F.insert(F.end(), atris.begin(), atris.end());
+	for (size_t i = 0; i < O.kept.size(); i += 3)
+		F.push_back(O.kept[i]), F.push_back(O.kept[i + 2]), F.push_back(O.kept[i + 1]);
+	if (std::count(O.bad.begin(), O.bad.end(), 1) ? !O.cut_bad(F) : self_intersects(O.S, F))
+		return -1;
+	for (size_t c = 0; c < tu.size(); c++)
+		for (long f = tu[c].f0 + 12L * O.z0[c]; !O.whole[c] && f < tu[c].f0 + 12L * (O.z1[c] + 1); f++)
+			F.push_back(O.ob + b->f[3 * f]), F.push_back(O.ob + b->f[3 * f + 2]), F.push_back(O.ob + b->f[3 * f + 1]);
+	if (!O.emit(F, out))
+		return -1;
+	*corefined = (int)std::count(O.bad.begin(), O.bad.end(), 1);
 	return 0;
 }

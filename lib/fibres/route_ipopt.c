@@ -100,53 +100,65 @@ static Bool eval_h(Index n, Number *x, Bool new_x, Number of, Index m, Number *l
 	return 1;
 }
 
-int route_solve_ipopt(const struct route_problem *p, const struct route_energy *e, int fld,
-                      double *x, struct route_report *rep, char *err, size_t errlen)
+/* The problem as IPOPT takes it: variable bounds, the rows' bounds, its
+ * answers (rows' values, their multipliers, the bounds' multipliers) and the
+ * Jacobian's and Hessian's nonzeros */
+struct ip_arrays {
+	double *xl, *xu, *gl, *gu, *g, *mg, *zl, *zu;
+	Index nj, nh;
+};
+
+/* Rows that are walls at one node become bounds on it (IPOPT treats bounds
+ * natively, and contradictory ones are caught here); the rest are q's rows. */
+static int ip_rows(struct qp *q, struct ip_arrays *a, char *err, size_t errlen)
 {
-	struct qp q = {p, e, fld, NULL, 0, NULL};
-	size_t N = route_nodes(&p->g), nv = p->nvar;
-	Index nj = 0, nh = 0;
-	struct timespec t0, t1;
-	clock_gettime(CLOCK_MONOTONIC, &t0);
-	double *xl = xmalloc(nv * sizeof *xl), *xu = xmalloc(nv * sizeof *xu);
+	const struct route_problem *p = q->p;
+	int fld = q->fld;
+	size_t nv = p->nvar;
+	a->xl = xmalloc(nv * sizeof *a->xl), a->xu = xmalloc(nv * sizeof *a->xu);
 	for (size_t i = 0; i < nv; i++)
-		xl[i] = -1e20, xu[i] = 1e20;
-	q.rows = xmalloc((p->nrows + 1) * sizeof *q.rows);
+		a->xl[i] = -1e20, a->xu[i] = 1e20;
+	q->rows = xmalloc((p->nrows + 1) * sizeof *q->rows);
 	for (size_t r = 0; r < p->nrows; r++) {
 		const struct route_row *w = &p->rows[r];
 		if (!uses(w, fld))
 			continue;
 		if (w->op != ROW_EQ && w->n == 1 && w->c[0] > 0) {
-			/* a wall at one node is a bound on that node: IPOPT treats bounds
-			 * natively, and contradictory ones are caught here */
 			double v = w->b[fld] / w->c[0];
 			size_t i = w->idx[0];
 			if (w->op == ROW_LE)
-				xu[i] = fmin(xu[i], v);
+				a->xu[i] = fmin(a->xu[i], v);
 			else
-				xl[i] = fmax(xl[i], v);
-			if (xl[i] > xu[i]) {
+				a->xl[i] = fmax(a->xl[i], v);
+			if (a->xl[i] > a->xu[i]) {
 				snprintf(err, errlen, "the path constraints are infeasible: field %c must be at least %g "
-				         "and at most %g at one node", "uv"[fld], xl[i], xu[i]);
-				free(xl), free(xu), free(q.rows);
+				         "and at most %g at one node", "uv"[fld], a->xl[i], a->xu[i]);
 				return -1;
 			}
 			continue;
 		}
-		q.rows[q.m++] = r, nj += w->n;
+		q->rows[q->m++] = r, a->nj += w->n;
 	}
+	a->gl = xmalloc((q->m + 1) * sizeof *a->gl), a->gu = xmalloc((q->m + 1) * sizeof *a->gu);
+	for (int r = 0; r < q->m; r++) {
+		const struct route_row *w = &p->rows[q->rows[r]];
+		a->gl[r] = w->op == ROW_LE ? -1e20 : w->b[fld];
+		a->gu[r] = w->op == ROW_GE ? 1e20 : w->b[fld];
+	}
+	return 0;
+}
+
+static enum ApplicationReturnStatus ip_solve(struct qp *q, struct ip_arrays *a, double *xf)
+{
+	const struct route_energy *e = q->e;
+	size_t N = route_nodes(&q->p->g), nv = q->p->nvar;
+	double obj;
 	for (size_t i = 0; i < N; i++)
 		for (int o = 0; o < e->noff && e->loff[o] <= 0; o++)
-			nh += e->val[i * e->noff + o] != 0;
-	double *gl = xmalloc((q.m + 1) * sizeof *gl), *gu = xmalloc((q.m + 1) * sizeof *gu);
-	for (int r = 0; r < q.m; r++) {
-		const struct route_row *w = &p->rows[q.rows[r]];
-		gl[r] = w->op == ROW_LE ? -1e20 : w->b[fld];
-		gu[r] = w->op == ROW_GE ? 1e20 : w->b[fld];
-	}
-	q.hx = xmalloc(nv * sizeof *q.hx);
-	IpoptProblem ip = CreateIpoptProblem((Index)nv, xl, xu, q.m, gl, gu, nj, nh, 0, eval_f, eval_g,
-	                                     eval_grad_f, eval_jac, eval_h);
+			a->nh += e->val[i * e->noff + o] != 0;
+	q->hx = xmalloc(nv * sizeof *q->hx);
+	IpoptProblem ip = CreateIpoptProblem((Index)nv, a->xl, a->xu, q->m, a->gl, a->gu, a->nj, a->nh, 0, eval_f,
+	                                     eval_g, eval_grad_f, eval_jac, eval_h);
 	AddIpoptIntOption(ip, "print_level", 0);
 	AddIpoptStrOption(ip, "sb", "yes");
 	AddIpoptStrOption(ip, "hessian_constant", "yes");
@@ -155,47 +167,70 @@ int route_solve_ipopt(const struct route_problem *p, const struct route_energy *
 	AddIpoptStrOption(ip, "mehrotra_algorithm", "yes");
 	AddIpoptNumOption(ip, "tol", 1e-12);
 	AddIpoptIntOption(ip, "max_iter", 300);
-	double obj, *g = xmalloc((q.m + 1) * sizeof *g), *mg = xmalloc((q.m + 1) * sizeof *mg);
-	memset(x + fld * nv, 0, nv * sizeof *x);
-	double *zl = xcalloc(nv, sizeof *zl), *zu = xcalloc(nv, sizeof *zu);
-	enum ApplicationReturnStatus st = IpoptSolve(ip, x + fld * nv, g, &obj, mg, zl, zu, &q);
+	a->g = xmalloc((q->m + 1) * sizeof *a->g), a->mg = xmalloc((q->m + 1) * sizeof *a->mg);
+	memset(xf, 0, nv * sizeof *xf);
+	a->zl = xcalloc(nv, sizeof *a->zl), a->zu = xcalloc(nv, sizeof *a->zu);
+	enum ApplicationReturnStatus st = IpoptSolve(ip, xf, a->g, &obj, a->mg, a->zl, a->zu, q);
 	FreeIpoptProblem(ip);
+	return st;
+}
+
+/* the report: worst violation of any row, and stationarity with IPOPT's
+ * multipliers (its sign convention: grad f + J^T mult_g = 0) */
+static void ip_report(struct qp *q, const struct ip_arrays *a, const double *xf, struct route_report *rep)
+{
+	const struct route_problem *p = q->p;
+	size_t N = route_nodes(&p->g), nv = p->nvar;
+	double fe = 0, xs = 1e-300, sm = 0, sc = 1e-300;
+	for (size_t i = 0; i < N; i++)
+		xs = fmax(xs, fabs(xf[i]));
+	for (int r = 0; r < q->m; r++) {
+		double v = fmax(a->gl[r] - a->g[r], a->g[r] - a->gu[r]);
+		fe = fmax(fe, fmax(v, 0));
+	}
+	for (size_t i = 0; i < nv; i++)
+		fe = fmax(fe, fmax(a->xl[i] - xf[i], xf[i] - a->xu[i]));
+	double *gr = xmalloc(nv * sizeof *gr);
+	eval_grad_f((Index)nv, (double *)xf, 1, gr, q);
+	sc = route_kkt_scale(q->e, &p->g, xf, q->e->f + q->fld * nv, nv);
+	for (int r = 0; r < q->m; r++) {
+		const struct route_row *w = &p->rows[q->rows[r]];
+		for (int k = 0; k < w->n; k++)
+			gr[w->idx[k]] += a->mg[r] * w->c[k];
+	}
+	for (size_t i = 0; i < nv; i++)
+		sm = fmax(sm, fabs(gr[i] - a->zl[i] + a->zu[i]));
+	rep->feas[q->fld] = fe / xs;
+	rep->kkt[q->fld] = sm / sc;
+	free(gr);
+}
+
+int route_solve_ipopt(const struct route_problem *p, const struct route_energy *e, int fld,
+                      double *x, struct route_report *rep, char *err, size_t errlen)
+{
+	struct qp q = {p, e, fld, NULL, 0, NULL};
+	struct ip_arrays a = {0};
+	struct timespec t0, t1;
+	int rc = -1;
+	clock_gettime(CLOCK_MONOTONIC, &t0);
+	if (ip_rows(&q, &a, err, errlen) < 0)
+		goto out;
+	double *xf = x + fld * p->nvar;
+	enum ApplicationReturnStatus st = ip_solve(&q, &a, xf);
 	clock_gettime(CLOCK_MONOTONIC, &t1);
 	rep->t_solve += t1.tv_sec - t0.tv_sec + 1e-9 * (t1.tv_nsec - t0.tv_nsec);
 	rep->solver[fld] = "ipopt";
 	rep->iters[fld] = -1;
-	/* the report: worst violation of any row, and stationarity with IPOPT's
-	 * multipliers (its sign convention: grad f + J^T mult_g = 0) */
-	double fe = 0, xs = 1e-300, sm = 0, sc = 1e-300;
-	for (size_t i = 0; i < N; i++)
-		xs = fmax(xs, fabs(x[fld * nv + i]));
-	for (int r = 0; r < q.m; r++) {
-		double v = fmax(gl[r] - g[r], g[r] - gu[r]);
-		fe = fmax(fe, fmax(v, 0));
-	}
-	for (size_t i = 0; i < nv; i++)
-		fe = fmax(fe, fmax(xl[i] - x[fld * nv + i], x[fld * nv + i] - xu[i]));
-	double *gr = xmalloc(nv * sizeof *gr);
-	eval_grad_f((Index)nv, x + fld * nv, 1, gr, &q);
-	sc = route_kkt_scale(e, &p->g, x + fld * nv, e->f + fld * nv, nv);
-	for (int r = 0; r < q.m; r++) {
-		const struct route_row *w = &p->rows[q.rows[r]];
-		for (int a = 0; a < w->n; a++)
-			gr[w->idx[a]] += mg[r] * w->c[a];
-	}
-	for (size_t i = 0; i < nv; i++)
-		sm = fmax(sm, fabs(gr[i] - zl[i] + zu[i]));
-	rep->feas[fld] = fe / xs;
-	rep->kkt[fld] = sm / sc;
-	free(gr), free(g), free(mg), free(zl), free(zu), free(xl), free(xu), free(gl), free(gu), free(q.hx), free(q.rows);
-	if (st == Infeasible_Problem_Detected) {
+	ip_report(&q, &a, xf, rep);
+	if (st == Infeasible_Problem_Detected)
 		snprintf(err, errlen, "the path constraints are infeasible for field %c (IPOPT)", "uv"[fld]);
-		return -1;
-	}
-	if (st != Solve_Succeeded && st != Solved_To_Acceptable_Level) {
+	else if (st != Solve_Succeeded && st != Solved_To_Acceptable_Level)
 		snprintf(err, errlen, "IPOPT did not solve field %c (status %d%s)", "uv"[fld], (int)st,
 		         st == Maximum_Iterations_Exceeded ? ": the path constraints may be infeasible" : "");
-		return -1;
-	}
-	return 0;
+	else
+		rc = 0;
+out:
+	free(a.g), free(a.mg), free(a.zl), free(a.zu), free(a.xl), free(a.xu), free(a.gl), free(a.gu), free(q.hx),
+	        free(q.rows);
+	return rc;
 }

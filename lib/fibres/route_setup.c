@@ -122,107 +122,131 @@ static void grid_for(struct route_grid *g, const double lo[3], const double hi[3
 	g->kb = M;
 }
 
+struct samp {
+	double x[3], uv[2], n[3], d;
+};
+
+/* Face f's candidates at a quarter voxel; one sample per cell survives (the one
+ * nearest the cell's centre), so no cell is asked for more than its nodes can give */
+static void face_samples(const struct route_grid *g, const struct mesh *m, const double *nrm, int f,
+                         struct samp *best, unsigned char *has)
+{
+	const int *t = m->tri + 3 * f;
+	double e = 0;
+	for (int k = 0; k < 3; k++) {
+		const double *a = m->xyz + 3 * t[k], *b = m->xyz + 3 * t[(k + 1) % 3];
+		e = fmax(e, sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2])));
+	}
+	int s = (int)ceil(e / (0.25 * g->h));
+	if (s < 1)
+		s = 1;
+	for (int i = 0; i < s; i++)
+		for (int j = 0; i + j < s; j++)
+			for (int up = 0; up < 2 && i + j + up < s; up++) {
+				/* centroid of a sub-triangle of the s x s subdivision */
+				double b1 = (i + (up ? 2.0 : 1.0) / 3) / s, b2 = (j + (up ? 2.0 : 1.0) / 3) / s, b0 = 1 - b1 - b2;
+				struct samp c;
+				int ci[3];
+				for (int d = 0; d < 3; d++) {
+					c.x[d] = b0 * m->xyz[3 * t[0] + d] + b1 * m->xyz[3 * t[1] + d] + b2 * m->xyz[3 * t[2] + d];
+					c.n[d] = b0 * nrm[3 * t[0] + d] + b1 * nrm[3 * t[1] + d] + b2 * nrm[3 * t[2] + d];
+					ci[d] = (int)floor((c.x[d] - g->o[d]) / g->h);
+				}
+				if (ci[0] < 0 || ci[1] < 0 || ci[2] < 0 || ci[0] >= g->nx - 1 || ci[1] >= g->ny - 1 || ci[2] >= g->nz - 1)
+					continue;
+				for (int d = 0; d < 2; d++)
+					c.uv[d] = b0 * m->uv[2 * t[0] + d] + b1 * m->uv[2 * t[1] + d] + b2 * m->uv[2 * t[2] + d];
+				c.d = 0;
+				for (int d = 0; d < 3; d++) {
+					double q = c.x[d] - (g->o[d] + (ci[d] + 0.5) * g->h);
+					c.d += q * q;
+				}
+				size_t cell = ((size_t)ci[2] * (g->ny - 1) + ci[1]) * (g->nx - 1) + ci[0];
+				if (!has[cell] || c.d < best[cell].d)
+					best[cell] = c, has[cell] = 1;
+			}
+}
+
+/* The samples kept so far, in buckets of side sep: heads and links by cell */
+struct disk {
+	double sep;
+	int bn[3];
+	long *head, *next;
+};
+
+/* is s at least sep from every sample kept? (b: its bucket) */
+static int disk_clear(const struct disk *k, const struct route_grid *g, const struct samp *best,
+                      const struct samp *s, size_t *b)
+{
+	int bi[3];
+	for (int d = 0; d < 3; d++)
+		bi[d] = (int)((s->x[d] - g->o[d]) / k->sep);
+	for (int dz = -1; dz <= 1; dz++)
+		for (int dy = -1; dy <= 1; dy++)
+			for (int dx = -1; dx <= 1; dx++) {
+				int q[3] = {bi[0] + dx, bi[1] + dy, bi[2] + dz};
+				if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= k->bn[0] || q[1] >= k->bn[1] || q[2] >= k->bn[2])
+					continue;
+				for (long c = k->head[((size_t)q[2] * k->bn[1] + q[1]) * k->bn[0] + q[0]]; c >= 0; c = k->next[c]) {
+					double dd = 0;
+					for (int d = 0; d < 3; d++)
+						dd += (best[c].x[d] - s->x[d]) * (best[c].x[d] - s->x[d]);
+					if (dd < k->sep * k->sep)
+						return 0;
+				}
+			}
+	*b = ((size_t)bi[2] * k->bn[1] + bi[1]) * k->bn[0] + bi[0];
+	return 1;
+}
+
+/* sample s's rows: the field's value is its (u, v), and its gradient along the
+ * surface normal is zero */
+static void sample_rows(struct route_problem *p, const struct samp *s)
+{
+	struct route_row r = {0};
+	double w[3][8], l;
+	r.field = FIELD_BOTH, r.op = ROW_EQ, r.augment = 1, r.n = 8;
+	route_trilinear(&p->g, s->x, -1, r.idx, r.c);
+	r.b[0] = s->uv[0], r.b[1] = s->uv[1];
+	route_add_row(p, &r);
+	l = sqrt(s->n[0] * s->n[0] + s->n[1] * s->n[1] + s->n[2] * s->n[2]);
+	if (!(l > 0))
+		return;
+	for (int d = 0; d < 3; d++)
+		route_trilinear(&p->g, s->x, d, r.idx, w[d]);
+	for (int a = 0; a < 8; a++)
+		r.c[a] = (s->n[0] * w[0][a] + s->n[1] * w[1][a] + s->n[2] * w[2][a]) / l;
+	r.b[0] = r.b[1] = 0;
+	route_add_row(p, &r);
+}
+
 static void surface_rows(struct route_problem *p, const struct mesh *m, const double *nrm)
 {
 	const struct route_grid *g = &p->g;
 	size_t ncell = (size_t)(g->nx - 1) * (g->ny - 1) * (g->nz - 1);
-	struct samp { double x[3], uv[2], n[3], d; } *best = xcalloc(ncell, sizeof *best);
+	struct samp *best = xcalloc(ncell, sizeof *best);
 	unsigned char *has = xcalloc(ncell, 1);
-	/* candidates at a quarter voxel on every face; one sample per cell survives
-	 * (the one nearest the cell's centre), so no cell is asked for more than
-	 * its nodes can give */
-	for (int f = 0; f < m->nf; f++) {
-		const int *t = m->tri + 3 * f;
-		double e = 0;
-		for (int k = 0; k < 3; k++) {
-			const double *a = m->xyz + 3 * t[k], *b = m->xyz + 3 * t[(k + 1) % 3];
-			e = fmax(e, sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2])));
-		}
-		int s = (int)ceil(e / (0.25 * g->h));
-		if (s < 1)
-			s = 1;
-		for (int i = 0; i < s; i++)
-			for (int j = 0; i + j < s; j++)
-				for (int up = 0; up < 2 && i + j + up < s; up++) {
-					/* centroid of a sub-triangle of the s x s subdivision */
-					double b1 = (i + (up ? 2.0 : 1.0) / 3) / s, b2 = (j + (up ? 2.0 : 1.0) / 3) / s, b0 = 1 - b1 - b2;
-					struct samp c;
-					int ci[3], ok = 1;
-					for (int d = 0; d < 3; d++) {
-						c.x[d] = b0 * m->xyz[3 * t[0] + d] + b1 * m->xyz[3 * t[1] + d] + b2 * m->xyz[3 * t[2] + d];
-						c.n[d] = b0 * nrm[3 * t[0] + d] + b1 * nrm[3 * t[1] + d] + b2 * nrm[3 * t[2] + d];
-						ci[d] = (int)floor((c.x[d] - g->o[d]) / g->h);
-					}
-					if (ci[0] < 0 || ci[1] < 0 || ci[2] < 0 || ci[0] >= g->nx - 1 || ci[1] >= g->ny - 1 || ci[2] >= g->nz - 1)
-						ok = 0;
-					if (!ok)
-						continue;
-					for (int d = 0; d < 2; d++)
-						c.uv[d] = b0 * m->uv[2 * t[0] + d] + b1 * m->uv[2 * t[1] + d] + b2 * m->uv[2 * t[2] + d];
-					c.d = 0;
-					for (int d = 0; d < 3; d++) {
-						double q = c.x[d] - (g->o[d] + (ci[d] + 0.5) * g->h);
-						c.d += q * q;
-					}
-					size_t cell = ((size_t)ci[2] * (g->ny - 1) + ci[1]) * (g->nx - 1) + ci[0];
-					if (!has[cell] || c.d < best[cell].d)
-						best[cell] = c, has[cell] = 1;
-				}
-	}
+	for (int f = 0; f < m->nf; f++)
+		face_samples(g, m, nrm, f, best, has);
 	/* then a greedy Poisson-disk pass in cell order: samples at least `sep` apart.
 	 * Two constraints per sample must stay well below the nodes around the
 	 * surface, or the rows become dependent and, the surface being curved,
 	 * inconsistent */
-	double sep = p->sample_sep * g->h;
-	int bn[3];
-	bn[0] = (int)ceil((g->nx - 1) * g->h / sep) + 1, bn[1] = (int)ceil((g->ny - 1) * g->h / sep) + 1;
-	bn[2] = (int)ceil((g->nz - 1) * g->h / sep) + 1;
-	size_t nb = (size_t)bn[0] * bn[1] * bn[2];
-	long *head = xmalloc(nb * sizeof *head), *next = xmalloc(ncell * sizeof *next);
+	struct disk k = {.sep = p->sample_sep * g->h};
+	k.bn[0] = (int)ceil((g->nx - 1) * g->h / k.sep) + 1, k.bn[1] = (int)ceil((g->ny - 1) * g->h / k.sep) + 1;
+	k.bn[2] = (int)ceil((g->nz - 1) * g->h / k.sep) + 1;
+	size_t nb = (size_t)k.bn[0] * k.bn[1] * k.bn[2], b;
+	k.head = xmalloc(nb * sizeof *k.head), k.next = xmalloc(ncell * sizeof *k.next);
 	for (size_t i = 0; i < nb; i++)
-		head[i] = -1;
+		k.head[i] = -1;
 	for (size_t cell = 0; cell < ncell; cell++) {
-		struct route_row r = {0};
-		double w[3][8], l;
-		int bi[3], ok = 1;
-		if (!has[cell])
+		if (!has[cell] || !disk_clear(&k, g, best, &best[cell], &b))
 			continue;
-		struct samp *s = &best[cell];
-		for (int d = 0; d < 3; d++)
-			bi[d] = (int)((s->x[d] - g->o[d]) / sep);
-		for (int dz = -1; dz <= 1 && ok; dz++)
-			for (int dy = -1; dy <= 1 && ok; dy++)
-				for (int dx = -1; dx <= 1 && ok; dx++) {
-					int q[3] = {bi[0] + dx, bi[1] + dy, bi[2] + dz};
-					if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= bn[0] || q[1] >= bn[1] || q[2] >= bn[2])
-						continue;
-					for (long k = head[((size_t)q[2] * bn[1] + q[1]) * bn[0] + q[0]]; k >= 0 && ok; k = next[k]) {
-						double dd = 0;
-						for (int d = 0; d < 3; d++)
-							dd += (best[k].x[d] - s->x[d]) * (best[k].x[d] - s->x[d]);
-						ok = dd >= sep * sep;
-					}
-				}
-		if (!ok)
-			continue;
-		size_t b = ((size_t)bi[2] * bn[1] + bi[1]) * bn[0] + bi[0];
-		next[cell] = head[b], head[b] = (long)cell;
-		r.field = FIELD_BOTH, r.op = ROW_EQ, r.augment = 1, r.n = 8;
-		route_trilinear(g, s->x, -1, r.idx, r.c);
-		r.b[0] = s->uv[0], r.b[1] = s->uv[1];
-		route_add_row(p, &r);
-		l = sqrt(s->n[0] * s->n[0] + s->n[1] * s->n[1] + s->n[2] * s->n[2]);
-		if (!(l > 0))
-			continue;
-		for (int d = 0; d < 3; d++)
-			route_trilinear(g, s->x, d, r.idx, w[d]);
-		for (int a = 0; a < 8; a++)
-			r.c[a] = (s->n[0] * w[0][a] + s->n[1] * w[1][a] + s->n[2] * w[2][a]) / l;
-		r.b[0] = r.b[1] = 0;
-		route_add_row(p, &r);
+		k.next[cell] = k.head[b], k.head[b] = (long)cell;
+		sample_rows(p, &best[cell]);
 	}
-	free(head);
-	free(next);
+	free(k.head);
+	free(k.next);
 	p->nsurf = p->nrows;
 	free(best);
 	free(has);

@@ -243,6 +243,116 @@ static int kkt(const struct ctx *c, const double *F, const double *b, double *x,
 	return steps;
 }
 
+/* K's factor into c->L, the peak memory estimated first; -1 and why where the
+ * ordering fails, the peak would pass max_bytes or K is not positive definite */
+static int factor(struct ctx *c, cholmod_sparse *K, struct route_report *rep, double max_bytes, char *err,
+                  size_t errlen)
+{
+	size_t N = route_nodes(&c->p->g), nv = c->p->nvar;
+	c->L = cholmod_analyze(K, c->cc);
+	if (!c->L) {
+		snprintf(err, errlen, "CHOLMOD could not order the matrix (status %d)", c->cc->status);
+		return -1;
+	}
+	rep->lnz = c->cc->lnz;
+	/* the peak, measured on the face and the domes to within 5%: the supernodal
+	 * factor and CHOLMOD's largest update block, its integer pattern, the energy
+	 * rows, K, the solve's vectors and the program itself */
+	rep->mem_estimate = 8.0 * ((double)c->L->xsize + (double)c->L->maxcsize) + 4.0 * (double)c->L->ssize +
+	                    8.0 * (double)N * c->e->noff + 12.0 * (double)cholmod_nnz(K, c->cc) + 8.0 * 16 * (double)nv +
+	                    ROUTE_BASE_BYTES;
+	if (rep->mem_estimate > max_bytes) {
+		snprintf(err, errlen, "the factor would need %.1f GiB in all (limit %.1f GiB): use a coarser --spacing",
+		         rep->mem_estimate / (1 << 30), max_bytes / (1 << 30));
+		return -1;
+	}
+	cholmod_factorize(K, c->L, c->cc);
+	if (c->cc->status != CHOLMOD_OK) {
+		snprintf(err, errlen, "the routing matrix is not positive definite: the constraints do not "
+		         "pin the fields down (CHOLMOD status %d)", c->cc->status);
+		return -1;
+	}
+	return 0;
+}
+
+/* the KKT system's vectors: its right-hand sides F (2 nvar) and b (2 m), the
+ * multipliers, and the refinement's residuals and steps */
+struct kkt_vecs {
+	double *F, *b, *lam, *res, *dx, *dl, *ax, *bres;
+};
+
+/* the right-hand sides: the energy's linear term with the augmentation's
+ * rho A_c^T b_c added, and each active row's target */
+static void kkt_rhs(const struct ctx *c, struct kkt_vecs *v)
+{
+	const struct route_problem *p = c->p;
+	size_t nv = p->nvar, m = p->nrows;
+	memcpy(v->F, c->e->f, 2 * nv * sizeof *v->F);
+	for (size_t r = 0; r < m; r++) {
+		const struct route_row *w = &p->rows[r];
+		for (int f = 0; f < 2; f++)
+			if (row_active(w, f))
+				v->b[f * m + r] = w->b[f];
+		if (w->augment)
+			for (int f = 0; f < 2; f++)
+				for (int a = 0; a < w->n; a++)
+					v->F[f * nv + w->idx[a]] += c->rho * w->c[a] * w->b[f];
+	}
+}
+
+/* the solve, then three rounds of refinement: the residuals of the true KKT
+ * system, solved for again */
+static void kkt_refined(const struct ctx *c, struct kkt_vecs *v, double *x, struct route_report *rep)
+{
+	size_t nv = c->p->nvar, m = c->p->nrows;
+	rep->iters[0] = rep->iters[1] = kkt(c, v->F, v->b, x, v->lam, 1e-13);
+	for (int round = 0; round < 3; round++) {
+		apply_K(c, x, v->res);
+		apply_At(c->p, v->lam, v->dx);
+		for (size_t i = 0; i < 2 * nv; i++)
+			v->res[i] = v->F[i] - v->res[i] - v->dx[i];
+		apply_A(c->p, x, v->ax);
+		for (size_t i = 0; i < 2 * m; i++)
+			v->bres[i] = v->b[i] - v->ax[i];
+		rep->iters[0] += kkt(c, v->res, v->bres, v->dx, v->dl, 1e-3);
+		for (size_t i = 0; i < 2 * nv; i++)
+			x[i] += v->dx[i];
+		for (size_t i = 0; i < 2 * m; i++)
+			v->lam[i] += v->dl[i];
+	}
+	rep->iters[1] = rep->iters[0];
+}
+
+/* the report, in the original (unaugmented) problem: feasibility, and
+ * stationarity H x - f + A^T lambda' with lambda' = lambda + rho (A_c x - b_c) */
+static void kkt_report(const struct ctx *c, struct kkt_vecs *v, const double *x, struct route_report *rep)
+{
+	const struct route_problem *p = c->p;
+	const struct route_energy *e = c->e;
+	size_t N = route_nodes(&p->g), nv = p->nvar, m = p->nrows;
+	apply_A(p, x, v->ax);
+	for (size_t r = 0; r < m; r++)
+		for (int f = 0; f < 2; f++)
+			v->dl[f * m + r] = v->lam[f * m + r] + (p->rows[r].augment ? c->rho * (v->ax[f * m + r] - v->b[f * m + r]) : 0);
+	apply_At(p, v->dl, v->dx);
+	for (int f = 0; f < 2; f++) {
+		double fe = 0, sm = 0, sc = route_kkt_scale(e, &p->g, x + f * nv, e->f + f * nv, nv);
+		route_energy_apply(e, &p->g, x + f * nv, v->res + f * nv);
+		for (size_t i = N; i < nv; i++)
+			v->res[f * nv + i] = 0;
+		for (size_t r = 0; r < m; r++)
+			if (row_active(&p->rows[r], f))
+				fe = fmax(fe, fabs(v->ax[f * m + r] - v->b[f * m + r]));
+		for (size_t i = 0; i < nv; i++) {
+			double hx = v->res[f * nv + i], s = hx - e->f[f * nv + i] + v->dx[f * nv + i];
+			sm = fmax(sm, fabs(s));
+		}
+		rep->feas[f] = fe / fmax(amax(x + f * nv, N), 1e-300);
+		rep->kkt[f] = sm / sc;
+		rep->solver[f] = "cholmod";
+	}
+}
+
 int route_solve(const struct route_problem *p, const struct route_energy *e, double *x,
                 struct route_report *rep, double max_bytes, char *err, size_t errlen)
 {
@@ -260,91 +370,21 @@ int route_solve(const struct route_problem *p, const struct route_energy *e, dou
 	cc.print = 0;
 	t0 = now();
 	cholmod_sparse *K = assemble(p, e, c.rho, &cc);
-	c.L = cholmod_analyze(K, &cc);
-	if (!c.L) {
-		cholmod_free_sparse(&K, &cc);
-		cholmod_finish(&cc);
-		snprintf(err, errlen, "CHOLMOD could not order the matrix (status %d)", cc.status);
-		return -1;
-	}
-	rep->lnz = cc.lnz;
-	/* the peak, measured on the face and the domes to within 5%: the supernodal
-	 * factor and CHOLMOD's largest update block, its integer pattern, the energy
-	 * rows, K, the solve's vectors and the program itself */
-	rep->mem_estimate = 8.0 * ((double)c.L->xsize + (double)c.L->maxcsize) + 4.0 * (double)c.L->ssize +
-	                    8.0 * (double)N * e->noff + 12.0 * (double)cholmod_nnz(K, &cc) + 8.0 * 16 * (double)nv +
-	                    ROUTE_BASE_BYTES;
-	if (rep->mem_estimate > max_bytes) {
-		snprintf(err, errlen, "the factor would need %.1f GiB in all (limit %.1f GiB): use a coarser --spacing",
-		         rep->mem_estimate / (1 << 30), max_bytes / (1 << 30));
-		cholmod_free_factor(&c.L, &cc), cholmod_free_sparse(&K, &cc), cholmod_finish(&cc);
-		return -1;
-	}
-	cholmod_factorize(K, c.L, &cc);
-	if (cc.status != CHOLMOD_OK) {
-		snprintf(err, errlen, "the routing matrix is not positive definite: the constraints do not "
-		         "pin the fields down (CHOLMOD status %d)", cc.status);
+	if (factor(&c, K, rep, max_bytes, err, errlen) < 0) {
 		cholmod_free_factor(&c.L, &cc), cholmod_free_sparse(&K, &cc), cholmod_finish(&cc);
 		return -1;
 	}
 	rep->t_factor = now() - t0;
 	t0 = now();
-	double *F = xmalloc(2 * nv * sizeof *F), *b = xcalloc(2 * m, sizeof *b), *lam = xmalloc(2 * m * sizeof *lam);
-	double *res = xmalloc(2 * nv * sizeof *res), *dx = xmalloc(2 * nv * sizeof *dx);
-	double *dl = xmalloc(2 * m * sizeof *dl), *ax = xmalloc(2 * m * sizeof *ax), *bres = xmalloc(2 * m * sizeof *bres);
-	memcpy(F, e->f, 2 * nv * sizeof *F);
-	for (size_t r = 0; r < m; r++) {
-		const struct route_row *w = &p->rows[r];
-		for (int f = 0; f < 2; f++)
-			if (row_active(w, f))
-				b[f * m + r] = w->b[f];
-		if (w->augment)
-			for (int f = 0; f < 2; f++)
-				for (int a = 0; a < w->n; a++)
-					F[f * nv + w->idx[a]] += c.rho * w->c[a] * w->b[f];
-	}
-	rep->iters[0] = rep->iters[1] = kkt(&c, F, b, x, lam, 1e-13);
-	for (int round = 0; round < 3; round++) {
-		/* refinement: the residuals of the true KKT system, solved for again */
-		apply_K(&c, x, res);
-		apply_At(p, lam, dx);
-		for (size_t i = 0; i < 2 * nv; i++)
-			res[i] = F[i] - res[i] - dx[i];
-		apply_A(p, x, ax);
-		for (size_t i = 0; i < 2 * m; i++)
-			bres[i] = b[i] - ax[i];
-		rep->iters[0] += kkt(&c, res, bres, dx, dl, 1e-3);
-		for (size_t i = 0; i < 2 * nv; i++)
-			x[i] += dx[i];
-		for (size_t i = 0; i < 2 * m; i++)
-			lam[i] += dl[i];
-	}
-	rep->iters[1] = rep->iters[0];
+	struct kkt_vecs v = {.F = xmalloc(2 * nv * sizeof *v.F), .b = xcalloc(2 * m, sizeof *v.b),
+	                     .lam = xmalloc(2 * m * sizeof *v.lam), .res = xmalloc(2 * nv * sizeof *v.res),
+	                     .dx = xmalloc(2 * nv * sizeof *v.dx), .dl = xmalloc(2 * m * sizeof *v.dl),
+	                     .ax = xmalloc(2 * m * sizeof *v.ax), .bres = xmalloc(2 * m * sizeof *v.bres)};
+	kkt_rhs(&c, &v);
+	kkt_refined(&c, &v, x, rep);
 	rep->t_solve = now() - t0;
-	/* the report, in the original (unaugmented) problem: feasibility, and
-	 * stationarity H x - f + A^T lambda' with lambda' = lambda + rho (A_c x - b_c) */
-	apply_A(p, x, ax);
-	for (size_t r = 0; r < m; r++)
-		for (int f = 0; f < 2; f++)
-			dl[f * m + r] = lam[f * m + r] + (p->rows[r].augment ? c.rho * (ax[f * m + r] - b[f * m + r]) : 0);
-	apply_At(p, dl, dx);
-	for (int f = 0; f < 2; f++) {
-		double fe = 0, sm = 0, sc = route_kkt_scale(e, &p->g, x + f * nv, e->f + f * nv, nv);
-		route_energy_apply(e, &p->g, x + f * nv, res + f * nv);
-		for (size_t i = N; i < nv; i++)
-			res[f * nv + i] = 0;
-		for (size_t r = 0; r < m; r++)
-			if (row_active(&p->rows[r], f))
-				fe = fmax(fe, fabs(ax[f * m + r] - b[f * m + r]));
-		for (size_t i = 0; i < nv; i++) {
-			double hx = res[f * nv + i], s = hx - e->f[f * nv + i] + dx[f * nv + i];
-			sm = fmax(sm, fabs(s));
-		}
-		rep->feas[f] = fe / fmax(amax(x + f * nv, N), 1e-300);
-		rep->kkt[f] = sm / sc;
-		rep->solver[f] = "cholmod";
-	}
-	free(F), free(b), free(lam), free(res), free(dx), free(dl), free(ax), free(bres);
+	kkt_report(&c, &v, x, rep);
+	free(v.F), free(v.b), free(v.lam), free(v.res), free(v.dx), free(v.dl), free(v.ax), free(v.bres);
 	cholmod_free_factor(&c.L, &cc);
 	cholmod_free_sparse(&K, &cc);
 	cholmod_finish(&cc);

@@ -63,6 +63,57 @@ static void release(std::initializer_list<PLib3MFBase *> handles)
 }
 
 #define TRY(call, what) do { if ((call) != 0) { snprintf(err, errlen, "lib3mf: %s failed", what); goto out; } } while (0)
+#define TRY_RET(call, what) do { if ((call) != 0) { snprintf(err, errlen, "lib3mf: %s failed", what); return -1; } } while (0)
+
+/* the bodies' triangles one after the other in one mesh, each with its body's
+ * material (added to mat, resource matid) */
+struct bodies {
+	std::vector<MODELMESHVERTEX> v;
+	std::vector<MODELMESHTRIANGLE> t;
+	std::vector<DWORD> tmat, tgrp;
+};
+
+static int gather(PLib3MFModelBaseMaterial *mat, DWORD matid, const struct threemf_object *obj, int n, bodies &b,
+                  char *err, size_t errlen)
+{
+	for (int i = 0; i < n; i++) {
+		DWORD mi = 0, base = (DWORD)b.v.size();
+		TRY_RET(lib3mf_basematerial_addmaterialutf8(mat, obj[i].material, obj[i].rgb[0], obj[i].rgb[1], obj[i].rgb[2],
+		                                            &mi),
+		        "adding a material");
+		for (int k = 0; k < obj[i].mesh->nv; k++) {
+			MODELMESHVERTEX q;
+			for (int d = 0; d < 3; d++)
+				q.m_fPosition[d] = (float)obj[i].mesh->v[3 * k + d];
+			b.v.push_back(q);
+		}
+		for (int k = 0; k < obj[i].mesh->nf; k++) {
+			MODELMESHTRIANGLE q;
+			for (int d = 0; d < 3; d++)
+				q.m_nIndices[d] = base + (DWORD)obj[i].mesh->f[3 * k + d];
+			b.t.push_back(q);
+			b.tmat.push_back(mi);
+			b.tgrp.push_back(matid);
+		}
+	}
+	return 0;
+}
+
+/* the object's material, and each triangle's */
+static int materials(PLib3MFModelMeshObject *mesh, DWORD matid, const bodies &b, char *err, size_t errlen)
+{
+	PLib3MFDefaultPropertyHandler *dph = nullptr;
+	PLib3MFPropertyHandler *ph = nullptr;
+	TRY_RET(lib3mf_object_createdefaultpropertyhandler(mesh, &dph), "creating a property handler");
+	int rc = lib3mf_defaultpropertyhandler_setbasematerial(dph, matid, b.tmat.empty() ? 0 : b.tmat[0]);
+	lib3mf_release(dph);
+	TRY_RET(rc, "setting the object's material");
+	TRY_RET(lib3mf_meshobject_createpropertyhandler(mesh, &ph), "creating a triangle property handler");
+	rc = lib3mf_propertyhandler_setbasematerialarray(ph, (DWORD *)b.tgrp.data(), (DWORD *)b.tmat.data());
+	lib3mf_release(ph);
+	TRY_RET(rc, "setting the triangles' materials");
+	return 0;
+}
 
 extern "C" int threemf_write(const char *path, const struct threemf_object *obj, int n, char *err, size_t errlen)
 {
@@ -71,12 +122,11 @@ extern "C" int threemf_write(const char *path, const struct threemf_object *obj,
 	PLib3MFModelWriter *writer = nullptr;
 	PLib3MFModelMeshObject *mesh = nullptr;
 	PLib3MFModelAttachment *att = nullptr;
+	PLib3MFModelBuildItem *item = nullptr;
 	DWORD matid = 0, objid = 0;
 	int rc = -1;
 	const char *tmp = ofile_path_try(path, err, errlen);     /* staged with the program's other outputs */
-	std::vector<MODELMESHVERTEX> v;
-	std::vector<MODELMESHTRIANGLE> t;
-	std::vector<DWORD> tmat, tgrp;
+	bodies b;
 	std::string config;
 	if (!tmp)
 		return -1;
@@ -85,47 +135,19 @@ extern "C" int threemf_write(const char *path, const struct threemf_object *obj,
 	TRY(lib3mf_createmodel(&model), "creating a model");
 	TRY(lib3mf_model_addbasematerialgroup(model, &mat), "adding materials");
 	TRY(lib3mf_resource_getresourceid(mat, &matid), "reading the material group's id");
-	for (int i = 0; i < n; i++) {
-		DWORD mi = 0, base = (DWORD)v.size();
-		TRY(lib3mf_basematerial_addmaterialutf8(mat, obj[i].material, obj[i].rgb[0], obj[i].rgb[1], obj[i].rgb[2], &mi),
-		    "adding a material");
-		for (int k = 0; k < obj[i].mesh->nv; k++) {
-			MODELMESHVERTEX q;
-			for (int d = 0; d < 3; d++)
-				q.m_fPosition[d] = (float)obj[i].mesh->v[3 * k + d];
-			v.push_back(q);
-		}
-		for (int k = 0; k < obj[i].mesh->nf; k++) {
-			MODELMESHTRIANGLE q;
-			for (int d = 0; d < 3; d++)
-				q.m_nIndices[d] = base + (DWORD)obj[i].mesh->f[3 * k + d];
-			t.push_back(q);
-			tmat.push_back(mi);
-			tgrp.push_back(matid);
-		}
-	}
+	if (gather(mat, matid, obj, n, b, err, errlen) < 0)
+		goto out;
 	TRY(lib3mf_model_addmeshobject(model, &mesh), "adding a mesh");
 	TRY(lib3mf_object_setnameutf8(mesh, "fibre display"), "naming the mesh");
 	if (n > 0)
 		TRY(lib3mf_object_setuuidutf8(mesh, content_uuid(obj[0].mesh, 0).c_str()), "setting the object's UUID");
-	TRY(lib3mf_meshobject_setgeometry(mesh, v.data(), (DWORD)v.size(), t.data(), (DWORD)t.size()), "setting geometry");
-	{
-		PLib3MFDefaultPropertyHandler *dph = nullptr;
-		PLib3MFPropertyHandler *ph = nullptr;
-		TRY(lib3mf_object_createdefaultpropertyhandler(mesh, &dph), "creating a property handler");
-		TRY(lib3mf_defaultpropertyhandler_setbasematerial(dph, matid, tmat.empty() ? 0 : tmat[0]), "setting the object's material");
-		lib3mf_release(dph);
-		TRY(lib3mf_meshobject_createpropertyhandler(mesh, &ph), "creating a triangle property handler");
-		TRY(lib3mf_propertyhandler_setbasematerialarray(ph, tgrp.data(), tmat.data()), "setting the triangles' materials");
-		lib3mf_release(ph);
-	}
-	{
-		PLib3MFModelBuildItem *item = nullptr;
-		TRY(lib3mf_model_addbuilditem(model, mesh, nullptr, &item), "adding a build item");
-		if (n > 0)
-			TRY(lib3mf_builditem_setuuidutf8(item, content_uuid(obj[0].mesh, 1).c_str()), "setting a build item's UUID");
-		lib3mf_release(item);
-	}
+	TRY(lib3mf_meshobject_setgeometry(mesh, b.v.data(), (DWORD)b.v.size(), b.t.data(), (DWORD)b.t.size()),
+	    "setting geometry");
+	if (materials(mesh, matid, b, err, errlen) < 0)
+		goto out;
+	TRY(lib3mf_model_addbuilditem(model, mesh, nullptr, &item), "adding a build item");
+	if (n > 0)
+		TRY(lib3mf_builditem_setuuidutf8(item, content_uuid(obj[0].mesh, 1).c_str()), "setting a build item's UUID");
 	if (n > 0)
 		TRY(lib3mf_model_setbuilduuidutf8(model, content_uuid(obj[0].mesh, 1000).c_str()), "setting the build's UUID");
 	TRY(lib3mf_resource_getresourceid(mesh, &objid), "reading the object's id");
@@ -143,7 +165,7 @@ extern "C" int threemf_write(const char *path, const struct threemf_object *obj,
 out:
 	if (rc)
 		ofile_drop(tmp);
-	release({writer, att, mesh, mat, model});
+	release({writer, att, item, mesh, mat, model});
 	return rc;
 }
 

@@ -216,8 +216,16 @@ static int run_projector(struct field_link *l, const struct field_run_opts *o, i
 
 /* The currents for field B (mT, its direction and size), led by the drivers' RC lag
  * and scaled down together, keeping the direction, when one would pass imax_a. */
-static void step_currents(const struct field_job *j, const struct field_run_opts *o, const double B[3], double *prev,
-                          int pass, int *scaled, short mA[NMAG])
+/* What carries from one frame to the next over the whole run. */
+struct run_state {
+	struct coil_heat *heat;
+	long long next_ns; /* the frame clock's next tick */
+	double prev_a[NMAG]; /* the last frame's wanted currents, for the RC lead */
+	int scaled; /* frames scaled down to imax_a so far */
+};
+
+static void step_currents(const struct field_job *j, const struct field_run_opts *o, const double B[3],
+                          struct run_state *rs, int pass, short mA[NMAG])
 {
 	double len = sqrt(B[0] * B[0] + B[1] * B[1] + B[2] * B[2]), cur[NMAG], d[3], cmd[NMAG], big = 0;
 	int m;
@@ -230,12 +238,12 @@ static void step_currents(const struct field_job *j, const struct field_run_opts
 	for (m = 0; m < NMAG; m++) {
 		/* the first-order RC filter lags: lead it by tau dI/dt */
 		double want = cur[m] * len;
-		cmd[m] = want + o->rctau_s * (want - prev[m]) * o->rate_hz;
-		prev[m] = want;
+		cmd[m] = want + o->rctau_s * (want - rs->prev_a[m]) * o->rate_hz;
+		rs->prev_a[m] = want;
 		big = fmax(big, fabs(cmd[m]));
 	}
 	/* over by less than the protocol's 1 mA is rounding */
-	if (big > o->imax_a + 5e-4 && !(*scaled)++)
+	if (big > o->imax_a + 5e-4 && !rs->scaled++)
 		warn("pass %d: %.0f mA asked of a magnet; all five scaled by %.3f to %.0f mA, keeping the field's direction",
 		     pass + 1, big * 1e3, o->imax_a / big, o->imax_a * 1e3);
 	for (m = 0; m < NMAG; m++)
@@ -244,41 +252,36 @@ static void step_currents(const struct field_job *j, const struct field_run_opts
 
 /* One pass: its alignment, the UV on for its cure, off at its end. */
 static int run_pass(struct field_link *l, const struct field_job *j, const struct field_run_opts *o,
-                    struct coil_heat *heat, int p, long long *next, double *prev, int *scaled)
+                    const struct pass *ps, int p, struct run_state *rs)
 {
-	struct pass ps;
-	char why[256];
 	unsigned char on = 1, off = 0;
-	long nk;
-	pass_from_row(j->plan + (size_t)p * PLAN_CHANNELS, &ps, why, sizeof why);
-	nk = lround((ps.align_s + ps.cure_s) * o->rate_hz);
+	long nk = lround((ps->align_s + ps->cure_s) * o->rate_hz);
 	for (long k = 0; k < nk; k++) {
 		double B[3];
 		short mA[NMAG];
-		if (k == lround(ps.align_s * o->rate_hz) && ps.cure_s > 0 && link_send(l, FIELD_PROJECTOR, &on, 1) < 0)
+		if (k == lround(ps->align_s * o->rate_hz) && ps->cure_s > 0 && link_send(l, FIELD_PROJECTOR, &on, 1) < 0)
 			return -1;
-		schedule_field(&ps, k / o->rate_hz, B);
-		step_currents(j, o, B, prev, p, scaled, mA);
+		schedule_field(ps, k / o->rate_hz, B);
+		step_currents(j, o, B, rs, p, mA);
 		if (link_set(l, mA) < 0)
 			return -1;
-		heat_step(heat, mA, 1 / o->rate_hz);
+		heat_step(rs->heat, mA, 1 / o->rate_hz);
 		if (o->timed)
-			*next += (long long)(1e9 / o->rate_hz);
-		if (link_wait(l, o->timed ? *next : 0) < 0)
+			rs->next_ns += (long long)(1e9 / o->rate_hz);
+		if (link_wait(l, o->timed ? rs->next_ns : 0) < 0)
 			return -1;
 	}
-	return ps.cure_s > 0 ? link_send(l, FIELD_PROJECTOR, &off, 1) : 0;
+	return ps->cure_s > 0 ? link_send(l, FIELD_PROJECTOR, &off, 1) : 0;
 }
 
 int field_run(struct field_link *l, const struct field_job *j, const struct field_run_opts *o,
               struct coil_heat *heat, char *err, size_t errlen)
 {
-	double prev[NMAG] = {0};
-	long long next = link_now_ns();
-	int scaled = 0;
+	struct run_state rs = {.heat = heat, .next_ns = link_now_ns()};
 	for (int p = 0; p < j->np; p++) {
 		struct pass ps;
 		char why[256];
+		/* field_job_read checked every row */
 		pass_from_row(j->plan + (size_t)p * PLAN_CHANNELS, &ps, why, sizeof why);
 		if (o->projector && ps.kind != SCHED_RESET) {
 			char mask[4096];
@@ -291,9 +294,9 @@ int field_run(struct field_link *l, const struct field_job *j, const struct fiel
 			if (run_projector(l, o, p, mask, heat_seconds_left(heat, l->last_set_mA), err, errlen) < 0)
 				return -1;
 			/* the pass's clock starts now, not when the command began */
-			next = link_now_ns();
+			rs.next_ns = link_now_ns();
 		}
-		if (run_pass(l, j, o, heat, p, &next, prev, &scaled) < 0)
+		if (run_pass(l, j, o, &ps, p, &rs) < 0)
 			return link_fault(l, err, errlen);
 		progress("passes", p + 1, j->np);
 	}

@@ -114,13 +114,12 @@ static void factor3(gltf_map *m, const Value &o, const char *key, double dflt)
 		                           : dflt);
 }
 
-int gltf_material_read(const char *path, const char *material, gltf_material *g, char *err, size_t errlen)
+// The file, binary or text by its first four bytes. 0, or -1 with err.
+static int load(const char *path, Model &md, char *err, size_t errlen)
 {
-	Model md;
 	TinyGLTF loader;
 	std::string e, w, p(path);
 	unsigned char magic[4] = {0};
-	memset(g, 0, sizeof *g);
 	FILE *f = fopen(path, "rb");
 	if (!f) {
 		snprintf(err, errlen, "cannot open: %s", strerror(errno));
@@ -140,6 +139,12 @@ int gltf_material_read(const char *path, const char *material, gltf_material *g,
 		snprintf(err, errlen, "the glTF file has no material");
 		return -1;
 	}
+	return 0;
+}
+
+// The material named (by name, else by index), or the only one. Its index, or -1 with err.
+static int choose(const Model &md, const char *material, char *err, size_t errlen)
+{
 	int k = -1;
 	if (!material) {
 		if (md.materials.size() > 1) {
@@ -150,58 +155,76 @@ int gltf_material_read(const char *path, const char *material, gltf_material *g,
 			         md.materials.size(), names.c_str(), md.materials.size() > 6 ? ", ..." : "");
 			return -1;
 		}
-		k = 0;
-	} else {
-		char *end;
-		long v = strtol(material, &end, 10);
-		for (size_t i = 0; i < md.materials.size() && k < 0; i++)
-			if (md.materials[i].name == material)
-				k = (int)i;
-		if (k < 0 && *material && !*end && v >= 0 && (size_t)v < md.materials.size())
-			k = (int)v;
-		if (k < 0) {
-			snprintf(err, errlen, "no material '%s' (it has %zu, 0 to %zu)", material, md.materials.size(),
-			         md.materials.size() - 1);
-			return -1;
-		}
+		return 0;
 	}
+	char *end;
+	long v = strtol(material, &end, 10);
+	for (size_t i = 0; i < md.materials.size() && k < 0; i++)
+		if (md.materials[i].name == material)
+			k = (int)i;
+	if (k < 0 && *material && !*end && v >= 0 && (size_t)v < md.materials.size())
+		k = (int)v;
+	if (k < 0)
+		snprintf(err, errlen, "no material '%s' (it has %zu, 0 to %zu)", material, md.materials.size(),
+		         md.materials.size() - 1);
+	return k;
+}
+
+// KHR_materials_pbrSpecularGlossiness: diffuse, specular (RGB) and glossiness (A)
+static int spec_gloss(const Model &md, const std::string &dir, const Value &o, gltf_material *g, char *err,
+                      size_t errlen)
+{
+	g->specular = 1;
+	factor3(&g->map[0], o, "diffuseFactor", 1);
+	factor3(&g->map[1], o, "specularFactor", 1);
+	for (int c = 0; c < 3; c++)
+		g->map[2].factor[c] = (float)number(o, "glossinessFactor", 1);
+	g->map[2].chan = 3;
+	int rc = texture_map(md, dir, info_index(o, "diffuseTexture"), "diffuse", &g->map[0], err, errlen);
+	int t = info_index(o, "specularGlossinessTexture");
+	if (!rc)
+		rc = texture_map(md, dir, t, "specular-glossiness", &g->map[1], err, errlen);
+	if (!rc)
+		rc = texture_map(md, dir, t, "specular-glossiness", &g->map[2], err, errlen);
+	return rc;
+}
+
+// the core model: base colour, metallic (B) and roughness (G)
+static int metal_rough(const Model &md, const std::string &dir, const PbrMetallicRoughness &pm, gltf_material *g,
+                       char *err, size_t errlen)
+{
+	for (int c = 0; c < 3; c++) {
+		g->map[0].factor[c] = pm.baseColorFactor.size() > (size_t)c ? (float)pm.baseColorFactor[c] : 1;
+		g->map[1].factor[c] = (float)pm.metallicFactor;
+		g->map[2].factor[c] = (float)pm.roughnessFactor;
+	}
+	g->map[1].chan = 2, g->map[2].chan = 1;
+	int rc = texture_map(md, dir, pm.baseColorTexture.index, "base colour", &g->map[0], err, errlen);
+	if (!rc)
+		rc = texture_map(md, dir, pm.metallicRoughnessTexture.index, "metallic-roughness", &g->map[1], err, errlen);
+	if (!rc)
+		rc = texture_map(md, dir, pm.metallicRoughnessTexture.index, "metallic-roughness", &g->map[2], err, errlen);
+	return rc;
+}
+
+int gltf_material_read(const char *path, const char *material, gltf_material *g, char *err, size_t errlen)
+{
+	Model md;
+	std::string p(path);
+	int k, rc;
+	memset(g, 0, sizeof *g);
+	if (load(path, md, err, errlen) < 0 || (k = choose(md, material, err, errlen)) < 0)
+		return -1;
 	const Material &mt = md.materials[k];
 	std::string dir = p.find('/') == std::string::npos ? "" : p.substr(0, p.rfind('/') + 1);
 	snprintf(g->name, sizeof g->name, "%s", mt.name.empty() ? std::to_string(k).c_str() : mt.name.c_str());
 	for (int i = 0; i < 3; i++)
 		g->map[i].factor[0] = g->map[i].factor[1] = g->map[i].factor[2] = 1, g->map[i].chan = -1;
 	auto sg = mt.extensions.find("KHR_materials_pbrSpecularGlossiness");
-	int rc;
-	if (sg != mt.extensions.end() && sg->second.IsObject()) {
-		const Value &o = sg->second;
-		g->specular = 1;
-		factor3(&g->map[0], o, "diffuseFactor", 1);
-		factor3(&g->map[1], o, "specularFactor", 1);
-		for (int c = 0; c < 3; c++)
-			g->map[2].factor[c] = (float)number(o, "glossinessFactor", 1);
-		g->map[2].chan = 3;
-		rc = texture_map(md, dir, info_index(o, "diffuseTexture"), "diffuse", &g->map[0], err, errlen);
-		int t = info_index(o, "specularGlossinessTexture");
-		if (!rc)
-			rc = texture_map(md, dir, t, "specular-glossiness", &g->map[1], err, errlen);
-		if (!rc)
-			rc = texture_map(md, dir, t, "specular-glossiness", &g->map[2], err, errlen);
-	} else {
-		const PbrMetallicRoughness &pm = mt.pbrMetallicRoughness;
-		for (int c = 0; c < 3; c++) {
-			g->map[0].factor[c] = pm.baseColorFactor.size() > (size_t)c ? (float)pm.baseColorFactor[c] : 1;
-			g->map[1].factor[c] = (float)pm.metallicFactor;
-			g->map[2].factor[c] = (float)pm.roughnessFactor;
-		}
-		g->map[1].chan = 2, g->map[2].chan = 1;
-		rc = texture_map(md, dir, pm.baseColorTexture.index, "base colour", &g->map[0], err, errlen);
-		if (!rc)
-			rc = texture_map(md, dir, pm.metallicRoughnessTexture.index, "metallic-roughness", &g->map[1], err,
-			                 errlen);
-		if (!rc)
-			rc = texture_map(md, dir, pm.metallicRoughnessTexture.index, "metallic-roughness", &g->map[2], err,
-			                 errlen);
-	}
+	if (sg != mt.extensions.end() && sg->second.IsObject())
+		rc = spec_gloss(md, dir, sg->second, g, err, errlen);
+	else
+		rc = metal_rough(md, dir, mt.pbrMetallicRoughness, g, err, errlen);
 	if (rc)
 		gltf_material_free(g);
 	return rc;

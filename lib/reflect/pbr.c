@@ -448,75 +448,63 @@ static void scale_band(const struct pbr_params *p, void *v)
 	}
 }
 
-int pbr_basis_scan(struct pbr_maps *mp, int levels, const struct reduction *red, int nsamples, struct pbr_basis *b,
-                   struct curves *basis, char *err, size_t errlen)
+/* Every material's curve on the theta_h axis into rho (M x nsamples x 3): diffuse
+ * R G B, then per node specular R G B and Fresnel, then black (zero) */
+static int basis_curves(const struct pbr_basis *b, const struct reduction *red, const struct afs_axis *ax,
+                        double *rho, char *err, size_t errlen)
 {
-	static const char *rgb[3] = {"R", "G", "B"};
-	int K, M, k, c, j;
-	double *rho, *one, *zero, least = INFINITY;
-	struct afs_frame f, axes;
+	int nsamples = (int)ax->count, rc = -1;
+	double *one = xmalloc((size_t)nsamples * 3 * sizeof *one), *zero = xmalloc((size_t)nsamples * 3 * sizeof *zero);
 	struct brdf br;
-	char **label, redname[64], *nodes;
-	memset(b, 0, sizeof *b);
-	if ((K = roughness_nodes(mp, levels, b->node, err, errlen)) < 0)
-		return -1;
-	/* diffuse R G B, then per node specular R G B and Fresnel, then black */
-	M = 3 + 4 * K + 1;
-	b->K = K, b->M = M;
-	/* the second pass finds the scale and the materials used; black is used where
-	 * a pixel's raw sum is below the largest, S */
-	{
-		struct scale_scan sc = {b, INFINITY};
-		if (each_band(mp, 1, scale_band, &sc, err, errlen) < 0)
-			return -1;
-		least = sc.least;
-	}
-	progress_end();
-	b->keep[M - 1] = least < b->S;
-	for (j = 0; j < M; j++)
-		b->used += b->keep[j];
-	/* the theta_h axis the curves are sampled on */
-	afs_frame_init(&axes, "rho", AFS_F64);
-	afs_axis_sampling(afs_add_axis(&axes, "theta_h", nsamples), AFS_MIDPOINT, 0, M_PI / 2);
-	rho = xcalloc((size_t)M * nsamples * 3, sizeof *rho);
-	one = xmalloc((size_t)nsamples * 3 * sizeof *one);
-	zero = xmalloc((size_t)nsamples * 3 * sizeof *zero);
 	memset(&br, 0, sizeof br);
 	br.model = BRDF_LAMBERT, br.kd[0] = br.kd[1] = br.kd[2] = 1;
-	if (curve(&br, red, &axes.axis[0], one, err, errlen) < 0)
-		goto fail;
-	for (c = 0; c < 3; c++)
-		for (j = 0; j < nsamples; j++)
+	if (curve(&br, red, ax, one, err, errlen) < 0)
+		goto out;
+	for (int c = 0; c < 3; c++)
+		for (int j = 0; j < nsamples; j++)
 			rho[((size_t)c * nsamples + j) * 3 + c] = one[3 * j + c];
-	for (k = 0; k < K; k++) {
+	for (int k = 0; k < b->K; k++) {
 		/* rho = kd / pi + f0 (C1 - C0) + C0, C1 and C0 the specular curves at f0 = 1, 0 */
 		memset(&br, 0, sizeof br);
 		br.model = BRDF_GGX, br.fresnel = FRESNEL_SCHLICK, br.alpha = b->node[k] * b->node[k];
-		if (curve(&br, red, &axes.axis[0], zero, err, errlen) < 0)
-			goto fail;
+		if (curve(&br, red, ax, zero, err, errlen) < 0)
+			goto out;
 		br.f0[0] = br.f0[1] = br.f0[2] = 1;
-		if (curve(&br, red, &axes.axis[0], one, err, errlen) < 0)
-			goto fail;
-		for (j = 0; j < nsamples; j++) {
-			for (c = 0; c < 3; c++)
+		if (curve(&br, red, ax, one, err, errlen) < 0)
+			goto out;
+		for (int j = 0; j < nsamples; j++) {
+			for (int c = 0; c < 3; c++)
 				rho[((size_t)(3 + 4 * k + c) * nsamples + j) * 3 + c] = one[3 * j + c] - zero[3 * j + c];
-			for (c = 0; c < 3; c++)
+			for (int c = 0; c < 3; c++)
 				rho[((size_t)(3 + 4 * k + 3) * nsamples + j) * 3 + c] = zero[3 * j + c];
 		}
-		progress("reducing roughness nodes", k + 1, K);
+		progress("reducing roughness nodes", k + 1, b->K);
 	}
 	progress_end();
-	label = xmalloc((size_t)b->used * sizeof *label);
+	rc = 0;
+out:
+	free(one), free(zero);
+	return rc;
+}
+
+/* The basis stream's frame: the used materials' curves, scaled by S so that the
+ * weights sum to 1, with the scale, the exact nodes, the reduction and the maps'
+ * size in its meta */
+static void basis_frame(const struct pbr_maps *mp, const struct pbr_basis *b, const struct reduction *red,
+                        int nsamples, const double *rho, struct curves *basis)
+{
+	static const char *rgb[3] = {"R", "G", "B"};
+	char **label = xmalloc((size_t)b->used * sizeof *label), redname[64], *nodes;
+	struct afs_frame f;
+	int j, k;
 	basis->rho = xmalloc((size_t)b->used * nsamples * 3 * sizeof *basis->rho);
-	for (j = 0, k = 0; j < M; j++) {
+	for (j = 0, k = 0; j < b->M; j++) {
 		char lname[64];
-		size_t e;
 		if (!b->keep[j])
 			continue;
 		material_label(b, j, lname, sizeof lname);
 		label[k] = xstrdup(lname);
-		/* the curves carry the scale, so that the weights sum to 1 */
-		for (e = 0; e < (size_t)nsamples * 3; e++)
+		for (size_t e = 0; e < (size_t)nsamples * 3; e++)
 			basis->rho[(size_t)k * nsamples * 3 + e] = b->S * rho[(size_t)j * nsamples * 3 + e];
 		k++;
 	}
@@ -526,8 +514,8 @@ int pbr_basis_scan(struct pbr_maps *mp, int levels, const struct reduction *red,
 	afs_axis_labels(afs_add_axis(&f, "channel", 3), (char **)rgb);
 	afs_meta_setf(&f, "scale", "%.17g", b->S);
 	/* the nodes exactly (the labels round them), for tiles that reuse the basis */
-	nodes = xmalloc((size_t)K * 32 + 1);
-	for (k = 0, *nodes = 0; k < K; k++)
+	nodes = xmalloc((size_t)b->K * 32 + 1);
+	for (k = 0, *nodes = 0; k < b->K; k++)
 		sprintf(nodes + strlen(nodes), "%s%.17g", k ? "," : "", b->node[k]);
 	afs_meta_set(&f, "nodes", nodes);
 	free(nodes);
@@ -540,13 +528,39 @@ int pbr_basis_scan(struct pbr_maps *mp, int levels, const struct reduction *red,
 	for (k = 0; k < b->used; k++)
 		free(label[k]);
 	free(label);
+}
+
+int pbr_basis_scan(struct pbr_maps *mp, int levels, const struct reduction *red, int nsamples, struct pbr_basis *b,
+                   struct curves *basis, char *err, size_t errlen)
+{
+	int K, M, j, rc;
+	double *rho;
+	struct afs_frame axes;
+	struct scale_scan sc;
+	memset(b, 0, sizeof *b);
+	if ((K = roughness_nodes(mp, levels, b->node, err, errlen)) < 0)
+		return -1;
+	/* diffuse R G B, then per node specular R G B and Fresnel, then black */
+	M = 3 + 4 * K + 1;
+	b->K = K, b->M = M;
+	/* the second pass finds the scale and the materials used; black is used where
+	 * a pixel's raw sum is below the largest, S */
+	sc = (struct scale_scan){b, INFINITY};
+	if (each_band(mp, 1, scale_band, &sc, err, errlen) < 0)
+		return -1;
+	progress_end();
+	b->keep[M - 1] = sc.least < b->S;
+	for (j = 0; j < M; j++)
+		b->used += b->keep[j];
+	/* the theta_h axis the curves are sampled on */
+	afs_frame_init(&axes, "rho", AFS_F64);
+	afs_axis_sampling(afs_add_axis(&axes, "theta_h", nsamples), AFS_MIDPOINT, 0, M_PI / 2);
+	rho = xcalloc((size_t)M * nsamples * 3, sizeof *rho);
+	if ((rc = basis_curves(b, red, &axes.axis[0], rho, err, errlen)) == 0)
+		basis_frame(mp, b, red, nsamples, rho, basis);
 	afs_frame_free(&axes);
-	free(rho), free(one), free(zero);
-	return 0;
-fail:
-	afs_frame_free(&axes);
-	free(rho), free(one), free(zero);
-	return -1;
+	free(rho);
+	return rc;
 }
 
 int pbr_basis_from_curves(const struct curves *basis, struct pbr_basis *b, char *err, size_t errlen)

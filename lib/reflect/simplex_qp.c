@@ -93,150 +93,196 @@ static int kkt_lu(int n, const double *H, const int *fr, int nf, double c, doubl
 	return 0;
 }
 
-INLINE int simplex_qp_body(int n, const double *H, const double *g, const double *x, double *d, double *mu_out)
+/* The method's state: x, the point; d, the step so far; the working set (act,
+ * fr: the nf free variables in L's order); the KKT solution y of the free set,
+ * z = H_FF^-1 1 and cand, the candidate over fr and nz */
+struct qp {
+	int n;
+	const double *H, *g, *x;
+	double *d, *L, *y, *z, *cand, *inv, *hd, *K;
+	int *fr, *nz, *px, npx, na, nf, chol;
+	unsigned char *act;
+};
+
+/* One block: a Newton step solves this a few times per pixel. Every variable with
+ * x > 0 starts free. */
+INLINE void qp_start(struct qp *q)
 {
-	/* one block: a Newton step solves this a few times per pixel */
-	double *L = xmalloc(((size_t)n * (n + 6) + 1) * sizeof *L + (size_t)n * (3 * sizeof(int) + 1));
-	double *y = L + (size_t)n * (n + 1), *z = y + n + 1, *cand = z + n, *inv = cand + n, *hd = inv + n, *K = NULL;
-	int *fr = (int *)(hd + n), *nz = fr + n, *px = nz + n, npx = 0, it, i, j, na, nf = 0, ret = -1, chol = 1, bulk = 2;
-	unsigned char *act = (unsigned char *)(px + n);
-	for (i = 0; i < n; i++) {
-		d[i] = 0;
-		if (x[i] != 0)
-			px[npx++] = i;
-		act[i] = x[i] <= 0;
-		if (!act[i]) {
-			if (chol && chol_append(L, n, nf, H, fr, i) < 0)
-				chol = 0;
-			fr[nf++] = i;
+	int n = q->n;
+	q->L = xmalloc(((size_t)n * (n + 6) + 1) * sizeof *q->L + (size_t)n * (3 * sizeof(int) + 1));
+	q->y = q->L + (size_t)n * (n + 1), q->z = q->y + n + 1, q->cand = q->z + n, q->inv = q->cand + n;
+	q->hd = q->inv + n, q->K = NULL;
+	q->fr = (int *)(q->hd + n), q->nz = q->fr + n, q->px = q->nz + n, q->npx = 0, q->nf = 0, q->chol = 1;
+	q->act = (unsigned char *)(q->px + n);
+	for (int i = 0; i < n; i++) {
+		q->d[i] = 0;
+		if (q->x[i] != 0)
+			q->px[q->npx++] = i;
+		q->act[i] = q->x[i] <= 0;
+		if (!q->act[i]) {
+			if (q->chol && chol_append(q->L, n, q->nf, q->H, q->fr, i) < 0)
+				q->chol = 0;
+			q->fr[q->nf++] = i;
 		}
 	}
+}
+
+/* KKT on the free set: H_FF d_F + mu 1 = -(g_F + H_FA d_A), 1.d_F = -1.d_A, with
+ * d_A = -x_A; then the candidate over fr and nz. -1 where elimination fails. */
+INLINE int qp_face(struct qp *q, double *mu)
+{
+	int i, j, n = q->n;
+	double c = 0;
+	/* d_A is nonzero only where a variable left a positive value, a few at most
+	 * (px lists the variables whose x is not zero) */
+	for (j = 0, q->na = 0; j < q->npx; j++)
+		if (q->act[q->px[j]])
+			q->nz[q->na++] = q->px[j], c += q->x[q->px[j]];
+	for (i = 0; i < q->nf; i++) {
+		const double *h = q->H + (size_t)q->fr[i] * n;
+		double acc = 0;
+		for (j = 0; j < q->na; j++)
+			acc += h[q->nz[j]] * q->x[q->nz[j]];
+		q->y[i] = acc - q->g[q->fr[i]], q->z[i] = 1;
+	}
+	if (q->chol) {
+		double sy = 0, sz = 0;
+		chol_solve2(q->L, n, q->nf, q->y, q->z, q->inv);
+		for (i = 0; i < q->nf; i++)
+			sy += q->y[i], sz += q->z[i];
+		*mu = (sy - c) / sz;
+		for (i = 0; i < q->nf; i++)
+			q->y[i] -= *mu * q->z[i];
+	} else {
+		if (!q->K)
+			q->K = xmalloc((size_t)(n + 1) * (n + 1) * sizeof *q->K);
+		if (kkt_lu(n, q->H, q->fr, q->nf, c, q->K, q->y, mu) < 0)
+			return -1;
+	}
+	/* the candidate and the step live on the free set and nz: every other
+	 * variable is bound at zero with d = 0 */
+	for (j = 0; j < q->na; j++)
+		q->cand[q->nz[j]] = -q->x[q->nz[j]];
+	for (i = 0; i < q->nf; i++)
+		q->cand[q->fr[i]] = q->y[i];
+	return 0;
+}
+
+/* From a start inside the simplex (every variable free), the first candidate
+ * names most of the variables the face will bind; binding them one blocking step
+ * at a time costs a solve each. Bind them all at once, still at d = 0 (a feasible
+ * point for any working set), and let the method go on from there. The candidate
+ * of the smaller set names most of the rest: a second round (on the bench's MERL
+ * projections: 4% fewer QP iterations, 7% less time in the QP; a third round
+ * gained nothing). 1 when it bound them. */
+INLINE int qp_bind_bulk(struct qp *q)
+{
+	int nb = 0, k = 0, i;
+	for (i = 0; i < q->nf; i++)
+		nb += q->x[q->fr[i]] + q->cand[q->fr[i]] < 0;
+	if (nb <= 1 || nb >= q->nf)
+		return 0;
+	for (i = 0; i < q->nf; i++)
+		if (q->x[q->fr[i]] + q->cand[q->fr[i]] < 0)
+			q->act[q->fr[i]] = 1;
+		else
+			q->fr[k++] = q->fr[i];
+	q->nf = k;
+	q->chol = 1;
+	for (i = 0; i < q->nf && q->chol; i++)
+		if (chol_append(q->L, q->n, i, q->H, q->fr, q->fr[i]) < 0)
+			q->chol = 0;
+	return 1;
+}
+
+/* The longest step towards the candidate that stays feasible; a variable that
+ * blocks it is bound. 1 when one blocked. */
+INLINE int qp_step(struct qp *q)
+{
+	double alpha = 1;
+	int block = -1, i, j;
+	for (i = 0; i < q->nf; i++) {
+		int v = q->fr[i];
+		if (q->x[v] + q->cand[v] < 0) {
+			double a = (q->x[v] + q->d[v]) / (q->d[v] - q->cand[v]);
+			if (a < alpha)
+				alpha = a, block = i;
+		}
+	}
+	for (j = 0; j < q->na; j++)
+		q->d[q->nz[j]] += alpha * (q->cand[q->nz[j]] - q->d[q->nz[j]]);
+	for (i = 0; i < q->nf; i++)
+		q->d[q->fr[i]] += alpha * (q->cand[q->fr[i]] - q->d[q->fr[i]]);
+	if (block < 0)
+		return 0;
+	int v = q->fr[block];
+	q->act[v] = 1;
+	q->d[v] = -q->x[v];
+	if (q->chol)
+		chol_delete(q->L, q->n, q->nf, block);
+	memmove(q->fr + block, q->fr + block + 1, (size_t)(q->nf - block - 1) * sizeof *q->fr);
+	q->nf--;
+	return 1;
+}
+
+/* At the feasible optimum of this face: release the worst bound with a negative
+ * multiplier. 0 when there is none: the optimum. */
+INLINE int qp_release(struct qp *q, double mu)
+{
+	int worst = -1, i, j, n = q->n;
+	double wl = -1e-14;
+	/* H d over d's nonzeros only, the free variables and the few bound ones that
+	 * left a positive value, by H's rows (it is symmetric) and in vector lanes:
+	 * each entry sums the same products in the same order */
+	memset(q->hd, 0, (size_t)n * sizeof *q->hd);
+	for (j = 0; j < q->nf; j++)
+		axpy_v4(q->hd, q->d[q->fr[j]], q->H + (size_t)q->fr[j] * n, n);
+	for (j = 0; j < q->na; j++)
+		axpy_v4(q->hd, q->d[q->nz[j]], q->H + (size_t)q->nz[j] * n, n);
+	for (i = 0; i < n; i++) {
+		double l;
+		if (!q->act[i])
+			continue;
+		l = q->g[i] + mu + q->hd[i];
+		if (l < wl)
+			wl = l, worst = i;
+	}
+	if (worst < 0)
+		return 0;
+	if (q->chol && chol_append(q->L, n, q->nf, q->H, q->fr, worst) < 0)
+		q->chol = 0;
+	q->act[worst] = 0;
+	q->fr[q->nf++] = worst;
+	return 1;
+}
+
+INLINE int simplex_qp_body(int n, const double *H, const double *g, const double *x, double *d, double *mu_out)
+{
+	struct qp q = {.n = n, .H = H, .g = g, .x = x, .d = d};
+	int it, ret = -1, bulk = 2;
+	qp_start(&q);
 	for (it = 0; it < 4 * n + 10; it++) {
-		double mu, c = 0, alpha = 1;
-		int block = -1;
-		if (!nf)
+		double mu;
+		if (!q.nf || qp_face(&q, &mu) < 0)
 			goto out;
-		/* KKT on the free set: H_FF d_F + mu 1 = -(g_F + H_FA d_A), 1.d_F = -1.d_A,
-		 * with d_A = -x_A */
-		/* d_A is nonzero only where a variable left a positive value, a few at most
-		 * (px lists the variables whose x is not zero) */
-		for (j = 0, na = 0; j < npx; j++)
-			if (act[px[j]])
-				nz[na++] = px[j], c += x[px[j]];
-		for (i = 0; i < nf; i++) {
-			const double *h = H + (size_t)fr[i] * n;
-			double acc = 0;
-			for (j = 0; j < na; j++)
-				acc += h[nz[j]] * x[nz[j]];
-			y[i] = acc - g[fr[i]], z[i] = 1;
-		}
-		if (chol) {
-			double sy = 0, sz = 0;
-			chol_solve2(L, n, nf, y, z, inv);
-			for (i = 0; i < nf; i++)
-				sy += y[i], sz += z[i];
-			mu = (sy - c) / sz;
-			for (i = 0; i < nf; i++)
-				y[i] -= mu * z[i];
-		} else {
-			if (!K)
-				K = xmalloc((size_t)(n + 1) * (n + 1) * sizeof *K);
-			if (kkt_lu(n, H, fr, nf, c, K, y, &mu) < 0)
-				goto out;
-		}
-		/* the candidate and the step live on the free set and nz: every other
-		 * variable is bound at zero with d = 0 */
-		for (j = 0; j < na; j++)
-			cand[nz[j]] = -x[nz[j]];
-		for (i = 0; i < nf; i++)
-			cand[fr[i]] = y[i];
-		/* From a start inside the simplex (every variable free), the first candidate
-		 * names most of the variables the face will bind; binding them one blocking
-		 * step at a time costs a solve each. Bind them all at once, still at d = 0 (a
-		 * feasible point for any working set), and let the method go on from there.
-		 * The candidate of the smaller set names most of the rest: a second round
-		 * (on the bench's MERL projections: 4% fewer QP iterations, 7% less time in
-		 * the QP; a third round gained nothing). */
-		if (bulk > 0 && nf > 8) {
-			int nb = 0, k = 0;
-			for (i = 0; i < nf; i++)
-				nb += x[fr[i]] + cand[fr[i]] < 0;
-			if (nb > 1 && nb < nf) {
-				for (i = 0; i < nf; i++)
-					if (x[fr[i]] + cand[fr[i]] < 0)
-						act[fr[i]] = 1;
-					else
-						fr[k++] = fr[i];
-				nf = k;
-				chol = 1;
-				for (i = 0; i < nf && chol; i++)
-					if (chol_append(L, n, i, H, fr, fr[i]) < 0)
-						chol = 0;
-				bulk--;
-				continue;
-			}
-		}
-		bulk = 0;
-		/* the longest step towards the candidate that stays feasible */
-		for (i = 0; i < nf; i++) {
-			int v = fr[i];
-			if (x[v] + cand[v] < 0) {
-				double a = (x[v] + d[v]) / (d[v] - cand[v]);
-				if (a < alpha)
-					alpha = a, block = i;
-			}
-		}
-		for (j = 0; j < na; j++)
-			d[nz[j]] += alpha * (cand[nz[j]] - d[nz[j]]);
-		for (i = 0; i < nf; i++)
-			d[fr[i]] += alpha * (cand[fr[i]] - d[fr[i]]);
-		if (block >= 0) {
-			int v = fr[block];
-			act[v] = 1;
-			d[v] = -x[v];
-			if (chol)
-				chol_delete(L, n, nf, block);
-			memmove(fr + block, fr + block + 1, (size_t)(nf - block - 1) * sizeof *fr);
-			nf--;
+		if (bulk > 0 && q.nf > 8 && qp_bind_bulk(&q)) {
+			bulk--;
 			continue;
 		}
-		/* feasible optimum of this face: release the worst bound with a negative
-		 * multiplier, if any */
-		{
-			int worst = -1;
-			double wl = -1e-14;
-			/* H d over d's nonzeros only, the free variables and the few bound ones
-			 * that left a positive value, by H's rows (it is symmetric) and in
-			 * vector lanes: each entry sums the same products in the same order */
-			memset(hd, 0, (size_t)n * sizeof *hd);
-			for (j = 0; j < nf; j++)
-				axpy_v4(hd, d[fr[j]], H + (size_t)fr[j] * n, n);
-			for (j = 0; j < na; j++)
-				axpy_v4(hd, d[nz[j]], H + (size_t)nz[j] * n, n);
-			for (i = 0; i < n; i++) {
-				double l;
-				if (!act[i])
-					continue;
-				l = g[i] + mu + hd[i];
-				if (l < wl)
-					wl = l, worst = i;
-			}
-			if (worst < 0) {
-				ret = it + 1;
-				if (mu_out)
-					*mu_out = mu;
-				goto out;
-			}
-			if (chol && chol_append(L, n, nf, H, fr, worst) < 0)
-				chol = 0;
-			act[worst] = 0;
-			fr[nf++] = worst;
+		bulk = 0;
+		if (qp_step(&q))
+			continue;
+		if (!qp_release(&q, mu)) {
+			ret = it + 1;
+			if (mu_out)
+				*mu_out = mu;
+			goto out;
 		}
 	}
 	ret = it;
 out:
-	free(L);
-	free(K);
+	free(q.L);
+	free(q.K);
 	return ret;
 }
 FMA_VARIANTS_RET(int, simplex_qp, (int n, const double *H, const double *g, const double *x, double *d, double *mu),
