@@ -94,7 +94,7 @@ $(BINS): $(OUT)/%: bin/%.c $(BUILD)/gen/%.usage.h $(BUILD)/libappfab.a | $(OIIOS
 san: $(SETUP) $(LIBCXX:lib/%.cc=build/lib/%.o) build/appfab-oiio.so
 	$(MAKE) BUILD=build/san OUT=build/san/bin OPT=-O1 SETUP=$(SETUP) CXXOBJDIR=build \
 		SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
-		build/san/bin/afs-info $(PROGS:%=build/san/bin/%) build/san/tests/unit
+		build/san/bin/afs-info $(PROGS:%=build/san/bin/%) build/san/tests/unit $(TOOLSRC:tests/tools/%.c=build/san/tests/%)
 
 UNITSRC = $(sort $(wildcard tests/unit/*.c))
 # Check forks a process per test: OpenImageIO's logging library (log4cplus) hangs
@@ -104,6 +104,13 @@ $(BUILD)/tests/unit: $(UNITSRC) $(BUILD)/libappfab.a
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -o $@ $(UNITSRC) $(LDFLAGS) $(BUILD)/libappfab.a \
 		$(UNITLIBS)
+
+# helpers the tests run on the library itself (tests/tools/NAME.c)
+TOOLSRC = $(sort $(wildcard tests/tools/*.c))
+TOOLS = $(TOOLSRC:tests/tools/%.c=$(BUILD)/tests/%)
+$(TOOLS): $(BUILD)/tests/%: tests/tools/%.c $(BUILD)/libappfab.a
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -o $@ $< $(LDFLAGS) $(BUILD)/libappfab.a $(LDLIBS)
 
 # make test: unit tests (Check, as TAP) and program tests (numbered shell scripts,
 # TAP), run by one prove over two passes: the plain build (tests/NNNN-*.sh) and the
@@ -136,7 +143,7 @@ $(SANTESTS): build/san/tests/%: tests/% Makefile
 	@mkdir -p $(@D)
 	printf '#!/bin/sh\n# %s on the sanitizer build (written by make test)\nAPPFAB_BIN=%s APPFAB_BUILD=%s ASAN_OPTIONS=detect_leaks=0 exec sh %s\n' \
 		'$<' '$(CURDIR)/build/san/bin' '$(CURDIR)/build/san' '$(CURDIR)/$<' > $@
-test: all $(BUILD)/tests/unit san data $(BENCHES) $(SANTESTS)
+test: all $(BUILD)/tests/unit $(TOOLS) san data $(BENCHES) $(SANTESTS)
 	OMP_WAIT_POLICY=passive APPFAB_BIN=$(CURDIR)/$(OUT) APPFAB_BUILD=$(CURDIR)/$(BUILD) prove --timer -j4 $(TESTS)
 
 BENCHSRC = $(sort $(wildcard tests/bench/*.c))

@@ -157,4 +157,28 @@ is "$?:$(made "$T/r4.log"):$([ -e "$R/tiles" ] && echo tiles left || echo no til
 err=$(sh "$TOP/pipelines/tiled-print.sh" --tile 8 --method cluster "$M" "$T/cl" 2>&1 | head -n 1)
 is "$err" "tiled-print: warning: --method cluster with --halo 0: each tile is mapped alone, so it differs from the whole print at its seams; give --halo 16 or more" \
 	"cluster tiles without a halo: a warning"
+# The plainest PNG, PNM and PFM files are read without OpenImageIO
+# (lib/common/image_native.c): each pixel the same float as OpenImageIO gives
+# (APPFAB_IMAGE_NATIVE=0 sends every file to it), whole and in bands of rows, and
+# OpenImageIO not loaded. Files with anything more (gAMA, sRGB, a palette, 1 bit,
+# 16-bit PNM, a PFM scale of 2) or a fault (a bad CRC, cut short) go to it, and its
+# messages with them.
+I=$T/images
+mkdir "$I"
+: "${APPFAB_BUILD:=$TOP/build}"
+$PY "$TOP/tests/mkimages.py" "$I" 23 17
+for f in "$I"/*; do
+	name=${f##*/}
+	got=$("$APPFAB_BUILD/tests/imgdump" "$f" 2>&1)
+	st=$?
+	want=$(APPFAB_IMAGE_NATIVE=0 "$APPFAB_BUILD/tests/imgdump" "$f" 2>&1)
+	wst=$?
+	case $name in
+	n-*) how="OpenImageIO not loaded" ;;
+	*-badcrc.png | *-short.png) how="" ;;
+	*) how="OpenImageIO loaded" ;;
+	esac
+	[ -n "$how" ] && want=$(printf '%s\n' "$want" | sed '$d'; echo "$how")
+	is "$st:$got" "$wst:$want" "$name: the pixels OpenImageIO gives, ${how:-and its refusal}"
+done
 done_testing

@@ -38,7 +38,7 @@ int oiio_image_write(const char *path, int w, int h, int nch, const float *px, i
 	return 0;
 }
 
-struct image_in {
+struct oiio_in {
 	// an image in memory (embedded in a glTF file) is read through this proxy,
 	// which must outlive the reader: members are destroyed in reverse order
 	std::unique_ptr<Filesystem::IOMemReader> mem;
@@ -111,7 +111,7 @@ int oiio_image_read_icc(const char *path, int *w, int *h, int *nch, float **px, 
 }
 
 
-static struct image_in *in_open(const char *path, std::unique_ptr<Filesystem::IOMemReader> mem, int *w, int *h,
+static struct oiio_in *in_open(const char *path, std::unique_ptr<Filesystem::IOMemReader> mem, int *w, int *h,
                                  int *nch, int *floating, char *err, size_t errlen)
 {
 	auto in = open_straight(path, mem.get());
@@ -123,20 +123,20 @@ static struct image_in *in_open(const char *path, std::unique_ptr<Filesystem::IO
 	*w = spec.width, *h = spec.height, *nch = spec.nchannels;
 	if (floating)
 		*floating = spec.format.is_floating_point();
-	image_in *im = new image_in;
+	oiio_in *im = new oiio_in;
 	im->nch = spec.nchannels;
 	im->mem = std::move(mem);
 	im->in = std::move(in);
 	return im;
 }
 
-struct image_in *oiio_image_in_open(const char *path, int *w, int *h, int *nch, int *floating, char *err,
+struct oiio_in *oiio_image_in_open(const char *path, int *w, int *h, int *nch, int *floating, char *err,
                                     size_t errlen)
 {
 	return in_open(path, nullptr, w, h, nch, floating, err, errlen);
 }
 
-struct image_in *oiio_image_in_open_mem(const unsigned char *bytes, size_t len, const char *ext, int *w, int *h,
+struct oiio_in *oiio_image_in_open_mem(const unsigned char *bytes, size_t len, const char *ext, int *w, int *h,
                                         int *nch, int *floating, char *err, size_t errlen)
 {
 	std::string name = std::string("embedded.") + ext;
@@ -168,7 +168,7 @@ int oiio_image_reads_extension(const char *ext)
 	return 0;
 }
 
-int oiio_image_in_rows(struct image_in *im, int y0, int y1, float *px, char *err, size_t errlen)
+int oiio_image_in_rows(struct oiio_in *im, int y0, int y1, float *px, char *err, size_t errlen)
 {
 	if (!im->in->read_scanlines(0, 0, y0, y1, 0, 0, im->nch, TypeDesc::FLOAT, px)) {
 		std::string why = im->in->geterror();
@@ -179,12 +179,12 @@ int oiio_image_in_rows(struct image_in *im, int y0, int y1, float *px, char *err
 	return 0;
 }
 
-unsigned char *oiio_image_in_icc(const struct image_in *im, size_t *len)
+unsigned char *oiio_image_in_icc(const struct oiio_in *im, size_t *len)
 {
 	return spec_icc(im->in->spec(), len);
 }
 
-int oiio_image_in_chromaticities(const struct image_in *im, float c[8])
+int oiio_image_in_chromaticities(const struct oiio_in *im, float c[8])
 {
 	const ParamValue *p = im->in->spec().find_attribute("chromaticities");
 	if (!p || p->type() != TypeDesc(TypeDesc::FLOAT, 8))
@@ -193,7 +193,7 @@ int oiio_image_in_chromaticities(const struct image_in *im, float c[8])
 	return 1;
 }
 
-void oiio_image_in_close(struct image_in *im)
+void oiio_image_in_close(struct oiio_in *im)
 {
 	if (im)
 		im->in->close();

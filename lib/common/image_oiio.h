@@ -17,16 +17,16 @@ APPFAB_OIIO_API int oiio_image_write(const char *path, int w, int h, int nch, co
                                      size_t errlen);
 APPFAB_OIIO_API int oiio_image_read_icc(const char *path, int *w, int *h, int *nch, float **px, int *floating,
                                         unsigned char **icc, size_t *icclen, char *err, size_t errlen);
-APPFAB_OIIO_API struct image_in *oiio_image_in_open(const char *path, int *w, int *h, int *nch, int *floating,
+APPFAB_OIIO_API struct oiio_in *oiio_image_in_open(const char *path, int *w, int *h, int *nch, int *floating,
                                                     char *err, size_t errlen);
-APPFAB_OIIO_API struct image_in *oiio_image_in_open_mem(const unsigned char *bytes, size_t len, const char *ext,
+APPFAB_OIIO_API struct oiio_in *oiio_image_in_open_mem(const unsigned char *bytes, size_t len, const char *ext,
                                                         int *w, int *h, int *nch, int *floating, char *err,
                                                         size_t errlen);
 APPFAB_OIIO_API int oiio_image_reads_extension(const char *ext);
-APPFAB_OIIO_API int oiio_image_in_rows(struct image_in *im, int y0, int y1, float *px, char *err, size_t errlen);
-APPFAB_OIIO_API unsigned char *oiio_image_in_icc(const struct image_in *im, size_t *len);
-APPFAB_OIIO_API int oiio_image_in_chromaticities(const struct image_in *im, float c[8]);
-APPFAB_OIIO_API void oiio_image_in_close(struct image_in *im);
+APPFAB_OIIO_API int oiio_image_in_rows(struct oiio_in *im, int y0, int y1, float *px, char *err, size_t errlen);
+APPFAB_OIIO_API unsigned char *oiio_image_in_icc(const struct oiio_in *im, size_t *len);
+APPFAB_OIIO_API int oiio_image_in_chromaticities(const struct oiio_in *im, float c[8]);
+APPFAB_OIIO_API void oiio_image_in_close(struct oiio_in *im);
 APPFAB_OIIO_API struct image_out *oiio_image_out_open(const char *path, int w, int h, int nch, int bits, double dpi,
                                                       char *err, size_t errlen);
 APPFAB_OIIO_API int oiio_image_out_row(struct image_out *o, const float *row, char *err, size_t errlen);

@@ -2,7 +2,9 @@
  * appfab-oiio.so, which is opened on the first call. A program that reads or writes
  * no image then never loads OpenImageIO and the libraries under it (some 260 on
  * Debian 12: 0.32 s of page faults and relocations at every start, and log4cplus's
- * threads, which hang a forked child at exit).
+ * threads, which hang a forked child at exit). The plainest PNG, PNM and PFM files
+ * are read without it (lib/common/image_native.c), and a maps folder is scanned
+ * without it for the formats every build of it reads.
  *
  * The object is looked for beside the program as installed (BIN/../lib/appfab/),
  * then in the build tree that made this library, then under the PREFIX it was
@@ -15,6 +17,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "image_native.h"
 #include "image_oiio.h"
 
 #ifndef APPFAB_OIIO_BUILT
@@ -108,9 +111,37 @@ int image_write(const char *path, int w, int h, int nch, const float *px, int bi
 	return ready(err, errlen) ? -1 : f.write(path, w, h, nch, px, bits, err, errlen);
 }
 
+/* a file native_in_open takes, or OpenImageIO's reader */
+struct image_in {
+	struct native_in *nat;
+	struct oiio_in *o;
+};
+
+/* the whole image through the native reader; 0, or -1 to ask OpenImageIO */
+static int native_read(const char *path, int *w, int *h, int *nch, float **px, int *floating)
+{
+	struct native_in *n = native_in_open(path, w, h, nch, floating);
+	if (!n)
+		return -1;
+	*px = malloc((size_t)*w * *h * *nch * sizeof **px);
+	if (!*px || native_in_rows(n, 0, *h, *px) < 0) {
+		free(*px);
+		native_in_close(n);
+		return -1;
+	}
+	native_in_close(n);
+	return 0;
+}
+
 int image_read_icc(const char *path, int *w, int *h, int *nch, float **px, int *floating, unsigned char **icc,
                    size_t *icclen, char *err, size_t errlen)
 {
+	if (native_read(path, w, h, nch, px, floating) == 0) {
+		/* the native reader takes no file that carries a profile */
+		if (icc)
+			*icc = NULL, *icclen = 0;
+		return 0;
+	}
 	return ready(err, errlen) ? -1 : f.read_icc(path, w, h, nch, px, floating, icc, icclen, err, errlen);
 }
 
@@ -125,44 +156,82 @@ int image_read(const char *path, int *w, int *h, int *nch, float **px, char *err
 	return image_read_typed(path, w, h, nch, px, NULL, err, errlen);
 }
 
+static struct image_in *wrap(struct native_in *nat, struct oiio_in *o, char *err, size_t errlen)
+{
+	struct image_in *im;
+	if (!nat && !o)
+		return NULL;
+	if (!(im = malloc(sizeof *im))) {
+		native_in_close(nat);
+		if (o)
+			f.in_close(o);
+		snprintf(err, errlen, "out of memory");
+		return NULL;
+	}
+	im->nat = nat, im->o = o;
+	return im;
+}
+
 struct image_in *image_in_open(const char *path, int *w, int *h, int *nch, int *floating, char *err,
                                size_t errlen)
 {
-	return ready(err, errlen) ? NULL : f.in_open(path, w, h, nch, floating, err, errlen);
+	struct native_in *n = native_in_open(path, w, h, nch, floating);
+	if (n)
+		return wrap(n, NULL, err, errlen);
+	return ready(err, errlen) ? NULL : wrap(NULL, f.in_open(path, w, h, nch, floating, err, errlen), err, errlen);
 }
 
 struct image_in *image_in_open_mem(const unsigned char *bytes, size_t len, const char *ext, int *w, int *h, int *nch,
                                    int *floating, char *err, size_t errlen)
 {
-	return ready(err, errlen) ? NULL : f.in_open_mem(bytes, len, ext, w, h, nch, floating, err, errlen);
+	return ready(err, errlen) ? NULL
+	                          : wrap(NULL, f.in_open_mem(bytes, len, ext, w, h, nch, floating, err, errlen), err,
+	                                 errlen);
 }
 
 int image_reads_extension(const char *ext)
 {
+	if (native_reads_extension(ext))
+		return 1;
 	pthread_once(&once, load);
 	return f.reads_extension ? f.reads_extension(ext) : 0;
 }
 
-/* the rest take what an open returned, so the object is loaded */
+/* the rest take what an open returned: a native reader, or OpenImageIO loaded */
 int image_in_rows(struct image_in *im, int y0, int y1, float *px, char *err, size_t errlen)
 {
-	return f.in_rows(im, y0, y1, px, err, errlen);
+	if (im->nat) {
+		if (native_in_rows(im->nat, y0, y1, px) == 0)
+			return 0;
+		snprintf(err, errlen, "cannot read image: its pixels are truncated or corrupt (rows %d to %d)", y0, y1 - 1);
+		return -1;
+	}
+	return f.in_rows(im->o, y0, y1, px, err, errlen);
 }
 
 unsigned char *image_in_icc(const struct image_in *im, size_t *len)
 {
-	return f.in_icc(im, len);
+	if (im->nat) {
+		*len = 0;
+		return NULL;
+	}
+	return f.in_icc(im->o, len);
 }
 
 int image_in_chromaticities(const struct image_in *im, float c[8])
 {
-	return f.in_chromaticities(im, c);
+	return im->nat ? 0 : f.in_chromaticities(im->o, c);
 }
 
 void image_in_close(struct image_in *im)
 {
-	if (im)
-		f.in_close(im);
+	if (!im)
+		return;
+	if (im->nat)
+		native_in_close(im->nat);
+	else
+		f.in_close(im->o);
+	free(im);
 }
 
 struct image_out *image_out_open(const char *path, int w, int h, int nch, int bits, double dpi, char *err,

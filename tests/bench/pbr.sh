@@ -32,3 +32,14 @@ s=$(cat "$t/clip")
 echo "pbr_clip_${C}x${C}_22inks $s s"
 awk -v s="$s" -v C=$C 'BEGIN { printf "pbr_clip_throughput %.3f MP/min\n", C * C / 1e6 / s * 60 }'
 afs-dump -f 3 "$t/p.afs" | awk 'NR > 1 { e += $3; k++ } END { printf "pbr_clip_mean_error %.2f delta_e\n", e / k }'
+# a tile's maps read natively against through OpenImageIO (APPFAB_IMAGE_NATIVE=0):
+# pbr-svbrdf on the 128 x 128 set, the whole command, most of it OpenImageIO's load
+# when that reads them. Median of 5 runs each, side by side.
+for how in native oiio; do
+	for i in 1 2 3 4 5; do
+		[ $how = oiio ] && export APPFAB_IMAGE_NATIVE=0 || unset APPFAB_IMAGE_NATIVE
+		/usr/bin/time -f '%e' pbr-svbrdf -q --maps "$t/crop" -o "$t/c-$how.afs" 2>&1
+	done | med | awk -v n="pbr_svbrdf_${C}x${C}_maps_read_$how" '{ print n, $1, "s" }'
+done
+unset APPFAB_IMAGE_NATIVE
+cmp -s "$t/c-native.afs" "$t/c-oiio.afs" || { echo "pbr.sh: the native read and OpenImageIO's give different svBRDFs" >&2; exit 1; }
