@@ -90,9 +90,11 @@ $(BINS): $(OUT)/%: bin/%.c $(BUILD)/gen/%.usage.h $(BUILD)/libappfab.a | $(OIIOS
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -include $(BUILD)/gen/$*.usage.h -o $@ $< $(LDFLAGS) $(BUILD)/libappfab.a $(LDLIBS)
 
-# The sanitizer build: the same programs with ASan and UBSan, in build/san/bin.
+# The sanitizer build: the same programs with ASan and UBSan, in build/san/bin, at
+# -O2 as the plain build (at -O1 single commands took some 20% longer: tests/0075's
+# cluster 1.52 s against 1.30 s).
 san: $(SETUP) $(LIBCXX:lib/%.cc=build/lib/%.o) build/appfab-oiio.so
-	$(MAKE) BUILD=build/san OUT=build/san/bin OPT=-O1 SETUP=$(SETUP) CXXOBJDIR=build \
+	$(MAKE) BUILD=build/san OUT=build/san/bin OPT=-O2 SETUP=$(SETUP) CXXOBJDIR=build \
 		SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
 		build/san/bin/afs-info $(PROGS:%=build/san/bin/%) build/san/tests/unit $(TOOLSRC:tests/tools/%.c=build/san/tests/%)
 
