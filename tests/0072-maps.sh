@@ -162,7 +162,7 @@ is "$err" "tiled-print: warning: --method cluster with --halo 0: each tile is ma
 # (APPFAB_IMAGE_NATIVE=0 sends every file to it), whole and in bands of rows, and
 # OpenImageIO not loaded. Files with anything more (gAMA, sRGB, a palette, 1 bit,
 # 16-bit PNM, a PFM scale of 2) or a fault (a bad CRC, cut short) go to it, and its
-# messages with them.
+# messages with them, also a fault found only when the rows are read.
 I=$T/images
 mkdir "$I"
 : "${APPFAB_BUILD:=$TOP/build}"
@@ -175,10 +175,10 @@ for f in "$I"/*; do
 	wst=$?
 	case $name in
 	n-*) how="OpenImageIO not loaded" ;;
-	*-badcrc.png | *-short.png) how="" ;;
 	*) how="OpenImageIO loaded" ;;
 	esac
-	[ -n "$how" ] && want=$(printf '%s\n' "$want" | sed '$d'; echo "$how")
-	is "$st:$got" "$wst:$want" "$name: the pixels OpenImageIO gives, ${how:-and its refusal}"
+	want=$(printf '%s\n' "$want" | sed '$d'; echo "$how")
+	case $name in *-badcrc.png | *-idatcrc.png | *-short.png) how="its refusals, by rows and whole" ;; esac
+	is "$st:$got" "$wst:$want" "$name: the pixels OpenImageIO gives, $how"
 done
 done_testing

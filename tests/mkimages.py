@@ -3,7 +3,7 @@
 through OpenImageIO), a seeded noise in every one. PNG in every depth and colour
 type the native reader takes, each of PNG's five row filters, its rows split over
 IDAT chunks (one of them empty), and PNGs it leaves to OpenImageIO (gAMA, sRGB,
-palette, interlaced, 1-bit, a bad CRC, cut short); binary PGM and PPM of 8 and 16
+palette, interlaced, 1-bit, a bad CRC at the start or in the last rows, cut short); binary PGM and PPM of 8 and 16
 bits with a comment; PFM grey and RGB in both byte orders."""
 import random
 import struct
@@ -66,6 +66,10 @@ def png(name, ctype, depth, pick=lambda y: y % 5, extra=b"", split=3, interlace=
     data = b"\x89PNG\r\n\x1a\n" + body
     if corrupt == "crc":
         data = data[:40] + bytes([data[40] ^ 1]) + data[41:]
+    elif corrupt == "idat":
+        # a byte of the last rows' compressed data: seen only when they are read
+        k = len(data) - 20
+        data = data[:k] + bytes([data[k] ^ 0x55]) + data[k + 1 :]
     elif corrupt == "short":
         data = data[: len(data) * 2 // 3]
     with open(f"{out}/{name}.png", "wb") as f:
@@ -84,6 +88,7 @@ png("o-palette", 3, 8)
 png("o-1bit", 0, 1)
 png("o-badcrc", 2, 8, corrupt="crc")
 png("o-short", 2, 8, corrupt="short")
+png("o-idatcrc", 2, 8, corrupt="idat")
 
 
 def pnm(name, magic, nch, maxval):

@@ -3,10 +3,14 @@
  * more than reading a texture tile takes; a tiled job starts a reader per tile.
  * Only files whose every byte this reader understands are taken: a PNG of 8 or 16
  * bits, grey, grey-alpha, RGB or RGBA, not interlaced, with no chunk that could
- * change its pixels or carry a profile (gAMA, cHRM, sRGB, iCCP, sBIT, tRNS...); a
- * binary PGM or PPM of maxval 255; a PFM of scale 1 or -1. Anything else, and any file
- * that fails a check (a CRC, its length, its compressed rows), goes to OpenImageIO
- * as before, so the messages for bad files stay OpenImageIO's. The pixels are
+ * change its pixels or carry a profile (gAMA, cHRM, sRGB, iCCP, sBIT, tRNS...)
+ * before its first IDAT, where the format puts them; a
+ * binary PGM or PPM of maxval 255; a PFM of scale 1 or -1. Anything else goes to
+ * OpenImageIO as before; so does a file that fails a check (a CRC, its length, its
+ * compressed rows) at open or later, when its rows are read (image_oiio_load.c
+ * reads them again through OpenImageIO), so the messages for bad files stay
+ * OpenImageIO's. A file is read once, as far as its rows are asked for: a tile
+ * of a large texture does not inflate the rows below it. The pixels are
  * OpenImageIO's to the bit: integers scaled by float(v) * (1 / max), as its
  * convert_type does; PFM rows top first. */
 #include <math.h>
@@ -32,6 +36,7 @@ struct native_in {
 	z_stream z;
 	int zok;
 	unsigned long idat_left;
+	uint32_t idat_crc;      /* the CRC of the IDAT read now, so far */
 	unsigned char *prev, *cur, in[1 << 15];
 };
 
@@ -51,28 +56,25 @@ static int png_chunk_ok(const unsigned char *t)
 	return 0;
 }
 
-/* The chunks from IHDR to IEND: every CRC right, every type one png_chunk_ok
- * takes, the IDATs together. 0 and the image's shape, or -1. */
+/* The chunks from IHDR to the first IDAT, where every chunk that changes the
+ * pixels or carries a profile must stand: each CRC right, each type one
+ * png_chunk_ok takes. 0 and the image's shape, or -1. The IDATs' CRCs are checked
+ * as they are read (png_feed). */
 static int png_scan(struct native_in *n)
 {
 	unsigned char hd[8], buf[1 << 15];
-	int seen_idat = 0, idat_done = 0;
 	for (int k = 0;; k++) {
 		long at = ftell(n->fp);
 		if (fread(hd, 1, 8, n->fp) != 8)
 			return -1;
 		uint32_t len = be32(hd), crc = (uint32_t)crc32(0, hd + 4, 4), left = len;
-		int ihdr = !memcmp(hd + 4, "IHDR", 4), idat = !memcmp(hd + 4, "IDAT", 4), iend = !memcmp(hd + 4, "IEND", 4);
-		if (len > 0x7fffffffu || !png_chunk_ok(hd + 4) || (k == 0) != ihdr || (ihdr && len != 13))
+		int ihdr = !memcmp(hd + 4, "IHDR", 4);
+		if (len > 0x7fffffffu || !png_chunk_ok(hd + 4) || (k == 0) != ihdr || (ihdr && len != 13) ||
+		    !memcmp(hd + 4, "IEND", 4))
 			return -1;
-		if (idat) {
-			if (idat_done)
-				return -1;
-			if (!seen_idat)
-				n->data_at = at;
-			seen_idat = 1;
-		} else if (seen_idat) {
-			idat_done = 1;
+		if (!memcmp(hd + 4, "IDAT", 4)) {
+			n->data_at = at;
+			return 0;
 		}
 		while (left > 0) {
 			size_t m = left < sizeof buf ? left : sizeof buf;
@@ -91,9 +93,6 @@ static int png_scan(struct native_in *n)
 				return -1;
 			n->w = (int)be32(buf), n->h = (int)be32(buf + 4), n->bits = buf[8], n->nch = nch;
 		}
-		/* what follows IEND, libpng leaves unread */
-		if (iend)
-			return seen_idat && len == 0 ? 0 : -1;
 	}
 }
 
@@ -106,16 +105,17 @@ static int png_feed(struct native_in *n)
 			return -1;
 		if (memcmp(hd + 4, "IDAT", 4))
 			return 0;
-		/* an empty IDAT: past its CRC to the next */
-		if ((n->idat_left = be32(hd)) == 0 && fseek(n->fp, 4, SEEK_CUR) != 0)
+		n->idat_crc = (uint32_t)crc32(0, hd + 4, 4);
+		/* an empty IDAT: its CRC, then the next */
+		if ((n->idat_left = be32(hd)) == 0 && (fread(hd, 1, 4, n->fp) != 4 || be32(hd) != n->idat_crc))
 			return -1;
 	}
 	size_t k = n->idat_left < sizeof n->in ? n->idat_left : sizeof n->in;
 	if (fread(n->in, 1, k, n->fp) != k)
 		return -1;
 	n->idat_left -= k;
-	/* the CRC after the chunk's data: png_scan checked it */
-	if (n->idat_left == 0 && fseek(n->fp, 4, SEEK_CUR) != 0)
+	n->idat_crc = (uint32_t)crc32(n->idat_crc, n->in, (uInt)k);
+	if (n->idat_left == 0 && (fread(hd, 1, 4, n->fp) != 4 || be32(hd) != n->idat_crc))
 		return -1;
 	n->z.next_in = n->in, n->z.avail_in = (uInt)k;
 	return 1;
@@ -182,28 +182,12 @@ static int png_start(struct native_in *n)
 	return n->zok && fseek(n->fp, n->data_at, SEEK_SET) == 0 ? 0 : -1;
 }
 
-/* Every row inflated once, and the stream ending with the last: the file is whole
- * before a row is handed out, as OpenImageIO's reader would find it */
-static int png_check(struct native_in *n)
+/* the row buffers, and the stream at its first row */
+static int png_prepare(struct native_in *n)
 {
 	n->rowbytes = (size_t)n->w * n->nch * n->bits / 8;
 	n->prev = calloc(n->rowbytes + 1, 1), n->cur = calloc(n->rowbytes + 1, 1);
-	if (!n->prev || !n->cur || png_start(n) < 0)
-		return -1;
-	for (int y = 0; y < n->h; y++)
-		if (png_row(n) < 0)
-			return -1;
-	/* the stream ends with the last row (inflate says so again once it has), and
-	 * no IDAT follows */
-	unsigned char extra;
-	int st;
-	n->z.next_out = &extra, n->z.avail_out = 1;
-	while ((st = inflate(&n->z, Z_NO_FLUSH)) != Z_STREAM_END)
-		if ((st != Z_OK && st != Z_BUF_ERROR) || n->z.avail_out != 1 || n->z.avail_in != 0 || png_feed(n) <= 0)
-			return -1;
-	if (n->z.avail_out != 1 || n->z.avail_in != 0 || n->idat_left != 0 || png_feed(n) != 0)
-		return -1;
-	return png_start(n);
+	return n->prev && n->cur ? png_start(n) : -1;
 }
 
 /* a PNM or PFM header's next number token, after whitespace and (PNM) comments */
@@ -294,7 +278,7 @@ struct native_in *native_in_open(const char *path, int *w, int *h, int *nch, int
 		return NULL;
 	}
 	n->fp = fp, n->kind = k;
-	ok = k == NAT_PNG ? png_scan(n) == 0 && png_check(n) == 0 : pnm_scan(n, m) == 0 &&
+	ok = k == NAT_PNG ? png_scan(n) == 0 && png_prepare(n) == 0 : pnm_scan(n, m) == 0 &&
 	     fseek(n->fp, n->data_at, SEEK_SET) == 0;
 	if (!ok) {
 		native_in_close(n);

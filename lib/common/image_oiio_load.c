@@ -115,6 +115,7 @@ int image_write(const char *path, int w, int h, int nch, const float *px, int bi
 struct image_in {
 	struct native_in *nat;
 	struct oiio_in *o;
+	char *path;             /* a native reader's file, for OpenImageIO to take over */
 };
 
 /* the whole image through the native reader; 0, or -1 to ask OpenImageIO */
@@ -156,19 +157,22 @@ int image_read(const char *path, int *w, int *h, int *nch, float **px, char *err
 	return image_read_typed(path, w, h, nch, px, NULL, err, errlen);
 }
 
-static struct image_in *wrap(struct native_in *nat, struct oiio_in *o, char *err, size_t errlen)
+static struct image_in *wrap(struct native_in *nat, struct oiio_in *o, const char *path, char *err, size_t errlen)
 {
 	struct image_in *im;
 	if (!nat && !o)
 		return NULL;
-	if (!(im = malloc(sizeof *im))) {
+	if (!(im = malloc(sizeof *im)) || (nat && !(im->path = strdup(path)))) {
 		native_in_close(nat);
 		if (o)
 			f.in_close(o);
+		free(im);
 		snprintf(err, errlen, "out of memory");
 		return NULL;
 	}
 	im->nat = nat, im->o = o;
+	if (!nat)
+		im->path = NULL;
 	return im;
 }
 
@@ -177,16 +181,17 @@ struct image_in *image_in_open(const char *path, int *w, int *h, int *nch, int *
 {
 	struct native_in *n = native_in_open(path, w, h, nch, floating);
 	if (n)
-		return wrap(n, NULL, err, errlen);
-	return ready(err, errlen) ? NULL : wrap(NULL, f.in_open(path, w, h, nch, floating, err, errlen), err, errlen);
+		return wrap(n, NULL, path, err, errlen);
+	return ready(err, errlen) ? NULL
+	                          : wrap(NULL, f.in_open(path, w, h, nch, floating, err, errlen), NULL, err, errlen);
 }
 
 struct image_in *image_in_open_mem(const unsigned char *bytes, size_t len, const char *ext, int *w, int *h, int *nch,
                                    int *floating, char *err, size_t errlen)
 {
 	return ready(err, errlen) ? NULL
-	                          : wrap(NULL, f.in_open_mem(bytes, len, ext, w, h, nch, floating, err, errlen), err,
-	                                 errlen);
+	                          : wrap(NULL, f.in_open_mem(bytes, len, ext, w, h, nch, floating, err, errlen), NULL,
+	                                 err, errlen);
 }
 
 int image_reads_extension(const char *ext)
@@ -201,10 +206,16 @@ int image_reads_extension(const char *ext)
 int image_in_rows(struct image_in *im, int y0, int y1, float *px, char *err, size_t errlen)
 {
 	if (im->nat) {
+		int w, h, nch;
 		if (native_in_rows(im->nat, y0, y1, px) == 0)
 			return 0;
-		snprintf(err, errlen, "cannot read image: its pixels are truncated or corrupt (rows %d to %d)", y0, y1 - 1);
-		return -1;
+		/* a fault the open could not see (a bad CRC, a stream cut short): the file
+		 * goes to OpenImageIO from its start, which reads or refuses it in its own
+		 * words */
+		native_in_close(im->nat);
+		im->nat = NULL;
+		if (ready(err, errlen) || !(im->o = f.in_open(im->path, &w, &h, &nch, NULL, err, errlen)))
+			return -1;
 	}
 	return f.in_rows(im->o, y0, y1, px, err, errlen);
 }
@@ -227,10 +238,10 @@ void image_in_close(struct image_in *im)
 {
 	if (!im)
 		return;
-	if (im->nat)
-		native_in_close(im->nat);
-	else
+	native_in_close(im->nat);
+	if (im->o)
 		f.in_close(im->o);
+	free(im->path);
 	free(im);
 }
 
