@@ -379,4 +379,19 @@ ok $? "--allow-narrow: the print is made"
 like "$err" "1 section is narrower than the printer's resolution of 0.1 mm \\(the thinnest 0.0326 mm, at \\(38.91, 13.20, 0.06\\) mm\\): it will not print as a core$" \
 	"the narrow section counted and placed"
 is "$(afs-info "$T/h40n.afs" | sed -n 's/^  meta fibres.left_out_crammed=//p')" 0 "and no fibre left out for it"
+
+# On the same height field at 1,000 fibres a few ends cannot be cut directly; the
+# corefinement takes them on the faces near them alone. The cladding is the solid
+# CGAL's corefinement of the whole makes, and closed. The two differ by 2.5e-7 of
+# the volume (1.3e-3 mm^3), as the direct cut and the whole corefinement did
+# before the local one: a core end done wrong would be some 0.5 mm^3.
+mesh-fibers -q --fibres 1000 --cladding-stl "$T/h40c.stl" -o "$T/h40c.afs" "$T/h40.afs"
+mesh-fibers -q --corefine --fibres 1000 --cladding-stl "$T/h40cc.stl" -o "$T/h40cc.afs" "$T/h40.afs"
+set -- $(afs-info "$T/h40c.afs" | sed -n 's/^  meta cladding.\(ends_cut\|volume_mm3\)=//p') \
+	$(afs-info "$T/h40cc.afs" | sed -n 's/^  meta cladding.volume_mm3=//p')
+conn=$($F count "$T/h40c.afs" | cut -d ' ' -f 2)
+lt "$1" "$((2 * conn - 5))"; ok $? "some ends left to the corefinement: $1 of $((2 * conn)) cut directly"
+lt "$(awk -v a="$2" -v b="$3" 'BEGIN { d = a - b; print (d < 0 ? -d : d) / b }')" 5e-7
+ok $? "and the cladding's volume is the whole corefinement's to 5e-7 ($2, $3 mm^3)"
+like "$(admesh "$T/h40c.stl" 2>&1 | grep 'Total disconnected facets')" ': +0 +0$' "admesh: that cladding has no open edges"
 done_testing

@@ -304,9 +304,11 @@ static void face_coords(const struct trimesh *m, long f, double *x)
  * neighbours and theirs: here every tube whose box comes near, through the same
  * groups and capsules. */
 /* Whether a middle stretch of one tube meets another tube (at: a corner of the
- * first face that does); with who, every pair of tubes that meet, each once. */
+ * first face that does); with who, every pair of tubes that meet, each once. With
+ * ends, whether what is left, the end segments and caps, meet each other's: the
+ * two calls test every tube against every other. */
 static int stretches_meet(const struct trimesh *b, const std::vector<tube> &tu, double at[3],
-                          std::vector<std::pair<int, int>> *who = nullptr)
+                          std::vector<std::pair<int, int>> *who = nullptr, bool ends = false)
 {
 	std::vector<tube_chunk> ch;
 	std::vector<IBox> mid, all;
@@ -322,8 +324,10 @@ static int stretches_meet(const struct trimesh *b, const std::vector<tube> &tu, 
 			long centre = t.v0 + 6L * t.nk + (s == t.nk);
 			IBox box(s + 1 < t.nk ? rings_box(b, t, s, 2) : rings_box(b, t, ring, 1) + point_box(b->v + 3 * centre),
 			         (long)(k0 + s));
-			all.push_back(box);
-			if (t.s2 && s >= t.s1 && s < t.s2)
+			bool middle = t.s2 && s >= t.s1 && s < t.s2;
+			if (!ends || !middle)
+				all.push_back(box);
+			if (ends ? !middle : middle)
 				mid.push_back(box);
 		}
 	}
@@ -512,8 +516,10 @@ extern "C" int trimesh_difference(const struct trimesh *a, const struct trimesh 
 			snprintf(err, errlen, "the fibre cores cross near (%.2f, %.2f, %.2f): no boolean on them", at[0], at[1], at[2]);
 			return -1;
 		}
+		/* the cut's own check takes it that the ends are apart too */
 		int corefined;
-		if (!(flags & TRIMESH_COREFINE) && cut_openings(a, b, tu, near, out, &corefined) == 0)
+		if (!(flags & TRIMESH_COREFINE) && !stretches_meet(b, tubes_of(b), at, nullptr, true) &&
+		    cut_openings(a, b, tu, near, out, &corefined) == 0)
 			return *cut_ends = 2 * (int)tu.size() - corefined, (int)tu.size();
 	}
 	if (split) {

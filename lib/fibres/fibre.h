@@ -167,11 +167,14 @@ int threemf_write(const char *path, const struct threemf_object *obj, int n, cha
  * down from its boundary to the base plane z = zb and a cap there. The surface must
  * have one boundary loop whose shadow on the base is a simple polygon. */
 int display_solid(const struct mesh *q, double zb, struct trimesh *out, double **cap, int *ncap, char *err, size_t errlen);
-/* A simple polygon (n points, x y pairs, counter-clockwise) as n - 2 triangles of
- * its corners (tri: 3 (n - 2) indices, each counter-clockwise): ear clipping with
- * exact orientation tests (lib/fibres/polygon_cgal.cc). n - 2, or -1 with err when
- * no ear is left (the polygon is not simple). */
-int polygon_triangulate(const double *poly, int n, int *tri, char *err, size_t errlen);
+/* A simple polygon (n points, x y pairs, counter-clockwise) cut into triangles about
+ * h mm across (lib/fibres/polygon_cgal.cc): its corners and the points of a grid of
+ * spacing h inside it, h / 2 or more from its edges (into *pts, *npts of them),
+ * triangulated Delaunay within the polygon's edges. *tri: 3 indices a triangle,
+ * counter-clockwise, corners 0 .. n - 1 then the points. h <= 0: no points. How
+ * many triangles (n - 2 + 2 *npts), or -1 with err (the polygon is not simple);
+ * the caller frees *pts and *tri. */
+int polygon_fill(const double *poly, int n, double h, double **pts, int *npts, int **tri, char *err, size_t errlen);
 /* Is (x, y) inside the polygon (n points, x y pairs)? */
 int polygon_inside(const double *poly, int n, double x, double y);
 /* Distance from (x, y) to the polygon's boundary (lib/fibres/fibre_walls.c). */

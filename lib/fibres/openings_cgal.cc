@@ -18,6 +18,7 @@
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
 #include <algorithm>
@@ -168,7 +169,7 @@ struct crossing {
 struct tube_cut {
 	std::vector<std::pair<long, cedge>> fc;
 	std::vector<std::pair<uint64_t, crossing>> onedge;
-	std::vector<long> kept;
+	std::vector<long> kept, kept_w;      // the kept parts, and the wall each is of
 };
 
 /* One cut of a by the tubes of b, its stages in the order cut_openings runs them. */
@@ -188,10 +189,12 @@ struct openings {
 	std::vector<std::pair<long, long>> meet;      // (w, face of a), sorted
 	std::vector<size_t> m0;                       // wall w's meetings: m0[w] .. m0[w + 1] - 1
 	std::vector<signed char> side;                // a zone corner of b inside a (1), outside (0)
+	ESM am;                                       // a as a mesh
 	std::unordered_map<uint64_t, std::pair<long, long>> cut;      // edge of b -> point, face of a
 	std::vector<std::vector<cedge>> fc;                           // each cut face's constraints
 	std::unordered_map<uint64_t, std::vector<crossing>> onedge;   // edge of a -> its crossings
-	std::vector<long> kept;                                       // the end walls' kept parts
+	std::vector<long> kept, kept_w;                               // the end walls' kept parts, each one's wall
+	std::vector<long> atri_f;                                     // the face of a each triangle of a cut face is of
 	std::vector<char> cutf, gone;      // a's faces cut, and swallowed by an opening
 	std::unordered_map<uint64_t, int> inner;      // an uncrossed edge of a cut face: is the cladding on its inner side?
 
@@ -230,8 +233,15 @@ struct openings {
 	void cut_walls();
 	bool cut_face(long f, std::vector<long> &atris);
 	bool swallow();
-	void bad_bodies(std::vector<long> &faces, std::vector<long> &closed, std::unordered_map<long, long> &fan);
-	bool cut_bad(std::vector<long> &F);
+	void bad_bodies(std::vector<long> &faces, std::vector<long> *closed, std::unordered_map<long, long> &fan,
+	                std::vector<size_t> *body0 = nullptr);
+	void derived(std::vector<long> &d0, std::vector<long> &dl) const;
+	bool cut_crosses(const std::vector<long> &F, size_t na, size_t nk) const;
+	std::vector<char> near_bodies(const std::vector<long> &faces, const std::vector<size_t> &body0) const;
+	bool near_parts(ESM &m, ESM::Property_map<ESM::Edge_index, bool> cut, const std::vector<long> &id, const ESM &o,
+	                bool inside, std::unordered_map<fkey, long, fkey_hash> &made, std::vector<long> &R);
+	bool cut_bad_near(std::vector<long> &F, size_t na);
+	bool cut_bad(std::vector<long> &F, size_t na);
 	bool emit(const std::vector<long> &F, struct trimesh *out) const;
 };
 
@@ -313,7 +323,6 @@ void openings::meetings()
  * on a's surface goes to the corefinement */
 bool openings::corner_sides()
 {
-	ESM am;
 	std::vector<ESM::Vertex_index> v(a->nv);
 	for (long i = 0; i < a->nv; i++)
 		v[i] = am.add_vertex(S.p(i));
@@ -433,7 +442,7 @@ bool openings::wall(size_t w, tube_cut &L)
 		if (m0[w + 1] > m0[w])
 			return false;
 		if (in[0])
-			L.kept.insert(L.kept.end(), {ob + g[0], ob + g[1], ob + g[2]});
+			L.kept.insert(L.kept.end(), {ob + g[0], ob + g[1], ob + g[2]}), L.kept_w.push_back((long)w);
 		return true;
 	}
 	std::vector<long> pl, faces;
@@ -463,7 +472,10 @@ bool openings::wall(size_t w, tube_cut &L)
 		ce.push_back({cyc[k], cyc[(k + 1) % cyc.size()], 1});
 	double n[3];
 	normal(S, ob + g[0], ob + g[1], ob + g[2], n);
-	return triangulate(S, n, ce, L.kept);
+	if (!triangulate(S, n, ce, L.kept))
+		return false;
+	L.kept_w.resize(L.kept.size() / 3, (long)w);
+	return true;
 }
 
 /* every clean end's walls cut, and what the ends that cut whole leave in fc,
@@ -482,6 +494,7 @@ void openings::cut_walls()
 		for (auto &x : cuts[q].onedge)
 			onedge[x.first].push_back(x.second);
 		kept.insert(kept.end(), cuts[q].kept.begin(), cuts[q].kept.end());
+		kept_w.insert(kept_w.end(), cuts[q].kept_w.begin(), cuts[q].kept_w.end());
 	}
 }
 
@@ -520,6 +533,7 @@ bool openings::cut_face(long f, std::vector<long> &atris)
 	normal(S, a->f[3 * f], a->f[3 * f + 1], a->f[3 * f + 2], n);
 	if (!triangulate(S, n, fc[f], atris, &sd))
 		return false;
+	atri_f.resize(atris.size() / 3, f);
 	for (size_t i = 0, j = 0; i < fc[f].size(); i++)
 		if (fc[f][i].known < 0)
 			inner[(uint64_t)fc[f][i].a << 32 | (uint64_t)fc[f][i].b] = sd[j++];
@@ -557,14 +571,118 @@ bool openings::swallow()
 	return true;
 }
 
+/* Do faces i and j of F (soup numbers) cross? CGAL's tests for faces of one mesh
+ * (Polygon_mesh_processing/self_intersections.h), on soup numbers: two sharing an
+ * edge cross where they fold onto each other, two sharing a corner where an edge
+ * of either meets the other. */
+bool faces_cross(const soup &S, const long *f, const long *g)
+{
+	int shared = 0, fi = -1, gi = -1;
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			if (f[i] == g[j])
+				shared++, fi = i, gi = j;
+	if (shared == 3)
+		return true;
+	if (shared == 2) {
+		long fo = -1, go = -1;      // the corners off the shared edge
+		for (int i = 0; i < 3; i++) {
+			if (f[i] != g[0] && f[i] != g[1] && f[i] != g[2])
+				fo = f[i];
+			if (g[i] != f[0] && g[i] != f[1] && g[i] != f[2])
+				go = g[i];
+		}
+		long u = f[0] == fo ? f[1] : f[0], v = f[2] == fo ? f[1] : f[2];
+		return CGAL::coplanar(S.p(u), S.p(v), S.p(fo), S.p(go)) &&
+		       CGAL::coplanar_orientation(S.p(u), S.p(v), S.p(fo), S.p(go)) == CGAL::POSITIVE;
+	}
+	EK::Triangle_3 t1(S.p(f[0]), S.p(f[1]), S.p(f[2])), t2(S.p(g[0]), S.p(g[1]), S.p(g[2]));
+	if (shared == 1)
+		return CGAL::do_intersect(t1, EK::Segment_3(S.p(g[(gi + 1) % 3]), S.p(g[(gi + 2) % 3]))) ||
+		       CGAL::do_intersect(t2, EK::Segment_3(S.p(f[(fi + 1) % 3]), S.p(f[(fi + 2) % 3])));
+	return CGAL::do_intersect(t1, t2);
+}
+
+/* What is left of each face f of a in F: F's faces dl[d0[f]] .. dl[d0[f + 1] - 1]
+ * (F holds the uncut faces in order, then the cut ones' triangles) */
+void openings::derived(std::vector<long> &d0, std::vector<long> &dl) const
+{
+	d0.assign(a->nf + 1, 0);
+	for (long f = 0; f < a->nf; f++)
+		if (!cutf[f] && !gone[f])
+			d0[f + 1]++;
+	for (long f : atri_f)
+		d0[f + 1]++;
+	for (long f = 0; f < a->nf; f++)
+		d0[f + 1] += d0[f];
+	dl.resize(d0[a->nf]);
+	std::vector<long> fill(d0.begin(), d0.end() - 1);
+	long i = 0;
+	for (long f = 0; f < a->nf; f++)
+		if (!cutf[f] && !gone[f])
+			dl[fill[f]++] = i++;
+	for (long f : atri_f)
+		dl[fill[f]++] = i++;
+}
+
+/* Does F (soup numbers) intersect itself? F is a's uncut faces, the triangles of
+ * its cut faces (to na), the walls' kept parts (nk of them), then the fans that
+ * close the cut ends, if any. a was checked clean, and b's tubes were checked
+ * apart from each other (trimesh_difference); each face of F lies in a face of a
+ * or of b. So a face can only cross one of the other kind, whose faces met: a
+ * wall's parts and the triangles of the faces of a it met (meet), and a fan and
+ * what is left of a face of a it meets. Testing only those, not every face near
+ * another (CGAL's does_self_intersect), spares the tubes' walls the tests against
+ * their own neighbours, which were nine tenths of the cut's time. */
+bool openings::cut_crosses(const std::vector<long> &F, size_t na, size_t nk) const
+{
+	long n = (long)(F.size() / 3);
+	bool bad = false;
+	#pragma omp parallel for reduction(|| : bad)
+	for (long i = 0; i < n; i++)
+		bad = bad || CGAL::collinear(S.p(F[3 * i]), S.p(F[3 * i + 1]), S.p(F[3 * i + 2]));
+	std::vector<long> d0, dl, k0(wf.size() + 1, 0);
+	derived(d0, dl);
+	for (long w : kept_w)
+		k0[w + 1]++;
+	for (size_t w = 0; w < wf.size(); w++)
+		k0[w + 1] += k0[w];
+	auto box = [&](long x) { return S.p(F[3 * x]).bbox() + S.p(F[3 * x + 1]).bbox() + S.p(F[3 * x + 2]).bbox(); };
+	auto cross = [&](long x, long y) { return CGAL::do_overlap(box(x), box(y)) && faces_cross(S, &F[3 * x], &F[3 * y]); };
+	#pragma omp parallel for schedule(dynamic, 1024) reduction(|| : bad)
+	for (size_t m = 0; m < meet.size(); m++)
+		for (long x = (long)na + k0[meet[m].first]; !bad && x < (long)na + k0[meet[m].first + 1]; x++)
+			for (long y = d0[meet[m].second]; !bad && y < d0[meet[m].second + 1]; y++)
+				bad = cross(x, dl[y]);
+	std::vector<IBox> fans, abox;
+	for (long x = (long)(na + nk); x < n; x++)
+		fans.push_back(IBox(box(x), x));
+	for (long f = 0; !fans.empty() && f < a->nf; f++)
+		abox.push_back(IBox(atri(f).bbox(), f));
+	std::vector<std::pair<long, long>> near;
+	CGAL::box_intersection_d(fans.begin(), fans.end(), abox.begin(), abox.end(),
+	                         [&](const IBox &x, const IBox &f) { near.push_back({x.info(), f.info()}); });
+	#pragma omp parallel for schedule(dynamic, 256) reduction(|| : bad)
+	for (size_t k = 0; k < near.size(); k++) {
+		long x = near[k].first, f = near[k].second;
+		if (!bad && CGAL::do_intersect(EK::Triangle_3(S.p(F[3 * x]), S.p(F[3 * x + 1]), S.p(F[3 * x + 2])), atri(f)))
+			for (long y = d0[f]; !bad && y < d0[f + 1]; y++)
+				bad = cross(x, dl[y]);
+	}
+	return bad;
+}
+
 /* What goes to the corefinement: faces, the ends left to it (their zones and caps,
  * each closed by a fan facing out across its inner ring) and whole tubes, in b's
  * vertex numbers; closed, the cut so far closed by a fan facing in across each cut
  * end's inner ring; fan, a point on a closing fan -> that fan. */
-void openings::bad_bodies(std::vector<long> &faces, std::vector<long> &closed, std::unordered_map<long, long> &fan)
+void openings::bad_bodies(std::vector<long> &faces, std::vector<long> *closed, std::unordered_map<long, long> &fan,
+                          std::vector<size_t> *body0)
 {
 	for (size_t c = 0; c < tu.size(); c++) {
 		const tube &t = tu[c];
+		if (whole[c] && body0)
+			body0->push_back(faces.size());
 		for (long f = t.f0; whole[c] && f < t.f0 + 12L * t.nk; f++)
 			faces.insert(faces.end(), b->f + 3 * f, b->f + 3 * f + 3);
 		for (int e = 0; !whole[c] && e < 2; e++) {
@@ -572,10 +690,12 @@ void openings::bad_bodies(std::vector<long> &faces, std::vector<long> &closed, s
 			for (int k = 0; k < 6; k++)
 				fan[r + k + S.nb0] = (long)(2 * c + e);
 			if (!bad[2 * c + e]) {
-				for (int k = 1; k < 5; k++)
-					closed.insert(closed.end(), {S.nb0 + r, S.nb0 + r + k + 1 - e, S.nb0 + r + k + e});
+				for (int k = 1; closed && k < 5; k++)
+					closed->insert(closed->end(), {S.nb0 + r, S.nb0 + r + k + 1 - e, S.nb0 + r + k + e});
 				continue;
 			}
+			if (body0)
+				body0->push_back(faces.size());
 			for (long f = t.f0 + 12L * (e ? z1[c] + 1 : 0); f < t.f0 + 12L * (e ? t.nk - 1 : z0[c]); f++)
 				faces.insert(faces.end(), b->f + 3 * f, b->f + 3 * f + 3);
 			for (int j = 0; j < 6; j++) {
@@ -588,8 +708,8 @@ void openings::bad_bodies(std::vector<long> &faces, std::vector<long> &closed, s
 	}
 }
 
-/* A and B's difference R, beside A's own check (the corefinement changes its
- * input: a copy); old, A's faces by their corners */
+/* A and B's difference R (the corefinement changes its input: a copy), beside
+ * old, A's faces by their corners */
 bool corefine_checked(ESM &A, ESM &B, ESM &R, std::unordered_map<fkey, char, fkey_hash> &old)
 {
 	ESM A2(A);
@@ -598,10 +718,7 @@ bool corefine_checked(ESM &A, ESM &B, ESM &R, std::unordered_map<fkey, char, fke
 	{
 		#pragma omp section
 		{
-			try {
-				clean = CGAL::is_closed(A) && !PMP::does_self_intersect(A);
-			} catch (...) {
-			}
+			clean = CGAL::is_closed(A);
 			each_face(A, [&](const fkey &k) { old.emplace(k, 0); });
 		}
 		#pragma omp section
@@ -641,16 +758,171 @@ bool fresh_clean(const ESM &R, const std::unordered_map<fkey, char, fkey_hash> &
 	}
 }
 
+/* Does the soup's triangles F intersect itself (CGAL's test)? */
+bool self_intersects(const soup &S, const std::vector<long> &F)
+{
+	ESM m;
+	std::unordered_map<long, ESM::Vertex_index> vi;
+	auto vx = [&](long i) {
+		auto it = vi.find(i);
+		return it != vi.end() ? it->second : (vi[i] = m.add_vertex(S.p(i)));
+	};
+	for (size_t i = 0; i < F.size(); i += 3)
+		if (m.add_face(vx(F[i]), vx(F[i + 1]), vx(F[i + 2])) == ESM::null_face())
+			return true;
+	try {
+		return PMP::does_self_intersect(m);
+	} catch (...) {
+		return true;
+	}
+}
+
+/* Which faces of a come near a bad body (faces from body0[k] on, b's vertex
+ * numbers in threes, are body k's): those that meet its box */
+std::vector<char> openings::near_bodies(const std::vector<long> &faces, const std::vector<size_t> &body0) const
+{
+	std::vector<IBox> bbox, abox;
+	for (size_t k = 0; k < body0.size(); k++) {
+		size_t end = k + 1 < body0.size() ? body0[k + 1] : faces.size();
+		CGAL::Bbox_3 box = S.p(ob + faces[body0[k]]).bbox();
+		for (size_t i = body0[k]; i < end; i++)
+			box += S.p(ob + faces[i]).bbox();
+		bbox.push_back(IBox(box, (long)k));
+	}
+	for (long f = 0; f < a->nf; f++)
+		abox.push_back(IBox(atri(f).bbox(), f));
+	std::vector<char> nearf(a->nf, 0);
+	CGAL::box_intersection_d(bbox.begin(), bbox.end(), abox.begin(), abox.end(), [&](const IBox &x, const IBox &f) {
+		nearf[f.info()] |= CGAL::do_intersect(atri(f.info()), x.bbox());
+	});
+	return nearf;
+}
+
+/* The parts of m that the corefinement's new edges (cut) bound, those with a
+ * point inside o (or outside) into R, facing into o's hole when inside, on soup
+ * numbers: m's vertices as they were (id), and the points it made, which the two
+ * meshes share, once each (made). False where a part's point is on o's surface. */
+bool openings::near_parts(ESM &m, ESM::Property_map<ESM::Edge_index, bool> cut, const std::vector<long> &id,
+                          const ESM &o, bool inside, std::unordered_map<fkey, long, fkey_hash> &made,
+                          std::vector<long> &R)
+{
+	auto part = m.add_property_map<ESM::Face_index, std::size_t>("f:part").first;
+	size_t n = PMP::connected_components(m, part, PMP::parameters::edge_is_constrained_map(cut));
+	std::vector<signed char> keep(n, -1);
+	CGAL::Side_of_triangle_mesh<ESM, EK> side(o);
+	for (auto f : m.faces()) {
+		if (keep[part[f]] >= 0)
+			continue;
+		auto h = m.halfedge(f);
+		CGAL::Bounded_side bs =
+		    side(CGAL::centroid(m.point(m.source(h)), m.point(m.target(h)), m.point(m.target(m.next(h)))));
+		if (bs == CGAL::ON_BOUNDARY)
+			return false;
+		keep[part[f]] = (bs == CGAL::ON_BOUNDED_SIDE) == inside;
+	}
+	auto soup_id = [&](ESM::Vertex_index v) {
+		if ((size_t)v < id.size())
+			return id[v];
+		fkey k = {};
+		const EK::Point_3 &q = m.point(v);
+		k.c[0] = q.x(), k.c[1] = q.y(), k.c[2] = q.z();
+		auto it = made.find(k);
+		return it != made.end() ? it->second : (made[k] = S.add(q));
+	};
+	for (auto f : m.faces()) {
+		if (!keep[part[f]])
+			continue;
+		auto h = m.halfedge(f);
+		long c[3] = {soup_id(m.source(h)), soup_id(m.target(h)), soup_id(m.target(m.next(h)))};
+		R.insert(R.end(), {c[0], inside ? c[2] : c[1], inside ? c[1] : c[2]});
+	}
+	return true;
+}
+
+/* The bad ends by CGAL's corefinement of what is near them alone: P, the faces F
+ * keeps of the faces of a near a bad body (an open patch), against the bodies B.
+ * Only faces of a can meet B (the tubes are apart), and a face of a beyond P does
+ * not come near it, so the rest of F stays as it is. P's parts outside B stay,
+ * B's parts inside a stay, facing into the hole, and its fans go; each part is
+ * told by where a point of it lies, the parts being what the corefinement's new
+ * edges bound. False, F untouched, where a test is not clear or the result not
+ * clean: cut_bad decides. */
+bool openings::cut_bad_near(std::vector<long> &F, size_t na)
+{
+	std::vector<long> faces, d0, dl;
+	std::vector<size_t> body0;
+	std::unordered_map<long, long> fan;
+	if (cut_crosses(F, na, kept.size() / 3))
+		return false;
+	bad_bodies(faces, nullptr, fan, &body0);
+	derived(d0, dl);
+	std::vector<char> nearf = near_bodies(faces, body0), inP(F.size() / 3, 0);
+	ESM P, B;
+	std::vector<long> pid, bid;      // P's and B's vertices as they were: their soup numbers
+	std::unordered_map<long, ESM::Vertex_index> vi;
+	auto vertex = [&](ESM &m, std::vector<long> &id, long i) {
+		auto it = vi.find(i);
+		if (it != vi.end())
+			return it->second;
+		id.push_back(i);
+		return vi[i] = m.add_vertex(S.p(i));
+	};
+	for (long f = 0; f < a->nf; f++)
+		for (long y = d0[f]; nearf[f] && y < d0[f + 1]; y++) {
+			const long *g = &F[3 * dl[y]];
+			inP[dl[y]] = 1;
+			if (P.add_face(vertex(P, pid, g[0]), vertex(P, pid, g[1]), vertex(P, pid, g[2])) == ESM::null_face())
+				return false;
+		}
+	vi.clear();
+	for (size_t i = 0; i < faces.size(); i += 3)
+		if (B.add_face(vertex(B, bid, ob + faces[i]), vertex(B, bid, ob + faces[i + 1]),
+		               vertex(B, bid, ob + faces[i + 2])) == ESM::null_face())
+			return false;
+	if (!CGAL::is_closed(B))
+		return false;
+	auto pc = P.add_property_map<ESM::Edge_index, bool>("e:cut", false).first;
+	auto bc = B.add_property_map<ESM::Edge_index, bool>("e:cut", false).first;
+	try {
+		PMP::corefine(P, B, PMP::parameters::edge_is_constrained_map(pc).throw_on_self_intersection(true),
+		              PMP::parameters::edge_is_constrained_map(bc));
+	} catch (...) {
+		return false;
+	}
+	std::vector<long> R;
+	std::unordered_map<fkey, long, fkey_hash> made;
+	if (!near_parts(P, pc, pid, B, false, made, R) || !near_parts(B, bc, bid, am, true, made, R))
+		return false;
+	/* the fans go, the middles join there; what the corefinement made must be
+	 * clean in itself, and it meets nothing of F beyond P */
+	std::vector<long> Rf;
+	for (size_t i = 0; i < R.size(); i += 3)
+		if (!(fan.count(R[i]) && fan.count(R[i + 1]) && fan.count(R[i + 2]) && fan[R[i]] == fan[R[i + 1]] &&
+		      fan[R[i + 1]] == fan[R[i + 2]]))
+			Rf.insert(Rf.end(), R.begin() + i, R.begin() + i + 3);
+	if (self_intersects(S, Rf))
+		return false;
+	std::vector<long> G;
+	for (size_t x = 0; x < F.size() / 3; x++)
+		if (!inP[x])
+			G.insert(G.end(), F.begin() + 3 * x, F.begin() + 3 * x + 3);
+	G.insert(G.end(), Rf.begin(), Rf.end());
+	F.swap(G);
+	return true;
+}
+
 /* The ends the cut cannot take (a wall edge that leaves a and comes back, a corner
  * on its surface), and whole tubes whose middle comes near a, by CGAL's
  * corefinement: F (the cut so far) closed by a fan across each cut end's inner
  * ring, minus those ends closed the same way, into F without the fans. False
  * where either body or the result is not closed and clean. */
-bool openings::cut_bad(std::vector<long> &F)
+bool openings::cut_bad(std::vector<long> &F, size_t na)
 {
 	std::vector<long> faces, closed(F);
 	std::unordered_map<long, long> fan;
-	bad_bodies(faces, closed, fan);
+	bad_bodies(faces, &closed, fan);
+	if (cut_crosses(closed, na, kept.size() / 3))
+		return false;
 	ESM A, B, R;
 	std::unordered_map<long, ESM::Vertex_index> vi;
 	for (size_t i = 0; i < closed.size(); i++)
@@ -721,20 +993,6 @@ bool openings::emit(const std::vector<long> &F, struct trimesh *out) const
 	return true;
 }
 
-bool self_intersects(const soup &S, const std::vector<long> &F)
-{
-	ESM m;
-	std::unordered_map<long, ESM::Vertex_index> vi;
-	auto vx = [&](long i) {
-		auto it = vi.find(i);
-		return it != vi.end() ? it->second : (vi[i] = m.add_vertex(S.p(i)));
-	};
-	for (size_t i = 0; i < F.size(); i += 3)
-		if (m.add_face(vx(F[i]), vx(F[i + 1]), vx(F[i + 2])) == ESM::null_face())
-			return true;
-	return PMP::does_self_intersect(m);
-}
-
 } // namespace
 
 int cut_openings(const struct trimesh *a, const struct trimesh *b, const std::vector<tube> &tu,
@@ -763,9 +1021,11 @@ int cut_openings(const struct trimesh *a, const struct trimesh *b, const std::ve
 		if (!O.cutf[f] && !O.gone[f])
 			F.insert(F.end(), a->f + 3 * f, a->f + 3 * f + 3);
 	F.insert(F.end(), atris.begin(), atris.end());
+	size_t na = F.size() / 3;
 	for (size_t i = 0; i < O.kept.size(); i += 3)
 		F.push_back(O.kept[i]), F.push_back(O.kept[i + 2]), F.push_back(O.kept[i + 1]);
-	if (std::count(O.bad.begin(), O.bad.end(), 1) ? !O.cut_bad(F) : self_intersects(O.S, F))
+	if (std::count(O.bad.begin(), O.bad.end(), 1) ? !O.cut_bad_near(F, na) && !O.cut_bad(F, na)
+	                                            : O.cut_crosses(F, na, O.kept.size() / 3))
 		return -1;
 	for (size_t c = 0; c < tu.size(); c++)
 		for (long f = tu[c].f0 + 12L * O.z0[c]; !O.whole[c] && f < tu[c].f0 + 12L * (O.z1[c] + 1); f++)
