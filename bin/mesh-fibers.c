@@ -391,8 +391,23 @@ static void set_meta(struct afs_frame *f, const struct mf_opts *o, const struct 
 	afs_meta_setf(f, "step", "%.17g", o->stepf * F->g.h);
 }
 
-/* The stream (the polylines, then the fibres tables), the statistics, the meshes,
- * 3MF, picture, slices and .gcvf: each a temporary until all are whole (ofile.h). */
+/* Voxel slices to a folder or a .gcvf (name), timed with --timing. */
+static void slice(const struct mf_opts *o, const struct fibre_field *F, const struct grown *g,
+                  const struct slice_opts *so, const char *name)
+{
+	struct timespec t0, t1;
+	long n[4];
+	char err[256];
+	clock_gettime(CLOCK_MONOTONIC, &t0);
+	if (fibre_slices(F, g->fib, g->nf, g->ij, g->lat, so, n, err, sizeof err) < 0)
+		die("%s: %s", name, err);
+	clock_gettime(CLOCK_MONOTONIC, &t1);
+	double s = t1.tv_sec - t0.tv_sec + 1e-9 * (t1.tv_nsec - t0.tv_nsec), nv = (double)n[0] + n[1] + n[2];
+	if (o->timing)
+		fprintf(stderr, "%s: %.0f voxels (%ld core, %ld cladding) sliced in %.3f s: %.3g voxels a minute\n", argv0,
+		        nv, n[2], n[1], s, 60 * nv / s);
+}
+
 /* An STL staged with the program's other outputs. */
 static void write_stl(const char *path, const struct trimesh *m, const char *what)
 {
@@ -401,6 +416,8 @@ static void write_stl(const char *path, const struct trimesh *m, const char *wha
 	ofile_close(fp);
 }
 
+/* The stream (the polylines, then the fibres tables), the statistics, the meshes,
+ * 3MF, picture, slices and .gcvf: each a temporary until all are whole (ofile.h). */
 static void write_outputs(const struct mf_opts *o, const struct fibre_field *F, const struct grown *g,
                           const struct base_check *bc, const struct fibre_print *pr,
                           const double bundle[2][FIBRE_BUNDLE_NCOLS], const int peak[2][3], int argc, char **argv)
@@ -450,14 +467,12 @@ static void write_outputs(const struct mf_opts *o, const struct fibre_field *F, 
 	if (o->slices) {
 		struct slice_opts so = {o->gap, o->dpi[0], o->dpi[1], o->layer, ofile_dir(o->slices, "manifest.tsv"), NULL, NULL,
 		                        {o->material[0], o->material[1]}};
-		if (fibre_slices(F, fib, nf, g->ij, g->lat, &so, NULL, err, sizeof err) < 0)
-			die("%s: %s", o->slices, err);
+		slice(o, F, g, &so, o->slices);
 	}
 	if (o->gcvf) {
 		FILE *gf = ofile_open(o->gcvf);
 		struct slice_opts so = {o->gap, o->dpi[0], o->dpi[1], o->layer, NULL, gf, o->gcvf, {o->material[0], o->material[1]}};
-		if (fibre_slices(F, fib, nf, g->ij, g->lat, &so, NULL, err, sizeof err) < 0)
-			die("%s: %s", o->gcvf, err);
+		slice(o, F, g, &so, o->gcvf);
 		ofile_close(gf);
 	}
 }

@@ -3,7 +3,8 @@
 # (nefertiti.off from libcgal-demo, parameterised by LSCM, base layout), a
 # hemisphere looking out, and one looking in (the sensing dome of 4.5.2, which
 # needs room beside it and a stretch prior): each routed, grown, measured and
-# drawn. The face and the hemisphere also become prints (core and cladding STL, a 3MF), and
+# drawn. The face and the hemisphere also become prints (core and cladding STL, a
+# 3MF; voxel slices of the face, a .gcvf of the hemisphere), and
 # the face and the hemisphere get projector images of a checkerboard and of a
 # picture; the inward dome turns a camera image of its base back into a texture.
 set -eu
@@ -41,7 +42,9 @@ one() {  # NAME MESH FIBRES "MESH-FIBERS OPTIONS" ROUTE-OPTIONS...
 # the face: cores, cladding and 3MF (cores thinned where they cross), and voxel slices
 one face "$top/data/meshes/nefertiti.off" 5000 "--cores-stl $out/face-cores.stl --cladding-stl $out/face-cladding.stl --3mf $out/face.3mf --slices $out/face-slices --dpi 150,150 --layer 0.5" \
 	--scale 15 --voxels 30000 --base-layout --ws 0.001
-one dome "$out/dome.obj" 1500 "--cores-stl $out/dome-cores.stl --cladding-stl $out/dome-cladding.stl --3mf $out/dome.3mf" \
+# the hemisphere: cores, cladding, 3MF, and a GrabCAD Voxel Print job (PolyJet, at
+# its 600 x 300 dpi and 27 um layers: 1.6e9 voxels)
+one dome "$out/dome.obj" 1500 "--cores-stl $out/dome-cores.stl --cladding-stl $out/dome-cladding.stl --3mf $out/dome.3mf --gcvf $out/dome.gcvf" \
 	--voxels 30000 --base-layout
 one dome-in "$out/dome-in.obj" 2000 "" --voxels 30000 --room 15 --base-layout --ws 0.001
 for d in face dome; do
@@ -56,4 +59,4 @@ done
 fibre-warp --texture "$out/checker.ppm" -o "$out/dome-in-base.png" "$out/dome-in-fibres.afs"
 fibre-warp --camera "$out/dome-in-base.png" --size 256x256 -o "$out/dome-in-sensed.png" "$out/dome-in-fibres.afs"
 echo "fibres: pictures $out/face.png $out/dome.png $out/dome-in.png; projector images $out/*-projector-*.png"
-echo "fibres: print files $out/face.3mf, $out/face-cores.stl, $out/face-cladding.stl, $out/dome.3mf, $out/dome-cores.stl, $out/dome-cladding.stl; voxel slices $out/face-slices/"
+echo "fibres: print files $out/face.3mf, $out/face-cores.stl, $out/face-cladding.stl, $out/dome.3mf, $out/dome-cores.stl, $out/dome-cladding.stl; voxel slices $out/face-slices/ and $out/dome.gcvf"

@@ -149,6 +149,10 @@ set -- $($F gcvf "$T/plane.gcvf")
 is "$1 $2 $3" "600 300 27000" "ConfigFile.xml: 600 x 300 dpi, 27 um layers ($7 slices)"
 is "$6 $8 $9" "$7 ${10} ${11}" "ConfigFile.xml counts what the layers hold ($8 core, $9 cladding voxels)"
 is "${12} ${13} ${14}" "VeroClear Agilus30Clr 0" "model materials by default (the cladding Agilus30 Clear); no core voxel touches the outside"
+# its layers deflated by their runs (lib/common/png_encode.c) hold what the
+# --slices folder's PNGs (OpenImageIO's) hold, voxel for voxel, in every layer
+mesh-fibers -q --fibres 60 --gap 0.2 --gcvf "$T/both.gcvf" --slices "$T/both" --dpi 600,300 --layer 0.027 -o /dev/null "$T/plane.afs"
+is "$($F gcvfslices "$T/both.gcvf" "$T/both" 1)" "0 $7" "--gcvf: the layers are the --slices images, voxel for voxel ($7 layers)"
 mesh-fibers -q --fibres 60 --gap 0.2 --gcvf "$T/plane2.gcvf" --materials VeroClear,Agilus30Clr -o /dev/null "$T/plane.afs"
 cmp -s "$T/plane.gcvf" "$T/plane2.gcvf"; ok $? "--gcvf: the same bytes on a rerun, the materials named"
 # what the printer cannot take: refused before anything is sliced or written

@@ -18,6 +18,11 @@ read with formats/afs.py (a second reader, independent of the C one).
                       counts ConfigFile.xml gives and those the PNGs hold, the
                       material names, and the core voxels touching empty space or
                       the image's edge (0 when the walls have their skin)
+  gcvfzlib F          the layers' compressed bytes in the .gcvf F, and the same
+                      layers deflated by zlib at levels 6 and 1 (the bench's peers)
+  gcvfslices F D K    voxels where the .gcvf F's layers and the --slices folder D
+                      (grey PNGs by OpenImageIO) disagree, in every K-th layer,
+                      and the layers compared
   extent F            the x and y span of the connected fibres' base points
   starts F            fibres that never start, the distinct transmissions they are
                       given, and fibres that start and are lost
@@ -94,10 +99,9 @@ def ppm(path):
     return np.frombuffer(b[pos + 1:pos + 1 + 3 * w * h], dtype=np.uint8).reshape(h, w, 3) / 255.0
 
 
-def png_rgba(b):
-    """An 8-bit RGBA PNG whose rows are all filter 0 (what png_encode writes)."""
+def png_idat(b):
+    """The width, height and deflated data of an 8-bit RGBA PNG."""
     import struct
-    import zlib
     pos, idat = 8, b""
     while pos < len(b):
         n, kind = struct.unpack(">I4s", b[pos:pos + 8])
@@ -107,9 +111,53 @@ def png_rgba(b):
         elif kind == b"IDAT":
             idat += b[pos + 8:pos + 8 + n]
         pos += 12 + n
+    return w, h, idat
+
+
+def png_rgba(b):
+    """An 8-bit RGBA PNG whose rows are all filter 0 (what png_encode_indexed writes)."""
+    import zlib
+    w, h, idat = png_idat(b)
     raw = np.frombuffer(zlib.decompress(idat), dtype=np.uint8).reshape(h, 4 * w + 1)
     assert (raw[:, 0] == 0).all(), "a row filter other than none"
     return raw[:, 1:].reshape(h, w, 4)
+
+
+def png_grey(path):
+    """An 8-bit grey PNG with any row filters (as libpng writes it)."""
+    import zlib
+    b = open(path, "rb").read()
+    import struct
+    pos, idat = 8, b""
+    while pos < len(b):
+        n, kind = struct.unpack(">I4s", b[pos:pos + 8])
+        if kind == b"IHDR":
+            w, h, depth, ctype = struct.unpack(">IIBB", b[pos + 8:pos + 18])
+            assert depth == 8 and ctype == 0, "not 8-bit grey"
+        elif kind == b"IDAT":
+            idat += b[pos + 8:pos + 8 + n]
+        pos += 12 + n
+    raw = np.frombuffer(zlib.decompress(idat), dtype=np.uint8).reshape(h, w + 1)
+    out, prev = np.zeros((h, w), dtype=np.int32), np.zeros(w, dtype=np.int32)
+    for y in range(h):
+        f, line = raw[y, 0], raw[y, 1:].astype(np.int32)
+        if f == 2:
+            line = (line + prev) & 255
+        elif f == 1:
+            line = np.cumsum(line) & 255
+        elif f in (3, 4):
+            for x in range(w):
+                a = line[x - 1] if x else 0
+                c = prev[x - 1] if x else 0
+                if f == 3:
+                    p = (a + prev[x]) // 2
+                else:
+                    q = a + prev[x] - c
+                    pa, pb, pc = abs(q - a), abs(q - prev[x]), abs(q - c)
+                    p = a if pa <= pb and pa <= pc else prev[x] if pb <= pc else c
+                line[x] = (line[x] + p) & 255
+        out[y], prev = line, line
+    return out
 
 
 def segdist(p, a, b):
@@ -229,6 +277,29 @@ def main(a):
         print(tag("XDpi"), tag("YDpi"), tag("SliceThicknessNanoMeter"), tag("SliceWidth"), tag("SliceHeight"),
               tag("NumberOfSlices"), len(pngs), colour[c0][1], colour[c1][1], counted[c0], counted[c1],
               mats[0][0], mats[1][0], exposed)
+    elif cmd == "gcvfzlib":
+        import zlib
+        z, n = zipfile.ZipFile(a[2]), [0, 0, 0]
+        for m in z.namelist():
+            if m.startswith("layer_"):
+                idat = png_idat(z.read(m))[2]
+                raw = zlib.decompress(idat)
+                n[0] += len(idat)
+                n[1] += len(zlib.compress(raw, 6))
+                n[2] += len(zlib.compress(raw, 1))
+        print(*n)
+    elif cmd == "gcvfslices":
+        z, bad, nl = zipfile.ZipFile(a[2]), 0, 0
+        grey = {(0, 0, 0, 255): 0, (128, 128, 128, 255): 128, (255, 255, 255, 255): 255}
+        for m in sorted((n for n in z.namelist() if n.startswith("layer_")), key=lambda n: int(n[6:-4]))[::int(a[4])]:
+            img = png_rgba(z.read(m))
+            want = np.full(img.shape[:2], -1)
+            for c, g in grey.items():
+                want[(img == np.array(c, dtype=np.uint8)).all(axis=2)] = g
+            got = png_grey(os.path.join(a[3], "slice-%05d.png" % int(m[6:-4])))
+            bad += int((got != want).sum()) if got.shape == want.shape else want.size
+            nl += 1
+        print(bad, nl)
     elif cmd == "extent":
         d, cols = fibre_table(a[2])
         print("%.4f %.4f" % tuple(np.ptp(d[:, [cols.index("base_x"), cols.index("base_y")]], axis=0)))

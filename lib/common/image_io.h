@@ -19,10 +19,11 @@ int exr_write_channels(const char *path, int w, int h, int nch, const char *cons
  * quantise to integers (values clamped to [0, 1]), 32 writes floats. */
 int image_write(const char *path, int w, int h, int nch, const float *px, int bits,
                 char *err, size_t errlen);
-/* An 8-bit PNG in memory, nch 1 to 4 (grey, grey-alpha, RGB, RGBA), px row-major
- * bytes: a malloc'd buffer of *len bytes (lib/common/png_encode.c); NULL, the
- * message in err, if zlib fails. */
-unsigned char *png_encode(int w, int h, int nch, const unsigned char *px, size_t *len, char *err, size_t errlen);
+/* An 8-bit PNG in memory, nch 1 to 4 (grey, grey-alpha, RGB, RGBA), of an image
+ * given as row-major palette indices (pixel i is pal[idx[i] * nch] on), deflated
+ * by its runs (lib/common/png_encode.c): a malloc'd buffer of *len bytes. */
+unsigned char *png_encode_indexed(int w, int h, int nch, const unsigned char *pal, const unsigned char *idx,
+                                  size_t *len);
 /* Any image OpenImageIO reads, as floats (integer formats scaled to [0, 1]). */
 int image_read(const char *path, int *w, int *h, int *nch, float **px, char *err, size_t errlen);
 /* The same, and whether the file stores floats (EXR, float TIFF) rather than

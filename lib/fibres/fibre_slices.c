@@ -8,6 +8,7 @@
  * and below the surface), and cladding too within half a gap of the solid's walls,
  * so that no core is open to the outside. */
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,6 +25,7 @@ struct lattice {
 	double u0, v0, s, rs;
 	int mi, mj, *at;        /* (i, j) -> printed fibre, or -1 */
 	double *uv;             /* (i, j) -> the cell's centre */
+	double inv_s, inv_rs;   /* 1 / s, 1 / rs: a pixel's window without divisions */
 };
 
 static void lattice_point(const struct lattice *L, int i, int j, double c[2])
@@ -39,47 +41,109 @@ static void cell_centre(const struct lattice *L, int i, int j, double c[2])
 		lattice_point(L, i, j, c);
 }
 
-static int classify(const struct fibre_field *F, const struct lattice *L, const double p[3], double gap)
+/* u, v and their gradients (8 values a node) blended over y and z at every node
+ * column of one row of a layer: the fields are trilinear, so a pixel of the row
+ * then interpolates along x only, and gets fibre_sample's value up to rounding.
+ * -1: the row is outside the grid. */
+static int row_blend(const struct fibre_field *F, double y, double z, double *node)
 {
-	double uv[2], gu[3], gv[3];
-	if (fibre_sample(F, p, uv, gu, gv) < 0)
-		return 0;
-	/* the metric: physical distance^2 = d^T (A^T A)^-1 d for a (u, v) offset d */
+	const struct route_grid *g = &F->g;
+	int cy, cz;
+	double ty, tz;
+	if (route_cell(g, 1, y, &cy, &ty) < 0 || route_cell(g, 2, z, &cz, &tz) < 0)
+		return -1;
+	double w[4] = {(1 - ty) * (1 - tz), ty * (1 - tz), (1 - ty) * tz, ty * tz};
+	for (int i = 0; i < g->nx; i++) {
+		double *N = node + 8 * i;
+		memset(N, 0, 8 * sizeof *N);
+		for (int a = 0; a < 4; a++) {
+			size_t id = GIDX(g, i, cy + (a & 1), cz + (a >> 1));
+			N[0] += w[a] * F->uv[2 * id], N[1] += w[a] * F->uv[2 * id + 1];
+			for (int k = 0; k < 6; k++)
+				N[2 + k] += w[a] * F->grad[6 * id + k];
+		}
+	}
+	return 0;
+}
+
+/* What the pixels of a row share with their left neighbours: the 3 x 3 window
+ * of centres (by jc and ic), and the chosen cell's centre and offsets to its six
+ * neighbours (by bi, bj) */
+struct near_cache {
+	int jc, ic[2], bi, bj;
+	double cen[9][2], ce[2], e[6][2];
+};
+
+static void window_fill(const struct lattice *L, struct near_cache *nc, int jc, const int ic[2])
+{
+	int k = 0;
+	nc->jc = jc, nc->ic[0] = ic[0], nc->ic[1] = ic[1];
+	for (int j = jc - 1; j <= jc + 1; j++)
+		for (int i = ic[j & 1] - 1; i <= ic[j & 1] + 1; i++)
+			cell_centre(L, i, j, nc->cen[k++]);
+}
+
+static void neighbours_fill(const struct lattice *L, struct near_cache *nc, int bi, int bj)
+{
+	static const int even[6][2] = {{1, 0}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}};
+	static const int odd[6][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 0}, {0, -1}, {1, -1}};
+	double cn[2];
+	nc->bi = bi, nc->bj = bj;
+	cell_centre(L, bi, bj, nc->ce);
+	for (int k = 0; k < 6; k++) {
+		const int *o = (bj & 1) ? odd[k] : even[k];
+		cell_centre(L, bi + o[0], bj + o[1], cn);
+		nc->e[k][0] = cn[0] - nc->ce[0], nc->e[k][1] = cn[1] - nc->ce[1];
+	}
+}
+
+/* The class t of the way along grid cell cx of a row blended into node: 0 empty
+ * (where the fibres' directions are degenerate), 1 cladding, 2 core. */
+static int classify(const struct lattice *L, const double *node, int cx, double t, double gap, struct near_cache *nc)
+{
+	double v[8];
+	for (int k = 0; k < 8; k++)
+		v[k] = (1 - t) * node[8 * cx + k] + t * node[8 * cx + 8 + k];
+	const double *uv = v, *gu = v + 2, *gv = v + 5;
+	/* the metric: physical distance^2 = d^T (A^T A)^-1 d for a (u, v) offset d; MD
+	 * is that times det, which changes neither which centre is nearest nor the
+	 * sign of a bisector test, and saves the divisions */
 	double a = gu[0] * gu[0] + gu[1] * gu[1] + gu[2] * gu[2], b = gu[0] * gv[0] + gu[1] * gv[1] + gu[2] * gv[2],
 	       c = gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2], det = a * c - b * b;
 	if (!(det > 0))
 		return 0;
-	double M[2][2] = {{c / det, -b / det}, {-b / det, a / det}};
-#define MD(x, y) (M[0][0] * (x) * (x) + 2 * M[0][1] * (x) * (y) + M[1][1] * (y) * (y))
-	int jc = (int)floor((uv[1] - L->v0) / L->rs + 0.5), bi = -1, bj = -1;
-	double best = INFINITY, ce[2], cn[2];
+#define MD(x, y) (c * (x) * (x) - 2 * b * (x) * (y) + a * (y) * (y))
+	double qj = floor((uv[1] - L->v0) * L->inv_rs + 0.5), qi = (uv[0] - L->u0) * L->inv_s + 0.5;
+	if (!(fabs(qj) < 1e9 && fabs(qi) < 1e9))
+		return 1;               /* far beyond the bundle (or NaN): cladding */
+	int jc = (int)qj, ic[2] = {(int)floor(qi), (int)floor(qi - 0.5)}, k = 0;
 	/* a moved fibre is at most half a spacing from its lattice point, so the
-	 * nearest centre is still among the 3 x 3 around the point's */
-	for (int j = jc - 1; j <= jc + 1; j++) {
-		double off = (j & 1) ? 0.5 : 0;
-		int ic = (int)floor((uv[0] - L->u0) / L->s - off + 0.5);
-		for (int i = ic - 1; i <= ic + 1; i++) {
-			cell_centre(L, i, j, ce);
-			double du = uv[0] - ce[0], dv = uv[1] - ce[1], d = MD(du, dv);
-			if (d < best)
-				best = d, bi = i, bj = j;
-		}
-	}
+	 * nearest centre is still among the 3 x 3 around the point's; the first
+	 * nearest, chosen without branches, which would go either way */
+	if (jc != nc->jc || ic[0] != nc->ic[0] || ic[1] != nc->ic[1])
+		window_fill(L, nc, jc, ic);
+	double dd[9];
+	for (int q = 0; q < 9; q++)
+		dd[q] = MD(uv[0] - nc->cen[q][0], uv[1] - nc->cen[q][1]);
+	for (int q = 1; q < 9; q++)
+		k = dd[q] < dd[k] ? q : k;
+	if (!(dd[k] < INFINITY))
+		return 1;
+	int bj = jc - 1 + k / 3, bi = ic[bj & 1] - 1 + k % 3;
 	if (bi < 0 || bj < 0 || bi > L->mi || bj > L->mj || L->at[(size_t)bj * (L->mi + 1) + bi] < 0)
 		return 1;               /* between fibres or beyond the bundle: cladding */
-	cell_centre(L, bi, bj, ce);
-	double du = uv[0] - ce[0], dv = uv[1] - ce[1];
-	static const int even[6][2] = {{1, 0}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}};
-	static const int odd[6][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 0}, {0, -1}, {1, -1}};
-	for (int k = 0; k < 6; k++) {
-		const int *o = (bj & 1) ? odd[k] : even[k];
-		cell_centre(L, bi + o[0], bj + o[1], cn);
-		double eu = cn[0] - ce[0], ev = cn[1] - ce[1];
-		/* distance from the point to the bisector with this neighbour, in mm */
-		double num = (0.5 * eu - du) * (M[0][0] * eu + M[0][1] * ev) + (0.5 * ev - dv) * (M[1][0] * eu + M[1][1] * ev);
-		if (num / sqrt(MD(eu, ev)) < 0.5 * gap)
+	if (bi != nc->bi || bj != nc->bj)
+		neighbours_fill(L, nc, bi, bj);
+	double du = uv[0] - nc->ce[0], dv = uv[1] - nc->ce[1], qg = 0.25 * gap * gap * det;
+	for (int n = 0; n < 6; n++) {
+		double eu = nc->e[n][0], ev = nc->e[n][1];
+		/* the distance from the point to the bisector with this neighbour, in mm,
+		 * is num / sqrt(det MD(e)): under half the gap is cladding */
+		double num = (0.5 * eu - du) * (c * eu - b * ev) + (0.5 * ev - dv) * (a * ev - b * eu);
+		if (num < 0 || num * num < qg * MD(eu, ev))
 			return 1;
 	}
+#undef MD
 	return 2;
 }
 
@@ -89,21 +153,32 @@ struct sink {
 	const struct slice_opts *o;
 	FILE *man;
 	struct zip_writer z;
-	unsigned char *px;
 	char *path;
 	size_t pathlen;
 };
 
 static const unsigned char grey[3] = {0, 128, 255}, rgba[3][4] = {{0, 0, 0, 255}, {128, 128, 128, 255}, {255, 255, 255, 255}};
 
-static int emit(struct sink *k, int l, double z, int W, int H, const unsigned char *cls, char *err, size_t errlen)
+/* A layer made by one thread: its classes, and for a .gcvf its PNG */
+struct layer {
+	unsigned char *cls, *png;
+	size_t len;
+	long count[4];
+};
+
+static void layer_png(int W, int H, struct layer *ly)
+{
+	ly->png = png_encode_indexed(W, H, 4, rgba[0], ly->cls, &ly->len);
+}
+
+static int emit(struct sink *k, int l, double z, int W, int H, const struct layer *ly, char *err, size_t errlen)
 {
 	size_t n = (size_t)W * H;
 	if (k->o->dir) {
 		float *img = xmalloc(n * sizeof *img);
 		int rc;
 		for (size_t c = 0; c < n; c++)
-			img[c] = grey[cls[c]] / 255.0f;
+			img[c] = grey[ly->cls[c]] / 255.0f;
 		snprintf(k->path, k->pathlen, "%s/slice-%05d.png", k->o->dir, l);
 		rc = image_write(k->path, W, H, 1, img, 8, err, errlen);
 		free(img);
@@ -111,15 +186,8 @@ static int emit(struct sink *k, int l, double z, int W, int H, const unsigned ch
 		return rc;
 	}
 	char name[64];
-	size_t len;
-	for (size_t c = 0; c < n; c++)
-		memcpy(k->px + 4 * c, rgba[cls[c]], 4);
-	unsigned char *png = png_encode(W, H, 4, k->px, &len, err, errlen);
-	if (!png)
-		return -1;
 	snprintf(name, sizeof name, "layer_%d.png", l);
-	zip_add(&k->z, name, png, len);
-	free(png);
+	zip_add(&k->z, name, ly->png, ly->len);
 	return 0;
 }
 
@@ -183,34 +251,56 @@ struct slice_grid {
  * of them), and the columns within half a gap of the display's walls, where core
  * would stand in the wall's skin of cladding. */
 struct columns {
-	double *zs;
-	int *nz;
+	double *zs;             /* column c's crossings are zs[at[c]] to zs[at[c + 1]] */
+	size_t *at;
 	unsigned char *skin;
+	int *cx;                /* pixel x's grid cell along x (-1 outside the grid) */
+	double *tx;             /* and how far along it */
 };
 enum { MAXHITS = 16 };
 
 static void columns_build(const struct fibre_field *F, const struct slice_grid *sg, double gap, struct columns *cl)
 {
 	size_t n = (size_t)sg->W * sg->H;
-	double *poly = NULL;
-	int npoly = 0;
+	double *poly = NULL, **row = xcalloc(sg->H, sizeof *row);
+	int npoly = 0, *nz = xmalloc(n * sizeof *nz);
 	struct trimesh solid = {0};
 	char e2[256];
-	cl->zs = xmalloc(n * MAXHITS * sizeof *cl->zs);
-	cl->nz = xmalloc(n * sizeof *cl->nz);
+	cl->at = xmalloc((n + 1) * sizeof *cl->at);
 	cl->skin = xcalloc(n, 1);
+	cl->cx = xmalloc(sg->W * sizeof *cl->cx), cl->tx = xmalloc(sg->W * sizeof *cl->tx);
+	for (int x = 0; x < sg->W; x++)
+		if (route_cell(&F->g, 0, sg->lo[0] + (x + 0.5) * sg->px, &cl->cx[x], &cl->tx[x]) < 0)
+			cl->cx[x] = -1;
 	if (display_solid(&F->m, F->zb, &solid, &poly, &npoly, e2, sizeof e2) < 0)
 		warn("voxel slices: no skin of cladding at the walls: the display solid: %s", e2);
 	trimesh_free(&solid);
+	/* a row's crossings together, then all rows packed: each layer reads them all,
+	 * and a column's few crossings in a fixed block of MAXHITS would make that
+	 * pass as slow as memory */
 	#pragma omp parallel for schedule(dynamic, 4)
-	for (int y = 0; y < sg->H; y++)
+	for (int y = 0; y < sg->H; y++) {
+		double hits[MAXHITS], *r = xmalloc((size_t)sg->W * MAXHITS * sizeof *r);
+		int k = 0;
 		for (int x = 0; x < sg->W; x++) {
 			double cx = sg->lo[0] + (x + 0.5) * sg->px, cy = sg->hi[1] - (y + 0.5) * sg->py;
 			size_t c = (size_t)y * sg->W + x;
-			cl->nz[c] = mesh_tree_vertical_hits(F->tree, cx, cy, F->zb, cl->zs + c * MAXHITS, MAXHITS);
+			nz[c] = mesh_tree_vertical_hits(F->tree, cx, cy, F->zb, hits, MAXHITS);
+			memcpy(r + k, hits, nz[c] * sizeof *hits), k += nz[c];
 			cl->skin[c] = npoly > 0 && polygon_edge_distance(poly, npoly, cx, cy) < 0.5 * gap;
 		}
-	free(poly);
+		row[y] = xreallocarray(r, k ? k : 1, sizeof *r);
+	}
+	cl->at[0] = 0;
+	for (size_t c = 0; c < n; c++)
+		cl->at[c + 1] = cl->at[c] + nz[c];
+	cl->zs = xmalloc((cl->at[n] ? cl->at[n] : 1) * sizeof *cl->zs);
+	for (int y = 0; y < sg->H; y++) {
+		size_t c = (size_t)y * sg->W;
+		memcpy(cl->zs + cl->at[c], row[y], (cl->at[c + sg->W] - cl->at[c]) * sizeof *cl->zs);
+		free(row[y]);
+	}
+	free(row), free(nz), free(poly);
 }
 
 /* Where the slices go: a folder of PNGs with a manifest, or a .gcvf (a zip). */
@@ -219,7 +309,6 @@ static int sink_open(struct sink *k, const struct slice_grid *sg, char *err, siz
 	const struct slice_opts *o = k->o;
 	if (!o->dir) {
 		zip_begin(&k->z, o->gcvf, o->gcvf_name);
-		k->px = xmalloc((size_t)sg->W * sg->H * 4);
 		return 0;
 	}
 	k->pathlen = strlen(o->dir) + 64;
@@ -237,29 +326,30 @@ static int sink_open(struct sink *k, const struct slice_grid *sg, char *err, siz
 }
 
 /* Layer l's pixels classified (0 empty, 1 cladding, 2 core), counted into count
- * (count[3]: core turned cladding in the walls' skin). */
+ * (count[3]: core turned cladding in the walls' skin); node holds a row's blend. */
 static void slice_layer(const struct fibre_field *F, const struct lattice *L, const struct slice_grid *sg,
-                        const struct columns *cl, double gap, int l, unsigned char *cls, long count[4])
+                        const struct columns *cl, double gap, int l, unsigned char *cls, long count[4], double *node)
 {
 	double z = sg->lo[2] + (l + 0.5) * sg->layer_mm;
-	long c0 = 0, c1 = 0, c2 = 0, c3 = 0;
-	#pragma omp parallel for schedule(dynamic, 4) reduction(+ : c0, c1, c2, c3)
-	for (int y = 0; y < sg->H; y++)
+	struct near_cache nc = {.jc = INT_MIN, .bi = INT_MIN};
+	for (int y = 0; y < sg->H; y++) {
+		int blended = -1;       /* the row's blend: not made yet, failed (0), made (1) */
 		for (int x = 0; x < sg->W; x++) {
 			size_t c = (size_t)y * sg->W + x;
 			int above = 0, m = 0;
-			for (int q = 0; q < cl->nz[c]; q++)
-				above += cl->zs[c * MAXHITS + q] > z;
+			for (size_t q = cl->at[c]; q < cl->at[c + 1]; q++)
+				above += cl->zs[q] > z;
 			if (above & 1) {
-				double p[3] = {sg->lo[0] + (x + 0.5) * sg->px, sg->hi[1] - (y + 0.5) * sg->py, z};
-				m = classify(F, L, p, gap);
+				if (blended < 0)
+					blended = row_blend(F, sg->hi[1] - (y + 0.5) * sg->py, z, node) == 0;
+				m = blended && cl->cx[x] >= 0 ? classify(L, node, cl->cx[x], cl->tx[x], gap, &nc) : 0;
 				if (m == 2 && cl->skin[c])
-					m = 1, c3++;
+					m = 1, count[3]++;
 			}
 			cls[c] = (unsigned char)m;
-			c0 += m == 0, c1 += m == 1, c2 += m == 2;
+			count[m]++;
 		}
-	count[0] += c0, count[1] += c1, count[2] += c2, count[3] += c3;
+	}
 }
 
 /* The public .gcvf builders write VoxelCount as a 32-bit int: a 100 mm display at
@@ -302,16 +392,44 @@ static int sink_close(struct sink *k, const struct slice_grid *sg, const long co
 	return rc;
 }
 
+/* Layers are made BATCH at a time, one a thread (classes and PNG), and written in
+ * order, so the bytes do not depend on the threads. */
+enum { BATCH = 8 };
+
+static int slice_batch(const struct fibre_field *F, const struct lattice *L, const struct slice_grid *sg,
+                       const struct columns *cl, struct sink *k, int l0, struct layer *ly, long count[4], char *err,
+                       size_t errlen)
+{
+	int nb = sg->nl - l0 < BATCH ? sg->nl - l0 : BATCH, rc = 0;
+	#pragma omp parallel for schedule(dynamic, 1)
+	for (int b = 0; b < nb; b++) {
+		double *node = xmalloc((size_t)F->g.nx * 8 * sizeof *node);
+		memset(ly[b].count, 0, sizeof ly[b].count);
+		slice_layer(F, L, sg, cl, k->o->gap, l0 + b, ly[b].cls, ly[b].count, node);
+		free(node);
+		if (!k->o->dir)
+			layer_png(sg->W, sg->H, &ly[b]);
+	}
+	for (int b = 0; b < nb; b++) {
+		for (int c = 0; c < 4; c++)
+			count[c] += ly[b].count[c];
+		if (rc == 0)
+			rc = emit(k, l0 + b, sg->lo[2] + (l0 + b + 0.5) * sg->layer_mm, sg->W, sg->H, &ly[b], err, errlen);
+		free(ly[b].png), ly[b].png = NULL;
+	}
+	return rc;
+}
+
 int fibre_slices(const struct fibre_field *F, const struct fibre *fib, int nf, const int *ij, const double lat[4],
                  const struct slice_opts *o, long counts[4], char *err, size_t errlen)
 {
-	struct lattice L = {lat[0], lat[1], lat[2], lat[3], 0, 0, NULL, NULL};
+	struct lattice L = {lat[0], lat[1], lat[2], lat[3], 0, 0, NULL, NULL, 1 / lat[2], 1 / lat[3]};
 	struct slice_grid sg = {{INFINITY, INFINITY, F->zb}, {-INFINITY, -INFINITY, -INFINITY}, 25.4 / o->dpi_x,
 	                        25.4 / o->dpi_y, o->layer, 0, 0, 0};
 	struct columns cl;
 	long count[4] = {0, 0, 0, 0};
-	struct sink k = {o, NULL, {0}, NULL, NULL, 0};
-	unsigned char *cls;
+	struct sink k = {o, NULL, {0}, NULL, 0};
+	struct layer ly[BATCH];
 	int rc;
 	lattice_build(&L, fib, nf, ij);
 	for (int i = 0; i < F->m.nv; i++)
@@ -325,17 +443,19 @@ int fibre_slices(const struct fibre_field *F, const struct fibre *fib, int nf, c
 		return -1;
 	}
 	columns_build(F, &sg, o->gap, &cl);
-	cls = xmalloc((size_t)sg.W * sg.H);
+	for (int b = 0; b < BATCH; b++)
+		ly[b] = (struct layer){xmalloc((size_t)sg.W * sg.H), NULL, 0, {0}};
 	rc = sink_open(&k, &sg, err, errlen);
-	for (int l = 0; l < sg.nl && rc == 0; l++) {
-		slice_layer(F, &L, &sg, &cl, o->gap, l, cls, count);
-		rc = emit(&k, l, sg.lo[2] + (l + 0.5) * o->layer, sg.W, sg.H, cls, err, errlen);
-		progress("slicing", l + 1, sg.nl);
+	for (int l = 0; l < sg.nl && rc == 0; l += BATCH) {
+		rc = slice_batch(F, &L, &sg, &cl, &k, l, ly, count, err, errlen);
+		progress("slicing", l + BATCH < sg.nl ? l + BATCH : sg.nl, sg.nl);
 	}
 	progress_end();
 	rc = sink_close(&k, &sg, count, rc, err, errlen);
 	if (counts)
 		memcpy(counts, count, sizeof count);
-	free(k.px), free(k.path), free(cls), free(cl.skin), free(cl.zs), free(cl.nz), free(L.at), free(L.uv);
+	for (int b = 0; b < BATCH; b++)
+		free(ly[b].cls);
+	free(k.path), free(cl.skin), free(cl.zs), free(cl.at), free(cl.cx), free(cl.tx), free(L.at), free(L.uv);
 	return rc;
 }

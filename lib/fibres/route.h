@@ -88,6 +88,9 @@ void route_energy_apply(const struct route_energy *e, const struct route_grid *g
 void route_energy_free(struct route_energy *e);
 
 void route_add_row(struct route_problem *p, const struct route_row *r);
+/* The cell along axis d (0 x, 1 y, 2 z) that holds coordinate x, and where in it
+ * (0 to 1); -1 outside the grid. */
+int route_cell(const struct route_grid *g, int d, double x, int *c, double *t);
 /* Trilinear weights of the 8 nodes of p's cell (value, or the gradient along `axis`). */
 int route_trilinear(const struct route_grid *g, const double p[3], int axis, size_t idx[8], double w[8]);
 

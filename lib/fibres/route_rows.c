@@ -28,21 +28,29 @@ void route_add_row(struct route_problem *p, const struct route_row *r)
 		d->b[0] /= s, d->b[1] /= s;
 }
 
+int route_cell(const struct route_grid *g, int d, double x, int *c, double *t)
+{
+	int n = d == 0 ? g->nx : d == 1 ? g->ny : g->nz;
+	double q = (x - g->o[d]) / g->h;
+	*c = (int)floor(q);
+	if (*c < 0 || *c > n - 2) {
+		/* the grid's last node plane belongs to the cell below it */
+		if (*c == n - 1 && q <= n - 1)
+			*c = n - 2;
+		else
+			return -1;
+	}
+	*t = q - *c;
+	return 0;
+}
+
 int route_trilinear(const struct route_grid *g, const double p[3], int axis, size_t idx[8], double w[8])
 {
 	double t[3];
-	int c[3], n[3] = {g->nx, g->ny, g->nz};
-	for (int d = 0; d < 3; d++) {
-		double q = (p[d] - g->o[d]) / g->h;
-		c[d] = (int)floor(q);
-		if (c[d] < 0 || c[d] > n[d] - 2) {
-			if (c[d] == n[d] - 1 && q <= n[d] - 1)
-				c[d] = n[d] - 2;
-			else
-				return -1;
-		}
-		t[d] = q - c[d];
-	}
+	int c[3];
+	for (int d = 0; d < 3; d++)
+		if (route_cell(g, d, p[d], &c[d], &t[d]) < 0)
+			return -1;
 	for (int a = 0; a < 8; a++) {
 		int b[3] = {a & 1, (a >> 1) & 1, (a >> 2) & 1};
 		double v = 1;

@@ -150,3 +150,25 @@ awk '{ print $1 }' "$t/height.runs" | med | awk '{ print "mesh_fibers_height100_
 awk '{ print $3 }' "$t/height.runs" | med | awk '{ printf "mesh_fibers_height100_40k_cladding_peak_memory %.0f MiB\n", $1 / 1024 }'
 afs-info "$t/hf.afs" | sed -n 's/^  meta fibres=//p' > "$t/hn"
 /usr/bin/python3 "$top/tests/fibres.py" printed "$t/hf.afs" | awk -v n="$(cat "$t/hn")" '{ printf "mesh_fibers_height100_40k_printed %.2f %%\n", 100 * $1 / n }'
+
+# issue 35's slicing: the 60 mm dome (shapes.py dome 30 16, 30k voxels, base
+# layout) at 1,500 fibres as a .gcvf at the printer's mode, 600 x 300 dpi and
+# 27 um layers (target: 3e9 voxels a minute on 2 cores); its size beside the same
+# layers deflated by zlib (levels 6 and 1), the peers for the PNG members
+DR=30
+[ -n "${APPFAB_BENCH_TINY:-}" ] && DR=5
+/usr/bin/python3 "$top/examples/fibres/shapes.py" dome $DR 16 > "$t/gdome.obj"
+route -q --voxels $VD --base-layout -o "$t/gdome.afs" "$t/gdome.obj"
+for i in $runs; do
+	/usr/bin/time -f 'peak %M' mesh-fibers -q --timing --fibres $NB --gcvf "$t/dome.gcvf" -o /dev/null "$t/gdome.afs" 2>&1 |
+		sed -n 's/.*: \([0-9]*\) voxels (.*sliced in \([0-9.]*\) s.*/\1 \2/p; s/^peak //p' | tr '\n' ' '
+	echo
+done > "$t/gcvf.runs"
+awk '{ print $1 }' "$t/gcvf.runs" | med | awk -v r=$DR '{ print "gcvf_dome" 2 * r "_voxels", $1, "count" }'
+awk '{ print $2 }' "$t/gcvf.runs" | med | awk -v r=$DR '{ print "gcvf_dome" 2 * r "_slicing", $1, "s" }'
+awk '{ print 60 * $1 / $2 }' "$t/gcvf.runs" | med | awk -v r=$DR '{ printf "gcvf_dome%d_voxels_per_minute %.3g voxels/min\n", 2 * r, $1 }'
+awk '{ print $3 }' "$t/gcvf.runs" | med | awk -v r=$DR '{ printf "gcvf_dome%d_peak_memory %.0f MiB\n", 2 * r, $1 / 1024 }'
+wc -c < "$t/dome.gcvf" | awk -v r=$DR '{ printf "gcvf_dome%d_size %.1f MB\n", 2 * r, $1 / 1e6 }'
+/usr/bin/python3 "$top/tests/fibres.py" gcvfzlib "$t/dome.gcvf" | awk -v r=$DR '{
+	printf "gcvf_dome%d_layers_over_zlib6 %.2f ratio\n", 2 * r, $1 / $2
+	printf "gcvf_dome%d_layers_over_zlib1 %.2f ratio\n", 2 * r, $1 / $3 }'

@@ -12,6 +12,7 @@ int main(void)
 	srunner_add_suite(sr, suite_gamut());
 	srunner_add_suite(sr, suite_flake());
 	srunner_add_suite(sr, suite_fibres());
+	srunner_add_suite(sr, suite_png());
 	srunner_run_all(sr, getenv("CK_TAP_LOG_FILE_NAME") ? CK_SILENT : CK_NORMAL);
 	failed = srunner_ntests_failed(sr);
 	srunner_free(sr);

@@ -6,3 +6,4 @@ Suite *suite_reflect(void);
 Suite *suite_gamut(void);
 Suite *suite_flake(void);
 Suite *suite_fibres(void);
+Suite *suite_png(void);
