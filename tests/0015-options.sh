@@ -43,7 +43,9 @@ project -q --progress --inks "$T/inks.afs" -o "$T/pr.afs" "$T/sv.afs" 2> "$T/log
 like "$?:$(tail -n 1 "$T/log")" "^0:project: projecting 100% \([0-9]+ s\)$" "--progress: a line in a log, the last at 100%, with -q"
 project --inks "$T/inks.afs" -o "$T/pr.afs" "$T/sv.afs" 2> "$T/log"
 is "$(wc -c < "$T/log" | tr -d ' ')" 0 "without it, a log gets no progress"
-route -q --voxels 1000 -o "$T/r.afs" "$T/plane.obj"
+route -q --progress --voxels 1000 -o "$T/r.afs" "$T/plane.obj" 2> "$T/log"
+is "$?:$(sed 's/ ([0-9]* s)$//' "$T/log" | tr '\n' ,)" "0:route: sampling the surface 100%,route: ordering and factorising 100%,route: solving 100%," \
+	"route --progress: a line for each of its stages in its log"
 mesh-fibers -q --progress --fibres 40 -o "$T/mf.afs" "$T/r.afs" 2> "$T/log"
 like "$?:$(tail -n 1 "$T/log")" "^0:mesh-fibers: [a-z ]+ 100% \([0-9]+ s\)$" "mesh-fibers --progress: the same in its log"
 done_testing

@@ -226,8 +226,12 @@ static void surface_rows(struct route_problem *p, const struct mesh *m, const do
 	size_t ncell = (size_t)(g->nx - 1) * (g->ny - 1) * (g->nz - 1);
 	struct samp *best = xcalloc(ncell, sizeof *best);
 	unsigned char *has = xcalloc(ncell, 1);
-	for (int f = 0; f < m->nf; f++)
+	for (int f = 0; f < m->nf; f++) {
 		face_samples(g, m, nrm, f, best, has);
+		if ((f & 255) == 255 || f == m->nf - 1)
+			progress("sampling the surface", f + 1, m->nf);
+	}
+	progress_end();
 	/* then a greedy Poisson-disk pass in cell order: samples at least `sep` apart.
 	 * Two constraints per sample must stay well below the nodes around the
 	 * surface, or the rows become dependent and, the surface being curved,

@@ -249,6 +249,7 @@ static int factor(struct ctx *c, cholmod_sparse *K, struct route_report *rep, do
                   size_t errlen)
 {
 	size_t N = route_nodes(&c->p->g), nv = c->p->nvar;
+	progress("ordering and factorising", 0, 1);
 	c->L = cholmod_analyze(K, c->cc);
 	if (!c->L) {
 		snprintf(err, errlen, "CHOLMOD could not order the matrix (status %d)", c->cc->status);
@@ -267,6 +268,8 @@ static int factor(struct ctx *c, cholmod_sparse *K, struct route_report *rep, do
 		return -1;
 	}
 	cholmod_factorize(K, c->L, c->cc);
+	progress("ordering and factorising", 1, 1);
+	progress_end();
 	if (c->cc->status != CHOLMOD_OK) {
 		snprintf(err, errlen, "the routing matrix is not positive definite: the constraints do not "
 		         "pin the fields down (CHOLMOD status %d)", c->cc->status);
@@ -305,8 +308,10 @@ static void kkt_rhs(const struct ctx *c, struct kkt_vecs *v)
 static void kkt_refined(const struct ctx *c, struct kkt_vecs *v, double *x, struct route_report *rep)
 {
 	size_t nv = c->p->nvar, m = c->p->nrows;
+	progress("solving", 0, 4);
 	rep->iters[0] = rep->iters[1] = kkt(c, v->F, v->b, x, v->lam, 1e-13);
 	for (int round = 0; round < 3; round++) {
+		progress("solving", 1 + round, 4);
 		apply_K(c, x, v->res);
 		apply_At(c->p, v->lam, v->dx);
 		for (size_t i = 0; i < 2 * nv; i++)
@@ -320,6 +325,8 @@ static void kkt_refined(const struct ctx *c, struct kkt_vecs *v, double *x, stru
 		for (size_t i = 0; i < 2 * m; i++)
 			v->lam[i] += v->dl[i];
 	}
+	progress("solving", 4, 4);
+	progress_end();
 	rep->iters[1] = rep->iters[0];
 }
 
