@@ -232,20 +232,36 @@ static void grow(const struct fibre_field *F, const struct mf_opts *o, struct gr
 		        t1.tv_sec - t0.tv_sec + 1e-9 * (t1.tv_nsec - t0.tv_nsec));
 }
 
+/* A refusal that a mis-scaled surface could cause ends with the size and the
+ * unit route took (a 10 in display read as 10 mm has fibres too thin to print). */
+static const char *size_said(const struct fibre_field *F)
+{
+	static char s[256];
+	double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+	for (int i = 0; i < F->m.nv; i++)
+		for (int k = 0; k < 3; k++)
+			lo[k] = fmin(lo[k], F->m.xyz[3 * i + k]), hi[k] = fmax(hi[k], F->m.xyz[3 * i + k]);
+	snprintf(s, sizeof s, " (the surface is %.4g x %.4g x %.4g mm%s%s; route --units or --scale to change)",
+	         hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], *F->unit ? ", " : "", F->unit);
+	return s;
+}
+
 /* No fibre connected, or (with print files asked for) too few: refused. */
 static void refuse_unconnected(struct afs_reader *r, const struct fibre_field *F, const struct mf_opts *o,
                                const struct grown *g)
 {
 	int conn = g->conn, nf = g->nf;
 	if (conn == 0)
-		afs_die(r, "no fibre reaches the surface (of %d grown): the fields do not connect the base to it", nf);
+		afs_die(r, "no fibre reaches the surface (of %d grown): the fields do not connect the base to it%s", nf,
+		        size_said(F));
 	/* a print with whole regions dark is not what was asked for */
 	if (mf_meshes(o) && 100.0 * conn < o->min_conn * nf)
 		afs_die(r, "%d of %d fibres reach the surface (%.1f%%, under --min-connected %g%%): %d never leave the base "
-		        "and %d are lost on the way; %s may connect more",
+		        "and %d are lost on the way; %s may connect more%s",
 		        conn, nf, 100.0 * conn / nf, o->min_conn, g->unstarted, nf - conn - g->unstarted,
 		        F->base_layout ? "a finer grid (route --voxels)"
-		                       : "route --base-layout (a base spread under the display) or a finer grid (route --voxels)");
+		                       : "route --base-layout (a base spread under the display) or a finer grid (route --voxels)",
+		        size_said(F));
 }
 
 /* The base: folds and fibres too close to print, found before meshing; said after
@@ -320,7 +336,7 @@ static void build_print(struct afs_reader *r, const struct fibre_field *F, const
 	                              &g->gr, uvix, g->lat[2], o->allow_narrow, o->corefine};
 	/* refused: the one line says why; what was left out on the way is moot */
 	if (fibre_print_build(F, g->fib, nf, g->ij, &po, pr, err, sizeof err) < 0)
-		afs_die(r, "%s%s", err, why);
+		afs_die(r, "%s%s%s", err, why, size_said(F));
 	/* a fibre left out of the print leaves its pixel as dark as a lost one */
 	if (meshes && 100.0 * pr->printed < o->min_conn * nf) {
 		/* the advice for the largest loss, and only what helps it: fewer fibres
@@ -334,9 +350,9 @@ static void build_print(struct afs_reader *r, const struct fibre_field *F, const
 		                         : "fewer --fibres or a smaller --gap leaves each fibre more room";
 		afs_die(r, "%d of %d fibres would print (%.1f%%, under --min-connected %g%%): of the %d that reach "
 		        "the surface, %d are left out at the display's walls, %d where neighbours crammed them, "
-		        "%d where thinning left them too narrow and %d where cores still crossed; %s%s",
+		        "%d where thinning left them too narrow and %d where cores still crossed; %s%s%s",
 		        pr->printed, nf, 100.0 * pr->printed / nf, o->min_conn, g->conn, walls, pr->crammed_out,
-		        pr->thinned_out, pr->crossed_out, advice, why);
+		        pr->thinned_out, pr->crossed_out, advice, why, size_said(F));
 	}
 	warn_print(r->name, o, bc, pr);
 	/* the meta's spacing is the print's: rim fibres moved or left out */
@@ -396,16 +412,21 @@ static void slice(const struct mf_opts *o, const struct fibre_field *F, const st
                   const struct slice_opts *so, const char *name)
 {
 	struct timespec t0, t1;
+	struct slice_opts sp = *so;
 	long n[4];
-	char err[256];
+	double png = 0;
+	char err[256], deflate[64] = "";
+	sp.png_seconds = &png;
 	clock_gettime(CLOCK_MONOTONIC, &t0);
-	if (fibre_slices(F, g->fib, g->nf, g->ij, g->lat, so, n, err, sizeof err) < 0)
+	if (fibre_slices(F, g->fib, g->nf, g->ij, g->lat, &sp, n, err, sizeof err) < 0)
 		die("%s: %s", name, err);
 	clock_gettime(CLOCK_MONOTONIC, &t1);
 	double s = t1.tv_sec - t0.tv_sec + 1e-9 * (t1.tv_nsec - t0.tv_nsec), nv = (double)n[0] + n[1] + n[2];
+	if (so->gcvf)
+		snprintf(deflate, sizeof deflate, " (PNG deflate %.3f s of thread time)", png);
 	if (o->timing)
-		fprintf(stderr, "%s: %.0f voxels (%ld core, %ld cladding) sliced in %.3f s: %.3g voxels a minute\n", argv0,
-		        nv, n[2], n[1], s, 60 * nv / s);
+		fprintf(stderr, "%s: %.0f voxels (%ld core, %ld cladding) sliced in %.3f s: %.3g voxels a minute%s\n", argv0,
+		        nv, n[2], n[1], s, 60 * nv / s, deflate);
 }
 
 /* An STL staged with the program's other outputs. */
@@ -466,12 +487,13 @@ static void write_outputs(const struct mf_opts *o, const struct fibre_field *F, 
 		die("%s: %s", o->picture, err);
 	if (o->slices) {
 		struct slice_opts so = {o->gap, o->dpi[0], o->dpi[1], o->layer, ofile_dir(o->slices, "manifest.tsv"), NULL, NULL,
-		                        {o->material[0], o->material[1]}};
+		                        {o->material[0], o->material[1]}, NULL};
 		slice(o, F, g, &so, o->slices);
 	}
 	if (o->gcvf) {
 		FILE *gf = ofile_open(o->gcvf);
-		struct slice_opts so = {o->gap, o->dpi[0], o->dpi[1], o->layer, NULL, gf, o->gcvf, {o->material[0], o->material[1]}};
+		struct slice_opts so = {o->gap, o->dpi[0], o->dpi[1], o->layer, NULL, gf, o->gcvf, {o->material[0], o->material[1]},
+		                        NULL};
 		slice(o, F, g, &so, o->gcvf);
 		ofile_close(gf);
 	}

@@ -237,13 +237,15 @@ int main(int argc, char **argv)
 	struct route_report rep = {0};
 	struct afs_writer w;
 	double R[3][3], *nrm, *x, across;
-	char err[512], unit_from[64];
+	char err[512], unit_from[64], unit_said[80];
 	const char *in;
 
 	args_init(argc, argv);
 	rt_options(argc, argv, &o);
 	in = argv[optind];
 	nrm = rt_surface(in, &o, &m, unit_from, sizeof unit_from);
+	snprintf(unit_said, sizeof unit_said, "%s%s", unit_from, o.scale != 1 ? ", scaled" : "");
+	o.ro.unit_from = unit_said;
 	across = mesh_extent(&m);
 	if (route_setup(&p, &m, nrm, &o.ro, R, err, sizeof err) < 0)
 		die("%s: %s", in, err);

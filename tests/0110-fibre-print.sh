@@ -102,7 +102,8 @@ $PY "$TOP/examples/fibres/shapes.py" dome 20 12 > "$T/dome20.obj"
 route -q --voxels 8000 --base-layout -o "$T/d20.afs" "$T/dome20.obj"
 err=$(mesh-fibers -q --no-thin --fibres 400 --cores-stl "$T/d20x.stl" -o "$T/none.afs" "$T/d20.afs" 2>&1); st=$?
 is "$st" 1 "--no-thin: crossing cores are an error"
-like "$err" "^mesh-fibers: $T/d20.afs: frame 4: the cores of fibres [0-9]+ and [0-9]+ cross \\(--no-thin\\) near \\([-0-9.]+, [-0-9.]+, [-0-9.]+\\), [0-9]+ crossing faces$" "naming two fibres and the place"
+like "$err" "^mesh-fibers: $T/d20.afs: frame 4: the cores of fibres [0-9]+ and [0-9]+ cross \\(--no-thin\\) near \\([-0-9.]+, [-0-9.]+, [-0-9.]+\\), [0-9]+ crossing faces \\(the surface is 39.85 x 39.85 x 18.26 mm, no unit stated: millimetres; route --units or --scale to change\\)$" \
+	"naming two fibres and the place, and the size route took"
 [ ! -e "$T/none.afs" ] && [ ! -e "$T/d20x.stl" ]; ok $? "and nothing written"
 mesh-fibers -q --fibres 400 --cores-stl "$T/d20c.stl" --cladding-stl "$T/d20cl.stl" --3mf "$T/d20.3mf" -o "$T/d20f.afs" "$T/d20.afs"
 ok $? "thinned: cores, cladding and 3MF of the small dome"
@@ -202,6 +203,16 @@ err=$(mesh-fibers -q --fibres 60 --gap 0.2 --gcvf "$T/dir.gcvf" -o "$T/dirf.afs"
 is "$?:$err:$(ls "$T/dir.gcvf" | wc -l):$(test -e "$T/dirf.afs" && echo written)" \
 	"1:mesh-fibers: $T/dir.gcvf: exists and is a directory; --gcvf writes one file (a zip):0:" \
 	"--gcvf onto a directory: refused, one line, nothing written"
+
+# a surface in the wrong unit (the 20 mm plane read as micrometres): the refusal
+# names the size and unit route took, and taking its advice prints
+route -q --units um --voxels 8000 -o "$T/pum.afs" "$T/plane.obj"
+err=$(mesh-fibers -q --fibres 60 --gap 0.2 --cores-stl "$T/pum.stl" -o "$T/pum-f.afs" "$T/pum.afs" 2>&1)
+like "$?:$err" "^1:mesh-fibers: $T/pum.afs: frame 4: 0 of [0-9]+ fibres would print .* \\(the surface is 0.02 x 0.02 x 0 mm, --units um; route --units or --scale to change\\)$" \
+	"a print refused at the wrong scale names the size and the unit route took"
+route -q --voxels 8000 -o "$T/pmm.afs" "$T/plane.obj"
+mesh-fibers -q --fibres 60 --gap 0.2 --cores-stl "$T/pmm.stl" -o "$T/pmm-f.afs" "$T/pmm.afs"
+ok $? "the same plane without --units um (millimetres, as route says then) prints"
 
 # a budget: fewer sections where the fibres are straight enough
 # (a fixed base: 93% of the fibres reach the surface, under the default 95)
@@ -336,8 +347,8 @@ if [ -f "$face" ]; then
 	# too few reaching the surface for a print: refused, nothing written
 	u=$(afs-info "$T/fs5.afs" | sed -n 's/^  meta unstarted=//p')
 	err=$(mesh-fibers -q --min-connected 99 --fibres 5000 --cores-stl "$T/fs5m.stl" -o "$T/fs5m.afs" "$T/fs.afs" 2>&1)
-	is "$?:$err:$(ls "$T"/fs5m.* 2>/dev/null)" "1:mesh-fibers: $T/fs.afs: frame 4: 4926 of 4997 fibres reach the surface (98.6%, under --min-connected 99%): $u never leave the base and $((4997 - 4926 - u)) are lost on the way; a finer grid (route --voxels) may connect more:" \
-		"--min-connected 99: refused with the counts, nothing written"
+	is "$?:$err:$(ls "$T"/fs5m.* 2>/dev/null)" "1:mesh-fibers: $T/fs.afs: frame 4: 4926 of 4997 fibres reach the surface (98.6%, under --min-connected 99%): $u never leave the base and $((4997 - 4926 - u)) are lost on the way; a finer grid (route --voxels) may connect more (the surface is 58.65 x 73 x 35.93 mm, no unit stated: millimetres, scaled; route --units or --scale to change):" \
+		"--min-connected 99: refused with the counts and the size taken, nothing written"
 	# 9,000 fibres: the gap is a larger part of the spacing, and a rim fibre moved
 	# in would crowd its inner neighbour below the resolution; it is left out
 	# instead (before, such neighbours made the cores cross after thinning)

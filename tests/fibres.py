@@ -18,8 +18,9 @@ read with formats/afs.py (a second reader, independent of the C one).
                       counts ConfigFile.xml gives and those the PNGs hold, the
                       material names, and the core voxels touching empty space or
                       the image's edge (0 when the walls have their skin)
-  gcvfzlib F          the layers' compressed bytes in the .gcvf F, and the same
-                      layers deflated by zlib at levels 6 and 1 (the bench's peers)
+  gcvfzlib F          the layers' compressed bytes in the .gcvf F, the same layers
+                      deflated by zlib at levels 6 and 1 (the bench's peers), and
+                      zlib's seconds of thread time at each
   gcvfslices F D K    voxels where the .gcvf F's layers and the --slices folder D
                       (grey PNGs by OpenImageIO) disagree, in every K-th layer,
                       and the layers compared
@@ -278,16 +279,19 @@ def main(a):
               tag("NumberOfSlices"), len(pngs), colour[c0][1], colour[c1][1], counted[c0], counted[c1],
               mats[0][0], mats[1][0], exposed)
     elif cmd == "gcvfzlib":
+        import time
         import zlib
-        z, n = zipfile.ZipFile(a[2]), [0, 0, 0]
+        z, n, t = zipfile.ZipFile(a[2]), [0, 0, 0], [0.0, 0.0]
         for m in z.namelist():
             if m.startswith("layer_"):
                 idat = png_idat(z.read(m))[2]
                 raw = zlib.decompress(idat)
                 n[0] += len(idat)
-                n[1] += len(zlib.compress(raw, 6))
-                n[2] += len(zlib.compress(raw, 1))
-        print(*n)
+                for k, level in enumerate((6, 1)):
+                    t0 = time.thread_time()
+                    n[1 + k] += len(zlib.compress(raw, level))
+                    t[k] += time.thread_time() - t0
+        print(*n, "%.3f %.3f" % tuple(t))
     elif cmd == "gcvfslices":
         z, bad, nl = zipfile.ZipFile(a[2]), 0, 0
         grey = {(0, 0, 0, 255): 0, (128, 128, 128, 255): 128, (255, 255, 255, 255): 255}

@@ -19,6 +19,7 @@ struct fibre_field {
 	double density;         /* the surface's mean |d(u,v)/dA|: compression 1 */
 	double zb;
 	int base_layout;        /* route solved the base layout (--base-layout), not a fixed base */
+	char unit[96];          /* how route took the mesh's unit (surface.unit; empty in older streams) */
 };
 
 struct fibre {
@@ -282,6 +283,7 @@ struct slice_opts {
 	const char *dir;
 	FILE *gcvf;
 	const char *gcvf_name, *material[2];
+	double *png_seconds;            /* if not NULL: the .gcvf's PNG deflate, seconds of thread time */
 };
 int fibre_slices(const struct fibre_field *F, const struct fibre *fib, int nf, const int *ij, const double lat[4],
                  const struct slice_opts *o, long counts[4], char *err, size_t errlen);

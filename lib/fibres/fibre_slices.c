@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "fibre.h"
 #include "image_io.h"
@@ -164,7 +165,15 @@ struct layer {
 	unsigned char *cls, *png;
 	size_t len;
 	long count[4];
+	double png_s;           /* its deflate, thread CPU seconds */
 };
+
+static double thread_seconds(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static void layer_png(int W, int H, struct layer *ly)
 {
@@ -407,12 +416,17 @@ static int slice_batch(const struct fibre_field *F, const struct lattice *L, con
 		memset(ly[b].count, 0, sizeof ly[b].count);
 		slice_layer(F, L, sg, cl, k->o->gap, l0 + b, ly[b].cls, ly[b].count, node);
 		free(node);
-		if (!k->o->dir)
+		if (!k->o->dir) {
+			double t0 = thread_seconds();
 			layer_png(sg->W, sg->H, &ly[b]);
+			ly[b].png_s = thread_seconds() - t0;
+		}
 	}
 	for (int b = 0; b < nb; b++) {
 		for (int c = 0; c < 4; c++)
 			count[c] += ly[b].count[c];
+		if (k->o->png_seconds)
+			*k->o->png_seconds += ly[b].png_s;
 		if (rc == 0)
 			rc = emit(k, l0 + b, sg->lo[2] + (l0 + b + 0.5) * sg->layer_mm, sg->W, sg->H, &ly[b], err, errlen);
 		free(ly[b].png), ly[b].png = NULL;
@@ -444,7 +458,7 @@ int fibre_slices(const struct fibre_field *F, const struct fibre *fib, int nf, c
 	}
 	columns_build(F, &sg, o->gap, &cl);
 	for (int b = 0; b < BATCH; b++)
-		ly[b] = (struct layer){xmalloc((size_t)sg.W * sg.H), NULL, 0, {0}};
+		ly[b] = (struct layer){xmalloc((size_t)sg.W * sg.H), NULL, 0, {0}, 0};
 	rc = sink_open(&k, &sg, err, errlen);
 	for (int l = 0; l < sg.nl && rc == 0; l += BATCH) {
 		rc = slice_batch(F, &L, &sg, &cl, &k, l, ly, count, err, errlen);

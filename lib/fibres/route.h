@@ -140,6 +140,7 @@ struct route_opts {
 	struct route_path *paths;
 	int npaths;
 	double max_bytes;
+	const char *unit_from;          /* how the mesh's unit was decided, for the stream (or NULL) */
 };
 /* Rotates m into the routing frame (the base at z = zb facing +z, the surface
  * above), fills p and the per-vertex normals n (rotated). R is the rotation. */

@@ -43,7 +43,7 @@ static int read_grid(struct afs_reader *r, struct fibre_field *F, char *err, siz
 {
 	struct afs_frame f;
 	struct route_grid *g = &F->g;
-	const char *kb;
+	const char *kb, *unit;
 	char *end;
 	long k;
 	size_t n;
@@ -66,6 +66,8 @@ static int read_grid(struct afs_reader *r, struct fibre_field *F, char *err, siz
 		AFS_ERRF_GOTO(r, done, "base.k '%s' is not a node layer in [1, %d]", kb, g->nz - 2);
 	g->kb = (int)k;
 	F->zb = g->o[2] + g->kb * g->h;
+	unit = afs_meta_get(&f, "surface.unit");
+	snprintf(F->unit, sizeof F->unit, "%s", unit ? unit : "");
 	if ((F->uv = afs_read_all_f64(r, &f, &n, err, errlen)))
 		rc = 0;
 done:
@@ -248,6 +250,8 @@ int route_write(struct afs_writer *w, const struct route_problem *p, const struc
 	afs_meta_set(&f, "base.kind", o->layout ? "layout" : "fixed");
 	afs_meta_setf(&f, "surface.density", "%.17g", route_surface_density(m));
 	afs_meta_setf(&f, "surface.samples", "%zu", p->nsurf / 2);
+	if (o->unit_from)
+		afs_meta_set(&f, "surface.unit", o->unit_from);
 	for (int fl = 0; fl < 2; fl++) {
 		char k[32];
 		snprintf(k, sizeof k, "solver.%c", "uv"[fl]);

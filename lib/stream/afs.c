@@ -556,7 +556,7 @@ int afs_open(struct afs_reader *r, const char *path, char *err, size_t errlen)
 
 int afs_errf(const struct afs_reader *r, char *err, size_t errlen, const char *fmt, ...)
 {
-	char msg[512];
+	char msg[1024];
 	va_list ap;
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof msg, fmt, ap);

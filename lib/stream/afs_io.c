@@ -39,7 +39,7 @@ void afs_close_output(struct afs_writer *w)
 
 void afs_die(const struct afs_reader *r, const char *fmt, ...)
 {
-	char msg[512], out[1024];
+	char msg[1024], out[1536];
 	va_list ap;
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof msg, fmt, ap);

@@ -161,14 +161,20 @@ DR=30
 route -q --voxels $VD --base-layout -o "$t/gdome.afs" "$t/gdome.obj"
 for i in $runs; do
 	/usr/bin/time -f 'peak %M' mesh-fibers -q --timing --fibres $NB --gcvf "$t/dome.gcvf" -o /dev/null "$t/gdome.afs" 2>&1 |
-		sed -n 's/.*: \([0-9]*\) voxels (.*sliced in \([0-9.]*\) s.*/\1 \2/p; s/^peak //p' | tr '\n' ' '
+		sed -n 's/.*: \([0-9]*\) voxels (.*sliced in \([0-9.]*\) s.*PNG deflate \([0-9.]*\) s.*/\1 \2 \3/p; s/^peak //p' | tr '\n' ' '
 	echo
 done > "$t/gcvf.runs"
 awk '{ print $1 }' "$t/gcvf.runs" | med | awk -v r=$DR '{ print "gcvf_dome" 2 * r "_voxels", $1, "count" }'
 awk '{ print $2 }' "$t/gcvf.runs" | med | awk -v r=$DR '{ print "gcvf_dome" 2 * r "_slicing", $1, "s" }'
 awk '{ print 60 * $1 / $2 }' "$t/gcvf.runs" | med | awk -v r=$DR '{ printf "gcvf_dome%d_voxels_per_minute %.3g voxels/min\n", 2 * r, $1 }'
-awk '{ print $3 }' "$t/gcvf.runs" | med | awk -v r=$DR '{ printf "gcvf_dome%d_peak_memory %.0f MiB\n", 2 * r, $1 / 1024 }'
+awk '{ print $4 }' "$t/gcvf.runs" | med | awk -v r=$DR '{ printf "gcvf_dome%d_peak_memory %.0f MiB\n", 2 * r, $1 / 1024 }'
+awk '{ print $3 }' "$t/gcvf.runs" | med > "$t/deflate"
+awk -v r=$DR '{ print "gcvf_dome" 2 * r "_png_deflate_thread_time", $1, "s" }' "$t/deflate"
 wc -c < "$t/dome.gcvf" | awk -v r=$DR '{ printf "gcvf_dome%d_size %.1f MB\n", 2 * r, $1 / 1e6 }'
-/usr/bin/python3 "$top/tests/fibres.py" gcvfzlib "$t/dome.gcvf" | awk -v r=$DR '{
+/usr/bin/python3 "$top/tests/fibres.py" gcvfzlib "$t/dome.gcvf" | awk -v r=$DR -v d="$(cat "$t/deflate")" '{
 	printf "gcvf_dome%d_layers_over_zlib6 %.2f ratio\n", 2 * r, $1 / $2
-	printf "gcvf_dome%d_layers_over_zlib1 %.2f ratio\n", 2 * r, $1 / $3 }'
+	printf "gcvf_dome%d_layers_over_zlib1 %.2f ratio\n", 2 * r, $1 / $3
+	printf "gcvf_dome%d_zlib6_thread_time %.3f s\n", 2 * r, $4
+	printf "gcvf_dome%d_zlib1_thread_time %.3f s\n", 2 * r, $5
+	printf "gcvf_dome%d_png_deflate_speedup_over_zlib1 %.2f ratio\n", 2 * r, $5 / d
+	printf "gcvf_dome%d_png_deflate_speedup_over_zlib6 %.2f ratio\n", 2 * r, $4 / d }'
