@@ -100,15 +100,16 @@ def ppm(path):
     return np.frombuffer(b[pos + 1:pos + 1 + 3 * w * h], dtype=np.uint8).reshape(h, w, 3) / 255.0
 
 
-def png_idat(b):
-    """The width, height and deflated data of an 8-bit RGBA PNG."""
+def png_idat(b, ctype):
+    """The width, height and deflated data of an 8-bit PNG of colour type ctype
+    (0 grey, 6 RGBA)."""
     import struct
     pos, idat = 8, b""
     while pos < len(b):
         n, kind = struct.unpack(">I4s", b[pos:pos + 8])
         if kind == b"IHDR":
-            w, h, depth, ctype = struct.unpack(">IIBB", b[pos + 8:pos + 18])
-            assert depth == 8 and ctype == 6, "not 8-bit RGBA"
+            w, h, depth, ct = struct.unpack(">IIBB", b[pos + 8:pos + 18])
+            assert depth == 8 and ct == ctype, "not 8-bit colour type %d" % ctype
         elif kind == b"IDAT":
             idat += b[pos + 8:pos + 8 + n]
         pos += 12 + n
@@ -118,7 +119,7 @@ def png_idat(b):
 def png_rgba(b):
     """An 8-bit RGBA PNG whose rows are all filter 0 (what png_encode_indexed writes)."""
     import zlib
-    w, h, idat = png_idat(b)
+    w, h, idat = png_idat(b, 6)
     raw = np.frombuffer(zlib.decompress(idat), dtype=np.uint8).reshape(h, 4 * w + 1)
     assert (raw[:, 0] == 0).all(), "a row filter other than none"
     return raw[:, 1:].reshape(h, w, 4)
@@ -127,17 +128,7 @@ def png_rgba(b):
 def png_grey(path):
     """An 8-bit grey PNG with any row filters (as libpng writes it)."""
     import zlib
-    b = open(path, "rb").read()
-    import struct
-    pos, idat = 8, b""
-    while pos < len(b):
-        n, kind = struct.unpack(">I4s", b[pos:pos + 8])
-        if kind == b"IHDR":
-            w, h, depth, ctype = struct.unpack(">IIBB", b[pos + 8:pos + 18])
-            assert depth == 8 and ctype == 0, "not 8-bit grey"
-        elif kind == b"IDAT":
-            idat += b[pos + 8:pos + 8 + n]
-        pos += 12 + n
+    w, h, idat = png_idat(open(path, "rb").read(), 0)
     raw = np.frombuffer(zlib.decompress(idat), dtype=np.uint8).reshape(h, w + 1)
     out, prev = np.zeros((h, w), dtype=np.int32), np.zeros(w, dtype=np.int32)
     for y in range(h):
@@ -284,7 +275,7 @@ def main(a):
         z, n, t = zipfile.ZipFile(a[2]), [0, 0, 0], [0.0, 0.0]
         for m in z.namelist():
             if m.startswith("layer_"):
-                idat = png_idat(z.read(m))[2]
+                idat = png_idat(z.read(m), 6)[2]
                 raw = zlib.decompress(idat)
                 n[0] += len(idat)
                 for k, level in enumerate((6, 1)):

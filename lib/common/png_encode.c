@@ -3,10 +3,10 @@
  * temporary to clean up. Rows are filtered "none". The deflate stream (RFC 1951,
  * one block of the fixed Huffman codes) is made from the runs themselves: pixels
  * that repeat their left neighbour, or the row above, are one match back. So the
- * time goes with the runs, not with the bytes as zlib's does: on the 60 mm dome's
- * layers, 3.7 ms a layer against zlib's 5.9 at level 1 and 16.7 at level 6 (a
- * quarter of a .gcvf's time), for level 1's size, twice level 6's. The bytes
- * depend on the pixels only. */
+ * time goes with the runs, not with the bytes as zlib's does (at level 6 it took a
+ * quarter of a .gcvf's time), for about zlib's level-1 size, twice level 6's;
+ * tests/bench/route.sh times both on the same layers. The bytes depend on the
+ * pixels only. */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>

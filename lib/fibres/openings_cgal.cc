@@ -967,7 +967,7 @@ bool openings::cut_bad(std::vector<long> &F, size_t na)
 }
 
 /* the faces F (soup numbers) as out, its vertices renumbered in first use; false
- * where they do not fit a trimesh or do not close */
+ * where they do not fit a trimesh (cut_openings checks that they close) */
 bool openings::emit(const std::vector<long> &F, struct trimesh *out) const
 {
 	std::vector<long> id(S.v.size() / 3, -1);
@@ -988,15 +988,16 @@ bool openings::emit(const std::vector<long> &F, struct trimesh *out) const
 	for (size_t i = 0; i < F.size(); i++)
 		out->f[i] = (int)id[F[i]];
 	out->nv = out->capv = (int)nv, out->nf = out->capf = (int)(F.size() / 3);
-	if (!trimesh_closed(out))
-		return trimesh_free(out), false;
 	return true;
 }
 
 } // namespace
 
-int cut_openings(const struct trimesh *a, const struct trimesh *b, const std::vector<tube> &tu,
-                 const std::vector<char> &near, struct trimesh *out, int *corefined)
+
+/* The cut, and the cladding's faces into out (not yet checked closed); *nbad the
+ * ends the corefinement took. */
+static int cut_and_emit(const struct trimesh *a, const struct trimesh *b, const std::vector<tube> &tu,
+                        const std::vector<char> &near, struct trimesh *out, int *nbad)
 {
 	openings O(a, b, tu);
 	O.zones(near);
@@ -1032,6 +1033,18 @@ int cut_openings(const struct trimesh *a, const struct trimesh *b, const std::ve
 			F.push_back(O.ob + b->f[3 * f]), F.push_back(O.ob + b->f[3 * f + 2]), F.push_back(O.ob + b->f[3 * f + 1]);
 	if (!O.emit(F, out))
 		return -1;
-	*corefined = (int)std::count(O.bad.begin(), O.bad.end(), 1);
+	*nbad = (int)std::count(O.bad.begin(), O.bad.end(), 1);
+	return 0;
+}
+
+int cut_openings(const struct trimesh *a, const struct trimesh *b, const std::vector<tube> &tu,
+                 const std::vector<char> &near, struct trimesh *out, int *corefined)
+{
+	/* checked once the cut's soup and maps are freed: the check's edge keys on
+	 * top of them were the peak of a 40,000-fibre print (2,112 MiB; now 1,902) */
+	if (cut_and_emit(a, b, tu, near, out, corefined) < 0)
+		return -1;
+	if (!trimesh_closed(out))
+		return trimesh_free(out), -1;
 	return 0;
 }
