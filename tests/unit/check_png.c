@@ -1,7 +1,7 @@
-/* check_png.c: the run-deflated PNG against zlib's inflate: the pixels, the
- * chunks' CRCs and the zlib stream's Adler-32 (inflate checks it), over images
- * of runs that shift from row to row, of noise, and rows too long for a match
- * from the row above. */
+/* check_png.c: the run-deflated PNG (and lib/common/deflate.c's dynamic codes)
+ * against zlib's inflate: the pixels, the chunks' CRCs and the zlib stream's
+ * Adler-32 (inflate checks it), over images of runs that shift from row to row,
+ * of noise, of a pixel or two, and rows too long for a match from the row above. */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -101,6 +101,9 @@ START_TEST(noise_and_flat)
 	for (int i = 0; i < w * h; i++)
 		idx[i] = (unsigned char)(rnd(&s) % 4);
 	roundtrip(w, h, 4, pal[0], idx);
+	/* a pixel or two: no match at all, so no distance code is used */
+	for (int nch = 1; nch <= 4; nch++)
+		roundtrip(1, 1, nch, pal[0], idx), roundtrip(2, 1, nch, pal[0], idx);
 	memset(idx, 2, (size_t)w * h);
 	/* one colour throughout: 64 pixels a match, 1.1% of the raw bytes */
 	ck_assert_uint_lt(roundtrip(w, h, 4, pal[0], idx), (size_t)w * h * 4 / 80);
