@@ -175,11 +175,6 @@ static double thread_seconds(void)
 	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static void layer_png(int W, int H, struct layer *ly)
-{
-	ly->png = png_encode_indexed(W, H, 4, rgba[0], ly->cls, &ly->len);
-}
-
 static int emit(struct sink *k, int l, double z, int W, int H, const struct layer *ly, char *err, size_t errlen)
 {
 	size_t n = (size_t)W * H;
@@ -418,7 +413,7 @@ static int slice_batch(const struct fibre_field *F, const struct lattice *L, con
 		free(node);
 		if (!k->o->dir) {
 			double t0 = thread_seconds();
-			layer_png(sg->W, sg->H, &ly[b]);
+			ly[b].png = png_encode_indexed(sg->W, sg->H, 4, rgba[0], ly[b].cls, &ly[b].len);
 			ly[b].png_s = thread_seconds() - t0;
 		}
 	}
