@@ -10,13 +10,14 @@
 #include "args.h"
 #include "pbr.h"
 #include "pbr_find.h"
+#include "svbrdf_reduce.h"
 #include "svbrdf_tile.h"
 #include "util.h"
 
 /* the message of a library call that failed */
 static char emsg[1024];
 
-enum { O_BASE = 256, O_METAL, O_ROUGH, O_DIFF, O_SPEC, O_GLOSS, O_ENC, O_LEVELS, O_SAMPLES, O_RED, O_MAXMEM, O_REGION, O_HALO, O_BASIS, O_BASISONLY, O_MAPS, O_MATERIAL, O_LIST };
+enum { O_BASE = 256, O_METAL, O_ROUGH, O_DIFF, O_SPEC, O_GLOSS, O_ENC, O_LEVELS, O_SAMPLES, O_RED, O_MAXMEM, O_REGION, O_HALO, O_BASIS, O_BASISONLY, O_MAPS, O_MATERIAL, O_LIST, O_CIMAGE };
 
 struct ps_opts {
 	const char *output, *basisfile, *region, *maps, *material;
@@ -24,7 +25,7 @@ struct ps_opts {
 	struct pbr_inputs in;
 	struct pbr_found found;
 	struct reduction red;
-	int levels, samples, halo, basis_only, list;
+	int levels, samples, halo, basis_only, list, cluster_image;
 	double max_bytes;
 };
 
@@ -78,6 +79,8 @@ static void ps_convention(struct ps_opts *o)
 		usage_die("--basis-only writes the basis of the whole maps: not with --basis or --region");
 	if (o->halo && !o->region)
 		usage_die("--halo needs --region");
+	if (o->cluster_image && (o->basis_only || o->region))
+		usage_die("--cluster-image is of the whole maps: not with --basis-only or --region");
 }
 
 static void ps_options(int argc, char **argv, struct ps_opts *o)
@@ -91,7 +94,8 @@ static void ps_options(int argc, char **argv, struct ps_opts *o)
 		{"max-memory", required_argument, 0, O_MAXMEM}, {"region", required_argument, 0, O_REGION},
 		{"halo", required_argument, 0, O_HALO}, {"basis", required_argument, 0, O_BASIS},
 		{"basis-only", no_argument, 0, O_BASISONLY}, {"maps", required_argument, 0, O_MAPS},
-		{"material", required_argument, 0, O_MATERIAL}, {"list-maps", no_argument, 0, O_LIST}, {0}};
+		{"material", required_argument, 0, O_MATERIAL}, {"list-maps", no_argument, 0, O_LIST},
+		{"cluster-image", no_argument, 0, O_CIMAGE}, {0}};
 	int c;
 	*o = (struct ps_opts){.in = {.convention = PBR_METALLIC, .encoding = PBR_ENC_AUTO},
 	                      .red = {REDUCE_MEAN, 45 * M_PI / 180}, .levels = 16, .samples = 90,
@@ -107,6 +111,7 @@ static void ps_options(int argc, char **argv, struct ps_opts *o)
 		case O_MAPS: o->maps = optarg; break;
 		case O_MATERIAL: o->material = optarg; break;
 		case O_LIST: o->list = 1; break;
+		case O_CIMAGE: o->cluster_image = 1; break;
 		case O_ENC:
 			if (!strcmp(optarg, "auto"))
 				o->in.encoding = PBR_ENC_AUTO;
@@ -194,6 +199,38 @@ static void ps_weights(struct afs_writer *w, struct pbr_maps *mp, const struct p
 	progress_end();
 }
 
+/* --cluster-image: the whole maps box-averaged to what the cluster method clusters
+ * (svbrdf_reduce.h), a band of rows at a time as ps_weights writes them. */
+static void ps_cluster_image(struct afs_writer *w, struct pbr_maps *mp, const struct pbr_basis *pb,
+                             const struct curves *basis, int argc, char **argv)
+{
+	struct reducer rd;
+	struct afs_frame meta;
+	char err[512];
+	reducer_init(&rd, mp->w, mp->h, pb->used, reduce_factor(mp->w, mp->h));
+	afs_frame_init(&meta, "image", AFS_F32);
+	afs_meta_setf(&meta, "reduced", "%d", rd.S);
+	afs_meta_setf(&meta, "reduced.image", "%d,%d", mp->w, mp->h);
+	if (svbrdf_write_head(w, basis, rd.rh, rd.rw, argc, argv, NULL, &meta) < 0)
+		afs_write_die(w);
+	afs_frame_free(&meta);
+	for (int y = 0; y < mp->h; y += PBR_BAND) {
+		struct pbr_params p;
+		int h = y + PBR_BAND < mp->h ? PBR_BAND : mp->h - y;
+		float *wt = xmalloc((size_t)mp->w * h * pb->used * sizeof *wt);
+		if (pbr_params_read(mp, 0, y, mp->w, h, &p, err, sizeof err) < 0 || pbr_weights(pb, &p, 0, y, wt, err, sizeof err) < 0)
+			die("%s", err);
+		for (int j = 0; j < h; j++)
+			if (reducer_row(&rd, y + j, wt + (size_t)j * mp->w * pb->used))
+				eafs_write_raw(w, rd.out, (size_t)rd.rw * pb->used);
+		pbr_params_free(&p);
+		free(wt);
+		progress("writing the cluster image", y + h, mp->h);
+	}
+	progress_end();
+	reducer_free(&rd);
+}
+
 int main(int argc, char **argv)
 {
 	struct ps_opts o;
@@ -226,6 +263,12 @@ int main(int argc, char **argv)
 		afs_close_output(&w);
 		if (o.maps && !quiet)
 			pbr_found_say(&o.found, o.role, o.maps);
+		return EXIT_OK;
+	}
+	if (o.cluster_image) {
+		ps_cluster_image(&w, &mp, &pb, &basis, argc, argv);
+		pbr_maps_close(&mp);
+		afs_close_output(&w);
 		return EXIT_OK;
 	}
 	t.basis = tile_basis_crc(&basis);

@@ -17,7 +17,7 @@
 static char emsg[1024];
 
 enum { O_INKS = 256, O_METRIC, O_ANGULAR, O_METHOD, O_ALPHA, O_K, O_SPATIAL, O_NEIGH, O_QUANT, O_SEED,
-       O_EXR, O_TOL, O_MAXMEM, O_START };
+       O_EXR, O_TOL, O_MAXMEM, O_START, O_MODEL, O_MODELONLY };
 
 static void same_theta(const struct curves *a, const struct curves *b, const char *an, const char *bn)
 {
@@ -66,6 +66,29 @@ static void project_curves(const struct gamut *g, const struct curves *inks, con
 	free(labels);
 }
 
+/* --model-only: the cluster model of the input (formats/svbrdf.md, Cluster models) */
+static void write_model(const struct gamut *g, const struct svbrdf *sv, const struct svmap_opts *o,
+                        const struct curves *inks, const char *output, int argc, char **argv)
+{
+	struct cluster_model cm;
+	struct afs_writer w;
+	if (svbrdf_cluster_model(g, sv, o, &cm, emsg, sizeof emsg) < 0)
+		die("%s", emsg);
+	afs_open_output(&w, output);
+	if (cluster_model_write(&w, &cm, inks->f.axis[0].labels, argc, argv) < 0)
+		afs_write_die(&w);
+	afs_close_output(&w);
+	cluster_model_free(&cm);
+}
+
+static void read_model(const char *path, struct cluster_model *cm)
+{
+	struct afs_reader r;
+	afs_open_input(&r, path);
+	if (cluster_model_read(&r, cm, emsg, sizeof emsg) < 0)
+		die("%s", emsg);
+}
+
 int main(int argc, char **argv)
 {
 	static const struct option longopts[] = {
@@ -75,11 +98,13 @@ int main(int argc, char **argv)
 		{"spatial", required_argument, 0, O_SPATIAL}, {"neighbours", required_argument, 0, O_NEIGH},
 		{"quantise", required_argument, 0, O_QUANT}, {"seed", required_argument, 0, O_SEED},
 		{"exr", required_argument, 0, O_EXR}, {"gamut-tol", required_argument, 0, O_TOL},
-		{"max-memory", required_argument, 0, O_MAXMEM}, {"start", required_argument, 0, O_START}, {0}};
-	const char *output = NULL, *inkpath = NULL, *mname = "thesis", *angular = NULL, *exr = NULL;
-	struct svmap_opts o = {SV_CLIP, 1, 25, 50, 4, 0, 1, 0};
+		{"max-memory", required_argument, 0, O_MAXMEM}, {"start", required_argument, 0, O_START},
+		{"cluster-model", required_argument, 0, O_MODEL}, {"model-only", no_argument, 0, O_MODELONLY}, {0}};
+	const char *output = NULL, *inkpath = NULL, *mname = "thesis", *angular = NULL, *exr = NULL, *model = NULL;
+	struct svmap_opts o = {SV_CLIP, 1, 25, 50, 4, 0, 1, 0, NULL};
 	double tol = 0.5, max_bytes = 8.0 * (1 << 30);
-	int c, got, rc;
+	int c, got, rc, model_only = 0;
+	struct cluster_model cm;
 	struct afs_reader ri, r;
 	struct afs_writer w;
 	struct curves inks;
@@ -111,6 +136,8 @@ int main(int argc, char **argv)
 		case O_EXR: exr = optarg; break;
 		case O_TOL: tol = parse_double(optarg, "--gamut-tol"); break;
 		case O_MAXMEM: max_bytes = parse_gib(optarg, "--max-memory"); break;
+		case O_MODEL: model = optarg; break;
+		case O_MODELONLY: model_only = 1; break;
 		default: args_common(c, &output);
 		}
 	}
@@ -120,6 +147,10 @@ int main(int argc, char **argv)
 		usage_die("--alpha must be >= 0");
 	if (argc - optind > 1)
 		usage_die("one input at most");
+	if ((model || model_only) && o.method != SV_CLUSTER)
+		usage_die("--cluster-model and --model-only are for --method cluster");
+	if (model && model_only)
+		usage_die("--model-only makes a model: give --cluster-model only to use one");
 	afs_open_input(&ri, inkpath);
 	if (curves_read(&ri, &inks, emsg, sizeof emsg) < 0)
 		die("%s", emsg);
@@ -139,6 +170,16 @@ int main(int argc, char **argv)
 	 * labels and warm starts (the EXR holds the ink weights again) */
 	if ((got = svbrdf_read_weights_max(&r, &sv, 4.0 * inks.n * (exr ? 2 : 1) + 16, max_bytes, emsg, sizeof emsg)) < 0)
 		die("%s", emsg);
+	if (!got && (model || model_only))
+		die("%s: no weights frame: a cluster model is of an svBRDF", r.name);
+	if (model_only) {
+		write_model(&g, &sv, &o, &inks, output, argc, argv);
+		return EXIT_OK;
+	}
+	if (model) {
+		read_model(model, &cm);
+		o.model = &cm;
+	}
 	if (!got) {
 		afs_open_output(&w, output);
 		project_curves(&g, &inks, &sv.basis, tol, &w, argc, argv);

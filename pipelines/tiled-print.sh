@@ -1,7 +1,8 @@
 #!/bin/sh
 # tiled-print.sh [OPTIONS] MAPS OUTDIR: a print of any size from PBR maps, in
 # tiles. MAPS is a folder of texture maps found by the tags in their names, or a
-# .gltf or .glb file's material (pbr-svbrdf(1), --maps). The maps get one basis;
+# .gltf or .glb file's material (pbr-svbrdf(1), --maps). The maps get one basis
+# (and with --method cluster one cluster model of the whole image, project(1));
 # every tile is cut with its halo, mapped onto the inks by project, and written as
 # OUTDIR/tiles/t-N.afs; the tiles are stitched a row at a time into
 # OUTDIR/sep-INK.tif, OUTDIR/sep-INK-dots.png and OUTDIR/print.exr, and removed.
@@ -16,8 +17,9 @@
 # Slurm task runs as many threads as it was given CPUs.
 #
 #   --tile N            tile side in pixels (default 512)
-#   --halo N            pixels around each tile the methods see (default 0; the
-#                       clip needs none, gradient and cluster want 16 or more)
+#   --halo N            pixels around each tile the methods see (default 0; clip
+#                       and cluster need none: their tiles are the whole print's
+#                       bytes; gradient wants 16 or more)
 #   --method M          project's method (default clip); --project-opts "..." adds
 #                       options to project (for instance "-k 8 --alpha 1000")
 #   --inks TABLE        the ink table (default examples/inks/inks-22.tsv)
@@ -79,7 +81,7 @@ maps=$1 out=$2
 # make cannot name files with spaces or colons: plain names only
 case $out$maps$roles in *[!A-Za-z0-9._/+\ -]*) usage "OUTDIR, MAPS and the maps named may hold letters, digits and . _ / + - only" ;; esac
 [ "$method" = clip ] && [ $((tile % 8)) -ne 0 ] && echo "$me: warning: --tile $tile is no multiple of 8: the clip tiles then differ from the whole print in the blocks they cut, project(1)" >&2
-case $method in cluster|gradient) [ "$halo" -gt 0 ] || echo "$me: warning: --method $method with --halo 0: each tile is mapped alone, so it differs from the whole print at its seams; give --halo 16 or more" >&2 ;; esac
+[ "$method" = gradient ] && [ "$halo" -eq 0 ] && echo "$me: warning: --method gradient with --halo 0: each tile is mapped alone, so it differs from the whole print at its seams; give --halo 16 or more" >&2
 # shellcheck disable=SC2086
 mopts=$(pbr_maps "$maps" "$me" $roles) || exit 1
 case $inks in /*) ;; *) inks=$PWD/$inks ;; esac
@@ -110,8 +112,21 @@ MAPS = $mopts
 \$(OUT)/inks.afs: $inks \$(OUT)/job.opts
 	rho-sample -q --kind inks --table $inks -o \$@
 EOF
+# the cluster method's model, once over the whole image (its clusters, their inks
+# and displacements): every tile then maps each pixel as the whole print does
+model= made='$(OUT)/basis.afs $(OUT)/inks.afs' goals="$out/basis.afs $out/inks.afs"
+if [ "$method" = cluster ]; then
+	model=$out/model.afs made="$made"' $(OUT)/model.afs' goals="$goals $out/model.afs"
+	cat >> "$out/basis.mk" <<EOF
+\$(OUT)/model.afs: \$(OUT)/basis.afs \$(OUT)/inks.afs \$(OUT)/job.opts \$(OUT)/maps.opts $deps
+	pbr-svbrdf -q --basis \$(OUT)/basis.afs \$(MAPS) --cluster-image -o \$(OUT)/cluster-image.afs
+	project -q --inks \$(OUT)/inks.afs --method cluster $popts --model-only -o \$@ \$(OUT)/cluster-image.afs
+	rm -f \$(OUT)/cluster-image.afs
+EOF
+fi
 unset MAKEFLAGS MFLAGS MAKELEVEL
-make -s -f "$out/basis.mk" "$out/basis.afs" "$out/inks.afs" || exit 1
+# shellcheck disable=SC2086
+make -s -f "$out/basis.mk" $goals || exit 1
 size=$(afs-info "$out/basis.afs" | sed -n 's/^ *meta size=//p')
 W=${size%,*} H=${size#*,}
 
@@ -128,9 +143,9 @@ ntiles=$(wc -l < "$out/tiles.tsv" | tr -d ' ')
 	echo "PROGRESS = :"
 	while IFS='	' read -r i region; do
 		printf 'all: $(OUT)/tiles/t-%s.afs\n' "$i"
-		printf '$(OUT)/tiles/t-%s.afs: $(OUT)/basis.afs $(OUT)/inks.afs $(OUT)/job.opts $(OUT)/maps.opts %s\n' "$i" "$deps"
+		printf '$(OUT)/tiles/t-%s.afs: %s $(OUT)/job.opts $(OUT)/maps.opts %s\n' "$i" "$made" "$deps"
 		printf '\tpbr-svbrdf -q --basis $(OUT)/basis.afs $(MAPS) --region %s --halo %s -o $(OUT)/tiles/t-%s.svbrdf.afs\n' "$region" "$halo" "$i"
-		printf '\tproject -q --inks $(OUT)/inks.afs --method %s %s -o $@ $(OUT)/tiles/t-%s.svbrdf.afs\n' "$method" "$popts" "$i"
+		printf '\tproject -q --inks $(OUT)/inks.afs --method %s %s%s -o $@ $(OUT)/tiles/t-%s.svbrdf.afs\n' "$method" "$popts" "${model:+ --cluster-model $model}" "$i"
 		printf '\trm -f $(OUT)/tiles/t-%s.svbrdf.afs\n' "$i"
 		printf '\t@$(PROGRESS) "tiled-print: tile t-%s (%s) made, of %s" >&2\n' "$i" "$region" "$ntiles"
 	done < "$out/tiles.tsv"

@@ -12,6 +12,7 @@ printf 'material\ttheta_h\tR\tG\tB\n0\t0\t0.5\t0.5\t0.5\n0\t1\t0.5\t0.5\t0.5\n1\
 printf 'material\ttheta_h\tR\tG\tB\n0\t0\t0.5\t0.5\t0.5\n0\t1\t0.5\t0.5\t0.5\n1\t0\t0.1\t0.1\t0.1\n1\t1\t0.1\t0.1\t0.1\n' |
 	afs-pack -k rho -a material:2 -l material=dark,light -a theta_h:2:midpoint:0:1.5707963267948966 -a channel > "$T/good-rho2.afs"
 svbrdf-gen --case edge --size 4x2 "$T/good-rho2.afs" > "$T/good-svbrdf.afs"
+project --inks "$T/good-inks.afs" --method cluster -k 2 --model-only -o "$T/good-model.afs" "$T/good-svbrdf.afs"
 printf 'P2\n4 2\n255\n0 50 100 150 0 50 100 150\n' > "$T/bump.pgm"
 field-plan --height "$T/bump.pgm" --levels 2 --align 0.05 --cure 0.02 --final-cure 0.01 -o "$T/good-field-plan.afs"
 printf 'row\tcol.0\tcol.1\n0\t1\t2\n' | afs-pack -k table -a row:1 -a col > "$T/good-table.afs"
@@ -289,7 +290,7 @@ check_case() {  # program args kind case want
 	devfull) cp -r "$good" "$in" ;;
 	*) $PY "$TOP/tests/mkbad.py" "$c" "$good" "$in" ;;
 	esac
-	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-texture}#$T/good-texture.ppm#g; s#{good-labels}#$T/good-labels.pgm#g; s#{good-image}#$T/good-image.pgm#g; s#{good-pbr}#$T/good-pbr.pfm#g")
+	a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#$out#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-svbrdf}#$T/good-svbrdf.afs#g; s#{good-texture}#$T/good-texture.ppm#g; s#{good-labels}#$T/good-labels.pgm#g; s#{good-image}#$T/good-image.pgm#g; s#{good-pbr}#$T/good-pbr.pfm#g")
 	a="$a $extra"
 	full=
 	if [ "$c" = devfull ] && [ -n "$fullfs" ]; then
@@ -301,7 +302,7 @@ check_case() {  # program args kind case want
 			;; esac
 	fi
 	if [ "$c" = devfull ] && [ -z "$full" ]; then
-		case $args in *'{out}'*) a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#/dev/full#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-labels}#$T/good-labels.pgm#g; s#{good-image}#$T/good-image.pgm#g; s#{good-pbr}#$T/good-pbr.pfm#g") ;; esac
+		case $args in *'{out}'*) a=$(printf '%s' "$args" | sed "s#{in}#$in#g; s#{out}#/dev/full#g; s#{good-rho}#$T/good-rho.afs#g; s#{good-inks}#$T/good-inks.afs#g; s#{good-svbrdf}#$T/good-svbrdf.afs#g; s#{good-labels}#$T/good-labels.pgm#g; s#{good-image}#$T/good-image.pgm#g; s#{good-pbr}#$T/good-pbr.pfm#g") ;; esac
 		a="$a $extra"
 		# shellcheck disable=SC2086
 		$prog $a > /dev/full 2> "$T/err"

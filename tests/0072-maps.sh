@@ -154,9 +154,11 @@ touch -d '+1 minute' "$M/roughness.png"
 sh "$TOP/pipelines/tiled-print.sh" --tile 8 --progress "$M" "$R" > "$T/r4.log" 2>&1
 is "$?:$(made "$T/r4.log"):$([ -e "$R/tiles" ] && echo tiles left || echo no tiles)" "0:6:no tiles" \
 	"a map changed: every tile is made again; without --keep-tiles the tiles are removed when the print is made"
-err=$(sh "$TOP/pipelines/tiled-print.sh" --tile 8 --method cluster "$M" "$T/cl" 2>&1 | head -n 1)
-is "$err" "tiled-print: warning: --method cluster with --halo 0: each tile is mapped alone, so it differs from the whole print at its seams; give --halo 16 or more" \
-	"cluster tiles without a halo: a warning"
+err=$(sh "$TOP/pipelines/tiled-print.sh" --tile 8 --method gradient --inks "$T/no-such.tsv" "$M" "$T/cl" 2>&1)
+is "$err" "tiled-print: warning: --method gradient with --halo 0: each tile is mapped alone, so it differs from the whole print at its seams; give --halo 16 or more
+tiled-print: $T/no-such.tsv: no such ink table" "gradient tiles without a halo: a warning"
+err=$(sh "$TOP/pipelines/tiled-print.sh" --tile 8 --method cluster "$M" "$T/cl" 2>&1 | grep -c '^tiled-print: warning')
+is "$err" 0 "cluster tiles without a halo: no warning (the job's one model makes them exact)"
 # The plainest PNG, PNM and PFM files are read without OpenImageIO
 # (lib/common/image_native.c): each pixel the same float as OpenImageIO gives
 # (APPFAB_IMAGE_NATIVE=0 sends every file to it), whole and in bands of rows, and

@@ -51,22 +51,48 @@ $PY "$TOP/tests/mkmaps.py" tiles "$T/Mp" 67 53 packed
 sh "$TOP/pipelines/tiled-print.sh" --tile 24 --halo 3 "$T/Mp" "$T/Bp" > /dev/null 2>&1
 is "$?:$(same "$T/A" "$T/Bp")" "0:45 identical" "glTF's packed metallic-roughness.png (B, G) in place of two grey maps: the same bytes"
 
-# cluster in tiles sees only its window: with a halo of 8 the stitched print stays
-# within the stated tolerance of the whole (mean 1.0, max 3.5 Delta E on this set;
-# tests/bench/tile_halo.sh prints 0.94 and 3.15) and no further from the target
+# cluster in tiles: the job clusters the whole image once (project --model-only on
+# pbr-svbrdf --cluster-image) and every tile maps its pixels with that model, so the
+# tiles are the whole print to the byte, with no halo
 project -q --inks "$T/inks.afs" --method cluster -k 8 -o "$T/whole-cluster.afs" "$T/whole.afs"
-sh "$TOP/pipelines/tiled-print.sh" --tile 32 --halo 8 --method cluster --project-opts "-k 8" --keep-tiles "$M" "$T/K" > /dev/null 2>&1
-separate -q --print "$T/K/stitched.afs" --prefix "$T/K/again" "$T"/K/tiles/t-*.afs
-vs=$(metric --pixels "$T/K/stitched.afs" "$T/whole-cluster.afs" -o "$T/K/d.afs" 2>&1)
-like "$vs" "^metric: 3551 pixels: mean 0\.[0-9]+, max [0-3]\.[0-9]+ Delta E$" "cluster in tiles of 32, halo 8: within 1 Delta E of the whole on average, 3.5 at most ($vs)"
-mx=$(echo "$vs" | sed 's/.*max \([0-9.]*\).*/\1/')
-awk -v m="$mx" 'BEGIN { exit !(m < 3.5) }'; ok $? "and the largest difference is below 3.5 Delta E ($mx)"
-tw=$(metric --pixels "$T/whole-cluster.afs" "$T/whole.afs" -o /dev/null 2>&1 | sed 's/.*mean \([0-9.]*\),.*/\1/')
-tt=$(metric --pixels "$T/K/stitched.afs" "$T/whole.afs" -o /dev/null 2>&1 | sed 's/.*mean \([0-9.]*\),.*/\1/')
-awk -v a="$tt" -v b="$tw" 'BEGIN { exit !(a <= b + 0.1) }'; ok $? "and it is as close to the target as the whole print (mean $tt against $tw Delta E)"
+mkdir "$T/AK"
+separate -q --exr "$T/AK/print.exr" --prefix "$T/AK/sep" "$T/whole-cluster.afs"
+sh "$TOP/pipelines/tiled-print.sh" --tile 32 --method cluster --project-opts "-k 8" "$M" "$T/K" > "$T/K.log" 2>&1
+is "$?:$(cat "$T/K.log")" "0:tiled-print: 67 x 53 pixels in 6 tiles of 32 (local); $T/K/print.exr and 22 separations" "cluster in tiles of 32 with no halo: made, and no warning"
+is "$(same "$T/AK" "$T/K")" "45 identical" "the cluster print in tiles is the whole print to the byte"
+sh "$TOP/pipelines/tiled-print.sh" --tile 24 --halo 5 --method cluster --project-opts "-k 8" "$M" "$T/K2" > /dev/null 2>&1
+is "$(same "$T/AK" "$T/K2")" "45 identical" "and so in tiles of 24 with a halo of 5"
+is "$(afs-info "$T/K/model.afs" | sed -n 's/^ *meta model\.\(image\|reduced\|neighbours\)=/\1=/p' | tr '\n' ' ')" "image=67,53 reduced=1 neighbours=4 " \
+	"the model records the image, its reduction (none below 512 x 512 pixels) and the neighbours"
+# a model must be of this image, over these inks and this basis
+mkdir -p "$T/C"
+# shellcheck disable=SC2086
+pbr-svbrdf -q $maps --basis "$T/basis.afs" --region 0,0,32,32 -o "$T/k0.afs"
+err=$(project --inks "$T/inks.afs" --method cluster --cluster-model "$T/K/model.afs" -o "$T/C/x.afs" "$T/whole.afs" 2>&1)
+is "$?:$err" "0:" "the model maps the whole image it was made of"
+afs-dump -f 2 "$T/C/x.afs" | tail -n +2 > "$T/x1"
+afs-dump -f 2 "$T/whole-cluster.afs" | tail -n +2 > "$T/x2"
+cmp -s "$T/x1" "$T/x2"
+ok $? "to the whole print's ink amounts, every pixel ($(wc -l < "$T/x1" | tr -d ' '))"
+rm -f "$T/C/x.afs"
+rho-sample -q --kind inks --table "$TOP/examples/inks/inks-12.tsv" -o "$T/inks12.afs"
+err=$(project --inks "$T/inks12.afs" --method cluster --cluster-model "$T/K/model.afs" -o "$T/C/x.afs" "$T/k0.afs" 2>&1)
+like "$?:$(ls "$T/C" | wc -l | tr -d ' '):$err" "^1:0:project: the cluster model was made over other inks or another metric \(model.gamut [0-9a-f]{8}, these [0-9a-f]{8}\)$" "a model over other inks: exit 1, nothing written"
+pbr-svbrdf -q --base-color "$M/base-color.png" --metallic "$M/metallic.png" --roughness 0.6 -o "$T/r6.afs"
+err=$(project --inks "$T/inks.afs" --method cluster --cluster-model "$T/K/model.afs" -o "$T/C/x.afs" "$T/r6.afs" 2>&1)
+like "$?:$(ls "$T/C" | wc -l | tr -d ' '):$err" "^1:0:project: the cluster model was made over another basis \(model.basis [0-9a-f]{8}, this svBRDF's [0-9a-f]{8}\)$" "a model over another basis (other maps): exit 1"
+mkdir -p "$T/M3"
+$PY "$TOP/tests/mkmaps.py" tiles "$T/M3" 40 30
+pbr-svbrdf -q --base-color "$T/M3/base-color.png" --metallic "$T/M3/metallic.png" --roughness "$T/M3/roughness.png" --basis "$T/basis.afs" -o "$T/m3.afs"
+err=$(project --inks "$T/inks.afs" --method cluster --cluster-model "$T/K/model.afs" -o "$T/C/x.afs" "$T/m3.afs" 2>&1)
+is "$?:$(ls "$T/C" | wc -l | tr -d ' '):$err" "1:0:project: the cluster model is of a 67 x 53 image, this svBRDF of 40 x 30" "a model of another image's size: exit 1"
+err=$(project --inks "$T/inks.afs" --cluster-model "$T/K/model.afs" -o "$T/C/x.afs" "$T/k0.afs" 2>&1)
+like "$?:$err" "^2:project: --cluster-model and --model-only are for --method cluster" "a model for the clip: a usage error"
+err=$(project --inks "$T/inks.afs" --method cluster --cluster-model "$T/whole.afs" -o "$T/C/x.afs" "$T/k0.afs" 2>&1)
+is "$?:$err" "1:project: $T/whole.afs: frame 1: kind rho, expected table" "an svBRDF given as the model: exit 1, the file named"
 
 # bad tiles: refused before anything is written
-mkdir "$T/C"
+mkdir -p "$T/C"
 tl=$T/B/tiles
 err=$(separate --prefix "$T/C/sep" "$tl/t-0.afs" "$tl/t-1.afs" "$tl/t-2.afs" "$tl/t-3.afs" "$tl/t-5.afs" "$tl/t-6.afs" "$tl/t-7.afs" "$tl/t-8.afs" 2>&1)
 is "$?:$(ls "$T/C" | wc -l | tr -d ' '):$err" "1:0:separate: the 8 tiles do not cover the 67 x 53 image: no tile owns columns 24..47, rows 24..47 (576 pixels in all): a tile is missing or failed" "a missing tile: exit 1, the pixels named, nothing written"

@@ -47,7 +47,8 @@ int curves_write(struct afs_writer *w, const struct curves *c, int argc, char **
 int svbrdf_write(struct afs_writer *w, const struct curves *basis, int rows, int cols, const float *weights, int argc,
                  char **argv, const char *method);
 /* The same, without the weights (the caller writes rows x cols x basis->n floats
- * next); the weights frame takes the tile meta of meta (svbrdf_tile.h) if given. */
+ * next); the weights frame takes the tile meta of meta (svbrdf_tile.h) and its
+ * reduced, reduced.image (pbr-svbrdf --cluster-image) if given. */
 int svbrdf_write_head(struct afs_writer *w, const struct curves *basis, int rows, int cols, int argc, char **argv,
                       const char *method, const struct afs_frame *meta);
 /* A print's third frame: the metric from each printed pixel to its target. */

@@ -3,11 +3,14 @@
  * 270 numbers per pixel exist only while that pixel is being worked on. */
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "crc32.h"
 #include "kmeans.h"
 #include "svbrdf_map.h"
+#include "svbrdf_reduce.h"
 #include "svbrdf_tile.h"
 #include "util.h"
 
@@ -451,18 +454,23 @@ int svbrdf_cluster(const struct metric *m, const struct svbrdf *sv, const struct
 	return 0;
 }
 
-static long cluster(struct ctx *c, const struct svmap_opts *o, float *X)
+/* The model of the image sv (already reduced): its clusters, each cluster's
+ * mean BRDF projected alone and then jointly with the difference terms, and the
+ * displacements f(W x_k) - f(y_k). */
+static long model_build(struct ctx *c, const struct svmap_opts *o, struct cluster_model *cm)
 {
 	int K = c->g->K, M = c->sv->M, n3 = 3 * c->ns, d = n3 + 2, k = o->k, j, s, q, e, *edges, *border;
 	size_t n = (size_t)c->sv->rows * c->sv->cols;
 	int *label = xmalloc(n * sizeof *label);
-	double *centre = xmalloc((size_t)k * d * sizeof *centre), *wm = xmalloc((size_t)k * M * sizeof *wm);
-	double *cnt = xmalloc((size_t)k * sizeof *cnt), *Y = xmalloc((size_t)k * n3 * sizeof *Y);
-	double *Ik = xcalloc((size_t)k * n3, sizeof *Ik), *Xk = xmalloc((size_t)k * K * sizeof *Xk), F;
+	double *wm = xmalloc((size_t)k * M * sizeof *wm), *cnt = xmalloc((size_t)k * sizeof *cnt);
+	double *Y = xmalloc((size_t)k * n3 * sizeof *Y), *Ik = xcalloc((size_t)k * n3, sizeof *Ik), F;
 	struct joint jt;
 	long total = 0;
+	cm->k = k, cm->nn = o->neighbours < k ? o->neighbours : k, cm->K = K, cm->n3 = n3;
+	cm->centre = xmalloc((size_t)k * d * sizeof *cm->centre), cm->Xk = xmalloc((size_t)k * K * sizeof *cm->Xk);
+	cm->disp = xmalloc((size_t)k * n3 * sizeof *cm->disp);
 	c->spatial = o->spatial;
-	cluster_regions(c, k, o->seed, label, centre, wm, cnt, &edges, &border, &e);
+	cluster_regions(c, k, o->seed, label, cm->centre, wm, cnt, &edges, &border, &e);
 	/* cluster means in weight space (so each mean is a BRDF), and their images */
 	for (j = 0; j < k; j++) {
 		for (q = 0; q < M; q++)
@@ -471,36 +479,105 @@ static long cluster(struct ctx *c, const struct svmap_opts *o, float *X)
 		gamut_target(c->g, Ik + (size_t)j * n3, Y + (size_t)j * n3);
 	}
 	for (j = 0; j < k; j++) {
-		gamut_start(c->g, Y + (size_t)j * n3, Xk + (size_t)j * K);
-		total += gamut_project(c->g, Y + (size_t)j * n3, Xk + (size_t)j * K, NULL, &F);
+		gamut_start(c->g, Y + (size_t)j * n3, cm->Xk + (size_t)j * K);
+		total += gamut_project(c->g, Y + (size_t)j * n3, cm->Xk + (size_t)j * K, NULL, &F);
 	}
 	jt.n = k, jt.Y = Y, jt.nedges = e, jt.edges = edges, jt.alpha = o->alpha;
-	total += gamut_project_joint(c->g, &jt, Xk, NULL, &F);
-	/* displacements f(W x_k) - f(y_k) */
-	c->k = k;
-	c->nn = o->neighbours < k ? o->neighbours : k;
-	c->centre = centre;
-	c->K = K, c->Xk = Xk;
-	c->disp = xmalloc((size_t)k * n3 * sizeof *c->disp);
+	total += gamut_project_joint(c->g, &jt, cm->Xk, NULL, &F);
 	for (j = 0; j < k; j++) {
 		double Ip[3 * MAP_MAX_SAMPLES];
-		gamut_render(c->g, Xk + (size_t)j * K, Ip);
-		gamut_target(c->g, Ip, c->disp + (size_t)j * n3);
+		gamut_render(c->g, cm->Xk + (size_t)j * K, Ip);
+		gamut_target(c->g, Ip, cm->disp + (size_t)j * n3);
 		for (s = 0; s < n3; s++)
-			c->disp[(size_t)j * n3 + s] -= Y[(size_t)j * n3 + s];
+			cm->disp[(size_t)j * n3 + s] -= Y[(size_t)j * n3 + s];
 	}
-	total += o->quantise ? clip_quantised(c, 1, o->quantise, o->seed, X) : clip_unique(c, 1, X);
-	free(label);
-	free(wm);
-	free(cnt);
-	free(Y);
-	free(Ik);
-	free(Xk);
-	free(edges);
-	free(border);
-	free(c->disp);
-	free(centre);
+	free(label), free(wm), free(cnt), free(Y), free(Ik), free(edges), free(border);
 	return total;
+}
+
+/* Every pixel's final clip with the model's displacements. */
+static long model_apply(struct ctx *c, const struct cluster_model *cm, const struct svmap_opts *o, float *X)
+{
+	c->k = cm->k, c->nn = cm->nn, c->K = cm->K;
+	c->centre = cm->centre, c->disp = cm->disp, c->Xk = cm->Xk;
+	return o->quantise ? clip_quantised(c, 1, o->quantise, o->seed, X) : clip_unique(c, 1, X);
+}
+
+uint32_t gamut_crc(const struct gamut *g)
+{
+	return crc32_update(0, g->G, (size_t)g->K * g->m->ns * 3 * sizeof *g->G);
+}
+
+/* sv reduced by S into red (whose basis is sv's, not a copy) */
+static void reduce_image(const struct svbrdf *sv, int S, struct svbrdf *red)
+{
+	struct reducer rd;
+	int y, M = sv->M;
+	reducer_init(&rd, sv->cols, sv->rows, M, S);
+	*red = *sv;
+	red->rows = rd.rh, red->cols = rd.rw;
+	red->w = xmalloc((size_t)rd.rw * rd.rh * M * sizeof *red->w);
+	for (y = 0; y < sv->rows; y++)
+		if (reducer_row(&rd, y, sv->w + (size_t)y * sv->cols * M))
+			memcpy(red->w + (size_t)(y / S) * rd.rw * M, rd.out, (size_t)rd.rw * M * sizeof *rd.out);
+	reducer_free(&rd);
+}
+
+long svbrdf_cluster_model(const struct gamut *g, const struct svbrdf *sv, const struct svmap_opts *o,
+                          struct cluster_model *cm, char *err, size_t errlen)
+{
+	struct ctx c = {0};
+	struct svbrdf red;
+	const char *given = afs_meta_get(&sv->wf, "reduced"), *img = afs_meta_get(&sv->wf, "reduced.image");
+	long total;
+	memset(cm, 0, sizeof *cm);
+	if (given) {
+		ERRF_UNLESS(img && sscanf(given, "%d", &cm->S) == 1 && sscanf(img, "%d,%d", &cm->W, &cm->H) == 2,
+		            "meta reduced=%s needs reduced.image=W,H (pbr-svbrdf --reduced writes both)", given);
+		red = *sv;
+	} else {
+		cm->S = reduce_factor(sv->cols, sv->rows), cm->W = sv->cols, cm->H = sv->rows;
+		if (cm->S > 1)
+			reduce_image(sv, cm->S, &red);
+		else
+			red = *sv;
+	}
+	if ((size_t)o->k > (size_t)red.rows * red.cols) {
+		snprintf(err, errlen, "k = %d clusters is more than the %zu pixels clustered", o->k,
+		         (size_t)red.rows * red.cols);
+		if (red.w != sv->w)
+			free(red.w);
+		return -1;
+	}
+	ctx_init(&c, g, &red);
+	total = model_build(&c, o, cm);
+	cm->gamut = gamut_crc(g), cm->basis = tile_basis_crc(&sv->basis);
+	free(c.BI);
+	if (red.w != sv->w)
+		free(red.w);
+	return total;
+}
+
+/* A model given for sv: made over the same inks, metric and basis, of the image sv
+ * is (or is a tile of). */
+static int model_check(const struct gamut *g, const struct svbrdf *sv, const struct cluster_model *cm, char *err,
+                       size_t errlen)
+{
+	struct tile t;
+	int W = sv->cols, H = sv->rows;
+	ERRF_UNLESS(cm->gamut == gamut_crc(g) && cm->K == g->K && cm->n3 == 3 * g->m->ns,
+	            "the cluster model was made over other inks or another metric (model.gamut %08x, these %08x)",
+	            (unsigned)cm->gamut, (unsigned)gamut_crc(g));
+	ERRF_UNLESS(cm->basis == tile_basis_crc(&sv->basis),
+	            "the cluster model was made over another basis (model.basis %08x, this svBRDF's %08x)",
+	            (unsigned)cm->basis, (unsigned)tile_basis_crc(&sv->basis));
+	switch (tile_meta_get(&sv->wf, &t, err, errlen)) {
+	case -1: return -1;
+	case 1: W = t.W, H = t.H; break;
+	}
+	ERRF_UNLESS(W == cm->W && H == cm->H, "the cluster model is of a %d x %d image, this svBRDF of %d x %d",
+	            cm->W, cm->H, W, H);
+	return 0;
 }
 
 /* What a method takes, checked before any work. */
@@ -513,7 +590,10 @@ static int map_check(const struct gamut *g, const struct svbrdf *sv, const struc
 	ERRF_UNLESS(o->method != SV_GRADIENT || n <= GRADIENT_MAX_PIXELS,
 	            "the gradient method takes at most %d pixels (%d x %d given); use cluster", GRADIENT_MAX_PIXELS,
 	            sv->cols, sv->rows);
-	ERRF_UNLESS(o->method != SV_CLUSTER || (size_t)o->k <= n, "k = %d clusters is more than the %zu pixels", o->k, n);
+	ERRF_UNLESS(o->method != SV_CLUSTER || o->model || (size_t)o->k <= n, "k = %d clusters is more than the %zu pixels",
+	            o->k, n);
+	if (o->method == SV_CLUSTER && o->model)
+		return model_check(g, sv, o->model, err, errlen);
 	return 0;
 }
 
@@ -530,7 +610,20 @@ long svmap_run(const struct gamut *g, const struct svbrdf *sv, const struct svma
 	case SV_CLIP: total = o->quantise ? clip_quantised(&c, 0, o->quantise, o->seed, X) : clip_blocks(&c, o->cold, X); break;
 	case SV_CONVEX: total = convex(&c, X); break;
 	case SV_GRADIENT: total = gradient(&c, o->alpha, X); break;
-	case SV_CLUSTER: total = cluster(&c, o, X); break;
+	case SV_CLUSTER:
+		if (o->model) {
+			total = model_apply(&c, o->model, o, X);
+		} else {
+			struct cluster_model cm;
+			if ((total = svbrdf_cluster_model(g, sv, o, &cm, err, errlen)) >= 0)
+				total += model_apply(&c, &cm, o, X);
+			cluster_model_free(&cm);
+			if (total < 0) {
+				free(c.BI);
+				return -1;
+			}
+		}
+		break;
 	}
 	/* the error map: each printed pixel against its original target */
 	#pragma omp parallel for schedule(static)

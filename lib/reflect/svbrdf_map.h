@@ -2,6 +2,7 @@
 #ifndef APPFAB_SVMAP_H
 #define APPFAB_SVMAP_H
 
+#include "cluster_model.h"
 #include "gamut.h"
 #include "svbrdf.h"
 
@@ -16,6 +17,7 @@ struct svmap_opts {
 	int quantise;        /* 0: project every pixel; N: only N k-means centres */
 	unsigned long long seed;
 	int cold;            /* clip: every pixel from its nearest ink, not its neighbour's answer */
+	const struct cluster_model *model; /* cluster: the image's model, not one made of this input */
 };
 
 /* X (pixels x K ink weights) and delta_e (pixels: the metric from the printed to
@@ -25,6 +27,13 @@ struct svmap_opts {
 long svmap_run(const struct gamut *g, const struct svbrdf *sv, const struct svmap_opts *o, float *X, float *delta_e,
                char *err, size_t errlen);
 int svmap_method_parse(const char *s);
+/* The cluster method's model of sv: made of sv box-averaged to at most
+ * REDUCE_MAX_PIXELS (svbrdf_reduce.h), or of sv as it is when it is such an image
+ * (meta reduced, pbr-svbrdf --reduced). The projections run, or -1 with err. */
+long svbrdf_cluster_model(const struct gamut *g, const struct svbrdf *sv, const struct svmap_opts *o,
+                          struct cluster_model *cm, char *err, size_t errlen);
+/* The inks' rendered images' CRC (what a model's model.gamut records). */
+uint32_t gamut_crc(const struct gamut *g);
 struct cluster_opts {
 	int k;               /* clusters */
 	double spatial;      /* weight of the image position in the features */

@@ -1,9 +1,9 @@
 #!/bin/sh
-# tile_halo.sh: what a halo buys the cluster and gradient methods in tiles. A 67 x 53
-# texture set (tests/mkmaps.py tiles) is mapped onto the 22 inks by cluster (-k 8, as
-# pipelines/pbr-print.sh) whole, and in tiles of 32 with halos of 0, 8, 16 and 32
-# pixels (pipelines/tiled-print.sh); the gradient method (--alpha 1000), slower, on a
-# 32 x 24 set in tiles of 16 with halos of 0, 4 and 8. metric --pixels gives the
+# tile_halo.sh: what a halo buys the gradient method in tiles (clip and cluster
+# tiles are the whole print's bytes; tests/0075, tests/bench/tiles.sh). A 32 x 24
+# texture set (tests/mkmaps.py tiles) is mapped onto the 22 inks by gradient
+# (--alpha 1000) whole, and in tiles of 16 with halos of 0, 4 and 8 pixels
+# (pipelines/tiled-print.sh). metric --pixels gives the
 # distance from each stitched print to the whole print, pixel by pixel (mean and max,
 # Delta E), and each print's mean distance to the target. One run each: the results
 # are deterministic.
@@ -36,9 +36,7 @@ study() {
 	done
 }
 if [ -n "${APPFAB_BENCH_TINY:-}" ]; then
-	study cluster "-k 8" 24 16 12 0 4
 	study gradient "--alpha 1000" 8 6 4 0
 else
-	study cluster "-k 8" 67 53 32 0 8 16 32
 	study gradient "--alpha 1000" 32 24 16 0 4 8
 fi

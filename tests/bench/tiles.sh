@@ -84,6 +84,23 @@ for st in neighbour ink; do
 done
 "$P/metric" --pixels "$t/p-neighbour.afs" "$t/p-ink.afs" -o /dev/null 2>&1 |
 	sed -n 's/.*mean \([0-9.]*\), max \([0-9.]*\).*/clip_warm_vs_cold_mean \1 delta_e\nclip_warm_vs_cold_max \2 delta_e/p'
+# cluster in tiles of the noisy texture: the job makes one model of the whole image
+# (at half size: 1024 x 1024 is above the 512 x 512 a model is made of) and every
+# tile maps with it; the tiled print against the whole one, file by file
+"$P/pbr-svbrdf" -q --maps "$t/n" -o "$t/nw.afs"
+"$P/project" -q --inks "$t/inks.afs" --method cluster -o "$t/ncw.afs" "$t/nw.afs"
+mkdir "$t/cw"
+"$P/separate" -q --exr "$t/cw/print.exr" --prefix "$t/cw/sep" "$t/ncw.afs"
+rm -rf "$t/o"
+sh "$top/pipelines/tiled-print.sh" --tile $T --method cluster "$t/n" "$t/o" > /dev/null
+same=0 files=0
+for f in "$t"/cw/*; do
+	files=$((files + 1))
+	cmp -s "$f" "$t/o/${f##*/}" && same=$((same + 1))
+done
+echo "tiled_cluster_noisy_${N}x${N}_files_like_whole $same files"
+echo "tiled_cluster_noisy_${N}x${N}_files $files files"
+echo "tiled_cluster_noisy_${N}x${N}_model_reduced_by $("$P/afs-info" "$t/o/model.afs" | sed -n 's/^ *meta model.reduced=//p') times"
 # the print-shop size, on request (about an hour on 2 cores; 35 GB of outputs):
 # APPFAB_BENCH_100MP=1 sh tests/bench/tiles.sh
 if [ -n "${APPFAB_BENCH_100MP:-}" ]; then

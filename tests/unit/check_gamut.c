@@ -11,6 +11,7 @@
 #include "gamut.h"
 #include "rho.h"
 #include "svbrdf_map.h"
+#include "svbrdf_reduce.h"
 #include "unit.h"
 #include "vec4.h"
 #include "../nlopt_gamut.h"
@@ -280,7 +281,7 @@ static double target(const struct fig *f, int a, int b)
 
 static double run(struct fig *f, int method, double alpha, int k, float *X)
 {
-	struct svmap_opts o = {method, alpha, k, 50, 4, 0, 1, 0};
+	struct svmap_opts o = {method, alpha, k, 50, 4, 0, 1, 0, NULL};
 	char msg[256];
 	float *err = malloc(sizeof(float) * f->sv.rows * f->sv.cols);
 	ck_assert_int_ge(svmap_run(&f->g, &f->sv, &o, X, err, msg, sizeof msg), 0);
@@ -412,6 +413,46 @@ START_TEST(curve_metrics_project_to_the_least_distance)
 }
 END_TEST
 
+/* The cluster image: a 5 x 3 image of 2 weights by S = 2 is 3 x 2 blocks, the last
+ * column's one pixel wide and the last row's one pixel high, each the mean of its
+ * own pixels; and the factor is the least that brings an image to 512 x 512. */
+START_TEST(cluster_image_is_the_block_means)
+{
+	float img[3][5][2];
+	struct reducer r;
+	int x, y, got = 0;
+	for (y = 0; y < 3; y++)
+		for (x = 0; x < 5; x++)
+			img[y][x][0] = (float)(10 * y + x), img[y][x][1] = 1 - img[y][x][0] / 64;
+	reducer_init(&r, 5, 3, 2, 2);
+	ck_assert_int_eq(r.rw, 3);
+	ck_assert_int_eq(r.rh, 2);
+	for (y = 0; y < 3; y++) {
+		if (!reducer_row(&r, y, &img[y][0][0]))
+			continue;
+		for (x = 0; x < 3; x++) {
+			int bw = x < 2 ? 2 : 1, bh = y < 2 ? 2 : 1, yy, xx;
+			double mean = 0;
+			for (yy = 0; yy < bh; yy++)
+				for (xx = 0; xx < bw; xx++)
+					mean += img[(y / 2) * 2 + yy][2 * x + xx][0];
+			mean /= bw * bh;
+			ck_assert_float_eq(r.out[2 * x], (float)mean);
+			ck_assert_float_eq_tol(r.out[2 * x] / 64 + r.out[2 * x + 1], 1, 1e-6);
+		}
+		got++;
+	}
+	ck_assert_int_eq(got, 2);
+	reducer_free(&r);
+	ck_assert_int_eq(reduce_factor(512, 512), 1);
+	ck_assert_int_eq(reduce_factor(513, 512), 2);
+	ck_assert_int_eq(reduce_factor(600, 480), 2);
+	ck_assert_int_eq(reduce_factor(1024, 1024), 2);
+	ck_assert_int_eq(reduce_factor(1025, 1024), 3);
+	ck_assert_int_eq(reduce_factor(10000, 10000), 20);
+}
+END_TEST
+
 Suite *suite_gamut(void)
 {
 	Suite *s = suite_create("gamut");
@@ -424,6 +465,7 @@ Suite *suite_gamut(void)
 	tcase_add_test(tc, gradient_variation_survives_clustering);
 	tcase_add_test(tc, in_gamut_svbrdf_comes_back_unchanged);
 	tcase_add_test(tc, curve_metrics_project_to_the_least_distance);
+	tcase_add_test(tc, cluster_image_is_the_block_means);
 	suite_add_tcase(s, tc);
 	return s;
 }
