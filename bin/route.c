@@ -59,6 +59,31 @@ struct rt_opts {
 	double scale, unit_mm;
 };
 
+/* --axis: the index in axes[] */
+static int axis_opt(const char *s)
+{
+	static const char *axes[] = {"auto", "+x", "-x", "+y", "-y", "+z", "-z"};
+	int a;
+	for (a = 0; a < 7 && strcmp(s, axes[a]); a++)
+		;
+	if (a == 7)
+		usage_die("--axis is auto, +x, -x, +y, -y, +z or -z");
+	return a;
+}
+
+/* --units: the mesh's unit in mm */
+static void units_opt(const char *s, struct rt_opts *o)
+{
+	static const struct { const char *name; double mm; } units[] = {
+		{"um", 1e-3}, {"mm", 1}, {"cm", 10}, {"m", 1000}, {"in", 25.4}, {"ft", 304.8}};
+	size_t u;
+	for (u = 0; u < sizeof units / sizeof *units && strcmp(s, units[u].name); u++)
+		;
+	if (u == sizeof units / sizeof *units)
+		usage_die("--units is um, mm, cm, m, in or ft, not '%s'", s);
+	o->unit_mm = units[u].mm, o->scaled = 1, o->unit_given = units[u].name;
+}
+
 static void rt_options(int argc, char **argv, struct rt_opts *o)
 {
 	static const struct option longopts[] = {
@@ -75,9 +100,6 @@ static void rt_options(int argc, char **argv, struct rt_opts *o)
 		{"sample-spacing", required_argument, 0, O_SEP}, {"scale", required_argument, 0, O_SCALE},
 		{"room", required_argument, 0, O_ROOM}, {"base-z", required_argument, 0, O_BASEZ},
 		{"units", required_argument, 0, O_UNITS}, {"stretch-target", required_argument, 0, O_STRETCH}, {0}};
-	static const struct { const char *name; double mm; } units[] = {
-		{"um", 1e-3}, {"mm", 1}, {"cm", 10}, {"m", 1000}, {"in", 25.4}, {"ft", 304.8}};
-	static const char *axes[] = {"auto", "+x", "-x", "+y", "-y", "+z", "-z"};
 	int c;
 	*o = (struct rt_opts){.ro = {.voxels = 40000, .sample_sep = 1.5, .margin = 4, .energy = ENERGY_TRIHARMONIC,
 	                             .max_bytes = 8.0 * (1 << 30)},
@@ -88,12 +110,7 @@ static void rt_options(int argc, char **argv, struct rt_opts *o)
 		case O_VOXELS: o->ro.voxels = parse_long(optarg, 512, 200000000, "--voxels"); break;
 		case O_MARGIN: o->ro.margin = (int)parse_long(optarg, 2, 64, "--margin"); break;
 		case O_GAP: o->ro.base_gap = parse_double(optarg, "--base-gap"); if (!(o->ro.base_gap > 0)) usage_die("--base-gap must be positive"); break;
-		case O_AXIS:
-			for (o->ro.axis = 0; o->ro.axis < 7 && strcmp(optarg, axes[o->ro.axis]); o->ro.axis++)
-				;
-			if (o->ro.axis == 7)
-				usage_die("--axis is auto, +x, -x, +y, -y, +z or -z");
-			break;
+		case O_AXIS: o->ro.axis = axis_opt(optarg); break;
 		case O_LAYOUT: o->ro.layout = 1; break;
 		case O_AFFINE:
 			if (parse_doubles(optarg, &o->ro.affine[0][0], 6, "--base-affine") != 6)
@@ -129,15 +146,7 @@ static void rt_options(int argc, char **argv, struct rt_opts *o)
 			else if (strcmp(optarg, "mean")) usage_die("--stretch-target is mean or fit");
 			else o->ro.stretch_fit = 0;
 			break;
-		case O_UNITS: {
-			size_t u;
-			for (u = 0; u < sizeof units / sizeof *units && strcmp(optarg, units[u].name); u++)
-				;
-			if (u == sizeof units / sizeof *units)
-				usage_die("--units is um, mm, cm, m, in or ft, not '%s'", optarg);
-			o->unit_mm = units[u].mm, o->scaled = 1, o->unit_given = units[u].name;
-			break;
-		}
+		case O_UNITS: units_opt(optarg, o); break;
 		case O_SEP: o->ro.sample_sep = parse_double(optarg, "--sample-spacing"); if (!(o->ro.sample_sep >= 0.5)) usage_die("--sample-spacing must be at least 0.5 (voxels)"); break;
 		default: args_common(c, &o->output);
 		}
