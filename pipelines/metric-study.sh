@@ -8,7 +8,9 @@
 # 1/f print renders nearer its target than the point or cosine print, counting only
 # materials whose two prints differ visibly (at least 1 Delta E on average there, the
 # study's 1 JND). INKS names the ink tables (default the 22 inks, the 12 and its
-# restricted sets: no metallic, no foil, diffuse, scaled to 90%); MAPS the maps.
+# restricted sets: no metallic, no foil, diffuse, scaled to 90%, and scaled to 90%
+# with 25% of the set's diffuse white mixed into every target, as thesis Figure
+# 2.11 moves its image further out of gamut: a name ending +white25); MAPS the maps.
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
 PATH=${APPFAB_BIN:-$top/bin}:$PATH
@@ -16,7 +18,7 @@ out=${1:-$top/build/metric-study}
 envdir=${ENVDIR:-$top/data/env}
 [ -d "$envdir" ] || { echo "metric-study: run 'make data' first (no $envdir)" >&2; exit 1; }
 maps=${MAPS:-"city courtyard forest interior night studio sunrise sunset"}
-inks=${INKS:-"inks-22 inks-12 inks-12-no-metallic inks-12-no-foil inks-12-diffuse inks-12-scaled90"}
+inks=${INKS:-"inks-22 inks-12 inks-12-no-metallic inks-12-no-foil inks-12-diffuse inks-12-scaled90 inks-12-scaled90+white25"}
 metrics="thesis point rgb l2 cosine"
 mkdir -p "$out"
 rho-sample -q --model abc --table "$top/examples/merl/merl-abc.tsv" -o "$out/merl.afs"
@@ -36,15 +38,32 @@ mix() {  # mix INKS.afs PROJECTION.afs OUT.afs
 		afs-pack -k rho -a "material:$(afs-info "$2" | sed -n "s/.*table f64 row=\([0-9]*\).*/\1/p")" -a "theta_h:90:midpoint:0:1.5707963267948966" -a channel -o "$3"
 }
 diag() { afs-dump "$1" | awk 'NR > 1 { print $(NR) }'; }  # the distance of each curve to its own partner
+# the targets of ink set IK: the MERL fits, or with +white25 each mixed 3:1 with
+# the matte white of examples/inks (Lambert, kd 0.80, 0.80, 0.78)
+targets() {
+	case $1 in
+	*+white25)
+		[ -f "$out/merl-white25.afs" ] && return
+		rho-sample -q --model lambert --kd 0.8,0.8,0.78 -o "$out/white.afs"
+		{ afs-dump "$out/white.afs"; echo "--"; afs-dump "$out/merl.afs"; } | awk -F '\t' -v OFS='\t' '
+			/^--$/ { part = 2; next }
+			part != 2 && NR > 1 { w[$2, 0] = $3; w[$2, 1] = $4; w[$2, 2] = $5; next }
+			part == 2 && /^material/ { print "material", "theta_h", "R", "G", "B"; next }
+			part == 2 { printf "%s\t%s", $1, $2; for (c = 0; c < 3; c++) printf "\t%.17g", 0.75 * $(c + 3) + 0.25 * w[$2, c]; printf "\n" }' |
+			afs-pack -k rho -a material:100 -a "theta_h:90:midpoint:0:1.5707963267948966" -a channel -o "$out/merl-white25.afs" ;;
+	esac
+}
+tgt() { case $1 in *+white25) echo "$out/merl-white25.afs" ;; *) echo "$out/merl.afs" ;; esac; }
 {
 	printf 'inks\tmetric\tenvironment\tmean_rendered_delta_e\n'
 	for ik in $inks; do
-		rho-sample -q --kind inks --table "$top/examples/inks/$ik.tsv" -o "$out/$ik.afs"
+		rho-sample -q --kind inks --table "$top/examples/inks/${ik%+white25}.tsv" -o "$out/$ik.afs"
+		targets "$ik"
 		for m in $metrics; do
-			project -q --inks "$out/$ik.afs" --metric $m -o "$out/$ik-$m-x.afs" "$out/merl.afs"
+			project -q --inks "$out/$ik.afs" --metric $m -o "$out/$ik-$m-x.afs" "$(tgt "$ik")"
 			mix "$out/$ik.afs" "$out/$ik-$m-x.afs" "$out/$ik-$m.afs"
 			for e in $maps; do
-				metric -q --map "$envdir/$e.exr" "$out/$ik-$m.afs" "$out/merl.afs" -o "$out/d.afs"
+				metric -q --map "$envdir/$e.exr" "$out/$ik-$m.afs" "$(tgt "$ik")" -o "$out/d.afs"
 				diag "$out/d.afs" > "$out/$ik-$m-$e.err"
 				printf '%s\t%s\t%s\t%s\n' "$ik" "$m" "$e" "$(awk '{ s += $1 } END { printf "%.3f", s / NR }' "$out/$ik-$m-$e.err")"
 			done
