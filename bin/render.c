@@ -23,7 +23,7 @@
 /* the message of a library call that failed */
 static char emsg[1024];
 
-enum { O_ENV = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_COLUMNS, O_EXPOSURE, O_TONEMAP, O_NOLABELS, O_SHAPE, O_ERRMAP };
+enum { O_ENV = 256, O_ANGULAR, O_MAP, O_VIEW, O_SIZE, O_COLUMNS, O_EXPOSURE, O_TONEMAP, O_NOLABELS, O_SHAPE, O_ERRMAP, O_NAMES };
 
 /* An svBRDF as a flat print seen from the front, or wrapped on a cylinder whose axis
  * runs along the rows (thesis Figure 2.9): left to right is the print's columns,
@@ -61,7 +61,7 @@ static void render_svbrdf(const struct metric *m, const struct svbrdf *sv, int c
 }
 
 struct rd_opts {
-	const char *output, *envname, *angular, *map;
+	const char *output, *envname, *angular, *map, *names;
 	double view[3], exposure;
 	int size_px, cols, labels, tonemap, errmap, cylinder;
 };
@@ -74,7 +74,7 @@ static void rd_options(int argc, char **argv, struct rd_opts *o)
 		{"size", required_argument, 0, O_SIZE}, {"columns", required_argument, 0, O_COLUMNS},
 		{"exposure", required_argument, 0, O_EXPOSURE}, {"tonemap", required_argument, 0, O_TONEMAP},
 		{"no-labels", no_argument, 0, O_NOLABELS}, {"shape", required_argument, 0, O_SHAPE},
-		{"error-map", no_argument, 0, O_ERRMAP}, {0}};
+		{"error-map", no_argument, 0, O_ERRMAP}, {"labels", required_argument, 0, O_NAMES}, {0}};
 	struct env e;
 	int c, rc;
 	*o = (struct rd_opts){.view = {1, 0, 0}, .size_px = 128, .labels = 1, .tonemap = TONEMAP_CLAMP, .cylinder = 1};
@@ -96,6 +96,7 @@ static void rd_options(int argc, char **argv, struct rd_opts *o)
 			break;
 		case O_NOLABELS: o->labels = 0; break;
 		case O_ERRMAP: o->errmap = 1; break;
+		case O_NAMES: o->names = optarg; break;
 		case O_SHAPE:
 			if (strcmp(optarg, "cylinder") && strcmp(optarg, "flat"))
 				usage_die("--shape: cylinder or flat, not '%s'", optarg);
@@ -135,6 +136,21 @@ static void next_svbrdf(char **paths, int k2, struct afs_reader *r2s, struct svb
 	*sv = s2;
 }
 
+/* Panel k's label: the k-th of --labels (comma separated), else the method. */
+static const char *panel_label(const char *names, int k, const char *meth)
+{
+	static char t[64];
+	const char *p = names;
+	size_t n;
+	for (int i = 0; p && i < k; i++)
+		p = strchr(p, ',') ? strchr(p, ',') + 1 : NULL;
+	if (!p)
+		return meth ? meth : "target";
+	n = strcspn(p, ",");
+	snprintf(t, sizeof t, "%.*s", (int)(n < sizeof t ? n : sizeof t - 1), p);
+	return t;
+}
+
 /* svBRDFs (curves then weights) side by side, one panel per input, labelled with
  * their method; with --error-map a second row, each print's error under it. */
 static void render_prints(const struct rd_opts *o, struct afs_reader *r, struct svbrdf *sv, char **paths, int ninp)
@@ -162,7 +178,7 @@ static void render_prints(const struct rd_opts *o, struct afs_reader *r, struct 
 		render_svbrdf(&m, sv, o->cylinder, pow(2, o->exposure), img, W, pad + k2 * (pw + pad), pad, pw, ph);
 		meth = afs_meta_get(&sv->wf, "method");
 		if (o->labels)
-			font_draw(img, W, H, 3, pad + k2 * (pw + pad), pad + ph + 4, 2, meth ? meth : "target", white);
+			font_draw(img, W, H, 3, pad + k2 * (pw + pad), pad + ph + 4, 2, panel_label(o->names, k2, meth), white);
 		metric_free(&m);
 		if (o->errmap && meth) {
 			if (!(errs[k2] = svbrdf_read_error(k2 ? &r2s : r, sv, emsg, sizeof emsg)))

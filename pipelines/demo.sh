@@ -50,6 +50,10 @@ for c in gradient noisy edge; do
 done
 
 echo
+echo "== thesis Figures 2.7, 2.11, 2.12: restricted gamuts (pictures in $out/restricted)"
+sh "$top/pipelines/restricted.sh" "$out/restricted" 2> /dev/null | sed 's/^restricted: /   /'
+
+echo
 echo "== a make-driven print build: svBRDF in, separations out, reproducible"
 make -s -C "$top/examples/print" OUT="$out/print" check | tail -1
 

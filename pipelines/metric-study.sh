@@ -39,19 +39,10 @@ mix() {  # mix INKS.afs PROJECTION.afs OUT.afs
 }
 diag() { afs-dump "$1" | awk 'NR > 1 { print $(NR) }'; }  # the distance of each curve to its own partner
 # the targets of ink set IK: the MERL fits, or with +white25 each mixed 3:1 with
-# the matte white of examples/inks (Lambert, kd 0.80, 0.80, 0.78)
+# the matte white (pipelines/white-mix.sh)
+. "$top/pipelines/white-mix.sh"
 targets() {
-	case $1 in
-	*+white25)
-		[ -f "$out/merl-white25.afs" ] && return
-		rho-sample -q --model lambert --kd 0.8,0.8,0.78 -o "$out/white.afs"
-		{ afs-dump "$out/white.afs"; echo "--"; afs-dump "$out/merl.afs"; } | awk -F '\t' -v OFS='\t' '
-			/^--$/ { part = 2; next }
-			part != 2 && NR > 1 { w[$2, 0] = $3; w[$2, 1] = $4; w[$2, 2] = $5; next }
-			part == 2 && /^material/ { print "material", "theta_h", "R", "G", "B"; next }
-			part == 2 { printf "%s\t%s", $1, $2; for (c = 0; c < 3; c++) printf "\t%.17g", 0.75 * $(c + 3) + 0.25 * w[$2, c]; printf "\n" }' |
-			afs-pack -k rho -a material:100 -a "theta_h:90:midpoint:0:1.5707963267948966" -a channel -o "$out/merl-white25.afs" ;;
-	esac
+	case $1 in *+white25) [ -f "$out/merl-white25.afs" ] || white_mix "$out/merl.afs" "$out/merl-white25.afs" ;; esac
 }
 tgt() { case $1 in *+white25) echo "$out/merl-white25.afs" ;; *) echo "$out/merl.afs" ;; esac; }
 {

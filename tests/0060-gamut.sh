@@ -115,6 +115,21 @@ $PY "$TOP/tests/svcurves.py" "$T/f29c.tsv" | awk -F '\t' -v OFS='\t' 'NR == 1 { 
 afs-pack -k rho -t f64 -a material:$(cat "$T/n") -a theta_h:90:midpoint:0:1.5707963267948966 -a channel "$T/uni.tsv" > "$T/uni.afs"
 d=$(metric -q "$T/uni.afs" | afs-dump | awk -F '\t' 'NR > 1 { for (i = 2; i <= NF; i++) if ($i > m) m = $i } END { printf "%.4f", m }')
 awk -v d="$d" 'BEGIN { exit !(d <= 0.5) }'; ok $? "cluster: the uniform half of the edge prints within 0.5 Delta E of itself ($d, over $(cat "$T/n") pixels)"
+# thesis Figures 2.7, 2.11, 2.12 (pipelines/restricted.sh): aluminium without foil
+# is nearest its target under the metric it was mapped by; the texture clipped onto
+# the nested sets (12 inks, no metallic, no foil, diffuse) only moves further away
+sh "$TOP/pipelines/restricted.sh" "$T/rg" > "$T/rg.log" 2> /dev/null
+ok $? "pipelines/restricted.sh runs"
+is "$(ls "$T/rg" | grep -c '^fig2-[0-9]*-\(point\|1f\)\.png$')" 6 "six pictures: three figures under the point light and 1/f"
+fig() { sed -n "s/^restricted: Figure $1.*$2: \([0-9.]*\) Delta E.*/\1/p" "$T/rg.log"; }
+a=$(fig 2.7 thesis) b=$(fig 2.7 l2) c=$(fig 2.7 point)
+awk -v a="$a" -v b="$b" -v c="$c" 'BEGIN { exit !(a < b && a < c) }'
+ok $? "Figure 2.7: the 1/f mapping's print is the nearest under the thesis metric ($a against l2 $b, point $c)"
+s1=$(fig 2.12 'inks-12') s2=$(fig 2.12 no-metallic) s3=$(fig 2.12 no-foil) s4=$(fig 2.12 diffuse)
+awk -v a="$s1" -v b="$s2" -v c="$s3" -v d="$s4" 'BEGIN { exit !(a <= b && b <= c && c <= d && a < d) }'
+ok $? "Figure 2.12: the smaller the gamut, the further the clipped texture ($s1, $s2, $s3, $s4 Delta E)"
+is "$(grep -c '^restricted: Figure 2.11, .*: [0-9.]* Delta E$' "$T/rg.log")" 2 "Figure 2.11: clip and cluster, each with its distance"
+
 # an svBRDF too large for --max-memory is refused before its pixels are read
 err=$(project --inks "$T/f29inks.afs" --max-memory 1e-6 -o "$T/big.afs" "$T/f29edge.afs" 2>&1)
 is "$?:$(ls "$T" | grep -c '^big.afs')" "1:0" "project --max-memory: exit 1 and no output"
