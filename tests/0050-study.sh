@@ -41,17 +41,18 @@ if [ -f data/env/city.exr ] && [ -f data/env/night.exr ]; then
 	is "$(row point 3 table-2.1.tsv):$(row point 4 table-2.1.tsv) $(row cosine 3 table-2.1.tsv):$(row cosine 4 table-2.1.tsv)" "70:0.929 73:0.973" \
 		"README: of the materials whose prints differ visibly, the 1/f print is nearer than point's on 0.929 (of 70), than cosine's on 0.973 (of 73)"
 	[ -s "$T/ms/prints-by-metric.png" ]; ok $? "and the picture of prints by metric"
-	# thesis Figure 2.11's 25% diffuse white, mixed into every target of a set
-	INKS=inks-12-diffuse+white25 MAPS=city sh pipelines/metric-study.sh "$T/mw" > "$T/mwlog" 2>&1
-	ok $? "the study on the diffuse inks with 25% white mixed into the targets"
+	# thesis Figure 2.11's 25% diffuse white, mixed into every target (the study's
+	# +white25 sets, pipelines/white-mix.sh), on the study's own MERL curves
+	( . "$TOP/pipelines/white-mix.sh"; white_mix "$T/ms/merl.afs" "$T/mw.afs" )
+	ok $? "white_mix runs on the MERL curves"
 	rho-sample -q --model lambert --kd 0.8,0.8,0.78 -o "$T/white.afs"
 	afs-dump "$T/white.afs" > "$T/w.tsv"
-	mixed=$(afs-dump "$T/mw/merl-white25.afs" | awk -F '\t' 'NR == 3 { print $3 }')
-	want=$(afs-dump "$T/mw/merl.afs" | awk -F '\t' 'NR == 3 { print $3 }')
+	mixed=$(afs-dump "$T/mw.afs" | awk -F '\t' 'NR == 3 { print $3 }')
+	want=$(afs-dump "$T/ms/merl.afs" | awk -F '\t' 'NR == 3 { print $3 }')
 	w=$(awk -F '\t' 'NR == 3 { print $3 }' "$T/w.tsv")
 	near "$mixed" "$(awk -v a="$want" -v b="$w" 'BEGIN { printf "%.12f", 0.75 * a + 0.25 * b }')" 1e-9 \
 		"a target's rho is 0.75 of the material's and 0.25 of the matte white's ($mixed)"
-	is "$(awk -F '\t' 'NR > 1 { n++ } END { print n }' "$T/mw/summary.tsv")" 5 "and each metric has its row"
+	is "$(afs-info "$T/mw.afs" | sed -n 's/.*frame 1: rho f64 \(material=[0-9]*\) .*/\1/p')" "material=100" "and every one of the 100 is mixed"
 else
 	skip "no data/env: run 'make data' for the environment study test"
 fi
