@@ -62,6 +62,33 @@ awk -F '\t' 'NR > 1 { k = $1 "\t" ($2 == "1f" || $2 == "point" ? $2 : "maps"); p
 	END { for (k in n) printf "%s\t%.3f\t%.3f\n", k, p[k] / n[k], r[k] / n[k] }' "$out/correlations.tsv" |
 	sort | sed '1i set\tenvironment\tmean_pearson_vs_maps\tmean_spearman_vs_maps' > "$out/summary.tsv"
 cat "$out/summary.tsv"
+# The Ward set's pairs split by lobe width: pairs of a sharp lobe (alpha 0.02, 0.05)
+# and a broad one (0.1, 0.25) against pairs of one width, Pearson of each synthetic
+# environment against each map over those pairs only (where the Ward set's
+# reversal comes from)
+{
+	printf 'map\tenv\tcross_pairs\tpearson_cross\tsame_pairs\tpearson_same\n'
+	for m in $maps; do
+		for a in 1f point; do
+			afs-dump "$out/ward-$a.afs" > "$out/wa.tsv"
+			afs-dump "$out/ward-$m.afs" > "$out/wm.tsv"
+			awk -F '\t' -v m="$m" -v a="$a" 'FILENAME == ARGV[1] { if (FNR > 1) sharp[FNR - 2] = $4 <= 0.05; next }
+				FILENAME == ARGV[2] { if (FNR > 1) for (j = 2; j <= NF; j++) A[FNR - 2, j - 2] = $j; next }
+				FNR > 1 { i = FNR - 2
+					for (j = 2; j <= NF; j++) { k = j - 2; if (k <= i) continue
+						t = sharp[i] != sharp[k] ? "cross" : "same"; x = A[i, k]; y = $j
+						n[t]++; sx[t] += x; sy[t] += y; sxx[t] += x * x; syy[t] += y * y; sxy[t] += x * y } }
+				END { printf "%s\t%s", m, a
+					for (q = 1; q <= 2; q++) { t = q == 1 ? "cross" : "same"
+						printf "\t%d\t%.3f", n[t], (n[t] * sxy[t] - sx[t] * sy[t]) / sqrt((n[t] * sxx[t] - sx[t] ^ 2) * (n[t] * syy[t] - sy[t] ^ 2)) }
+					printf "\n" }' "$out/ward.tsv" "$out/wa.tsv" "$out/wm.tsv"
+		done
+	done
+	rm -f "$out/wa.tsv" "$out/wm.tsv"
+} > "$out/ward-pairs.tsv"
+awk -F '\t' 'NR > 1 { c[$2] += $4; s[$2] += $6; n[$2]++ }
+	END { for (a in n) printf "env-study: Ward pairs of unequal lobe width, %s against the maps: %.3f (pairs of one width %.3f)\n", a, c[a] / n[a], s[a] / n[a] }' \
+	"$out/ward-pairs.tsv" | sort
 
 # Scatter plots: for each set, 1/f (top row) and point (bottom row) against each map.
 if command -v gnuplot > /dev/null; then

@@ -22,6 +22,10 @@ if [ -f data/env/city.exr ] && [ -f data/env/night.exr ]; then
 	awk -v c="$c" -v p="$p" 'BEGIN { exit !(c > p) }'
 	ok $? "MERL under city: 1/f correlates better than point ($c > $p)"
 	is "$(wc -l < "$T/study/spectra.tsv" | tr -d ' ')" 3 "a spectrum exponent per map"
+	# the Ward set's reversal, located: under the lamp-lit map the point light follows
+	# the pairs of unequal lobe width far better than 1/f does (README figures, night)
+	wp() { awk -F '\t' -v e="$1" '$1 == "night" && $2 == e { print $3 ":" $4 }' "$T/study/ward-pairs.tsv"; }
+	is "$(wp 1f) $(wp point)" "400:0.635 400:0.987" "README: Ward under night, the 400 pairs of unequal lobe width: 1/f 0.635, point 0.987"
 	# the per-map figures the README reports for these two maps (to its two digits)
 	corr() { awk -F '\t' -v s="$1" -v e="$2" -v m="$3" '$1 == s && $2 == e && $3 == m { print $4 }' "$T/study/correlations.tsv"; }
 	near "$(corr merl 1f city)" 0.99 0.005 "README: MERL, 1/f against city 0.99 ($(corr merl 1f city))"
