@@ -179,6 +179,8 @@ int main(int argc, char **argv)
 	if (model) {
 		read_model(model, &cm);
 		o.model = &cm;
+		/* so that separate stitches tiles of one model only */
+		afs_meta_setf(&sv.wf, "tile.model", "%08x", (unsigned)cm.crc);
 	}
 	if (!got) {
 		afs_open_output(&w, output);

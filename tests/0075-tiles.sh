@@ -86,6 +86,19 @@ $PY "$TOP/tests/mkmaps.py" tiles "$T/M3" 40 30
 pbr-svbrdf -q --base-color "$T/M3/base-color.png" --metallic "$T/M3/metallic.png" --roughness "$T/M3/roughness.png" --basis "$T/basis.afs" -o "$T/m3.afs"
 err=$(project --inks "$T/inks.afs" --method cluster --cluster-model "$T/K/model.afs" -o "$T/C/x.afs" "$T/m3.afs" 2>&1)
 is "$?:$(ls "$T/C" | wc -l | tr -d ' '):$err" "1:0:project: the cluster model is of a 67 x 53 image, this svBRDF of 40 x 30" "a model of another image's size: exit 1"
+# tiles mapped with two models (say a rerun with other options, stitched by hand)
+project -q --inks "$T/inks.afs" --method cluster -k 6 --model-only -o "$T/model6.afs" "$T/whole.afs"
+project -q --inks "$T/inks.afs" --method cluster --cluster-model "$T/model6.afs" -o "$T/k0-6.afs" "$T/k0.afs"
+project -q --inks "$T/inks.afs" --method cluster --cluster-model "$T/K/model.afs" -o "$T/k0-8.afs" "$T/k0.afs"
+# shellcheck disable=SC2086
+pbr-svbrdf -q $maps --basis "$T/basis.afs" --region 32,0,35,32 -o "$T/k1.afs"
+project -q --inks "$T/inks.afs" --method cluster --cluster-model "$T/K/model.afs" -o "$T/k1-8.afs" "$T/k1.afs"
+err=$(separate --prefix "$T/C/sep" "$T/k0-6.afs" "$T/k1-8.afs" 2>&1)
+like "$?:$(ls "$T/C" | wc -l | tr -d ' '):$err" "^1:0:separate: $T/k0-6.afs and $T/k1-8.afs: tiles mapped with different cluster models \([0-9a-f]{8}, [0-9a-f]{8}\): one of them is stale; make it again$" \
+	"tiles of two cluster models: refused, nothing written"
+err=$(separate --prefix "$T/C/sep" "$T/k0-8.afs" "$T/k1-8.afs" 2>&1)
+like "$?:$err" "^1:separate: the 2 tiles do not cover the 67 x 53 image" "and tiles of one model pass that check (to the cover check)"
+rm -f "$T"/C/*
 err=$(project --inks "$T/inks.afs" --cluster-model "$T/K/model.afs" -o "$T/C/x.afs" "$T/k0.afs" 2>&1)
 like "$?:$err" "^2:project: --cluster-model and --model-only are for --method cluster" "a model for the clip: a usage error"
 err=$(project --inks "$T/inks.afs" --method cluster --cluster-model "$T/whole.afs" -o "$T/C/x.afs" "$T/k0.afs" 2>&1)

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cluster_model.h"
+#include "crc32.h"
 #include "util.h"
 
 static const char *const roles[3] = {"cluster-centres", "cluster-displacements", "cluster-inks"};
@@ -117,6 +118,7 @@ int cluster_model_read(struct afs_reader *r, struct cluster_model *cm, char *err
 			cm->K = (int)f.axis[1].count;
 		if (!(*v[i] = afs_read_all_f64(r, &f, &n, err, errlen)))
 			goto fail_f;
+		cm->crc = crc32_update(cm->crc, *v[i], n * sizeof **v[i]);
 		afs_frame_free(&f);
 		continue;
 	fail_f:

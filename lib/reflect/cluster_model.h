@@ -17,6 +17,8 @@ struct cluster_model {
 	uint32_t gamut;      /* CRC of the inks' rendered images: inks, metric, environment */
 	uint32_t basis;      /* tile_basis_crc of the svBRDF's basis */
 	int W, H, S;         /* the image the model is of, and the factor it was reduced by */
+	uint32_t crc;        /* cluster_model_read: the CRC of the three frames' values, which
+	                      * each tile mapped with it records (meta tile.model) */
 };
 
 void cluster_model_free(struct cluster_model *cm);

@@ -36,8 +36,8 @@ void tile_meta_set(struct afs_frame *f, const struct tile *t)
 
 void tile_meta_copy(struct afs_frame *dst, const struct afs_frame *src)
 {
-	const char *keys[] = {"tile", "tile.window", "tile.image", "tile.basis"};
-	for (int i = 0; i < 4; i++) {
+	const char *keys[] = {"tile", "tile.window", "tile.image", "tile.basis", "tile.model"};
+	for (int i = 0; i < 5; i++) {
 		const char *v = afs_meta_get(src, keys[i]);
 		if (v)
 			afs_meta_set(dst, keys[i], v);
@@ -95,6 +95,7 @@ struct piece {
 	struct tile t;
 	struct afs_reader r;
 	struct afs_frame wf;   /* the reader reads its payload by it */
+	char model[16];        /* meta tile.model: the cluster model it was mapped with, or "" */
 	int open;
 	double *buf;
 };
@@ -124,6 +125,7 @@ static int piece_head(struct piece *pc, struct curves *inks, int *is_tile, char 
 		return -1;
 	if ((*is_tile = tile_meta_get(f, &pc->t, why, sizeof why)) < 0)
 		return afs_errf(&pc->r, err, errlen, "%s", why);
+	snprintf(pc->model, sizeof pc->model, "%s", afs_meta_get(f, "tile.model") ? afs_meta_get(f, "tile.model") : "");
 	if (!*is_tile) {
 		pc->t.own = pc->t.win = (struct rect){0, 0, (int)f->axis[1].count, (int)f->axis[0].count};
 		pc->t.W = pc->t.own.w, pc->t.H = pc->t.own.h;
@@ -295,6 +297,9 @@ static int piece_check(struct stitch *s, int i, uint32_t expect, struct curves *
 	            (unsigned)expect);
 	ERRF_UNLESS(!i || pc->t.basis == s->p[0].t.basis, "%s and %s: tiles over different bases (%08x, %08x): one of "
 	            "them is stale; make it again", first, pc->path, (unsigned)s->p[0].t.basis, (unsigned)pc->t.basis);
+	ERRF_UNLESS(!i || !strcmp(pc->model, s->p[0].model), "%s and %s: tiles mapped with different cluster models (%s, "
+	            "%s): one of them is stale; make it again", first, pc->path, *s->p[0].model ? s->p[0].model : "none",
+	            *pc->model ? pc->model : "none");
 	if (s->n == 1) {
 		pc->open = 1;
 		return 0;
