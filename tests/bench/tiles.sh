@@ -101,6 +101,17 @@ done
 echo "tiled_cluster_noisy_${N}x${N}_files_like_whole $same files"
 echo "tiled_cluster_noisy_${N}x${N}_files $files files"
 echo "tiled_cluster_noisy_${N}x${N}_model_reduced_by $("$P/afs-info" "$t/o/model.afs" | sed -n 's/^ *meta model.reduced=//p') times"
+# the noisy texture at 16 MP, on request (about 6 minutes): the whole job's peak
+# against the 1 MP job's above: APPFAB_BENCH_NOISY16=1 sh tests/bench/tiles.sh
+if [ -n "${APPFAB_BENCH_NOISY16:-}" ]; then
+	mkdir "$t/n16"
+	/usr/bin/python3 "$top/tests/mkmaps.py" noisy "$t/n16" 4096 4096
+	rm -rf "$t/o"
+	set -- $(whole_job sh "$top/pipelines/tiled-print.sh" --tile $T "$t/n16" "$t/o")
+	echo "tiled_print_noisy_4096x4096_clip_22inks $1 s"
+	awk -v s="$1" 'BEGIN { printf "tiled_print_noisy_4096x4096_throughput %.2f MP/min\n", 4096 * 4096 / 1e6 / s * 60 }'
+	echo "tiled_print_noisy_4096x4096_whole_job_peak_memory $(($2 / 1024)) MiB"
+fi
 # the print-shop size, on request (about an hour on 2 cores; 35 GB of outputs):
 # APPFAB_BENCH_100MP=1 sh tests/bench/tiles.sh
 if [ -n "${APPFAB_BENCH_100MP:-}" ]; then
