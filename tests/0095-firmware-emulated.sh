@@ -98,7 +98,9 @@ wait $sf; st=$?
 printf '200 1 %s\nsleep 50\n0 7\nsleep 50\n1 1 %s\nsleep 50\n2 2\nsleep 30\n' "$(le 300 0 0 0 0)" "$(le 300 0 0 0 0)" | raw "$T/freeze.dev" > "$T/freeze.raw"
 unboard
 like "$st:$(head -n 1 "$T/freeze.err")" "^1:send-field: $T/freeze.dev: frame [0-9]+ was [0-9]+ ms late \(bound 100 ms\): the host stalled; the run is stopped$" "SIGSTOP then SIGCONT: send-field ends with exit 1, saying how late"
-frz=$(awk -F '\t' '$2 == "rx" { if (p && $1 - p > 500) { print p; exit } p = $1 }' "$T/freeze.log")
+# the freeze: the last pause of over 500 ms between frames before the raw frames
+# (a loaded host can pause as long at send-field's start, before the run arms)
+frz=$(awk -F '\t' '$2 == "rx" && $3 == 200 { exit } $2 == "rx" { if (p && $1 - p > 500) f = p; p = $1 } END { print f }' "$T/freeze.log")
 gap=$(off_after "$T/freeze.log" "$frz")
 awk -v g="$gap" 'BEGIN { exit !(g >= 195 && g <= 215) }'
 ok $? "the pins went off ${gap} ms after the last frame before the freeze"
