@@ -178,57 +178,31 @@ static void ps_basis(const struct ps_opts *o, struct pbr_maps *mp, struct pbr_ba
 }
 
 /* The weights a band of rows at a time: the weights of a map of any size are never
- * held. Counts the pixels clamped or outside sRGB for the warnings. */
+ * held. With rd (--cluster-image) each row goes to the reducer and what it completes
+ * is written. Counts the pixels clamped or outside sRGB for the warnings. */
 static void ps_weights(struct afs_writer *w, struct pbr_maps *mp, const struct pbr_basis *pb, const struct tile *t,
-                       long *clamped, long outside[2])
+                       struct reducer *rd, long *clamped, long outside[2])
 {
 	char err[512];
 	for (int y = t->win.y; y < t->win.y + t->win.h; y += PBR_BAND) {
 		struct pbr_params p;
 		int h = y + PBR_BAND < t->win.y + t->win.h ? PBR_BAND : t->win.y + t->win.h - y;
-		float *wt = xmalloc((size_t)t->win.w * h * pb->used * sizeof *wt);
+		size_t rowlen = (size_t)t->win.w * pb->used;
+		float *wt = xmalloc(rowlen * h * sizeof *wt);
 		if (pbr_params_read(mp, t->win.x, y, t->win.w, h, &p, err, sizeof err) < 0 ||
 		    pbr_weights(pb, &p, t->win.x, y, wt, err, sizeof err) < 0)
 			die("%s", err);
-		eafs_write_raw(w, wt, (size_t)t->win.w * h * pb->used);
+		if (!rd)
+			eafs_write_raw(w, wt, rowlen * h);
+		for (int j = 0; rd && j < h; j++)
+			if (reducer_row(rd, y + j, wt + rowlen * j))
+				eafs_write_raw(w, rd->out, (size_t)rd->rw * pb->used);
 		*clamped += p.clamped, outside[0] += p.outside[0], outside[1] += p.outside[1];
 		pbr_params_free(&p);
 		free(wt);
 		progress("writing weights", y + h - t->win.y, t->win.h);
 	}
 	progress_end();
-}
-
-/* --cluster-image: the whole maps box-averaged to what the cluster method clusters
- * (svbrdf_reduce.h), a band of rows at a time as ps_weights writes them. */
-static void ps_cluster_image(struct afs_writer *w, struct pbr_maps *mp, const struct pbr_basis *pb,
-                             const struct curves *basis, int argc, char **argv)
-{
-	struct reducer rd;
-	struct afs_frame meta;
-	char err[512];
-	reducer_init(&rd, mp->w, mp->h, pb->used, reduce_factor(mp->w, mp->h));
-	afs_frame_init(&meta, "image", AFS_F32);
-	afs_meta_setf(&meta, "reduced", "%d", rd.S);
-	afs_meta_setf(&meta, "reduced.image", "%d,%d", mp->w, mp->h);
-	if (svbrdf_write_head(w, basis, rd.rh, rd.rw, argc, argv, NULL, &meta) < 0)
-		afs_write_die(w);
-	afs_frame_free(&meta);
-	for (int y = 0; y < mp->h; y += PBR_BAND) {
-		struct pbr_params p;
-		int h = y + PBR_BAND < mp->h ? PBR_BAND : mp->h - y;
-		float *wt = xmalloc((size_t)mp->w * h * pb->used * sizeof *wt);
-		if (pbr_params_read(mp, 0, y, mp->w, h, &p, err, sizeof err) < 0 || pbr_weights(pb, &p, 0, y, wt, err, sizeof err) < 0)
-			die("%s", err);
-		for (int j = 0; j < h; j++)
-			if (reducer_row(&rd, y + j, wt + (size_t)j * mp->w * pb->used))
-				eafs_write_raw(w, rd.out, (size_t)rd.rw * pb->used);
-		pbr_params_free(&p);
-		free(wt);
-		progress("writing the cluster image", y + h, mp->h);
-	}
-	progress_end();
-	reducer_free(&rd);
 }
 
 int main(int argc, char **argv)
@@ -240,6 +214,7 @@ int main(int argc, char **argv)
 	struct afs_writer w;
 	struct tile t;
 	struct afs_frame meta;
+	struct reducer rd;
 	long clamped = 0, outside[2] = {0, 0};
 	char err[512];
 
@@ -265,19 +240,23 @@ int main(int argc, char **argv)
 			pbr_found_say(&o.found, o.role, o.maps);
 		return EXIT_OK;
 	}
-	if (o.cluster_image) {
-		ps_cluster_image(&w, &mp, &pb, &basis, argc, argv);
-		pbr_maps_close(&mp);
-		afs_close_output(&w);
-		return EXIT_OK;
-	}
 	t.basis = tile_basis_crc(&basis);
 	afs_frame_init(&meta, "image", AFS_F32);
 	if (o.region)
 		tile_meta_set(&meta, &t);
-	if (svbrdf_write_head(&w, &basis, t.win.h, t.win.w, argc, argv, NULL, &meta) < 0)
+	/* --cluster-image: the whole maps box-averaged to what the cluster method
+	 * clusters (svbrdf_reduce.h) */
+	if (o.cluster_image) {
+		reducer_init(&rd, mp.w, mp.h, pb.used, reduce_factor(mp.w, mp.h));
+		afs_meta_setf(&meta, "reduced", "%d", rd.S);
+		afs_meta_setf(&meta, "reduced.image", "%d,%d", mp.w, mp.h);
+	}
+	if (svbrdf_write_head(&w, &basis, o.cluster_image ? rd.rh : t.win.h, o.cluster_image ? rd.rw : t.win.w, argc,
+	                      argv, NULL, &meta) < 0)
 		afs_write_die(&w);
-	ps_weights(&w, &mp, &pb, &t, &clamped, outside);
+	ps_weights(&w, &mp, &pb, &t, o.cluster_image ? &rd : NULL, &clamped, outside);
+	if (o.cluster_image)
+		reducer_free(&rd);
 	pbr_maps_close(&mp);
 	afs_close_output(&w);
 	/* what was found, once it is all written: a refusal stays one line */

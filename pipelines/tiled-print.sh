@@ -114,9 +114,9 @@ MAPS = $mopts
 EOF
 # the cluster method's model, once over the whole image (its clusters, their inks
 # and displacements): every tile then maps each pixel as the whole print does
-model= made='$(OUT)/basis.afs $(OUT)/inks.afs' goals="$out/basis.afs $out/inks.afs"
+model= made='$(OUT)/basis.afs $(OUT)/inks.afs'
 if [ "$method" = cluster ]; then
-	model=$out/model.afs made="$made"' $(OUT)/model.afs' goals="$goals $out/model.afs"
+	model=$out/model.afs made="$made"' $(OUT)/model.afs'
 	cat >> "$out/basis.mk" <<EOF
 \$(OUT)/model.afs: \$(OUT)/basis.afs \$(OUT)/inks.afs \$(OUT)/job.opts \$(OUT)/maps.opts $deps
 	pbr-svbrdf -q --basis \$(OUT)/basis.afs \$(MAPS) --cluster-image -o \$(OUT)/cluster-image.afs
@@ -124,9 +124,9 @@ if [ "$method" = cluster ]; then
 	rm -f \$(OUT)/cluster-image.afs
 EOF
 fi
+printf '.PHONY: made\nmade: %s\n' "$made" >> "$out/basis.mk"
 unset MAKEFLAGS MFLAGS MAKELEVEL
-# shellcheck disable=SC2086
-make -s -f "$out/basis.mk" $goals || exit 1
+make -s -f "$out/basis.mk" made || exit 1
 size=$(afs-info "$out/basis.afs" | sed -n 's/^ *meta size=//p')
 W=${size%,*} H=${size#*,}
 

@@ -99,6 +99,18 @@ static void code_lengths(const unsigned *freq, int n, int maxbits, unsigned char
 	}
 }
 
+/* a code of one symbol is no tree: give unused symbols a count of one until
+ * two are used */
+static void two_used(unsigned *freq, int n)
+{
+	int used = 0;
+	for (int s = 0; s < n; s++)
+		used += freq[s] > 0;
+	for (int s = 0; used < 2; s++)
+		if (!freq[s])
+			freq[s] = 1, used++;
+}
+
 /* canonical codes from lengths (RFC 1951 3.2.2), bit-reversed: a code goes out
  * most significant bit first, the stream fills bytes from their lowest bit */
 static void canonical(const unsigned char *len, int n, uint32_t *code)
@@ -174,12 +186,8 @@ static void write_header(struct bits *b, const unsigned char *lll, const unsigne
 	unsigned clf[NCL] = {0};
 	uint32_t clc[NCL];
 	memcpy(all, lll, (size_t)hlit), memcpy(all + hlit, dl, (size_t)hdist);
-	int nr = length_runs(all, hlit + hdist, rs, rx, clf), hclen = NCL, used = 0;
-	for (int s = 0; s < NCL; s++)
-		used += clf[s] > 0;
-	for (int s = 0; used < 2; s++)      /* a code of one symbol is no tree: pad it */
-		if (!clf[s])
-			clf[s] = 1, used++;
+	int nr = length_runs(all, hlit + hdist, rs, rx, clf), hclen = NCL;
+	two_used(clf, NCL);
 	code_lengths(clf, NCL, 7, cll);
 	canonical(cll, NCL, clc);
 	while (hclen > 4 && !cll[order[hclen - 1]])
@@ -201,16 +209,12 @@ size_t deflate_write(const struct deflate_tokens *T, unsigned char *out)
 	unsigned char lll[NLL], dl[ND];
 	uint32_t llc[NLL], dc[ND];
 	struct bits b = {out, 0, 0, 0};
-	int hlit = NLL, hdist = ND, used = 0;
+	int hlit = NLL, hdist = ND;
 	memcpy(llf, T->ll_freq, sizeof llf), memcpy(df, T->d_freq, sizeof df);
 	llf[256]++;                             /* the end of block */
 	if (!T->n)
 		llf[0]++;
-	for (int s = 0; s < ND; s++)
-		used += df[s] > 0;
-	for (int s = 0; used < 2; s++)
-		if (!df[s])
-			df[s] = 1, used++;
+	two_used(df, ND);
 	code_lengths(llf, NLL, 15, lll), code_lengths(df, ND, 15, dl);
 	canonical(lll, NLL, llc), canonical(dl, ND, dc);
 	while (hlit > 257 && !lll[hlit - 1])

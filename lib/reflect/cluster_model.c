@@ -5,6 +5,7 @@
 
 #include "cluster_model.h"
 #include "crc32.h"
+#include "svbrdf_tile.h"
 #include "util.h"
 
 static const char *const roles[3] = {"cluster-centres", "cluster-displacements", "cluster-inks"};
@@ -49,29 +50,23 @@ int cluster_model_write(struct afs_writer *w, const struct cluster_model *cm, ch
 	return 0;
 }
 
-static int meta_ints(const struct afs_frame *f, const char *key, int *v, int n)
+/* meta KEY of f as n whole numbers of at least 1 */
+static int positive_ints(const struct afs_frame *f, const char *key, int *v, int n)
 {
 	const char *s = afs_meta_get(f, key);
-	char *end;
-	for (int i = 0; s && i < n; i++, s = end + 1) {
-		long x = strtol(s, &end, 10);
-		if (end == s || x < 1 || x > 1 << 30 || *end != (i + 1 < n ? ',' : 0))
+	if (!s || meta_ints(s, v, n) < 0)
+		return -1;
+	for (int i = 0; i < n; i++)
+		if (v[i] < 1)
 			return -1;
-		v[i] = (int)x;
-	}
-	return s ? 0 : -1;
+	return 0;
 }
 
+/* meta KEY of f as a CRC of 8 hex digits */
 static int meta_hex(const struct afs_frame *f, const char *key, uint32_t *v)
 {
 	const char *s = afs_meta_get(f, key);
-	char *end;
-	unsigned long x;
-	if (!s || strlen(s) != 8)
-		return -1;
-	x = strtoul(s, &end, 16);
-	*v = (uint32_t)x;
-	return *end ? -1 : 0;
+	return s && strlen(s) == 8 ? meta_crc(s, v) : -1;
 }
 
 /* The first frame's meta: what the model is of. */
@@ -81,8 +76,8 @@ static int model_head(struct afs_reader *r, const struct afs_frame *f, struct cl
 	int wh[2];
 	if (meta_hex(f, "model.gamut", &cm->gamut) < 0 || meta_hex(f, "model.basis", &cm->basis) < 0)
 		return afs_errf(r, err, errlen, "model.gamut and model.basis must be 8 hex digits each");
-	if (meta_ints(f, "model.image", wh, 2) < 0 || meta_ints(f, "model.reduced", &cm->S, 1) < 0 ||
-	    meta_ints(f, "model.neighbours", &cm->nn, 1) < 0)
+	if (positive_ints(f, "model.image", wh, 2) < 0 || positive_ints(f, "model.reduced", &cm->S, 1) < 0 ||
+	    positive_ints(f, "model.neighbours", &cm->nn, 1) < 0)
 		return afs_errf(r, err, errlen, "model.image (W,H), model.reduced and model.neighbours must be whole numbers of at least 1");
 	cm->W = wh[0], cm->H = wh[1];
 	cm->k = (int)f->axis[0].count, cm->n3 = (int)f->axis[1].count - 2;

@@ -137,13 +137,8 @@ int svbrdf_write_head(struct afs_writer *w, const struct curves *basis, int rows
 	afs_meta_set(&f, "role", "weights");
 	if (method)
 		afs_meta_set(&f, "method", method);
-	if (meta) {
-		const char *keys[] = {"reduced", "reduced.image"};
+	if (meta)
 		tile_meta_copy(&f, meta);
-		for (int i = 0; i < 2; i++)
-			if (afs_meta_get(meta, keys[i]))
-				afs_meta_set(&f, keys[i], afs_meta_get(meta, keys[i]));
-	}
 	afs_meta_provenance(&f, argc, argv);
 	rc = afs_write_header(w, &f);
 	afs_frame_free(&f);

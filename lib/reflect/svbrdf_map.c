@@ -532,8 +532,10 @@ long svbrdf_cluster_model(const struct gamut *g, const struct svbrdf *sv, const 
 	long total;
 	memset(cm, 0, sizeof *cm);
 	if (given) {
-		ERRF_UNLESS(img && sscanf(given, "%d", &cm->S) == 1 && sscanf(img, "%d,%d", &cm->W, &cm->H) == 2,
-		            "meta reduced=%s needs reduced.image=W,H (pbr-svbrdf --reduced writes both)", given);
+		int wh[2];
+		ERRF_UNLESS(img && meta_ints(given, &cm->S, 1) == 0 && cm->S >= 1 && meta_ints(img, wh, 2) == 0,
+		            "meta reduced=%s needs reduced.image=W,H (pbr-svbrdf --cluster-image writes both)", given);
+		cm->W = wh[0], cm->H = wh[1];
 		red = *sv;
 	} else {
 		cm->S = reduce_factor(sv->cols, sv->rows), cm->W = sv->cols, cm->H = sv->rows;

@@ -29,7 +29,7 @@ long svmap_run(const struct gamut *g, const struct svbrdf *sv, const struct svma
 int svmap_method_parse(const char *s);
 /* The cluster method's model of sv: made of sv box-averaged to at most
  * REDUCE_MAX_PIXELS (svbrdf_reduce.h), or of sv as it is when it is such an image
- * (meta reduced, pbr-svbrdf --reduced). The projections run, or -1 with err. */
+ * (meta reduced, pbr-svbrdf --cluster-image). The projections run, or -1 with err. */
 long svbrdf_cluster_model(const struct gamut *g, const struct svbrdf *sv, const struct svmap_opts *o,
                           struct cluster_model *cm, char *err, size_t errlen);
 /* The inks' rendered images' CRC (what a model's model.gamut records). */

@@ -36,15 +36,15 @@ void tile_meta_set(struct afs_frame *f, const struct tile *t)
 
 void tile_meta_copy(struct afs_frame *dst, const struct afs_frame *src)
 {
-	const char *keys[] = {"tile", "tile.window", "tile.image", "tile.basis", "tile.model"};
-	for (int i = 0; i < 5; i++) {
+	const char *keys[] = {"tile", "tile.window", "tile.image", "tile.basis", "tile.model", "reduced", "reduced.image"};
+	for (int i = 0; i < 7; i++) {
 		const char *v = afs_meta_get(src, keys[i]);
 		if (v)
 			afs_meta_set(dst, keys[i], v);
 	}
 }
 
-static int ints(const char *s, int *v, int n)
+int meta_ints(const char *s, int *v, int n)
 {
 	char *end;
 	for (int i = 0; i < n; i++) {
@@ -57,20 +57,25 @@ static int ints(const char *s, int *v, int n)
 	return 0;
 }
 
+int meta_crc(const char *s, uint32_t *v)
+{
+	char *end;
+	*v = (uint32_t)strtoul(s, &end, 16);
+	return *end || end == s ? -1 : 0;
+}
+
 int tile_meta_get(const struct afs_frame *f, struct tile *t, char *err, size_t errlen)
 {
 	const char *own = afs_meta_get(f, "tile"), *win = afs_meta_get(f, "tile.window");
 	const char *img = afs_meta_get(f, "tile.image"), *bas = afs_meta_get(f, "tile.basis");
-	char *end;
 	if (!own && !win && !img && !bas)
 		return 0;
-	if (!own || !win || !img || !bas || ints(own, &t->own.x, 4) < 0 || ints(win, &t->win.x, 4) < 0 ||
-	    ints(img, &t->W, 2) < 0) {
+	if (!own || !win || !img || !bas || meta_ints(own, &t->own.x, 4) < 0 || meta_ints(win, &t->win.x, 4) < 0 ||
+	    meta_ints(img, &t->W, 2) < 0) {
 		snprintf(err, errlen, "meta tile, tile.window, tile.image or tile.basis is missing or not X,Y,W,H");
 		return -1;
 	}
-	t->basis = (uint32_t)strtoul(bas, &end, 16);
-	if (*end || end == bas) {
+	if (meta_crc(bas, &t->basis) < 0) {
 		snprintf(err, errlen, "meta tile.basis '%s' is not a hexadecimal CRC", bas);
 		return -1;
 	}

@@ -26,11 +26,16 @@ struct rect tile_window(struct rect own, int halo, int W, int H);
 /* The CRC-32 of a basis: its curves and its scale and nodes meta. */
 uint32_t tile_basis_crc(const struct curves *basis);
 void tile_meta_set(struct afs_frame *f, const struct tile *t);
-/* Copies the tile meta of src into dst (nothing when src has none). */
+/* Copies the meta a weights frame passes on to what is made of it, the tile's and
+ * the reduction's (pbr-svbrdf --cluster-image), from src into dst. */
 void tile_meta_copy(struct afs_frame *dst, const struct afs_frame *src);
 /* 1 with t filled, 0 when f has no tile meta, -1 with err when it is malformed or
  * does not fit the frame's rows x cols. */
 int tile_meta_get(const struct afs_frame *f, struct tile *t, char *err, size_t errlen);
+/* A meta value of n whole numbers 0 to 2^30 separated by commas, or a CRC in
+ * hexadecimal: 0, or -1 when it is not one. */
+int meta_ints(const char *s, int *v, int n);
+int meta_crc(const char *s, uint32_t *v);
 /* "x0..x1 x y0..y1", inclusive, for messages. */
 const char *rect_name(struct rect r, char *s, size_t n);
 
