@@ -129,6 +129,14 @@ s1=$(fig 2.12 'inks-12') s2=$(fig 2.12 no-metallic) s3=$(fig 2.12 no-foil) s4=$(
 awk -v a="$s1" -v b="$s2" -v c="$s3" -v d="$s4" 'BEGIN { exit !(a <= b && b <= c && c <= d && a < d) }'
 ok $? "Figure 2.12: the smaller the gamut, the further the clipped texture ($s1, $s2, $s3, $s4 Delta E)"
 is "$(grep -c '^restricted: Figure 2.11, .*: [0-9.]* Delta E$' "$T/rg.log")" 2 "Figure 2.11: clip and cluster, each with its distance"
+# render --labels: the panels' own names given are the picture without it; a list
+# shorter than the panels leaves the rest theirs; another name draws another picture
+render -q --size 24 -o "$T/l0.png" "$T/rg/texture.afs" "$T/rg/texture-inks-12.afs"
+render -q --size 24 --labels target,clip -o "$T/l1.png" "$T/rg/texture.afs" "$T/rg/texture-inks-12.afs"
+render -q --size 24 --labels target -o "$T/l2.png" "$T/rg/texture.afs" "$T/rg/texture-inks-12.afs"
+render -q --size 24 --labels target,inks-12 -o "$T/l3.png" "$T/rg/texture.afs" "$T/rg/texture-inks-12.afs"
+is "$(cmp -s "$T/l0.png" "$T/l1.png" && echo same) $(cmp -s "$T/l0.png" "$T/l2.png" && echo same) $(cmp -s "$T/l0.png" "$T/l3.png" || echo differs)" \
+	"same same differs" "render --labels: the methods' own names change nothing, a short list keeps the rest, a new name is drawn"
 
 # an svBRDF too large for --max-memory is refused before its pixels are read
 err=$(project --inks "$T/f29inks.afs" --max-memory 1e-6 -o "$T/big.afs" "$T/f29edge.afs" 2>&1)
